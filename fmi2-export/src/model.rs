@@ -1,0 +1,97 @@
+//! The one trait a model implements. Everything else is the layer's job.
+
+use crate::bytes::{Reader, Writer};
+use crate::table::ModelInfo;
+
+/// Where a model sends its log messages. The layer filters by category.
+pub trait Log {
+    /// Whether messages of `category` would reach the master (to skip formatting).
+    fn enabled(&self, category: &str) -> bool;
+    /// An informational message (status fmi2OK) in `category`.
+    fn event(&mut self, category: &str, message: &str);
+    /// A warning (status fmi2Warning).
+    fn warning(&mut self, message: &str);
+}
+
+/// A log that drops everything: for pure-Rust use of a model.
+pub struct NoLog;
+
+impl Log for NoLog {
+    fn enabled(&self, _: &str) -> bool {
+        false
+    }
+    fn event(&mut self, _: &str, _: &str) {}
+    fn warning(&mut self, _: &str) {}
+}
+
+/// A model served by the layer as an FMI 2.0 Co-Simulation slave.
+///
+/// The layer does: the C ABI, the call-sequence rules, value-reference
+/// dispatch through [`ModelInfo::variables`], start values, min/max checks,
+/// non-finite checks, logging, time keeping and FMU-state framing.
+/// The model does: its physics, its own parameter rules, and its step.
+pub trait Model: Clone + Send + 'static {
+    /// The static variable table and identity.
+    fn info() -> &'static ModelInfo<Self>;
+
+    /// A model with every field zeroed or defaulted; the layer then applies the
+    /// table's start values through the setters.
+    fn blank() -> Self;
+
+    /// Called by `fmi2ExitInitializationMode` after the table's min/max checks,
+    /// and again after a tunable parameter changes. Checks the model's own rules
+    /// and computes derived quantities. The error names the parameter, its
+    /// value and the rule.
+    fn initialize(&mut self, log: &mut dyn Log) -> Result<(), String>;
+
+    /// Advances from `t` to `t + h`. On error the model must leave itself at
+    /// its last good point and return that time with the message.
+    fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), StepError>;
+
+    /// Writes the complete model state (parameters, inputs, states).
+    fn save(&self, w: &mut Writer);
+
+    /// Reads what [`Model::save`] wrote into `self`.
+    fn load(&mut self, r: &mut Reader) -> Result<(), String>;
+}
+
+/// Why a step failed, and where the model stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepError {
+    /// The last time at which the model's state is good.
+    pub t_good: f64,
+    pub message: String,
+}
+
+/// A model with the table's start values applied through the setters: the
+/// state of a freshly instantiated FMU, usable without any FFI.
+pub fn fresh<M: Model>() -> M {
+    use crate::table::Kind;
+    let mut m = M::blank();
+    for v in M::info().variables {
+        match &v.kind {
+            Kind::Real {
+                start: Some(s),
+                set: Some(f),
+                ..
+            } => f(&mut m, *s),
+            Kind::Integer {
+                start: Some(s),
+                set: Some(f),
+                ..
+            }
+            | Kind::Enumeration {
+                start: Some(s),
+                set: Some(f),
+                ..
+            } => f(&mut m, *s),
+            Kind::Boolean {
+                start: Some(s),
+                set: Some(f),
+                ..
+            } => f(&mut m, *s),
+            _ => {}
+        }
+    }
+    m
+}
