@@ -1,7 +1,7 @@
 //! The FMI 2.0 C types, written by hand after `fmi2TypesPlatform.h` and
 //! `fmi2FunctionTypes.h`. Enums that arrive *from* the master are plain C ints
 //! and are converted with `TryFrom`, so an out-of-range value is an error, not UB.
-#![allow(non_camel_case_types, non_snake_case)]
+#![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 
 use libc::{c_char, c_int, c_uint, c_void, size_t};
 
