@@ -87,7 +87,10 @@ impl<'a> Reader<'a> {
         match self.take(1)?[0] {
             0 => Ok(false),
             1 => Ok(true),
-            b => Err(format!("invalid boolean byte {b} at offset {}", self.pos - 1)),
+            b => Err(format!(
+                "invalid boolean byte {b} at offset {}",
+                self.pos - 1
+            )),
         }
     }
     pub fn bytes(&mut self) -> Result<&'a [u8], String> {

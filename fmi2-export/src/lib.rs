@@ -6,12 +6,20 @@
 //! machine, value-reference dispatch, logging, time keeping and FMU state.
 //! It knows nothing about hydraulics.
 
+pub mod api;
 pub mod bytes;
+pub mod fmustate;
+pub mod guid;
+pub mod instance;
+pub mod logging;
+pub mod machine;
 pub mod model;
 pub mod table;
 pub mod types;
+pub mod uri;
 
 pub use bytes::{Reader, Writer};
+pub use guid::guid;
 pub use model::{Log, Model, NoLog, StepError, fresh};
 pub use table::{
     BaseType, Causality, DefaultExperiment, EnumType, Initial, Kind, ModelInfo, Unit, Variability,

@@ -177,7 +177,10 @@ pub struct ModelInfo<M: 'static> {
 
 /// Log categories every FMU of this layer declares.
 pub const STANDARD_LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logEvents", "Events: initialization, solver statistics, state save/restore."),
+    (
+        "logEvents",
+        "Events: initialization, solver statistics, state save/restore.",
+    ),
     ("logStatusWarning", "Calls that returned fmi2Warning."),
     ("logStatusDiscard", "Calls that returned fmi2Discard."),
     ("logStatusError", "Calls that returned fmi2Error."),
@@ -231,7 +234,10 @@ impl<M> ModelInfo<M> {
                 }
                 Kind::Enumeration { ty, start, .. } => {
                     if !self.enums.iter().any(|e| e.name == ty.name) {
-                        return Err(format!("{}: enumeration '{}' not declared", v.name, ty.name));
+                        return Err(format!(
+                            "{}: enumeration '{}' not declared",
+                            v.name, ty.name
+                        ));
                     }
                     if let Some(s) = start
                         && (*s < 1 || *s as usize > ty.items.len())
@@ -263,10 +269,7 @@ fn check_combination<M>(v: &Variable<M>) -> Result<(), String> {
         C::Parameter => matches!(v.variability, V::Fixed | V::Tunable),
         C::CalculatedParameter => matches!(v.variability, V::Fixed | V::Tunable),
         C::Input => matches!(v.variability, V::Discrete | V::Continuous),
-        C::Output => matches!(
-            v.variability,
-            V::Constant | V::Discrete | V::Continuous
-        ),
+        C::Output => matches!(v.variability, V::Constant | V::Discrete | V::Continuous),
         C::Local => true,
     };
     let ok_init = match (v.causality, v.initial) {

@@ -16,6 +16,10 @@ pub type fmi2Char = c_char;
 pub type fmi2String = *const fmi2Char;
 pub type fmi2Byte = c_char;
 
+/// `fmi2Type` and `fmi2StatusKind` as they cross the ABI: plain C ints.
+pub type fmi2Type = c_int;
+pub type fmi2StatusKind = c_int;
+
 pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;
 

@@ -1,1 +1,20 @@
+//! Generates `modelDescription.xml` (with quick-xml) and the variables
+//! documentation from a model's static variable table, the same table the
+//! runtime dispatches on. Nobody edits the XML by hand.
 
+pub mod docs;
+pub mod models;
+pub mod xml;
+
+pub use docs::{variables_html, variables_markdown};
+pub use xml::model_description;
+
+/// The text form of a causality, variability or initial, as FMI spells it.
+pub fn lower_camel(debug: impl std::fmt::Debug) -> String {
+    let s = format!("{debug:?}");
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_lowercase().chain(c).collect(),
+        None => s,
+    }
+}

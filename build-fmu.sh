@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Builds dist/HydraulicServo.fmu and dist/IntegralSMC.fmu:
+#   1. the release cdylibs,
+#   2. the C header with cbindgen (include/hydraulic_servo_fmu.h, committed),
+#   3. modelDescription.xml and documentation/ from the variable tables, and
+#      the zip archives with fixed entry order and timestamps (fmu-pack).
+set -euo pipefail
+cd "$(dirname "$0")"
+export PATH="$HOME/.cargo/bin:$PATH"
+
+need() {
+  command -v "$1" >/dev/null || { echo "build-fmu.sh: '$1' is missing: $2" >&2; exit 1; }
+}
+need cargo "install the Rust toolchain (rustup)"
+need cbindgen "run scripts/setup.sh (cargo install --locked cbindgen --version 0.29.4)"
+
+cargo build --release --quiet -p hydraulic-servo -p integral-smc
+cbindgen --quiet --config cbindgen.toml --lang c fmi2-export/src/c_api.rs \
+  -o include/hydraulic_servo_fmu.h
+cargo run --release --quiet -p model-description --bin fmu-pack -- \
+  target/release dist modelDescription/generated README.md

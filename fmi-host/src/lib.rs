@@ -1,0 +1,279 @@
+//! A small native FMI 2.0 Co-Simulation master: loads an FMU binary with
+//! dlopen and calls its C ABI exactly as a C master would. Tests use it to
+//! abuse the ABI; benchmarks use it to time `fmi2DoStep` without Python.
+//!
+//! The logger is variadic in C, and Rust cannot define a variadic function;
+//! the FMUs always call it as `(…, "%s", text)`, so a six-argument callee
+//! reads the text correctly under the x86-64 and AArch64 Linux calling
+//! conventions, which are the platforms this project builds for.
+#![allow(non_snake_case)]
+
+use fmi2_export::types::*;
+use libc::{c_char, c_int, c_void, size_t};
+use std::ffi::{CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+macro_rules! fmi_functions {
+    ($($name:ident : $ty:ty;)*) => {
+        /// The FMU's exported functions, resolved once.
+        #[derive(Clone, Copy)]
+        pub struct Fns { $(pub $name: $ty,)* }
+
+        impl Fns {
+            /// # Safety
+            /// `lib` must be an FMI 2.0 binary exporting these symbols with the
+            /// standard's signatures.
+            unsafe fn resolve(lib: &libloading::Library) -> Result<Fns, String> {
+                Ok(Fns { $($name: unsafe {
+                    *lib.get::<$ty>(concat!(stringify!($name), "\0").as_bytes())
+                        .map_err(|e| format!("{}: {e}", stringify!($name)))?
+                },)* })
+            }
+        }
+    };
+}
+
+type Vr = *const fmi2ValueReference;
+
+fmi_functions! {
+    fmi2GetVersion: unsafe extern "C" fn() -> fmi2String;
+    fmi2GetTypesPlatform: unsafe extern "C" fn() -> fmi2String;
+    fmi2Instantiate: unsafe extern "C" fn(fmi2String, c_int, fmi2String, fmi2String,
+        *const fmi2CallbackFunctions, fmi2Boolean, fmi2Boolean) -> fmi2Component;
+    fmi2FreeInstance: unsafe extern "C" fn(fmi2Component);
+    fmi2SetDebugLogging: unsafe extern "C" fn(fmi2Component, fmi2Boolean, size_t, *const fmi2String) -> c_int;
+    fmi2SetupExperiment: unsafe extern "C" fn(fmi2Component, fmi2Boolean, f64, f64, fmi2Boolean, f64) -> c_int;
+    fmi2EnterInitializationMode: unsafe extern "C" fn(fmi2Component) -> c_int;
+    fmi2ExitInitializationMode: unsafe extern "C" fn(fmi2Component) -> c_int;
+    fmi2Terminate: unsafe extern "C" fn(fmi2Component) -> c_int;
+    fmi2Reset: unsafe extern "C" fn(fmi2Component) -> c_int;
+    fmi2GetReal: unsafe extern "C" fn(fmi2Component, Vr, size_t, *mut f64) -> c_int;
+    fmi2GetInteger: unsafe extern "C" fn(fmi2Component, Vr, size_t, *mut c_int) -> c_int;
+    fmi2GetBoolean: unsafe extern "C" fn(fmi2Component, Vr, size_t, *mut c_int) -> c_int;
+    fmi2GetString: unsafe extern "C" fn(fmi2Component, Vr, size_t, *mut fmi2String) -> c_int;
+    fmi2SetReal: unsafe extern "C" fn(fmi2Component, Vr, size_t, *const f64) -> c_int;
+    fmi2SetInteger: unsafe extern "C" fn(fmi2Component, Vr, size_t, *const c_int) -> c_int;
+    fmi2SetBoolean: unsafe extern "C" fn(fmi2Component, Vr, size_t, *const c_int) -> c_int;
+    fmi2SetString: unsafe extern "C" fn(fmi2Component, Vr, size_t, *const fmi2String) -> c_int;
+    fmi2GetFMUstate: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> c_int;
+    fmi2SetFMUstate: unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> c_int;
+    fmi2FreeFMUstate: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> c_int;
+    fmi2SerializedFMUstateSize: unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut size_t) -> c_int;
+    fmi2SerializeFMUstate: unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut c_char, size_t) -> c_int;
+    fmi2DeSerializeFMUstate: unsafe extern "C" fn(fmi2Component, *const c_char, size_t, *mut fmi2FMUstate) -> c_int;
+    fmi2DoStep: unsafe extern "C" fn(fmi2Component, f64, f64, fmi2Boolean) -> c_int;
+    fmi2CancelStep: unsafe extern "C" fn(fmi2Component) -> c_int;
+    fmi2GetStatus: unsafe extern "C" fn(fmi2Component, c_int, *mut c_int) -> c_int;
+    fmi2GetRealStatus: unsafe extern "C" fn(fmi2Component, c_int, *mut f64) -> c_int;
+    fmi2GetBooleanStatus: unsafe extern "C" fn(fmi2Component, c_int, *mut c_int) -> c_int;
+}
+
+/// A loaded FMU binary.
+pub struct Library {
+    _lib: libloading::Library,
+    pub fns: Fns,
+    pub path: PathBuf,
+}
+
+impl Library {
+    /// Loads a binary and resolves its FMI functions.
+    pub fn load(path: &Path) -> Result<Arc<Library>, String> {
+        // SAFETY: loading runs the library's initialisers; ours have none.
+        let lib = unsafe { libloading::Library::new(path) }
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        // SAFETY: an FMI 2.0 binary of this project.
+        let fns = unsafe { Fns::resolve(&lib)? };
+        Ok(Arc::new(Library {
+            _lib: lib,
+            fns,
+            path: path.to_path_buf(),
+        }))
+    }
+}
+
+/// The release binary of one of this workspace's FMUs, as built by
+/// `./build-fmu.sh` (`target/release/lib<name>.so`).
+pub fn workspace_binary(cargo_lib: &str) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    root.join("target/release").join(cargo_lib)
+}
+
+/// Log messages received by one instance: (status, category, text).
+pub type Messages = Mutex<Vec<(c_int, String, String)>>;
+
+unsafe extern "C" fn logger6(
+    env: *mut c_void,
+    _name: fmi2String,
+    status: c_int,
+    category: fmi2String,
+    _fmt: fmi2String,
+    text: *const c_char,
+) {
+    let s = |p: *const c_char| {
+        if p.is_null() {
+            String::new()
+        } else {
+            // SAFETY: the FMU passes NUL-terminated strings.
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
+    // SAFETY: env is the &Messages we put in componentEnvironment, which the
+    // Instance keeps alive for as long as the FMU instance exists.
+    if let Some(m) = unsafe { (env as *const Messages).as_ref() }
+        && let Ok(mut m) = m.lock()
+    {
+        m.push((status, s(category), s(text)));
+    }
+}
+
+/// The callbacks struct for an instance logging into `sink`.
+pub fn callbacks(sink: &Messages) -> fmi2CallbackFunctions {
+    type Six =
+        unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, *const c_char);
+    type Var = unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, ...);
+    fmi2CallbackFunctions {
+        // SAFETY: see the module documentation on the variadic logger.
+        logger: Some(unsafe { std::mem::transmute::<Six, Var>(logger6) }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: sink as *const Messages as *mut c_void,
+    }
+}
+
+/// One FMU instance. Dropping it frees the instance.
+pub struct Instance {
+    pub lib: Arc<Library>,
+    pub c: fmi2Component,
+    pub messages: Box<Messages>,
+    _callbacks: Box<fmi2CallbackFunctions>,
+}
+
+// SAFETY: an FMU instance may be used from any thread, one at a time.
+unsafe impl Send for Instance {}
+
+impl Instance {
+    /// fmi2Instantiate as Co-Simulation; Err with the logged text on NULL.
+    pub fn new(
+        lib: &Arc<Library>,
+        name: &str,
+        guid: &str,
+        logging_on: bool,
+    ) -> Result<Instance, String> {
+        let messages: Box<Messages> = Box::default();
+        let cb = Box::new(callbacks(&messages));
+        let (n, g) = (
+            CString::new(name).unwrap_or_default(),
+            CString::new(guid).unwrap_or_default(),
+        );
+        // SAFETY: valid strings and callbacks that outlive the instance.
+        let c = unsafe {
+            (lib.fns.fmi2Instantiate)(
+                n.as_ptr(),
+                1,
+                g.as_ptr(),
+                c"file:///tmp".as_ptr(),
+                &*cb,
+                0,
+                logging_on as c_int,
+            )
+        };
+        if c.is_null() {
+            let text = messages
+                .lock()
+                .map(|m| format!("{m:?}"))
+                .unwrap_or_default();
+            return Err(format!("fmi2Instantiate returned NULL: {text}"));
+        }
+        Ok(Instance {
+            lib: lib.clone(),
+            c,
+            messages,
+            _callbacks: cb,
+        })
+    }
+
+    pub fn fns(&self) -> &Fns {
+        &self.lib.fns
+    }
+
+    /// SetupExperiment(start, stop), Enter- and ExitInitializationMode, with
+    /// the given Real and Integer parameters set in between.
+    pub fn init(
+        &self,
+        stop: Option<f64>,
+        reals: &[(u32, f64)],
+        ints: &[(u32, i32)],
+    ) -> Result<(), String> {
+        let f = self.fns();
+        // SAFETY: a live instance; arrays of the stated length.
+        unsafe {
+            self.check((f.fmi2SetupExperiment)(
+                self.c,
+                0,
+                0.0,
+                0.0,
+                stop.is_some() as c_int,
+                stop.unwrap_or(0.0),
+            ))?;
+            self.check((f.fmi2EnterInitializationMode)(self.c))?;
+            for &(vr, x) in reals {
+                self.check((f.fmi2SetReal)(self.c, &vr, 1, &x))?;
+            }
+            for &(vr, x) in ints {
+                self.check((f.fmi2SetInteger)(self.c, &vr, 1, &x))?;
+            }
+            self.check((f.fmi2ExitInitializationMode)(self.c))
+        }
+    }
+
+    fn check(&self, status: c_int) -> Result<(), String> {
+        if status <= 1 {
+            Ok(())
+        } else {
+            Err(format!("status {status}: {}", self.last_message()))
+        }
+    }
+
+    pub fn set_real(&self, vr: &[u32], x: &[f64]) -> c_int {
+        assert_eq!(vr.len(), x.len());
+        // SAFETY: arrays of the stated length.
+        unsafe { (self.fns().fmi2SetReal)(self.c, vr.as_ptr(), vr.len(), x.as_ptr()) }
+    }
+
+    pub fn get_real(&self, vr: &[u32], x: &mut [f64]) -> c_int {
+        assert_eq!(vr.len(), x.len());
+        // SAFETY: arrays of the stated length.
+        unsafe { (self.fns().fmi2GetReal)(self.c, vr.as_ptr(), vr.len(), x.as_mut_ptr()) }
+    }
+
+    pub fn do_step(&self, t: f64, h: f64) -> c_int {
+        // SAFETY: a live instance.
+        unsafe { (self.fns().fmi2DoStep)(self.c, t, h, 1) }
+    }
+
+    /// The text of the last log message, or "".
+    pub fn last_message(&self) -> String {
+        self.messages
+            .lock()
+            .ok()
+            .and_then(|m| m.last().map(|x| x.2.clone()))
+            .unwrap_or_default()
+    }
+
+    /// Whether any log message contains `needle`.
+    pub fn logged(&self, needle: &str) -> bool {
+        self.messages
+            .lock()
+            .map(|m| m.iter().any(|x| x.2.contains(needle)))
+            .unwrap_or(false)
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        // SAFETY: the instance is live and freed exactly once.
+        unsafe { (self.lib.fns.fmi2FreeInstance)(self.c) }
+    }
+}

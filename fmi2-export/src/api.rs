@@ -1,0 +1,1010 @@
+//! The generic bodies of the FMI 2.0 Co-Simulation functions. The exported
+//! C symbols (see `c_api.rs`) forward here with the model type filled in.
+//!
+//! # Safety
+//! Every function takes raw pointers from the master. Each one checks them
+//! for NULL; beyond that, the caller (the master) must pass pointers that are
+//! valid for the lengths it states, as the FMI standard requires.
+
+use crate::fmustate;
+use crate::guid::guid;
+use crate::instance::{Fail, Instance, Outcome, Snapshot, error, panic_text, with_instance};
+use crate::logging::LogCtx;
+use crate::machine::{Func, MachineState};
+use crate::model::{Log, Model};
+use crate::table::{BaseType, Kind, ModelInfo, Variable};
+use crate::types::*;
+use crate::uri::file_uri_to_path;
+use libc::{c_int, size_t};
+use std::ffi::{CStr, CString};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::ptr;
+
+use fmi2Status::*;
+
+/// A master-supplied input array of `n` elements (NULL allowed when n = 0).
+unsafe fn in_slice<'a, T>(p: *const T, n: size_t, what: &str) -> Result<&'a [T], Fail> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if p.is_null() {
+        return Err(error(format!("{what} is NULL but its length is {n}")));
+    }
+    // SAFETY: non-null, and the master promises n valid elements.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// A master-supplied output array of `n` elements.
+unsafe fn out_slice<'a, T>(p: *mut T, n: size_t, what: &str) -> Result<&'a mut [T], Fail> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if p.is_null() {
+        return Err(error(format!("{what} is NULL but its length is {n}")));
+    }
+    // SAFETY: non-null, and the master promises n writable elements.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+/// A master-supplied C string.
+unsafe fn c_str<'a>(p: fmi2String, what: &str) -> Result<&'a str, Fail> {
+    if p.is_null() {
+        return Err(error(format!("{what} is NULL")));
+    }
+    // SAFETY: non-null and NUL-terminated per the standard.
+    let s = unsafe { CStr::from_ptr(p) };
+    s.to_str()
+        .map_err(|_| error(format!("{what} is not valid UTF-8")))
+}
+
+/// The variable with value reference `vr` and base type `ty`.
+fn lookup<M: Model>(vr: fmi2ValueReference, ty: BaseType) -> Result<&'static Variable<M>, Fail> {
+    let info: &'static ModelInfo<M> = M::info();
+    let v = info
+        .variable(vr)
+        .ok_or_else(|| error(format!("unknown value reference {vr}")))?;
+    if v.base_type() != ty {
+        return Err(error(format!(
+            "value reference {vr} ({}) is a {}, not a {}",
+            v.name,
+            v.base_type().name(),
+            ty.name()
+        )));
+    }
+    Ok(v)
+}
+
+/// Whether `v` may be set in `state`; the error says why not.
+fn check_settable<M>(v: &Variable<M>, state: MachineState) -> Result<(), Fail> {
+    let ok = match state {
+        MachineState::Instantiated | MachineState::InitializationMode => v.settable_during_init(),
+        _ => v.settable_after_init(),
+    };
+    if ok {
+        return Ok(());
+    }
+    let why = match v.causality {
+        crate::Causality::Output => "an output".to_string(),
+        crate::Causality::CalculatedParameter => "a calculated parameter".to_string(),
+        crate::Causality::Parameter => format!(
+            "a {:?} parameter and cannot change after initialization",
+            v.variability
+        )
+        .to_lowercase(),
+        _ => format!("{:?}", v.causality).to_lowercase(),
+    };
+    Err(error(format!(
+        "{} (vr {}) is {why}; it cannot be set in state {state:?}",
+        v.name, v.vr
+    )))
+}
+
+fn range_error<T: std::fmt::Display>(name: &str, x: T, bound: T, which: &str) -> Fail {
+    error(format!("{name} = {x} is {which} {bound}"))
+}
+
+/// The table's min/max rules for one variable's current value.
+fn check_range<M>(v: &Variable<M>, m: &M) -> Result<(), Fail> {
+    match &v.kind {
+        Kind::Real { get, min, max, .. } => {
+            let x = get(m);
+            if let Some(lo) = *min
+                && x < lo
+            {
+                return Err(range_error(v.name, x, lo, "below its minimum"));
+            }
+            if let Some(hi) = *max
+                && x > hi
+            {
+                return Err(range_error(v.name, x, hi, "above its maximum"));
+            }
+        }
+        Kind::Integer { get, min, max, .. } => {
+            let x = get(m);
+            if let Some(lo) = *min
+                && x < lo
+            {
+                return Err(range_error(v.name, x, lo, "below its minimum"));
+            }
+            if let Some(hi) = *max
+                && x > hi
+            {
+                return Err(range_error(v.name, x, hi, "above its maximum"));
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------- inquiry
+
+pub fn get_types_platform() -> fmi2String {
+    c"default".as_ptr()
+}
+
+pub fn get_version() -> fmi2String {
+    c"2.0".as_ptr()
+}
+
+// ---------------------------------------------------------- instantiation
+
+/// fmi2Instantiate.
+///
+/// # Safety
+/// Pointer arguments must be NULL or valid C strings / a valid callback struct.
+pub unsafe fn instantiate<M: Model>(
+    instance_name: fmi2String,
+    fmu_type: c_int,
+    fmu_guid: fmi2String,
+    resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    let body = || -> fmi2Component {
+        // SAFETY: checked for NULL; the master owns a valid struct.
+        let Some(cb) = (unsafe { functions.as_ref() }).copied() else {
+            return ptr::null_mut();
+        };
+        if cb.logger.is_none() {
+            return ptr::null_mut();
+        }
+        let info = M::info();
+        let name = if instance_name.is_null() {
+            String::new()
+        } else {
+            // SAFETY: non-null, NUL-terminated.
+            unsafe { CStr::from_ptr(instance_name) }
+                .to_string_lossy()
+                .into_owned()
+        };
+        let categories: Vec<&'static str> = info.all_log_categories().map(|(n, _)| n).collect();
+        let mut log = LogCtx {
+            callbacks: cb,
+            instance_name: CString::new(name.clone()).unwrap_or_default(),
+            enabled: vec![logging_on != fmi2False; categories.len()],
+            categories,
+            warned: false,
+        };
+        let refuse = |log: &LogCtx, msg: String| -> fmi2Component {
+            log.send(
+                fmi2Error,
+                "logStatusError",
+                &format!("fmi2Instantiate: {msg}"),
+            );
+            ptr::null_mut()
+        };
+        if name.is_empty() {
+            return refuse(&log, "instanceName is NULL or empty".into());
+        }
+        match Fmi2Type::try_from(fmu_type) {
+            Ok(Fmi2Type::CoSimulation) => {}
+            Ok(Fmi2Type::ModelExchange) => {
+                return refuse(
+                    &log,
+                    "fmuType is fmi2ModelExchange; this FMU supports Co-Simulation only".into(),
+                );
+            }
+            Err(x) => return refuse(&log, format!("fmuType {x} is not an fmi2Type")),
+        }
+        let expected = guid(info);
+        // SAFETY: NULL is handled by c_str.
+        match unsafe { c_str(fmu_guid, "fmuGUID") } {
+            Ok(g) if g == expected => {}
+            Ok(g) => {
+                return refuse(
+                    &log,
+                    format!("GUID mismatch: the master passed '{g}', this binary is '{expected}'"),
+                );
+            }
+            Err(f) => return refuse(&log, f.message),
+        }
+        if let Err(e) = info.check() {
+            return refuse(&log, format!("internal variable table error: {e}"));
+        }
+        let resource_dir = if resource_location.is_null() {
+            log.warning("resourceLocation is NULL; this FMU needs no resources");
+            None
+        } else {
+            // SAFETY: non-null, NUL-terminated.
+            let text = unsafe { CStr::from_ptr(resource_location) }.to_string_lossy();
+            match file_uri_to_path(&text) {
+                Ok(p) => Some(p),
+                Err(e) => {
+                    log.warning(&format!(
+                        "resourceLocation not usable ({e}); this FMU needs no resources"
+                    ));
+                    None
+                }
+            }
+        };
+        let inst = Instance::<M>::new(log, logging_on != fmi2False, expected, resource_dir);
+        if inst.log.tracing() {
+            inst.log.send(fmi2OK, "logAll", "fmi2Instantiate");
+        }
+        Box::into_raw(Box::new(inst)) as fmi2Component
+    };
+    catch_unwind(AssertUnwindSafe(body)).unwrap_or(ptr::null_mut())
+}
+
+/// fmi2FreeInstance. NULL is ignored.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of this FMU.
+pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: per the contract above.
+        let Some(inst) = (unsafe { Instance::<M>::from_ptr(c) }) else {
+            return;
+        };
+        if !Func::FreeInstance.allowed_in(inst.sim.state) {
+            inst.fail(
+                Func::FreeInstance,
+                fmi2Error,
+                &format!("not allowed in state {:?}", inst.sim.state),
+            );
+            return;
+        }
+        if inst.log.tracing() {
+            inst.log.send(fmi2OK, "logAll", "fmi2FreeInstance");
+        }
+        inst.invalidate();
+        // SAFETY: came from Box::into_raw in instantiate; freed once, since
+        // the magic is now cleared.
+        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
+    }));
+}
+
+/// fmi2SetDebugLogging.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n: size_t,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::SetDebugLogging, |inst| {
+            let on = logging_on != fmi2False;
+            let names = in_slice(categories, n, "categories")?;
+            if names.is_empty() {
+                inst.log.set_all(on);
+                return Ok(fmi2OK);
+            }
+            let mut idx = Vec::with_capacity(names.len());
+            for &p in names {
+                let name = c_str(p, "a category name")?;
+                let i = inst.log.index(name).ok_or_else(|| {
+                    error(format!(
+                        "unknown log category '{name}'; this FMU declares: {}",
+                        inst.log.categories.join(", ")
+                    ))
+                })?;
+                idx.push(i);
+            }
+            idx.into_iter().for_each(|i| inst.log.enabled[i] = on);
+            Ok(fmi2OK)
+        })
+    }
+}
+
+// --------------------------------------------------------- initialization
+
+/// fmi2SetupExperiment.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn setup_experiment<M: Model>(
+    c: fmi2Component,
+    tolerance_defined: fmi2Boolean,
+    tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::SetupExperiment, |inst| {
+            if !start_time.is_finite() {
+                return Err(error(format!("startTime = {start_time} is not finite")));
+            }
+            let stop = (stop_time_defined != fmi2False).then_some(stop_time);
+            if let Some(s) = stop
+                && !(s.is_finite() && s >= start_time)
+            {
+                return Err(error(format!(
+                    "stopTime = {s} must be finite and >= startTime = {start_time}"
+                )));
+            }
+            let tol = (tolerance_defined != fmi2False).then_some(tolerance);
+            if let Some(t) = tol
+                && !(t.is_finite() && t > 0.0)
+            {
+                return Err(error(format!("tolerance = {t} must be finite and > 0")));
+            }
+            let sim = &mut inst.sim;
+            sim.start_time = start_time;
+            sim.stop_time = stop;
+            sim.tolerance = tol;
+            sim.time = start_time;
+            sim.t_base = start_time;
+            sim.last_successful_time = start_time;
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// fmi2EnterInitializationMode.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::EnterInitializationMode, |inst| {
+            inst.sim.state = MachineState::InitializationMode;
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// fmi2ExitInitializationMode: checks every variable against the table's
+/// min/max, then the model's own rules, then starts the simulation.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::ExitInitializationMode, |inst| {
+            for v in M::info().variables {
+                if v.settable_during_init() {
+                    check_range(v, &inst.model)?;
+                }
+            }
+            let mut model = inst.model.clone();
+            model.initialize(&mut inst.log).map_err(error)?;
+            inst.model = model;
+            let sim = &mut inst.sim;
+            sim.state = MachineState::StepComplete;
+            sim.time = sim.start_time;
+            sim.t_base = sim.start_time;
+            sim.n_const = 0;
+            sim.last_successful_time = sim.start_time;
+            inst.log.event("logEvents", "initialization done");
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// fmi2Terminate.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::Terminate, |inst| {
+            inst.sim.state = MachineState::Terminated;
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// fmi2Reset: back to the freshly instantiated condition.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::Reset, |inst| {
+            inst.reset();
+            Ok(fmi2OK)
+        })
+    }
+}
+
+// ------------------------------------------------------------ get and set
+
+/// fmi2GetReal. A non-finite value is never returned with fmi2OK.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::GetReal, |inst| {
+            let vrs = in_slice(vr, nvr, "vr")?;
+            let out = out_slice(value, nvr, "value")?;
+            for (o, &r) in out.iter_mut().zip(vrs) {
+                let v = lookup::<M>(r, BaseType::Real)?;
+                let Kind::Real { get, .. } = v.kind else {
+                    return Err(error(format!("value reference {r} is not a Real")));
+                };
+                let x = get(&inst.model);
+                if !x.is_finite() {
+                    return Err(error(format!("{} (vr {r}) = {x} is not finite", v.name)));
+                }
+                *o = x;
+            }
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// fmi2GetInteger (Integers and Enumerations).
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::GetInteger, |inst| {
+            let vrs = in_slice(vr, nvr, "vr")?;
+            let out = out_slice(value, nvr, "value")?;
+            for (o, &r) in out.iter_mut().zip(vrs) {
+                let v = lookup::<M>(r, BaseType::Integer)?;
+                *o = match v.kind {
+                    Kind::Integer { get, .. } | Kind::Enumeration { get, .. } => get(&inst.model),
+                    _ => return Err(error(format!("value reference {r} is not an Integer"))),
+                };
+            }
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// fmi2GetBoolean.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::GetBoolean, |inst| {
+            let vrs = in_slice(vr, nvr, "vr")?;
+            let out = out_slice(value, nvr, "value")?;
+            for (o, &r) in out.iter_mut().zip(vrs) {
+                let v = lookup::<M>(r, BaseType::Boolean)?;
+                let Kind::Boolean { get, .. } = v.kind else {
+                    return Err(error(format!("value reference {r} is not a Boolean")));
+                };
+                *o = if get(&inst.model) {
+                    fmi2True
+                } else {
+                    fmi2False
+                };
+            }
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// fmi2GetString: these models have no String variables.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::GetString, |_| {
+            let vrs = in_slice(vr, nvr, "vr")?;
+            out_slice(value, nvr, "value")?;
+            match vrs.first() {
+                Some(&r) => lookup::<M>(r, BaseType::String).map(|_| fmi2OK),
+                None => Ok(fmi2OK),
+            }
+        })
+    }
+}
+
+/// Shared shape of the setters: check every element first, then apply all,
+/// so a refused call changes nothing.
+fn set_all<M: Model, T: Copy>(
+    inst: &mut Instance<M>,
+    vrs: &[fmi2ValueReference],
+    values: &[T],
+    ty: BaseType,
+    check: impl Fn(&'static Variable<M>, T) -> Result<(), Fail>,
+    apply: impl Fn(&'static Variable<M>, &mut M, T),
+) -> Outcome {
+    let state = inst.sim.state;
+    for (&r, &x) in vrs.iter().zip(values) {
+        let v = lookup::<M>(r, ty)?;
+        check_settable(v, state)?;
+        check(v, x)?;
+    }
+    let after_init = !matches!(
+        state,
+        MachineState::Instantiated | MachineState::InitializationMode
+    );
+    if after_init {
+        // Inputs between steps: the table's ranges apply at once.
+        let mut trial = inst.model.clone();
+        for (&r, &x) in vrs.iter().zip(values) {
+            let v = lookup::<M>(r, ty)?;
+            apply(v, &mut trial, x);
+            check_range(v, &trial)?;
+        }
+        inst.model = trial;
+    } else {
+        for (&r, &x) in vrs.iter().zip(values) {
+            let v = lookup::<M>(r, ty)?;
+            apply(v, &mut inst.model, x);
+        }
+    }
+    Ok(fmi2OK)
+}
+
+/// fmi2SetReal. A NaN or infinite value is refused and nothing changes.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::SetReal, |inst| {
+            let vrs = in_slice(vr, nvr, "vr")?;
+            let values = in_slice(value, nvr, "value")?;
+            set_all(
+                inst,
+                vrs,
+                values,
+                BaseType::Real,
+                |v, x: f64| {
+                    if x.is_finite() {
+                        Ok(())
+                    } else {
+                        Err(error(format!(
+                            "{} (vr {}) = {x} refused: not finite; the value is kept",
+                            v.name, v.vr
+                        )))
+                    }
+                },
+                |v, m, x| {
+                    if let Kind::Real { set: Some(f), .. } = v.kind {
+                        f(m, x)
+                    }
+                },
+            )
+        })
+    }
+}
+
+/// fmi2SetInteger (Integers and Enumerations; an enumeration value must be
+/// one of its items).
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn set_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::SetInteger, |inst| {
+            let vrs = in_slice(vr, nvr, "vr")?;
+            let values = in_slice(value, nvr, "value")?;
+            set_all(
+                inst,
+                vrs,
+                values,
+                BaseType::Integer,
+                |v, x: i32| match v.kind {
+                    Kind::Enumeration { ty, .. } if x < 1 || x as usize > ty.items.len() => {
+                        Err(error(format!(
+                            "{} = {x} is not an item of {} (1..={}: {})",
+                            v.name,
+                            ty.name,
+                            ty.items.len(),
+                            ty.items.iter().map(|i| i.0).collect::<Vec<_>>().join(", ")
+                        )))
+                    }
+                    _ => Ok(()),
+                },
+                |v, m, x| match v.kind {
+                    Kind::Integer { set: Some(f), .. } | Kind::Enumeration { set: Some(f), .. } => {
+                        f(m, x)
+                    }
+                    _ => {}
+                },
+            )
+        })
+    }
+}
+
+/// fmi2SetBoolean.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::SetBoolean, |inst| {
+            let vrs = in_slice(vr, nvr, "vr")?;
+            let values = in_slice(value, nvr, "value")?;
+            set_all(
+                inst,
+                vrs,
+                values,
+                BaseType::Boolean,
+                |_, _: fmi2Boolean| Ok(()),
+                |v, m, x| {
+                    if let Kind::Boolean { set: Some(f), .. } = v.kind {
+                        f(m, x != fmi2False)
+                    }
+                },
+            )
+        })
+    }
+}
+
+/// fmi2SetString: these models have no String variables.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2String,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::SetString, |_| {
+            let vrs = in_slice(vr, nvr, "vr")?;
+            in_slice(value, nvr, "value")?;
+            match vrs.first() {
+                Some(&r) => lookup::<M>(r, BaseType::String).map(|_| fmi2OK),
+                None => Ok(fmi2OK),
+            }
+        })
+    }
+}
+
+// -------------------------------------------------------------- stepping
+
+/// How far the master's communication point may be from the instance's
+/// time: 1e-9 relative, at least 1e-9 s absolute.
+pub fn time_tolerance(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+/// fmi2DoStep.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn do_step<M: Model>(
+    c: fmi2Component,
+    current_communication_point: fmi2Real,
+    communication_step_size: fmi2Real,
+    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::DoStep, |inst| {
+            let (t, h) = (current_communication_point, communication_step_size);
+            if !(h.is_finite() && h > 0.0) {
+                return Err(error(format!(
+                    "communicationStepSize = {h} must be finite and > 0; the state is kept"
+                )));
+            }
+            let now = inst.sim.time;
+            if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
+                return Err(error(format!(
+                    "currentCommunicationPoint = {t} but the FMU is at t = {now} \
+                     (tolerance {:e}); the state is kept",
+                    time_tolerance(now)
+                )));
+            }
+            if let Some(stop) = inst.sim.stop_time
+                && now + h > stop + time_tolerance(stop)
+            {
+                return Err(error(format!(
+                    "a step of {h} from t = {now} passes the stop time {stop}; the state is kept"
+                )));
+            }
+            match inst.model.do_step(now, h, &mut inst.log) {
+                Ok(()) => {
+                    inst.sim.advance(h);
+                    Ok(fmi2OK)
+                }
+                Err(e) => {
+                    inst.sim.time = e.t_good;
+                    inst.sim.t_base = e.t_good;
+                    inst.sim.n_const = 0;
+                    inst.sim.last_successful_time = e.t_good;
+                    Err(error(format!(
+                        "step from t = {now} with h = {h} failed: {}; \
+                         the FMU stays at its last good point t = {}",
+                        e.message, e.t_good
+                    )))
+                }
+            }
+        })
+    }
+}
+
+/// fmi2CancelStep: steps never run asynchronously, so there is nothing to cancel.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::CancelStep, |_| {
+            Err(error("this FMU never runs a step asynchronously"))
+        })
+    }
+}
+
+/// fmi2GetStatus and its typed siblings. `kind` arrives as a C int.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_status<M: Model, T>(
+    c: fmi2Component,
+    func: Func,
+    kind: c_int,
+    value: *mut T,
+    answer: impl FnOnce(&Instance<M>, Fmi2StatusKind) -> Option<T>,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, func, |inst| {
+            let k = Fmi2StatusKind::try_from(kind)
+                .map_err(|x| error(format!("status kind {x} is not an fmi2StatusKind")))?;
+            let out = value.as_mut().ok_or_else(|| error("value is NULL"))?;
+            match answer(inst, k) {
+                Some(x) => {
+                    *out = x;
+                    Ok(fmi2OK)
+                }
+                None => {
+                    let msg = format!(
+                        "{}: no information for {k:?} (this FMU steps synchronously)",
+                        func.name()
+                    );
+                    inst.log.send(fmi2Discard, "logStatusDiscard", &msg);
+                    Ok(fmi2Discard)
+                }
+            }
+        })
+    }
+}
+
+/// The fmi2Get*Status answers this layer can give.
+pub fn real_status<M: Model>(inst: &Instance<M>, k: Fmi2StatusKind) -> Option<fmi2Real> {
+    (k == Fmi2StatusKind::LastSuccessfulTime).then_some(inst.sim.last_successful_time)
+}
+
+pub fn boolean_status<M: Model>(_: &Instance<M>, k: Fmi2StatusKind) -> Option<fmi2Boolean> {
+    (k == Fmi2StatusKind::Terminated).then_some(fmi2False)
+}
+
+// ------------------------------------------------- capabilities not offered
+
+/// An fmi2Error for a capability the modelDescription does not declare.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn not_offered<M: Model>(c: fmi2Component, func: Func, why: &str) -> fmi2Status {
+    unsafe { with_instance::<M>(c, func, |_| Err(error(why.to_string()))) }
+}
+
+// -------------------------------------------------------------- FMU state
+
+/// Whether `p` is a live state of this instance.
+fn owned<M: Model>(inst: &Instance<M>, p: fmi2FMUstate) -> bool {
+    !p.is_null() && inst.states.iter().any(|&s| s as fmi2FMUstate == p)
+}
+
+/// Stores `snap` in `*state`: reused if it is one of ours, allocated if NULL.
+unsafe fn store<M: Model>(
+    inst: &mut Instance<M>,
+    state: *mut fmi2FMUstate,
+    snap: Snapshot<M>,
+) -> Outcome {
+    // SAFETY: checked for NULL by the caller.
+    let slot = unsafe { &mut *state };
+    if slot.is_null() {
+        let p = Box::into_raw(Box::new(snap));
+        inst.states.push(p);
+        *slot = p as fmi2FMUstate;
+    } else if owned(inst, *slot) {
+        // SAFETY: one of our live boxes.
+        unsafe { *(*slot as *mut Snapshot<M>) = snap };
+    } else {
+        return Err(error(
+            "*FMUstate is neither NULL nor a state of this instance",
+        ));
+    }
+    Ok(fmi2OK)
+}
+
+/// fmi2GetFMUstate.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::GetFMUstate, |inst| {
+            if state.is_null() {
+                return Err(error("FMUstate is NULL"));
+            }
+            let snap = Snapshot {
+                sim: inst.sim,
+                model: inst.model.clone(),
+            };
+            store(inst, state, snap)
+        })
+    }
+}
+
+/// fmi2SetFMUstate: restores data and machine state from a state of ours.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::SetFMUstate, |inst| {
+            if !owned(inst, state) {
+                return Err(error(
+                    "FMUstate is NULL or not a live state of this instance; the state is kept",
+                ));
+            }
+            let snap = &*(state as *const Snapshot<M>);
+            inst.sim = snap.sim;
+            inst.model = snap.model.clone();
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// fmi2FreeFMUstate. Freeing a state twice (or a foreign pointer) is refused.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::FreeFMUstate, |inst| {
+            let Some(slot) = state.as_mut() else {
+                return Err(error("FMUstate is NULL"));
+            };
+            if slot.is_null() {
+                return Ok(fmi2OK);
+            }
+            let Some(i) = inst.states.iter().position(|&s| s as fmi2FMUstate == *slot) else {
+                return Err(error(
+                    "not a live state of this instance (already freed?); nothing freed",
+                ));
+            };
+            drop(Box::from_raw(inst.states.swap_remove(i)));
+            *slot = ptr::null_mut();
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// fmi2SerializedFMUstateSize.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut size_t,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::SerializedFMUstateSize, |inst| {
+            if !owned(inst, state) {
+                return Err(error(
+                    "FMUstate is NULL or not a live state of this instance",
+                ));
+            }
+            let out = size.as_mut().ok_or_else(|| error("size is NULL"))?;
+            *out = fmustate::serialize(&inst.guid, &*(state as *const Snapshot<M>)).len();
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// fmi2SerializeFMUstate. `size` must be what fmi2SerializedFMUstateSize said.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: size_t,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::SerializeFMUstate, |inst| {
+            if !owned(inst, state) {
+                return Err(error(
+                    "FMUstate is NULL or not a live state of this instance",
+                ));
+            }
+            let data = fmustate::serialize(&inst.guid, &*(state as *const Snapshot<M>));
+            if size != data.len() {
+                return Err(error(format!(
+                    "size = {size}, but the serialized state has {} bytes",
+                    data.len()
+                )));
+            }
+            let out = out_slice(bytes as *mut u8, size, "serializedState")?;
+            out.copy_from_slice(&data);
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// fmi2DeSerializeFMUstate. Anything but an intact state of this FMU is
+/// refused, and the instance keeps its own state.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: size_t,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Func::DeSerializeFMUstate, |inst| {
+            if state.is_null() {
+                return Err(error("FMUstate is NULL"));
+            }
+            let data = in_slice(bytes as *const u8, size, "serializedState")?;
+            let snap = fmustate::deserialize::<M>(&inst.guid, data)
+                .map_err(|e| error(format!("{e}; the instance keeps its own state")))?;
+            store(inst, state, snap)
+        })
+    }
+}
+
+/// Used by the C template for a panic outside any instance.
+pub fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    panic_text(p)
+}

@@ -1,0 +1,434 @@
+// The FMI 2.0 Co-Simulation C ABI, written out literally so that cbindgen
+// sees every symbol. It is not a module of fmi2-export: each FMU crate
+// includes it after defining `type FmuModel = …;`, and every body forwards
+// to the generic implementation in `fmi2_export::api`. The boundary there
+// (`with_instance`) checks pointers and call order and catches panics.
+//
+// Safety: every function is called by an FMI master, which must pass the
+// pointers and lengths the FMI 2.0 standard describes; NULL pointers are
+// detected and answered with fmi2Error (or NULL from fmi2Instantiate).
+
+use fmi2_export::api;
+use fmi2_export::machine::Func;
+#[allow(unused_imports)]
+use fmi2_export::types::*;
+use libc::size_t;
+
+/// Returns "default".
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetTypesPlatform() -> fmi2String {
+    api::get_types_platform()
+}
+
+/// Returns "2.0".
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetVersion() -> fmi2String {
+    api::get_version()
+}
+
+/// # Safety
+/// `categories` must hold `nCategories` C strings.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: size_t,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    unsafe { api::set_debug_logging::<FmuModel>(c, loggingOn, nCategories, categories) }
+}
+
+/// # Safety
+/// Strings must be NULL or NUL-terminated; `functions` NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    unsafe {
+        api::instantiate::<FmuModel>(
+            instanceName,
+            fmuType,
+            fmuGUID,
+            fmuResourceLocation,
+            functions,
+            visible,
+            loggingOn,
+        )
+    }
+}
+
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    unsafe { api::free_instance::<FmuModel>(c) }
+}
+
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        api::setup_experiment::<FmuModel>(
+            c,
+            toleranceDefined,
+            tolerance,
+            startTime,
+            stopTimeDefined,
+            stopTime,
+        )
+    }
+}
+
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    unsafe { api::enter_initialization_mode::<FmuModel>(c) }
+}
+
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    unsafe { api::exit_initialization_mode::<FmuModel>(c) }
+}
+
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    unsafe { api::terminate::<FmuModel>(c) }
+}
+
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    unsafe { api::reset::<FmuModel>(c) }
+}
+
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    unsafe { api::get_real::<FmuModel>(c, vr, nvr, value) }
+}
+
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    unsafe { api::get_integer::<FmuModel>(c, vr, nvr, value) }
+}
+
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    unsafe { api::get_boolean::<FmuModel>(c, vr, nvr, value) }
+}
+
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    unsafe { api::get_string::<FmuModel>(c, vr, nvr, value) }
+}
+
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    unsafe { api::set_real::<FmuModel>(c, vr, nvr, value) }
+}
+
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    unsafe { api::set_integer::<FmuModel>(c, vr, nvr, value) }
+}
+
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    unsafe { api::set_boolean::<FmuModel>(c, vr, nvr, value) }
+}
+
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2String,
+) -> fmi2Status {
+    unsafe { api::set_string::<FmuModel>(c, vr, nvr, value) }
+}
+
+/// # Safety
+/// `FMUstate` must be NULL or point to NULL or to a state of this instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    unsafe { api::get_fmu_state::<FmuModel>(c, FMUstate) }
+}
+
+/// # Safety
+/// `c` must be NULL or a live instance; any `FMUstate` value is checked.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    unsafe { api::set_fmu_state::<FmuModel>(c, FMUstate) }
+}
+
+/// # Safety
+/// `FMUstate` must be NULL or a valid pointer to a state pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    unsafe { api::free_fmu_state::<FmuModel>(c, FMUstate) }
+}
+
+/// # Safety
+/// `size` must be NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut size_t,
+) -> fmi2Status {
+    unsafe { api::serialized_fmu_state_size::<FmuModel>(c, FMUstate, size) }
+}
+
+/// # Safety
+/// `serializedState` must hold `size` bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: size_t,
+) -> fmi2Status {
+    unsafe { api::serialize_fmu_state::<FmuModel>(c, FMUstate, serializedState, size) }
+}
+
+/// # Safety
+/// `serializedState` must hold `size` bytes; `FMUstate` as in fmi2GetFMUstate.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: size_t,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    unsafe { api::deserialize_fmu_state::<FmuModel>(c, serializedState, size, FMUstate) }
+}
+
+/// Not offered (providesDirectionalDerivative="false"): fmi2Error.
+///
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    _vUnknown_ref: *const fmi2ValueReference,
+    _nUnknown: size_t,
+    _vKnown_ref: *const fmi2ValueReference,
+    _nKnown: size_t,
+    _dvKnown: *const fmi2Real,
+    _dvUnknown: *mut fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        api::not_offered::<FmuModel>(
+            c,
+            Func::GetDirectionalDerivative,
+            "directional derivatives are not provided (providesDirectionalDerivative=\"false\")",
+        )
+    }
+}
+
+/// Not offered (canInterpolateInputs="false"): fmi2Error.
+///
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: size_t,
+    _order: *const fmi2Integer,
+    _value: *const fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        api::not_offered::<FmuModel>(
+            c,
+            Func::SetRealInputDerivatives,
+            "input derivatives are not used (canInterpolateInputs=\"false\"); inputs are held constant over a step",
+        )
+    }
+}
+
+/// Not offered (maxOutputDerivativeOrder="0"): fmi2Error.
+///
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: size_t,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        api::not_offered::<FmuModel>(
+            c,
+            Func::GetRealOutputDerivatives,
+            "output derivatives are not provided (maxOutputDerivativeOrder=\"0\")",
+        )
+    }
+}
+
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    unsafe {
+        api::do_step::<FmuModel>(
+            c,
+            currentCommunicationPoint,
+            communicationStepSize,
+            noSetFMUStatePriorToCurrentPoint,
+        )
+    }
+}
+
+/// Steps are synchronous, so there is never a step to cancel: fmi2Error.
+///
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    unsafe { api::cancel_step::<FmuModel>(c) }
+}
+
+/// # Safety
+/// `value` must be NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
+    unsafe { api::get_status::<FmuModel, fmi2Status>(c, Func::GetStatus, s, value, |_, _| None) }
+}
+
+/// # Safety
+/// `value` must be NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    unsafe { api::get_status::<FmuModel, _>(c, Func::GetRealStatus, s, value, api::real_status) }
+}
+
+/// # Safety
+/// `value` must be NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    unsafe {
+        api::get_status::<FmuModel, fmi2Integer>(c, Func::GetIntegerStatus, s, value, |_, _| None)
+    }
+}
+
+/// # Safety
+/// `value` must be NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    unsafe {
+        api::get_status::<FmuModel, _>(c, Func::GetBooleanStatus, s, value, api::boolean_status)
+    }
+}
+
+/// # Safety
+/// `value` must be NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    unsafe {
+        api::get_status::<FmuModel, fmi2String>(c, Func::GetStringStatus, s, value, |_, _| None)
+    }
+}

@@ -1,0 +1,132 @@
+//! The serialized FMU state: a versioned, checksummed byte format.
+//!
+//! Layout (little-endian): magic `RSFMI2ST` · format version u32 · checksum
+//! u64 (FNV-1a of everything after it) · GUID (u64 length + bytes) · the
+//! layer's [`Sim`] · the model's payload (u64 length + bytes).
+
+use crate::bytes::{Reader, Writer};
+use crate::guid::fnv1a;
+use crate::instance::{Sim, Snapshot};
+use crate::machine::MachineState;
+use crate::model::Model;
+use crate::types::fmi2Status;
+
+pub const MAGIC: &[u8; 8] = b"RSFMI2ST";
+pub const FORMAT_VERSION: u32 = 1;
+const HEADER: usize = 8 + 4 + 8;
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+fn status_from(x: u32) -> Option<fmi2Status> {
+    use fmi2Status::*;
+    [
+        fmi2OK,
+        fmi2Warning,
+        fmi2Discard,
+        fmi2Error,
+        fmi2Fatal,
+        fmi2Pending,
+    ]
+    .get(x as usize)
+    .copied()
+}
+
+fn opt(w: &mut Writer, x: Option<f64>) {
+    w.bool(x.is_some());
+    w.f64(x.unwrap_or(0.0));
+}
+
+fn read_opt(r: &mut Reader) -> Result<Option<f64>, String> {
+    let some = r.bool()?;
+    let x = r.f64()?;
+    Ok(some.then_some(x))
+}
+
+/// Serializes a snapshot for the FMU with this GUID.
+pub fn serialize<M: Model>(guid: &str, snap: &Snapshot<M>) -> Vec<u8> {
+    let mut body = Writer::default();
+    body.bytes(guid.as_bytes());
+    let s = &snap.sim;
+    body.u32(s.state as u32);
+    body.f64(s.start_time);
+    opt(&mut body, s.stop_time);
+    opt(&mut body, s.tolerance);
+    body.f64s(&[s.time, s.t_base, s.h_const]);
+    body.u64(s.n_const);
+    body.f64(s.last_successful_time);
+    body.u32(s.worst as u32);
+    let mut model = Writer::default();
+    snap.model.save(&mut model);
+    body.bytes(&model.buf);
+
+    let mut out = Vec::with_capacity(HEADER + body.buf.len());
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&fnv1a(FNV_OFFSET, &body.buf).to_le_bytes());
+    out.extend_from_slice(&body.buf);
+    out
+}
+
+/// Reads a snapshot back, refusing anything that is not a complete, intact
+/// state of the FMU with this GUID.
+pub fn deserialize<M: Model>(guid: &str, data: &[u8]) -> Result<Snapshot<M>, String> {
+    if data.len() < HEADER {
+        return Err(format!(
+            "{} bytes is too short for an FMU state (header alone is {HEADER})",
+            data.len()
+        ));
+    }
+    if &data[..8] != MAGIC {
+        return Err("not a serialized FMU state of this FMU (bad magic)".into());
+    }
+    let mut r = Reader::new(&data[8..HEADER]);
+    let version = r.u32()?;
+    if version != FORMAT_VERSION {
+        return Err(format!(
+            "state format version {version}; this FMU reads version {FORMAT_VERSION}"
+        ));
+    }
+    let sum = r.u64()?;
+    let body = &data[HEADER..];
+    if fnv1a(FNV_OFFSET, body) != sum {
+        return Err("checksum mismatch: the state is truncated or corrupted".into());
+    }
+    let mut r = Reader::new(body);
+    let their = r.bytes()?;
+    if their != guid.as_bytes() {
+        return Err(format!(
+            "state of another FMU (GUID {}, this FMU is {guid})",
+            String::from_utf8_lossy(their)
+        ));
+    }
+    let state = r.u32()?;
+    let state = MachineState::from_u32(state).ok_or(format!("invalid machine state {state}"))?;
+    let start_time = r.f64()?;
+    let stop_time = read_opt(&mut r)?;
+    let tolerance = read_opt(&mut r)?;
+    let [time, t_base, h_const] = r.f64s()?;
+    let n_const = r.u64()?;
+    let last_successful_time = r.f64()?;
+    let worst = r.u32()?;
+    let worst = status_from(worst).ok_or(format!("invalid status {worst}"))?;
+    let sim = Sim {
+        state,
+        start_time,
+        stop_time,
+        tolerance,
+        time,
+        t_base,
+        h_const,
+        n_const,
+        last_successful_time,
+        worst,
+    };
+    let payload = r.bytes()?;
+    r.finish()?;
+    let mut model = M::blank();
+    let mut mr = Reader::new(payload);
+    model
+        .load(&mut mr)
+        .map_err(|e| format!("model state: {e}"))?;
+    mr.finish().map_err(|e| format!("model state: {e}"))?;
+    Ok(Snapshot { sim, model })
+}

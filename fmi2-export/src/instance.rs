@@ -1,0 +1,256 @@
+//! One FMU instance, and the boundary that wraps every exported body: null
+//! and state checks, panic capture, worst-status bookkeeping and logging.
+
+use crate::logging::LogCtx;
+use crate::machine::{Func, MachineState};
+use crate::model::{Model, fresh};
+use crate::types::fmi2Status;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
+
+const INSTANCE_MAGIC: u64 = 0x4853_464d_5553_5256;
+
+/// The layer's simulation bookkeeping, saved with every FMU state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sim {
+    pub state: MachineState,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub tolerance: Option<f64>,
+    /// Current time. With a constant step it is `t_base + n_const·h_const`,
+    /// computed, not accumulated, so it does not drift.
+    pub time: f64,
+    pub t_base: f64,
+    pub h_const: f64,
+    pub n_const: u64,
+    pub last_successful_time: f64,
+    /// The worst status the instance has returned.
+    pub worst: fmi2Status,
+}
+
+impl Sim {
+    pub fn new() -> Self {
+        Sim {
+            state: MachineState::Instantiated,
+            start_time: 0.0,
+            stop_time: None,
+            tolerance: None,
+            time: 0.0,
+            t_base: 0.0,
+            h_const: 0.0,
+            n_const: 0,
+            last_successful_time: 0.0,
+            worst: fmi2Status::fmi2OK,
+        }
+    }
+
+    /// Moves time to `t_new` after a successful step of `h` from `self.time`.
+    pub fn advance(&mut self, h: f64) {
+        if self.n_const > 0 && h.to_bits() == self.h_const.to_bits() {
+            self.n_const += 1;
+        } else {
+            self.t_base = self.time;
+            self.h_const = h;
+            self.n_const = 1;
+        }
+        self.time = self.t_base + self.n_const as f64 * self.h_const;
+        self.last_successful_time = self.time;
+    }
+}
+
+impl Default for Sim {
+    fn default() -> Self {
+        Sim::new()
+    }
+}
+
+/// A copy of an instance's data for fmi2GetFMUstate: model and bookkeeping,
+/// never the callbacks.
+#[derive(Clone)]
+pub struct Snapshot<M> {
+    pub sim: Sim,
+    pub model: M,
+}
+
+/// A failed call: the status to return and the message to log.
+#[derive(Debug)]
+pub struct Fail {
+    pub status: fmi2Status,
+    pub message: String,
+}
+
+/// An fmi2Error with a message.
+pub fn error(message: impl Into<String>) -> Fail {
+    Fail {
+        status: fmi2Status::fmi2Error,
+        message: message.into(),
+    }
+}
+
+/// What a body returns: a status, or a failure to log.
+pub type Outcome = Result<fmi2Status, Fail>;
+
+/// An FMU instance.
+pub struct Instance<M: Model> {
+    magic: u64,
+    pub log: LogCtx,
+    /// loggingOn as given to fmi2Instantiate, restored by fmi2Reset.
+    pub logging_at_start: bool,
+    pub resource_dir: Option<PathBuf>,
+    pub guid: String,
+    pub sim: Sim,
+    pub model: M,
+    /// FMU states handed out by this instance and not yet freed.
+    pub states: Vec<*mut Snapshot<M>>,
+}
+
+// SAFETY: the raw pointers in `states` are owned boxes of this instance; the
+// standard lets an instance move between threads but not be shared.
+unsafe impl<M: Model> Send for Instance<M> {}
+
+impl<M: Model> Instance<M> {
+    pub fn new(log: LogCtx, logging_on: bool, guid: String, resource_dir: Option<PathBuf>) -> Self {
+        Instance {
+            magic: INSTANCE_MAGIC,
+            log,
+            logging_at_start: logging_on,
+            resource_dir,
+            guid,
+            sim: Sim::new(),
+            model: fresh::<M>(),
+            states: Vec::new(),
+        }
+    }
+
+    /// The instance behind a component pointer, if it looks like one of ours.
+    ///
+    /// # Safety
+    /// `c` must be NULL or a pointer returned by this FMU's fmi2Instantiate
+    /// and not yet freed.
+    pub unsafe fn from_ptr<'a>(c: *mut libc::c_void) -> Option<&'a mut Self> {
+        let inst = unsafe { (c as *mut Self).as_mut()? };
+        (inst.magic == INSTANCE_MAGIC).then_some(inst)
+    }
+
+    /// Back to the freshly instantiated condition (fmi2Reset).
+    pub fn reset(&mut self) {
+        self.sim = Sim::new();
+        self.model = fresh::<M>();
+        self.log.set_all(self.logging_at_start);
+    }
+
+    /// Logs a failure of `func`, records the status and moves to the Error
+    /// or Fatal state as the standard requires.
+    pub fn fail(&mut self, func: Func, status: fmi2Status, message: &str) -> fmi2Status {
+        let text = format!("{}: {message}", func.name());
+        self.log
+            .send(status, LogCtx::status_category(status), &text);
+        self.sim.worst = self.sim.worst.max(status);
+        match status {
+            fmi2Status::fmi2Fatal => self.sim.state = MachineState::Fatal,
+            fmi2Status::fmi2Error if self.sim.state != MachineState::Fatal => {
+                self.sim.state = MachineState::Error
+            }
+            _ => {}
+        }
+        status
+    }
+
+    /// Marks the instance as freed, so a stale pointer is recognised.
+    pub fn invalidate(&mut self) {
+        self.magic = 0;
+    }
+}
+
+impl<M: Model> Drop for Instance<M> {
+    fn drop(&mut self) {
+        for p in self.states.drain(..) {
+            // SAFETY: every pointer in `states` came from Box::into_raw and is
+            // removed from the list when freed, so each is freed once.
+            drop(unsafe { Box::from_raw(p) });
+        }
+    }
+}
+
+/// Text of a caught panic.
+pub fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic payload".to_string()
+    }
+}
+
+/// The boundary around every function that takes an instance: checks the
+/// pointer and the state machine, runs `body` under `catch_unwind`, logs
+/// failures and keeps the worst status. A panic becomes fmi2Fatal.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of this FMU.
+pub unsafe fn with_instance<M: Model>(
+    c: *mut libc::c_void,
+    func: Func,
+    body: impl FnOnce(&mut Instance<M>) -> Outcome,
+) -> fmi2Status {
+    let Some(inst) = (unsafe { Instance::<M>::from_ptr(c) }) else {
+        return fmi2Status::fmi2Error;
+    };
+    if !func.allowed_in(inst.sim.state) {
+        let msg = format!(
+            "not allowed in state {:?} (FMI 2.0 section 4.2.4)",
+            inst.sim.state
+        );
+        return inst.fail(func, fmi2Status::fmi2Error, &msg);
+    }
+    inst.log.warned = false;
+    if inst.log.tracing() {
+        inst.log.send(fmi2Status::fmi2OK, "logAll", func.name());
+    }
+    let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
+    match result {
+        Ok(Ok(mut status)) => {
+            if inst.log.warned {
+                status = status.max(fmi2Status::fmi2Warning);
+            }
+            inst.sim.worst = inst.sim.worst.max(status);
+            status
+        }
+        Ok(Err(f)) => inst.fail(func, f.status, &f.message),
+        Err(p) => {
+            let msg = format!("panic caught at the FMI boundary: {}", panic_text(&*p));
+            inst.fail(func, fmi2Status::fmi2Fatal, &msg)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constant_steps_do_not_drift() {
+        let mut s = Sim::new();
+        for _ in 0..300_000 {
+            s.advance(1e-5);
+        }
+        assert_eq!(s.time, 300_000.0 * 1e-5);
+        let mut acc = 0.0f64;
+        for _ in 0..300_000 {
+            acc += 1e-5;
+        }
+        // Plain accumulation would have drifted.
+        assert_ne!(acc, s.time);
+    }
+
+    #[test]
+    fn a_new_step_size_rebases() {
+        let mut s = Sim::new();
+        s.advance(0.1);
+        s.advance(0.1);
+        s.advance(0.25);
+        assert_eq!(s.time, 0.2 + 0.25);
+        assert_eq!(s.last_successful_time, s.time);
+    }
+}

@@ -1,0 +1,99 @@
+//! Messages to the master's logger. Text is formatted in Rust and passed as
+//! `"%s"` plus the text, so a `%` in a message cannot crash the master.
+//! Warnings, discards, errors and fatals always reach the logger; other
+//! categories only when debug logging enables them.
+
+use crate::model::Log;
+use crate::types::{fmi2CallbackFunctions, fmi2Status};
+use std::ffi::CString;
+
+/// The logger, the instance name and the enabled categories.
+pub struct LogCtx {
+    pub callbacks: fmi2CallbackFunctions,
+    pub instance_name: CString,
+    /// Category names, in declaration order (standard ones first).
+    pub categories: Vec<&'static str>,
+    /// Which categories are on, same order as `categories`.
+    pub enabled: Vec<bool>,
+    /// Set when the model warned during the current call.
+    pub warned: bool,
+}
+
+// SAFETY: the callbacks and the environment pointer belong to the master,
+// which the standard makes responsible for calling an instance from one
+// thread at a time; we never share them between instances.
+unsafe impl Send for LogCtx {}
+
+fn cstring(s: &str) -> CString {
+    CString::new(s.replace('\0', "\u{2400}")).unwrap_or_default()
+}
+
+impl LogCtx {
+    /// Turns debug logging on or off for all categories.
+    pub fn set_all(&mut self, on: bool) {
+        self.enabled.iter_mut().for_each(|e| *e = on);
+    }
+
+    /// Index of a category by name.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.categories.iter().position(|c| *c == name)
+    }
+
+    fn category_on(&self, category: &str) -> bool {
+        let all = self.index("logAll").is_some_and(|i| self.enabled[i]);
+        all || self.index(category).is_some_and(|i| self.enabled[i])
+    }
+
+    /// Sends one message. Status ≥ warning is never filtered.
+    pub fn send(&self, status: fmi2Status, category: &str, message: &str) {
+        if status == fmi2Status::fmi2OK && !self.category_on(category) {
+            return;
+        }
+        let Some(logger) = self.callbacks.logger else {
+            return;
+        };
+        let cat = cstring(category);
+        let msg = cstring(message);
+        // SAFETY: the logger is the master's variadic callback; we pass exactly
+        // one vararg, a NUL-terminated string, matching the "%s" format.
+        unsafe {
+            logger(
+                self.callbacks.componentEnvironment,
+                self.instance_name.as_ptr(),
+                status as libc::c_int,
+                cat.as_ptr(),
+                c"%s".as_ptr(),
+                msg.as_ptr(),
+            );
+        }
+    }
+
+    /// Whether every FMI call should be traced.
+    pub fn tracing(&self) -> bool {
+        self.category_on("logAll")
+    }
+
+    /// The category for a status.
+    pub fn status_category(status: fmi2Status) -> &'static str {
+        match status {
+            fmi2Status::fmi2OK | fmi2Status::fmi2Pending => "logEvents",
+            fmi2Status::fmi2Warning => "logStatusWarning",
+            fmi2Status::fmi2Discard => "logStatusDiscard",
+            fmi2Status::fmi2Error => "logStatusError",
+            fmi2Status::fmi2Fatal => "logStatusFatal",
+        }
+    }
+}
+
+impl Log for LogCtx {
+    fn enabled(&self, category: &str) -> bool {
+        self.category_on(category)
+    }
+    fn event(&mut self, category: &str, message: &str) {
+        self.send(fmi2Status::fmi2OK, category, message);
+    }
+    fn warning(&mut self, message: &str) {
+        self.warned = true;
+        self.send(fmi2Status::fmi2Warning, "logStatusWarning", message);
+    }
+}

@@ -1,0 +1,689 @@
+//! The layer through its C ABI, on a tiny model that lives only here:
+//! x' = k·u, with an input that makes the step panic and one that fails it.
+#![allow(non_snake_case)]
+
+use fmi2_export::types::fmi2Status::*;
+use fmi2_export::types::*;
+use fmi2_export::{
+    Causality, DefaultExperiment, EnumType, Initial, Kind, Log, Model, ModelInfo, Reader,
+    StepError, Unit, Variability, Variable, Writer,
+};
+use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::sync::Mutex;
+
+#[derive(Clone)]
+pub struct Tiny {
+    k: f64,
+    u: f64,
+    x: f64,
+    mode: i32,
+    flag: bool,
+}
+
+static MODE: EnumType = EnumType {
+    name: "Mode",
+    description: "What a step does",
+    items: &[
+        ("normal", "integrate"),
+        ("panic", "panic"),
+        ("fail", "fail at half step"),
+    ],
+};
+
+static VARS: [Variable<Tiny>; 5] = [
+    Variable {
+        name: "k",
+        vr: 0,
+        description: "gain",
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        kind: Kind::Real {
+            unit: "1/s",
+            start: Some(2.0),
+            min: Some(0.0),
+            max: Some(10.0),
+            get: |m| m.k,
+            set: Some(|m, x| m.k = x),
+        },
+        depends_on: &[],
+    },
+    Variable {
+        name: "u",
+        vr: 1,
+        description: "input",
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+        kind: Kind::Real {
+            unit: "1",
+            start: Some(0.0),
+            min: None,
+            max: None,
+            get: |m| m.u,
+            set: Some(|m, x| m.u = x),
+        },
+        depends_on: &[],
+    },
+    Variable {
+        name: "x",
+        vr: 2,
+        description: "state",
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        initial: Some(Initial::Calculated),
+        kind: Kind::Real {
+            unit: "1",
+            start: None,
+            min: None,
+            max: None,
+            get: |m| m.x,
+            set: None,
+        },
+        depends_on: &[],
+    },
+    Variable {
+        name: "mode",
+        vr: 3,
+        description: "step behaviour",
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        kind: Kind::Enumeration {
+            ty: &MODE,
+            start: Some(1),
+            get: |m| m.mode,
+            set: Some(|m, x| m.mode = x),
+        },
+        depends_on: &[],
+    },
+    Variable {
+        name: "flag",
+        vr: 4,
+        description: "a boolean parameter",
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        kind: Kind::Boolean {
+            start: Some(false),
+            get: |m| m.flag,
+            set: Some(|m, x| m.flag = x),
+        },
+        depends_on: &[],
+    },
+];
+
+static INFO: ModelInfo<Tiny> = ModelInfo {
+    model_name: "Tiny",
+    model_identifier: "Tiny",
+    description: "test model",
+    version: "1",
+    variables: &VARS,
+    units: &[
+        Unit {
+            name: "1",
+            base: Some([0, 0, 0, 0]),
+        },
+        Unit {
+            name: "1/s",
+            base: Some([0, 0, -1, 0]),
+        },
+    ],
+    enums: &[&MODE],
+    log_categories: &[],
+    default_experiment: DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 1.0,
+        tolerance: 1e-6,
+        step_size: 0.1,
+    },
+};
+
+impl Model for Tiny {
+    fn info() -> &'static ModelInfo<Self> {
+        &INFO
+    }
+    fn blank() -> Self {
+        Tiny {
+            k: 0.0,
+            u: 0.0,
+            x: 0.0,
+            mode: 1,
+            flag: false,
+        }
+    }
+    fn initialize(&mut self, _: &mut dyn Log) -> Result<(), String> {
+        if self.flag && self.k == 0.0 {
+            return Err("k = 0 is not allowed with flag = true".into());
+        }
+        self.x = 0.0;
+        Ok(())
+    }
+    fn do_step(&mut self, t: f64, h: f64, _: &mut dyn Log) -> Result<(), StepError> {
+        match self.mode {
+            2 => panic!("deliberate panic at t = {t}"),
+            3 => {
+                self.x += self.k * self.u * h / 2.0;
+                Err(StepError {
+                    t_good: t + h / 2.0,
+                    message: "deliberate failure".into(),
+                })
+            }
+            _ => {
+                self.x += self.k * self.u * h;
+                Ok(())
+            }
+        }
+    }
+    fn save(&self, w: &mut Writer) {
+        w.f64s(&[self.k, self.u, self.x]);
+        w.i32(self.mode);
+        w.bool(self.flag);
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<(), String> {
+        [self.k, self.u, self.x] = r.f64s()?;
+        self.mode = r.i32()?;
+        self.flag = r.bool()?;
+        Ok(())
+    }
+}
+
+type FmuModel = Tiny;
+include!("../src/c_api.rs");
+
+// ------------------------------------------------------------- harness
+
+/// Messages the logger received, as (status, category, text).
+static LOG: Mutex<Vec<(i32, String, String)>> = Mutex::new(Vec::new());
+
+/// The logger is variadic in C; the layer always calls it with "%s" and one
+/// string, so on x86-64 and aarch64 Linux this non-variadic callee reads it.
+unsafe extern "C" fn logger6(
+    _env: *mut c_void,
+    _name: fmi2String,
+    status: c_int,
+    category: fmi2String,
+    fmt: fmi2String,
+    arg: *const c_char,
+) {
+    let s = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+    assert_eq!(s(fmt), "%s");
+    LOG.lock().unwrap().push((status, s(category), s(arg)));
+}
+
+fn callbacks() -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        logger: Some(unsafe {
+            std::mem::transmute::<
+                unsafe extern "C" fn(
+                    *mut c_void,
+                    fmi2String,
+                    c_int,
+                    fmi2String,
+                    fmi2String,
+                    *const c_char,
+                ),
+                unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, ...),
+            >(logger6)
+        }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    }
+}
+
+fn logged(needle: &str) -> bool {
+    LOG.lock()
+        .unwrap()
+        .iter()
+        .any(|(_, _, m)| m.contains(needle))
+}
+
+static SERIAL: Mutex<()> = Mutex::new(());
+
+fn new_instance(cb: &fmi2CallbackFunctions) -> fmi2Component {
+    let guid = CString::new(fmi2_export::guid(&INFO)).unwrap();
+    unsafe {
+        fmi2Instantiate(
+            c"tiny".as_ptr(),
+            1,
+            guid.as_ptr(),
+            c"file:///tmp/tiny%20fmu/resources".as_ptr(),
+            cb,
+            0,
+            0,
+        )
+    }
+}
+
+fn ready(cb: &fmi2CallbackFunctions) -> fmi2Component {
+    let c = new_instance(cb);
+    assert!(!c.is_null());
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 10.0), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+    }
+    c
+}
+
+fn get(c: fmi2Component, vr: u32) -> f64 {
+    let mut x = f64::NAN;
+    assert_eq!(unsafe { fmi2GetReal(c, &vr, 1, &mut x) }, fmi2OK);
+    x
+}
+
+fn set(c: fmi2Component, vr: u32, x: f64) -> fmi2Status {
+    unsafe { fmi2SetReal(c, &vr, 1, &x) }
+}
+
+// --------------------------------------------------------------- tests
+
+#[test]
+fn table_is_consistent_and_guid_is_stable() {
+    INFO.check().unwrap();
+    assert_eq!(fmi2_export::guid(&INFO), fmi2_export::guid(&INFO));
+    assert_eq!(fmi2_export::guid(&INFO).len(), 38);
+}
+
+#[test]
+fn instantiate_refusals() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    let guid = CString::new(fmi2_export::guid(&INFO)).unwrap();
+    unsafe {
+        let bad = fmi2Instantiate(
+            c"t".as_ptr(),
+            1,
+            c"{nope}".as_ptr(),
+            std::ptr::null(),
+            &cb,
+            0,
+            0,
+        );
+        assert!(bad.is_null());
+        assert!(logged("GUID mismatch"));
+        assert!(
+            fmi2Instantiate(c"t".as_ptr(), 0, guid.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null()
+        );
+        assert!(logged("Co-Simulation only"));
+        assert!(
+            fmi2Instantiate(c"t".as_ptr(), 7, guid.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null()
+        );
+        assert!(logged("fmuType 7"));
+        assert!(
+            fmi2Instantiate(c"".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null()
+        );
+        assert!(
+            fmi2Instantiate(
+                std::ptr::null(),
+                1,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0
+            )
+            .is_null()
+        );
+        assert!(logged("instanceName is NULL or empty"));
+        assert!(
+            fmi2Instantiate(
+                c"t".as_ptr(),
+                1,
+                guid.as_ptr(),
+                std::ptr::null(),
+                std::ptr::null(),
+                0,
+                0
+            )
+            .is_null()
+        );
+        let mut no_logger = cb;
+        no_logger.logger = None;
+        assert!(
+            fmi2Instantiate(
+                c"t".as_ptr(),
+                1,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &no_logger,
+                0,
+                0
+            )
+            .is_null()
+        );
+        fmi2FreeInstance(std::ptr::null_mut());
+    }
+}
+
+#[test]
+fn steps_integrate_and_time_is_checked() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    let c = ready(&cb);
+    unsafe {
+        assert_eq!(set(c, 1, 1.5), fmi2OK);
+        for i in 0..10 {
+            assert_eq!(fmi2DoStep(c, i as f64 * 0.1, 0.1, 1), fmi2OK);
+        }
+        assert!((get(c, 2) - 2.0 * 1.5 * 1.0).abs() < 1e-12);
+        let mut t = 0.0;
+        assert_eq!(fmi2GetRealStatus(c, 2, &mut t), fmi2OK);
+        assert_eq!(t, 10.0 * 0.1);
+        // A wrong communication point is refused.
+        assert_eq!(fmi2DoStep(c, 0.5, 0.1, 1), fmi2Error);
+        assert!(logged("currentCommunicationPoint = 0.5"));
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn bad_arguments_are_refused_and_state_kept() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    unsafe {
+        for (h, what) in [
+            (0.0, "= 0 must"),
+            (-1.0, "= -1 must"),
+            (f64::NAN, "= NaN must"),
+        ] {
+            let c = ready(&cb);
+            assert_eq!(fmi2DoStep(c, 0.0, h, 1), fmi2Error);
+            assert!(logged(what), "{what}");
+            fmi2FreeInstance(c);
+        }
+        // Passing the stop time (10 s).
+        let c = ready(&cb);
+        assert_eq!(fmi2DoStep(c, 0.0, 11.0, 1), fmi2Error);
+        assert!(logged("passes the stop time"));
+        fmi2FreeInstance(c);
+
+        let c = ready(&cb);
+        assert_eq!(set(c, 1, 3.0), fmi2OK);
+        assert_eq!(set(c, 1, f64::INFINITY), fmi2Error);
+        assert!(logged("u (vr 1) = inf refused"));
+        assert_eq!(get(c, 1), 3.0, "the good value is kept");
+        fmi2FreeInstance(c);
+
+        let c = ready(&cb);
+        assert_eq!(set(c, 99, 1.0), fmi2Error);
+        assert!(logged("unknown value reference 99"));
+        fmi2FreeInstance(c);
+
+        let c = ready(&cb);
+        assert_eq!(set(c, 0, 1.0), fmi2Error);
+        assert!(logged("k (vr 0) is a fixed parameter"));
+        fmi2FreeInstance(c);
+
+        let c = ready(&cb);
+        assert_eq!(set(c, 2, 1.0), fmi2Error);
+        assert!(logged("x (vr 2) is an output"));
+        fmi2FreeInstance(c);
+
+        let c = ready(&cb);
+        let vr = 3u32;
+        let bad = 4;
+        assert_eq!(
+            fmi2SetInteger(c, &vr, 1, &bad),
+            fmi2Error,
+            "enum value off the list"
+        );
+        fmi2FreeInstance(c);
+
+        let c = ready(&cb);
+        assert_eq!(
+            fmi2GetReal(c, std::ptr::null(), 2, std::ptr::null_mut()),
+            fmi2Error
+        );
+        assert!(logged("vr is NULL but its length is 2"));
+        fmi2FreeInstance(c);
+
+        let c = ready(&cb);
+        assert_eq!(
+            fmi2GetReal(c, std::ptr::null(), 0, std::ptr::null_mut()),
+            fmi2OK
+        );
+        let cat = c"logNoSuchThing";
+        assert_eq!(fmi2SetDebugLogging(c, 1, 1, &cat.as_ptr()), fmi2Error);
+        assert!(logged("unknown log category 'logNoSuchThing'"));
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn call_order_is_enforced() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    unsafe {
+        let c = new_instance(&cb);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), fmi2Error);
+        assert!(logged("fmi2DoStep: not allowed in state Instantiated"));
+        // After an error only the permitted calls work; Reset recovers.
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Error);
+        assert_eq!(fmi2Reset(c), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Error);
+        assert!(logged(
+            "fmi2SetupExperiment: not allowed in state InitializationMode"
+        ));
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn parameter_rules_at_exit_initialization() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    unsafe {
+        let c = new_instance(&cb);
+        assert_eq!(set(c, 0, 20.0), fmi2OK, "range is checked at exit of init");
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Error);
+        assert!(logged("k = 20 is above its maximum 10"));
+        fmi2FreeInstance(c);
+
+        let c = new_instance(&cb);
+        let (vr, on) = (4u32, 1);
+        assert_eq!(set(c, 0, 0.0), fmi2OK);
+        assert_eq!(fmi2SetBoolean(c, &vr, 1, &on), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Error);
+        assert!(logged("k = 0 is not allowed with flag = true"));
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn a_panic_becomes_fatal() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    unsafe {
+        let c = new_instance(&cb);
+        let (vr, mode) = (3u32, 2);
+        assert_eq!(fmi2SetInteger(c, &vr, 1, &mode), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), fmi2Fatal);
+        assert!(logged("panic caught at the FMI boundary: deliberate panic"));
+        // After Fatal, nothing but fmi2FreeInstance.
+        let mut x = 0.0;
+        let vr2 = 2u32;
+        assert_eq!(fmi2GetReal(c, &vr2, 1, &mut x), fmi2Error);
+        assert_eq!(fmi2Reset(c), fmi2Error);
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn a_failed_step_keeps_the_last_good_point() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    unsafe {
+        let c = new_instance(&cb);
+        let (vr, mode) = (3u32, 3);
+        assert_eq!(fmi2SetInteger(c, &vr, 1, &mode), fmi2OK);
+        assert_eq!(set(c, 1, 1.0), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.2, 1), fmi2Error);
+        assert!(logged("deliberate failure"));
+        let mut t = 0.0;
+        // fmi2GetRealStatus is not allowed in Error, but the outputs are.
+        assert_eq!(get(c, 2), 2.0 * 0.1);
+        assert_eq!(fmi2GetRealStatus(c, 2, &mut t), fmi2Error);
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn fmu_state_round_trip_is_bit_identical() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    unsafe {
+        let c = ready(&cb);
+        set(c, 1, 0.7);
+        fmi2DoStep(c, 0.0, 0.1, 0);
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut s), fmi2OK);
+        for i in 1..5 {
+            set(c, 1, 0.3 * i as f64);
+            fmi2DoStep(c, i as f64 * 0.1, 0.1, 0);
+        }
+        let x_ref = get(c, 2);
+        assert_eq!(fmi2SetFMUstate(c, s), fmi2OK);
+        for i in 1..5 {
+            set(c, 1, 0.3 * i as f64);
+            fmi2DoStep(c, i as f64 * 0.1, 0.1, 0);
+        }
+        assert_eq!(get(c, 2).to_bits(), x_ref.to_bits());
+
+        // Serialize, deserialize into a new instance, continue.
+        let mut size = 0usize;
+        assert_eq!(fmi2SerializedFMUstateSize(c, s, &mut size), fmi2OK);
+        let mut buf = vec![0 as c_char; size];
+        assert_eq!(fmi2SerializeFMUstate(c, s, buf.as_mut_ptr(), size), fmi2OK);
+        let d = ready(&cb);
+        let mut s2: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(d, buf.as_ptr(), size, &mut s2),
+            fmi2OK
+        );
+        assert_eq!(fmi2SetFMUstate(d, s2), fmi2OK);
+        for i in 1..5 {
+            set(d, 1, 0.3 * i as f64);
+            fmi2DoStep(d, i as f64 * 0.1, 0.1, 0);
+        }
+        assert_eq!(get(d, 2).to_bits(), x_ref.to_bits());
+
+        // Garbage, truncation, a wrong version: refused, own state kept.
+        let before = get(d, 2);
+        let mut s3: fmi2FMUstate = std::ptr::null_mut();
+        let junk: Vec<c_char> = (0..size).map(|i| (i * 37 % 251) as c_char).collect();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(d, junk.as_ptr(), size, &mut s3),
+            fmi2Error
+        );
+        assert!(logged("bad magic"));
+        assert!(s3.is_null());
+        assert_eq!(fmi2Reset(d), fmi2OK);
+        let d2 = ready(&cb);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(d2, buf.as_ptr(), size - 3, &mut s3),
+            fmi2Error
+        );
+        assert!(logged("checksum mismatch"));
+        let mut v = buf.clone();
+        v[8] = 9;
+        let d3 = ready(&cb);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(d3, v.as_ptr(), size, &mut s3),
+            fmi2Error
+        );
+        assert!(logged("state format version 9"));
+        assert_eq!(get(d3, 2), 0.0);
+        let _ = before;
+
+        // Double free and foreign pointers are refused, not crashes.
+        let copy = s;
+        assert_eq!(fmi2FreeFMUstate(c, &mut s), fmi2OK);
+        assert!(s.is_null());
+        assert_eq!(fmi2FreeFMUstate(c, &mut s), fmi2OK, "NULL: nothing to free");
+        let mut stale = copy;
+        assert_eq!(fmi2FreeFMUstate(d2, &mut stale), fmi2Error);
+        assert_eq!(fmi2SetFMUstate(d3, copy), fmi2Error);
+        for x in [c, d, d2, d3] {
+            fmi2FreeInstance(x);
+        }
+    }
+}
+
+#[test]
+fn reset_equals_fresh_instance() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    unsafe {
+        let run = |c: fmi2Component| {
+            set(c, 1, 0.25);
+            for i in 0..7 {
+                fmi2DoStep(c, i as f64 * 0.1, 0.1, 0);
+            }
+            get(c, 2)
+        };
+        let c = ready(&cb);
+        let first = run(c);
+        assert_eq!(fmi2Reset(c), fmi2OK);
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 10.0), fmi2OK);
+        fmi2EnterInitializationMode(c);
+        fmi2ExitInitializationMode(c);
+        assert_eq!(run(c).to_bits(), first.to_bits());
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn capabilities_not_offered_are_errors_and_status_kinds_are_checked() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    unsafe {
+        let c = ready(&cb);
+        let mut st = fmi2OK;
+        assert_eq!(fmi2GetStatus(c, 0, &mut st), fmi2Discard);
+        assert_eq!(fmi2GetStatus(c, 17, &mut st), fmi2Error);
+        assert!(logged("status kind 17 is not an fmi2StatusKind"));
+        fmi2FreeInstance(c);
+        let c = ready(&cb);
+        assert_eq!(
+            fmi2SetRealInputDerivatives(c, std::ptr::null(), 0, std::ptr::null(), std::ptr::null()),
+            fmi2Error
+        );
+        assert!(logged("canInterpolateInputs"));
+        fmi2FreeInstance(c);
+        let c = ready(&cb);
+        assert_eq!(fmi2CancelStep(c), fmi2Error);
+        fmi2FreeInstance(c);
+        assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(), "2.0");
+        assert_eq!(
+            CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(),
+            "default"
+        );
+    }
+}
+
+#[test]
+fn an_instance_moves_between_threads() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    let c = ready(&cb) as usize;
+    let x = std::thread::spawn(move || {
+        let c = c as fmi2Component;
+        set(c, 1, 1.0);
+        unsafe { fmi2DoStep(c, 0.0, 0.5, 0) };
+        get(c, 2)
+    })
+    .join()
+    .unwrap();
+    assert_eq!(x, 1.0);
+    unsafe { fmi2FreeInstance(c as fmi2Component) };
+}

@@ -1,0 +1,118 @@
+//! Packs the FMUs: `fmu-pack <target-dir> <dist-dir> <generated-dir> [README.md]`.
+//!
+//! For each model it generates modelDescription.xml and the documentation
+//! from the variable table, writes a copy under `<generated-dir>/<id>/` (kept
+//! in git, so a change to the table shows in review), and zips
+//! `<dist-dir>/<id>.fmu` with entries in a fixed order and fixed timestamps,
+//! so two builds give the same bytes. Given a README, it also rewrites the
+//! variables tables between `<!-- variables:ID -->` and `<!-- /variables:ID -->`.
+
+use model_description::models::{Fmu, all};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+const TOOL: &str = concat!("hydraulic-servo-fmu fmu-pack ", env!("CARGO_PKG_VERSION"));
+
+fn fail(msg: String) -> ! {
+    eprintln!("fmu-pack: error: {msg}");
+    std::process::exit(1)
+}
+
+fn files(fmu: &Fmu, lib: &Path) -> Result<Vec<(String, Vec<u8>, u32)>, String> {
+    let xml = (fmu.xml)(TOOL).map_err(|e| format!("{}: {e}", fmu.key))?;
+    let binary = std::fs::read(lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+    Ok(vec![
+        ("modelDescription.xml".into(), xml.into_bytes(), 0o644),
+        (
+            format!("binaries/linux64/{}.so", fmu.model_identifier),
+            binary,
+            0o755,
+        ),
+        (
+            "documentation/index.html".into(),
+            (fmu.html)(fmu.notes).into_bytes(),
+            0o644,
+        ),
+        (
+            "documentation/variables.md".into(),
+            (fmu.markdown)().into_bytes(),
+            0o644,
+        ),
+        (
+            "documentation/model.md".into(),
+            fmu.notes.as_bytes().to_vec(),
+            0o644,
+        ),
+    ])
+}
+
+fn zip_to(path: &Path, entries: &[(String, Vec<u8>, u32)]) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut z = ZipWriter::new(file);
+    for (name, data, mode) in entries {
+        let opts = SimpleFileOptions::default()
+            .compression_method(CompressionMethod::Deflated)
+            .last_modified_time(DateTime::default())
+            .unix_permissions(*mode);
+        z.start_file(name.as_str(), opts)
+            .map_err(|e| e.to_string())?;
+        z.write_all(data).map_err(|e| e.to_string())?;
+    }
+    z.finish().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn main() {
+    let args: Vec<PathBuf> = std::env::args_os().skip(1).map(PathBuf::from).collect();
+    let (target, dist, generated, readme) = match args.as_slice() {
+        [t, d, g] => (t, d, g, None),
+        [t, d, g, r] => (t, d, g, Some(r)),
+        _ => fail("usage: fmu-pack <target-dir> <dist-dir> <generated-dir> [README.md]".into()),
+    };
+    std::fs::create_dir_all(dist).unwrap_or_else(|e| fail(format!("{}: {e}", dist.display())));
+    for fmu in all() {
+        let lib = target.join(fmu.cargo_lib);
+        if !lib.is_file() {
+            fail(format!(
+                "{} is missing: build it first (cargo build --release)",
+                lib.display()
+            ));
+        }
+        let entries = files(&fmu, &lib).unwrap_or_else(|e| fail(e));
+        let out = dist.join(format!("{}.fmu", fmu.model_identifier));
+        zip_to(&out, &entries).unwrap_or_else(|e| fail(e));
+        let dir = generated.join(fmu.model_identifier);
+        std::fs::create_dir_all(&dir).unwrap_or_else(|e| fail(e.to_string()));
+        for (name, data, _) in entries.iter().filter(|(n, ..)| !n.starts_with("binaries")) {
+            let p = dir.join(name.trim_start_matches("documentation/"));
+            std::fs::write(&p, data).unwrap_or_else(|e| fail(format!("{}: {e}", p.display())));
+        }
+        println!("fmu-pack: wrote {}", out.display());
+        if let Some(readme) = readme {
+            splice_readme(readme, fmu.model_identifier, &(fmu.markdown)())
+                .unwrap_or_else(|e| fail(e));
+        }
+    }
+}
+
+/// Replaces the text between the README's markers for `id`.
+fn splice_readme(path: &Path, id: &str, table: &str) -> Result<(), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let (open, close) = (
+        format!("<!-- variables:{id} -->"),
+        format!("<!-- /variables:{id} -->"),
+    );
+    let (Some(a), Some(b)) = (text.find(&open), text.find(&close)) else {
+        return Err(format!(
+            "{}: markers {open} … {close} not found",
+            path.display()
+        ));
+    };
+    let new = format!("{}{open}\n{table}{}", &text[..a], &text[b..]);
+    if new != text {
+        std::fs::write(path, new).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,242 @@
+//! The FMI 2.0 `modelDescription.xml` writer.
+
+use crate::lower_camel;
+use fmi2_export::guid;
+use fmi2_export::table::{Causality, Initial, Kind, ModelInfo, fmt_real};
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+
+type W = Writer<Vec<u8>>;
+
+fn start(w: &mut W, name: &str, attrs: &[(&str, String)], empty: bool) -> std::io::Result<()> {
+    let mut e = BytesStart::new(name);
+    for (k, v) in attrs {
+        e.push_attribute((*k, v.as_str()));
+    }
+    let ev = if empty {
+        Event::Empty(e)
+    } else {
+        Event::Start(e)
+    };
+    w.write_event(ev)
+}
+
+fn end(w: &mut W, name: &str) -> std::io::Result<()> {
+    w.write_event(Event::End(BytesEnd::new(name)))
+}
+
+fn s(x: impl ToString) -> String {
+    x.to_string()
+}
+
+/// The capability flags of the `<CoSimulation>` element. They describe what
+/// the layer implements, so they are fixed here, next to the layer.
+const CO_SIMULATION_FLAGS: &[(&str, &str)] = &[
+    ("needsExecutionTool", "false"),
+    ("canHandleVariableCommunicationStepSize", "true"),
+    ("canInterpolateInputs", "false"),
+    ("maxOutputDerivativeOrder", "0"),
+    ("canRunAsynchronuously", "false"),
+    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+    ("canNotUseMemoryManagementFunctions", "true"),
+    ("canGetAndSetFMUstate", "true"),
+    ("canSerializeFMUstate", "true"),
+    ("providesDirectionalDerivative", "false"),
+];
+
+/// The complete modelDescription.xml of a model, byte-identical for the same
+/// table (no timestamps).
+pub fn model_description<M>(info: &ModelInfo<M>, generation_tool: &str) -> Result<String, String> {
+    info.check()?;
+    write(info, generation_tool).map_err(|e| e.to_string())
+}
+
+fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    start(
+        &mut w,
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", s("2.0")),
+            ("modelName", s(info.model_name)),
+            ("guid", guid(info)),
+            ("description", s(info.description)),
+            ("version", s(info.version)),
+            ("generationTool", s(tool)),
+            ("variableNamingConvention", s("structured")),
+            ("numberOfEventIndicators", s("0")),
+        ],
+        false,
+    )?;
+
+    let mut cs = vec![("modelIdentifier", s(info.model_identifier))];
+    cs.extend(CO_SIMULATION_FLAGS.iter().map(|(k, v)| (*k, s(v))));
+    start(&mut w, "CoSimulation", &cs, true)?;
+
+    start(&mut w, "UnitDefinitions", &[], false)?;
+    for u in info.units {
+        match u.base {
+            Some(b) => {
+                start(&mut w, "Unit", &[("name", s(u.name))], false)?;
+                let names = ["kg", "m", "s", "A"];
+                let attrs: Vec<(&str, String)> = names
+                    .iter()
+                    .zip(b)
+                    .filter(|(_, e)| *e != 0)
+                    .map(|(n, e)| (*n, s(e)))
+                    .collect();
+                start(&mut w, "BaseUnit", &attrs, true)?;
+                end(&mut w, "Unit")?;
+            }
+            None => start(&mut w, "Unit", &[("name", s(u.name))], true)?,
+        }
+    }
+    end(&mut w, "UnitDefinitions")?;
+
+    if !info.enums.is_empty() {
+        start(&mut w, "TypeDefinitions", &[], false)?;
+        for e in info.enums {
+            start(
+                &mut w,
+                "SimpleType",
+                &[("name", s(e.name)), ("description", s(e.description))],
+                false,
+            )?;
+            start(&mut w, "Enumeration", &[], false)?;
+            for (i, (name, desc)) in e.items.iter().enumerate() {
+                start(
+                    &mut w,
+                    "Item",
+                    &[
+                        ("name", s(name)),
+                        ("value", s(i + 1)),
+                        ("description", s(desc)),
+                    ],
+                    true,
+                )?;
+            }
+            end(&mut w, "Enumeration")?;
+            end(&mut w, "SimpleType")?;
+        }
+        end(&mut w, "TypeDefinitions")?;
+    }
+
+    start(&mut w, "LogCategories", &[], false)?;
+    for (name, desc) in info.all_log_categories() {
+        start(
+            &mut w,
+            "Category",
+            &[("name", s(name)), ("description", s(desc))],
+            true,
+        )?;
+    }
+    end(&mut w, "LogCategories")?;
+
+    let d = info.default_experiment;
+    start(
+        &mut w,
+        "DefaultExperiment",
+        &[
+            ("startTime", fmt_real(d.start_time)),
+            ("stopTime", fmt_real(d.stop_time)),
+            ("tolerance", fmt_real(d.tolerance)),
+            ("stepSize", fmt_real(d.step_size)),
+        ],
+        true,
+    )?;
+
+    start(&mut w, "ModelVariables", &[], false)?;
+    for v in info.variables {
+        let mut attrs = vec![
+            ("name", s(v.name)),
+            ("valueReference", s(v.vr)),
+            ("description", s(v.description)),
+            ("causality", lower_camel(v.causality)),
+            ("variability", lower_camel(v.variability)),
+        ];
+        if let Some(i) = v.initial {
+            attrs.push(("initial", lower_camel(i)));
+        }
+        start(&mut w, "ScalarVariable", &attrs, false)?;
+        let start_attr = v.start_text().map(|t| ("start", t));
+        match &v.kind {
+            Kind::Real { unit, min, max, .. } => {
+                let mut a = vec![("unit", s(unit))];
+                a.extend(min.map(|x| ("min", fmt_real(x))));
+                a.extend(max.map(|x| ("max", fmt_real(x))));
+                a.extend(start_attr);
+                start(&mut w, "Real", &a, true)?;
+            }
+            Kind::Integer { min, max, .. } => {
+                let mut a = vec![];
+                a.extend(min.map(|x| ("min", s(x))));
+                a.extend(max.map(|x| ("max", s(x))));
+                a.extend(start_attr);
+                start(&mut w, "Integer", &a, true)?;
+            }
+            Kind::Boolean { .. } => start(
+                &mut w,
+                "Boolean",
+                &start_attr.into_iter().collect::<Vec<_>>(),
+                true,
+            )?,
+            Kind::Enumeration { ty, .. } => {
+                let mut a = vec![("declaredType", s(ty.name))];
+                a.extend(start_attr);
+                start(&mut w, "Enumeration", &a, true)?;
+            }
+        }
+        end(&mut w, "ScalarVariable")?;
+    }
+    end(&mut w, "ModelVariables")?;
+
+    // ModelStructure: indices are 1-based positions, and vr == position - 1.
+    let index = |name: &str| {
+        info.by_name(name)
+            .map(|v| (v.vr + 1).to_string())
+            .unwrap_or_default()
+    };
+    start(&mut w, "ModelStructure", &[], false)?;
+    let outputs: Vec<_> = info
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    if !outputs.is_empty() {
+        start(&mut w, "Outputs", &[], false)?;
+        for v in &outputs {
+            let deps: Vec<String> = v.depends_on.iter().map(|d| index(d)).collect();
+            let kinds: Vec<&str> = v.depends_on.iter().map(|_| "dependent").collect();
+            let mut a = vec![("index", s(v.vr + 1)), ("dependencies", deps.join(" "))];
+            if !kinds.is_empty() {
+                a.push(("dependenciesKind", kinds.join(" ")));
+            }
+            start(&mut w, "Unknown", &a, true)?;
+        }
+        end(&mut w, "Outputs")?;
+    }
+    let initial_unknowns: Vec<_> = info
+        .variables
+        .iter()
+        .filter(|v| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            ) && matches!(v.initial, Some(Initial::Approx | Initial::Calculated))
+        })
+        .collect();
+    if !initial_unknowns.is_empty() {
+        start(&mut w, "InitialUnknowns", &[], false)?;
+        for v in initial_unknowns {
+            start(&mut w, "Unknown", &[("index", s(v.vr + 1))], true)?;
+        }
+        end(&mut w, "InitialUnknowns")?;
+    }
+    end(&mut w, "ModelStructure")?;
+    end(&mut w, "fmiModelDescription")?;
+
+    let mut out = String::from_utf8(w.into_inner()).map_err(std::io::Error::other)?;
+    out.push('\n');
+    Ok(out)
+}

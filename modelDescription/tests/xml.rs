@@ -1,0 +1,116 @@
+//! The generated modelDescription.xml of both FMUs: well-formed, complete,
+//! reproducible, and consistent with the table the runtime dispatches on.
+
+use model_description::models::all;
+use quick_xml::Reader;
+use quick_xml::events::Event;
+
+/// (element name, attributes) of every element, in document order.
+fn elements(xml: &str) -> Vec<(String, Vec<(String, String)>)> {
+    let mut r = Reader::from_str(xml);
+    let mut out = Vec::new();
+    loop {
+        match r.read_event().expect("well-formed XML") {
+            Event::Start(e) | Event::Empty(e) => {
+                let name = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
+                let attrs = e
+                    .attributes()
+                    .map(|a| {
+                        let a = a.unwrap();
+                        (
+                            String::from_utf8(a.key.as_ref().to_vec()).unwrap(),
+                            a.unescape_value().unwrap().into_owned(),
+                        )
+                    })
+                    .collect();
+                out.push((name, attrs));
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    out
+}
+
+fn attr<'a>(attrs: &'a [(String, String)], key: &str) -> Option<&'a str> {
+    attrs
+        .iter()
+        .find(|(k, _)| k == key)
+        .map(|(_, v)| v.as_str())
+}
+
+#[test]
+fn reproducible_and_well_formed() {
+    for fmu in all() {
+        let a = (fmu.xml)("tool").unwrap();
+        let b = (fmu.xml)("tool").unwrap();
+        assert_eq!(a, b, "{}: not byte-identical", fmu.key);
+        assert!(!elements(&a).is_empty());
+    }
+}
+
+#[test]
+fn required_attributes_and_sections() {
+    let mut guids = Vec::new();
+    for fmu in all() {
+        let xml = (fmu.xml)("tool").unwrap();
+        let els = elements(&xml);
+        let root = &els[0];
+        assert_eq!(root.0, "fmiModelDescription");
+        assert_eq!(attr(&root.1, "fmiVersion"), Some("2.0"));
+        assert_eq!(
+            attr(&root.1, "variableNamingConvention"),
+            Some("structured")
+        );
+        assert_eq!(attr(&root.1, "numberOfEventIndicators"), Some("0"));
+        guids.push(attr(&root.1, "guid").unwrap().to_string());
+        let cs = els.iter().find(|e| e.0 == "CoSimulation").unwrap();
+        assert_eq!(attr(&cs.1, "modelIdentifier"), Some(fmu.model_identifier));
+        assert_eq!(attr(&cs.1, "canGetAndSetFMUstate"), Some("true"));
+        assert_eq!(attr(&cs.1, "canSerializeFMUstate"), Some("true"));
+        for section in [
+            "UnitDefinitions",
+            "LogCategories",
+            "DefaultExperiment",
+            "ModelVariables",
+            "ModelStructure",
+            "Outputs",
+        ] {
+            assert!(
+                els.iter().any(|e| e.0 == section),
+                "{}: no {section}",
+                fmu.key
+            );
+        }
+        // Every variable has a description; every Real a declared unit.
+        let units: Vec<&str> = els
+            .iter()
+            .filter(|e| e.0 == "Unit")
+            .filter_map(|e| attr(&e.1, "name"))
+            .collect();
+        let mut n_vars = 0;
+        for (i, e) in els.iter().enumerate() {
+            if e.0 == "ScalarVariable" {
+                n_vars += 1;
+                assert!(attr(&e.1, "description").is_some_and(|d| !d.is_empty()));
+                let ty = &els[i + 1];
+                if ty.0 == "Real" {
+                    let u = attr(&ty.1, "unit").expect("a unit on every Real");
+                    assert!(units.contains(&u), "unit {u} not declared");
+                }
+            }
+        }
+        assert!(n_vars > 5);
+        // Output indices point at outputs.
+        let vars: Vec<_> = els.iter().filter(|e| e.0 == "ScalarVariable").collect();
+        let outputs_at = els.iter().position(|e| e.0 == "Outputs").unwrap();
+        for e in els[outputs_at + 1..]
+            .iter()
+            .take_while(|e| e.0 == "Unknown")
+        {
+            let idx: usize = attr(&e.1, "index").unwrap().parse().unwrap();
+            assert_eq!(attr(&vars[idx - 1].1, "causality"), Some("output"));
+        }
+    }
+    assert_ne!(guids[0], guids[1], "two FMUs share a GUID");
+}

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The test command (README, and .ci/run): setup, formatting, lints, the Rust
+# tests, the FMUs, the check that the committed header and generated XML are
+# current, and the pytest suite through fmpy.
+set -euo pipefail
+cd "$(dirname "$0")"
+bash scripts/setup.sh
+export PATH="$HOME/.cargo/bin:$PATH"
+
+echo "== cargo fmt / clippy"
+cargo fmt --all --check
+rustfmt --edition 2024 --check fmi2-export/src/c_api.rs
+cargo clippy --workspace --all-targets --quiet -- -D warnings
+
+echo "== build the FMUs"
+./build-fmu.sh
+
+echo "== cargo test (the C-ABI tests load target/release/*.so)"
+cargo test --workspace --quiet
+stale=$(git status --porcelain -- include modelDescription/generated README.md)
+if [ -n "$stale" ]; then
+  echo "test.sh: the committed header or generated model descriptions are stale:" >&2
+  echo "$stale" >&2
+  git --no-pager diff --stat -- include modelDescription/generated >&2
+  exit 1
+fi
+
+echo "== pytest"
+.venv/bin/python -m pytest tests/ -q -p no:cacheprovider "$@"
