@@ -37,7 +37,7 @@ int main(void) {
 
 
 def test_header_matches_the_official_types(tmp_path):
-    decls = "\n".join(f"static fmi2{f}TYPE *p_fmi2{f} = fmi2{f};" for f in FUNCTIONS)
+    decls = "\n".join(f"fmi2{f}TYPE *p_fmi2{f} = fmi2{f};" for f in FUNCTIONS)
     src = tmp_path / "check.c"
     src.write_text(CHECK_C % decls)
     cmd = [
@@ -71,7 +71,7 @@ def test_binary_exports_and_links(tmp_path, key):
     exported = {line.split()[-1] for line in syms.splitlines() if " T " in line}
     missing = [f"fmi2{f}" for f in FUNCTIONS if f"fmi2{f}" not in exported]
     assert not missing, missing
-    decls = "\n".join(f"static fmi2{f}TYPE *p_fmi2{f} = fmi2{f};" for f in FUNCTIONS)
+    decls = "\n".join(f"fmi2{f}TYPE *p_fmi2{f} = fmi2{f};" for f in FUNCTIONS)
     src = tmp_path / "run.c"
     src.write_text(CHECK_C % decls)
     exe = tmp_path / "run"

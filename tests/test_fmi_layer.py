@@ -27,7 +27,9 @@ def test_fmutool_check_passes(key):
     )
     text = out.stdout + out.stderr
     assert out.returncode == 0, text
-    assert "error" not in text.lower().replace("0 error", ""), text
+    assert "seems to be compliant with FMI-2.0" in text, text
+    assert "No semantic error" in text, text
+    assert not any(line.startswith(("ERROR", "WARNING")) for line in text.splitlines()), text
 
 
 def test_wrong_guid_fails_instantiation(make, key):

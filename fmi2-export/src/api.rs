@@ -425,6 +425,28 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 
 // ------------------------------------------------------------ get and set
 
+/// Shared shape of the getters: each element through the table's getter.
+unsafe fn get_all<M: Model, T>(
+    c: fmi2Component,
+    func: Func,
+    ty: BaseType,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut T,
+    read: impl Fn(&'static Variable<M>, &M) -> Result<T, Fail>,
+) -> fmi2Status {
+    unsafe {
+        with_instance::<M>(c, func, |inst| {
+            let vrs = in_slice(vr, nvr, "vr")?;
+            let out = out_slice(value, nvr, "value")?;
+            for (o, &r) in out.iter_mut().zip(vrs) {
+                *o = read(lookup::<M>(r, ty)?, &inst.model)?;
+            }
+            Ok(fmi2OK)
+        })
+    }
+}
+
 /// fmi2GetReal. A non-finite value is never returned with fmi2OK.
 ///
 /// # Safety
@@ -435,24 +457,21 @@ pub unsafe fn get_real<M: Model>(
     nvr: size_t,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::GetReal, |inst| {
-            let vrs = in_slice(vr, nvr, "vr")?;
-            let out = out_slice(value, nvr, "value")?;
-            for (o, &r) in out.iter_mut().zip(vrs) {
-                let v = lookup::<M>(r, BaseType::Real)?;
-                let Kind::Real { get, .. } = v.kind else {
-                    return Err(error(format!("value reference {r} is not a Real")));
-                };
-                let x = get(&inst.model);
-                if !x.is_finite() {
-                    return Err(error(format!("{} (vr {r}) = {x} is not finite", v.name)));
-                }
-                *o = x;
+    let read = |v: &'static Variable<M>, m: &M| match v.kind {
+        Kind::Real { get, .. } => {
+            let x = get(m);
+            if x.is_finite() {
+                Ok(x)
+            } else {
+                Err(error(format!(
+                    "{} (vr {}) = {x} is not finite",
+                    v.name, v.vr
+                )))
             }
-            Ok(fmi2OK)
-        })
-    }
+        }
+        _ => Err(error(format!("{} is not a Real", v.name))),
+    };
+    unsafe { get_all(c, Func::GetReal, BaseType::Real, vr, nvr, value, read) }
 }
 
 /// fmi2GetInteger (Integers and Enumerations).
@@ -465,20 +484,11 @@ pub unsafe fn get_integer<M: Model>(
     nvr: size_t,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::GetInteger, |inst| {
-            let vrs = in_slice(vr, nvr, "vr")?;
-            let out = out_slice(value, nvr, "value")?;
-            for (o, &r) in out.iter_mut().zip(vrs) {
-                let v = lookup::<M>(r, BaseType::Integer)?;
-                *o = match v.kind {
-                    Kind::Integer { get, .. } | Kind::Enumeration { get, .. } => get(&inst.model),
-                    _ => return Err(error(format!("value reference {r} is not an Integer"))),
-                };
-            }
-            Ok(fmi2OK)
-        })
-    }
+    let read = |v: &'static Variable<M>, m: &M| match v.kind {
+        Kind::Integer { get, .. } | Kind::Enumeration { get, .. } => Ok(get(m)),
+        _ => Err(error(format!("{} is not an Integer", v.name))),
+    };
+    unsafe { get_all(c, Func::GetInteger, BaseType::Integer, vr, nvr, value, read) }
 }
 
 /// fmi2GetBoolean.
@@ -491,24 +501,11 @@ pub unsafe fn get_boolean<M: Model>(
     nvr: size_t,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::GetBoolean, |inst| {
-            let vrs = in_slice(vr, nvr, "vr")?;
-            let out = out_slice(value, nvr, "value")?;
-            for (o, &r) in out.iter_mut().zip(vrs) {
-                let v = lookup::<M>(r, BaseType::Boolean)?;
-                let Kind::Boolean { get, .. } = v.kind else {
-                    return Err(error(format!("value reference {r} is not a Boolean")));
-                };
-                *o = if get(&inst.model) {
-                    fmi2True
-                } else {
-                    fmi2False
-                };
-            }
-            Ok(fmi2OK)
-        })
-    }
+    let read = |v: &'static Variable<M>, m: &M| match v.kind {
+        Kind::Boolean { get, .. } => Ok(if get(m) { fmi2True } else { fmi2False }),
+        _ => Err(error(format!("{} is not a Boolean", v.name))),
+    };
+    unsafe { get_all(c, Func::GetBoolean, BaseType::Boolean, vr, nvr, value, read) }
 }
 
 /// fmi2GetString: these models have no String variables.
