@@ -1,0 +1,447 @@
+//! The FMI model: table, refusals, feedthrough, observer independence, FMU state.
+
+use fmi2_export::{Causality, Kind, Model, NoLog, Reader, Writer};
+use fmu_controller::laws::AntiWindup;
+use fmu_controller::{Controller, Feedback, INFO, Law, Switching};
+
+fn fresh() -> Controller {
+    fmi2_export::fresh::<Controller>()
+}
+
+#[test]
+fn table_is_consistent_and_has_the_interface_names() {
+    INFO.check().unwrap();
+    let names: Vec<&str> = INFO.variables.iter().map(|v| v.name).collect();
+    for n in [
+        "y_ref",
+        "y",
+        "v",
+        "P1",
+        "P2",
+        "law",
+        "switching",
+        "feedback",
+        "k0",
+        "ki",
+        "lambda",
+        "A",
+        "phi",
+        "u_max",
+        "m",
+        "m0",
+        "S1",
+        "S2",
+        "b",
+        "kl",
+        "L1",
+        "L2",
+        "L3",
+        "y_hat_start",
+        "internal_step",
+        "u",
+        "sigma",
+        "y_int",
+        "y_hat",
+        "v_hat",
+        "E_hat",
+        "saturated",
+        "C1",
+        "C2",
+        "C3",
+        "C4",
+    ] {
+        assert!(names.contains(&n), "missing {n}");
+    }
+    for v in INFO.variables {
+        if let Kind::Real { unit, .. } = v.kind {
+            assert!(!unit.is_empty() && !v.description.is_empty(), "{}", v.name);
+        }
+    }
+    let u = INFO.by_name("u").unwrap();
+    assert_eq!(u.causality, Causality::Output);
+    assert_eq!(u.depends_on, &["y_ref", "y", "v", "P1", "P2"]);
+    for c in ["C1", "C2", "C3", "C4"] {
+        assert_eq!(
+            INFO.by_name(c).unwrap().causality,
+            Causality::CalculatedParameter
+        );
+    }
+    assert_eq!(INFO.model_identifier, "IntegralSMC");
+}
+
+fn real(c: &Controller, name: &str) -> f64 {
+    match INFO.by_name(name).map(|v| &v.kind) {
+        Some(Kind::Real { get, .. }) => get(c),
+        _ => panic!("{name} is not a Real"),
+    }
+}
+
+#[test]
+fn start_values_and_calculated_parameters() {
+    let c = fresh();
+    assert_eq!(c.inputs.y_ref, 0.2);
+    assert_eq!(c.inputs.p1, 15.05e6);
+    assert_eq!(c.params.law, Law::IsmcRealizable as i32);
+    assert_eq!(c.params.lambda, 90.0);
+    assert_eq!(c.params.u_max, 0.02);
+    assert_eq!((c.params.l1, c.params.l2, c.params.l3), (1e7, 3000.0, 30.0));
+    assert_eq!(c.y_hat(), -0.1);
+    assert_eq!(c.params.internal_step, 1e-6);
+    let g = c.gains();
+    assert_eq!(real(&c, "C1"), g.c1);
+    assert_eq!(real(&c, "C4"), g.c4);
+    assert!(real(&c, "C3") > 0.0);
+}
+
+fn refused(setup: impl FnOnce(&mut Controller)) -> String {
+    let mut c = fresh();
+    setup(&mut c);
+    match c.initialize(&mut NoLog) {
+        Err(e) => e,
+        Ok(()) => panic!("accepted"),
+    }
+}
+
+#[test]
+fn initialize_refuses_bad_configurations_with_the_condition() {
+    type Setup = Box<dyn FnOnce(&mut Controller)>;
+    let cases: Vec<(Setup, &[&str])> = vec![
+        (
+            Box::new(|c| c.params.lambda = 15.0),
+            &[
+                "lambda = 15",
+                "(21)",
+                "sqrt(kl/(3*(m+m0)))",
+                "ISMC_realizable",
+            ],
+        ),
+        (
+            Box::new(|c| c.params.lambda = 24.0),
+            &["lambda = 24", "(21)"],
+        ),
+        (
+            Box::new(|c| c.params.u_max = 0.0),
+            &["u_max = 0", "u_max > 0"],
+        ),
+        (
+            Box::new(|c| c.params.u_max = -0.02),
+            &["u_max = -0.02", "u_max > 0"],
+        ),
+        (
+            Box::new(|c| {
+                c.set_switching(Switching::Tanh);
+                c.params.a = 0.0;
+            }),
+            &["A = 0", "A > 0", "tanh"],
+        ),
+        (
+            Box::new(|c| {
+                c.set_switching(Switching::Tanh);
+                c.params.a = -1.0;
+            }),
+            &["A = -1", "tanh"],
+        ),
+        (
+            Box::new(|c| {
+                c.set_switching(Switching::Sat);
+                c.params.phi = 0.0;
+            }),
+            &["phi = 0", "phi > 0", "sat"],
+        ),
+        (
+            Box::new(|c| c.params.internal_step = 0.0),
+            &["internal_step = 0", "internal_step > 0"],
+        ),
+        (
+            Box::new(|c| {
+                c.set_law(Law::Ismc);
+                c.params.lambda = 1e120;
+            }),
+            &["non-finite gains", "lambda = 1e120"],
+        ),
+        (
+            Box::new(|c| c.params.k0 = f64::NAN),
+            &["k0 = NaN", "not finite"],
+        ),
+        (
+            Box::new(|c| {
+                c.set_law(Law::Ismc);
+                c.params.lambda = 0.0;
+            }),
+            &["lambda = 0", "lambda > 0"],
+        ),
+        (Box::new(|c| c.params.law = 9), &["law = 9", "LawType"]),
+        (Box::new(|c| c.params.switching = 0), &["switching = 0"]),
+        (Box::new(|c| c.params.feedback = 3), &["feedback = 3"]),
+        (Box::new(|c| c.params.antiwindup = -1), &["antiwindup = -1"]),
+        (
+            Box::new(|c| {
+                c.set_law(Law::P);
+                c.params.k0 = 0.0;
+            }),
+            &["k0 = 0", "law = P"],
+        ),
+        (
+            Box::new(|c| {
+                c.set_law(Law::Pi);
+                c.params.ki = 0.0;
+            }),
+            &["ki = 0", "ki > 0", "law = PI"],
+        ),
+        (
+            Box::new(|c| {
+                c.set_law(Law::PiAntiWindup);
+                c.params.antiwindup = AntiWindup::BackCalculation as i32;
+                c.params.tt = 0.0;
+            }),
+            &["Tt = 0", "Tt > 0", "back_calculation"],
+        ),
+        (Box::new(|c| c.params.s1 = 0.0), &["S1 = 0", "S1 > 0"]),
+        (Box::new(|c| c.params.m = -1.0), &["m = -1", "m >= 0"]),
+        (Box::new(|c| c.params.l1 = 0.0), &["L1 = 0", "(eq. 25)"]),
+        (Box::new(|c| c.params.l3 = -30.0), &["L3 = -30"]),
+        (
+            Box::new(|c| c.params.tau_z2 = 0.0),
+            &["tau_z2 = 0", "tau_z2 > 0"],
+        ),
+        (Box::new(|c| c.params.tau_z1 = -1.0), &["tau_z1 = -1"]),
+    ];
+    for (setup, words) in cases {
+        let msg = refused(setup);
+        for w in words {
+            assert!(msg.contains(w), "message {msg:?} lacks {w:?}");
+        }
+    }
+}
+
+#[test]
+fn initialize_accepts_the_paper_configurations() {
+    for (law, lambda, sw) in [
+        (Law::P, 90.0, Switching::Sign),
+        (Law::Pi, 90.0, Switching::Sign),
+        (Law::PiAntiWindup, 90.0, Switching::Sign),
+        (Law::Ismc, 15.0, Switching::Sign), // C3 < 0 is fine without (19)
+        (Law::IsmcRealizable, 90.0, Switching::Sign),
+        (Law::IsmcRealizable, 90.0, Switching::Tanh),
+        (Law::IsmcRealizable, 24.4, Switching::Sat),
+    ] {
+        for fb in [Feedback::FullState, Feedback::Observer] {
+            let mut c = fresh();
+            c.set_law(law);
+            c.params.lambda = lambda;
+            c.set_switching(sw);
+            c.set_feedback(fb);
+            c.initialize(&mut NoLog)
+                .unwrap_or_else(|e| panic!("{law:?} {lambda} {sw:?} {fb:?}: {e}"));
+        }
+    }
+}
+
+#[test]
+fn initialize_resets_the_states() {
+    let mut c = fresh();
+    c.initialize(&mut NoLog).unwrap();
+    c.set_inputs(0.2, 0.05, 0.0, 15.05e6, 15.05e6);
+    c.do_step(0.0, 1e-3, &mut NoLog).unwrap();
+    assert!(c.y_int() != 0.0 && c.y_hat() != -0.1);
+    c.params.y_hat_start = 0.03;
+    c.initialize(&mut NoLog).unwrap();
+    assert_eq!(
+        (c.y_int(), c.y_hat(), c.v_hat(), c.e_hat()),
+        (0.0, 0.03, 0.0, 0.0)
+    );
+}
+
+#[test]
+fn u_is_direct_feedthrough_and_held_through_the_step() {
+    let mut c = fresh();
+    c.set_law(Law::P);
+    c.initialize(&mut NoLog).unwrap();
+    c.set_inputs(0.2, 0.19, 0.0, 15.05e6, 15.05e6);
+    let u0 = c.output_u();
+    c.set_inputs(0.2, 0.18, 0.0, 15.05e6, 15.05e6);
+    assert!(
+        (c.output_u() - 2.0 * u0).abs() < 1e-15,
+        "no step needed to see the new input"
+    );
+    // The step does not change u for the same inputs (P has no state).
+    c.do_step(0.0, 1e-5, &mut NoLog).unwrap();
+    assert!((c.output_u() - 2.0 * u0).abs() < 1e-15);
+}
+
+#[test]
+fn do_step_refuses_bad_steps_and_keeps_its_state() {
+    let mut c = fresh();
+    c.initialize(&mut NoLog).unwrap();
+    let before = c.clone();
+    for h in [0.0, -1e-5, f64::NAN, f64::INFINITY] {
+        let e = c.do_step(0.5, h, &mut NoLog).unwrap_err();
+        assert_eq!(e.t_good, 0.5);
+        assert!(e.message.contains("h ="), "{}", e.message);
+        assert_eq!(c, before);
+    }
+    c.params.internal_step = 1e-12;
+    let e = c.do_step(0.0, 1.0, &mut NoLog).unwrap_err();
+    assert!(e.message.contains("internal steps"), "{}", e.message);
+}
+
+/// The bits of everything that evolves.
+fn state_bits(c: &Controller) -> Vec<u64> {
+    let s = c.state();
+    let o = &s.observer;
+    [s.y_int, o.y_hat, o.v_hat, o.delta, o.z2, o.z1, s.y_prev]
+        .iter()
+        .map(|x| x.to_bits())
+        .collect()
+}
+
+/// A y trajectory and some unrelated v, P1, P2 signals.
+fn drive(c: &mut Controller, k: usize, salt: f64) {
+    let t = k as f64 * 1e-5;
+    let y = 0.2 * (1.0 - (-10.0 * t).exp()) + 1e-4 * (900.0 * t).sin();
+    let x = (k as f64 * 0.37 + salt).sin();
+    c.set_inputs(0.2, y, 0.3 * x, 15e6 + 1e7 * x, 15e6 - 1e7 * x * salt.cos());
+}
+
+#[test]
+fn with_observer_feedback_v_p1_p2_change_nothing() {
+    for law in [Law::Ismc, Law::IsmcRealizable, Law::PiAntiWindup] {
+        for sw in [Switching::Sign, Switching::Sat] {
+            let make = || {
+                let mut c = fresh();
+                c.set_law(law);
+                c.set_switching(sw);
+                c.set_feedback(Feedback::Observer);
+                c.initialize(&mut NoLog).unwrap();
+                c
+            };
+            let (mut a, mut b) = (make(), make());
+            for k in 0..3000 {
+                drive(&mut a, k, 0.0);
+                drive(&mut b, k, 1.7);
+                assert_ne!(a.inputs.v, b.inputs.v);
+                assert_eq!(a.output_u().to_bits(), b.output_u().to_bits(), "k {k}");
+                assert_eq!(a.sigma().to_bits(), b.sigma().to_bits(), "k {k}");
+                assert_eq!(a.is_saturated(), b.is_saturated());
+                a.do_step(k as f64 * 1e-5, 1e-5, &mut NoLog).unwrap();
+                b.do_step(k as f64 * 1e-5, 1e-5, &mut NoLog).unwrap();
+                assert_eq!(state_bits(&a), state_bits(&b), "k {k}");
+            }
+        }
+    }
+}
+
+#[test]
+fn with_full_state_feedback_the_same_change_matters() {
+    let make = || {
+        let mut c = fresh();
+        c.set_law(Law::Ismc);
+        c.set_switching(Switching::Sat);
+        c.initialize(&mut NoLog).unwrap();
+        c
+    };
+    let (mut a, mut b) = (make(), make());
+    drive(&mut a, 5, 0.0);
+    drive(&mut b, 5, 1.7);
+    assert_ne!(a.sigma(), b.sigma());
+}
+
+fn saved(c: &Controller) -> Vec<u8> {
+    let mut w = Writer::default();
+    c.save(&mut w);
+    w.buf
+}
+
+#[test]
+fn save_load_round_trip_continues_bit_identically() {
+    for fb in [Feedback::FullState, Feedback::Observer] {
+        let mut a = fresh();
+        a.set_switching(Switching::Sat);
+        a.set_feedback(fb);
+        a.initialize(&mut NoLog).unwrap();
+        for k in 0..500 {
+            drive(&mut a, k, 0.4);
+            a.do_step(k as f64 * 1e-5, 1e-5, &mut NoLog).unwrap();
+        }
+        let snap = saved(&a);
+        // Load into a controller with other parameters and state.
+        let mut b = fresh();
+        b.set_law(Law::P);
+        b.params.lambda = 15.0;
+        b.params.u_max = 1.0;
+        b.load(&mut Reader::new(&snap)).unwrap();
+        assert_eq!(saved(&b), snap);
+        for k in 500..1500 {
+            drive(&mut a, k, 0.4);
+            drive(&mut b, k, 0.4);
+            assert_eq!(a.output_u().to_bits(), b.output_u().to_bits());
+            a.do_step(k as f64 * 1e-5, 1e-5, &mut NoLog).unwrap();
+            b.do_step(k as f64 * 1e-5, 1e-5, &mut NoLog).unwrap();
+            assert_eq!(state_bits(&a), state_bits(&b));
+        }
+        // Restoring the earlier snapshot rewinds.
+        a.load(&mut Reader::new(&snap)).unwrap();
+        assert_eq!(saved(&a), snap);
+    }
+}
+
+#[test]
+fn load_rejects_bad_buffers_and_keeps_the_state() {
+    let mut a = fresh();
+    a.initialize(&mut NoLog).unwrap();
+    a.do_step(0.0, 1e-5, &mut NoLog).unwrap();
+    let snap = saved(&a);
+    let mut target = fresh();
+    let before = target.clone();
+    for n in 0..snap.len() {
+        assert!(
+            target.load(&mut Reader::new(&snap[..n])).is_err(),
+            "prefix {n}"
+        );
+        assert_eq!(target, before);
+    }
+    let mut long = snap.clone();
+    long.push(0);
+    assert!(
+        target
+            .load(&mut Reader::new(&long))
+            .unwrap_err()
+            .contains("trailing")
+    );
+    let mut bad = snap.clone();
+    bad[0] ^= 1;
+    assert!(
+        target
+            .load(&mut Reader::new(&bad))
+            .unwrap_err()
+            .contains("magic")
+    );
+    // A NaN where y_int sits (after magic, 5 inputs, 4 enums, 22 parameters).
+    let mut nan = snap.clone();
+    let at = 8 + 5 * 8 + 4 * 4 + 22 * 8;
+    nan[at..at + 8].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
+    let e = target.load(&mut Reader::new(&nan)).unwrap_err();
+    assert!(e.contains("y_int"), "{e}");
+    // The last byte is a boolean: 2 is not one.
+    let mut b = snap.clone();
+    *b.last_mut().unwrap() = 2;
+    assert!(target.load(&mut Reader::new(&b)).is_err());
+    assert_eq!(target, before);
+}
+
+#[test]
+fn internal_substeps_are_bounded_by_internal_step() {
+    // ISMC_realizable's integral is linear with rate C4/C3 ≈ 32 /s: Euler error ∝ dt.
+    let run = |step: f64| {
+        let mut c = fresh();
+        c.params.internal_step = step;
+        c.initialize(&mut NoLog).unwrap();
+        c.set_inputs(0.2, 0.19, 0.01, 12e6, 10e6);
+        c.do_step(0.0, 1e-2, &mut NoLog).unwrap();
+        c.y_int()
+    };
+    let fine = run(1e-7);
+    let e6 = (run(1e-6) - fine).abs();
+    let e5 = (run(1e-5) - fine).abs();
+    assert!(e5 > 5.0 * e6 && e5 < 15.0 * e6, "{e5} {e6}");
+}
