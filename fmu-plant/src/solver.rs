@@ -1,0 +1,404 @@
+//! An explicit Dormand–Prince 5(4) integrator (Dormand & Prince 1980, with the
+//! step-size control of Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4 and
+//! their DOPRI5 code): FSAL, PI step-size control, mixed absolute/relative
+//! error norm with a nominal value per component, no heap allocation.
+//!
+//! [`Dopri5::integrate`] lands exactly on the end of the interval (the last
+//! step is clipped, never overshoots) and keeps its step-size guess, PI memory
+//! and FSAL derivative across calls; [`Dopri5::save`]/[`Dopri5::load`] carry
+//! all of it, so restore-and-continue is bit-identical.
+
+use fmi2_export::{Reader, Writer};
+use nalgebra::SVector;
+
+// Butcher tableau of DOPRI5(4).
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+// b5 − b4 (the error estimate's weights).
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+
+// Step-size control (DOPRI5 defaults).
+const SAFE: f64 = 0.9;
+const BETA: f64 = 0.04;
+const EXPO1: f64 = 0.2 - BETA * 0.75;
+/// Largest step growth per step (1/FAC2 = 10 in DOPRI5).
+const FACC2: f64 = 0.1;
+/// Largest step reduction per step (1/FAC1 = 5 in DOPRI5).
+const FACC1: f64 = 5.0;
+/// Reduction after a trial that left the domain or was non-finite.
+const INVALID_SHRINK: f64 = 0.25;
+/// A step within this fraction of the remaining interval is stretched to it,
+/// so no sliver step is left over.
+const STRETCH: f64 = 1.01;
+
+/// One Dormand–Prince step of size `h` from `(t, x)` with `k1 = f(t, x)`.
+/// Returns the 5th-order solution, its derivative `k7 = f(t + h, x5)` (FSAL)
+/// and the local error estimate `x5 − x4`. Public for order tests.
+#[inline]
+pub fn dp5_step<const N: usize, F>(
+    f: &mut F,
+    t: f64,
+    x: &SVector<f64, N>,
+    k1: &SVector<f64, N>,
+    h: f64,
+) -> (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>)
+where
+    F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+{
+    let k2 = f(t + C2 * h, &(x + k1 * (h * A21)));
+    let k3 = f(t + C3 * h, &(x + (k1 * A31 + k2 * A32) * h));
+    let k4 = f(t + C4 * h, &(x + (k1 * A41 + k2 * A42 + k3 * A43) * h));
+    let k5 = f(
+        t + C5 * h,
+        &(x + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
+    );
+    let k6 = f(
+        t + h,
+        &(x + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
+    );
+    let x5 = x + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
+    let k7 = f(t + h, &x5);
+    let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+    (x5, k7, err)
+}
+
+/// Cumulative solver statistics.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted internal steps.
+    pub accepted: u64,
+    /// Rejected trials (error too large, non-finite, or out of the domain).
+    pub rejected: u64,
+    /// Right-hand-side evaluations.
+    pub rhs: u64,
+}
+
+/// Why [`Dopri5::integrate`] stopped before the end of the interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Failure {
+    /// Trials kept leaving the domain (`inside` returned false) until the step
+    /// fell below the minimum: the trajectory leaves the domain at about `t`.
+    Domain { t: f64, x_bad_t: f64 },
+    /// Trials kept producing non-finite values until the step fell below the
+    /// minimum.
+    NonFinite { t: f64 },
+    /// The error test kept failing until the step fell below the minimum.
+    StepUnderflow { t: f64, h: f64 },
+    /// The starting state or derivative is not finite or not in the domain.
+    BadStart { t: f64 },
+}
+
+impl Failure {
+    /// The last good time (where the state was left).
+    pub fn t(&self) -> f64 {
+        match *self {
+            Failure::Domain { t, .. }
+            | Failure::NonFinite { t }
+            | Failure::StepUnderflow { t, .. }
+            | Failure::BadStart { t } => t,
+        }
+    }
+}
+
+/// Adaptive Dormand–Prince 5(4) on `SVector<f64, N>`.
+///
+/// Error test per trial: `sqrt(mean((e_i / sc_i)²)) ≤ 1` with
+/// `sc_i = atol·nominal_i + rtol·max(|x_i|, |x_new_i|)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dopri5<const N: usize> {
+    pub rtol: f64,
+    /// Absolute tolerance, in units of each component's `nominal` value.
+    pub atol: f64,
+    /// Largest internal step [s].
+    pub max_step: f64,
+    /// Nominal magnitude of each component (scales `atol`).
+    pub nominal: SVector<f64, N>,
+    /// Step-size guess for the next step (0 = not yet chosen).
+    h: f64,
+    /// PI controller memory (previous accepted error, ≥ 1e-4).
+    facold: f64,
+    /// Whether the last trial was rejected (no growth right after).
+    reject_last: bool,
+    /// FSAL derivative at the current point, if still valid.
+    k1: SVector<f64, N>,
+    k1_valid: bool,
+    pub stats: Stats,
+}
+
+impl<const N: usize> Dopri5<N> {
+    pub fn new(rtol: f64, atol: f64, max_step: f64, nominal: SVector<f64, N>) -> Self {
+        Dopri5 {
+            rtol,
+            atol,
+            max_step,
+            nominal,
+            h: 0.0,
+            facold: 1e-4,
+            reject_last: false,
+            k1: SVector::zeros(),
+            k1_valid: false,
+            stats: Stats::default(),
+        }
+    }
+
+    /// Forgets the step guess, the PI memory, the FSAL derivative and the
+    /// statistics (a fresh start).
+    pub fn reset(&mut self) {
+        self.h = 0.0;
+        self.facold = 1e-4;
+        self.reject_last = false;
+        self.k1 = SVector::zeros();
+        self.k1_valid = false;
+        self.stats = Stats::default();
+    }
+
+    /// Marks the stored derivative stale: call it whenever the right-hand
+    /// side (its inputs) or the state changed since the last call.
+    pub fn invalidate(&mut self) {
+        self.k1_valid = false;
+    }
+
+    /// The current step-size guess [s] (0 before the first step).
+    pub fn step_guess(&self) -> f64 {
+        self.h
+    }
+
+    #[inline]
+    fn err_norm(&self, x: &SVector<f64, N>, xn: &SVector<f64, N>, e: &SVector<f64, N>) -> f64 {
+        let mut s = 0.0;
+        for i in 0..N {
+            let sc = self.atol * self.nominal[i] + self.rtol * x[i].abs().max(xn[i].abs());
+            let r = e[i] / sc;
+            s += r * r;
+        }
+        (s / N as f64).sqrt()
+    }
+
+    /// Initial step (Hairer–Nørsett–Wanner, II.4, algorithm HINIT).
+    fn initial_step<F>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        x: &SVector<f64, N>,
+        k1: &SVector<f64, N>,
+    ) -> f64
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    {
+        let mut dnf = 0.0;
+        let mut dny = 0.0;
+        for i in 0..N {
+            let sc = self.atol * self.nominal[i] + self.rtol * x[i].abs();
+            dnf += (k1[i] / sc).powi(2);
+            dny += (x[i] / sc).powi(2);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        h = h.min(self.max_step);
+        let x1 = x + k1 * h;
+        let f1 = f(t + h, &x1);
+        self.stats.rhs += 1;
+        let mut der2 = 0.0;
+        for i in 0..N {
+            let sc = self.atol * self.nominal[i] + self.rtol * x[i].abs();
+            der2 += ((f1[i] - k1[i]) / sc).powi(2);
+        }
+        let der2 = der2.sqrt() / h;
+        let der12 = der2.max(dnf.sqrt());
+        let h1 = if !(der12 > 1e-15) {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(0.2)
+        };
+        let h = (100.0 * h).min(h1).min(self.max_step);
+        if h.is_finite() && h > 0.0 { h } else { 1e-6 }
+    }
+
+    /// Integrates `ẋ = f(t, x)` from `t0` to exactly `t1`, in place.
+    ///
+    /// `inside(x)` says whether a state is in the model's domain; a trial
+    /// ending outside it, or with any non-finite value, is rejected and the
+    /// step shrunk. If the step falls below `1e-12·max(1, |t|)` the call stops
+    /// and returns where it stopped; `x` then holds the state at that
+    /// (good, finite, inside) point.
+    pub fn integrate<F, D>(
+        &mut self,
+        mut f: F,
+        inside: D,
+        t0: f64,
+        t1: f64,
+        x: &mut SVector<f64, N>,
+    ) -> Result<(), Failure>
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        D: Fn(&SVector<f64, N>) -> bool,
+    {
+        if !(t1 > t0) {
+            return Ok(());
+        }
+        if !x.iter().all(|v| v.is_finite()) || !inside(x) {
+            return Err(Failure::BadStart { t: t0 });
+        }
+        if !self.k1_valid {
+            self.k1 = f(t0, x);
+            self.stats.rhs += 1;
+            if !self.k1.iter().all(|v| v.is_finite()) {
+                return Err(Failure::BadStart { t: t0 });
+            }
+            self.k1_valid = true;
+        }
+        if !(self.h > 0.0) {
+            let k1 = self.k1;
+            self.h = self.initial_step(&mut f, t0, x, &k1);
+        }
+        let mut t = t0;
+        loop {
+            let remaining = t1 - t;
+            if !(remaining > 0.0) {
+                return Ok(());
+            }
+            let h_ctrl = self.h.min(self.max_step);
+            let last = remaining <= h_ctrl
+                || (remaining <= STRETCH * h_ctrl && remaining <= self.max_step);
+            let h = if last { remaining } else { h_ctrl };
+            let h_min = 1e-12 * t.abs().max(1.0);
+            if !last && h < h_min {
+                // The solution runs into a singularity (e.g. a chamber volume
+                // going to 0): steps would shrink forever.
+                return Err(Failure::StepUnderflow { t, h });
+            }
+
+            let (xn, k7, e) = dp5_step(&mut f, t, x, &self.k1, h);
+            self.stats.rhs += 6;
+            let err = self.err_norm(x, &xn, &e);
+
+            let finite = err.is_finite() && xn.iter().all(|v| v.is_finite());
+            let ok_domain = finite && inside(&xn);
+            if !ok_domain {
+                self.stats.rejected += 1;
+                self.reject_last = true;
+                self.h = h * INVALID_SHRINK;
+                if self.h < h_min {
+                    return Err(if finite {
+                        Failure::Domain { t, x_bad_t: t + h }
+                    } else {
+                        Failure::NonFinite { t }
+                    });
+                }
+                continue;
+            }
+
+            let fac11 = err.powf(EXPO1);
+            if err <= 1.0 {
+                // Accepted.
+                let fac = (fac11 / self.facold.powf(BETA) / SAFE).clamp(FACC2, FACC1);
+                let mut hnew = (h / fac).min(self.max_step);
+                if self.reject_last {
+                    hnew = hnew.min(h);
+                }
+                self.stats.accepted += 1;
+                self.reject_last = false;
+                *x = xn;
+                self.k1 = k7;
+                if last && h < h_ctrl {
+                    // A clipped step says little about the step the error
+                    // allows: keep the unclipped guess unless it must shrink.
+                    if hnew < h {
+                        self.h = hnew;
+                        self.facold = err.max(1e-4);
+                    }
+                } else {
+                    self.h = hnew;
+                    self.facold = err.max(1e-4);
+                }
+                if last {
+                    return Ok(());
+                }
+                t += h;
+            } else {
+                // Rejected: shrink, no growth on the next success.
+                self.stats.rejected += 1;
+                self.reject_last = true;
+                self.h = h / (fac11 / SAFE).min(FACC1);
+                if self.h < h_min {
+                    return Err(Failure::StepUnderflow { t, h: self.h });
+                }
+            }
+        }
+    }
+
+    /// Writes the controller state, the FSAL derivative and the statistics
+    /// (not the tolerances, which the owner saves as its parameters).
+    pub fn save(&self, w: &mut Writer) {
+        w.f64(self.h);
+        w.f64(self.facold);
+        w.bool(self.reject_last);
+        w.bool(self.k1_valid);
+        w.f64s(self.k1.as_slice());
+        w.u64(self.stats.accepted);
+        w.u64(self.stats.rejected);
+        w.u64(self.stats.rhs);
+    }
+
+    /// Reads what [`Dopri5::save`] wrote.
+    pub fn load(&mut self, r: &mut Reader) -> Result<(), String> {
+        let h = r.f64()?;
+        let facold = r.f64()?;
+        let reject_last = r.bool()?;
+        let k1_valid = r.bool()?;
+        let k1: [f64; N] = r.f64s()?;
+        let accepted = r.u64()?;
+        let rejected = r.u64()?;
+        let rhs = r.u64()?;
+        if !(h.is_finite() && h >= 0.0) {
+            return Err(format!("solver step guess {h} is not a finite value >= 0"));
+        }
+        if !(facold.is_finite() && facold > 0.0) {
+            return Err(format!("solver PI memory {facold} is not finite and > 0"));
+        }
+        if !k1.iter().all(|v| v.is_finite()) {
+            return Err("solver FSAL derivative is not finite".to_string());
+        }
+        self.h = h;
+        self.facold = facold;
+        self.reject_last = reject_last;
+        self.k1_valid = k1_valid;
+        self.k1 = SVector::from(k1);
+        self.stats = Stats {
+            accepted,
+            rejected,
+            rhs,
+        };
+        Ok(())
+    }
+}
