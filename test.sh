@@ -17,6 +17,7 @@ echo "== build the FMUs"
 
 echo "== cargo test (the C-ABI tests load target/release/*.so)"
 cargo test --workspace --quiet
+
 stale=$(git status --porcelain -- include modelDescription/generated README.md)
 if [ -n "$stale" ]; then
   echo "test.sh: the committed header or generated model descriptions are stale:" >&2

@@ -31,40 +31,57 @@ def pytest_configure(config):
         raise pytest.UsageError(f"missing {missing}: run ./build-fmu.sh first")
 
 
+# fmpy's native logger proxy keeps one logger per process, so every
+# instance logs into this one list, tagged with its instance name.
+MESSAGES = []
+
+
+def _global_logger(env, name, status, category, message):
+    MESSAGES.append(
+        (name.decode(), status, category.decode(), message.decode(errors="replace"))
+    )
+
+
+def _callbacks():
+    from fmpy import calloc, free
+    from fmpy.logging import addLoggerProxy
+
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(_global_logger)
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(cb))
+    return cb
+
+
+CALLBACKS = _callbacks()
+_COUNTER = [0]
+
+
 class Captured:
-    """An FMU2Slave with a logger that records (status, category, message)."""
+    """An FMU2Slave whose log messages (status, category, message) are kept.
+    Each instance gets a unique instance name, by which messages are told apart."""
 
     def __init__(self, path, instance_name="inst", guid=None, logging_on=False):
         self.path = pathlib.Path(path)
         self.md = read_model_description(str(self.path))
         self.unzip = extract(str(self.path))
-        self.messages = []
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.var = {v.name: v for v in self.md.modelVariables}
-
-        def logger(env, name, status, category, message):
-            self.messages.append(
-                (status, category.decode(), message.decode(errors="replace"))
-            )
-
-        cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(logger)
-        from fmpy import calloc, free
-
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        from fmpy.logging import addLoggerProxy
-
-        addLoggerProxy(byref(cb))
-        self._cb = cb
-        self._keep = logger
+        _COUNTER[0] += 1
+        self.name = f"{instance_name}-{_COUNTER[0]}"
+        self._cb = CALLBACKS
         self.slave = FMU2Slave(
             guid=guid or self.md.guid,
             unzipDirectory=self.unzip,
             modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName=instance_name,
+            instanceName=self.name,
         )
         self.logging_on = logging_on
+
+    @property
+    def messages(self):
+        return [(s, c, m) for n, s, c, m in MESSAGES if n == self.name]
 
     def instantiate(self):
         self.slave.instantiate(callbacks=self._cb, loggingOn=self.logging_on)

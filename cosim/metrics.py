@@ -1,0 +1,57 @@
+"""Step-response metrics of issue 5, computed from full-rate signals.
+
+Definitions (issue 5):
+- Ts5 %: the last time |y - y_ref| > 5 % of y_ref (0 if never; the last sample
+  time, with `settled` False, if y ends outside the band);
+- overshoot: (max y - y_ref) / y_ref;
+- SSE: (y_ref - mean of y over the last 0.5 s) / y_ref;
+- velocity ripple: std of (v + d) over t >= 1 s (NaN for shorter runs);
+- P1/P2 ranges: min and max over the run.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def settling_time(t, y, y_ref, band=0.05):
+    """(Ts, settled): the last time |y - y_ref| > band*|y_ref|, and whether y ends inside the band."""
+    outside = np.abs(np.asarray(y) - y_ref) > band * abs(y_ref)
+    idx = np.flatnonzero(outside)
+    if idx.size == 0:
+        return 0.0, True
+    return float(t[idx[-1]]), bool(idx[-1] != len(t) - 1)
+
+
+def overshoot(y, y_ref):
+    """(max y - y_ref) / y_ref (negative if y never reaches y_ref)."""
+    return float((np.max(y) - y_ref) / y_ref)
+
+
+def steady_state_error(t, y, y_ref, window=0.5):
+    """(y_ref - mean of y over the last `window` seconds) / y_ref."""
+    t = np.asarray(t)
+    tail = t >= t[-1] - window - 1e-12
+    return float((y_ref - np.mean(np.asarray(y)[tail])) / y_ref)
+
+
+def velocity_ripple(t, v, d, t_from=1.0):
+    """Standard deviation of the rod speed v + d over t >= t_from."""
+    sel = np.asarray(t) >= t_from - 1e-12
+    return float(np.std(np.asarray(v)[sel] + d)) if sel.any() else float("nan")
+
+
+def compute(t, y, v, p1, p2, y_ref, d):
+    """All scalar metrics as a dict (SI units, ratios as fractions)."""
+    ts, settled = settling_time(t, y, y_ref)
+    return {
+        "ts5": ts,
+        "settled": settled,
+        "overshoot": overshoot(y, y_ref),
+        "sse": steady_state_error(t, y, y_ref),
+        "v_ripple": velocity_ripple(t, v, d),
+        "P1_min": float(np.min(p1)),
+        "P1_max": float(np.max(p1)),
+        "P2_min": float(np.min(p2)),
+        "P2_max": float(np.max(p2)),
+    }

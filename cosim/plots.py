@@ -1,0 +1,90 @@
+"""Figures in the paper's layout (matplotlib, Agg backend), from full-rate data.
+
+Per scenario: `<name>_states.png` (position with y_ref and the +-5 % band,
+velocity, pressures with lines at Pr and Ps; Figs. 2-4, 6, 8, 10),
+`<name>_control.png` (u and sigma; Figs. 7, 9, 11) and, for observer
+scenarios, `<name>_observer.png` (y_hat vs y, v_hat vs v + d, E_hat vs E;
+Fig. 12).
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+BAR = 1e5
+
+
+def _save(fig, path: pathlib.Path):
+    tmp = path.with_name(path.stem + ".part.png")
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, path)
+    return path.name
+
+
+def plot_run(run, out_dir: pathlib.Path) -> list[str]:
+    """Writes the scenario's figures to `out_dir`; returns their file names."""
+    sc, t = run.scenario, run.t
+    from .runner import parameter
+
+    pr, ps = parameter(sc, "plant", "Pr"), parameter(sc, "plant", "Ps")
+    names = []
+
+    fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    ax[0].plot(t, run["y"], label="y")
+    ax[0].axhline(sc.y_ref, color="k", ls="--", lw=0.8, label="y_ref")
+    ax[0].axhspan(0.95 * sc.y_ref, 1.05 * sc.y_ref, color="g", alpha=0.15, label="±5 %")
+    ax[0].set_ylabel("position y [m]")
+    ax[0].legend(loc="lower right")
+    ax[1].plot(t, run["v"], lw=0.7)
+    ax[1].set_ylabel("velocity v [m/s]")
+    ax[2].plot(t, run["P1"] / BAR, lw=0.7, label="P1")
+    ax[2].plot(t, run["P2"] / BAR, lw=0.7, label="P2")
+    for p, lab in ((pr, "Pr"), (ps, "Ps")):
+        ax[2].axhline(p / BAR, color="k", ls=":", lw=0.8)
+        ax[2].annotate(lab, (t[-1], p / BAR), ha="right", va="bottom")
+    ax[2].set_ylabel("pressure [bar]")
+    ax[2].set_xlabel("t [s]")
+    ax[2].legend(loc="best")
+    fig.suptitle(f"{sc.title} (paper {sc.figure})")
+    fig.tight_layout()
+    names.append(_save(fig, out_dir / f"{sc.name}_states.png"))
+
+    fig, ax = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    ax[0].plot(t, run["u"] * 1e3, lw=0.7)
+    ax[0].set_ylabel("u [mA]")
+    ax[1].plot(t, run["sigma"], lw=0.7)
+    ax[1].set_ylabel("σ [Pa]")
+    ax[1].set_xlabel("t [s]")
+    fig.suptitle(f"{sc.title}: control and sliding surface")
+    fig.tight_layout()
+    names.append(_save(fig, out_dir / f"{sc.name}_control.png"))
+
+    if sc.observer:
+        fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+        ax[0].plot(t, run["y"], label="y")
+        ax[0].plot(t, run["y_hat"], "--", label="ŷ")
+        ax[0].set_ylabel("[m]")
+        ax[1].plot(t, run["v"] + sc.d, label="v + d")
+        ax[1].plot(t, run["v_hat"], "--", lw=0.7, label="v̂")
+        ax[1].set_ylabel("[m/s]")
+        ax[2].plot(t, run["E"], label="E = S1·P1 − S2·P2")
+        dkl = parameter(sc, "plant", "kl") - parameter(sc, "controller", "kl")
+        b = parameter(sc, "controller", "b")
+        ax[2].plot(t, run["E"] + b * sc.d - dkl * run["y"], ":", color="k", lw=0.8,
+                   label="E + b·d − δkl·y (eq. 36)")
+        ax[2].plot(t, run["E_hat"], "--", lw=0.7, label="Ê")
+        ax[2].set_ylabel("[N]")
+        ax[2].set_xlabel("t [s]")
+        for a in ax:
+            a.legend(loc="best")
+        fig.suptitle(f"{sc.title}: observer (paper Fig. 12)")
+        fig.tight_layout()
+        names.append(_save(fig, out_dir / f"{sc.name}_observer.png"))
+    return names

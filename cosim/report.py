@@ -1,0 +1,121 @@
+"""`results/summary.md`: the metrics table next to the paper's figures, and a
+plain-language list of where the model disagrees with the paper."""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import platform
+
+# A measured value disagrees with the paper's when it differs by more than:
+TS_MARGIN_ABS, TS_MARGIN_REL = 0.05, 0.10  # max(0.05 s, 10 % of the paper's Ts5%)
+OVERSHOOT_MARGIN = 0.05  # 5 percentage points of y_ref
+SSE_MARGIN = 0.01  # 1 percentage point of y_ref
+
+
+def _pct(x, digits=2):
+    return "–" if x is None else f"{100 * x:.{digits}f}"
+
+
+def _ts(m):
+    return f"{m['ts5']:.3f}" if m["settled"] else f"> {m['ts5']:.2f} (not settled)"
+
+
+def table(rows) -> str:
+    """The summary table as Markdown."""
+    head = ("| # | scenario | SSE % | paper | Ts5% [s] | paper | overshoot % | paper "
+            "| v ripple [mm/s] | P1 range [bar] | P2 range [bar] | wall [s] |")
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for i, r in enumerate(rows, 1):
+        sc = r["scenario"]
+        if r["error"]:
+            lines.append(f"| {i} | {sc.name} | FAILED: {r['error'].splitlines()[0]} |" + " |" * 9)
+            continue
+        m, p = r["metrics"], sc.paper
+        ts_paper = f"{p['ts5']:.2f}" if "ts5" in p else "–"
+        lines.append(
+            f"| {i} | {sc.name} | {_pct(m['sse'])} | {_pct(p.get('sse'), 1)} | {_ts(m)} | {ts_paper} "
+            f"| {_pct(m['overshoot'], 1)} | {_pct(p.get('overshoot'), 1)} | {1e3 * m['v_ripple']:.2f} "
+            f"| {m['P1_min'] / 1e5:.1f} – {m['P1_max'] / 1e5:.1f} "
+            f"| {m['P2_min'] / 1e5:.1f} – {m['P2_max'] / 1e5:.1f} | {m['wall']:.2f} |")
+    return "\n".join(lines)
+
+
+def disagreements(rows) -> list[str]:
+    """One plain-language sentence per scenario that is outside the margins."""
+    out = []
+    for i, r in enumerate(rows, 1):
+        sc = r["scenario"]
+        if r["error"]:
+            out.append(f"- **{i}. {sc.name}** did not run: {r['error'].splitlines()[0]}")
+            continue
+        m, p, diffs = r["metrics"], sc.paper, []
+        if "ts5" in p:
+            margin = max(TS_MARGIN_ABS, TS_MARGIN_REL * p["ts5"])
+            if not m["settled"]:
+                diffs.append(f"y does not settle in the ±5 % band within {sc.stop_time:g} s "
+                             f"(paper: Ts5% = {p['ts5']:.2f} s)")
+            elif abs(m["ts5"] - p["ts5"]) > margin:
+                word = "later" if m["ts5"] > p["ts5"] else "earlier"
+                diffs.append(f"settles {word}: Ts5% = {m['ts5']:.3f} s against the paper's "
+                             f"{p['ts5']:.2f} s (margin ±{margin:.2f} s)")
+        if "overshoot" in p and abs(m["overshoot"] - p["overshoot"]) > OVERSHOOT_MARGIN:
+            diffs.append(f"overshoot {_pct(m['overshoot'], 1)} % against the paper's "
+                         f"{_pct(p['overshoot'], 1)} % (margin ±{_pct(OVERSHOOT_MARGIN, 0)} points)")
+        if "sse" in p and abs(m["sse"] - p["sse"]) > SSE_MARGIN:
+            diffs.append(f"SSE {_pct(m['sse'])} % against the paper's {_pct(p['sse'], 1)} % "
+                         f"(margin ±{_pct(SSE_MARGIN, 0)} point)")
+        if not p and abs(m["sse"]) > 0.002:
+            diffs.append(f"the paper gives no number; the model leaves an SSE of {_pct(m['sse'])} %")
+        if diffs:
+            reason = " ".join(sc.likely_reason.split())
+            out.append(f"- **{i}. {sc.name}** ({sc.title}): " + "; ".join(diffs) + "."
+                       + (f" Likely reason: {reason}" if reason else ""))
+    return out
+
+
+def summary_markdown(rows, jobs) -> str:
+    """The whole of results/summary.md."""
+    try:
+        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo")
+                   if line.startswith("model name"))
+    except (OSError, StopIteration):
+        cpu = platform.processor() or "unknown CPU"
+    dis = disagreements(rows)
+    sc0 = rows[0]["scenario"] if rows else None
+    parts = [
+        "# Closed-loop results (fmpy co-simulation)",
+        "",
+        (f"y_ref = {sc0.y_ref} m, d = {sc0.d:+g} m/s, plant kl = {sc0.plant.get('kl')} N/m, "
+         f"controller kl = {sc0.controller.get('kl')} N/m, communication step "
+         f"{sc0.step:g} s, {sc0.stop_time:g} s. " if sc0 else "")
+        + "Ts5% is the last time |y − y_ref| > 5 % of y_ref; overshoot is "
+        "(max y − y_ref)/y_ref; SSE is (y_ref − mean y over the last 0.5 s)/y_ref; "
+        "v ripple is the std of v + d over t ≥ 1 s. Paper values from READING-NOTES; "
+        "nothing is tuned to match them.",
+        "",
+        table(rows),
+        "",
+        f"Wall time per scenario: FMU instantiation and simulation (not figures), {jobs} parallel job(s) on "
+        f"{os.cpu_count()} × {cpu}.",
+        "",
+        "## Where the model disagrees with the paper",
+        "",
+        (f"Margins: Ts5% ±max({TS_MARGIN_ABS:g} s, {TS_MARGIN_REL:.0%}), overshoot "
+         f"±{_pct(OVERSHOOT_MARGIN, 0)} points, SSE ±{_pct(SSE_MARGIN, 0)} point."),
+        "",
+        *(dis or ["Every scenario is within the margins of the paper's reported values."]),
+        "",
+    ]
+    return "\n".join(parts)
+
+
+def write_summary(rows, out_dir, jobs) -> str:
+    """Writes results/summary.md atomically and returns its text."""
+    text = summary_markdown(rows, jobs)
+    path = pathlib.Path(out_dir) / "summary.md"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".part")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+    return text

@@ -1,0 +1,216 @@
+"""`results/hydraulic_servo_loop.ssp`: an SSP 1.0 archive of the closed loop.
+
+The archive holds `SystemStructure.ssd` and both FMUs under `resources/`. The
+SSD declares the connections plant.{y, v, P1, P2} -> controller.{y, v, P1, P2}
+and controller.u -> plant.u, and binds, inline (ssd:ParameterBindings with an
+ssv:ParameterSet), the parameters of one scenario (default: scenario 5,
+`realizable_sign`), including the constant inputs d (plant) and y_ref
+(controller). Enumeration parameters are bound as ssv:Integer with the item's
+value, because libcosim's SSV parser aborts on ssv:Enumeration. The
+DefaultExperiment carries the OSP fixed-step annotation (base step = the
+scenario's step), which libcosim reads and other tools ignore.
+
+Coupling delay. libcosim's fixed-step algorithm steps all FMUs from t_k to
+t_k + h (in parallel) and only then transfers outputs to the connected
+inputs. The controller's u is direct feedthrough, but libcosim reads it right
+after the controller's doStep, before the new plant outputs reach the
+controller, so during [t_k, t_k + h] the plant integrates with the u computed
+from y_{k-1}, v_{k-1}, P1_{k-1}, P2_{k-1} (the initialization iterations do
+give u_0 from y_0). In other words the controller->plant path is one
+communication step (h = 10 us) late, a Jacobi coupling, where the fmpy runner
+is Gauss-Seidel (u_k from y_k). `cosim.runner.simulate(..., coupling="jacobi")`
+reproduces libcosim's order exactly; `tests/test_ssp.py` measures libcosim
+against both.
+
+libcosim also ignores FMI 2.0 Enumeration variables (it warns "Enumeration
+variable type not supported" and drops them from the model, so neither the
+SSP's bindings nor `integer_initial_value` reach them); `simulate_libcosim`
+therefore runs a copy whose modelDescription.xml files declare them Integer
+(`libcosim_variant`).
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import re
+import tempfile
+import zipfile
+from xml.sax.saxutils import quoteattr
+
+from fmpy import read_model_description
+
+from .runner import FMUS, enum_value
+from .scenarios import Scenario
+
+ARCHIVE = "hydraulic_servo_loop.ssp"
+SSP_SCENARIO = "realizable_sign"
+PLANT_TO_CONTROLLER = ["y", "v", "P1", "P2"]
+RESOURCE = {"plant": "resources/HydraulicServo.fmu", "controller": "resources/IntegralSMC.fmu"}
+
+
+def bindings(sc: Scenario, fmus=None) -> dict[str, dict[str, tuple[str, object]]]:
+    """{component: {name: (ssv type, value)}} for scenario `sc`, checked against
+    the FMUs' model descriptions; Enumeration items become their integer values."""
+    fmus = {**FMUS, **(fmus or {})}
+    values = {"plant": {**sc.plant, "d": sc.d}, "controller": {**sc.controller, "y_ref": sc.y_ref}}
+    out = {}
+    for comp, vals in values.items():
+        md = read_model_description(str(fmus[comp]))
+        variables = {v.name: v for v in md.modelVariables}
+        out[comp] = {}
+        for name, value in vals.items():
+            if name not in variables:
+                raise KeyError(f"{comp} FMU has no variable {name!r}")
+            v = variables[name]
+            if v.type == "Real":
+                out[comp][name] = ("Real", float(value))
+            elif v.type in ("Integer", "Enumeration"):
+                out[comp][name] = ("Integer", enum_value(v, value) if isinstance(value, str) else int(value))
+            elif v.type == "Boolean":
+                out[comp][name] = ("Boolean", "true" if value else "false")
+            else:
+                out[comp][name] = ("String", str(value))
+    return out
+
+
+def _connector(name, kind):
+    return f'        <ssd:Connector name="{name}" kind="{kind}"><ssc:Real/></ssd:Connector>'
+
+
+def system_structure(sc: Scenario, fmus=None) -> str:
+    """The SystemStructure.ssd text for scenario `sc`."""
+    conns = {
+        "plant": [_connector("u", "input")] + [_connector(n, "output") for n in PLANT_TO_CONTROLLER],
+        "controller": [_connector(n, "input") for n in PLANT_TO_CONTROLLER] + [_connector("u", "output")],
+    }
+    elements = []
+    for comp, params in bindings(sc, fmus).items():
+        plist = "\n".join(
+            f"                <ssv:Parameter name={quoteattr(n)}><ssv:{t} value={quoteattr(repr(v) if t == 'Real' else str(v))}/>"
+            f"</ssv:Parameter>" for n, (t, v) in params.items())
+        elements.append(f"""      <ssd:Component name="{comp}" type="application/x-fmu-sharedlibrary" source="{RESOURCE[comp]}">
+        <ssd:Connectors>
+{chr(10).join(conns[comp])}
+        </ssd:Connectors>
+        <ssd:ParameterBindings>
+          <ssd:ParameterBinding>
+            <ssd:ParameterValues>
+              <ssv:ParameterSet version="1.0" name="{sc.name}">
+                <ssv:Parameters>
+{plist}
+                </ssv:Parameters>
+              </ssv:ParameterSet>
+            </ssd:ParameterValues>
+          </ssd:ParameterBinding>
+        </ssd:ParameterBindings>
+      </ssd:Component>""")
+    connections = [f'      <ssd:Connection startElement="plant" startConnector="{n}" '
+                   f'endElement="controller" endConnector="{n}"/>' for n in PLANT_TO_CONTROLLER]
+    connections.append('      <ssd:Connection startElement="controller" startConnector="u" '
+                       'endElement="plant" endConnector="u"/>')
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="hydraulic_servo_loop"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+    xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations">
+  <ssd:System name="loop" description={quoteattr(f"Hydraulic servo and integral SMC, scenario {sc.name}: {sc.title}")}>
+    <ssd:Elements>
+{chr(10).join(elements)}
+    </ssd:Elements>
+    <ssd:Connections>
+{chr(10).join(connections)}
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="{sc.stop_time!r}">
+    <ssd:Annotations>
+      <ssc:Annotation type="com.opensimulationplatform">
+        <osp:Algorithm><osp:FixedStepAlgorithm baseStepSize="{sc.step!r}"/></osp:Algorithm>
+      </ssc:Annotation>
+    </ssd:Annotations>
+  </ssd:DefaultExperiment>
+</ssd:SystemStructureDescription>
+"""
+
+
+def build(sc: Scenario, out_dir="results", fmus=None) -> pathlib.Path:
+    """Writes `out_dir/hydraulic_servo_loop.ssp` (atomically) and returns its path."""
+    out = pathlib.Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / ARCHIVE
+    fmus = {**FMUS, **(fmus or {})}
+    ssd = system_structure(sc, fmus)
+    fd, tmp = tempfile.mkstemp(dir=out, suffix=".ssp.part")
+    os.close(fd)
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("SystemStructure.ssd", ssd)
+        for comp, arc in RESOURCE.items():
+            z.write(fmus[comp], arc)
+    os.chmod(tmp, 0o644)
+    os.replace(tmp, path)
+    return path
+
+
+def libcosim_variant(ssp_path, work_dir) -> pathlib.Path:
+    """Extracts the SSP into `work_dir` for libcosim and returns that directory.
+
+    libcosim drops FMI 2.0 Enumeration variables from the models it loads, so
+    the SSP's law/switching/feedback bindings would be ignored (with a
+    warning). In the extracted copy, each FMU's modelDescription.xml declares
+    its Enumeration variables as Integer; the binary is unchanged (FMI 2.0 sets
+    both with fmi2SetInteger) and so is the GUID. The archive itself is not
+    modified.
+    """
+    work = pathlib.Path(work_dir)
+    with zipfile.ZipFile(ssp_path) as z:
+        z.extractall(work)
+    for fmu in RESOURCE.values():
+        path = work / fmu
+        with zipfile.ZipFile(path) as z:
+            entries = {i.filename: z.read(i) for i in z.infolist()}
+        md = entries["modelDescription.xml"].decode()
+        entries["modelDescription.xml"] = re.sub(r'<Enumeration declaredType="[^"]*"', "<Integer", md).encode()
+        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+            for name, data in entries.items():
+                z.writestr(name, data)
+    return work
+
+
+def simulate_libcosim(ssp_path, sc: Scenario, signals=("y",), work_dir=None):
+    """Runs the SSP with libcosimpy's fixed-step master (step = sc.step) to
+    sc.stop_time; returns (t, {name: plant output samples}).
+
+    Runs `libcosim_variant` of the archive (in `work_dir`, or a temporary
+    directory) with the SSD's fixed step. The samples are the plant's outputs
+    at t_0 .. t_n, like `cosim.runner.simulate`'s.
+    """
+    import numpy as np
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+
+    log_output_level(CosimLogLevel.WARNING)
+    with tempfile.TemporaryDirectory() as tmp:
+        work = libcosim_variant(ssp_path, work_dir or tmp)
+        md = read_model_description(str(work / RESOURCE["plant"]))
+        vr = {v.name: v.valueReference for v in md.modelVariables}
+        n = sc.n_steps
+        ex = CosimExecution.from_ssp_file(str(work))  # step: the SSD's OSP annotation
+        plant = ex.slave_index_from_instance_name("plant")
+        obs = CosimObserver.create_time_series(buffer_size=n + 10)
+        ex.add_observer(obs)
+        for s in signals:
+            obs.start_time_series(plant, vr[s], CosimVariableType.REAL)
+        if not ex.simulate_until(round(sc.stop_time * 1e9)):
+            raise RuntimeError(f"libcosim: simulate_until({sc.stop_time}) failed")
+        out, t = {}, None
+        for s in signals:
+            # libcosimpy trims a sample per step number 0 it returns, i.e. the
+            # last one when reading from step 0: read step n on its own.
+            t0, _, v0 = obs.time_series_real_samples(plant, vr[s], from_step=0, sample_count=n + 1)
+            t1, _, v1 = obs.time_series_real_samples(plant, vr[s], from_step=n, sample_count=1)
+            out[s], t = np.asarray(v0[:n] + v1), np.asarray(t0[:n] + t1) * 1e-9
+        del ex, obs
+    return t, out

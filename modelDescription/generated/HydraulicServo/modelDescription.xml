@@ -1,0 +1,194 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{fbdccdeb-b521-4eb9-ab84-6de059cd7e54}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="HydraulicServo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="A">
+      <BaseUnit A="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+    </Unit>
+    <Unit name="kg/s">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="m3/(s.A.Pa0.5)"/>
+    <Unit name="m3/(s.Pa)">
+      <BaseUnit kg="-1" m="4" s="1"/>
+    </Unit>
+    <Unit name="1/A">
+      <BaseUnit A="-1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Orifice" description="Valve orifice model when a chamber pressure leaves [Pr, Ps]">
+      <Enumeration>
+        <Item name="paper" value="1" description="Eqs. (2)-(3) verbatim, sqrt arguments clamped at 0 (no reverse flow)"/>
+        <Item name="two_way" value="2" description="Turbulent orifice with signed sqrt: flow reverses outside [Pr, Ps]"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Events: initialization, solver statistics, state save/restore."/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning."/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard."/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error."/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal."/>
+    <Category name="logAll" description="Everything, including every FMI call."/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="2" tolerance="1e-8" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="u" valueReference="0" description="Servo-valve current (saturation is the controller&apos;s job)" causality="input" variability="continuous">
+      <Real unit="A" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d" valueReference="1" description="Velocity perturbation of eq. (1d): dy/dt = v + d" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_load" valueReference="2" description="External force on the rod, opposing extension; enters (1c) as -F_load" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="B" valueReference="3" description="Effective bulk modulus of the fluid (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="2.2e9"/>
+    </ScalarVariable>
+    <ScalarVariable name="Ps" valueReference="4" description="Supply pressure, absolute (&gt; Pr)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="3e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="Pr" valueReference="5" description="Return pressure, absolute (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="100000"/>
+    </ScalarVariable>
+    <ScalarVariable name="m0" valueReference="6" description="Rod mass (m + m0 &gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="S1" valueReference="7" description="Piston area on the chamber-1 (cap) side (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" start="0.0031"/>
+    </ScalarVariable>
+    <ScalarVariable name="S2" valueReference="8" description="Piston area on the chamber-2 (rod) side (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" start="0.0015"/>
+    </ScalarVariable>
+    <ScalarVariable name="V0" valueReference="9" description="Chamber volume at y = 0 (&gt; 0); chamber volumes are V0 + S1*y and V0 - S2*y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" min="0" start="0.000458"/>
+    </ScalarVariable>
+    <ScalarVariable name="m" valueReference="10" description="Load mass (m + m0 &gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="b" valueReference="11" description="Viscous friction coefficient (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/s" min="0" start="590"/>
+    </ScalarVariable>
+    <ScalarVariable name="kl" valueReference="12" description="Load spring stiffness (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="125000"/>
+    </ScalarVariable>
+    <ScalarVariable name="k" valueReference="13" description="Servo-valve flow gain (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3/(s.A.Pa0.5)" min="0" start="1.46e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha" valueReference="14" description="Servo-valve leakage coefficient (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3/(s.Pa)" min="0" start="4.605e-13"/>
+    </ScalarVariable>
+    <ScalarVariable name="gamma" valueReference="15" description="Leakage reduction with opening, 1/(1 + gamma*|u|) (&gt;= 0; 1/A, the paper prints s-1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/A" min="0" start="10622"/>
+    </ScalarVariable>
+    <ScalarVariable name="P1_start" valueReference="16" description="Initial chamber-1 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="1.505e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="P2_start" valueReference="17" description="Initial chamber-2 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="1.505e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_start" valueReference="18" description="Initial rod velocity" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_start" valueReference="19" description="Initial rod position, inside the stroke -V0/S1 &lt; y &lt; V0/S2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="rtol" valueReference="20" description="Integrator relative tolerance (0 &lt; rtol &lt;= 0.1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="0.1" start="1e-8"/>
+    </ScalarVariable>
+    <ScalarVariable name="atol" valueReference="21" description="Integrator absolute tolerance, relative to the nominal values Ps (pressures), 1 m/s, 1 m (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" start="1e-8"/>
+    </ScalarVariable>
+    <ScalarVariable name="max_step" valueReference="22" description="Largest internal integrator step (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="orifice" valueReference="23" description="Orifice model when a chamber pressure leaves [Pr, Ps]: 1 = paper, 2 = two_way" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Orifice" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="y" valueReference="24" description="Rod position" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="v" valueReference="25" description="Rod velocity state of eq. (1c) (the rod moves at v + d)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="P1" valueReference="26" description="Chamber-1 pressure, absolute" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="P2" valueReference="27" description="Chamber-2 pressure, absolute" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="Q1" valueReference="28" description="Valve flow into chamber 1, eq. (2)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="Q2" valueReference="29" description="Valve flow into chamber 2, eq. (3)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_hyd" valueReference="30" description="Hydraulic force S1*P1 - S2*P2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n_steps" valueReference="31" description="Accepted internal integrator steps since initialization" causality="output" variability="discrete" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="n_rhs" valueReference="32" description="Right-hand-side evaluations since initialization" causality="output" variability="discrete" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="30" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,260 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{9a6527dd-53bd-91c0-3a61-1847932f5050}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="IntegralSMC" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m.s">
+      <BaseUnit m="1" s="1"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N/s">
+      <BaseUnit kg="1" m="1" s="-3"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="1/Pa">
+      <BaseUnit kg="-1" m="1" s="2"/>
+    </Unit>
+    <Unit name="Pa.s/m">
+      <BaseUnit kg="1" m="-2" s="-1"/>
+    </Unit>
+    <Unit name="Pa/m">
+      <BaseUnit kg="1" m="-2" s="-2"/>
+    </Unit>
+    <Unit name="Pa/(m.s)">
+      <BaseUnit kg="1" m="-2" s="-3"/>
+    </Unit>
+    <Unit name="A">
+      <BaseUnit A="1"/>
+    </Unit>
+    <Unit name="A/m">
+      <BaseUnit m="-1" A="1"/>
+    </Unit>
+    <Unit name="A/(m.s)">
+      <BaseUnit m="-1" s="-1" A="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="LawType" description="Control law.">
+      <Enumeration>
+        <Item name="P" value="1" description="u = k0*(y_ref - y)"/>
+        <Item name="PI" value="2" description="u = k0*(y_ref - y) - ki*y_int, der(y_int) = y - y_ref"/>
+        <Item name="PI_antiwindup" value="3" description="PI with the anti-windup scheme chosen by the parameter antiwindup"/>
+        <Item name="ISMC" value="4" description="integral sliding mode, eqs. (5)-(6): u = -u_max*switch(sigma), der(y_int) = y - y_ref"/>
+        <Item name="ISMC_realizable" value="5" description="integral sliding mode with realizable reference, eq. (19): der(y_int) = y - y_ref - sigma/C3"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="SwitchingType" description="Function replacing sign(sigma) in eq. (5).">
+      <Enumeration>
+        <Item name="sign" value="1" description="sign(sigma)"/>
+        <Item name="tanh" value="2" description="tanh(A*sigma)"/>
+        <Item name="sat" value="3" description="max(-1, min(1, sigma/phi))"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="FeedbackType" description="Where the sliding surface takes the velocity and the force E.">
+      <Enumeration>
+        <Item name="full_state" value="1" description="measured v and E = S1*P1 - S2*P2"/>
+        <Item name="observer" value="2" description="v_hat and E_hat of the sliding-mode observer (25)-(29); v, P1, P2 are ignored"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="AntiWindupType" description="Anti-windup scheme of law = PI_antiwindup.">
+      <Enumeration>
+        <Item name="clamping" value="1" description="conditional integration: der(y_int) = 0 while u is saturated and integrating would drive it further out"/>
+        <Item name="back_calculation" value="2" description="back-calculation: der(y_int) = y - y_ref - (sat(u) - u)/(ki*Tt)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Events: initialization, solver statistics, state save/restore."/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning."/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard."/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error."/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal."/>
+    <Category name="logAll" description="Everything, including every FMI call."/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="3" tolerance="1e-6" stepSize="1e-5"/>
+  <ModelVariables>
+    <ScalarVariable name="y_ref" valueReference="0" description="Reference rod position y_ref." causality="input" variability="continuous">
+      <Real unit="m" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="y" valueReference="1" description="Measured rod position y." causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v" valueReference="2" description="Rod velocity v (state of eq. 1c); used only with feedback = full_state." causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P1" valueReference="3" description="Chamber pressure P1 (absolute); used only with feedback = full_state." causality="input" variability="continuous">
+      <Real unit="Pa" start="1.505e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="P2" valueReference="4" description="Chamber pressure P2 (absolute); used only with feedback = full_state." causality="input" variability="continuous">
+      <Real unit="Pa" start="1.505e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="law" valueReference="5" description="Control law." causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="LawType" start="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="switching" valueReference="6" description="Switching function of the sliding-mode laws." causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="SwitchingType" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="feedback" valueReference="7" description="Source of v and E in the sliding surface (6)." causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="FeedbackType" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="antiwindup" valueReference="8" description="Anti-windup scheme of law = PI_antiwindup: conditional integration (clamping) or back-calculation with tracking time Tt." causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="AntiWindupType" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="k0" valueReference="9" description="Proportional gain of P, PI, PI_antiwindup." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="A/m" min="0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="ki" valueReference="10" description="Integral gain of PI, PI_antiwindup." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="A/(m.s)" min="0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="Tt" valueReference="11" description="Tracking time constant Tt of antiwindup = back_calculation (law = PI_antiwindup): der(y_int) gets -(sat(u) - u)/(ki*Tt)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="lambda" valueReference="12" description="Triple pole -lambda of the sliding dynamics (12); ISMC_realizable needs lambda &gt; sqrt(kl/(3*(m+m0))) (21)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="90"/>
+    </ScalarVariable>
+    <ScalarVariable name="A" valueReference="13" description="Slope of switching = tanh: tanh(A*sigma)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/Pa" min="0" start="2e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="phi" valueReference="14" description="Boundary-layer width of switching = sat: sat(sigma/phi)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="500000"/>
+    </ScalarVariable>
+    <ScalarVariable name="u_max" valueReference="15" description="Valve current limit of the saturation (4)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="A" min="0" start="0.02"/>
+    </ScalarVariable>
+    <ScalarVariable name="m" valueReference="16" description="Nominal load mass (design)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="m0" valueReference="17" description="Nominal rod mass (design)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="S1" valueReference="18" description="Piston area, chamber 1 (design)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" start="0.0031"/>
+    </ScalarVariable>
+    <ScalarVariable name="S2" valueReference="19" description="Piston area, chamber 2 (design)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" start="0.0015"/>
+    </ScalarVariable>
+    <ScalarVariable name="b" valueReference="20" description="Nominal friction coefficient (design)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0" start="590"/>
+    </ScalarVariable>
+    <ScalarVariable name="kl" valueReference="21" description="Nominal spring constant (design); E_e = kl*y_ref in sigma." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="125000"/>
+    </ScalarVariable>
+    <ScalarVariable name="L1" valueReference="22" description="Observer gain L1 of eq. (25)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/s" min="0" start="1e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="L2" valueReference="23" description="Observer gain L2 of eq. (26)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0" start="3000"/>
+    </ScalarVariable>
+    <ScalarVariable name="L3" valueReference="24" description="Observer gain L3 of eq. (27)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" start="30"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_hat_start" valueReference="25" description="Observer start y_hat(0)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="-0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_hat_start" valueReference="26" description="Observer start v_hat(0)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_hat_start" valueReference="27" description="Observer start Delta(0) (E_hat)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_z2" valueReference="28" description="Time constant of the first-order filter giving z2 = [v_hat + L3*sign(y - y_hat)]_eq (29), Utkin&apos;s equivalent-control method; choose &gt;= the communication step." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="3e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_z1" valueReference="29" description="Time constant of the first-order filter giving z1 = [Delta + (m+m0)*L2*sign(z2 - v_hat)]_eq (28); choose &gt;= the communication step." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="3e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="internal_step" valueReference="30" description="Largest internal integration step: each communication step h is split into ceil(h/internal_step) equal sub-steps." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="1e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="u" valueReference="31" description="Valve current u_k, saturated per (4); direct feedthrough, held over the communication step." causality="output" variability="continuous" initial="calculated">
+      <Real unit="A"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma" valueReference="32" description="Sliding surface sigma of (6) at the current inputs." causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_int" valueReference="33" description="Integral state y_int (integral of y - y_ref, with the law&apos;s correction; 0 for P)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m.s"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_hat" valueReference="34" description="Observer estimate of y (27)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_hat" valueReference="35" description="Observer estimate of v + d (26)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_hat" valueReference="36" description="Observer state Delta (25): estimate of E = S1*P1 - S2*P2 up to b*d - dkl*y (36)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="saturated" valueReference="37" description="Whether the law&apos;s command is at or beyond +-u_max." causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="C1" valueReference="38" description="Surface gain C1 = -S2/S1 (9)." causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="C2" valueReference="39" description="Surface gain C2 = (3*lambda*(m+m0) - b)/S1 (13)." causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Pa.s/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="C3" valueReference="40" description="Surface gain C3 = (3*lambda^2*(m+m0) - kl)/S1 (14)." causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Pa/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="C4" valueReference="41" description="Surface gain C4 = +lambda^3*(m+m0)/S1 (15, sign corrected)." causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Pa/(m.s)"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="32" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="33" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
