@@ -31,9 +31,13 @@ def pytest_configure(config):
         raise pytest.UsageError(f"missing {missing}: run ./build-fmu.sh first")
 
 
-# fmpy's native logger proxy keeps one logger per process, so every
-# instance logs into this one list, tagged with its instance name.
+# fmpy's native logger proxy (it formats the variadic arguments) forwards to
+# one Python logger per process: the one registered last. So every instance
+# logs into this one list, tagged with its instance name, and each
+# instantiation registers it again in case other code (the cosim runner)
+# registered its own in between.
 MESSAGES = []
+_ALIVE = []
 
 
 def _global_logger(env, name, status, category, message):
@@ -51,10 +55,10 @@ def _callbacks():
     cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
     addLoggerProxy(byref(cb))
+    _ALIVE.append(cb)  # ctypes callbacks must outlive every instance using them
     return cb
 
 
-CALLBACKS = _callbacks()
 _COUNTER = [0]
 
 
@@ -70,7 +74,6 @@ class Captured:
         self.var = {v.name: v for v in self.md.modelVariables}
         _COUNTER[0] += 1
         self.name = f"{instance_name}-{_COUNTER[0]}"
-        self._cb = CALLBACKS
         self.slave = FMU2Slave(
             guid=guid or self.md.guid,
             unzipDirectory=self.unzip,
@@ -84,6 +87,7 @@ class Captured:
         return [(s, c, m) for n, s, c, m in MESSAGES if n == self.name]
 
     def instantiate(self):
+        self._cb = _callbacks()
         self.slave.instantiate(callbacks=self._cb, loggingOn=self.logging_on)
         return self
 
