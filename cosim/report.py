@@ -24,12 +24,13 @@ def _ts(m):
 def table(rows) -> str:
     """The summary table as Markdown."""
     head = ("| # | scenario | SSE % | paper | Ts5% [s] | paper | overshoot % | paper "
-            "| v ripple [mm/s] | P1 range [bar] | P2 range [bar] | wall [s] |")
+            "| v ripple [mm/s] | P1 range [bar] | P2 range [bar] | plant steps/s | plant RHS/s "
+            "| wall [s] |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for i, r in enumerate(rows, 1):
         sc = r["scenario"]
         if r["error"]:
-            lines.append(f"| {i} | {sc.name} | FAILED: {r['error'].splitlines()[0]} |" + " |" * 9)
+            lines.append(f"| {i} | {sc.name} | FAILED: {r['error'].splitlines()[0]} |" + " |" * 11)
             continue
         m, p = r["metrics"], sc.paper
         ts_paper = f"{p['ts5']:.2f}" if "ts5" in p else "–"
@@ -37,7 +38,8 @@ def table(rows) -> str:
             f"| {i} | {sc.name} | {_pct(m['sse'])} | {_pct(p.get('sse'), 1)} | {_ts(m)} | {ts_paper} "
             f"| {_pct(m['overshoot'], 1)} | {_pct(p.get('overshoot'), 1)} | {1e3 * m['v_ripple']:.2f} "
             f"| {m['P1_min'] / 1e5:.1f} – {m['P1_max'] / 1e5:.1f} "
-            f"| {m['P2_min'] / 1e5:.1f} – {m['P2_max'] / 1e5:.1f} | {m['wall']:.2f} |")
+            f"| {m['P2_min'] / 1e5:.1f} – {m['P2_max'] / 1e5:.1f} "
+            f"| {m['plant_steps_per_s']:.0f} | {m['plant_rhs_per_s']:.0f} | {m['wall']:.2f} |")
     return "\n".join(lines)
 
 
@@ -91,7 +93,9 @@ def summary_markdown(rows, jobs) -> str:
          f"{sc0.step:g} s, {sc0.stop_time:g} s. " if sc0 else "")
         + "Ts5% is the last time |y − y_ref| > 5 % of y_ref; overshoot is "
         "(max y − y_ref)/y_ref; SSE is (y_ref − mean y over the last 0.5 s)/y_ref; "
-        "v ripple is the std of v + d over t ≥ 1 s. Paper values from READING-NOTES; "
+        "v ripple is the std of v + d over t ≥ 1 s; plant steps/s and RHS/s are the plant "
+        "integrator's accepted internal steps and right-hand-side evaluations per simulated "
+        "second (outputs n_steps, n_rhs at the end). Paper values from READING-NOTES; "
         "nothing is tuned to match them.",
         "",
         table(rows),

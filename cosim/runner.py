@@ -292,6 +292,10 @@ def simulate(sc: Scenario, fmus=None, coupling="gauss_seidel", progress=_stderr_
             raise ctrl.error("final fmi2SetReal/fmi2GetReal", s, n * h)
         rec[n] = row
         wall = time.perf_counter() - wall0
+        # The plant's solver statistics (cumulative since initialization).
+        stats = (c_double * 2)()
+        if p_get(pc, plant.vrs(["n_steps", "n_rhs"]), 2, stats) > 1:
+            raise plant.error("fmi2GetReal(n_steps, n_rhs)", None, n * h)
     except CosimError as e:
         raise CosimError(f"scenario {sc.name!r}: {e}") from None
     finally:
@@ -302,6 +306,8 @@ def simulate(sc: Scenario, fmus=None, coupling="gauss_seidel", progress=_stderr_
     data = {name: rec[:, i] for i, name in enumerate(BUFFER)}
     m = metrics.compute(t, data["y"], data["v"], data["P1"], data["P2"], sc.y_ref, sc.d)
     m["wall"] = wall
+    m["plant_steps_per_s"] = stats[0] / (n * h)
+    m["plant_rhs_per_s"] = stats[1] / (n * h)
     return Run(sc, t, data, wall, m)
 
 

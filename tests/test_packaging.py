@@ -1,0 +1,48 @@
+"""The .fmu archives: layout, fixed entry order and timestamps, and a
+rebuild from the same binaries gives the same bytes (issue 2)."""
+
+import pathlib
+import subprocess
+import zipfile
+
+import pytest
+
+from conftest import FMUS, ROOT
+
+EXPECTED = [
+    "modelDescription.xml",
+    "binaries/linux64/{id}.so",
+    "documentation/index.html",
+    "documentation/variables.md",
+    "documentation/model.md",
+]
+
+
+@pytest.mark.parametrize("key,ident", [("plant", "HydraulicServo"), ("controller", "IntegralSMC")])
+def test_layout_order_and_timestamps(key, ident):
+    with zipfile.ZipFile(FMUS[key]) as z:
+        infos = z.infolist()
+        assert [i.filename for i in infos] == [e.format(id=ident) for e in EXPECTED]
+        assert {i.date_time for i in infos} == {(1980, 1, 1, 0, 0, 0)}
+        xml = z.read("modelDescription.xml").decode()
+        assert f'modelIdentifier="{ident}"' in xml
+        # The shipped XML is the generated copy kept in git.
+        kept = ROOT / "modelDescription" / "generated" / ident / "modelDescription.xml"
+        assert xml == kept.read_text()
+
+
+def test_repacking_gives_identical_bytes(tmp_path):
+    cmd = ["cargo", "run", "--release", "--quiet", "-p", "model-description", "--bin", "fmu-pack",
+           "--", str(ROOT / "target" / "release"), str(tmp_path / "dist"), str(tmp_path / "gen")]
+    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    for path in FMUS.values():
+        assert (tmp_path / "dist" / path.name).read_bytes() == path.read_bytes(), path.name
+
+
+def test_packer_fails_loudly_on_a_missing_binary(tmp_path):
+    cmd = ["cargo", "run", "--release", "--quiet", "-p", "model-description", "--bin", "fmu-pack",
+           "--", str(tmp_path / "nothing"), str(tmp_path / "dist"), str(tmp_path / "gen")]
+    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert out.returncode != 0
+    assert "is missing: build it first" in out.stderr
