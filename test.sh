@@ -18,6 +18,9 @@ echo "== build the FMUs"
 echo "== cargo test (the C-ABI tests load target/release/*.so)"
 cargo test --workspace --quiet
 
+echo "== memcheck (valgrind)"
+bash scripts/memcheck.sh
+
 stale=$(git status --porcelain -- include modelDescription/generated README.md)
 if [ -n "$stale" ]; then
   echo "test.sh: the committed header or generated model descriptions are stale:" >&2

@@ -14,6 +14,13 @@ use std::ffi::{CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+pub mod closed_loop;
+
+/// The value reference of the variable `name` in model `M`'s table.
+pub fn vr_of<M: fmi2_export::Model>(name: &str) -> Option<u32> {
+    M::info().by_name(name).map(|v| v.vr)
+}
+
 macro_rules! fmi_functions {
     ($($name:ident : $ty:ty;)*) => {
         /// The FMU's exported functions, resolved once.
@@ -67,6 +74,14 @@ fmi_functions! {
     fmi2GetStatus: unsafe extern "C" fn(fmi2Component, c_int, *mut c_int) -> c_int;
     fmi2GetRealStatus: unsafe extern "C" fn(fmi2Component, c_int, *mut f64) -> c_int;
     fmi2GetBooleanStatus: unsafe extern "C" fn(fmi2Component, c_int, *mut c_int) -> c_int;
+    fmi2GetIntegerStatus: unsafe extern "C" fn(fmi2Component, c_int, *mut c_int) -> c_int;
+    fmi2GetStringStatus: unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2String) -> c_int;
+    fmi2GetDirectionalDerivative: unsafe extern "C" fn(fmi2Component, Vr, size_t, Vr, size_t,
+        *const f64, *mut f64) -> c_int;
+    fmi2SetRealInputDerivatives: unsafe extern "C" fn(fmi2Component, Vr, size_t, *const c_int,
+        *const f64) -> c_int;
+    fmi2GetRealOutputDerivatives: unsafe extern "C" fn(fmi2Component, Vr, size_t, *const c_int,
+        *mut f64) -> c_int;
 }
 
 /// A loaded FMU binary.
@@ -228,7 +243,8 @@ impl Instance {
         }
     }
 
-    fn check(&self, status: c_int) -> Result<(), String> {
+    /// Ok for fmi2OK and fmi2Warning, else Err with the status and the last message.
+    pub fn check(&self, status: c_int) -> Result<(), String> {
         if status <= 1 {
             Ok(())
         } else {
@@ -246,6 +262,89 @@ impl Instance {
         assert_eq!(vr.len(), x.len());
         // SAFETY: arrays of the stated length.
         unsafe { (self.fns().fmi2GetReal)(self.c, vr.as_ptr(), vr.len(), x.as_mut_ptr()) }
+    }
+
+    pub fn set_integer(&self, vr: &[u32], x: &[i32]) -> c_int {
+        assert_eq!(vr.len(), x.len());
+        // SAFETY: arrays of the stated length.
+        unsafe { (self.fns().fmi2SetInteger)(self.c, vr.as_ptr(), vr.len(), x.as_ptr()) }
+    }
+
+    pub fn get_integer(&self, vr: &[u32], x: &mut [i32]) -> c_int {
+        assert_eq!(vr.len(), x.len());
+        // SAFETY: arrays of the stated length.
+        unsafe { (self.fns().fmi2GetInteger)(self.c, vr.as_ptr(), vr.len(), x.as_mut_ptr()) }
+    }
+
+    /// fmi2Reset.
+    pub fn reset(&self) -> c_int {
+        // SAFETY: a live instance.
+        unsafe { (self.fns().fmi2Reset)(self.c) }
+    }
+
+    /// fmi2GetFMUstate into a new state.
+    pub fn get_state(&self) -> Result<fmi2FMUstate, String> {
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: a live instance and a valid out pointer.
+        self.check(unsafe { (self.fns().fmi2GetFMUstate)(self.c, &mut s) })?;
+        Ok(s)
+    }
+
+    /// fmi2GetFMUstate into an existing state of this instance.
+    pub fn update_state(&self, s: &mut fmi2FMUstate) -> Result<(), String> {
+        // SAFETY: a live instance and a valid out pointer.
+        self.check(unsafe { (self.fns().fmi2GetFMUstate)(self.c, s) })
+    }
+
+    /// fmi2SetFMUstate.
+    // The FMU compares `s` with its own live states before any use, so a
+    // foreign or stale pointer is refused, not dereferenced.
+    #[allow(clippy::not_unsafe_ptr_arg_deref)]
+    pub fn set_state(&self, s: fmi2FMUstate) -> Result<(), String> {
+        // SAFETY: a live instance; the FMU checks that `s` is one of its own.
+        self.check(unsafe { (self.fns().fmi2SetFMUstate)(self.c, s) })
+    }
+
+    /// fmi2FreeFMUstate; `*s` is NULL afterwards.
+    pub fn free_state(&self, s: &mut fmi2FMUstate) -> Result<(), String> {
+        // SAFETY: a live instance and a valid pointer to a state pointer.
+        self.check(unsafe { (self.fns().fmi2FreeFMUstate)(self.c, s) })
+    }
+
+    /// fmi2SerializedFMUstateSize and fmi2SerializeFMUstate.
+    // The FMU compares `s` with its own live states before any use, so a
+    // foreign or stale pointer is refused, not dereferenced.
+    #[allow(clippy::not_unsafe_ptr_arg_deref)]
+    pub fn serialize(&self, s: fmi2FMUstate) -> Result<Vec<u8>, String> {
+        let f = self.fns();
+        let mut n: size_t = 0;
+        // SAFETY: a live instance, valid out pointers, a buffer of `n` bytes.
+        unsafe {
+            self.check((f.fmi2SerializedFMUstateSize)(self.c, s, &mut n))?;
+            let mut buf = vec![0u8; n];
+            self.check((f.fmi2SerializeFMUstate)(
+                self.c,
+                s,
+                buf.as_mut_ptr() as *mut c_char,
+                n,
+            ))?;
+            Ok(buf)
+        }
+    }
+
+    /// fmi2DeSerializeFMUstate into a new state.
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<fmi2FMUstate, String> {
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: a live instance, a buffer of the stated length, a valid out pointer.
+        self.check(unsafe {
+            (self.fns().fmi2DeSerializeFMUstate)(
+                self.c,
+                bytes.as_ptr() as *const c_char,
+                bytes.len(),
+                &mut s,
+            )
+        })?;
+        Ok(s)
     }
 
     pub fn do_step(&self, t: f64, h: f64) -> c_int {

@@ -530,6 +530,18 @@ pub unsafe fn get_string<M: Model>(
     }
 }
 
+/// Whether the table gives `v` a minimum or a maximum.
+fn has_range<M>(v: &Variable<M>) -> bool {
+    match &v.kind {
+        Kind::Real { min, max, .. } => min.is_some() || max.is_some(),
+        Kind::Integer { min, max, .. } => min.is_some() || max.is_some(),
+        _ => false,
+    }
+}
+
+/// How many looked-up variables `set_all` keeps for its second pass.
+const SET_CACHE: usize = 16;
+
 /// Shared shape of the setters: check every element first, then apply all,
 /// so a refused call changes nothing.
 fn set_all<M: Model, T: Copy>(
@@ -541,27 +553,41 @@ fn set_all<M: Model, T: Copy>(
     apply: impl Fn(&'static Variable<M>, &mut M, T),
 ) -> Outcome {
     let state = inst.sim.state;
-    for (&r, &x) in vrs.iter().zip(values) {
+    // The first SET_CACHE variables are looked up once, for both passes.
+    let mut found: [Option<&'static Variable<M>>; SET_CACHE] = [None; SET_CACHE];
+    let mut ranged = false;
+    for (i, (&r, &x)) in vrs.iter().zip(values).enumerate() {
         let v = lookup::<M>(r, ty)?;
         check_settable(v, state)?;
         check(v, x)?;
+        ranged |= has_range(v);
+        if let Some(slot) = found.get_mut(i) {
+            *slot = Some(v);
+        }
     }
+    let var = |i: usize, r: fmi2ValueReference| match found.get(i) {
+        Some(Some(v)) => Ok(*v),
+        _ => lookup::<M>(r, ty),
+    };
     let after_init = !matches!(
         state,
         MachineState::Instantiated | MachineState::InitializationMode
     );
-    if after_init {
-        // Inputs between steps: the table's ranges apply at once.
+    if after_init && ranged {
+        // Between steps the table's ranges apply at once: apply to a trial
+        // copy, check, and keep it only if every value is in range. Without
+        // a min or max in the call nothing can be refused here, so the copy
+        // is skipped (the hot path: inputs between steps).
         let mut trial = inst.model.clone();
-        for (&r, &x) in vrs.iter().zip(values) {
-            let v = lookup::<M>(r, ty)?;
+        for (i, (&r, &x)) in vrs.iter().zip(values).enumerate() {
+            let v = var(i, r)?;
             apply(v, &mut trial, x);
             check_range(v, &trial)?;
         }
         inst.model = trial;
     } else {
-        for (&r, &x) in vrs.iter().zip(values) {
-            let v = lookup::<M>(r, ty)?;
+        for (i, (&r, &x)) in vrs.iter().zip(values).enumerate() {
+            let v = var(i, r)?;
             apply(v, &mut inst.model, x);
         }
     }
@@ -710,6 +736,36 @@ pub fn time_tolerance(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
 }
 
+/// The master's log as the model sees it during a step: when no category is
+/// enabled, `enabled` and `event` answer without the category search of
+/// `LogCtx` (the result is the same: nothing below warning would be sent).
+/// Warnings always go through.
+struct Gated<'a> {
+    log: &'a mut LogCtx,
+    any: bool,
+}
+
+impl<'a> Gated<'a> {
+    fn new(log: &'a mut LogCtx) -> Self {
+        let any = log.enabled.iter().any(|&e| e);
+        Gated { log, any }
+    }
+}
+
+impl Log for Gated<'_> {
+    fn enabled(&self, category: &str) -> bool {
+        self.any && self.log.enabled(category)
+    }
+    fn event(&mut self, category: &str, message: &str) {
+        if self.any {
+            self.log.event(category, message);
+        }
+    }
+    fn warning(&mut self, message: &str) {
+        self.log.warning(message);
+    }
+}
+
 /// fmi2DoStep.
 ///
 /// # Safety
@@ -743,7 +799,7 @@ pub unsafe fn do_step<M: Model>(
                     "a step of {h} from t = {now} passes the stop time {stop}; the state is kept"
                 )));
             }
-            match inst.model.do_step(now, h, &mut inst.log) {
+            match inst.model.do_step(now, h, &mut Gated::new(&mut inst.log)) {
                 Ok(()) => {
                     inst.sim.advance(h);
                     Ok(fmi2OK)

@@ -7,7 +7,7 @@
 use crate::bytes::{Reader, Writer};
 use crate::guid::fnv1a;
 use crate::instance::{Sim, Snapshot};
-use crate::machine::MachineState;
+use crate::machine::{Func, MachineState};
 use crate::model::Model;
 use crate::types::fmi2Status;
 
@@ -39,6 +39,43 @@ fn read_opt(r: &mut Reader) -> Result<Option<f64>, String> {
     let some = r.bool()?;
     let x = r.f64()?;
     Ok(some.then_some(x))
+}
+
+/// The layer's bookkeeping of a state must be one this layer can have
+/// written: saved in a state where fmi2GetFMUstate is allowed, with finite
+/// time keeping and the stop time and tolerance fmi2SetupExperiment accepts.
+/// (A checksum only proves the bytes are intact, not that they make sense.)
+fn check_sim(s: &Sim) -> Result<(), String> {
+    if !Func::GetFMUstate.allowed_in(s.state) {
+        return Err(format!(
+            "machine state {:?} cannot have been saved",
+            s.state
+        ));
+    }
+    let times = [
+        ("startTime", s.start_time),
+        ("time", s.time),
+        ("t_base", s.t_base),
+        ("h_const", s.h_const),
+        ("lastSuccessfulTime", s.last_successful_time),
+    ];
+    if let Some((name, x)) = times.iter().find(|(_, x)| !x.is_finite()) {
+        return Err(format!("{name} = {x} is not finite"));
+    }
+    if s.h_const < 0.0 {
+        return Err(format!("h_const = {} is negative", s.h_const));
+    }
+    if let Some(stop) = s.stop_time
+        && !(stop.is_finite() && stop >= s.start_time)
+    {
+        return Err(format!("stopTime = {stop} is not finite and >= startTime"));
+    }
+    if let Some(tol) = s.tolerance
+        && !(tol.is_finite() && tol > 0.0)
+    {
+        return Err(format!("tolerance = {tol} is not finite and > 0"));
+    }
+    Ok(())
 }
 
 /// Serializes a snapshot for the FMU with this GUID.
@@ -120,6 +157,7 @@ pub fn deserialize<M: Model>(guid: &str, data: &[u8]) -> Result<Snapshot<M>, Str
         last_successful_time,
         worst,
     };
+    check_sim(&sim)?;
     let payload = r.bytes()?;
     r.finish()?;
     let mut model = M::blank();

@@ -90,7 +90,18 @@ pub fn error(message: impl Into<String>) -> Fail {
 /// What a body returns: a status, or a failure to log.
 pub type Outcome = Result<fmi2Status, Fail>;
 
-/// An FMU instance.
+/// The tag at the start of every live instance of model `M`: the constant
+/// mixed with the address of the model's static table, so it differs between
+/// FMUs (and between two loaded copies of one), and a component of another
+/// FMU built on this layer (a master mixing up its components) is recognised
+/// as not ours instead of being misread. One load and one xor per call.
+fn magic<M: Model>() -> u64 {
+    INSTANCE_MAGIC ^ (M::info() as *const crate::table::ModelInfo<M> as usize as u64)
+}
+
+/// An FMU instance. `repr(C)` puts `magic` first, so checking a foreign
+/// component reads only its first 8 bytes, never past its end.
+#[repr(C)]
 pub struct Instance<M: Model> {
     magic: u64,
     pub log: LogCtx,
@@ -111,7 +122,7 @@ unsafe impl<M: Model> Send for Instance<M> {}
 impl<M: Model> Instance<M> {
     pub fn new(log: LogCtx, logging_on: bool, guid: String, resource_dir: Option<PathBuf>) -> Self {
         Instance {
-            magic: INSTANCE_MAGIC,
+            magic: magic::<M>(),
             log,
             logging_at_start: logging_on,
             resource_dir,
@@ -123,13 +134,24 @@ impl<M: Model> Instance<M> {
     }
 
     /// The instance behind a component pointer, if it looks like one of ours.
+    /// The tag is read before any reference is formed, so a live component
+    /// of another FMU built on this layer is refused without being misread.
     ///
     /// # Safety
-    /// `c` must be NULL or a pointer returned by this FMU's fmi2Instantiate
-    /// and not yet freed.
+    /// `c` must be NULL or a pointer returned by fmi2Instantiate of an FMU
+    /// built on this layer (this one or another) and not yet freed.
     pub unsafe fn from_ptr<'a>(c: *mut libc::c_void) -> Option<&'a mut Self> {
-        let inst = unsafe { (c as *mut Self).as_mut()? };
-        (inst.magic == INSTANCE_MAGIC).then_some(inst)
+        if c.is_null() {
+            return None;
+        }
+        // SAFETY: per the contract, `c` starts with an instance's `magic`
+        // (offset 0 under repr(C)).
+        let tag = unsafe { (c as *const u64).read_unaligned() };
+        if tag != magic::<M>() {
+            return None;
+        }
+        // SAFETY: the tag says it is a live Instance<M>.
+        unsafe { (c as *mut Self).as_mut() }
     }
 
     /// Back to the freshly instantiated condition (fmi2Reset).
@@ -205,7 +227,9 @@ pub unsafe fn with_instance<M: Model>(
         return inst.fail(func, fmi2Status::fmi2Error, &msg);
     }
     inst.log.warned = false;
-    if inst.log.tracing() {
+    // Tracing needs logAll on; checking that any category is on first keeps
+    // the category search out of every call while debug logging is off.
+    if inst.log.enabled.iter().any(|&e| e) && inst.log.tracing() {
         inst.log.send(fmi2Status::fmi2OK, "logAll", func.name());
     }
     let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));

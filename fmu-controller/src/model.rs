@@ -443,6 +443,33 @@ impl Controller {
                     num(gains.c3)
                 ));
             }
+            // Eq. (19) with sigma of (6) is der(y_int) = -(C4/C3)*y_int + ...;
+            // the explicit sub-step is stable only for internal_step*C4/C3 < 2.
+            let stiffness = p.internal_step * gains.c4 / gains.c3;
+            if stiffness.is_nan() || stiffness >= 2.0 {
+                return Err(format!(
+                    "internal_step*C4/C3 = {} must be < 2 for the explicit sub-steps of eq. (19) \
+                     to be stable (internal_step = {}, C4/C3 = {} with lambda = {} close to the \
+                     eq. (21) bound {}); reduce internal_step or raise lambda",
+                    num(stiffness),
+                    num(p.internal_step),
+                    num(gains.c4 / gains.c3),
+                    num(p.lambda),
+                    num(lmin)
+                ));
+            }
+        }
+        if law == Law::PiAntiWindup && anti_windup == AntiWindup::BackCalculation && {
+            let r = p.internal_step / p.tt;
+            r.is_nan() || r >= 2.0
+        } {
+            return Err(format!(
+                "internal_step/Tt = {} must be < 2 for the explicit sub-steps of the \
+                 back-calculation integrator to be stable (internal_step = {}, Tt = {})",
+                num(p.internal_step / p.tt),
+                num(p.internal_step),
+                num(p.tt)
+            ));
         }
         let cfg = Config {
             law,

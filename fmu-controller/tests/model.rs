@@ -120,6 +120,12 @@ fn initialize_refuses_bad_configurations_with_the_condition() {
             &["lambda = 24", "(21)"],
         ),
         (
+            // Just above the eq. (21) bound C3 -> 0+ and eq. (19) turns stiff:
+            // the explicit sub-step would diverge (eigenvalue -C4/C3).
+            Box::new(|c| c.params.lambda = (125000.0f64 / 210.0).sqrt() * (1.0 + 1e-9)),
+            &["internal_step*C4/C3", "must be < 2", "(19)"],
+        ),
+        (
             Box::new(|c| c.params.u_max = 0.0),
             &["u_max = 0", "u_max > 0"],
         ),

@@ -316,6 +316,12 @@ impl Plant {
             Failure::BadStart { .. } => {
                 "the state or its derivative is non-finite or out of the stroke".to_string()
             }
+            Failure::WorkLimit { trials, .. } => format!(
+                "the integrator needed more than {trials} internal steps in one communication \
+                 step (average step below 0.1 us: the inputs drive the plant far outside its \
+                 operating range, u = {:e} A)",
+                self.u
+            ),
         };
         if left_stroke || at_end || matches!(f, Failure::Domain { .. }) {
             format!(

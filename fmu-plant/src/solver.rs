@@ -54,6 +54,11 @@ const FACC2: f64 = 0.1;
 const FACC1: f64 = 5.0;
 /// Reduction after a trial that left the domain or was non-finite.
 const INVALID_SHRINK: f64 = 0.25;
+/// Floor of the PI memory `facold`.
+const FACOLD_MIN: f64 = 1e-4;
+/// Below this error an accepted step never asks for a smaller step while
+/// `facold ≥ FACOLD_MIN`: err^EXPO1 / FACOLD_MIN^BETA / SAFE < 0.97 < 1.
+const ERR_KEEPS_GUESS: f64 = 0.05;
 /// A step within this fraction of the remaining interval is stretched to it,
 /// so no sliver step is left over.
 const STRETCH: f64 = 1.01;
@@ -113,6 +118,17 @@ pub enum Failure {
     StepUnderflow { t: f64, h: f64 },
     /// The starting state or derivative is not finite or not in the domain.
     BadStart { t: f64 },
+    /// One call needed more than its budget of trial steps (see
+    /// [`work_budget`]): the input drives the model where steps crawl.
+    WorkLimit { t: f64, trials: u64 },
+}
+
+/// The most trial steps one `integrate` call over `span` seconds may take:
+/// 100 000, plus one per 0.1 µs of span. Normal operation, even stalled
+/// against a stroke end with the valve open, averages steps of microseconds;
+/// an average below 0.1 µs means the call would run for minutes.
+pub fn work_budget(span: f64) -> u64 {
+    100_000 + (span / 1e-7).min(1e12) as u64
 }
 
 impl Failure {
@@ -122,7 +138,8 @@ impl Failure {
             Failure::Domain { t, .. }
             | Failure::NonFinite { t }
             | Failure::StepUnderflow { t, .. }
-            | Failure::BadStart { t } => t,
+            | Failure::BadStart { t }
+            | Failure::WorkLimit { t, .. } => t,
         }
     }
 }
@@ -282,10 +299,16 @@ impl<const N: usize> Dopri5<N> {
             self.h = self.initial_step(&mut f, t0, x, &k1);
         }
         let mut t = t0;
+        let budget = work_budget(t1 - t0);
+        let mut trials = 0u64;
         loop {
             let remaining = t1 - t;
             if !(remaining > 0.0) {
                 return Ok(());
+            }
+            trials += 1;
+            if trials > budget {
+                return Err(Failure::WorkLimit { t, trials: budget });
             }
             let h_ctrl = self.h.min(self.max_step);
             let last = remaining <= h_ctrl
@@ -318,35 +341,43 @@ impl<const N: usize> Dopri5<N> {
                 continue;
             }
 
-            let fac11 = err.powf(EXPO1);
             if err <= 1.0 {
                 // Accepted.
-                let fac = (fac11 / self.facold.powf(BETA) / SAFE).clamp(FACC2, FACC1);
-                let mut hnew = (h / fac).min(self.max_step);
-                if self.reject_last {
-                    hnew = hnew.min(h);
+                let clipped = last && h < h_ctrl;
+                // A clipped step only updates the controller if hnew < h,
+                // i.e. fac > 1; with err < ERR_KEEPS_GUESS and facold ≥ 1e-4,
+                // fac < 1 (see `keeps_guess_bound`), so the update, and its
+                // two powf, would do nothing: skipping it is exact.
+                if !(clipped && err < ERR_KEEPS_GUESS && self.facold >= FACOLD_MIN) {
+                    let fac11 = err.powf(EXPO1);
+                    let fac = (fac11 / self.facold.powf(BETA) / SAFE).clamp(FACC2, FACC1);
+                    let mut hnew = (h / fac).min(self.max_step);
+                    if self.reject_last {
+                        hnew = hnew.min(h);
+                    }
+                    if clipped {
+                        // A clipped step says little about the step the error
+                        // allows: keep the unclipped guess unless it must shrink.
+                        if hnew < h {
+                            self.h = hnew;
+                            self.facold = err.max(FACOLD_MIN);
+                        }
+                    } else {
+                        self.h = hnew;
+                        self.facold = err.max(FACOLD_MIN);
+                    }
                 }
                 self.stats.accepted += 1;
                 self.reject_last = false;
                 *x = xn;
                 self.k1 = k7;
-                if last && h < h_ctrl {
-                    // A clipped step says little about the step the error
-                    // allows: keep the unclipped guess unless it must shrink.
-                    if hnew < h {
-                        self.h = hnew;
-                        self.facold = err.max(1e-4);
-                    }
-                } else {
-                    self.h = hnew;
-                    self.facold = err.max(1e-4);
-                }
                 if last {
                     return Ok(());
                 }
                 t += h;
             } else {
                 // Rejected: shrink, no growth on the next success.
+                let fac11 = err.powf(EXPO1);
                 self.stats.rejected += 1;
                 self.reject_last = true;
                 self.h = h / (fac11 / SAFE).min(FACC1);
@@ -400,5 +431,37 @@ impl<const N: usize> Dopri5<N> {
             rhs,
         };
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The premise of the shortcut for clipped steps: for every err below
+    /// ERR_KEEPS_GUESS and facold ≥ FACOLD_MIN, the computed fac is < 1, so
+    /// `hnew = h / fac > h` and the clipped step leaves the controller alone.
+    #[test]
+    fn keeps_guess_bound() {
+        let mut worst: f64 = 0.0;
+        for i in 0..=2000 {
+            // err from 1e-30 up to just below ERR_KEEPS_GUESS, log-spaced.
+            let err = ERR_KEEPS_GUESS * 10f64.powf(-30.0 * (1.0 - i as f64 / 2000.0));
+            let err = if err >= ERR_KEEPS_GUESS {
+                f64::from_bits(ERR_KEEPS_GUESS.to_bits() - 1)
+            } else {
+                err
+            };
+            // facold from its floor to 1e4 (it is ≤ 1 in a run; a loaded
+            // state may hold more, and fac only falls as facold grows).
+            for j in 0..=400 {
+                let facold = FACOLD_MIN * 10f64.powf(8.0 * j as f64 / 400.0);
+                let fac = (err.powf(EXPO1) / facold.powf(BETA) / SAFE).clamp(FACC2, FACC1);
+                worst = worst.max(fac);
+                let h = 1e-5;
+                assert!(h / fac > h, "err {err:e}, facold {facold:e}: fac {fac}");
+            }
+        }
+        assert!(worst < 0.97, "largest fac {worst}");
     }
 }

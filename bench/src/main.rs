@@ -1,0 +1,797 @@
+//! `fmu-bench`: runs the benchmarks of issue 7 and prints Markdown sections
+//! (the body of `results/bench.md`; `scripts/bench.sh` adds the machine).
+//!
+//! ```text
+//! fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] [SECTION...]
+//! SECTION: rhs | dostep | closed | wp   (default: all four)
+//!          prof-dostep | prof-closed     (one untimed run each, for a profiler)
+//!          fingerprint                   (bit patterns of results through the C ABI,
+//!                                         to diff two builds of the FMUs)
+//! ```
+//!
+//! `--fmpy` reads the fmpy timings written by `bench/fmpy_bench.py` for the
+//! closed-loop table; `--wp-csv` writes the work–precision data for the plot.
+
+use fmi2_export::{Model, NoLog};
+use fmu_bench::harness::{Summary, ns_per_iter, sample};
+use fmu_bench::*;
+use fmu_plant::physics::{P1, P2, Y};
+use fmu_plant::solver::dp5_step;
+use fmu_plant::{SolverSettings, State};
+use std::fmt::Write as _;
+use std::hint::black_box;
+use std::sync::Mutex;
+
+/// Rows of the closing "targets" table, filled by the sections.
+static TARGETS: Mutex<Vec<String>> = Mutex::new(Vec::new());
+
+fn target(what: &str, goal: &str, measured: String, met: bool) {
+    TARGETS.lock().unwrap().push(format!(
+        "| {what} | {goal} | {measured} | {} |",
+        if met { "yes" } else { "**no**" }
+    ));
+}
+
+struct Opts {
+    quick: bool,
+    fmpy: Option<String>,
+    wp_csv: Option<String>,
+    sections: Vec<String>,
+}
+
+fn parse_args() -> Opts {
+    let mut o = Opts {
+        quick: false,
+        fmpy: None,
+        wp_csv: None,
+        sections: Vec::new(),
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--quick" => o.quick = true,
+            "--fmpy" => o.fmpy = args.next(),
+            "--wp-csv" => o.wp_csv = args.next(),
+            "rhs" | "dostep" | "closed" | "wp" | "prof-dostep" | "prof-closed" | "fingerprint" => {
+                o.sections.push(a)
+            }
+            "-h" | "--help" => {
+                eprintln!(
+                    "usage: fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] \
+                     [rhs|dostep|closed|wp]..."
+                );
+                std::process::exit(0);
+            }
+            _ => {
+                eprintln!("fmu-bench: unknown argument {a:?} (try --help)");
+                std::process::exit(2);
+            }
+        }
+    }
+    if o.sections.is_empty() {
+        o.sections = ["rhs", "dostep", "closed", "wp"].map(String::from).to_vec();
+    }
+    o
+}
+
+fn main() {
+    let o = parse_args();
+    let mut out = String::new();
+    for s in &o.sections {
+        eprintln!("fmu-bench: {s} ...");
+        let r = match s.as_str() {
+            "rhs" => rhs_section(&o, &mut out),
+            "dostep" => dostep_section(&o, &mut out),
+            "closed" => closed_section(&o, &mut out),
+            "wp" => wp_section(&o, &mut out),
+            "prof-dostep" => prof_dostep(),
+            "prof-closed" => prof_closed(),
+            "fingerprint" => fingerprint(&mut out),
+            _ => unreachable!(),
+        };
+        if let Err(e) = r {
+            eprintln!("fmu-bench: {s}: {e}");
+            std::process::exit(1);
+        }
+    }
+    let targets = TARGETS.lock().unwrap();
+    if !targets.is_empty() {
+        writeln!(out, "## Targets of issue 7 (this run)\n").unwrap();
+        writeln!(
+            out,
+            "| target | goal | measured (median [min–max]) | met |\n|---|---|---|---|"
+        )
+        .unwrap();
+        for t in targets.iter() {
+            writeln!(out, "{t}").unwrap();
+        }
+        writeln!(out).unwrap();
+    }
+    print!("{out}");
+}
+
+type Res = Result<(), String>;
+
+// ------------------------------------------------------------------ 1. RHS
+
+/// Plant state [P1, P2, v, y] and input u of a recorded row.
+fn row_state(r: &[f64; 11]) -> (State, f64) {
+    (State::new(r[3], r[4], r[2], r[1]), r[6])
+}
+
+fn rhs_section(o: &Opts, out: &mut String) -> Res {
+    let runs = if o.quick { 5 } else { 21 };
+    let (h, n) = (1e-5, if o.quick { 30_000 } else { 300_000 });
+    // The arguments: the recorded trajectory of scenario 5 (in process).
+    let (_, rec) = closed_loop_inproc_rec(h, n)?;
+    let rows = &rec[..n];
+    let p = plant_params();
+    let mut table: Vec<(&str, Summary)> = Vec::new();
+    let per_row = |f: &mut dyn FnMut() -> f64| sample(2, runs, f);
+
+    table.push((
+        "`Params::rhs`, eqs. (1)–(3): throughput (independent calls)",
+        per_row(&mut || {
+            ns_per_iter(n as u64, |k| {
+                let (x, u) = row_state(&rows[k as usize]);
+                black_box(black_box(&p).rhs(&x, u, D, 0.0));
+            })
+        }),
+    ));
+    table.push((
+        "`Params::rhs`: latency (each call's argument depends on the previous result)",
+        per_row(&mut || {
+            let zero = black_box(0.0);
+            let mut f = State::zeros();
+            let ns = ns_per_iter(n as u64, |k| {
+                let (x, u) = row_state(&rows[k as usize]);
+                f = p.rhs(&(x + f * zero), u, D, 0.0);
+            });
+            black_box(f);
+            ns
+        }),
+    ));
+    table.push((
+        "independent plain-array RHS (`bench/src/reference.rs`): latency, same chain",
+        per_row(&mut || {
+            let zero = black_box(0.0);
+            let mut f = [0.0; 4];
+            let ns = ns_per_iter(n as u64, |k| {
+                let r = &rows[k as usize];
+                let x = [
+                    r[3] + f[0] * zero,
+                    r[4] + f[1] * zero,
+                    r[2] + f[2] * zero,
+                    r[1] + f[3] * zero,
+                ];
+                f = reference::rhs(KL_TRUE, &x, r[6], D);
+            });
+            black_box(f);
+            ns
+        }),
+    ));
+    table.push((
+        "one internal DP5 step from a new input: k1 + `dp5_step` (7 RHS), latency, h = 1e-5 s",
+        per_row(&mut || {
+            let zero = black_box(0.0);
+            let mut prev = State::zeros();
+            let ns = ns_per_iter(n as u64, |k| {
+                let (x, u) = row_state(&rows[k as usize]);
+                let x = x + prev * zero;
+                let mut f = |_t: f64, x: &State| p.rhs(x, u, D, 0.0);
+                let k1 = f(0.0, &x);
+                let (xn, _k7, _e) = dp5_step(&mut f, 0.0, &x, &k1, h);
+                prev = xn;
+            });
+            black_box(prev);
+            ns
+        }),
+    ));
+
+    // The controller of scenario 5, fed the recorded inputs in order.
+    let c0 = controller_inproc();
+    table.push((
+        "`Controller::set_inputs` + `output_u` (law (5), (6), (19), saturation (4))",
+        per_row(&mut || {
+            let mut c = c0.clone();
+            ns_per_iter(n as u64, |k| {
+                let r = &rows[k as usize];
+                c.set_inputs(r[0], r[1], r[2], r[3], r[4]);
+                black_box(black_box(&c).output_u());
+            })
+        }),
+    ));
+    let cfg = c0.params.config().ok_or("controller enumerations")?;
+    let obs_p = c0.params.observer();
+    let dt = c0.params.internal_step;
+    let sub = (h / dt).round();
+    let factors = obs_p.factors(dt);
+    let d = c0.params.design();
+    table.push((
+        "one internal sub-step, bare: law + ẏ_int (19) + observer (25)–(29)",
+        per_row(&mut || {
+            let mut y_int = 0.0;
+            let mut obs = c0.state().observer;
+            let ns = ns_per_iter(n as u64, |k| {
+                let r = &rows[k as usize];
+                let e = d.s1 * r[3] - d.s2 * r[4];
+                let at = cfg.evaluate(r[0], r[1], r[2], e, y_int);
+                y_int += dt * cfg.y_int_rate(&at);
+                obs.step(&obs_p, r[1], &factors);
+            });
+            black_box((y_int, obs));
+            ns
+        }),
+    ));
+    let step = |c: &mut fmu_controller::Controller, k: usize| {
+        let r = &rows[k];
+        c.set_inputs(r[0], r[1], r[2], r[3], r[4]);
+        c.do_step(k as f64 * h, h, &mut NoLog).unwrap();
+    };
+    let do_step = per_row(&mut || {
+        let mut c = c0.clone();
+        let ns = ns_per_iter(n as u64, |k| step(&mut c, k as usize));
+        black_box(&c);
+        ns
+    });
+    table.push((
+        "`Controller::set_inputs` + `do_step`, h = 1e-5 s: per call",
+        do_step,
+    ));
+    table.push((
+        "… the same, per internal sub-step (÷ 10)",
+        do_step.scale(1.0 / sub),
+    ));
+
+    writeln!(
+        out,
+        "## 1. Right-hand side and controller update (plain Rust)
+"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "In process, no FMI, release build (`opt-level = 3`, fat LTO, no target-cpu \
+         flags). Arguments: the {n} recorded rows of scenario 5 (plant state, u, \
+         controller inputs at t_k = k·1e-5 s), replayed in order; each run times one \
+         pass with `std::time::Instant`; median [min–max] over {runs} runs after 2 \
+         warm-up runs. *Latency* chains the calls (the next argument is the row plus \
+         0·previous result, which the compiler cannot remove), as in an integrator; \
+         *throughput* lets independent calls overlap. Controller: scenario 5 \
+         (ISMC_realizable, λ = 90, sign, full state), internal_step = {dt:e} s, so \
+         {sub} sub-steps per communication step.\n"
+    )
+    .unwrap();
+    writeln!(out, "| what | ns per call |\n|---|---|").unwrap();
+    for (label, s) in table {
+        writeln!(out, "| {label} | {} |", s.show(1)).unwrap();
+    }
+    writeln!(out).unwrap();
+    Ok(())
+}
+
+// ------------------------------------------------------ 2. doStep, C ABI
+
+fn dostep_section(o: &Opts, out: &mut String) -> Res {
+    let runs = if o.quick { 3 } else { 11 };
+    let bin = Binaries::load()?;
+    writeln!(out, "## 2. Plant doStep through the C ABI vs in process\n").unwrap();
+    writeln!(
+        out,
+        "`target/release/libhydraulic_servo.so` loaded with dlopen (libloading, \
+         `fmi-host`); per communication step fmi2SetReal(u), fmi2DoStep(t, h), \
+         fmi2GetReal(y), u = 0.02·sin(2π·5·t), over 1 s; plant kl = 150000 N/m, \
+         d = 0.1 m/s, default solver settings (rtol = atol = 1e-8, max_step = 1e-3 s). \
+         In process: the same loop on `fmu_plant::Plant` (`set_inputs`, `advance`, \
+         `state`), same binary profile. Runs alternate FMI / in-process; median \
+         [min–max] over {runs} runs (+1 warm-up each). Ratio and overhead are per run \
+         pair. Each run simulates the 1 s 100000·h times (100 000 communication steps \
+         per run for every h). Instantiation and initialization are not timed.\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "| h [s] | comm. steps | internal steps / comm. step | FMI ns / comm. step | \
+         in-process ns / comm. step | ratio FMI / in-process | overhead ns / comm. step \
+         | overhead ns / FMI call (÷3) | FMI ns / internal step | final state identical |"
+    )
+    .unwrap();
+    writeln!(out, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    for h in [1e-5f64, 1e-4, 1e-3] {
+        let n = (1.0 / h).round() as usize;
+        let (mut f_ns, mut i_ns, mut ratio, mut over, mut per_int) =
+            (vec![], vec![], vec![], vec![], vec![]);
+        let mut identical = true;
+        let mut steps = 0;
+        // Each sample simulates 1 s `reps` times (100 000 communication
+        // steps per sample for every h), alternating FMI and in process.
+        let reps = (100_000 / n).max(1);
+        for r in 0..=runs {
+            let (mut fa, mut fb) = (0.0, 0.0);
+            for _ in 0..reps {
+                let a = open_loop_fmi(&bin.plant, h, n)?;
+                let b = open_loop_inproc(h, n)?;
+                identical &= a.x.map(f64::to_bits) == b.x.map(f64::to_bits) && a.steps == b.steps;
+                steps = b.steps;
+                fa += a.secs;
+                fb += b.secs;
+            }
+            if r == 0 {
+                continue; // warm-up
+            }
+            let m = (n * reps) as f64;
+            f_ns.push(fa * 1e9 / m);
+            i_ns.push(fb * 1e9 / m);
+            ratio.push(fa / fb);
+            over.push((fa - fb) * 1e9 / m);
+            per_int.push(fa * 1e9 / (steps as f64 * reps as f64));
+        }
+        let over = Summary::of(&over);
+        if h == 1e-4 {
+            let r = Summary::of(&ratio);
+            target(
+                "plant doStep FMI / in-process ratio at h = 1e-4 s",
+                "≤ 1.3×",
+                r.show(3),
+                r.median <= 1.3,
+            );
+            let per_call = over.scale(1.0 / 3.0);
+            target(
+                "FMI overhead per call at h = 1e-4 s (SetReal, DoStep, GetReal)",
+                "≤ 100 ns",
+                format!(
+                    "{} ns ({} ns per communication step)",
+                    per_call.show(0),
+                    over.show(0)
+                ),
+                per_call.median <= 100.0,
+            );
+        }
+        writeln!(
+            out,
+            "| {h:e} | {n} | {:.3} | {} | {} | {} | {} | {} | {} | {} |",
+            steps as f64 / n as f64,
+            Summary::of(&f_ns).show(0),
+            Summary::of(&i_ns).show(0),
+            Summary::of(&ratio).show(3),
+            over.show(0),
+            over.scale(1.0 / 3.0).show(0),
+            Summary::of(&per_int).show(0),
+            if identical { "yes (bit for bit)" } else { "NO" }
+        )
+        .unwrap();
+    }
+    writeln!(out).unwrap();
+
+    // Per-call cost of the layer alone.
+    let iters = if o.quick { 200_000 } else { 2_000_000 };
+    let inst = plant_fmi(&bin.plant, 1.0)?;
+    let f = *inst.fns();
+    let c = inst.c;
+    let (vu, vy) = (vr_plant("u"), vr_plant("y"));
+    let p_out: [u32; 5] = ["y", "v", "P1", "P2", "F_hyd"].map(vr_plant);
+    let mut y5 = [0.0; 5];
+    let mut y = 0.0;
+    let mut st = 0;
+    let mut rows: Vec<(&str, Summary)> = Vec::new();
+    // SAFETY (all blocks below): a live instance; arrays of the stated length.
+    rows.push((
+        "fmi2GetReal(y), 1 value",
+        sample(2, runs, || {
+            ns_per_iter(iters, |_| unsafe {
+                st |= (f.fmi2GetReal)(c, &vy, 1, &mut y);
+                black_box(y);
+            })
+        }),
+    ));
+    rows.push((
+        "fmi2GetReal(y, v, P1, P2, F_hyd), 5 values",
+        sample(2, runs, || {
+            ns_per_iter(iters, |_| unsafe {
+                st |= (f.fmi2GetReal)(c, p_out.as_ptr(), 5, y5.as_mut_ptr());
+                black_box(&y5);
+            })
+        }),
+    ));
+    rows.push((
+        "fmi2SetReal(u), 1 value, alternating between two values",
+        sample(2, runs, || {
+            ns_per_iter(iters, |k| unsafe {
+                let u = if k & 1 == 0 { 0.01 } else { 0.011 };
+                st |= (f.fmi2SetReal)(c, &vu, 1, &u);
+            })
+        }),
+    ));
+    let mut plant = plant_inproc(SolverSettings::DEFAULT);
+    rows.push((
+        "in process: `Plant::set_inputs` + `Plant::state()[Y]`",
+        sample(2, runs, || {
+            ns_per_iter(iters, |k| {
+                let u = if k & 1 == 0 { 0.01 } else { 0.011 };
+                plant.set_inputs(black_box(u), D, 0.0);
+                black_box(plant.state()[Y]);
+            })
+        }),
+    ));
+    if st > 1 {
+        return Err(format!("per-call benchmark: status {st}"));
+    }
+    writeln!(
+        out,
+        "Per call, the layer alone ({iters} calls per run, median [min–max] of {runs} runs, \
+         after initialization):\n"
+    )
+    .unwrap();
+    writeln!(out, "| call | ns per call |\n|---|---|").unwrap();
+    for (label, s) in rows {
+        writeln!(out, "| {label} | {} |", s.show(1)).unwrap();
+    }
+    writeln!(out).unwrap();
+    Ok(())
+}
+
+// ---------------------------------------------------------- 3. closed loop
+
+/// The fmpy timings written by `bench/fmpy_bench.py` (a flat JSON object).
+fn read_fmpy(path: &str) -> Result<Vec<(String, String)>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let body = text.trim().trim_start_matches('{').trim_end_matches('}');
+    Ok(body
+        .split(',')
+        .filter_map(|kv| {
+            let (k, v) = kv.split_once(':')?;
+            Some((
+                k.trim().trim_matches('"').to_string(),
+                v.trim().trim_matches('"').to_string(),
+            ))
+        })
+        .collect())
+}
+
+fn closed_section(o: &Opts, out: &mut String) -> Res {
+    let runs = if o.quick { 2 } else { 7 };
+    let (h, n) = (1e-5, 300_000);
+    let sim = n as f64 * h;
+    let bin = Binaries::load()?;
+    let (mut nl, mut nt, mut il, mut it) = (vec![], vec![], vec![], vec![]);
+    let (mut native, mut inproc) = (None, None);
+    for r in 0..=runs {
+        let a = closed_loop_fmi(&bin, h, n)?;
+        let b = closed_loop_inproc(h, n)?;
+        if r > 0 {
+            nl.push(a.loop_secs);
+            nt.push(a.total_secs);
+            il.push(b.loop_secs);
+            it.push(b.total_secs);
+        }
+        native = Some(a);
+        inproc = Some(b);
+    }
+    let (native, inproc) = (native.unwrap(), inproc.unwrap());
+    let same = native.last.map(f64::to_bits) == inproc.last.map(f64::to_bits)
+        && native.y_sum.to_bits() == inproc.y_sum.to_bits();
+
+    writeln!(out, "## 3. Closed loop, scenario 5 (`realizable_sign`)\n").unwrap();
+    writeln!(
+        out,
+        "ISMC_realizable, λ = 90, sign, full-state feedback, u_max = 0.02 A, controller \
+         kl = 125000 N/m; plant kl = 150000 N/m, d = 0.1 m/s; y_ref = 0.2 m; 3 s at \
+         h = 1e-5 s = {n} communication steps, Gauss–Seidel master of the fmpy runner \
+         (per step: controller SetReal ×5, GetReal ×5, record the row, plant SetReal(u), \
+         plant DoStep, controller DoStep, plant GetReal ×5). Real-time factor \
+         RTF = simulated time / wall time (3 s / wall; > 1 is faster than real time). \
+         *loop* = the 300 000 steps; *total* adds loading the model description (fmpy) \
+         or the binary, instantiation and initialization. Native and in-process: median \
+         [min–max] of {runs} runs (+1 warm-up), alternating.\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "| way | loop wall [s] | total wall [s] | RTF (loop) | µs per comm. step | y(3 s) [m] |"
+    )
+    .unwrap();
+    writeln!(out, "|---|---|---|---|---|---|").unwrap();
+    let line = |out: &mut String, way: &str, l: Summary, t: Summary, y: f64| {
+        writeln!(
+            out,
+            "| {way} | {} | {} | {:.1} | {:.3} | {y:.10} |",
+            l.show(3),
+            t.show(3),
+            sim / l.median,
+            l.median * 1e6 / n as f64,
+        )
+        .unwrap();
+    };
+    let mut fmpy_note = String::new();
+    let mut fmpy_extra = String::new();
+    if let Some(path) = &o.fmpy {
+        let kv = read_fmpy(path)?;
+        let get = |k: &str| -> Result<f64, String> {
+            kv.iter()
+                .find(|(a, _)| a == k)
+                .ok_or(format!("{path}: no {k}"))?
+                .1
+                .parse::<f64>()
+                .map_err(|e| format!("{path}: {k}: {e}"))
+        };
+        let s = |p: &str| -> Result<Summary, String> {
+            Ok(Summary {
+                median: get(&format!("{p}_median"))?,
+                min: get(&format!("{p}_min"))?,
+                max: get(&format!("{p}_max"))?,
+                runs: get("runs")? as usize,
+            })
+        };
+        let y_fmpy = get("y_final")?;
+        let wall = s("wall")?;
+        target(
+            "scenario 5 in the fmpy runner (`cosim.runner.simulate` wall)",
+            "< 8 s",
+            format!("{} s", wall.show(2)),
+            wall.median < 8.0,
+        );
+        let cli = get("cli_median").ok().map(|m| {
+            format!(
+                " The command line `python -m cosim run --scenario realizable_sign --jobs 1` \
+                 end to end (interpreter start, imports, CSV, figures): {m:.2} s median \
+                 [{:.2}–{:.2}].",
+                get("cli_min").unwrap_or(f64::NAN),
+                get("cli_max").unwrap_or(f64::NAN)
+            )
+        });
+        let ctypes = get("ctypes_call_ns")?;
+        fmpy_extra = format!(
+            "fmpy details (`bench/fmpy_bench.py`, Python {}, fmpy {}): the runner's wall \
+             includes its setup (FMU extraction, model description, instantiation, \
+             initialization), timed alone at {:.3} s median; *loop* = wall − setup. One \
+             fmi2GetReal(5 values) through fmpy's ctypes function from a Python loop costs \
+             {ctypes:.0} ns; the runner makes 6 such calls per step, {:.2} µs of the \
+             {:.2} µs per step, against {:.2} µs per step for the whole native step \
+             (all six calls and both models).{}\n",
+            kv.iter()
+                .find(|(k, _)| k == "python")
+                .map_or("?", |x| x.1.as_str()),
+            kv.iter()
+                .find(|(k, _)| k == "fmpy")
+                .map_or("?", |x| x.1.as_str()),
+            get("setup_median")?,
+            6.0 * ctypes / 1e3,
+            s("loop")?.median * 1e6 / n as f64,
+            Summary::of(&nl).median * 1e6 / n as f64,
+            cli.unwrap_or_default()
+        );
+        line(
+            out,
+            &format!(
+                "fmpy, `cosim.runner.simulate` ({} runs)",
+                get("runs")? as usize
+            ),
+            s("loop")?,
+            s("wall")?,
+            y_fmpy,
+        );
+        fmpy_note = format!(
+            "; fmpy's y(3 s) {} the native one bit for bit",
+            if y_fmpy.to_bits() == native.last[1].to_bits() {
+                "equals"
+            } else {
+                "DIFFERS from"
+            }
+        );
+    }
+    target(
+        "scenario 5, native master over the C ABI, 300 000 steps",
+        "< 1 s",
+        format!(
+            "{} s (loop), total {} s",
+            Summary::of(&nl).show(3),
+            Summary::of(&nt).show(3)
+        ),
+        Summary::of(&nl).median < 1.0,
+    );
+    line(
+        out,
+        "native master over the C ABI (Rust, `fmu-bench`)",
+        Summary::of(&nl),
+        Summary::of(&nt),
+        native.last[1],
+    );
+    line(
+        out,
+        "in process, no FMI (`Plant` + `Controller`)",
+        Summary::of(&il),
+        Summary::of(&it),
+        inproc.last[1],
+    );
+    writeln!(
+        out,
+        "\nNative and in-process trajectories identical bit for bit (all 11 columns at \
+         t = 3 s and Σy over all rows): {}{fmpy_note}. Native / in-process loop ratio: \
+         {:.3}.\n",
+        if same { "yes" } else { "NO" },
+        Summary::of(&nl).median / Summary::of(&il).median
+    )
+    .unwrap();
+    out.push_str(&fmpy_extra);
+    if !fmpy_extra.is_empty() {
+        out.push('\n');
+    }
+    Ok(())
+}
+
+// ------------------------------------------------------ 4. work–precision
+
+fn wp_section(o: &Opts, out: &mut String) -> Res {
+    let runs = if o.quick { 3 } else { 7 };
+    eprintln!("fmu-bench: reference RK4 at 1e-7 s and 1e-6 s ...");
+    let xr = std::thread::spawn(|| reference::open_loop_rk4(10_000));
+    let xc = reference::open_loop_rk4(1_000);
+    let xr = xr.join().map_err(|_| "reference panicked")?;
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    let mut series: Vec<(&str, f64, f64)> = Vec::new();
+    for e in 3..=12 {
+        let t = 10f64.powi(-e);
+        series.push(("rtol = atol", t, t));
+    }
+    for e in [4, 6, 8, 10, 12] {
+        series.push(("rtol sweep (atol = 1e-8)", 10f64.powi(-e), 1e-8));
+    }
+    for e in [4, 6, 8, 10, 12] {
+        series.push(("atol sweep (rtol = 1e-8)", 1e-8, 10f64.powi(-e)));
+    }
+    let mut csv = String::from(
+        "series,rtol,atol,err_y,err_P1,err_P2,accepted,rejected,rhs,wall_ms_median,wall_ms_min,wall_ms_max\n",
+    );
+    writeln!(out, "## 4. Work–precision of the plant's solver settings\n").unwrap();
+    writeln!(
+        out,
+        "Open-loop case of issue 3: u held on a 1 ms grid, u_k = 0.02·sin(2π·5·t_k), \
+         d = 0.1 m/s, kl = 150000 N/m, 0 → 1 s, one `Plant::advance` per 1 ms \
+         (in process, max_step = 1e-3 s). Error = |x − x_ref| / |x_ref| at t = 1 s \
+         against an independent fixed-step RK4 at 1e-7 s (`bench/src/reference.rs`; \
+         RK4 at 1e-6 s differs from it by {:.1e} in y and {:.1e} in P1, the reference's \
+         own error is far below that). Wall: median [min–max] of {runs} runs. \
+         Plot: `results/work_precision.png`; data: `results/work_precision.csv`.\n",
+        rel(xc[3], xr[3]),
+        rel(xc[0], xr[0]),
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "| sweep | rtol | atol | rel. error y | rel. error P1 | accepted steps | rejected | RHS evals | wall [ms] |"
+    )
+    .unwrap();
+    writeln!(out, "|---|---|---|---|---|---|---|---|---|").unwrap();
+    for (name, rtol, atol) in series {
+        let settings = SolverSettings {
+            rtol,
+            atol,
+            ..SolverSettings::DEFAULT
+        };
+        let first = open_loop_issue3(settings)?;
+        let wall = sample(1, runs, || {
+            open_loop_issue3(settings)
+                .map(|r| r.secs)
+                .unwrap_or(f64::NAN)
+        })
+        .scale(1e3);
+        let x = first.x;
+        let (ey, ep1, ep2) = (rel(x[3], xr[3]), rel(x[0], xr[0]), rel(x[1], xr[1]));
+        let default = if settings == SolverSettings::DEFAULT {
+            " **(default)**"
+        } else {
+            ""
+        };
+        writeln!(
+            out,
+            "| {name}{default} | {rtol:.0e} | {atol:.0e} | {ey:.2e} | {ep1:.2e} | {} | {} | {} | {} |",
+            first.steps,
+            first.rejected,
+            first.rhs,
+            wall.show(2)
+        )
+        .unwrap();
+        writeln!(
+            csv,
+            "{name},{rtol:e},{atol:e},{ey:e},{ep1:e},{ep2:e},{},{},{},{},{},{}",
+            first.steps, first.rejected, first.rhs, wall.median, wall.min, wall.max
+        )
+        .unwrap();
+    }
+    writeln!(
+        out,
+        "\nWith max_step = 1e-3 s and u changing every 1 ms, every setting takes at least \
+         1000 steps (one per 1 ms), so the loosest tolerances do not bind; the tightest \
+         reach round-off (~1e-13 relative).\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "Reference at 1 s: P1 = {:.10e} Pa, P2 = {:.10e} Pa, v = {:.10e} m/s, y = {:.10e} m.\n",
+        xr[P1], xr[P2], xr[2], xr[Y]
+    )
+    .unwrap();
+    if let Some(path) = &o.wp_csv {
+        std::fs::write(path, csv).map_err(|e| format!("{path}: {e}"))?;
+    }
+    Ok(())
+}
+
+// -------------------------------------------------------------- profiling
+
+/// One second at h = 1e-4 through the C ABI and the same in process
+/// (for `valgrind --tool=callgrind`).
+fn prof_dostep() -> Res {
+    let bin = Binaries::load()?;
+    let a = open_loop_fmi(&bin.plant, 1e-4, 10_000)?;
+    let b = open_loop_inproc(1e-4, 10_000)?;
+    eprintln!("prof-dostep: y(1 s) = {} / {}", a.x[3], b.x[3]);
+    Ok(())
+}
+
+/// Scenario 5 once through the C ABI (for `valgrind --tool=callgrind`).
+fn prof_closed() -> Res {
+    let bin = Binaries::load()?;
+    let a = closed_loop_fmi(&bin, 1e-5, 300_000)?;
+    eprintln!("prof-closed: y(3 s) = {}", a.last[1]);
+    Ok(())
+}
+
+/// Bit patterns of the FMUs' results through the C ABI: the open-loop case
+/// for every h and solver setting of the benchmarks, and scenario 5. Run it
+/// against two builds (`FMU_BENCH_LIB_DIR`) and diff the outputs to show a
+/// change leaves every result identical.
+fn fingerprint(out: &mut String) -> Res {
+    let bin = Binaries::load()?;
+    let hex = |x: &[f64]| {
+        x.iter()
+            .map(|v| format!("{:016x}", v.to_bits()))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    for tol in [
+        1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12,
+    ] {
+        for h in [1e-5f64, 1e-4, 1e-3] {
+            let n = (1.0 / h).round() as usize;
+            let per = (1e-3 / h).round() as usize;
+            let inst = plant_fmi_with(
+                &bin.plant,
+                1.0,
+                &[(vr_plant("rtol"), tol), (vr_plant("atol"), tol)],
+            )?;
+            let vu = vr_plant("u");
+            for k in 0..n {
+                let u = reference::u_open_loop(k / per);
+                let s1 = inst.set_real(&[vu], &[u]);
+                let s2 = inst.do_step(k as f64 * h, h);
+                if s1 > 1 || s2 > 1 {
+                    return Err(format!("tol {tol:e}, h {h:e}: {}", inst.last_message()));
+                }
+            }
+            let names = [
+                "P1", "P2", "v", "y", "Q1", "Q2", "F_hyd", "n_steps", "n_rhs",
+            ];
+            let vrs = names.map(vr_plant);
+            let mut x = [0.0; 9];
+            inst.get_real(&vrs, &mut x);
+            writeln!(
+                out,
+                "open-loop tol {tol:e} h {h:e}: {} steps {} rhs {}",
+                hex(&x[..7]),
+                x[7],
+                x[8]
+            )
+            .unwrap();
+        }
+    }
+    let c = closed_loop_fmi(&bin, 1e-5, 300_000)?;
+    writeln!(
+        out,
+        "scenario 5: {} sum_y {}",
+        hex(&c.last),
+        hex(&[c.y_sum])
+    )
+    .unwrap();
+    Ok(())
+}

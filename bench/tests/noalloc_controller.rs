@@ -1,0 +1,105 @@
+//! No heap allocation in fmi2SetReal, fmi2DoStep and fmi2GetReal of the
+//! controller after initialization (issue 7). The C ABI is compiled into this
+//! test binary, under its counting global allocator, by including the same
+//! template the IntegralSMC cdylib includes.
+#![allow(non_snake_case)]
+
+mod common;
+
+use common::{allocs, assert_counter_sees_allocations, callbacks};
+use fmi2_export::types::fmi2Status::fmi2OK;
+use fmu_controller::{Feedback, Law, Switching};
+use std::ffi::CString;
+
+type FmuModel = fmu_controller::Controller;
+include!("../../fmi2-export/src/c_api.rs");
+
+fn vr(name: &str) -> u32 {
+    fmu_controller::INFO.by_name(name).expect(name).vr
+}
+
+/// Scenario 5 (sign) and the observer law (sat, observer feedback).
+fn run_without_allocation(law: Law, switching: Switching, feedback: Feedback) {
+    assert_counter_sees_allocations();
+    let cb = callbacks();
+    let guid = CString::new(fmi2_export::guid(&fmu_controller::INFO)).unwrap();
+    let before_instantiate = allocs();
+    // SAFETY: valid strings and callbacks that outlive the instance.
+    let c = unsafe {
+        fmi2Instantiate(
+            c"controller".as_ptr(),
+            1, // fmi2CoSimulation
+            guid.as_ptr(),
+            c"file:///tmp".as_ptr(),
+            &cb,
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null());
+    assert!(allocs() > before_instantiate);
+    let ok = fmi2OK as i32;
+    // SAFETY (all calls below): a live instance; arrays of the stated length.
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 10.0) as i32, ok);
+        assert_eq!(fmi2EnterInitializationMode(c) as i32, ok);
+        let reals = [vr("lambda"), vr("u_max"), vr("kl"), vr("y_ref")];
+        let x = [90.0, 0.02, 125000.0, 0.2];
+        assert_eq!(fmi2SetReal(c, reals.as_ptr(), 4, x.as_ptr()) as i32, ok);
+        let ints = [vr("law"), vr("switching"), vr("feedback")];
+        let e = [law as i32, switching as i32, feedback as i32];
+        assert_eq!(fmi2SetInteger(c, ints.as_ptr(), 3, e.as_ptr()) as i32, ok);
+        assert_eq!(fmi2ExitInitializationMode(c) as i32, ok);
+    }
+    let inputs = ["y_ref", "y", "v", "P1", "P2"].map(vr);
+    let outputs = ["u", "sigma", "y_int", "y_hat", "v_hat", "E_hat"].map(vr);
+    let mut out = [0.0; 6];
+    let h = 1e-5;
+    // A plant-like input: y rising towards y_ref, pressures moving.
+    let mut step = |k: usize| {
+        let t = k as f64 * h;
+        let y = 0.2 * (1.0 - (-t / 0.05).exp());
+        let x = [
+            0.2,
+            y,
+            0.2 * (-t / 0.05).exp() / 0.05,
+            15e6 + 1e6 * t,
+            15e6 - 1e6 * t,
+        ];
+        // SAFETY: as above.
+        unsafe {
+            assert_eq!(fmi2SetReal(c, inputs.as_ptr(), 5, x.as_ptr()) as i32, ok);
+            assert_eq!(
+                fmi2GetReal(c, outputs.as_ptr(), 6, out.as_mut_ptr()) as i32,
+                ok
+            );
+            assert_eq!(fmi2DoStep(c, t, h, 1) as i32, ok);
+        }
+    };
+    step(0);
+    let a0 = allocs();
+    for k in 1..20_000 {
+        step(k);
+    }
+    let n = allocs() - a0;
+    assert_eq!(
+        n, 0,
+        "{n} heap allocations in 20000 x (SetReal, GetReal, DoStep) after initialization"
+    );
+    assert!(out[0].abs() <= 0.02);
+    // SAFETY: a live instance, freed once.
+    unsafe {
+        assert_eq!(fmi2Terminate(c) as i32, ok);
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn scenario_5_set_get_step_do_not_allocate() {
+    run_without_allocation(Law::IsmcRealizable, Switching::Sign, Feedback::FullState);
+}
+
+#[test]
+fn observer_law_set_get_step_do_not_allocate() {
+    run_without_allocation(Law::IsmcRealizable, Switching::Sat, Feedback::Observer);
+}

@@ -1,0 +1,103 @@
+//! No heap allocation in fmi2SetReal, fmi2DoStep and fmi2GetReal of the
+//! plant after initialization (issue 7). The C ABI is compiled into this test
+//! binary, under its counting global allocator, by including the same
+//! template the HydraulicServo cdylib includes.
+#![allow(non_snake_case)]
+
+mod common;
+
+use common::{allocs, assert_counter_sees_allocations, callbacks};
+use fmi2_export::types::fmi2Status::fmi2OK;
+use std::ffi::CString;
+
+type FmuModel = fmu_plant::Plant;
+include!("../../fmi2-export/src/c_api.rs");
+
+fn vr(name: &str) -> u32 {
+    fmu_plant::INFO.by_name(name).expect(name).vr
+}
+
+#[test]
+fn set_step_get_do_not_allocate_after_initialization() {
+    assert_counter_sees_allocations();
+    let cb = callbacks();
+    let guid = CString::new(fmi2_export::guid(&fmu_plant::INFO)).unwrap();
+    let before_instantiate = allocs();
+    // SAFETY: valid strings and callbacks that outlive the instance.
+    let c = unsafe {
+        fmi2Instantiate(
+            c"plant".as_ptr(),
+            1, // fmi2CoSimulation
+            guid.as_ptr(),
+            c"file:///tmp".as_ptr(),
+            &cb,
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null());
+    // The counter sees the C ABI's own allocations (the instance itself).
+    assert!(allocs() > before_instantiate);
+    let ok = fmi2OK as i32;
+    // SAFETY (all calls below): a live instance; arrays of the stated length.
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 10.0) as i32, ok);
+        assert_eq!(fmi2EnterInitializationMode(c) as i32, ok);
+        let params = [vr("kl"), vr("d")];
+        assert_eq!(
+            fmi2SetReal(c, params.as_ptr(), 2, [150000.0, 0.1].as_ptr()) as i32,
+            ok
+        );
+        assert_eq!(fmi2ExitInitializationMode(c) as i32, ok);
+    }
+
+    let vu = vr("u");
+    let inputs = [vr("u"), vr("d"), vr("F_load")];
+    let outputs = [
+        "y", "v", "P1", "P2", "Q1", "Q2", "F_hyd", "n_steps", "n_rhs",
+    ]
+    .map(vr);
+    let mut y = [0.0; 9];
+    let mut t_now = 0.0f64;
+    // `steps` communication steps of `h`, time computed as the FMU does.
+    let mut run = |steps: usize, h: f64| {
+        let t_base = t_now;
+        for k in 0..steps {
+            let t = t_base + k as f64 * h;
+            let u = 0.02 * (2.0 * std::f64::consts::PI * 5.0 * t).sin();
+            // SAFETY: as above.
+            unsafe {
+                assert_eq!(fmi2SetReal(c, &vu, 1, &u) as i32, ok);
+                if k % 7 == 0 {
+                    // All three inputs in one call (d and F_load unchanged).
+                    let x = [u, 0.1, 0.0];
+                    assert_eq!(fmi2SetReal(c, inputs.as_ptr(), 3, x.as_ptr()) as i32, ok);
+                }
+                assert_eq!(fmi2DoStep(c, t, h, 1) as i32, ok);
+                assert_eq!(
+                    fmi2GetReal(c, outputs.as_ptr(), 9, y.as_mut_ptr()) as i32,
+                    ok
+                );
+            }
+        }
+        t_now = t_base + steps as f64 * h;
+    };
+    // Warm-up: the first step chooses the initial step size.
+    run(10, 1e-5);
+    let a0 = allocs();
+    // Communication steps of 1e-5 s (one clipped internal step each), then of
+    // 1e-3 s (several internal steps: FSAL, step-size control, rejections).
+    run(20_000, 1e-5);
+    run(500, 1e-3);
+    let n = allocs() - a0;
+    assert_eq!(
+        n, 0,
+        "{n} heap allocations in 20500 x (SetReal, DoStep, GetReal) after initialization"
+    );
+    assert!(y[7] > 20_500.0, "n_steps = {}", y[7]);
+    // SAFETY: a live instance, freed once.
+    unsafe {
+        assert_eq!(fmi2Terminate(c) as i32, ok);
+        fmi2FreeInstance(c);
+    }
+}

@@ -1,0 +1,1651 @@
+//! Randomized call sequences through the C ABI (issue 6, "Abuse and
+//! endurance"): for each FMU, a fixed-seed xorshift PRNG drives more than
+//! 20,000 calls of random FMI functions with random arguments (NaN, ±Inf,
+//! huge, negative, zero, NULL arrays and NULL out-pointers where the standard
+//! lets the FMU detect them, foreign FMU states, the other FMU's component,
+//! garbage serialized states). Dangling non-null pointers are never passed.
+//!
+//! Next to the FMUs runs a shadow of the FMI 2.0 Co-Simulation state machine,
+//! written here from the standard's table (section 4.2.4), not taken from the
+//! layer. After every call the test checks:
+//! - the status is one of fmi2OK..fmi2Pending, and never fmi2Fatal (a Fatal
+//!   means a panic reached the boundary);
+//! - a call the standard forbids in the shadow state returns fmi2Error and
+//!   logs "<function>: not allowed in state <state>", which also proves the
+//!   FMU's own state equals the shadow's; in particular after an fmi2Error
+//!   only the calls the standard allows do anything;
+//! - every refusal that can be predicted from the arguments (NULL arrays,
+//!   unknown or mistyped value references, non-settable variables, NaN/Inf,
+//!   bad step sizes, wrong communication points, the stop time, bad status
+//!   kinds, unknown log categories, foreign or corrupted FMU states) happens,
+//!   with fmi2Error and a logged message, and every predicted success happens;
+//! - a call that returns fmi2Error, and every getter, leaves the instance's
+//!   data unchanged (compared through its own serialized FMU state);
+//! - every serialized state the FMU hands out is accepted back.
+//!
+//! A watchdog fails the test if the sequence does not finish in time (a hang).
+
+mod common;
+use common::*;
+use fmi_host::{Instance, Library, Messages, callbacks};
+use fmi2_export::api::time_tolerance;
+use fmi2_export::types::*;
+use fmi2_export::{BaseType, Kind, Model, Writer, fmustate};
+use fmu_controller::Controller;
+use fmu_plant::Plant;
+use libc::{c_char, c_int, size_t};
+use std::ffi::CString;
+use std::ptr;
+use std::sync::{Arc, Mutex, mpsc};
+use std::time::{Duration, Instant};
+
+/// Random operations per FMU (the helper calls that check the results come
+/// on top of these).
+const OPS: u64 = 25_000;
+/// How long one FMU's sequence may take (about 1 s in debug; 120 s leaves
+/// room for a slow machine; scripts/memcheck.sh raises it for valgrind
+/// through FMI_HOST_WATCHDOG_S).
+fn watchdog() -> Duration {
+    let s = std::env::var("FMI_HOST_WATCHDOG_S")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(120);
+    Duration::from_secs(s)
+}
+
+// ------------------------------------------------------------------ PRNG
+
+/// xorshift64* (Vigna 2016).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        x.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn chance(&mut self, p: f64) -> bool {
+        self.unit() < p
+    }
+    /// `chance(p)`, except never when `tame`.
+    fn wild(&mut self, tame: bool, p: f64) -> bool {
+        !tame && self.chance(p)
+    }
+    fn pick<T: Copy>(&mut self, xs: &[T]) -> T {
+        xs[self.below(xs.len())]
+    }
+}
+
+// ---------------------------------------------------- the shadow machine
+
+/// The Co-Simulation states a synchronous FMU can be in. The names are the
+/// ones the layer prints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum S {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    Terminated,
+    Error,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum F {
+    SetDebugLogging,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFMUstate,
+    SetFMUstate,
+    FreeFMUstate,
+    SerializedFMUstateSize,
+    SerializeFMUstate,
+    DeSerializeFMUstate,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+const ALL_F: [F; 30] = [
+    F::SetDebugLogging,
+    F::SetupExperiment,
+    F::EnterInitializationMode,
+    F::ExitInitializationMode,
+    F::Terminate,
+    F::Reset,
+    F::GetReal,
+    F::GetInteger,
+    F::GetBoolean,
+    F::GetString,
+    F::SetReal,
+    F::SetInteger,
+    F::SetBoolean,
+    F::SetString,
+    F::GetFMUstate,
+    F::SetFMUstate,
+    F::FreeFMUstate,
+    F::SerializedFMUstateSize,
+    F::SerializeFMUstate,
+    F::DeSerializeFMUstate,
+    F::GetDirectionalDerivative,
+    F::SetRealInputDerivatives,
+    F::GetRealOutputDerivatives,
+    F::DoStep,
+    F::CancelStep,
+    F::GetStatus,
+    F::GetRealStatus,
+    F::GetIntegerStatus,
+    F::GetBooleanStatus,
+    F::GetStringStatus,
+];
+
+impl F {
+    fn c_name(self) -> String {
+        let n = match self {
+            F::SetDebugLogging => "SetDebugLogging",
+            F::SetupExperiment => "SetupExperiment",
+            F::EnterInitializationMode => "EnterInitializationMode",
+            F::ExitInitializationMode => "ExitInitializationMode",
+            F::Terminate => "Terminate",
+            F::Reset => "Reset",
+            F::GetReal => "GetReal",
+            F::GetInteger => "GetInteger",
+            F::GetBoolean => "GetBoolean",
+            F::GetString => "GetString",
+            F::SetReal => "SetReal",
+            F::SetInteger => "SetInteger",
+            F::SetBoolean => "SetBoolean",
+            F::SetString => "SetString",
+            F::GetFMUstate => "GetFMUstate",
+            F::SetFMUstate => "SetFMUstate",
+            F::FreeFMUstate => "FreeFMUstate",
+            F::SerializedFMUstateSize => "SerializedFMUstateSize",
+            F::SerializeFMUstate => "SerializeFMUstate",
+            F::DeSerializeFMUstate => "DeSerializeFMUstate",
+            F::GetDirectionalDerivative => "GetDirectionalDerivative",
+            F::SetRealInputDerivatives => "SetRealInputDerivatives",
+            F::GetRealOutputDerivatives => "GetRealOutputDerivatives",
+            F::DoStep => "DoStep",
+            F::CancelStep => "CancelStep",
+            F::GetStatus => "GetStatus",
+            F::GetRealStatus => "GetRealStatus",
+            F::GetIntegerStatus => "GetIntegerStatus",
+            F::GetBooleanStatus => "GetBooleanStatus",
+            F::GetStringStatus => "GetStringStatus",
+        };
+        format!("fmi2{n}")
+    }
+
+    /// FMI 2.0, section 4.2.4, the Co-Simulation table of which function may
+    /// be called in which state (for a slave whose steps never run
+    /// asynchronously, so StepInProgress, StepFailed and StepCanceled do
+    /// not occur).
+    fn allowed(self, s: S) -> bool {
+        use S::*;
+        let inspect = matches!(s, InitializationMode | StepComplete | Terminated | Error);
+        match self {
+            F::SetDebugLogging | F::Reset => true,
+            F::SetupExperiment | F::EnterInitializationMode => s == Instantiated,
+            F::ExitInitializationMode => s == InitializationMode,
+            F::Terminate | F::DoStep => s == StepComplete,
+            F::GetReal | F::GetInteger | F::GetBoolean | F::GetString => inspect,
+            F::SetReal | F::SetInteger | F::SetBoolean | F::SetString => {
+                matches!(s, Instantiated | InitializationMode | StepComplete)
+            }
+            F::GetFMUstate
+            | F::SetFMUstate
+            | F::FreeFMUstate
+            | F::SerializedFMUstateSize
+            | F::SerializeFMUstate
+            | F::DeSerializeFMUstate => true,
+            F::GetDirectionalDerivative => inspect,
+            F::SetRealInputDerivatives => {
+                matches!(s, Instantiated | InitializationMode | StepComplete)
+            }
+            F::GetRealOutputDerivatives => matches!(s, StepComplete | Terminated | Error),
+            F::CancelStep => false, // StepInProgress only
+            F::GetStatus
+            | F::GetRealStatus
+            | F::GetIntegerStatus
+            | F::GetBooleanStatus
+            | F::GetStringStatus => matches!(s, StepComplete | Terminated),
+        }
+    }
+}
+
+/// The shadow of one FMU state (fmi2FMUstate or serialized bytes).
+#[derive(Debug, Clone, Copy)]
+struct Shadow {
+    s: S,
+    stop: Option<f64>,
+    /// Whether a parameter was set since the last reset: only then may
+    /// fmi2ExitInitializationMode refuse.
+    touched: bool,
+}
+
+impl Shadow {
+    fn fresh() -> Shadow {
+        Shadow {
+            s: S::Instantiated,
+            stop: None,
+            touched: false,
+        }
+    }
+}
+
+struct Slot {
+    inst: Instance,
+    sh: Shadow,
+    /// Live FMU states of this instance and their shadows.
+    states: Vec<(fmi2FMUstate, Shadow)>,
+}
+
+/// What the check after a call expects.
+#[derive(Debug, Clone)]
+enum Expect {
+    /// fmi2OK (or a warning).
+    Ok,
+    /// fmi2Error, and a logged message containing this text.
+    Error(&'static str),
+    /// Either; an error must come with a message containing this text.
+    OkOr(&'static str),
+    /// fmi2OK, or fmi2Discard for a status the FMU cannot give.
+    OkOrDiscard,
+}
+
+// ------------------------------------------------------------ the fuzzer
+
+struct Fuzz<M: Model> {
+    rng: Rng,
+    lib: Arc<Library>,
+    guid: String,
+    slots: Vec<Slot>,
+    /// An instance of the other FMU: its component and one of its states
+    /// are passed here as foreign pointers.
+    witness: Instance,
+    witness_state: fmi2FMUstate,
+    /// A serialized state of the other FMU.
+    witness_blob: Vec<u8>,
+    /// Serialized states handed out by instances of this FMU.
+    blobs: Vec<(Vec<u8>, Shadow)>,
+    /// Callbacks for the raw fmi2Instantiate calls (kept alive).
+    _sink: Box<Messages>,
+    cb: Box<fmi2CallbackFunctions>,
+    stats: Stats,
+    /// Set for the calls that move an instance along its life cycle: their
+    /// arguments are valid, so the sequence gets past the state machine.
+    tame: bool,
+    progress: Arc<Mutex<String>>,
+    _m: std::marker::PhantomData<M>,
+}
+
+#[derive(Debug, Default)]
+struct Stats {
+    ops: u64,
+    calls: u64,
+    by_status: [u64; 6],
+    refused_by_state: u64,
+    after_error: u64,
+    model_step_errors: u64,
+    steps_ok: u64,
+    exits_ok: u64,
+    instantiated: u64,
+}
+
+/// The data of an instance, for "nothing changed" checks: the model's own
+/// payload and the layer's time keeping, read from its serialized state.
+#[derive(Debug, PartialEq)]
+struct Data {
+    model: Vec<u8>,
+    times: [u64; 6],
+    stop: Option<u64>,
+    tolerance: Option<u64>,
+    n_const: u64,
+}
+
+fn fnv(bytes: &[u8]) -> u64 {
+    fmi2_export::guid::fnv1a(0xcbf2_9ce4_8422_2325, bytes)
+}
+
+impl<M: Model> Fuzz<M> {
+    fn new(lib: Arc<Library>, guid: String, other: (Arc<Library>, String), seed: u64) -> Self {
+        let witness = Instance::new(&other.0, "witness", &other.1, false).expect("witness");
+        let witness_state = witness.get_state().expect("witness state");
+        let witness_blob = witness.serialize(witness_state).expect("witness blob");
+        let sink: Box<Messages> = Box::default();
+        let cb = Box::new(callbacks(&sink));
+        Fuzz {
+            rng: Rng(seed),
+            lib,
+            guid,
+            slots: Vec::new(),
+            witness,
+            witness_state,
+            witness_blob,
+            blobs: Vec::new(),
+            _sink: sink,
+            cb,
+            stats: Stats::default(),
+            tame: false,
+            progress: Arc::new(Mutex::new(String::new())),
+            _m: std::marker::PhantomData,
+        }
+    }
+
+    fn note(&self, what: String) {
+        if let Ok(mut p) = self.progress.lock() {
+            *p = what;
+        }
+    }
+
+    fn count(&mut self, status: c_int) -> c_int {
+        self.stats.calls += 1;
+        assert!(
+            (0..=5).contains(&status),
+            "status {status} is not an fmi2Status"
+        );
+        self.stats.by_status[status as usize] += 1;
+        status
+    }
+
+    fn instantiate_valid(&mut self) {
+        let logging = self.rng.chance(0.2);
+        let n = self.stats.instantiated;
+        let inst = Instance::new(&self.lib, &format!("fuzz{n}"), &self.guid, logging)
+            .expect("a valid fmi2Instantiate must succeed");
+        self.stats.calls += 1;
+        self.stats.instantiated += 1;
+        self.slots.push(Slot {
+            inst,
+            sh: Shadow::fresh(),
+            states: Vec::new(),
+        });
+    }
+
+    /// fmi2Instantiate with one bad argument: must return NULL.
+    fn instantiate_bad(&mut self) {
+        let f = self.lib.fns;
+        let good_guid = CString::new(self.guid.clone()).unwrap();
+        let bad_guid = c"{00000000-0000-0000-0000-000000000000}";
+        let mut no_logger = *self.cb;
+        no_logger.logger = None;
+        let case = self.rng.below(8);
+        let (name, ty, guid, cb): (fmi2String, c_int, fmi2String, *const fmi2CallbackFunctions) =
+            match case {
+                0 => (c"x".as_ptr(), 1, bad_guid.as_ptr(), &*self.cb),
+                1 => (c"x".as_ptr(), 0, good_guid.as_ptr(), &*self.cb),
+                2 => (c"x".as_ptr(), 7, good_guid.as_ptr(), &*self.cb),
+                3 => (ptr::null(), 1, good_guid.as_ptr(), &*self.cb),
+                4 => (c"".as_ptr(), 1, good_guid.as_ptr(), &*self.cb),
+                5 => (c"x".as_ptr(), 1, ptr::null(), &*self.cb),
+                6 => (c"x".as_ptr(), 1, good_guid.as_ptr(), ptr::null()),
+                _ => (c"x".as_ptr(), 1, good_guid.as_ptr(), &no_logger),
+            };
+        self.note(format!("fmi2Instantiate bad case {case}"));
+        // SAFETY: NULL or valid strings and callbacks.
+        let c = unsafe { (f.fmi2Instantiate)(name, ty, guid, c"file:///tmp".as_ptr(), cb, 0, 0) };
+        self.stats.calls += 1;
+        if !c.is_null() {
+            // SAFETY: a live instance we just got.
+            unsafe { (f.fmi2FreeInstance)(c) };
+            panic!("fmi2Instantiate bad case {case} returned an instance");
+        }
+    }
+
+    /// The data of a slot, through GetFMUstate/Serialize/FreeFMUstate, all of
+    /// which the standard allows in every state the shadow can be in.
+    fn data(&mut self, i: usize) -> Data {
+        let inst = &self.slots[i].inst;
+        let mut st = inst.get_state().expect("fmi2GetFMUstate for a check");
+        let blob = inst
+            .serialize(st)
+            .expect("fmi2SerializeFMUstate for a check");
+        inst.free_state(&mut st)
+            .expect("fmi2FreeFMUstate for a check");
+        self.stats.calls += 4;
+        let snap = fmustate::deserialize::<M>(&self.guid, &blob)
+            .unwrap_or_else(|e| panic!("the FMU's own serialized state does not decode: {e}"));
+        let mut w = Writer::default();
+        snap.model.save(&mut w);
+        let s = snap.sim;
+        Data {
+            model: w.buf,
+            times: [
+                s.start_time,
+                s.time,
+                s.t_base,
+                s.h_const,
+                s.last_successful_time,
+                0.0,
+            ]
+            .map(f64::to_bits),
+            stop: s.stop_time.map(f64::to_bits),
+            tolerance: s.tolerance.map(f64::to_bits),
+            n_const: s.n_const,
+        }
+    }
+
+    /// The current time of a slot in StepComplete or Terminated.
+    fn now(&mut self, i: usize) -> f64 {
+        let mut t = f64::NAN;
+        // SAFETY: a live instance and a valid out pointer.
+        let st = unsafe { (self.lib.fns.fmi2GetRealStatus)(self.slots[i].inst.c, 2, &mut t) };
+        self.count(st);
+        assert_eq!(
+            st, 0,
+            "fmi2GetRealStatus(LastSuccessfulTime) in StepComplete"
+        );
+        t
+    }
+
+    fn random_real(&mut self, start: Option<f64>) -> f64 {
+        let s = start.unwrap_or(0.0);
+        if self.tame {
+            return if self.rng.chance(0.5) {
+                s
+            } else {
+                s * (0.8 + 0.4 * self.rng.unit())
+            };
+        }
+        match self.rng.below(14) {
+            0 => f64::NAN,
+            1 => f64::INFINITY,
+            2 => f64::NEG_INFINITY,
+            3 => 0.0,
+            4 => -1.0,
+            5 => 1e300,
+            6 => -1e300,
+            7 => 5e-324,
+            8 => -s,
+            9..=11 => s * (0.5 + 1.5 * self.rng.unit()),
+            _ => s,
+        }
+    }
+
+    fn random_vrs(&mut self, n: usize, ty: BaseType) -> Vec<u32> {
+        let vars = M::info().variables;
+        let typed: Vec<u32> = vars
+            .iter()
+            .filter(|v| v.base_type() == ty)
+            .map(|v| v.vr)
+            .collect();
+        let tame = self.tame;
+        (0..n)
+            .map(|_| match if tame { 19 } else { self.rng.below(20) } {
+                0 => vars.len() as u32,
+                1 => u32::MAX,
+                2 => self.rng.next() as u32,
+                3 | 4 => vars[self.rng.below(vars.len())].vr,
+                _ if !typed.is_empty() => {
+                    let settable: Vec<u32> = typed
+                        .iter()
+                        .copied()
+                        .filter(|&r| vars[r as usize].settable_during_init())
+                        .collect();
+                    if tame && !settable.is_empty() {
+                        settable[self.rng.below(settable.len())]
+                    } else {
+                        typed[self.rng.below(typed.len())]
+                    }
+                }
+                _ => vars[self.rng.below(vars.len())].vr,
+            })
+            .collect()
+    }
+
+    fn random_n(&mut self) -> usize {
+        if self.tame {
+            return self.rng.pick(&[1, 1, 2]);
+        }
+        self.rng.pick(&[0, 1, 1, 1, 2, 3, 5])
+    }
+
+    /// The expected outcome of fmi2Set<ty> of `vrs` in state `s`, with
+    /// `bad_value(i)` telling whether element i's value is refused as such.
+    fn predict_set(
+        &self,
+        vrs: &[u32],
+        ty: BaseType,
+        s: S,
+        bad_value: impl Fn(usize) -> Option<&'static str>,
+        in_range: impl Fn(usize) -> bool,
+    ) -> Expect {
+        let info = M::info();
+        let during_init = matches!(s, S::Instantiated | S::InitializationMode);
+        for (i, &r) in vrs.iter().enumerate() {
+            let Some(v) = info.variable(r) else {
+                return Expect::Error("unknown value reference");
+            };
+            if v.base_type() != ty {
+                return Expect::Error(", not a");
+            }
+            let settable = if during_init {
+                v.settable_during_init()
+            } else {
+                v.settable_after_init()
+            };
+            if !settable {
+                return Expect::Error("cannot be set in state");
+            }
+            if let Some(why) = bad_value(i) {
+                return Expect::Error(why);
+            }
+        }
+        if !during_init && !(0..vrs.len()).all(in_range) {
+            return Expect::Error("its m");
+        }
+        Expect::Ok
+    }
+
+    fn run(&mut self, ops: u64) {
+        let mut live_check = 0u64;
+        while self.stats.ops < ops {
+            self.stats.ops += 1;
+            if self.slots.is_empty() {
+                self.instantiate_valid();
+                continue;
+            }
+            match self.rng.below(100) {
+                0 if self.slots.len() < 3 => self.instantiate_valid(),
+                1 => self.instantiate_bad(),
+                2 => {
+                    // fmi2FreeInstance: NULL is ignored; else a random instance.
+                    if self.rng.chance(0.3) {
+                        // SAFETY: NULL is allowed.
+                        unsafe { (self.lib.fns.fmi2FreeInstance)(ptr::null_mut()) };
+                        self.stats.calls += 1;
+                    } else if self.slots.len() > 1 || self.rng.chance(0.5) {
+                        let i = self.rng.below(self.slots.len());
+                        self.slots.swap_remove(i); // Drop calls fmi2FreeInstance
+                        self.stats.calls += 1;
+                    }
+                }
+                3 => {
+                    // The inquiry functions.
+                    // SAFETY: no arguments; static strings back.
+                    let v = unsafe { std::ffi::CStr::from_ptr((self.lib.fns.fmi2GetVersion)()) };
+                    assert_eq!(v.to_str(), Ok("2.0"));
+                    // SAFETY: as above.
+                    let p =
+                        unsafe { std::ffi::CStr::from_ptr((self.lib.fns.fmi2GetTypesPlatform)()) };
+                    assert_eq!(p.to_str(), Ok("default"));
+                    self.stats.calls += 2;
+                }
+                4..=54 => {
+                    // Along the life cycle, with valid arguments.
+                    let i = self.rng.below(self.slots.len());
+                    let f = self.rng.pick(match self.slots[i].sh.s {
+                        S::Instantiated => &[
+                            F::SetupExperiment,
+                            F::EnterInitializationMode,
+                            F::EnterInitializationMode,
+                            F::SetReal,
+                            F::SetInteger,
+                        ][..],
+                        S::InitializationMode => &[
+                            F::ExitInitializationMode,
+                            F::ExitInitializationMode,
+                            F::SetReal,
+                            F::SetInteger,
+                            F::GetReal,
+                        ][..],
+                        S::StepComplete => &[
+                            F::DoStep,
+                            F::DoStep,
+                            F::DoStep,
+                            F::DoStep,
+                            F::SetReal,
+                            F::GetReal,
+                            F::GetFMUstate,
+                            F::SetFMUstate,
+                            F::SerializeFMUstate,
+                            F::DeSerializeFMUstate,
+                        ][..],
+                        S::Terminated => &[F::Reset, F::GetReal, F::SetFMUstate][..],
+                        S::Error => &[F::Reset, F::SetFMUstate, F::SetFMUstate, F::GetReal][..],
+                    });
+                    self.tame = true;
+                    self.call(i, f);
+                    // A burst of steps, each one an operation of its own.
+                    if f == F::DoStep {
+                        for _ in 0..self.rng.below(12) {
+                            if self.slots[i].sh.s != S::StepComplete || self.stats.ops >= ops {
+                                break;
+                            }
+                            self.stats.ops += 1;
+                            self.call(i, F::DoStep);
+                        }
+                    }
+                    self.tame = false;
+                }
+                _ => {
+                    let i = self.rng.below(self.slots.len());
+                    let f = self.rng.pick(&ALL_F);
+                    self.call(i, f);
+                }
+            }
+            live_check += 1;
+            if live_check == 1000 {
+                live_check = 0;
+                // Every slot is still a live, consistent instance.
+                for i in 0..self.slots.len() {
+                    let _ = self.data(i);
+                }
+            }
+        }
+    }
+
+    /// One random call of `f` on slot `i`, checked against the shadow.
+    fn call(&mut self, i: usize, f: F) {
+        let s = self.slots[i].sh.s;
+        let name = f.c_name();
+        // Sometimes the component is NULL or the other FMU's component: the
+        // call must be refused without touching anything.
+        let which = if self.tame { 49 } else { self.rng.below(50) };
+        let foreign = which == 0;
+        let null = which == 1;
+        let c = if foreign {
+            self.witness.c
+        } else if null {
+            ptr::null_mut()
+        } else {
+            self.slots[i].inst.c
+        };
+        let before = self.data(i);
+        let n_msgs = self.slots[i].inst.messages.lock().map(|m| m.len()).unwrap();
+        let n_witness = self.witness.messages.lock().map(|m| m.len()).unwrap();
+        self.note(format!("op {}: {name} in {s:?}", self.stats.ops));
+
+        let (status, expect, after) = self.dispatch(i, f, c, s);
+        let status = self.count(status);
+        assert_ne!(
+            status,
+            4,
+            "{name} returned fmi2Fatal: {:?}",
+            self.slots.get(i).map(|x| x.inst.last_message())
+        );
+
+        if foreign || null {
+            assert_eq!(status, 3, "{name} with a NULL or foreign component");
+            assert_eq!(
+                self.witness.messages.lock().map(|m| m.len()).unwrap(),
+                n_witness,
+                "{name}: the other FMU's instance was touched"
+            );
+            assert_eq!(self.data(i), before, "{name}: foreign call changed data");
+            self.slots[i].sh.s = s;
+            return;
+        }
+
+        let new_msgs: Vec<(c_int, String, String)> = self.slots[i]
+            .inst
+            .messages
+            .lock()
+            .map(|m| m[n_msgs..].to_vec())
+            .unwrap();
+        let error_logged = |needle: &str| {
+            new_msgs.iter().any(|(st, cat, text)| {
+                *st == 3
+                    && cat == "logStatusError"
+                    && text.starts_with(&format!("{name}: "))
+                    && text.contains(needle)
+            })
+        };
+        let ctx =
+            || format!("{name} in {s:?}, expected {expect:?}, got {status}; log {new_msgs:?}");
+
+        if !f.allowed(s) {
+            self.stats.refused_by_state += 1;
+            if s == S::Error {
+                self.stats.after_error += 1;
+            }
+            assert_eq!(status, 3, "{}", ctx());
+            assert!(
+                error_logged(&format!("not allowed in state {s:?}")),
+                "{}",
+                ctx()
+            );
+            assert_eq!(self.data(i), before, "{}: refused call changed data", ctx());
+            self.slots[i].sh.s = S::Error;
+            return;
+        }
+
+        match &expect {
+            Expect::Ok => assert!(status <= 1, "{}", ctx()),
+            Expect::Error(needle) => {
+                assert_eq!(status, 3, "{}", ctx());
+                assert!(error_logged(needle), "{}", ctx());
+            }
+            Expect::OkOr(needle) => {
+                assert!(status <= 1 || status == 3, "{}", ctx());
+                if status == 3 {
+                    assert!(error_logged(needle), "{}", ctx());
+                }
+            }
+            Expect::OkOrDiscard => assert!(matches!(status, 0 | 2), "{}", ctx()),
+        }
+        if status == 3 {
+            let model_step_failure = f == F::DoStep && matches!(expect, Expect::OkOr(_));
+            if model_step_failure {
+                self.stats.model_step_errors += 1;
+            } else {
+                assert_eq!(
+                    self.data(i),
+                    before,
+                    "{}: a refused call changed data",
+                    ctx()
+                );
+            }
+            self.slots[i].sh.s = S::Error;
+            return;
+        }
+        let pure = matches!(
+            f,
+            F::GetReal
+                | F::GetInteger
+                | F::GetBoolean
+                | F::GetString
+                | F::GetStatus
+                | F::GetRealStatus
+                | F::GetIntegerStatus
+                | F::GetBooleanStatus
+                | F::GetStringStatus
+                | F::GetFMUstate
+                | F::SerializedFMUstateSize
+                | F::SerializeFMUstate
+                | F::DeSerializeFMUstate
+                | F::FreeFMUstate
+                | F::SetDebugLogging
+        );
+        if pure {
+            assert_eq!(self.data(i), before, "{}: a getter changed data", ctx());
+        }
+        if let Some(sh) = after {
+            self.slots[i].sh = sh;
+        }
+    }
+
+    /// Performs the call; returns the status, the expectation and, on
+    /// success, the new shadow.
+    fn dispatch(
+        &mut self,
+        i: usize,
+        f: F,
+        c: fmi2Component,
+        s: S,
+    ) -> (c_int, Expect, Option<Shadow>) {
+        let fns = self.lib.fns;
+        let sh = self.slots[i].sh;
+        // SAFETY (whole body): `c` is NULL, a live instance of this FMU or of
+        // the other one; every array is NULL or a live buffer of the stated
+        // length; every FMU state passed is NULL or a live state of some
+        // live instance.
+        unsafe {
+            match f {
+                F::SetDebugLogging => {
+                    let names: &[&std::ffi::CStr] = &[
+                        c"logEvents",
+                        c"logStatusWarning",
+                        c"logStatusError",
+                        c"logAll",
+                        c"logStatusDiscard",
+                        c"logNoSuchCategory",
+                        c"",
+                    ];
+                    let n = self.random_n();
+                    let mut ptrs: Vec<fmi2String> = (0..n)
+                        .map(|_| names[self.rng.below(names.len())].as_ptr())
+                        .collect();
+                    if n > 0 && self.rng.chance(0.1) {
+                        let k = self.rng.below(n);
+                        ptrs[k] = ptr::null();
+                    }
+                    let null_array = n > 0 && self.rng.chance(0.1);
+                    let on = self.rng.below(2) as c_int;
+                    let st = (fns.fmi2SetDebugLogging)(
+                        c,
+                        on,
+                        n,
+                        if null_array {
+                            ptr::null()
+                        } else {
+                            ptrs.as_ptr()
+                        },
+                    );
+                    let expect = if null_array {
+                        Expect::Error("is NULL")
+                    } else if let Some(p) = ptrs.iter().find(|p| {
+                        p.is_null() || {
+                            let t = std::ffi::CStr::from_ptr(**p).to_bytes();
+                            t == b"logNoSuchCategory" || t.is_empty()
+                        }
+                    }) {
+                        if p.is_null() {
+                            Expect::Error("is NULL")
+                        } else {
+                            Expect::Error("unknown log category")
+                        }
+                    } else {
+                        Expect::Ok
+                    };
+                    (st, expect, None)
+                }
+                F::SetupExperiment => {
+                    let tol_def = self.rng.below(2) as c_int;
+                    let tame = self.tame;
+                    let tol = if tame {
+                        1e-6
+                    } else {
+                        self.rng.pick(&[1e-6, 0.0, -1.0, f64::NAN, 1e300])
+                    };
+                    let start = self.rng.pick(if tame {
+                        &[0.0, 0.0, 0.5, -1.0, 1e6][..]
+                    } else {
+                        &[0.0, 0.0, 0.0, 0.5, -1.0, 1e6, f64::NAN, f64::INFINITY][..]
+                    });
+                    let stop_def = self.rng.below(2) as c_int;
+                    let stop = match if tame {
+                        self.rng.pick(&[0, 1, 2, 7])
+                    } else {
+                        self.rng.below(8)
+                    } {
+                        0 => start + 0.01,
+                        1 => start + 0.05,
+                        2 => start + 1.0,
+                        3 => start,
+                        4 => start - 1.0,
+                        5 => f64::NAN,
+                        6 => f64::INFINITY,
+                        _ => 1e300,
+                    };
+                    let st = (fns.fmi2SetupExperiment)(c, tol_def, tol, start, stop_def, stop);
+                    let expect = if !start.is_finite() {
+                        Expect::Error("startTime")
+                    } else if stop_def != 0 && !(stop.is_finite() && stop >= start) {
+                        Expect::Error("stopTime")
+                    } else if tol_def != 0 && !(tol.is_finite() && tol > 0.0) {
+                        Expect::Error("tolerance")
+                    } else {
+                        Expect::Ok
+                    };
+                    let after = Shadow {
+                        stop: (stop_def != 0).then_some(stop),
+                        ..sh
+                    };
+                    (st, expect, Some(after))
+                }
+                F::EnterInitializationMode => {
+                    let st = (fns.fmi2EnterInitializationMode)(c);
+                    let after = Shadow {
+                        s: S::InitializationMode,
+                        ..sh
+                    };
+                    (st, Expect::Ok, Some(after))
+                }
+                F::ExitInitializationMode => {
+                    let st = (fns.fmi2ExitInitializationMode)(c);
+                    let expect = if sh.touched {
+                        Expect::OkOr("fmi2ExitInitializationMode: ")
+                    } else {
+                        Expect::Ok
+                    };
+                    if st <= 1 && f.allowed(s) {
+                        self.stats.exits_ok += 1;
+                    }
+                    let after = Shadow {
+                        s: S::StepComplete,
+                        ..sh
+                    };
+                    (st, expect, Some(after))
+                }
+                F::Terminate => {
+                    let st = (fns.fmi2Terminate)(c);
+                    let after = Shadow {
+                        s: S::Terminated,
+                        ..sh
+                    };
+                    (st, Expect::Ok, Some(after))
+                }
+                F::Reset => {
+                    let st = (fns.fmi2Reset)(c);
+                    (st, Expect::Ok, Some(Shadow::fresh()))
+                }
+                F::GetReal | F::GetInteger | F::GetBoolean | F::GetString => {
+                    let ty = match f {
+                        F::GetReal => BaseType::Real,
+                        F::GetInteger => BaseType::Integer,
+                        F::GetBoolean => BaseType::Boolean,
+                        _ => BaseType::String,
+                    };
+                    let n = self.random_n();
+                    let vrs = self.random_vrs(n, ty);
+                    let null_vr = n > 0 && self.rng.wild(self.tame, 0.05);
+                    let null_val = n > 0 && self.rng.wild(self.tame, 0.05);
+                    let vp = if null_vr { ptr::null() } else { vrs.as_ptr() };
+                    let mut reals = vec![0.0f64; n];
+                    let mut ints = vec![0 as c_int; n];
+                    let mut strs = vec![ptr::null::<c_char>(); n];
+                    let st = match f {
+                        F::GetReal => (fns.fmi2GetReal)(
+                            c,
+                            vp,
+                            n,
+                            if null_val {
+                                ptr::null_mut()
+                            } else {
+                                reals.as_mut_ptr()
+                            },
+                        ),
+                        F::GetInteger => (fns.fmi2GetInteger)(
+                            c,
+                            vp,
+                            n,
+                            if null_val {
+                                ptr::null_mut()
+                            } else {
+                                ints.as_mut_ptr()
+                            },
+                        ),
+                        F::GetBoolean => (fns.fmi2GetBoolean)(
+                            c,
+                            vp,
+                            n,
+                            if null_val {
+                                ptr::null_mut()
+                            } else {
+                                ints.as_mut_ptr()
+                            },
+                        ),
+                        _ => (fns.fmi2GetString)(
+                            c,
+                            vp,
+                            n,
+                            if null_val {
+                                ptr::null_mut()
+                            } else {
+                                strs.as_mut_ptr()
+                            },
+                        ),
+                    };
+                    let info = M::info();
+                    let expect = if null_vr || null_val {
+                        Expect::Error("is NULL")
+                    } else if vrs.iter().any(|&r| info.variable(r).is_none()) {
+                        // The first bad reference decides; a mistyped one
+                        // may come before an unknown one.
+                        Expect::Error("value reference")
+                    } else if vrs
+                        .iter()
+                        .any(|&r| info.variable(r).map(|v| v.base_type()) != Some(ty))
+                    {
+                        Expect::Error(", not a")
+                    } else if ty == BaseType::Real {
+                        Expect::OkOr("is not finite")
+                    } else {
+                        Expect::Ok
+                    };
+                    if st == 0 && ty == BaseType::Real {
+                        assert!(
+                            reals.iter().all(|x| x.is_finite()),
+                            "fmi2GetReal returned a non-finite value with fmi2OK"
+                        );
+                    }
+                    (st, expect, None)
+                }
+                F::SetReal => {
+                    let n = self.random_n();
+                    let vrs = self.random_vrs(n, BaseType::Real);
+                    let info = M::info();
+                    let vals: Vec<f64> = vrs
+                        .iter()
+                        .map(|&r| {
+                            let start = info.variable(r).and_then(|v| match v.kind {
+                                Kind::Real { start, .. } => start,
+                                _ => None,
+                            });
+                            let input = info
+                                .variable(r)
+                                .is_some_and(|v| v.causality == fmi2_export::Causality::Input);
+                            if self.tame && input && self.rng.chance(0.05) {
+                                // Finite but far out: the next steps must fail
+                                // cleanly (or cope), never crash or hang.
+                                self.rng.pick(&[1e300, -1e300, 1e6, -1e6, 50.0, -50.0])
+                            } else {
+                                self.random_real(start)
+                            }
+                        })
+                        .collect();
+                    let null_vr = n > 0 && self.rng.wild(self.tame, 0.03);
+                    let null_val = n > 0 && self.rng.wild(self.tame, 0.03);
+                    let st = (fns.fmi2SetReal)(
+                        c,
+                        if null_vr { ptr::null() } else { vrs.as_ptr() },
+                        n,
+                        if null_val { ptr::null() } else { vals.as_ptr() },
+                    );
+                    let expect = if null_vr || null_val {
+                        Expect::Error("is NULL")
+                    } else {
+                        self.predict_set(
+                            &vrs,
+                            BaseType::Real,
+                            s,
+                            |k| (!vals[k].is_finite()).then_some("not finite"),
+                            |k| match info.variable(vrs[k]).map(|v| &v.kind) {
+                                Some(Kind::Real { min, max, .. }) => {
+                                    min.is_none_or(|lo| vals[k] >= lo)
+                                        && max.is_none_or(|hi| vals[k] <= hi)
+                                }
+                                _ => true,
+                            },
+                        )
+                    };
+                    let touched = sh.touched || self.sets_parameter(&vrs);
+                    (st, expect, Some(Shadow { touched, ..sh }))
+                }
+                F::SetInteger => {
+                    let n = self.random_n();
+                    let vrs = self.random_vrs(n, BaseType::Integer);
+                    let choices: &[c_int] = if self.tame {
+                        &[1, 1, 2]
+                    } else {
+                        &[1, 1, 2, 2, 3, 4, 5, 0, -1, 6, 99, i32::MIN, i32::MAX]
+                    };
+                    let vals: Vec<c_int> = (0..n).map(|_| self.rng.pick(choices)).collect();
+                    let null_val = n > 0 && self.rng.wild(self.tame, 0.05);
+                    let st = (fns.fmi2SetInteger)(
+                        c,
+                        vrs.as_ptr(),
+                        n,
+                        if null_val { ptr::null() } else { vals.as_ptr() },
+                    );
+                    let info = M::info();
+                    let expect = if null_val {
+                        Expect::Error("is NULL")
+                    } else {
+                        self.predict_set(
+                            &vrs,
+                            BaseType::Integer,
+                            s,
+                            |k| match info.variable(vrs[k]).map(|v| &v.kind) {
+                                Some(Kind::Enumeration { ty, .. })
+                                    if vals[k] < 1 || vals[k] as usize > ty.items.len() =>
+                                {
+                                    Some("is not an item")
+                                }
+                                _ => None,
+                            },
+                            |_| true,
+                        )
+                    };
+                    let touched = sh.touched || self.sets_parameter(&vrs);
+                    (st, expect, Some(Shadow { touched, ..sh }))
+                }
+                F::SetBoolean => {
+                    let n = self.random_n();
+                    let vrs = self.random_vrs(n, BaseType::Boolean);
+                    let vals: Vec<c_int> = (0..n).map(|_| self.rng.pick(&[0, 1, 2, -1])).collect();
+                    let st = (fns.fmi2SetBoolean)(c, vrs.as_ptr(), n, vals.as_ptr());
+                    let expect = self.predict_set(&vrs, BaseType::Boolean, s, |_| None, |_| true);
+                    (st, expect, None)
+                }
+                F::SetString => {
+                    let n = self.random_n();
+                    let vrs = self.random_vrs(n, BaseType::String);
+                    let vals: Vec<fmi2String> = (0..n)
+                        .map(|_| {
+                            if self.rng.chance(0.3) {
+                                ptr::null()
+                            } else {
+                                c"text %s %n".as_ptr()
+                            }
+                        })
+                        .collect();
+                    let st = (fns.fmi2SetString)(c, vrs.as_ptr(), n, vals.as_ptr());
+                    // No String variables: any reference is refused.
+                    let expect = if n == 0 {
+                        Expect::Ok
+                    } else {
+                        Expect::Error("value reference")
+                    };
+                    (st, expect, None)
+                }
+                F::GetFMUstate => {
+                    let case = self.rng.below(10);
+                    let own = self.own_state(i);
+                    let mut slot: fmi2FMUstate = match case {
+                        0..=4 => ptr::null_mut(),
+                        5..=7 if own.is_some() => own
+                            .map(|k| self.slots[i].states[k].0)
+                            .unwrap_or(ptr::null_mut()),
+                        8 => self.foreign_state(i),
+                        _ => ptr::null_mut(),
+                    };
+                    let prior = slot;
+                    let null_arg = case == 9;
+                    let st = (fns.fmi2GetFMUstate)(
+                        c,
+                        if null_arg { ptr::null_mut() } else { &mut slot },
+                    );
+                    let is_own =
+                        !prior.is_null() && self.slots[i].states.iter().any(|x| x.0 == prior);
+                    let expect = if null_arg {
+                        Expect::Error("is NULL")
+                    } else if !prior.is_null() && !is_own {
+                        Expect::Error("neither NULL nor a state of this instance")
+                    } else {
+                        Expect::Ok
+                    };
+                    if st <= 1 && f.allowed(s) && !slot.is_null() {
+                        if let Some(e) = self.slots[i].states.iter_mut().find(|x| x.0 == slot) {
+                            e.1 = sh;
+                        } else {
+                            self.slots[i].states.push((slot, sh));
+                        }
+                    }
+                    (st, expect, None)
+                }
+                F::SetFMUstate => {
+                    let (p, target) = self.state_arg(i);
+                    let st = (fns.fmi2SetFMUstate)(c, p);
+                    match target {
+                        Some(t) => (st, Expect::Ok, Some(t)),
+                        None => (st, Expect::Error("not a live state of this instance"), None),
+                    }
+                }
+                F::FreeFMUstate => {
+                    let null_arg = self.rng.chance(0.05);
+                    let (mut p, target) = self.state_arg(i);
+                    let prior = p;
+                    let st =
+                        (fns.fmi2FreeFMUstate)(c, if null_arg { ptr::null_mut() } else { &mut p });
+                    let expect = if null_arg {
+                        Expect::Error("FMUstate is NULL")
+                    } else if prior.is_null() || target.is_some() {
+                        Expect::Ok
+                    } else {
+                        Expect::Error("not a live state of this instance")
+                    };
+                    if st <= 1 && f.allowed(s) && !null_arg && target.is_some() {
+                        assert!(p.is_null(), "fmi2FreeFMUstate must set the state to NULL");
+                        self.slots[i].states.retain(|x| x.0 != prior);
+                    }
+                    (st, expect, None)
+                }
+                F::SerializedFMUstateSize => {
+                    let (p, target) = self.state_arg(i);
+                    let null_size = self.rng.chance(0.1);
+                    let mut size: size_t = 0;
+                    let st = (fns.fmi2SerializedFMUstateSize)(
+                        c,
+                        p,
+                        if null_size {
+                            ptr::null_mut()
+                        } else {
+                            &mut size
+                        },
+                    );
+                    let expect = if target.is_none() {
+                        Expect::Error("not a live state")
+                    } else if null_size {
+                        Expect::Error("size is NULL")
+                    } else {
+                        Expect::Ok
+                    };
+                    (st, expect, None)
+                }
+                F::SerializeFMUstate => {
+                    let (p, target) = self.state_arg(i);
+                    let mut size: size_t = 0;
+                    if target.is_some() {
+                        let st = (fns.fmi2SerializedFMUstateSize)(c, p, &mut size);
+                        self.count(st);
+                    }
+                    let wrong = self.rng.below(8);
+                    let (n, null_buf) = match wrong {
+                        0 => (size.saturating_sub(1), false),
+                        1 => (size + 1, false),
+                        2 => (0, false),
+                        3 => (size, true),
+                        _ => (size, false),
+                    };
+                    let mut buf = vec![0u8; n];
+                    let st = (fns.fmi2SerializeFMUstate)(
+                        c,
+                        p,
+                        if null_buf {
+                            ptr::null_mut()
+                        } else {
+                            buf.as_mut_ptr() as *mut c_char
+                        },
+                        n,
+                    );
+                    let expect = if target.is_none() {
+                        Expect::Error("not a live state")
+                    } else if n != size {
+                        Expect::Error("bytes")
+                    } else if null_buf && n > 0 {
+                        Expect::Error("is NULL")
+                    } else {
+                        Expect::Ok
+                    };
+                    if st == 0
+                        && f.allowed(s)
+                        && let Some(t) = target
+                    {
+                        if self.blobs.len() >= 16 {
+                            let k = self.rng.below(self.blobs.len());
+                            self.blobs.swap_remove(k);
+                        }
+                        self.blobs.push((buf, t));
+                    }
+                    (st, expect, None)
+                }
+                F::DeSerializeFMUstate => {
+                    let (bytes, sh_of, needle) = self.random_blob();
+                    let null_bytes = !bytes.is_empty() && self.rng.chance(0.03);
+                    let null_arg = self.rng.chance(0.03);
+                    let own = self.own_state(i);
+                    let mut slot: fmi2FMUstate = match self.rng.below(6) {
+                        0 if own.is_some() => own
+                            .map(|k| self.slots[i].states[k].0)
+                            .unwrap_or(ptr::null_mut()),
+                        1 => self.foreign_state(i),
+                        _ => ptr::null_mut(),
+                    };
+                    let prior = slot;
+                    let is_own =
+                        !prior.is_null() && self.slots[i].states.iter().any(|x| x.0 == prior);
+                    let st = (fns.fmi2DeSerializeFMUstate)(
+                        c,
+                        if null_bytes {
+                            ptr::null()
+                        } else {
+                            bytes.as_ptr() as *const c_char
+                        },
+                        bytes.len(),
+                        if null_arg { ptr::null_mut() } else { &mut slot },
+                    );
+                    let expect = if null_arg {
+                        Expect::Error("FMUstate is NULL")
+                    } else if null_bytes {
+                        Expect::Error("is NULL")
+                    } else if let Some(nd) = needle {
+                        Expect::Error(nd)
+                    } else if !prior.is_null() && !is_own {
+                        Expect::Error("neither NULL nor a state of this instance")
+                    } else {
+                        Expect::Ok
+                    };
+                    if st <= 1 && f.allowed(s) && !slot.is_null() {
+                        let t = sh_of.expect("a refused blob was accepted");
+                        if let Some(e) = self.slots[i].states.iter_mut().find(|x| x.0 == slot) {
+                            e.1 = t;
+                        } else {
+                            self.slots[i].states.push((slot, t));
+                        }
+                    }
+                    (st, expect, None)
+                }
+                F::GetDirectionalDerivative => {
+                    let vr = [0u32];
+                    let dv = [1.0f64];
+                    let mut out = [0.0f64];
+                    let st = (fns.fmi2GetDirectionalDerivative)(
+                        c,
+                        vr.as_ptr(),
+                        1,
+                        vr.as_ptr(),
+                        1,
+                        dv.as_ptr(),
+                        out.as_mut_ptr(),
+                    );
+                    (st, Expect::Error("not provided"), None)
+                }
+                F::SetRealInputDerivatives => {
+                    let vr = [0u32];
+                    let order = [1 as c_int];
+                    let v = [f64::NAN];
+                    let st = (fns.fmi2SetRealInputDerivatives)(
+                        c,
+                        vr.as_ptr(),
+                        1,
+                        order.as_ptr(),
+                        v.as_ptr(),
+                    );
+                    (st, Expect::Error("not used"), None)
+                }
+                F::GetRealOutputDerivatives => {
+                    let vr = [0u32];
+                    let order = [1 as c_int];
+                    let mut v = [0.0f64];
+                    let st = (fns.fmi2GetRealOutputDerivatives)(
+                        c,
+                        vr.as_ptr(),
+                        1,
+                        order.as_ptr(),
+                        v.as_mut_ptr(),
+                    );
+                    (st, Expect::Error("not provided"), None)
+                }
+                F::DoStep => self.do_step(i, c, s),
+                F::CancelStep => ((fns.fmi2CancelStep)(c), Expect::Error("not allowed"), None),
+                F::GetStatus
+                | F::GetRealStatus
+                | F::GetIntegerStatus
+                | F::GetBooleanStatus
+                | F::GetStringStatus => {
+                    let kind = self.rng.pick(&[0, 1, 2, 3, -1, 4, 1000]);
+                    let null_out = self.rng.chance(0.1);
+                    let mut r = 0.0f64;
+                    let mut k: c_int = 0;
+                    let mut p: fmi2String = ptr::null();
+                    let st = match f {
+                        F::GetStatus => (fns.fmi2GetStatus)(
+                            c,
+                            kind,
+                            if null_out { ptr::null_mut() } else { &mut k },
+                        ),
+                        F::GetRealStatus => (fns.fmi2GetRealStatus)(
+                            c,
+                            kind,
+                            if null_out { ptr::null_mut() } else { &mut r },
+                        ),
+                        F::GetIntegerStatus => (fns.fmi2GetIntegerStatus)(
+                            c,
+                            kind,
+                            if null_out { ptr::null_mut() } else { &mut k },
+                        ),
+                        F::GetBooleanStatus => (fns.fmi2GetBooleanStatus)(
+                            c,
+                            kind,
+                            if null_out { ptr::null_mut() } else { &mut k },
+                        ),
+                        _ => (fns.fmi2GetStringStatus)(
+                            c,
+                            kind,
+                            if null_out { ptr::null_mut() } else { &mut p },
+                        ),
+                    };
+                    let expect = if !(0..=3).contains(&kind) {
+                        Expect::Error("is not an fmi2StatusKind")
+                    } else if null_out {
+                        Expect::Error("value is NULL")
+                    } else {
+                        Expect::OkOrDiscard
+                    };
+                    if st == 0 && f == F::GetRealStatus && kind == 2 {
+                        assert!(r.is_finite());
+                    }
+                    (st, expect, None)
+                }
+            }
+        }
+    }
+
+    /// fmi2DoStep with a random communication point and step.
+    unsafe fn do_step(
+        &mut self,
+        i: usize,
+        c: fmi2Component,
+        s: S,
+    ) -> (c_int, Expect, Option<Shadow>) {
+        let sh = self.slots[i].sh;
+        let now = if s == S::StepComplete && c == self.slots[i].inst.c {
+            self.now(i)
+        } else {
+            0.0
+        };
+        let tame = self.tame;
+        let t = match if tame { 19 } else { self.rng.below(20) } {
+            0 => f64::NAN,
+            1 => now + 1.0,
+            2 => now - 1e-3,
+            3 => now + 1e-12 * now.abs().max(1.0),
+            4 => f64::INFINITY,
+            _ => now,
+        };
+        // Only a step the stop time refuses may be long: the FMUs integrate
+        // whatever they are asked to, and 1e300 s would never end.
+        let bounded = sh.stop.is_some_and(|stop| stop - now <= 2.0);
+        let h = match if tame {
+            10 + self.rng.below(10)
+        } else {
+            self.rng.below(20)
+        } {
+            0 => 0.0,
+            1 => -1e-5,
+            2 => f64::NAN,
+            3 => f64::INFINITY,
+            4 => f64::NEG_INFINITY,
+            5 if bounded => 1e300,
+            6 if bounded => (sh.stop.unwrap() - now).max(1e-9),
+            7 if bounded => (sh.stop.unwrap() - now) * 1.5 + 1e-3,
+            8 => 1e-3 * self.rng.unit() + 1e-9,
+            9 => 5e-324,
+            10..=14 => 1e-4,
+            _ => 1e-5,
+        };
+        let h = if !bounded && h.is_finite() && h > 1e-2 {
+            1e-4
+        } else {
+            h
+        };
+        // SAFETY: `c` is NULL or a live component.
+        let st = unsafe { (self.lib.fns.fmi2DoStep)(c, t, h, self.rng.below(2) as c_int) };
+        let expect = if !(h.is_finite() && h > 0.0) {
+            Expect::Error("communicationStepSize")
+        } else if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
+            Expect::Error("currentCommunicationPoint")
+        } else if let Some(stop) = sh.stop
+            && now + h > stop + time_tolerance(stop)
+        {
+            Expect::Error("passes the stop time")
+        } else {
+            Expect::OkOr("failed")
+        };
+        if st <= 1 && s == S::StepComplete {
+            self.stats.steps_ok += 1;
+        }
+        (st, expect, None)
+    }
+
+    fn sets_parameter(&self, vrs: &[u32]) -> bool {
+        vrs.iter().any(|&r| {
+            M::info()
+                .variable(r)
+                .is_some_and(|v| v.causality == fmi2_export::Causality::Parameter)
+        })
+    }
+
+    fn own_state(&mut self, i: usize) -> Option<usize> {
+        let n = self.slots[i].states.len();
+        (n > 0).then(|| self.rng.below(n))
+    }
+
+    /// A live state that is not slot i's: another slot's, or the other FMU's.
+    fn foreign_state(&mut self, i: usize) -> fmi2FMUstate {
+        let others: Vec<fmi2FMUstate> = self
+            .slots
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k != i)
+            .flat_map(|(_, s)| s.states.iter().map(|x| x.0))
+            .collect();
+        if !others.is_empty() && self.rng.chance(0.5) {
+            others[self.rng.below(others.len())]
+        } else {
+            self.witness_state
+        }
+    }
+
+    /// A state argument: one of slot i's (with its shadow), NULL or foreign.
+    fn state_arg(&mut self, i: usize) -> (fmi2FMUstate, Option<Shadow>) {
+        match if self.tame { 9 } else { self.rng.below(10) } {
+            0 => (ptr::null_mut(), None),
+            1 => (self.foreign_state(i), None),
+            _ => match self.own_state(i) {
+                Some(k) => {
+                    let (p, t) = self.slots[i].states[k];
+                    (p, Some(t))
+                }
+                None => (ptr::null_mut(), None),
+            },
+        }
+    }
+
+    /// Bytes for fmi2DeSerializeFMUstate: a good state of this FMU (its
+    /// shadow), or a bad one (the text its refusal must contain).
+    fn random_blob(&mut self) -> (Vec<u8>, Option<Shadow>, Option<&'static str>) {
+        let good =
+            (!self.blobs.is_empty()).then(|| self.blobs[self.rng.below(self.blobs.len())].clone());
+        let case = if self.tame { 9 } else { self.rng.below(10) };
+        match (case, good) {
+            (0, _) => {
+                let n = self.rng.below(300);
+                let b: Vec<u8> = (0..n).map(|_| self.rng.next() as u8).collect();
+                let needle = if n < 20 { "too short" } else { "bad magic" };
+                (b, None, Some(needle))
+            }
+            (1, _) => (self.witness_blob.clone(), None, Some("another FMU")),
+            (2, _) => (Vec::new(), None, Some("too short")),
+            (3, Some((b, _))) => {
+                let n = self.rng.below(b.len());
+                let needle = if n < 20 { "too short" } else { "checksum" };
+                (b[..n].to_vec(), None, Some(needle))
+            }
+            (4, Some((mut b, _))) => {
+                b[8..12].copy_from_slice(&2u32.to_le_bytes());
+                (b, None, Some("format version"))
+            }
+            (5, Some((mut b, _))) => {
+                let k = 20 + self.rng.below(b.len() - 20);
+                b[k] ^= 1 << self.rng.below(8);
+                (b, None, Some("checksum"))
+            }
+            (6, Some((mut b, _))) => {
+                // A consistent checksum over a body with an impossible machine
+                // state: the layer must check the content, not only the sum.
+                let glen = u64::from_le_bytes(b[20..28].try_into().unwrap()) as usize;
+                let at = 28 + glen;
+                b[at..at + 4].copy_from_slice(&77u32.to_le_bytes());
+                let sum = fnv(&b[20..]);
+                b[12..20].copy_from_slice(&sum.to_le_bytes());
+                (b, None, Some("invalid machine state"))
+            }
+            (_, Some((b, t))) => (b, Some(t), None),
+            (_, None) => (b"RSFMI2ST".to_vec(), None, Some("too short")),
+        }
+    }
+}
+
+impl<M: Model> Drop for Fuzz<M> {
+    fn drop(&mut self) {
+        let _ = self.witness.free_state(&mut self.witness_state);
+    }
+}
+
+/// Runs the fuzzer on a thread, failing if it does not finish in time.
+fn fuzz<M: Model>(
+    label: &str,
+    mine: (Arc<Library>, String),
+    other: (Arc<Library>, String),
+    seed: u64,
+) {
+    let progress = Arc::new(Mutex::new(String::from("starting")));
+    let p2 = progress.clone();
+    let (tx, rx) = mpsc::channel();
+    let t0 = Instant::now();
+    let worker = std::thread::spawn(move || {
+        let mut fz = Fuzz::<M>::new(mine.0, mine.1, other, seed);
+        fz.progress = p2;
+        fz.run(OPS);
+        let stats = std::mem::take(&mut fz.stats);
+        drop(fz);
+        let _ = tx.send(stats);
+    });
+    let limit = watchdog();
+    match rx.recv_timeout(limit) {
+        Err(mpsc::RecvTimeoutError::Disconnected) => {
+            // The worker panicked before sending: re-raise its panic.
+            if let Err(e) = worker.join() {
+                std::panic::resume_unwind(e);
+            }
+            unreachable!("the worker ended without a result");
+        }
+        Ok(stats) => {
+            eprintln!("{label}: {stats:?} in {:?}", t0.elapsed());
+            assert!(stats.ops >= 20_000);
+            // The run must have reached the interesting parts, not only
+            // bounced off the state machine.
+            assert!(
+                stats.steps_ok > 200,
+                "{label}: only {} good steps",
+                stats.steps_ok
+            );
+            assert!(
+                stats.exits_ok > 50,
+                "{label}: only {} initializations",
+                stats.exits_ok
+            );
+            assert!(
+                stats.after_error > 200,
+                "{label}: {} calls after an error",
+                stats.after_error
+            );
+            assert_eq!(stats.by_status[4], 0);
+            assert!(stats.by_status[0] > 1000 && stats.by_status[3] > 1000);
+            worker.join().unwrap();
+        }
+        Err(mpsc::RecvTimeoutError::Timeout) => {
+            let last = progress.lock().map(|p| p.clone()).unwrap_or_default();
+            panic!("{label}: no result after {limit:?} (hang?); last call: {last}");
+        }
+    }
+}
+
+#[test]
+fn random_call_sequences_plant() {
+    fuzz::<Plant>(
+        "HydraulicServo",
+        (plant_lib(), plant_guid()),
+        (controller_lib(), controller_guid()),
+        0x5eed_0001_dead_beef,
+    );
+}
+
+#[test]
+fn random_call_sequences_controller() {
+    fuzz::<Controller>(
+        "IntegralSMC",
+        (controller_lib(), controller_guid()),
+        (plant_lib(), plant_guid()),
+        0x5eed_0002_cafe_f00d,
+    );
+}

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Memory check of both FMUs (issue 6): C-ABI tests of fmi-host run under
+# valgrind against the release binaries target/release/*.so, failing on any
+# leak (definite, indirect or possible) or invalid access:
+#   memory          1,000 instantiate/step/free, 1,000 get/set/free FMU-state
+#                   and 100 serialize/deserialize cycles per FMU, plus the
+#                   error paths (refused calls, garbage states, double frees,
+#                   foreign and NULL components);
+#   random_calls    the randomized call sequences (25,000 calls per FMU);
+#   state_mutation  4,000 mutated serialized states per FMU.
+# All at their full size (about a minute in total on 2 cores).
+#
+# Usage: scripts/memcheck.sh [test names, default: all three]
+# Needs: valgrind (Debian package `valgrind`), and ./build-fmu.sh run first.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH="$HOME/.cargo/bin:$PATH"
+
+if ! command -v valgrind >/dev/null; then
+  echo "memcheck.sh: valgrind is missing (apt-get install valgrind)" >&2
+  exit 1
+fi
+for so in target/release/libhydraulic_servo.so target/release/libintegral_smc.so; do
+  [ -f "$so" ] || { echo "memcheck.sh: $so is missing: run ./build-fmu.sh first" >&2; exit 1; }
+done
+
+tests=("$@")
+[ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation)
+for t in "${tests[@]}"; do
+  bin=$(cargo test -p fmi-host --test "$t" --no-run --message-format=json 2>/dev/null |
+    python3 -c 'import json, sys
+for line in sys.stdin:
+    m = json.loads(line)
+    if m.get("reason") == "compiler-artifact" and m["target"]["name"] == sys.argv[1] and m.get("executable"):
+        print(m["executable"])' "$t")
+  [ -n "$bin" ] || { echo "memcheck.sh: could not build the fmi-host test $t" >&2; exit 1; }
+  echo "== valgrind: fmi-host test $t"
+  # One test thread, so the harness's own threads do not blur the report;
+  # the random-call watchdog allows for valgrind's slowdown.
+  FMI_HOST_WATCHDOG_S=900 valgrind --leak-check=full --show-leak-kinds=definite,indirect,possible \
+    --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=1 \
+    --quiet --suppressions=scripts/memcheck.supp \
+    "$bin" --test-threads=1
+done
+echo "memcheck.sh: no leak, no invalid access"
