@@ -16,6 +16,7 @@ pub mod machine;
 pub mod model;
 pub mod table;
 pub mod types;
+pub mod units;
 pub mod uri;
 
 pub use bytes::{Reader, Writer};

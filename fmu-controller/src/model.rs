@@ -1,6 +1,7 @@
 //! `Controller`: the FMI model `IntegralSMC` and its variable table.
 
 use fmi2_export::table::fmt_real as num;
+use fmi2_export::units;
 use fmi2_export::{
     Causality, DefaultExperiment, EnumType, Initial, Kind, Log, Model, ModelInfo, Reader,
     StepError, Unit, Variability, Variable, Writer,
@@ -731,90 +732,27 @@ impl Model for Controller {
 // The variable table.
 
 static UNITS: &[Unit] = &[
-    Unit {
-        name: "1",
-        base: Some([0, 0, 0, 0]),
-    },
-    Unit {
-        name: "m",
-        base: Some([0, 1, 0, 0]),
-    },
-    Unit {
-        name: "m/s",
-        base: Some([0, 1, -1, 0]),
-    },
-    Unit {
-        name: "m/s2",
-        base: Some([0, 1, -2, 0]),
-    },
-    Unit {
-        name: "m.s",
-        base: Some([0, 1, 1, 0]),
-    },
-    Unit {
-        name: "m2",
-        base: Some([0, 2, 0, 0]),
-    },
-    Unit {
-        name: "s",
-        base: Some([0, 0, 1, 0]),
-    },
-    Unit {
-        name: "1/s",
-        base: Some([0, 0, -1, 0]),
-    },
-    Unit {
-        name: "kg",
-        base: Some([1, 0, 0, 0]),
-    },
-    Unit {
-        name: "N",
-        base: Some([1, 1, -2, 0]),
-    },
-    Unit {
-        name: "N/s",
-        base: Some([1, 1, -3, 0]),
-    },
-    Unit {
-        name: "N/m",
-        base: Some([1, 0, -2, 0]),
-    },
-    Unit {
-        name: "N.s/m",
-        base: Some([1, 0, -1, 0]),
-    },
-    Unit {
-        name: "Pa",
-        base: Some([1, -1, -2, 0]),
-    },
-    Unit {
-        name: "1/Pa",
-        base: Some([-1, 1, 2, 0]),
-    },
-    Unit {
-        name: "Pa.s/m",
-        base: Some([1, -2, -1, 0]),
-    },
-    Unit {
-        name: "Pa/m",
-        base: Some([1, -2, -2, 0]),
-    },
-    Unit {
-        name: "Pa/(m.s)",
-        base: Some([1, -2, -3, 0]),
-    },
-    Unit {
-        name: "A",
-        base: Some([0, 0, 0, 1]),
-    },
-    Unit {
-        name: "A/m",
-        base: Some([0, -1, 0, 1]),
-    },
-    Unit {
-        name: "A/(m.s)",
-        base: Some([0, -1, -1, 1]),
-    },
+    units::ONE,
+    units::METRE,
+    units::M_PER_S,
+    units::M_PER_S2,
+    units::M_S,
+    units::M2,
+    units::SECOND,
+    units::PER_SECOND,
+    units::KG,
+    units::NEWTON,
+    units::N_PER_S,
+    units::N_PER_M,
+    units::N_S_PER_M,
+    units::PASCAL,
+    units::PER_PASCAL,
+    units::PA_S_PER_M,
+    units::PA_PER_M,
+    units::PA_PER_M_S,
+    units::AMPERE,
+    units::A_PER_M,
+    units::A_PER_M_S,
 ];
 
 static LAW_TYPE: EnumType = EnumType {

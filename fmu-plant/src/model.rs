@@ -3,6 +3,7 @@
 
 use crate::physics::{Orifice, P1, P2, Params, State, V, Y};
 use crate::solver::{Dopri5, Failure, Stats};
+use fmi2_export::units;
 use fmi2_export::{
     Causality, DefaultExperiment, EnumType, Initial, Kind, Log, Model, ModelInfo, NoLog, Reader,
     StepError, Unit, Variability, Variable, Writer,
@@ -548,72 +549,22 @@ impl Model for Plant {
 // The variable table.
 
 const UNITS: &[Unit] = &[
-    Unit {
-        name: "A",
-        base: Some([0, 0, 0, 1]),
-    },
-    Unit {
-        name: "m/s",
-        base: Some([0, 1, -1, 0]),
-    },
-    Unit {
-        name: "N",
-        base: Some([1, 1, -2, 0]),
-    },
-    Unit {
-        name: "Pa",
-        base: Some([1, -1, -2, 0]),
-    },
-    Unit {
-        name: "kg",
-        base: Some([1, 0, 0, 0]),
-    },
-    Unit {
-        name: "m2",
-        base: Some([0, 2, 0, 0]),
-    },
-    Unit {
-        name: "m3",
-        base: Some([0, 3, 0, 0]),
-    },
-    Unit {
-        name: "kg/s",
-        base: Some([1, 0, -1, 0]),
-    },
-    Unit {
-        name: "N/m",
-        base: Some([1, 0, -2, 0]),
-    },
-    // m3 s-1 A-1 Pa-1/2 = kg^-1/2 m^7/2 A^-1: fractional, so no BaseUnit.
-    Unit {
-        name: "m3/(s.A.Pa0.5)",
-        base: None,
-    },
-    // m3 s-1 Pa-1 = kg-1 m4 s.
-    Unit {
-        name: "m3/(s.Pa)",
-        base: Some([-1, 4, 1, 0]),
-    },
-    Unit {
-        name: "1/A",
-        base: Some([0, 0, 0, -1]),
-    },
-    Unit {
-        name: "m",
-        base: Some([0, 1, 0, 0]),
-    },
-    Unit {
-        name: "m3/s",
-        base: Some([0, 3, -1, 0]),
-    },
-    Unit {
-        name: "s",
-        base: Some([0, 0, 1, 0]),
-    },
-    Unit {
-        name: "1",
-        base: Some([0, 0, 0, 0]),
-    },
+    units::AMPERE,
+    units::M_PER_S,
+    units::NEWTON,
+    units::PASCAL,
+    units::KG,
+    units::M2,
+    units::M3,
+    units::KG_PER_S,
+    units::N_PER_M,
+    units::FLOW_GAIN,
+    units::M3_PER_S_PA,
+    units::PER_AMPERE,
+    units::METRE,
+    units::M3_PER_S,
+    units::SECOND,
+    units::ONE,
 ];
 
 /// The `orifice` enumeration.

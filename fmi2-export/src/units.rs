@@ -1,0 +1,114 @@
+//! SI units shared by the models, with their base-unit exponents `[kg, m, s, A]`.
+
+use crate::table::Unit;
+
+pub const AMPERE: Unit = Unit {
+    name: "A",
+    base: Some([0, 0, 0, 1]),
+};
+pub const M_PER_S: Unit = Unit {
+    name: "m/s",
+    base: Some([0, 1, -1, 0]),
+};
+pub const NEWTON: Unit = Unit {
+    name: "N",
+    base: Some([1, 1, -2, 0]),
+};
+pub const PASCAL: Unit = Unit {
+    name: "Pa",
+    base: Some([1, -1, -2, 0]),
+};
+pub const KG: Unit = Unit {
+    name: "kg",
+    base: Some([1, 0, 0, 0]),
+};
+pub const M2: Unit = Unit {
+    name: "m2",
+    base: Some([0, 2, 0, 0]),
+};
+pub const M3: Unit = Unit {
+    name: "m3",
+    base: Some([0, 3, 0, 0]),
+};
+pub const KG_PER_S: Unit = Unit {
+    name: "kg/s",
+    base: Some([1, 0, -1, 0]),
+};
+pub const N_PER_M: Unit = Unit {
+    name: "N/m",
+    base: Some([1, 0, -2, 0]),
+};
+// m3 s-1 A-1 Pa-1/2 = kg^-1/2 m^7/2 A^-1: fractional, so no BaseUnit.
+pub const FLOW_GAIN: Unit = Unit {
+    name: "m3/(s.A.Pa0.5)",
+    base: None,
+};
+// m3 s-1 Pa-1 = kg-1 m4 s.
+pub const M3_PER_S_PA: Unit = Unit {
+    name: "m3/(s.Pa)",
+    base: Some([-1, 4, 1, 0]),
+};
+pub const PER_AMPERE: Unit = Unit {
+    name: "1/A",
+    base: Some([0, 0, 0, -1]),
+};
+pub const METRE: Unit = Unit {
+    name: "m",
+    base: Some([0, 1, 0, 0]),
+};
+pub const M3_PER_S: Unit = Unit {
+    name: "m3/s",
+    base: Some([0, 3, -1, 0]),
+};
+pub const SECOND: Unit = Unit {
+    name: "s",
+    base: Some([0, 0, 1, 0]),
+};
+pub const ONE: Unit = Unit {
+    name: "1",
+    base: Some([0, 0, 0, 0]),
+};
+pub const M_PER_S2: Unit = Unit {
+    name: "m/s2",
+    base: Some([0, 1, -2, 0]),
+};
+pub const M_S: Unit = Unit {
+    name: "m.s",
+    base: Some([0, 1, 1, 0]),
+};
+pub const PER_SECOND: Unit = Unit {
+    name: "1/s",
+    base: Some([0, 0, -1, 0]),
+};
+pub const N_PER_S: Unit = Unit {
+    name: "N/s",
+    base: Some([1, 1, -3, 0]),
+};
+pub const N_S_PER_M: Unit = Unit {
+    name: "N.s/m",
+    base: Some([1, 0, -1, 0]),
+};
+pub const PER_PASCAL: Unit = Unit {
+    name: "1/Pa",
+    base: Some([-1, 1, 2, 0]),
+};
+pub const PA_S_PER_M: Unit = Unit {
+    name: "Pa.s/m",
+    base: Some([1, -2, -1, 0]),
+};
+pub const PA_PER_M: Unit = Unit {
+    name: "Pa/m",
+    base: Some([1, -2, -2, 0]),
+};
+pub const PA_PER_M_S: Unit = Unit {
+    name: "Pa/(m.s)",
+    base: Some([1, -2, -3, 0]),
+};
+pub const A_PER_M: Unit = Unit {
+    name: "A/m",
+    base: Some([0, -1, 0, 1]),
+};
+pub const A_PER_M_S: Unit = Unit {
+    name: "A/(m.s)",
+    base: Some([0, -1, -1, 1]),
+};
