@@ -110,6 +110,153 @@ pub struct Variable<M> {
     pub depends_on: &'static [&'static str],
 }
 
+/// Constructors for the common kinds of variable, usable in `static` tables.
+impl<M> Variable<M> {
+    /// A fixed Real parameter (`initial="exact"`).
+    #[allow(clippy::too_many_arguments)]
+    pub const fn real_parameter(
+        vr: u32,
+        name: &'static str,
+        description: &'static str,
+        unit: &'static str,
+        start: f64,
+        (min, max): (Option<f64>, Option<f64>),
+        get: fn(&M) -> f64,
+        set: fn(&mut M, f64),
+    ) -> Self {
+        Variable {
+            name,
+            vr,
+            description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            kind: Kind::Real {
+                unit,
+                start: Some(start),
+                min,
+                max,
+                get,
+                set: Some(set),
+            },
+            depends_on: &[],
+        }
+    }
+
+    /// A continuous Real input with a start value.
+    pub const fn real_input(
+        vr: u32,
+        name: &'static str,
+        description: &'static str,
+        unit: &'static str,
+        start: f64,
+        get: fn(&M) -> f64,
+        set: fn(&mut M, f64),
+    ) -> Self {
+        Variable {
+            name,
+            vr,
+            description,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            initial: None,
+            kind: Kind::Real {
+                unit,
+                start: Some(start),
+                min: None,
+                max: None,
+                get,
+                set: Some(set),
+            },
+            depends_on: &[],
+        }
+    }
+
+    /// A Real output (`initial="calculated"`), depending directly on the
+    /// inputs named in `depends_on`.
+    pub const fn real_output(
+        vr: u32,
+        name: &'static str,
+        description: &'static str,
+        unit: &'static str,
+        variability: Variability,
+        depends_on: &'static [&'static str],
+        get: fn(&M) -> f64,
+    ) -> Self {
+        Variable {
+            name,
+            vr,
+            description,
+            causality: Causality::Output,
+            variability,
+            initial: Some(Initial::Calculated),
+            kind: Kind::Real {
+                unit,
+                start: None,
+                min: None,
+                max: None,
+                get,
+                set: None,
+            },
+            depends_on,
+        }
+    }
+
+    /// A fixed Real calculated parameter (`initial="calculated"`).
+    pub const fn real_calculated(
+        vr: u32,
+        name: &'static str,
+        description: &'static str,
+        unit: &'static str,
+        get: fn(&M) -> f64,
+    ) -> Self {
+        Variable {
+            name,
+            vr,
+            description,
+            causality: Causality::CalculatedParameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Calculated),
+            kind: Kind::Real {
+                unit,
+                start: None,
+                min: None,
+                max: None,
+                get,
+                set: None,
+            },
+            depends_on: &[],
+        }
+    }
+
+    /// A fixed Enumeration parameter; `start` is an item number (from 1).
+    pub const fn enum_parameter(
+        vr: u32,
+        name: &'static str,
+        description: &'static str,
+        ty: &'static EnumType,
+        start: i32,
+        get: fn(&M) -> i32,
+        set: fn(&mut M, i32),
+    ) -> Self {
+        Variable {
+            name,
+            vr,
+            description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            kind: Kind::Enumeration {
+                ty,
+                start: Some(start),
+                get,
+                set: Some(set),
+            },
+            depends_on: &[],
+        }
+    }
+}
+
 impl<M> Variable<M> {
     pub fn base_type(&self) -> BaseType {
         match self.kind {

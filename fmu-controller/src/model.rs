@@ -818,43 +818,29 @@ static FEEDBACK_TYPE: EnumType = EnumType {
 
 macro_rules! input {
     ($vr:expr, $name:literal, $unit:literal, $start:expr, $field:ident, $desc:literal) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            description: $desc,
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            initial: None,
-            kind: Kind::Real {
-                unit: $unit,
-                start: Some($start),
-                min: None,
-                max: None,
-                get: |c: &Controller| c.inputs.$field,
-                set: Some(|c: &mut Controller, x| c.inputs.$field = x),
-            },
-            depends_on: &[],
-        }
+        Variable::real_input(
+            $vr,
+            $name,
+            $desc,
+            $unit,
+            $start,
+            |c: &Controller| c.inputs.$field,
+            |c: &mut Controller, x| c.inputs.$field = x,
+        )
     };
 }
 
 macro_rules! enum_param {
     ($vr:expr, $name:literal, $ty:expr, $start:expr, $field:ident, $desc:literal) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            description: $desc,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            kind: Kind::Enumeration {
-                ty: &$ty,
-                start: Some($start as i32),
-                get: |c: &Controller| c.params.$field,
-                set: Some(|c: &mut Controller, x| c.params.$field = x),
-            },
-            depends_on: &[],
-        }
+        Variable::enum_parameter(
+            $vr,
+            $name,
+            $desc,
+            &$ty,
+            $start as i32,
+            |c: &Controller| c.params.$field,
+            |c: &mut Controller, x| c.params.$field = x,
+        )
     };
 }
 
@@ -872,70 +858,41 @@ macro_rules! param {
         )
     };
     ($vr:expr, $name:literal, $unit:literal, $start:expr, $min:expr, $field:ident, $desc:literal, $also:expr) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            description: $desc,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            kind: Kind::Real {
-                unit: $unit,
-                start: Some($start),
-                min: $min,
-                max: None,
-                get: |c: &Controller| c.params.$field,
-                set: Some(|c: &mut Controller, x| {
-                    c.params.$field = x;
-                    ($also)(c, x);
-                }),
+        Variable::real_parameter(
+            $vr,
+            $name,
+            $desc,
+            $unit,
+            $start,
+            ($min, None),
+            |c: &Controller| c.params.$field,
+            |c: &mut Controller, x| {
+                c.params.$field = x;
+                ($also)(c, x);
             },
-            depends_on: &[],
-        }
+        )
     };
 }
 
 macro_rules! output {
     ($vr:expr, $name:literal, $unit:literal, $get:expr, $deps:expr, $desc:literal) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            description: $desc,
-            causality: Causality::Output,
-            variability: Variability::Continuous,
-            initial: Some(Initial::Calculated),
-            kind: Kind::Real {
-                unit: $unit,
-                start: None,
-                min: None,
-                max: None,
-                get: $get,
-                set: None,
-            },
-            depends_on: $deps,
-        }
+        Variable::real_output(
+            $vr,
+            $name,
+            $desc,
+            $unit,
+            Variability::Continuous,
+            $deps,
+            $get,
+        )
     };
 }
 
 macro_rules! calculated {
     ($vr:expr, $name:literal, $unit:literal, $field:ident, $desc:literal) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            description: $desc,
-            causality: Causality::CalculatedParameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Calculated),
-            kind: Kind::Real {
-                unit: $unit,
-                start: None,
-                min: None,
-                max: None,
-                get: |c: &Controller| c.params.gains().$field,
-                set: None,
-            },
-            depends_on: &[],
-        }
+        Variable::real_calculated($vr, $name, $desc, $unit, |c: &Controller| {
+            c.params.gains().$field
+        })
     };
 }
 

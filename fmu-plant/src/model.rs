@@ -585,46 +585,31 @@ pub static ORIFICE_TYPE: EnumType = EnumType {
 
 macro_rules! input {
     ($vr:expr, $name:literal, $desc:literal, $unit:literal, $setter:ident, |$p:ident| $get:expr) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            description: $desc,
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            initial: None,
-            kind: Kind::Real {
-                unit: $unit,
-                start: Some(0.0),
-                min: None,
-                max: None,
-                get: |$p: &Plant| $get,
-                set: Some(|p: &mut Plant, v: f64| p.$setter(v)),
-            },
-            depends_on: &[],
-        }
+        Variable::real_input(
+            $vr,
+            $name,
+            $desc,
+            $unit,
+            0.0,
+            |$p: &Plant| $get,
+            |p: &mut Plant, v: f64| p.$setter(v),
+        )
     };
 }
 
 macro_rules! param {
     ($vr:expr, $name:literal, $desc:literal, $unit:literal, $start:expr, $min:expr, $max:expr,
      |$p:ident| $field:expr) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            description: $desc,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            kind: Kind::Real {
-                unit: $unit,
-                start: Some($start),
-                min: $min,
-                max: $max,
-                get: |$p: &Plant| $field,
-                set: Some(|$p: &mut Plant, v: f64| $field = v),
-            },
-            depends_on: &[],
-        }
+        Variable::real_parameter(
+            $vr,
+            $name,
+            $desc,
+            $unit,
+            $start,
+            ($min, $max),
+            |$p: &Plant| $field,
+            |$p: &mut Plant, v: f64| $field = v,
+        )
     };
 }
 
@@ -661,23 +646,15 @@ macro_rules! start {
 macro_rules! output {
     ($vr:expr, $name:literal, $desc:literal, $unit:literal, $var:ident, $deps:expr,
      |$p:ident| $get:expr) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            description: $desc,
-            causality: Causality::Output,
-            variability: Variability::$var,
-            initial: Some(Initial::Calculated),
-            kind: Kind::Real {
-                unit: $unit,
-                start: None,
-                min: None,
-                max: None,
-                get: |$p: &Plant| $get,
-                set: None,
-            },
-            depends_on: $deps,
-        }
+        Variable::real_output(
+            $vr,
+            $name,
+            $desc,
+            $unit,
+            Variability::$var,
+            $deps,
+            |$p: &Plant| $get,
+        )
     };
 }
 
