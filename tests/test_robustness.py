@@ -27,7 +27,7 @@ H = 1e-4
 # An input, a fixed Real parameter, an Enumeration parameter and a Real
 # output of each FMU.
 INPUT = {"plant": "u", "controller": "y"}
-FIXED = {"plant": "B", "controller": "lambda"}
+FIXED = {"plant": "B", "controller": "m"}
 ENUM = {"plant": "orifice", "controller": "law"}
 OUTPUT = {"plant": "y", "controller": "u"}
 OTHER = {"plant": "controller", "controller": "plant"}

@@ -560,6 +560,15 @@ impl<M: Model> Fuzz<M> {
         if !during_init && !(0..vrs.len()).all(in_range) {
             return Expect::Error("its m");
         }
+        // A tunable parameter between steps is also checked by the model's
+        // own rules (Model::retune), which may refuse it.
+        let tunes = vrs.iter().any(|&r| {
+            info.variable(r)
+                .is_some_and(|v| v.causality == fmi2_export::Causality::Parameter)
+        });
+        if !during_init && tunes {
+            return Expect::OkOr("the previous values are kept");
+        }
         Expect::Ok
     }
 

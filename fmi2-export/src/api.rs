@@ -555,12 +555,13 @@ fn set_all<M: Model, T: Copy>(
     let state = inst.sim.state;
     // The first SET_CACHE variables are looked up once, for both passes.
     let mut found: [Option<&'static Variable<M>>; SET_CACHE] = [None; SET_CACHE];
-    let mut ranged = false;
+    let (mut ranged, mut tunable) = (false, false);
     for (i, (&r, &x)) in vrs.iter().zip(values).enumerate() {
         let v = lookup::<M>(r, ty)?;
         check_settable(v, state)?;
         check(v, x)?;
         ranged |= has_range(v);
+        tunable |= v.causality == crate::Causality::Parameter;
         if let Some(slot) = found.get_mut(i) {
             *slot = Some(v);
         }
@@ -573,16 +574,22 @@ fn set_all<M: Model, T: Copy>(
         state,
         MachineState::Instantiated | MachineState::InitializationMode
     );
-    if after_init && ranged {
-        // Between steps the table's ranges apply at once: apply to a trial
-        // copy, check, and keep it only if every value is in range. Without
-        // a min or max in the call nothing can be refused here, so the copy
-        // is skipped (the hot path: inputs between steps).
+    if after_init && (ranged || tunable) {
+        // Between steps the table's ranges, and for tunable parameters the
+        // model's own rules (Model::retune), apply at once: apply to a trial
+        // copy, check, and keep it only if everything holds. Without a min,
+        // max or parameter in the call nothing can be refused here, so the
+        // copy is skipped (the hot path: inputs between steps).
         let mut trial = inst.model.clone();
         for (i, (&r, &x)) in vrs.iter().zip(values).enumerate() {
             let v = var(i, r)?;
             apply(v, &mut trial, x);
             check_range(v, &trial)?;
+        }
+        if tunable {
+            trial
+                .retune(&mut inst.log)
+                .map_err(|e| error(format!("{e}; the previous values are kept")))?;
         }
         inst.model = trial;
     } else {

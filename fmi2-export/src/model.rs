@@ -44,6 +44,15 @@ pub trait Model: Clone + Send + 'static {
     /// value and the rule.
     fn initialize(&mut self, log: &mut dyn Log) -> Result<(), String>;
 
+    /// Called when the master changes tunable parameters between steps, on a
+    /// copy of the model (an error leaves the instance as it was): checks the
+    /// model's rules again and updates derived quantities, without resetting
+    /// the state. Models without tunable parameters keep the default.
+    fn retune(&mut self, log: &mut dyn Log) -> Result<(), String> {
+        let _ = log;
+        Err("this model has no tunable parameters".into())
+    }
+
     /// Advances from `t` to `t + h`. On error the model must leave itself at
     /// its last good point and return that time with the message.
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), StepError>;

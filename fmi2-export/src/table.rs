@@ -229,6 +229,14 @@ impl<M> Variable<M> {
         }
     }
 
+    /// The same variable with `variability="tunable"`: a parameter the master
+    /// may change between steps (checked by `Model::retune`), or a calculated
+    /// parameter that follows tunable ones.
+    pub const fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
+        self
+    }
+
     /// A fixed Enumeration parameter; `start` is an item number (from 1).
     pub const fn enum_parameter(
         vr: u32,

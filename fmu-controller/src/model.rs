@@ -612,6 +612,13 @@ impl Model for Controller {
         Ok(())
     }
 
+    /// The gains k0, ki, Tt, lambda, A, phi and u_max are tunable: a change
+    /// between steps is checked by the same rules as at initialization and
+    /// takes effect at the next step, without resetting any state.
+    fn retune(&mut self, _log: &mut dyn Log) -> Result<(), String> {
+        self.check().map(|_| ())
+    }
+
     fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), StepError> {
         let fail = |message: String| StepError { t_good: t, message };
         let good_h = h.is_finite() && h > 0.0;
@@ -960,7 +967,8 @@ static VARIABLES: &[Variable<Controller>] = &[
         Z,
         k0,
         "Proportional gain of P, PI, PI_antiwindup."
-    ),
+    )
+    .tunable(),
     param!(
         10,
         "ki",
@@ -969,7 +977,8 @@ static VARIABLES: &[Variable<Controller>] = &[
         Z,
         ki,
         "Integral gain of PI, PI_antiwindup."
-    ),
+    )
+    .tunable(),
     param!(
         11,
         "Tt",
@@ -978,7 +987,8 @@ static VARIABLES: &[Variable<Controller>] = &[
         Z,
         tt,
         "Tracking time constant Tt of antiwindup = back_calculation (law = PI_antiwindup): der(y_int) gets -(sat(u) - u)/(ki*Tt)."
-    ),
+    )
+    .tunable(),
     param!(
         12,
         "lambda",
@@ -987,7 +997,8 @@ static VARIABLES: &[Variable<Controller>] = &[
         Z,
         lambda,
         "Triple pole -lambda of the sliding dynamics (12); ISMC_realizable needs lambda > sqrt(kl/(3*(m+m0))) (21)."
-    ),
+    )
+    .tunable(),
     param!(
         13,
         "A",
@@ -996,7 +1007,8 @@ static VARIABLES: &[Variable<Controller>] = &[
         Z,
         a,
         "Slope of switching = tanh: tanh(A*sigma)."
-    ),
+    )
+    .tunable(),
     param!(
         14,
         "phi",
@@ -1005,7 +1017,8 @@ static VARIABLES: &[Variable<Controller>] = &[
         Z,
         phi,
         "Boundary-layer width of switching = sat: sat(sigma/phi)."
-    ),
+    )
+    .tunable(),
     param!(
         15,
         "u_max",
@@ -1014,7 +1027,8 @@ static VARIABLES: &[Variable<Controller>] = &[
         Z,
         u_max,
         "Valve current limit of the saturation (4)."
-    ),
+    )
+    .tunable(),
     param!(16, "m", "kg", 20.0, Z, m, "Nominal load mass (design)."),
     param!(17, "m0", "kg", 50.0, Z, m0, "Nominal rod mass (design)."),
     param!(
@@ -1197,28 +1211,31 @@ static VARIABLES: &[Variable<Controller>] = &[
         },
         depends_on: ALL_INPUTS,
     },
-    calculated!(38, "C1", "1", c1, "Surface gain C1 = -S2/S1 (9)."),
+    calculated!(38, "C1", "1", c1, "Surface gain C1 = -S2/S1 (9).").tunable(),
     calculated!(
         39,
         "C2",
         "Pa.s/m",
         c2,
         "Surface gain C2 = (3*lambda*(m+m0) - b)/S1 (13)."
-    ),
+    )
+    .tunable(),
     calculated!(
         40,
         "C3",
         "Pa/m",
         c3,
         "Surface gain C3 = (3*lambda^2*(m+m0) - kl)/S1 (14)."
-    ),
+    )
+    .tunable(),
     calculated!(
         41,
         "C4",
         "Pa/(m.s)",
         c4,
         "Surface gain C4 = +lambda^3*(m+m0)/S1 (15, sign corrected)."
-    ),
+    )
+    .tunable(),
 ];
 
 /// The static table of `IntegralSMC`.

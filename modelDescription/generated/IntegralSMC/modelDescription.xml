@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{9a6527dd-53bd-91c0-3a61-1847932f5050}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{632a7aaa-36d4-2679-e40b-6a6ee6533404}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="IntegralSMC" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -133,25 +133,25 @@
     <ScalarVariable name="antiwindup" valueReference="8" description="Anti-windup scheme of law = PI_antiwindup: conditional integration (clamping) or back-calculation with tracking time Tt." causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="AntiWindupType" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="k0" valueReference="9" description="Proportional gain of P, PI, PI_antiwindup." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="k0" valueReference="9" description="Proportional gain of P, PI, PI_antiwindup." causality="parameter" variability="tunable" initial="exact">
       <Real unit="A/m" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="ki" valueReference="10" description="Integral gain of PI, PI_antiwindup." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ki" valueReference="10" description="Integral gain of PI, PI_antiwindup." causality="parameter" variability="tunable" initial="exact">
       <Real unit="A/(m.s)" min="0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="Tt" valueReference="11" description="Tracking time constant Tt of antiwindup = back_calculation (law = PI_antiwindup): der(y_int) gets -(sat(u) - u)/(ki*Tt)." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Tt" valueReference="11" description="Tracking time constant Tt of antiwindup = back_calculation (law = PI_antiwindup): der(y_int) gets -(sat(u) - u)/(ki*Tt)." causality="parameter" variability="tunable" initial="exact">
       <Real unit="s" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="lambda" valueReference="12" description="Triple pole -lambda of the sliding dynamics (12); ISMC_realizable needs lambda &gt; sqrt(kl/(3*(m+m0))) (21)." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="lambda" valueReference="12" description="Triple pole -lambda of the sliding dynamics (12); ISMC_realizable needs lambda &gt; sqrt(kl/(3*(m+m0))) (21)." causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/s" min="0" start="90"/>
     </ScalarVariable>
-    <ScalarVariable name="A" valueReference="13" description="Slope of switching = tanh: tanh(A*sigma)." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="A" valueReference="13" description="Slope of switching = tanh: tanh(A*sigma)." causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/Pa" min="0" start="2e-6"/>
     </ScalarVariable>
-    <ScalarVariable name="phi" valueReference="14" description="Boundary-layer width of switching = sat: sat(sigma/phi)." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="phi" valueReference="14" description="Boundary-layer width of switching = sat: sat(sigma/phi)." causality="parameter" variability="tunable" initial="exact">
       <Real unit="Pa" min="0" start="500000"/>
     </ScalarVariable>
-    <ScalarVariable name="u_max" valueReference="15" description="Valve current limit of the saturation (4)." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="u_max" valueReference="15" description="Valve current limit of the saturation (4)." causality="parameter" variability="tunable" initial="exact">
       <Real unit="A" min="0" start="0.02"/>
     </ScalarVariable>
     <ScalarVariable name="m" valueReference="16" description="Nominal load mass (design)." causality="parameter" variability="fixed" initial="exact">
@@ -220,16 +220,16 @@
     <ScalarVariable name="saturated" valueReference="37" description="Whether the law&apos;s command is at or beyond +-u_max." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="C1" valueReference="38" description="Surface gain C1 = -S2/S1 (9)." causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="C1" valueReference="38" description="Surface gain C1 = -S2/S1 (9)." causality="calculatedParameter" variability="tunable" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="C2" valueReference="39" description="Surface gain C2 = (3*lambda*(m+m0) - b)/S1 (13)." causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="C2" valueReference="39" description="Surface gain C2 = (3*lambda*(m+m0) - b)/S1 (13)." causality="calculatedParameter" variability="tunable" initial="calculated">
       <Real unit="Pa.s/m"/>
     </ScalarVariable>
-    <ScalarVariable name="C3" valueReference="40" description="Surface gain C3 = (3*lambda^2*(m+m0) - kl)/S1 (14)." causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="C3" valueReference="40" description="Surface gain C3 = (3*lambda^2*(m+m0) - kl)/S1 (14)." causality="calculatedParameter" variability="tunable" initial="calculated">
       <Real unit="Pa/m"/>
     </ScalarVariable>
-    <ScalarVariable name="C4" valueReference="41" description="Surface gain C4 = +lambda^3*(m+m0)/S1 (15, sign corrected)." causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="C4" valueReference="41" description="Surface gain C4 = +lambda^3*(m+m0)/S1 (15, sign corrected)." causality="calculatedParameter" variability="tunable" initial="calculated">
       <Real unit="Pa/(m.s)"/>
     </ScalarVariable>
   </ModelVariables>
