@@ -87,3 +87,26 @@ def test_outputs_are_consistent_with_the_state(make):
     P1, P2, F = c.get("P1"), c.get("P2"), c.get("F_hyd")
     assert F == pytest.approx(P["S1"] * P1 - P["S2"] * P2, rel=1e-12)
     assert c.get("n_steps") >= 100 and c.get("n_rhs") > c.get("n_steps")
+
+
+def test_a_pressure_below_zero_is_a_warning_once_per_excursion(make):
+    """Eq. (1) has no cavitation limit. From the default start with u = +u_max
+    the rod accelerates at about 340 m/s^2 and chamber 1 expands faster than
+    the valve fills it: P1 goes below 0 Pa absolute for a while. The step
+    succeeds with fmi2Warning, said once per excursion, and says so."""
+    c = make("plant").init({"kl": P["kl"]})
+    c.set("d", D)
+    c.set("u", 0.02)
+    statuses, p1 = [], []
+    for i in range(200):
+        statuses.append(c.slave.fmi2DoStep(c.slave.component, i * 1e-4, 1e-4, 1))
+        p1.append(c.get("P1"))
+    below = [x < 0 for x in p1]
+    entries = sum(1 for i, b in enumerate(below) if b and (i == 0 or not below[i - 1]))
+    assert entries >= 1, min(p1)
+    assert statuses.count(1) == entries and set(statuses) <= {0, 1}
+    warned = [m for s, cat, m in c.messages if s == 1]
+    assert len(warned) == entries, c.text()
+    assert "P1 =" in warned[0] and "below 0 Pa absolute" in warned[0]
+    first = below.index(True)
+    assert statuses[first] == 1 and all(s == 0 for s in statuses[:first])

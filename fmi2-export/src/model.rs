@@ -11,6 +11,10 @@ pub trait Log {
     fn event(&mut self, category: &str, message: &str);
     /// A warning (status fmi2Warning).
     fn warning(&mut self, message: &str);
+    /// Whether warnings reach anyone (to skip formatting them).
+    fn wants_warnings(&self) -> bool {
+        true
+    }
 }
 
 /// A log that drops everything: for pure-Rust use of a model.
@@ -22,6 +26,9 @@ impl Log for NoLog {
     }
     fn event(&mut self, _: &str, _: &str) {}
     fn warning(&mut self, _: &str) {}
+    fn wants_warnings(&self) -> bool {
+        false
+    }
 }
 
 /// A model served by the layer as an FMI 2.0 Co-Simulation slave.

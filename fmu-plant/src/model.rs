@@ -58,9 +58,12 @@ pub struct Plant {
     x: State,
     solver: Dopri5<4>,
     initialized: bool,
+    /// Whether a chamber pressure was below 0 Pa (absolute) after the last
+    /// step; a new excursion is warned about once.
+    cavitating: bool,
 }
 
-const SAVE_MAGIC: u32 = 0x4853_5031; // "HSP1"
+const SAVE_MAGIC: u32 = 0x4853_5032; // "HSP2"
 
 fn nominal_scale(p: &Params) -> State {
     State::new(p.Ps, p.Ps, 1.0, 1.0)
@@ -337,6 +340,24 @@ impl Plant {
         }
     }
 
+    /// Eq. (1) has no cavitation limit, so an absolute pressure below 0 is
+    /// not physical: the step still succeeds (the equations are integrated
+    /// as written), but each new excursion below 0 Pa returns fmi2Warning
+    /// with a message.
+    fn warn_below_zero(&mut self, t: f64, log: &mut dyn Log) {
+        let (p1, p2) = (self.x[P1], self.x[P2]);
+        let below = p1 < 0.0 || p2 < 0.0;
+        if below && !self.cavitating && log.wants_warnings() {
+            let (name, p) = if p1 < 0.0 { ("P1", p1) } else { ("P2", p2) };
+            log.warning(&format!(
+                "{name} = {p:e} Pa is below 0 Pa absolute at t = {t:e} s: eqs. (1a)-(1b) have \
+                 no cavitation limit, so the pressures are not physical until they return \
+                 above 0 (warned once per excursion)"
+            ));
+        }
+        self.cavitating = below;
+    }
+
     fn write(&self, w: &mut Writer) {
         let p = &self.params;
         w.u32(SAVE_MAGIC);
@@ -353,6 +374,7 @@ impl Plant {
         w.f64s(&[self.u, self.d, self.f_load]);
         w.f64s(self.x.as_slice());
         w.bool(self.initialized);
+        w.bool(self.cavitating);
         self.solver.save(w);
     }
 }
@@ -394,6 +416,7 @@ impl Model for Plant {
             x: State::zeros(),
             solver: Dopri5::new(0.0, 0.0, 0.0, State::zeros()),
             initialized: false,
+            cavitating: false,
         }
     }
 
@@ -403,6 +426,7 @@ impl Model for Plant {
         self.x = self.x_start;
         self.reset_solver();
         self.initialized = true;
+        self.cavitating = false;
         if log.enabled("logEvents") {
             let (lo, hi) = self.params.stroke();
             log.event(
@@ -456,6 +480,7 @@ impl Model for Plant {
         );
         match res {
             Ok(()) => {
+                self.warn_below_zero(t + h, log);
                 if log.enabled("logEvents") {
                     let s = self.solver.stats;
                     log.event(
@@ -501,6 +526,7 @@ impl Model for Plant {
         let [u, d, f_load] = r.f64s::<3>()?;
         let x: [f64; 4] = r.f64s()?;
         let initialized = r.bool()?;
+        let cavitating = r.bool()?;
         let mut n = Plant::blank();
         n.params = Params {
             B,
@@ -530,6 +556,7 @@ impl Model for Plant {
         n.f_load = f_load;
         n.x = State::from(x);
         n.initialized = initialized;
+        n.cavitating = cavitating;
         n.solver = Dopri5::new(rtol, atol, max_step, nominal_scale(&n.params));
         n.solver.load(r)?;
         if initialized {
