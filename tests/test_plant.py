@@ -110,3 +110,28 @@ def test_a_pressure_below_zero_is_a_warning_once_per_excursion(make):
     assert "P1 =" in warned[0] and "below 0 Pa absolute" in warned[0]
     first = below.index(True)
     assert statuses[first] == 1 and all(s == 0 for s in statuses[:first])
+
+
+def _open_loop(make, tolerance):
+    c = make("plant")
+    c.slave.setupExperiment(tolerance=tolerance, startTime=0.0)
+    c.slave.enterInitializationMode()
+    c.set("kl", P["kl"])
+    c.slave.exitInitializationMode()
+    c.set("d", D)
+    for i in range(1000):
+        c.slave.setReal([c.vr["u"]], [u_at(i * 1e-3)])
+        c.slave.doStep(currentCommunicationPoint=i * 1e-3, communicationStepSize=1e-3)
+    return c.get("y"), c.get("n_steps")
+
+
+def test_the_master_tolerance_tightens_the_solver_but_never_loosens_it(make, reference):
+    """fmi2SetupExperiment's tolerance (fmpy's relative_tolerance) becomes the
+    integrator's rtol when it is smaller than the rtol parameter (1e-8)."""
+    ry = reference[3]
+    y0, n0 = _open_loop(make, None)
+    y_loose, n_loose = _open_loop(make, 1e-3)
+    y_tight, n_tight = _open_loop(make, 1e-11)
+    assert (y_loose, n_loose) == (y0, n0)
+    assert n_tight > 2 * n0
+    assert abs(y_tight - ry) < abs(y0 - ry)

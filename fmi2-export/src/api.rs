@@ -344,6 +344,7 @@ pub unsafe fn setup_experiment<M: Model>(
             {
                 return Err(error(format!("tolerance = {t} must be finite and > 0")));
             }
+            inst.model.set_master_tolerance(tol);
             let sim = &mut inst.sim;
             sim.start_time = start_time;
             sim.stop_time = stop;

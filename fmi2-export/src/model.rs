@@ -60,6 +60,13 @@ pub trait Model: Clone + Send + 'static {
         Err("this model has no tunable parameters".into())
     }
 
+    /// The tolerance the master passed to fmi2SetupExperiment (`None` if
+    /// not defined), before initialization. Models with an error-controlled
+    /// solver may use it; the default ignores it.
+    fn set_master_tolerance(&mut self, tolerance: Option<f64>) {
+        let _ = tolerance;
+    }
+
     /// Advances from `t` to `t + h`. On error the model must leave itself at
     /// its last good point and return that time with the message.
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), StepError>;

@@ -61,9 +61,14 @@ pub struct Plant {
     /// Whether a chamber pressure was below 0 Pa (absolute) after the last
     /// step; a new excursion is warned about once.
     cavitating: bool,
+    /// The master's fmi2SetupExperiment tolerance, if it gave one.
+    master_tol: Option<f64>,
 }
 
-const SAVE_MAGIC: u32 = 0x4853_5032; // "HSP2"
+/// The tightest relative tolerance a master's tolerance can ask for.
+pub const MIN_MASTER_RTOL: f64 = 1e-13;
+
+const SAVE_MAGIC: u32 = 0x4853_5033; // "HSP3"
 
 fn nominal_scale(p: &Params) -> State {
     State::new(p.Ps, p.Ps, 1.0, 1.0)
@@ -96,8 +101,25 @@ impl Plant {
     }
 
     fn reset_solver(&mut self) {
+        let (rtol, atol) = self.effective_tolerances();
         let s = self.settings;
-        self.solver = Dopri5::new(s.rtol, s.atol, s.max_step, nominal_scale(&self.params));
+        self.solver = Dopri5::new(rtol, atol, s.max_step, nominal_scale(&self.params));
+    }
+
+    /// The tolerances `(rtol, atol)` the integrator uses: the parameters,
+    /// each tightened to the master's fmi2SetupExperiment tolerance when that
+    /// is smaller (never below [`MIN_MASTER_RTOL`]). Both are relative (atol
+    /// to each state's nominal value), so one tolerance applies to both. A
+    /// master cannot loosen them.
+    pub fn effective_tolerances(&self) -> (f64, f64) {
+        let s = self.settings;
+        match self.master_tol {
+            Some(t) => {
+                let t = t.max(MIN_MASTER_RTOL);
+                (s.rtol.min(t), s.atol.min(t))
+            }
+            None => (s.rtol, s.atol),
+        }
     }
 
     /// The state `[P1, P2, v, y]`.
@@ -375,6 +397,8 @@ impl Plant {
         w.f64s(self.x.as_slice());
         w.bool(self.initialized);
         w.bool(self.cavitating);
+        w.bool(self.master_tol.is_some());
+        w.f64(self.master_tol.unwrap_or(0.0));
         self.solver.save(w);
     }
 }
@@ -417,7 +441,12 @@ impl Model for Plant {
             solver: Dopri5::new(0.0, 0.0, 0.0, State::zeros()),
             initialized: false,
             cavitating: false,
+            master_tol: None,
         }
+    }
+
+    fn set_master_tolerance(&mut self, tolerance: Option<f64>) {
+        self.master_tol = tolerance;
     }
 
     fn initialize(&mut self, log: &mut dyn Log) -> Result<(), String> {
@@ -432,8 +461,14 @@ impl Model for Plant {
             log.event(
                 "logEvents",
                 &format!(
-                    "initialized: orifice {:?}, stroke {lo:e} < y < {hi:e} m, rtol {:e}, atol {:e}, max_step {:e} s",
-                    orifice, self.settings.rtol, self.settings.atol, self.settings.max_step
+                    "initialized: orifice {:?}, stroke {lo:e} < y < {hi:e} m, rtol {:e}, atol {:e} \
+                     (effective {:e}, {:e} with the master's tolerance), max_step {:e} s",
+                    orifice,
+                    self.settings.rtol,
+                    self.settings.atol,
+                    self.effective_tolerances().0,
+                    self.effective_tolerances().1,
+                    self.settings.max_step
                 ),
             );
         }
@@ -527,6 +562,13 @@ impl Model for Plant {
         let x: [f64; 4] = r.f64s()?;
         let initialized = r.bool()?;
         let cavitating = r.bool()?;
+        let has_master_tol = r.bool()?;
+        let master_tol = r.f64()?;
+        if has_master_tol && !(master_tol.is_finite() && master_tol > 0.0) {
+            return Err(format!(
+                "saved master tolerance {master_tol} is not finite and > 0"
+            ));
+        }
         let mut n = Plant::blank();
         n.params = Params {
             B,
@@ -557,7 +599,9 @@ impl Model for Plant {
         n.x = State::from(x);
         n.initialized = initialized;
         n.cavitating = cavitating;
-        n.solver = Dopri5::new(rtol, atol, max_step, nominal_scale(&n.params));
+        n.master_tol = has_master_tol.then_some(master_tol);
+        let (rtol_eff, atol_eff) = n.effective_tolerances();
+        n.solver = Dopri5::new(rtol_eff, atol_eff, max_step, nominal_scale(&n.params));
         n.solver.load(r)?;
         if initialized {
             n.check().map_err(|e| format!("saved state: {e}"))?;
