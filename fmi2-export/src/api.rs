@@ -349,9 +349,7 @@ pub unsafe fn setup_experiment<M: Model>(
             sim.start_time = start_time;
             sim.stop_time = stop;
             sim.tolerance = tol;
-            sim.time = start_time;
-            sim.t_base = start_time;
-            sim.last_successful_time = start_time;
+            sim.set_time(start_time);
             Ok(fmi2OK)
         })
     }
@@ -388,10 +386,7 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
             inst.model = model;
             let sim = &mut inst.sim;
             sim.state = MachineState::StepComplete;
-            sim.time = sim.start_time;
-            sim.t_base = sim.start_time;
-            sim.n_const = 0;
-            sim.last_successful_time = sim.start_time;
+            sim.set_time(sim.start_time);
             inst.log.event("logEvents", "initialization done");
             Ok(fmi2OK)
         })
@@ -744,36 +739,6 @@ pub fn time_tolerance(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
 }
 
-/// The master's log as the model sees it during a step: when no category is
-/// enabled, `enabled` and `event` answer without the category search of
-/// `LogCtx` (the result is the same: nothing below warning would be sent).
-/// Warnings always go through.
-struct Gated<'a> {
-    log: &'a mut LogCtx,
-    any: bool,
-}
-
-impl<'a> Gated<'a> {
-    fn new(log: &'a mut LogCtx) -> Self {
-        let any = log.enabled.iter().any(|&e| e);
-        Gated { log, any }
-    }
-}
-
-impl Log for Gated<'_> {
-    fn enabled(&self, category: &str) -> bool {
-        self.any && self.log.enabled(category)
-    }
-    fn event(&mut self, category: &str, message: &str) {
-        if self.any {
-            self.log.event(category, message);
-        }
-    }
-    fn warning(&mut self, message: &str) {
-        self.log.warning(message);
-    }
-}
-
 /// fmi2DoStep.
 ///
 /// # Safety
@@ -807,16 +772,13 @@ pub unsafe fn do_step<M: Model>(
                     "a step of {h} from t = {now} passes the stop time {stop}; the state is kept"
                 )));
             }
-            match inst.model.do_step(now, h, &mut Gated::new(&mut inst.log)) {
+            match inst.model.do_step(now, h, &mut inst.log) {
                 Ok(()) => {
                     inst.sim.advance(h);
                     Ok(fmi2OK)
                 }
                 Err(e) => {
-                    inst.sim.time = e.t_good;
-                    inst.sim.t_base = e.t_good;
-                    inst.sim.n_const = 0;
-                    inst.sim.last_successful_time = e.t_good;
+                    inst.sim.set_time(e.t_good);
                     Err(error(format!(
                         "step from t = {now} with h = {h} failed: {}; \
                          the FMU stays at its last good point t = {}",

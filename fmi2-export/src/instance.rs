@@ -44,6 +44,15 @@ impl Sim {
         }
     }
 
+    /// Places the clock at `t` (a start or a last good point): the next
+    /// constant-step run counts from there.
+    pub fn set_time(&mut self, t: f64) {
+        self.time = t;
+        self.t_base = t;
+        self.n_const = 0;
+        self.last_successful_time = t;
+    }
+
     /// Moves time to `t_new` after a successful step of `h` from `self.time`.
     pub fn advance(&mut self, h: f64) {
         if self.n_const > 0 && h.to_bits() == self.h_const.to_bits() {
@@ -227,9 +236,7 @@ pub unsafe fn with_instance<M: Model>(
         return inst.fail(func, fmi2Status::fmi2Error, &msg);
     }
     inst.log.warned = false;
-    // Tracing needs logAll on; checking that any category is on first keeps
-    // the category search out of every call while debug logging is off.
-    if inst.log.enabled.iter().any(|&e| e) && inst.log.tracing() {
+    if inst.log.tracing() {
         inst.log.send(fmi2Status::fmi2OK, "logAll", func.name());
     }
     let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));

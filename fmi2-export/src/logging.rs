@@ -40,6 +40,10 @@ impl LogCtx {
     }
 
     fn category_on(&self, category: &str) -> bool {
+        // The usual case, debug logging off, without the name search.
+        if !self.enabled.iter().any(|&e| e) {
+            return false;
+        }
         let all = self.index("logAll").is_some_and(|i| self.enabled[i]);
         all || self.index(category).is_some_and(|i| self.enabled[i])
     }

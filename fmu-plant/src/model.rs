@@ -458,6 +458,7 @@ impl Model for Plant {
         self.cavitating = false;
         if log.enabled("logEvents") {
             let (lo, hi) = self.params.stroke();
+            let (rtol_eff, atol_eff) = self.effective_tolerances();
             log.event(
                 "logEvents",
                 &format!(
@@ -466,8 +467,8 @@ impl Model for Plant {
                     orifice,
                     self.settings.rtol,
                     self.settings.atol,
-                    self.effective_tolerances().0,
-                    self.effective_tolerances().1,
+                    rtol_eff,
+                    atol_eff,
                     self.settings.max_step
                 ),
             );
