@@ -6,9 +6,23 @@ and controller.u -> plant.u, and binds, inline (ssd:ParameterBindings with an
 ssv:ParameterSet), the parameters of one scenario (default: scenario 5,
 `realizable_sign`), including the constant inputs d (plant) and y_ref
 (controller). Enumeration parameters are bound as ssv:Integer with the item's
-value, because libcosim's SSV parser aborts on ssv:Enumeration. The
-DefaultExperiment carries the OSP fixed-step annotation (base step = the
-scenario's step), which libcosim reads and other tools ignore.
+value, because libcosim's SSV parser aborts on ssv:Enumeration (OMSimulator's
+own SSP export writes them the same way).
+
+Two vendor annotations say which master to use, each read by its tool and
+ignored by the others: the OSP fixed-step algorithm on the DefaultExperiment
+(libcosim; base step = the scenario's step), and OMSimulator's fixed-step
+master on the System (`org.openmodelica`: `oms:FixedStepMaster` with
+`stepSize`; OMSimulator 2.1 takes the system type only from this annotation
+and cannot import the archive without it). The stop time is the
+DefaultExperiment's `stopTime`; OMSimulator's command line overrides it with
+its own default (`--stopTime=1`), so pass `--stopTime=3` there.
+
+fmpy's `simulate_ssp` (0.3.32) applies no binding of the SSD: it sets only
+the ParameterSet given as its `parameter_set` argument, whose names are
+`<component>.<variable>`. The archive therefore also carries the same values
+in that form, `resources/<scenario>.ssv` (not referenced by the SSD, so the
+other masters do not apply them twice); `simulate_fmpy` passes it.
 
 Coupling delay. libcosim's fixed-step algorithm steps all FMUs from t_k to
 t_k + h (in parallel) and only then transfers outputs to the connected
@@ -47,6 +61,12 @@ ARCHIVE = "hydraulic_servo_loop.ssp"
 SSP_SCENARIO = "realizable_sign"
 PLANT_TO_CONTROLLER = ["y", "v", "P1", "P2"]
 RESOURCE = {"plant": "resources/HydraulicServo.fmu", "controller": "resources/IntegralSMC.fmu"}
+OMS_NS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
+
+
+def ssv_resource(sc: Scenario) -> str:
+    """Archive path of the fmpy parameter set of scenario `sc`."""
+    return f"resources/{sc.name}.ssv"
 
 
 def bindings(sc: Scenario, fmus=None) -> dict[str, dict[str, tuple[str, object]]]:
@@ -114,7 +134,8 @@ def system_structure(sc: Scenario, fmus=None) -> str:
     xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
     xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
     xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
-    xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations">
+    xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations"
+    xmlns:oms="{OMS_NS}">
   <ssd:System name="loop" description={quoteattr(f"Hydraulic servo and integral SMC, scenario {sc.name}: {sc.title}")}>
     <ssd:Elements>
 {chr(10).join(elements)}
@@ -122,6 +143,15 @@ def system_structure(sc: Scenario, fmus=None) -> str:
     <ssd:Connections>
 {chr(10).join(connections)}
     </ssd:Connections>
+    <ssd:Annotations>
+      <ssc:Annotation type="org.openmodelica">
+        <oms:Annotations>
+          <oms:SimulationInformation>
+            <oms:FixedStepMaster description="oms-ma" stepSize="{sc.step!r}"/>
+          </oms:SimulationInformation>
+        </oms:Annotations>
+      </ssc:Annotation>
+    </ssd:Annotations>
   </ssd:System>
   <ssd:DefaultExperiment startTime="0" stopTime="{sc.stop_time!r}">
     <ssd:Annotations>
@@ -131,6 +161,25 @@ def system_structure(sc: Scenario, fmus=None) -> str:
     </ssd:Annotations>
   </ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>
+"""
+
+
+def parameter_values(sc: Scenario, fmus=None) -> str:
+    """The scenario's bindings as one SSV ParameterSet with `<component>.<name>`
+    names: the form fmpy's `simulate_ssp(parameter_set=...)` applies."""
+    rows = []
+    for comp, params in bindings(sc, fmus).items():
+        for n, (t, v) in params.items():
+            value = repr(v) if t == "Real" else str(v)
+            rows.append(f'    <ssv:Parameter name={quoteattr(f"{comp}.{n}")}>'
+                        f'<ssv:{t} value={quoteattr(value)}/></ssv:Parameter>')
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<ssv:ParameterSet version="1.0" name="{sc.name}"
+    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">
+  <ssv:Parameters>
+{chr(10).join(rows)}
+  </ssv:Parameters>
+</ssv:ParameterSet>
 """
 
 
@@ -145,6 +194,7 @@ def build(sc: Scenario, out_dir="results", fmus=None) -> pathlib.Path:
     os.close(fd)
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr("SystemStructure.ssd", ssd)
+        z.writestr(ssv_resource(sc), parameter_values(sc, fmus))
         for comp, arc in RESOURCE.items():
             z.write(fmus[comp], arc)
     os.chmod(tmp, 0o644)
@@ -214,3 +264,22 @@ def simulate_libcosim(ssp_path, sc: Scenario, signals=("y",), work_dir=None):
             out[s], t = np.asarray(v0[:n] + v1), np.asarray(t0[:n] + t1) * 1e-9
         del ex, obs
     return t, out
+
+
+def simulate_fmpy(ssp_path, sc: Scenario, stop_time=None):
+    """Runs the SSP with fmpy's `simulate_ssp` (step = sc.step, to `stop_time`,
+    default sc.stop_time), applying the archive's `resources/<scenario>.ssv`;
+    returns fmpy's structured result (columns `time`, `plant.y`, ...).
+
+    fmpy's master initializes every connector to 0 and steps the FMUs one
+    after the other, transferring outputs after all have stepped: the plant
+    sees u one communication step late (as in libcosim), and the controller's
+    first step sees y = v = P1 = P2 = 0.
+    """
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import read_ssv
+
+    parameter_set = read_ssv(str(ssp_path), resource=ssv_resource(sc))
+    return simulate_ssp(str(ssp_path), start_time=0.0, step_size=sc.step,
+                        stop_time=sc.stop_time if stop_time is None else stop_time,
+                        parameter_set=parameter_set)

@@ -89,27 +89,51 @@ def test_outputs_are_consistent_with_the_state(make):
     assert c.get("n_steps") >= 100 and c.get("n_rhs") > c.get("n_steps")
 
 
-def test_a_pressure_below_zero_is_a_warning_once_per_excursion(make):
+def test_a_pressure_below_zero_is_logged_as_a_warning_once_per_excursion(make):
     """Eq. (1) has no cavitation limit. From the default start with u = +u_max
     the rod accelerates at about 340 m/s^2 and chamber 1 expands faster than
-    the valve fills it: P1 goes below 0 Pa absolute for a while. The step
-    succeeds with fmi2Warning, said once per excursion, and says so."""
+    the valve fills it: P1 goes below 0 Pa absolute for a while. Each
+    excursion is logged once with status fmi2Warning (logStatusWarning) and
+    counted in n_cavitation_events; the step itself returns fmi2OK, because
+    strict masters stop on a returned fmi2Warning."""
     c = make("plant").init({"kl": P["kl"]})
     c.set("d", D)
     c.set("u", 0.02)
-    statuses, p1 = [], []
+    statuses, p1, events = [], [], []
     for i in range(200):
         statuses.append(c.slave.fmi2DoStep(c.slave.component, i * 1e-4, 1e-4, 1))
         p1.append(c.get("P1"))
+        events.append(c.get("n_cavitation_events"))
     below = [x < 0 for x in p1]
     entries = sum(1 for i, b in enumerate(below) if b and (i == 0 or not below[i - 1]))
     assert entries >= 1, min(p1)
-    assert statuses.count(1) == entries and set(statuses) <= {0, 1}
-    warned = [m for s, cat, m in c.messages if s == 1]
+    assert set(statuses) == {0}, statuses
+    warned = [(cat, m) for s, cat, m in c.messages if s == 1]
     assert len(warned) == entries, c.text()
-    assert "P1 =" in warned[0] and "below 0 Pa absolute" in warned[0]
+    assert all(cat == "logStatusWarning" for cat, _ in warned), warned
+    assert "P1 =" in warned[0][1] and "below 0 Pa absolute" in warned[0][1]
+    # The counter steps exactly at each entry below 0 Pa.
     first = below.index(True)
-    assert statuses[first] == 1 and all(s == 0 for s in statuses[:first])
+    assert all(e == 0 for e in events[:first]) and events[first] == 1
+    assert events[-1] == entries
+
+
+def test_the_papers_start_returns_ok_at_every_step(make):
+    """The paper's start (u = +u_max = 0.02 A, d = 0.1 m/s, true kl) for
+    0.5 s: fmi2OK at every step, the excursion warning reaches the logger
+    once, and n_cavitation_events counts it."""
+    c = make("plant").init({"kl": P["kl"]})
+    c.set("d", D)
+    c.set("u", 0.02)
+    h = 1e-4
+    bad = [(i, st) for i in range(5000)
+           if (st := c.slave.fmi2DoStep(c.slave.component, i * h, h, 1)) != 0]
+    assert not bad, bad[:5]
+    warned = [m for s, cat, m in c.messages if s == 1 and cat == "logStatusWarning"]
+    assert len(warned) == 1, c.text()
+    assert "below 0 Pa absolute" in warned[0]
+    assert c.get("n_cavitation_events") >= 1
+    assert c.get("n_cavitation_events") == len(warned)
 
 
 def _open_loop(make, tolerance):

@@ -678,8 +678,8 @@ def test_the_rod_driven_out_of_the_stroke(make, u):
         c.set("d", 0.0)
         m = mark(c)
         st = raw(c, "fmi2DoStep", c.slave.component, k * h, h, 1)
-        # fmi2Warning is a success (a pressure below 0 Pa: no cavitation limit).
-        if st not in (OK, WARNING):
+        # A pressure below 0 Pa is logged as a warning, and the step is fmi2OK.
+        if st != OK:
             break
         # The last good communication point, into the same state.
         assert raw(c, "fmi2GetFMUstate", c.slave.component, byref(good)) == OK

@@ -9,6 +9,15 @@ from y_k). The test measures libcosim against both:
 - the fmpy runner as is: within 1e-3 m over the whole run (issue 5);
 - the fmpy runner with coupling="jacobi" (libcosim's order): within 1e-9 m,
   i.e. the one-step delay accounts for the whole difference.
+
+fmpy's `simulate_ssp` runs the same archive with the parameter set it
+carries for fmpy; its master is Jacobi too and starts every connector at 0,
+so the result differs from the runner's by that coupling order: the test
+asks for v(end) = -d and Ts5% within 1 ms of the runner's.
+
+OMSimulator is not installable here: its annotation is checked against the
+SSP 1.0 schema (fmpy's copy of the XSDs) and the element and attribute names
+OMSimulator 2.1 reads.
 """
 
 import xml.etree.ElementTree as ET
@@ -20,7 +29,10 @@ import pytest
 from cosim import runner, scenarios, ssp
 
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
-      "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues"}
+      "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+      "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+      "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
+      "oms": ssp.OMS_NS}
 
 
 @pytest.fixture(scope="module")
@@ -36,7 +48,8 @@ def archive(tmp_path_factory, scenario):
 
 def test_archive_structure(archive, scenario):
     with zipfile.ZipFile(archive) as z:
-        assert set(z.namelist()) == {"SystemStructure.ssd", *ssp.RESOURCE.values()}
+        assert set(z.namelist()) == {"SystemStructure.ssd", *ssp.RESOURCE.values(),
+                                     ssp.ssv_resource(scenario)}
         root = ET.fromstring(z.read("SystemStructure.ssd"))
     assert root.get("version") == "1.0"
     conns = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
@@ -59,6 +72,47 @@ def test_archive_validates_against_ssp_schema(archive):
     ssd = read_ssd(str(archive), validate=True)
     assert [(e.name, e.source) for e in ssd.system.elements] == [
         ("plant", ssp.RESOURCE["plant"]), ("controller", ssp.RESOURCE["controller"])]
+
+
+def test_omsimulator_and_osp_annotations(archive, scenario):
+    """OMSimulator 2.1 takes the system type from <ssc:Annotation
+    type="org.openmodelica"> on the System (oms:Annotations /
+    oms:SimulationInformation / oms:FixedStepMaster, description "oms-ma",
+    stepSize); the stop time is the DefaultExperiment's. libcosim's OSP
+    annotation stays on the DefaultExperiment."""
+    with zipfile.ZipFile(archive) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    system = root.find("ssd:System", NS)
+    (oms,) = [a for a in system.findall("ssd:Annotations/ssc:Annotation", NS)
+              if a.get("type") == "org.openmodelica"]
+    (master,) = oms.findall("oms:Annotations/oms:SimulationInformation/oms:FixedStepMaster", NS)
+    assert master.get("description") == "oms-ma"
+    assert float(master.get("stepSize")) == scenario.step
+    # The SSD schema puts a System's Annotations after its Connections.
+    assert [c.tag.split("}")[1] for c in system][-2:] == ["Connections", "Annotations"]
+    exp = root.find("ssd:DefaultExperiment", NS)
+    assert float(exp.get("startTime")) == 0.0 and float(exp.get("stopTime")) == scenario.stop_time
+    (osp,) = exp.findall("ssd:Annotations/ssc:Annotation", NS)
+    assert osp.get("type") == "com.opensimulationplatform"
+    (algo,) = osp.findall("osp:Algorithm/osp:FixedStepAlgorithm", NS)
+    assert float(algo.get("baseStepSize")) == scenario.step
+
+
+def test_fmpy_parameter_set_equals_the_ssd_bindings(archive):
+    """The archive's SSV (validated by fmpy against the SSP 1.0 XSD) holds the
+    SSD's component bindings, named <component>.<variable>."""
+    from fmpy.ssp.ssd import read_ssd, read_ssv
+
+    ssd = read_ssd(str(archive), validate=True)
+    inline = {}
+    for comp in ssd.system.elements:
+        for b in comp.parameterBindings:
+            for ps in b.parameterValues:
+                inline.update({f"{comp.name}.{p.name}": (p.type, p.value) for p in ps.parameters})
+    (sc,) = scenarios.select(scenarios.load(), [ssp.SSP_SCENARIO])
+    ps = read_ssv(str(archive), resource=ssp.ssv_resource(sc), validate=True)
+    assert {p.name: (p.type, p.value) for p in ps.parameters} == inline
+    assert inline["plant.d"] == ("Real", "0.1") and inline["controller.law"] == ("Integer", "5")
 
 
 @pytest.fixture(scope="module")
@@ -89,3 +143,20 @@ def test_libcosim_delay_is_one_step(compared):
     dy = np.max(np.abs(y - runs["jacobi"]["y"]))
     print(f"\nmax |y_libcosim - y_fmpy_jacobi| = {dy:.3e} m (u one step late, as in libcosim)")
     assert dy <= 1e-9, f"max |dy| = {dy:.3e} m"
+
+
+def test_fmpy_simulate_ssp_applies_the_bindings(archive, scenario, compared):
+    """fmpy's simulate_ssp on the archive: d and the controller settings are
+    applied (v(end) = -d = -0.1 m/s at rest), and Ts5% is within 1 ms of the
+    runner's (the coupling-order difference)."""
+    from cosim.metrics import settling_time
+
+    res = ssp.simulate_fmpy(archive, scenario)
+    t, y, v = res["time"], res["plant.y"], res["plant.v"]
+    assert t[-1] >= scenario.stop_time - 2 * scenario.step
+    assert abs(v[-1] + scenario.d) <= 1e-3, v[-1]
+    ts, settled = settling_time(t, y, scenario.y_ref)
+    ref = compared[2]["gauss_seidel"]
+    ts_ref, _ = settling_time(ref["t"], ref["y"], scenario.y_ref)
+    print(f"\nfmpy simulate_ssp: v(end) = {v[-1]:.6f} m/s, Ts5% = {ts:.5f} s (runner {ts_ref:.5f} s)")
+    assert settled and abs(ts - ts_ref) <= 1e-3, (ts, ts_ref)

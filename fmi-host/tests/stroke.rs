@@ -37,8 +37,8 @@ fn drive_out(u: f64) -> Result<String, String> {
         assert_eq!(p.set_real(&[vu, vd], &[u, 0.0]), 0);
         let t = k as f64 * h;
         match p.do_step(t, h) {
-            // fmi2OK, or fmi2Warning (e.g. a pressure below 0 Pa: no cavitation limit).
-            0 | 1 => continue,
+            // fmi2OK (a pressure below 0 Pa is only logged as a warning).
+            0 => continue,
             3 => {
                 let msg = p.last_message();
                 let mut x = [0.0; 4];

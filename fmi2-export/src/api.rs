@@ -185,7 +185,7 @@ pub unsafe fn instantiate<M: Model>(
             instance_name: CString::new(name.clone()).unwrap_or_default(),
             enabled: vec![logging_on != fmi2False; categories.len()],
             categories,
-            warned: false,
+            degraded: false,
         };
         let refuse = |log: &LogCtx, msg: String| -> fmi2Component {
             log.send(

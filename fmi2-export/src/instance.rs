@@ -235,16 +235,14 @@ pub unsafe fn with_instance<M: Model>(
         );
         return inst.fail(func, fmi2Status::fmi2Error, &msg);
     }
-    inst.log.warned = false;
+    inst.log.degraded = false;
     if inst.log.tracing() {
         inst.log.send(fmi2Status::fmi2OK, "logAll", func.name());
     }
     let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
     match result {
-        Ok(Ok(mut status)) => {
-            if inst.log.warned {
-                status = status.max(fmi2Status::fmi2Warning);
-            }
+        Ok(Ok(status)) => {
+            let status = inst.log.call_status(status);
             inst.sim.worst = inst.sim.worst.max(status);
             status
         }

@@ -23,6 +23,6 @@ pub use bytes::{Reader, Writer};
 pub use guid::guid;
 pub use model::{Log, Model, NoLog, StepError, fresh};
 pub use table::{
-    BaseType, Causality, DefaultExperiment, EnumType, Initial, Kind, ModelInfo, Unit, Variability,
-    Variable,
+    BaseType, Causality, DefaultExperiment, EnumType, Initial, InitialDependency, Kind, ModelInfo,
+    Unit, Variability, Variable,
 };

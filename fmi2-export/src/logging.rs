@@ -2,6 +2,13 @@
 //! `"%s"` plus the text, so a `%` in a message cannot crash the master.
 //! Warnings, discards, errors and fatals always reach the logger; other
 //! categories only when debug logging enables them.
+//!
+//! The status policy for warnings lives here ([`LogCtx::call_status`]): a
+//! condition that does not stop the computation ([`Log::warning`]) is logged
+//! with status fmi2Warning under `logStatusWarning`, and the call still
+//! returns fmi2OK, because strict masters (OMSimulator, fmusim) abort a run
+//! on any fmi2Warning returned from fmi2DoStep. Only a result that is really
+//! degraded ([`Log::degraded`]) makes the call return fmi2Warning.
 
 use crate::model::Log;
 use crate::types::{fmi2CallbackFunctions, fmi2Status};
@@ -15,8 +22,8 @@ pub struct LogCtx {
     pub categories: Vec<&'static str>,
     /// Which categories are on, same order as `categories`.
     pub enabled: Vec<bool>,
-    /// Set when the model warned during the current call.
-    pub warned: bool,
+    /// Set when the current call's result is degraded ([`Log::degraded`]).
+    pub degraded: bool,
 }
 
 // SAFETY: the callbacks and the environment pointer belong to the master,
@@ -77,6 +84,17 @@ impl LogCtx {
         self.category_on("logAll")
     }
 
+    /// The status a call returns, given what its body returned: fmi2Warning
+    /// at least if the result was degraded during the call; an informational
+    /// warning does not change it.
+    pub fn call_status(&self, status: fmi2Status) -> fmi2Status {
+        if self.degraded {
+            status.max(fmi2Status::fmi2Warning)
+        } else {
+            status
+        }
+    }
+
     /// The category for a status.
     pub fn status_category(status: fmi2Status) -> &'static str {
         match status {
@@ -97,7 +115,10 @@ impl Log for LogCtx {
         self.send(fmi2Status::fmi2OK, category, message);
     }
     fn warning(&mut self, message: &str) {
-        self.warned = true;
+        self.send(fmi2Status::fmi2Warning, "logStatusWarning", message);
+    }
+    fn degraded(&mut self, message: &str) {
+        self.degraded = true;
         self.send(fmi2Status::fmi2Warning, "logStatusWarning", message);
     }
 }

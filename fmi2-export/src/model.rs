@@ -9,8 +9,14 @@ pub trait Log {
     fn enabled(&self, category: &str) -> bool;
     /// An informational message (status fmi2OK) in `category`.
     fn event(&mut self, category: &str, message: &str);
-    /// A warning (status fmi2Warning).
+    /// A condition that does not stop the computation: logged with status
+    /// fmi2Warning (category `logStatusWarning`); the call returns fmi2OK.
     fn warning(&mut self, message: &str);
+    /// A result that is degraded: logged like [`Log::warning`], and the call
+    /// returns fmi2Warning. No model of this workspace has such a case today.
+    fn degraded(&mut self, message: &str) {
+        self.warning(message);
+    }
     /// Whether warnings reach anyone (to skip formatting them).
     fn wants_warnings(&self) -> bool {
         true

@@ -110,6 +110,11 @@ pub struct Variable<M> {
     pub depends_on: &'static [&'static str],
 }
 
+/// The knowns one InitialUnknown depends on during initialization:
+/// `(unknown, knowns)`, the knowns being inputs and parameters with
+/// `initial="exact"` (FMI 2.0 section 2.2.8).
+pub type InitialDependency = (&'static str, &'static [&'static str]);
+
 /// Constructors for the common kinds of variable, usable in `static` tables.
 impl<M> Variable<M> {
     /// A fixed Real parameter (`initial="exact"`).
@@ -328,6 +333,10 @@ pub struct ModelInfo<M: 'static> {
     /// Model-specific log categories, in addition to the layer's standard ones.
     pub log_categories: &'static [(&'static str, &'static str)],
     pub default_experiment: DefaultExperiment,
+    /// ModelStructure `<InitialUnknowns>`: every InitialUnknown, with the
+    /// knowns it depends on. All must be listed: a master reads a missing
+    /// `dependencies` attribute as "depends on every known".
+    pub initial_dependencies: &'static [InitialDependency],
 }
 
 /// Log categories every FMU of this layer declares.
@@ -352,6 +361,25 @@ impl<M> ModelInfo<M> {
     /// The variable named `name`.
     pub fn by_name(&self, name: &str) -> Option<&Variable<M>> {
         self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The InitialUnknowns of ModelStructure: outputs and calculated
+    /// parameters whose `initial` is `calculated` or `approx`, in table order.
+    pub fn initial_unknowns(&self) -> impl Iterator<Item = &Variable<M>> + '_ {
+        self.variables.iter().filter(|v| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            ) && matches!(v.initial, Some(Initial::Approx | Initial::Calculated))
+        })
+    }
+
+    /// The knowns the InitialUnknown `name` depends on, if declared.
+    pub fn initial_dependencies_of(&self, name: &str) -> Option<&'static [&'static str]> {
+        self.initial_dependencies
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, d)| *d)
     }
 
     /// All log categories: the standard ones, then the model's.
@@ -407,6 +435,39 @@ impl<M> ModelInfo<M> {
                 match self.by_name(d) {
                     Some(w) if w.causality == Causality::Input => {}
                     _ => return Err(format!("{}: depends on '{d}', not an input", v.name)),
+                }
+            }
+        }
+        for v in self.initial_unknowns() {
+            let n = self
+                .initial_dependencies
+                .iter()
+                .filter(|(n, _)| *n == v.name)
+                .count();
+            if n != 1 {
+                return Err(format!(
+                    "{}: InitialUnknown with {n} dependency declarations (needs 1)",
+                    v.name
+                ));
+            }
+        }
+        for (name, knowns) in self.initial_dependencies {
+            if !self.initial_unknowns().any(|v| v.name == *name) {
+                return Err(format!(
+                    "{name}: initial dependencies given, not an InitialUnknown"
+                ));
+            }
+            for k in *knowns {
+                match self.by_name(k) {
+                    Some(w)
+                        if w.causality == Causality::Input || w.initial == Some(Initial::Exact) => {
+                    }
+                    _ => {
+                        return Err(format!(
+                            "{name}: depends at initialization on '{k}', not an input or an \
+                             exact parameter"
+                        ));
+                    }
                 }
             }
         }

@@ -27,6 +27,8 @@ static MODE: EnumType = EnumType {
         ("normal", "integrate"),
         ("panic", "panic"),
         ("fail", "fail at half step"),
+        ("warn", "integrate, with an informational warning"),
+        ("degraded", "integrate, with a degraded result"),
     ],
 };
 
@@ -137,6 +139,7 @@ static INFO: ModelInfo<Tiny> = ModelInfo {
         tolerance: 1e-6,
         step_size: 0.1,
     },
+    initial_dependencies: &[("x", &[])],
 };
 
 impl Model for Tiny {
@@ -159,7 +162,12 @@ impl Model for Tiny {
         self.x = 0.0;
         Ok(())
     }
-    fn do_step(&mut self, t: f64, h: f64, _: &mut dyn Log) -> Result<(), StepError> {
+    fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), StepError> {
+        match self.mode {
+            4 => log.warning(&format!("informational warning at t = {t}")),
+            5 => log.degraded(&format!("degraded result at t = {t}")),
+            _ => {}
+        }
         match self.mode {
             2 => panic!("deliberate panic at t = {t}"),
             3 => {
@@ -513,6 +521,44 @@ fn a_panic_becomes_fatal() {
         assert_eq!(fmi2GetReal(c, &vr2, 1, &mut x), fmi2Error);
         assert_eq!(fmi2Reset(c), fmi2Error);
         fmi2FreeInstance(c);
+    }
+}
+
+/// The status policy: an informational warning is logged with status
+/// fmi2Warning under logStatusWarning and the call returns fmi2OK; only a
+/// degraded result makes the call return fmi2Warning.
+#[test]
+fn an_informational_warning_returns_ok_and_a_degraded_result_warning() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    for (mode, status, text) in [
+        (4, fmi2OK, "informational warning at t = 0"),
+        (5, fmi2Warning, "degraded result at t = 0"),
+    ] {
+        unsafe {
+            let c = new_instance(&cb);
+            let vr = 3u32;
+            assert_eq!(fmi2SetInteger(c, &vr, 1, &mode), fmi2OK);
+            assert_eq!(set(c, 1, 1.0), fmi2OK);
+            assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+            assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+            LOG.lock().unwrap().clear();
+            assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), status);
+            let warned: Vec<_> = LOG
+                .lock()
+                .unwrap()
+                .iter()
+                .filter(|(s, _, _)| *s == fmi2Warning as i32)
+                .cloned()
+                .collect();
+            assert_eq!(warned.len(), 1, "{warned:?}");
+            assert_eq!(warned[0].1, "logStatusWarning");
+            assert!(warned[0].2.contains(text), "{warned:?}");
+            // The step itself was done; fmi2GetReal (in get) returns fmi2OK.
+            assert_eq!(get(c, 2), 0.2);
+            assert_eq!(fmi2DoStep(c, 0.1, 0.1, 1), status);
+            fmi2FreeInstance(c);
+        }
     }
 }
 

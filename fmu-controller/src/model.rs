@@ -1254,4 +1254,66 @@ pub static INFO: ModelInfo<Controller> = ModelInfo {
         tolerance: 1e-6,
         step_size: 1e-5,
     },
+    initial_dependencies: INITIAL_DEPENDENCIES,
 };
+
+/// The knowns sigma (6) depends on at initialization (y_int = 0 there):
+/// the inputs, the design plant and lambda (C1..C4), and, with feedback =
+/// observer, the observer's starts v_hat(0) and Delta(0) instead of v, P1, P2.
+const SIGMA_INIT: &[&str] = &[
+    "y_ref",
+    "y",
+    "v",
+    "P1",
+    "P2",
+    "feedback",
+    "lambda",
+    "m",
+    "m0",
+    "S1",
+    "S2",
+    "b",
+    "kl",
+    "v_hat_start",
+    "E_hat_start",
+];
+
+/// u (4)-(5) and `saturated`: sigma's knowns, plus the law, its switching
+/// and gains, and the limit (ki multiplies y_int = 0 at initialization).
+const U_INIT: &[&str] = &[
+    "y_ref",
+    "y",
+    "v",
+    "P1",
+    "P2",
+    "law",
+    "switching",
+    "feedback",
+    "k0",
+    "lambda",
+    "A",
+    "phi",
+    "u_max",
+    "m",
+    "m0",
+    "S1",
+    "S2",
+    "b",
+    "kl",
+    "v_hat_start",
+    "E_hat_start",
+];
+
+const INITIAL_DEPENDENCIES: &[fmi2_export::InitialDependency] = &[
+    ("u", U_INIT),
+    ("sigma", SIGMA_INIT),
+    ("y_int", &[]),
+    ("y_hat", &["y_hat_start"]),
+    ("v_hat", &["v_hat_start"]),
+    ("E_hat", &["E_hat_start"]),
+    ("saturated", U_INIT),
+    ("C1", &["S1", "S2"]),                      // (9)
+    ("C2", &["lambda", "m", "m0", "S1", "b"]),  // (13)
+    ("C3", &["lambda", "m", "m0", "S1", "kl"]), // (14)
+    ("C4", &["lambda", "m", "m0", "S1"]),       // (15)
+];

@@ -61,6 +61,8 @@ pub struct Plant {
     /// Whether a chamber pressure was below 0 Pa (absolute) after the last
     /// step; a new excursion is warned about once.
     cavitating: bool,
+    /// Excursions below 0 Pa since initialization (output `n_cavitation_events`).
+    n_cavitation: i32,
     /// The master's fmi2SetupExperiment tolerance, if it gave one.
     master_tol: Option<f64>,
 }
@@ -68,7 +70,7 @@ pub struct Plant {
 /// The tightest relative tolerance a master's tolerance can ask for.
 pub const MIN_MASTER_RTOL: f64 = 1e-13;
 
-const SAVE_MAGIC: u32 = 0x4853_5033; // "HSP3"
+const SAVE_MAGIC: u32 = 0x4853_5034; // "HSP4"
 
 fn nominal_scale(p: &Params) -> State {
     State::new(p.Ps, p.Ps, 1.0, 1.0)
@@ -362,13 +364,22 @@ impl Plant {
         }
     }
 
+    /// Excursions of a chamber pressure below 0 Pa since initialization.
+    pub fn cavitation_events(&self) -> i32 {
+        self.n_cavitation
+    }
+
     /// Eq. (1) has no cavitation limit, so an absolute pressure below 0 is
     /// not physical: the step still succeeds (the equations are integrated
-    /// as written), but each new excursion below 0 Pa returns fmi2Warning
-    /// with a message.
+    /// as written), each new excursion below 0 Pa is counted and logged with
+    /// status fmi2Warning, and the call returns fmi2OK (an informational
+    /// warning: the result is the equations' exact solution, not degraded).
     fn warn_below_zero(&mut self, t: f64, log: &mut dyn Log) {
         let (p1, p2) = (self.x[P1], self.x[P2]);
         let below = p1 < 0.0 || p2 < 0.0;
+        if below && !self.cavitating {
+            self.n_cavitation = self.n_cavitation.saturating_add(1);
+        }
         if below && !self.cavitating && log.wants_warnings() {
             let (name, p) = if p1 < 0.0 { ("P1", p1) } else { ("P2", p2) };
             log.warning(&format!(
@@ -397,6 +408,7 @@ impl Plant {
         w.f64s(self.x.as_slice());
         w.bool(self.initialized);
         w.bool(self.cavitating);
+        w.i32(self.n_cavitation);
         w.bool(self.master_tol.is_some());
         w.f64(self.master_tol.unwrap_or(0.0));
         self.solver.save(w);
@@ -441,6 +453,7 @@ impl Model for Plant {
             solver: Dopri5::new(0.0, 0.0, 0.0, State::zeros()),
             initialized: false,
             cavitating: false,
+            n_cavitation: 0,
             master_tol: None,
         }
     }
@@ -456,6 +469,7 @@ impl Model for Plant {
         self.reset_solver();
         self.initialized = true;
         self.cavitating = false;
+        self.n_cavitation = 0;
         if log.enabled("logEvents") {
             let (lo, hi) = self.params.stroke();
             let (rtol_eff, atol_eff) = self.effective_tolerances();
@@ -563,6 +577,12 @@ impl Model for Plant {
         let x: [f64; 4] = r.f64s()?;
         let initialized = r.bool()?;
         let cavitating = r.bool()?;
+        let n_cavitation = r.i32()?;
+        if n_cavitation < 0 {
+            return Err(format!(
+                "saved n_cavitation_events = {n_cavitation} is negative"
+            ));
+        }
         let has_master_tol = r.bool()?;
         let master_tol = r.f64()?;
         if has_master_tol && !(master_tol.is_finite() && master_tol > 0.0) {
@@ -600,6 +620,7 @@ impl Model for Plant {
         n.x = State::from(x);
         n.initialized = initialized;
         n.cavitating = cavitating;
+        n.n_cavitation = n_cavitation;
         n.master_tol = has_master_tol.then_some(master_tol);
         let (rtol_eff, atol_eff) = n.effective_tolerances();
         n.solver = Dopri5::new(rtol_eff, atol_eff, max_step, nominal_scale(&n.params));
@@ -732,7 +753,7 @@ macro_rules! output {
 
 const ZERO: Option<f64> = Some(0.0);
 
-static VARIABLES: [Variable<Plant>; 33] = [
+static VARIABLES: [Variable<Plant>; 34] = [
     input!(
         0,
         "u",
@@ -1050,6 +1071,23 @@ static VARIABLES: [Variable<Plant>; 33] = [
         &[],
         |p| p.solver.stats.rhs as f64
     ),
+    Variable {
+        name: "n_cavitation_events",
+        vr: 33,
+        description: "Excursions of P1 or P2 below 0 Pa absolute since initialization (each also \
+                      logged as a warning; eq. (1) has no cavitation limit)",
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        initial: Some(Initial::Calculated),
+        kind: Kind::Integer {
+            start: None,
+            min: None,
+            max: None,
+            get: |p: &Plant| p.n_cavitation,
+            set: None,
+        },
+        depends_on: &[],
+    },
 ];
 
 /// The model's identity and table.
@@ -1069,4 +1107,31 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
         tolerance: SolverSettings::DEFAULT.rtol,
         step_size: 1e-3,
     },
+    initial_dependencies: INITIAL_DEPENDENCIES,
 };
+
+/// What each output depends on at initialization: the state outputs only on
+/// their start values (not on u), the flows (2)-(3) on u and the valve and
+/// supply parameters, F_hyd on the areas and start pressures.
+const INITIAL_DEPENDENCIES: &[fmi2_export::InitialDependency] = &[
+    ("y", &["y_start"]),
+    ("v", &["v_start"]),
+    ("P1", &["P1_start"]),
+    ("P2", &["P2_start"]),
+    (
+        "Q1",
+        &[
+            "u", "Ps", "Pr", "k", "alpha", "gamma", "P1_start", "orifice",
+        ],
+    ),
+    (
+        "Q2",
+        &[
+            "u", "Ps", "Pr", "k", "alpha", "gamma", "P2_start", "orifice",
+        ],
+    ),
+    ("F_hyd", &["S1", "S2", "P1_start", "P2_start"]),
+    ("n_steps", &[]),
+    ("n_rhs", &[]),
+    ("n_cavitation_events", &[]),
+];

@@ -53,11 +53,51 @@ fn table_is_consistent() {
     assert_eq!(
         names,
         [
-            "u", "d", "F_load", "B", "Ps", "Pr", "m0", "S1", "S2", "V0", "m", "b", "kl", "k",
-            "alpha", "gamma", "P1_start", "P2_start", "v_start", "y_start", "rtol", "atol",
-            "max_step", "orifice", "y", "v", "P1", "P2", "Q1", "Q2", "F_hyd", "n_steps", "n_rhs"
+            "u",
+            "d",
+            "F_load",
+            "B",
+            "Ps",
+            "Pr",
+            "m0",
+            "S1",
+            "S2",
+            "V0",
+            "m",
+            "b",
+            "kl",
+            "k",
+            "alpha",
+            "gamma",
+            "P1_start",
+            "P2_start",
+            "v_start",
+            "y_start",
+            "rtol",
+            "atol",
+            "max_step",
+            "orifice",
+            "y",
+            "v",
+            "P1",
+            "P2",
+            "Q1",
+            "Q2",
+            "F_hyd",
+            "n_steps",
+            "n_rhs",
+            "n_cavitation_events"
         ]
     );
+    // At initialization the states show their start values, whatever u is.
+    for n in ["y", "v", "P1", "P2"] {
+        let start = format!("{n}_start");
+        assert_eq!(
+            INFO.initial_dependencies_of(n),
+            Some(&[start.as_str()][..]),
+            "{n}"
+        );
+    }
     for (i, v) in INFO.variables.iter().enumerate() {
         assert_eq!(v.vr as usize, i);
         let deps: &[&str] = if matches!(v.name, "Q1" | "Q2") {
@@ -444,4 +484,55 @@ fn nominal_equals_fresh_initialized() {
     assert_eq!(a.state()[P1], P_START_DEFAULT);
     assert_eq!(a.state()[P2], P_START_DEFAULT);
     assert_eq!(a.state()[V], 0.0);
+}
+
+/// Records warnings and degraded results separately.
+#[derive(Default)]
+struct Warnings {
+    warnings: Vec<String>,
+    degraded: Vec<String>,
+}
+
+impl Log for Warnings {
+    fn enabled(&self, _: &str) -> bool {
+        false
+    }
+    fn event(&mut self, _: &str, _: &str) {}
+    fn warning(&mut self, m: &str) {
+        self.warnings.push(m.to_string());
+    }
+    fn degraded(&mut self, m: &str) {
+        self.degraded.push(m.to_string());
+    }
+}
+
+/// From the default start with u = +u_max and d = 0.1 m/s (true kl), P1
+/// falls below 0 Pa once: counted once, logged once as an informational
+/// warning (the result is the equations' solution, not degraded), and
+/// counted even when no one listens to warnings.
+#[test]
+fn pressure_excursions_are_counted_and_warned_once_each() {
+    let run = |log: &mut dyn Log| {
+        let mut m = fresh::<Plant>();
+        set_real(&mut m, "kl", 150_000.0);
+        m.initialize(&mut NoLog).unwrap();
+        m.set_inputs(0.02, 0.1, 0.0);
+        let mut below = 0;
+        let mut was = false;
+        for k in 0..500 {
+            m.do_step(k as f64 * 1e-4, 1e-4, log).unwrap();
+            let now = m.state()[P1] < 0.0 || m.state()[P2] < 0.0;
+            below += (now && !was) as i32;
+            was = now;
+        }
+        (m.cavitation_events(), below)
+    };
+    let mut log = Warnings::default();
+    let (events, entries) = run(&mut log);
+    assert_eq!(entries, 1);
+    assert_eq!(events, 1);
+    assert_eq!(log.warnings.len(), 1, "{:?}", log.warnings);
+    assert!(log.warnings[0].contains("below 0 Pa absolute"));
+    assert!(log.degraded.is_empty());
+    assert_eq!(run(&mut NoLog).0, 1);
 }

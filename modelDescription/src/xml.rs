@@ -2,7 +2,7 @@
 
 use crate::lower_camel;
 use fmi2_export::guid;
-use fmi2_export::table::{Causality, Initial, Kind, ModelInfo, fmt_real};
+use fmi2_export::table::{Causality, Kind, ModelInfo, fmt_real};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 
@@ -192,10 +192,19 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
     end(&mut w, "ModelVariables")?;
 
     // ModelStructure: indices are 1-based positions, and vr == position - 1.
-    let index = |name: &str| {
-        info.by_name(name)
-            .map(|v| (v.vr + 1).to_string())
-            .unwrap_or_default()
+    // dependencies: ascending indices, each "dependent".
+    let dependency_attrs = |names: &[&str]| {
+        let mut idx: Vec<u32> = names
+            .iter()
+            .filter_map(|d| info.by_name(d).map(|v| v.vr + 1))
+            .collect();
+        idx.sort_unstable();
+        let deps: Vec<String> = idx.iter().map(|i| i.to_string()).collect();
+        let mut a = vec![("dependencies", deps.join(" "))];
+        if !idx.is_empty() {
+            a.push(("dependenciesKind", vec!["dependent"; idx.len()].join(" ")));
+        }
+        a
     };
     start(&mut w, "ModelStructure", &[], false)?;
     let outputs: Vec<_> = info
@@ -206,30 +215,23 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
     if !outputs.is_empty() {
         start(&mut w, "Outputs", &[], false)?;
         for v in &outputs {
-            let deps: Vec<String> = v.depends_on.iter().map(|d| index(d)).collect();
-            let kinds: Vec<&str> = v.depends_on.iter().map(|_| "dependent").collect();
-            let mut a = vec![("index", s(v.vr + 1)), ("dependencies", deps.join(" "))];
-            if !kinds.is_empty() {
-                a.push(("dependenciesKind", kinds.join(" ")));
-            }
+            let mut a = vec![("index", s(v.vr + 1))];
+            a.extend(dependency_attrs(v.depends_on));
             start(&mut w, "Unknown", &a, true)?;
         }
         end(&mut w, "Outputs")?;
     }
-    let initial_unknowns: Vec<_> = info
-        .variables
-        .iter()
-        .filter(|v| {
-            matches!(
-                v.causality,
-                Causality::Output | Causality::CalculatedParameter
-            ) && matches!(v.initial, Some(Initial::Approx | Initial::Calculated))
-        })
-        .collect();
+    let initial_unknowns: Vec<_> = info.initial_unknowns().collect();
     if !initial_unknowns.is_empty() {
         start(&mut w, "InitialUnknowns", &[], false)?;
         for v in initial_unknowns {
-            start(&mut w, "Unknown", &[("index", s(v.vr + 1))], true)?;
+            let mut a = vec![("index", s(v.vr + 1))];
+            // Undeclared (refused by ModelInfo::check): no attribute, i.e.
+            // "depends on everything".
+            if let Some(d) = info.initial_dependencies_of(v.name) {
+                a.extend(dependency_attrs(d));
+            }
+            start(&mut w, "Unknown", &a, true)?;
         }
         end(&mut w, "InitialUnknowns")?;
     }
