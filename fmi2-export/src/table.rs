@@ -345,7 +345,11 @@ pub const STANDARD_LOG_CATEGORIES: &[(&str, &str)] = &[
         "logEvents",
         "Events: initialization, solver statistics, state save/restore.",
     ),
-    ("logStatusWarning", "Calls that returned fmi2Warning."),
+    (
+        "logStatusWarning",
+        "Warnings: conditions that do not stop the computation (the call returns fmi2OK) \
+         and degraded results (the call returns fmi2Warning).",
+    ),
     ("logStatusDiscard", "Calls that returned fmi2Discard."),
     ("logStatusError", "Calls that returned fmi2Error."),
     ("logStatusFatal", "Calls that returned fmi2Fatal."),

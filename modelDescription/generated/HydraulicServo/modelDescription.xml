@@ -59,7 +59,7 @@
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events: initialization, solver statistics, state save/restore."/>
-    <Category name="logStatusWarning" description="Calls that returned fmi2Warning."/>
+    <Category name="logStatusWarning" description="Warnings: conditions that do not stop the computation (the call returns fmi2OK) and degraded results (the call returns fmi2Warning)."/>
     <Category name="logStatusDiscard" description="Calls that returned fmi2Discard."/>
     <Category name="logStatusError" description="Calls that returned fmi2Error."/>
     <Category name="logStatusFatal" description="Calls that returned fmi2Fatal."/>
