@@ -1,6 +1,7 @@
 """`results/hydraulic_servo_loop.ssp`: an SSP 1.0 archive of the closed loop.
 
-The archive holds `SystemStructure.ssd` and both FMUs under `resources/`. The
+The archive holds `SystemStructure.ssd`, both FMUs and the scenario's fmpy
+parameter set (`<scenario>.ssv`, see below) under `resources/`. The
 SSD declares the connections plant.{y, v, P1, P2} -> controller.{y, v, P1, P2}
 and controller.u -> plant.u, and binds, inline (ssd:ParameterBindings with an
 ssv:ParameterSet), the parameters of one scenario (default: scenario 5,
