@@ -554,6 +554,15 @@ OUT_OF_RANGE = [
     ("plant", {"y_start": 0.31}, ["y_start = 3.1e-1", "-V0/S1 < y_start < V0/S2"]),
     ("plant", {"y_start": -0.15}, ["y_start = -1.5e-1", "-V0/S1 < y_start < V0/S2"]),
     ("plant", {"P1_start": 7e7}, ["P1_start = 7e7", "2*Ps"]),
+    ("plant", {"y_start": 0.28}, ["y_start = 2.8e-1", "y_min <= y_start <= y_max"]),
+    ("plant", {"y_min": 0.3}, ["y_min = 3e-1", "y_min < y_max"]),
+    ("plant", {"y_min": -0.2}, ["y_min = -2e-1", "y_min > -V0/S1"]),
+    ("plant", {"y_max": 0.31}, ["y_max = 3.1e-1", "y_max < V0/S2"]),
+    ("plant", {"k_stop": 0.0}, ["k_stop = 0e0", "k_stop > 0"]),
+    ("plant", {"cavitation": True, "n_poly": 1.0, "P_dissolve": 1e5},
+     ["P_dissolve = 1e5", "P_dissolve > 1.01325e5"]),
+    ("plant", {"init": "equilibrium", "F_load": 2e5},
+     ["init = equilibrium: no equilibrium at y = 0e0", "hydraulic force"]),
     ("plant", {"rtol": 0.5}, ["rtol = 0.5 is above its maximum 0.1"]),
     ("plant", {"max_step": 0.0}, ["max_step", "max_step > 0"]),
     ("controller", {"law": "ISMC_realizable", "lambda": 20.0},
@@ -596,8 +605,12 @@ def test_a_parameter_out_of_range_fails_exit_initialization_naming_it(make, whic
 
 
 IN_RANGE = [
-    ("plant", {"y_start": 0.3}),
-    ("plant", {"y_start": -0.14}),
+    ("plant", {"y_start": 0.3, "end_stops": False}),
+    ("plant", {"y_start": -0.14, "end_stops": False}),
+    ("plant", {"y_start": 0.27}),
+    ("plant", {"y_start": -0.05}),
+    ("plant", {"cavitation": True, "n_poly": 1.0, "P_dissolve": 1.1e5}),
+    ("plant", {"init": "equilibrium", "y_start": 0.27, "kl": 150000.0}),
     ("plant", {"kl": 0.0, "b": 0.0, "gamma": 0.0}),
     ("controller", {"law": "ISMC", "lambda": 20.0}),  # eq. (21) is for ISMC_realizable only
     ("controller", {"law": "ISMC_realizable", "lambda": LAMBDA_MIN * 1.001}),
@@ -669,7 +682,8 @@ NUM = r"(-?[0-9.]+(?:e-?[0-9]+)?|NaN|-?inf)"
 
 @pytest.mark.parametrize("u", [0.5, -0.5, 0.02], ids=["out", "in", "u_max"])
 def test_the_rod_driven_out_of_the_stroke(make, u):
-    c = make("plant").init({"kl": 0.0})
+    # The paper's open stroke: without end stops, leaving it is an error.
+    c = make("plant").init({"kl": 0.0, "end_stops": False})
     V0, S1, S2 = c.get("V0"), c.get("S1"), c.get("S2")
     h = 1e-3
     good = c.slave.getFMUstate()

@@ -221,6 +221,17 @@ impl Instance {
         reals: &[(u32, f64)],
         ints: &[(u32, i32)],
     ) -> Result<(), String> {
+        self.init_with(stop, reals, ints, &[])
+    }
+
+    /// [`Instance::init`] that also sets Boolean parameters.
+    pub fn init_with(
+        &self,
+        stop: Option<f64>,
+        reals: &[(u32, f64)],
+        ints: &[(u32, i32)],
+        bools: &[(u32, bool)],
+    ) -> Result<(), String> {
         let f = self.fns();
         // SAFETY: a live instance; arrays of the stated length.
         unsafe {
@@ -238,6 +249,10 @@ impl Instance {
             }
             for &(vr, x) in ints {
                 self.check((f.fmi2SetInteger)(self.c, &vr, 1, &x))?;
+            }
+            for &(vr, x) in bools {
+                let b = x as c_int;
+                self.check((f.fmi2SetBoolean)(self.c, &vr, 1, &b))?;
             }
             self.check((f.fmi2ExitInitializationMode)(self.c))
         }

@@ -15,7 +15,13 @@ use std::time::Duration;
 fn drive_out(u: f64) -> Result<String, String> {
     let lib = plant_lib();
     let p = Instance::new(&lib, &format!("stroke{u}"), &plant_guid(), false)?;
-    p.init(None, &[(vr::<Plant>("kl"), 0.0)], &[])?;
+    // The paper's open stroke: without end stops, leaving it is an error.
+    p.init_with(
+        None,
+        &[(vr::<Plant>("kl"), 0.0)],
+        &[],
+        &[(vr::<Plant>("end_stops"), false)],
+    )?;
     let mut par = [0.0; 3];
     assert_eq!(
         p.get_real(

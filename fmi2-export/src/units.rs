@@ -112,3 +112,8 @@ pub const A_PER_M_S: Unit = Unit {
     name: "A/(m.s)",
     base: Some([0, -1, -1, 1]),
 };
+/// Hunt–Crossley contact damping: force per penetration per speed.
+pub const N_S_PER_M2: Unit = Unit {
+    name: "N.s/m2",
+    base: Some([1, -1, -1, 0]),
+};

@@ -4,6 +4,7 @@
 //!
 //! - [`physics`]: parameters, valve flows (2)–(3), right-hand side (1a)–(1d);
 //! - [`solver`]: the adaptive Dormand–Prince 5(4) integrator;
+//! - [`trim`]: equilibria (the still start) and Jacobians;
 //! - [`model`]: [`Plant`], the `fmi2_export::Model`, and its variable table.
 
 // `!(x > 0.0)` is deliberate throughout: it is also true for NaN.
@@ -12,6 +13,7 @@
 pub mod model;
 pub mod physics;
 pub mod solver;
+pub mod trim;
 
 pub use model::{INFO, P_START_DEFAULT, Plant, SolverSettings};
 pub use physics::{Orifice, Params, State};

@@ -1,8 +1,9 @@
 //! The FMI model: [`Plant`] implements [`fmi2_export::Model`] over the
 //! physics of [`crate::physics`] and the integrator of [`crate::solver`].
 
-use crate::physics::{Orifice, P1, P2, Params, State, V, Y};
+use crate::physics::{Orifice, P_ATM, P1, P2, Params, State, V, Y};
 use crate::solver::{Dopri5, Failure, Stats};
+use crate::trim::trim;
 use fmi2_export::units;
 use fmi2_export::{
     Causality, DefaultExperiment, EnumType, Initial, Kind, Log, Model, ModelInfo, NoLog, Reader,
@@ -63,12 +64,24 @@ pub struct Plant {
     cavitating: bool,
     /// The master's fmi2SetupExperiment tolerance, if it gave one.
     master_tol: Option<f64>,
+    /// The raw `init` enumeration value (1 = given, 2 = equilibrium).
+    init_code: i32,
+    /// The holding current of the still start [A] (0 with `init = given`).
+    u_trim: f64,
+    /// Whether the rod was beyond an end stop after the last step (contact
+    /// begins and ends are logged).
+    at_stop: bool,
 }
+
+/// `init`: 1 = the given start values, 2 = the equilibrium at `y_start`.
+pub const INIT_GIVEN: i32 = 1;
+/// See [`INIT_GIVEN`].
+pub const INIT_EQUILIBRIUM: i32 = 2;
 
 /// The tightest relative tolerance a master's tolerance can ask for.
 pub const MIN_MASTER_RTOL: f64 = 1e-13;
 
-const SAVE_MAGIC: u32 = 0x4853_5033; // "HSP3"
+const SAVE_MAGIC: u32 = 0x4853_5034; // "HSP4"
 
 fn nominal_scale(p: &Params) -> State {
     State::new(p.Ps, p.Ps, 1.0, 1.0)
@@ -132,6 +145,18 @@ impl Plant {
     pub fn set_state(&mut self, x: State) {
         self.x = x;
         self.solver.invalidate();
+    }
+
+    /// The holding current of the still start [A]: the `u` that keeps the
+    /// rod at `y_start` after `init = equilibrium`, 0 with `init = given`.
+    pub fn u_trim(&self) -> f64 {
+        self.u_trim
+    }
+
+    /// Selects the start: [`INIT_GIVEN`] or [`INIT_EQUILIBRIUM`] (checked at
+    /// initialization).
+    pub fn set_init(&mut self, code: i32) {
+        self.init_code = code;
     }
 
     /// The parameters.
@@ -233,6 +258,13 @@ impl Plant {
             ("rtol", self.settings.rtol),
             ("atol", self.settings.atol),
             ("max_step", self.settings.max_step),
+            ("y_min", p.y_min),
+            ("y_max", p.y_max),
+            ("k_stop", p.k_stop),
+            ("d_stop", p.d_stop),
+            ("air_fraction", p.air_fraction),
+            ("n_poly", p.n_poly),
+            ("P_dissolve", p.P_dissolve),
         ];
         for (name, v) in named {
             if !v.is_finite() {
@@ -315,6 +347,71 @@ impl Plant {
         if !(self.settings.rtol <= 0.1) {
             return fail("rtol", self.settings.rtol, "rtol <= 0.1");
         }
+        if p.end_stops {
+            if !(p.y_min < p.y_max) {
+                return Err(format!(
+                    "parameters y_min = {:e}, y_max = {:e} violate the rule y_min < y_max",
+                    p.y_min, p.y_max
+                ));
+            }
+            if !(p.V0 + p.S1 * p.y_min > 0.0) {
+                return fail(
+                    "y_min",
+                    p.y_min,
+                    &format!(
+                        "y_min > -V0/S1 = {lo:e} (a dead volume V0 + S1*y_min > 0 in chamber 1)"
+                    ),
+                );
+            }
+            if !(p.V0 - p.S2 * p.y_max > 0.0) {
+                return fail(
+                    "y_max",
+                    p.y_max,
+                    &format!(
+                        "y_max < V0/S2 = {hi:e} (a dead volume V0 - S2*y_max > 0 in chamber 2)"
+                    ),
+                );
+            }
+            if !(p.k_stop > 0.0) {
+                return fail("k_stop", p.k_stop, "k_stop > 0");
+            }
+            if !(p.d_stop >= 0.0) {
+                return fail("d_stop", p.d_stop, "d_stop >= 0");
+            }
+            if !(p.y_min..=p.y_max).contains(&y0) {
+                return Err(format!(
+                    "parameter y_start = {y0:e} violates the rule y_min <= y_start <= y_max \
+                     ({:e} <= y_start <= {:e}) of the end stops: the rod cannot start beyond \
+                     an end stop, and no equilibrium exists there",
+                    p.y_min, p.y_max
+                ));
+            }
+        }
+        if p.cavitation {
+            if !(p.air_fraction >= 0.0 && p.air_fraction < 1.0) {
+                return fail("air_fraction", p.air_fraction, "0 <= air_fraction < 1");
+            }
+            if !(p.n_poly >= 1.0) {
+                return fail(
+                    "n_poly",
+                    p.n_poly,
+                    "n_poly >= 1 (1 isothermal, 1.4 adiabatic air)",
+                );
+            }
+            if !(p.P_dissolve > P_ATM) {
+                return fail(
+                    "P_dissolve",
+                    p.P_dissolve,
+                    &format!("P_dissolve > {P_ATM:e} Pa (atmospheric)"),
+                );
+            }
+        }
+        if !(self.init_code == INIT_GIVEN || self.init_code == INIT_EQUILIBRIUM) {
+            return Err(format!(
+                "parameter init = {} violates the rule init in {{1 (given), 2 (equilibrium)}}",
+                self.init_code
+            ));
+        }
         Ok(orifice)
     }
 
@@ -380,6 +477,29 @@ impl Plant {
         self.cavitating = below;
     }
 
+    /// Logs (under `logEvents`, status OK) when the rod comes to rest on, or
+    /// leaves, an end stop: reaching a stop is normal operation, so it is
+    /// not a warning.
+    fn log_stop(&mut self, t: f64, log: &mut dyn Log) {
+        let p = &self.params;
+        let now = p.in_contact(self.x[Y]);
+        if now != self.at_stop && log.enabled("logEvents") {
+            let y = self.x[Y];
+            let which = if y < p.y_min || (!now && y < 0.5 * (p.y_min + p.y_max)) {
+                format!("lower end stop y_min = {:e} m", p.y_min)
+            } else {
+                format!("upper end stop y_max = {:e} m", p.y_max)
+            };
+            let f = p.stop_force(y, self.x[V] + self.d);
+            let what = if now { "reached the" } else { "left the" };
+            log.event(
+                "logEvents",
+                &format!("the rod {what} {which} at t = {t:e} s (y = {y:e} m, stop force {f:e} N)"),
+            );
+        }
+        self.at_stop = now;
+    }
+
     fn write(&self, w: &mut Writer) {
         let p = &self.params;
         w.u32(SAVE_MAGIC);
@@ -387,6 +507,13 @@ impl Plant {
             p.B, p.Ps, p.Pr, p.m0, p.S1, p.S2, p.V0, p.m, p.b, p.kl, p.k, p.alpha, p.gamma,
         ]);
         w.i32(self.orifice_code);
+        w.bool(p.end_stops);
+        w.f64s(&[p.y_min, p.y_max, p.k_stop, p.d_stop]);
+        w.bool(p.cavitation);
+        w.f64s(&[p.air_fraction, p.n_poly, p.P_dissolve]);
+        w.i32(self.init_code);
+        w.f64(self.u_trim);
+        w.bool(self.at_stop);
         w.f64s(self.x_start.as_slice());
         w.f64s(&[
             self.settings.rtol,
@@ -424,6 +551,15 @@ impl Model for Plant {
             alpha: 0.0,
             gamma: 0.0,
             orifice: Orifice::Paper,
+            end_stops: false,
+            y_min: 0.0,
+            y_max: 0.0,
+            k_stop: 0.0,
+            d_stop: 0.0,
+            cavitation: false,
+            air_fraction: 0.0,
+            n_poly: 0.0,
+            P_dissolve: 0.0,
         };
         Plant {
             params,
@@ -442,6 +578,9 @@ impl Model for Plant {
             initialized: false,
             cavitating: false,
             master_tol: None,
+            init_code: INIT_GIVEN,
+            u_trim: 0.0,
+            at_stop: false,
         }
     }
 
@@ -453,9 +592,27 @@ impl Model for Plant {
         let orifice = self.check()?;
         self.params.orifice = orifice;
         self.x = self.x_start;
+        self.u_trim = 0.0;
+        if self.init_code == INIT_EQUILIBRIUM {
+            // The still start: P1, P2 and u_trim at y_start with v = -d.
+            let tr = trim(&self.params, self.x_start[Y], self.d, self.f_load)
+                .map_err(|e| format!("init = equilibrium: {e}"))?;
+            self.x = tr.x;
+            self.u_trim = tr.u;
+            if log.enabled("logEvents") {
+                log.event(
+                    "logEvents",
+                    &format!(
+                        "init = equilibrium at y_start = {:e} m: P1 = {:e} Pa, P2 = {:e} Pa,                          v = {:e} m/s, u_trim = {:e} A ({} Newton iterations, residual {:e})",
+                        tr.x[Y], tr.x[P1], tr.x[P2], tr.x[V], tr.u, tr.iterations, tr.residual
+                    ),
+                );
+            }
+        }
         self.reset_solver();
         self.initialized = true;
         self.cavitating = false;
+        self.at_stop = self.params.in_contact(self.x[Y]);
         if log.enabled("logEvents") {
             let (lo, hi) = self.params.stroke();
             let (rtol_eff, atol_eff) = self.effective_tolerances();
@@ -517,6 +674,7 @@ impl Model for Plant {
         match res {
             Ok(()) => {
                 self.warn_below_zero(t + h, log);
+                self.log_stop(t + h, log);
                 if log.enabled("logEvents") {
                     let s = self.solver.stats;
                     log.event(
@@ -557,6 +715,13 @@ impl Model for Plant {
         let code = r.i32()?;
         let orifice = Orifice::from_code(code)
             .ok_or_else(|| format!("saved orifice = {code} is not 1 (paper) or 2 (two_way)"))?;
+        let end_stops = r.bool()?;
+        let [y_min, y_max, k_stop, d_stop] = r.f64s::<4>()?;
+        let cavitation = r.bool()?;
+        let [air_fraction, n_poly, P_dissolve] = r.f64s::<3>()?;
+        let init_code = r.i32()?;
+        let u_trim = r.f64()?;
+        let at_stop = r.bool()?;
         let x_start: [f64; 4] = r.f64s()?;
         let [rtol, atol, max_step] = r.f64s::<3>()?;
         let [u, d, f_load] = r.f64s::<3>()?;
@@ -586,7 +751,19 @@ impl Model for Plant {
             alpha,
             gamma,
             orifice,
+            end_stops,
+            y_min,
+            y_max,
+            k_stop,
+            d_stop,
+            cavitation,
+            air_fraction,
+            n_poly,
+            P_dissolve,
         };
+        n.init_code = init_code;
+        n.u_trim = u_trim;
+        n.at_stop = at_stop;
         n.orifice_code = code;
         n.x_start = State::from(x_start);
         n.settings = SolverSettings {
@@ -606,7 +783,10 @@ impl Model for Plant {
         n.solver.load(r)?;
         if initialized {
             n.check().map_err(|e| format!("saved state: {e}"))?;
-            if !n.x.iter().all(|v| v.is_finite()) || !n.params.in_stroke(n.x[Y]) {
+            if !n.x.iter().all(|v| v.is_finite())
+                || !n.params.in_stroke(n.x[Y])
+                || !n.u_trim.is_finite()
+            {
                 return Err(
                     "saved state: the plant state is non-finite or out of the stroke".into(),
                 );
@@ -637,7 +817,41 @@ const UNITS: &[Unit] = &[
     units::M3_PER_S,
     units::SECOND,
     units::ONE,
+    units::N_S_PER_M2,
 ];
+
+/// The `init` enumeration.
+pub static INIT_TYPE: EnumType = EnumType {
+    name: "Init",
+    description: "How the plant starts",
+    items: &[
+        ("given", "From P1_start, P2_start, v_start and y_start"),
+        (
+            "equilibrium",
+            "At rest at y_start: P1, P2 and u_trim solved at fmi2ExitInitializationMode, v = -d",
+        ),
+    ],
+};
+
+/// A fixed Boolean parameter.
+macro_rules! flag {
+    ($vr:expr, $name:literal, $desc:literal, $start:expr, |$p:ident| $field:expr) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            description: $desc,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            kind: Kind::Boolean {
+                start: Some($start),
+                get: |$p: &Plant| $field,
+                set: Some(|$p: &mut Plant, v: bool| $field = v),
+            },
+            depends_on: &[],
+        }
+    };
+}
 
 /// The `orifice` enumeration.
 pub static ORIFICE_TYPE: EnumType = EnumType {
@@ -732,7 +946,7 @@ macro_rules! output {
 
 const ZERO: Option<f64> = Some(0.0);
 
-static VARIABLES: [Variable<Plant>; 33] = [
+static VARIABLES: [Variable<Plant>; 45] = [
     input!(
         0,
         "u",
@@ -1050,6 +1264,117 @@ static VARIABLES: [Variable<Plant>; 33] = [
         &[],
         |p| p.solver.stats.rhs as f64
     ),
+    flag!(
+        33,
+        "end_stops",
+        "End stops at y_min and y_max (Hunt-Crossley contact); false: the paper's open stroke, leaving it is an error",
+        true,
+        |p| p.params.end_stops
+    ),
+    param!(
+        34,
+        "y_min",
+        "Lower end stop; default leaves a dead volume V0 + S1*y_min = 5.5e-5 m3 in chamber 1 (-V0/S1 < y_min < y_max)",
+        "m",
+        Params::NOMINAL.y_min,
+        None,
+        None,
+        |p| p.params.y_min
+    ),
+    param!(
+        35,
+        "y_max",
+        "Upper end stop; default leaves a dead volume V0 - S2*y_max = 5.3e-5 m3 in chamber 2 (y_min < y_max < V0/S2)",
+        "m",
+        Params::NOMINAL.y_max,
+        None,
+        None,
+        |p| p.params.y_max
+    ),
+    param!(
+        36,
+        "k_stop",
+        "End-stop contact stiffness (> 0)",
+        "N/m",
+        Params::NOMINAL.k_stop,
+        ZERO,
+        None,
+        |p| p.params.k_stop
+    ),
+    param!(
+        37,
+        "d_stop",
+        "End-stop Hunt-Crossley damping: contact force k_stop*delta + d_stop*delta*d(delta)/dt, never pulling (>= 0)",
+        "N.s/m2",
+        Params::NOMINAL.d_stop,
+        ZERO,
+        None,
+        |p| p.params.d_stop
+    ),
+    flag!(
+        38,
+        "cavitation",
+        "Pressure-dependent bulk modulus with entrained air (pressures stay > 0); false: the constant B of the paper",
+        false,
+        |p| p.params.cavitation
+    ),
+    param!(
+        39,
+        "air_fraction",
+        "Undissolved air per liquid volume at atmospheric pressure, used with cavitation (0 <= air_fraction < 1)",
+        "1",
+        Params::NOMINAL.air_fraction,
+        ZERO,
+        Some(1.0),
+        |p| p.params.air_fraction
+    ),
+    param!(
+        40,
+        "n_poly",
+        "Polytropic index of the entrained air, used with cavitation (>= 1)",
+        "1",
+        Params::NOMINAL.n_poly,
+        Some(1.0),
+        None,
+        |p| p.params.n_poly
+    ),
+    param!(
+        41,
+        "P_dissolve",
+        "Absolute pressure at and above which all entrained air is dissolved: there the bulk modulus is B (> 101325 Pa)",
+        "Pa",
+        Params::NOMINAL.P_dissolve,
+        ZERO,
+        None,
+        |p| p.params.P_dissolve
+    ),
+    Variable::enum_parameter(
+        42,
+        "init",
+        "Start: 1 = given (P1_start, P2_start, v_start, y_start), 2 = equilibrium at y_start (P1, P2, u_trim solved, v = -d)",
+        &INIT_TYPE,
+        INIT_GIVEN,
+        |p: &Plant| p.init_code,
+        |p: &mut Plant, v: i32| p.init_code = v,
+    ),
+    output!(
+        43,
+        "u_trim",
+        "Holding current of init = equilibrium: u = u_trim keeps the rod at y_start (0 with init = given)",
+        "A",
+        Discrete,
+        &[],
+        |p| p.u_trim
+    ),
+    output!(
+        44,
+        "F_stop",
+        "End-stop contact force on the rod (0 between the stops)",
+        "N",
+        Continuous,
+        &[],
+        |p| p.params.stop_force(p.x[Y], p.x[V] + p.d)
+    ),
 ];
 
 /// The model's identity and table.
@@ -1061,7 +1386,7 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
     version: env!("CARGO_PKG_VERSION"),
     variables: &VARIABLES,
     units: UNITS,
-    enums: &[&ORIFICE_TYPE],
+    enums: &[&ORIFICE_TYPE, &INIT_TYPE],
     log_categories: &[],
     default_experiment: DefaultExperiment {
         start_time: 0.0,

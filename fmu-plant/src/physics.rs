@@ -1,4 +1,7 @@
-//! The plant of the paper, eqs. (1a)–(1d) with the valve flows (2)–(3).
+//! The plant of the paper, eqs. (1a)–(1d) with the valve flows (2)–(3),
+//! and two optional effects beyond the paper: end stops
+//! ([`Params::stop_force`]) and cavitation through an entrained-air bulk
+//! modulus ([`Params::bulk_modulus`]).
 //!
 //! All quantities are SI; the valve current `u` is in amperes. State vector
 //! `x = [P1, P2, v, y]` (Pa, Pa, m/s, m).
@@ -86,7 +89,30 @@ pub struct Params {
     pub gamma: f64,
     /// Orifice model outside `[Pr, Ps]`.
     pub orifice: Orifice,
+    /// Whether the cylinder has end stops at `y_min` and `y_max`.
+    pub end_stops: bool,
+    /// Lower end stop [m] (the piston touches the cap-side stop).
+    pub y_min: f64,
+    /// Upper end stop [m] (the piston touches the rod-side stop).
+    pub y_max: f64,
+    /// Contact stiffness of the end stops [N/m].
+    pub k_stop: f64,
+    /// Hunt–Crossley contact damping of the end stops [N·s/m²].
+    pub d_stop: f64,
+    /// Whether the bulk modulus depends on pressure (entrained air).
+    pub cavitation: bool,
+    /// Volume of undissolved air per volume of liquid at atmospheric
+    /// pressure [1].
+    pub air_fraction: f64,
+    /// Polytropic index of the air [1].
+    pub n_poly: f64,
+    /// Pressure at and above which all entrained air is dissolved [Pa]
+    /// (absolute); there the bulk modulus is exactly `B`.
+    pub P_dissolve: f64,
 }
+
+/// Atmospheric pressure [Pa], the reference of `air_fraction`.
+pub const P_ATM: f64 = 101_325.0;
 
 impl Params {
     /// The nomenclature's values.
@@ -105,6 +131,15 @@ impl Params {
         alpha: 4.605e-13,
         gamma: 10622.0,
         orifice: Orifice::Paper,
+        end_stops: true,
+        y_min: -0.05,
+        y_max: 0.27,
+        k_stop: 1e9,
+        d_stop: 5e9,
+        cavitation: false,
+        air_fraction: 0.005,
+        n_poly: 1.4,
+        P_dissolve: 3e6,
     };
 
     /// Chamber volumes `(V0 + S1·y, V0 − S2·y)` [m³].
@@ -163,21 +198,102 @@ impl Params {
         self.S1 * x[P1] - self.S2 * x[P2]
     }
 
+    /// Whether `y` is beyond an end stop (always false without end stops).
+    #[inline]
+    pub fn in_contact(&self, y: f64) -> bool {
+        self.end_stops && (y < self.y_min || y > self.y_max)
+    }
+
+    /// Force of the end stops on the rod [N] at position `y` and rod speed
+    /// `ydot = v + d` [m/s]: the Hunt–Crossley contact law with exponent 1,
+    /// `F = k_stop·δ + d_stop·δ·dδ/dt` for a penetration `δ > 0`, never
+    /// pulling (clamped at 0). Exactly 0 between the stops and without end
+    /// stops.
+    #[inline]
+    pub fn stop_force(&self, y: f64, ydot: f64) -> f64 {
+        if !self.end_stops {
+            0.0
+        } else if y < self.y_min {
+            let delta = self.y_min - y;
+            (self.k_stop * delta - self.d_stop * delta * ydot).max(0.0)
+        } else if y > self.y_max {
+            let delta = y - self.y_max;
+            -(self.k_stop * delta + self.d_stop * delta * ydot).max(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// Effective bulk modulus [Pa] at the absolute pressure `p` [Pa].
+    ///
+    /// Without cavitation, the constant `B` of eqs. (1a)–(1b). With it, the
+    /// liquid/entrained-air mixture of Merritt (*Hydraulic Control Systems*,
+    /// 1967), the form Simscape's hydraulic fluid blocks use,
+    ///
+    /// ```text
+    /// E(p) = B·(1 + a·θ) / (1 + a·B·(θ/(n·p) − θ')),   a = air_fraction·(P_ATM/p)^(1/n),
+    /// ```
+    ///
+    /// with `θ(p)` the entrained share of the air: 1 up to `P_ATM`, falling
+    /// smoothly (cubic smoothstep, `θ'` its derivative) to 0 at
+    /// `P_dissolve`, where all air is dissolved, as in Simscape's isothermal
+    /// liquid with air dissolution. `E = B` exactly at and above
+    /// `P_dissolve`; as `p → 0`, `E → n·p → 0`, so a chamber pressure cannot
+    /// reach 0. `E = 0` for `p ≤ 0`.
+    #[inline]
+    pub fn bulk_modulus(&self, p: f64) -> f64 {
+        if !self.cavitation || p >= self.P_dissolve {
+            return self.B;
+        }
+        if !(p > 0.0) {
+            return 0.0;
+        }
+        let (theta, dtheta) = if p <= P_ATM {
+            (1.0, 0.0)
+        } else {
+            let span = self.P_dissolve - P_ATM;
+            let s = (p - P_ATM) / span;
+            (1.0 - s * s * (3.0 - 2.0 * s), -6.0 * s * (1.0 - s) / span)
+        };
+        let a = self.air_fraction * (P_ATM / p).powf(1.0 / self.n_poly);
+        self.B * (1.0 + a * theta) / (1.0 + a * self.B * (theta / (self.n_poly * p) - dtheta))
+    }
+
     /// The right-hand side of eqs. (1a)–(1d): `ẋ = f(x, u, d, F_load)`.
     ///
-    /// `F_load` [N] opposes extension and enters (1c) as `−F_load`. Outside the
-    /// stroke the result is meaningless (a chamber volume is ≤ 0); callers
-    /// check [`Params::in_stroke`].
+    /// `F_load` [N] opposes extension and enters (1c) as `−F_load`. With end
+    /// stops, their contact force is added to (1c) beyond a stop; between
+    /// the stops the expression is exactly the paper's. With cavitation, `B`
+    /// becomes [`Params::bulk_modulus`] of each chamber's pressure. Outside
+    /// the stroke the result is meaningless (a chamber volume is ≤ 0);
+    /// callers check [`Params::in_stroke`].
     #[inline]
     pub fn rhs(&self, x: &State, u: f64, d: f64, f_load: f64) -> State {
-        let (p1, p2, v, y) = (x[P1], x[P2], x[V], x[Y]);
+        let (p1, p2, y) = (x[P1], x[P2], x[Y]);
         let (v1, v2) = self.volumes(y);
-        let dp1 = self.B / v1 * (self.q1(p1, u) - self.S1 * v); // (1a)
-        let dp2 = self.B / v2 * (self.q2(p2, u) + self.S2 * v); // (1b)
-        let dv =
-            (self.S1 * p1 - self.S2 * p2 - self.b * v - self.kl * y - f_load) / (self.m + self.m0); // (1c), with the external load
-        let dy = v + d; // (1d)
+        let (n1, n2, force) = self.balance(x, u, d, f_load);
+        let dp1 = self.bulk_modulus(p1) / v1 * n1; // (1a)
+        let dp2 = self.bulk_modulus(p2) / v2 * n2; // (1b)
+        let dv = force / (self.m + self.m0); // (1c)
+        let dy = x[V] + d; // (1d)
         State::new(dp1, dp2, dv, dy)
+    }
+
+    /// The balances inside eqs. (1a)–(1c): the net flows into chambers 1
+    /// and 2, `Q1 − S1·v` and `Q2 + S2·v` [m³/s], and the net force on the
+    /// rod [N] (hydraulic, friction, spring, `−F_load`, and the end stops
+    /// beyond a stop). An equilibrium with `dy/dt = 0` is a zero of all
+    /// three with `v = −d`.
+    #[inline]
+    pub fn balance(&self, x: &State, u: f64, d: f64, f_load: f64) -> (f64, f64, f64) {
+        let (p1, p2, v, y) = (x[P1], x[P2], x[V], x[Y]);
+        let n1 = self.q1(p1, u) - self.S1 * v;
+        let n2 = self.q2(p2, u) + self.S2 * v;
+        let mut force = self.S1 * p1 - self.S2 * p2 - self.b * v - self.kl * y - f_load;
+        if self.in_contact(y) {
+            force += self.stop_force(y, v + d);
+        }
+        (n1, n2, force)
     }
 }
 

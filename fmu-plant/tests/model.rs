@@ -33,6 +33,20 @@ fn set_enum(m: &mut Plant, name: &str, v: i32) {
     }
 }
 
+fn set_bool(m: &mut Plant, name: &str, v: bool) {
+    match &var(name).kind {
+        Kind::Boolean { set: Some(f), .. } => f(m, v),
+        _ => panic!("{name} is not a settable Boolean"),
+    }
+}
+
+fn get_bool(m: &Plant, name: &str) -> bool {
+    match &var(name).kind {
+        Kind::Boolean { get, .. } => get(m),
+        _ => panic!("{name} is not a Boolean"),
+    }
+}
+
 fn get_enum(m: &Plant, name: &str) -> i32 {
     match &var(name).kind {
         Kind::Enumeration { get, .. } => get(m),
@@ -53,9 +67,51 @@ fn table_is_consistent() {
     assert_eq!(
         names,
         [
-            "u", "d", "F_load", "B", "Ps", "Pr", "m0", "S1", "S2", "V0", "m", "b", "kl", "k",
-            "alpha", "gamma", "P1_start", "P2_start", "v_start", "y_start", "rtol", "atol",
-            "max_step", "orifice", "y", "v", "P1", "P2", "Q1", "Q2", "F_hyd", "n_steps", "n_rhs"
+            "u",
+            "d",
+            "F_load",
+            "B",
+            "Ps",
+            "Pr",
+            "m0",
+            "S1",
+            "S2",
+            "V0",
+            "m",
+            "b",
+            "kl",
+            "k",
+            "alpha",
+            "gamma",
+            "P1_start",
+            "P2_start",
+            "v_start",
+            "y_start",
+            "rtol",
+            "atol",
+            "max_step",
+            "orifice",
+            "y",
+            "v",
+            "P1",
+            "P2",
+            "Q1",
+            "Q2",
+            "F_hyd",
+            "n_steps",
+            "n_rhs",
+            "end_stops",
+            "y_min",
+            "y_max",
+            "k_stop",
+            "d_stop",
+            "cavitation",
+            "air_fraction",
+            "n_poly",
+            "P_dissolve",
+            "init",
+            "u_trim",
+            "F_stop"
         ]
     );
     for (i, v) in INFO.variables.iter().enumerate() {
@@ -108,6 +164,17 @@ fn fresh_has_the_nomenclature_defaults() {
         assert_eq!(get_real(&m, n), v, "{n}");
     }
     assert_eq!(get_enum(&m, "orifice"), 1);
+    assert_eq!(get_enum(&m, "init"), 1);
+    assert!(get_bool(&m, "end_stops"));
+    assert!(!get_bool(&m, "cavitation"));
+    for (n, v) in [
+        ("y_min", -0.05),
+        ("y_max", 0.27),
+        ("air_fraction", 0.005),
+        ("P_dissolve", 3e6),
+    ] {
+        assert_eq!(get_real(&m, n), v, "{n}");
+    }
     let m = initialized();
     assert_eq!(m.state().as_slice(), &[15.05e6, 15.05e6, 0.0, 0.0]);
     assert!((get_real(&m, "F_hyd") - 24080.0).abs() < 1e-9);
@@ -266,9 +333,11 @@ fn communication_step_independence() {
 
 #[test]
 fn leaving_the_stroke_stops_at_the_last_good_point() {
-    // Full opening, no spring: the rod runs into the upper stroke end.
+    // Full opening, no spring, no end stops: the rod runs into the upper
+    // stroke end.
     let mut m = fresh::<Plant>();
     set_real(&mut m, "kl", 0.0);
+    set_bool(&mut m, "end_stops", false);
     m.initialize(&mut NoLog).unwrap();
     set_real(&mut m, "u", 0.02);
     let h = 1e-3;
@@ -300,6 +369,7 @@ fn leaving_the_stroke_stops_at_the_last_good_point() {
     // Retracting into the lower end (with d pushing the same way).
     let mut m = fresh::<Plant>();
     set_real(&mut m, "kl", 0.0);
+    set_bool(&mut m, "end_stops", false);
     m.initialize(&mut NoLog).unwrap();
     set_real(&mut m, "u", -0.02);
     set_real(&mut m, "d", -0.1);
@@ -444,4 +514,85 @@ fn nominal_equals_fresh_initialized() {
     assert_eq!(a.state()[P1], P_START_DEFAULT);
     assert_eq!(a.state()[P2], P_START_DEFAULT);
     assert_eq!(a.state()[V], 0.0);
+}
+
+#[test]
+fn initialize_rejects_bad_end_stop_cavitation_and_init_parameters() {
+    let stops: &[(&str, f64, &str)] = &[
+        ("y_min", 0.3, "y_min < y_max"),
+        ("y_min", -0.2, "y_min > -V0/S1"),
+        ("y_max", 0.31, "y_max < V0/S2"),
+        ("k_stop", 0.0, "k_stop > 0"),
+        ("d_stop", -1.0, "d_stop >= 0"),
+        ("y_max", f64::NAN, "finite"),
+    ];
+    let cavitation: &[(&str, f64, &str)] = &[
+        ("air_fraction", -0.1, "0 <= air_fraction < 1"),
+        ("air_fraction", 1.0, "0 <= air_fraction < 1"),
+        ("n_poly", 0.9, "n_poly >= 1"),
+        ("P_dissolve", 1e5, "P_dissolve > 1.01325e5"),
+    ];
+    for (flag, cases) in [("end_stops", stops), ("cavitation", cavitation)] {
+        for &(name, value, rule) in cases {
+            let mut m = fresh::<Plant>();
+            set_bool(&mut m, flag, true);
+            set_real(&mut m, name, value);
+            let e = m.initialize(&mut NoLog).unwrap_err();
+            println!("{e}");
+            assert!(e.contains(name) && e.contains(rule), "{name}: {e}");
+            // Unused when the feature is off.
+            let mut m = fresh::<Plant>();
+            set_bool(&mut m, flag, false);
+            set_real(&mut m, name, value);
+            if value.is_finite() {
+                m.initialize(&mut NoLog).unwrap();
+            }
+        }
+    }
+    for bad in [0, 3] {
+        let mut m = fresh::<Plant>();
+        set_enum(&mut m, "init", bad);
+        let e = m.initialize(&mut NoLog).unwrap_err();
+        assert!(e.contains("init") && e.contains(&bad.to_string()), "{e}");
+    }
+}
+
+#[test]
+fn init_equilibrium_starts_at_rest_and_publishes_u_trim() {
+    let mut m = fresh::<Plant>();
+    set_real(&mut m, "kl", 150000.0);
+    set_real(&mut m, "y_start", 0.1);
+    set_real(&mut m, "d", 0.1);
+    set_enum(&mut m, "init", 2);
+    m.initialize(&mut NoLog).unwrap();
+    let x = m.state();
+    assert_eq!((x[Y], x[V]), (0.1, -0.1));
+    let u_trim = get_real(&m, "u_trim");
+    assert!(u_trim < 0.0 && u_trim > -0.02, "{u_trim}");
+    // The derivative at the trimmed state is zero (flows and force balance).
+    let dx = m.params().rhs(&x, u_trim, 0.1, 0.0);
+    assert!(dx[P1].abs() < 1e-3 && dx[P2].abs() < 1e-3, "{dx:?}");
+    assert!(dx[V].abs() < 1e-9 && dx[Y] == 0.0, "{dx:?}");
+    // With init = given, u_trim is 0 and the start values are used.
+    let m = initialized();
+    assert_eq!(get_real(&m, "u_trim"), 0.0);
+    assert_eq!(m.state()[P1], P_START_DEFAULT);
+    // Unreachable: beyond the upper stop.
+    let mut m = fresh::<Plant>();
+    set_real(&mut m, "y_start", 0.29);
+    set_enum(&mut m, "init", 2);
+    let e = m.initialize(&mut NoLog).unwrap_err();
+    assert!(
+        e.contains("y_start = 2.9e-1") && e.contains("no equilibrium"),
+        "{e}"
+    );
+    // Unreachable: more load than the cylinder can hold.
+    let mut m = fresh::<Plant>();
+    set_real(&mut m, "F_load", 2e5);
+    set_enum(&mut m, "init", 2);
+    let e = m.initialize(&mut NoLog).unwrap_err();
+    assert!(
+        e.contains("init = equilibrium") && e.contains("hydraulic force"),
+        "{e}"
+    );
 }

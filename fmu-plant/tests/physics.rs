@@ -145,9 +145,11 @@ fn steady_speed(u: f64) -> (f64, f64, f64) {
 fn steady_speed_matches_algebraic_balance() {
     for &u in &[0.005, 0.01, 0.02] {
         let (v_ss, p1_ss, p2_ss) = steady_speed(u);
+        // The paper's open stroke (no end stops), to have room to run.
         let params = Params {
             kl: 0.0,
             b: 0.0,
+            end_stops: false,
             ..Params::NOMINAL
         };
         // Start near the lower stroke end so the rod has room to run.

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{fbdccdeb-b521-4eb9-ab84-6de059cd7e54}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{1406c182-6573-9a7f-8385-31682f8f94f4}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicServo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -48,12 +48,21 @@
     <Unit name="1">
       <BaseUnit/>
     </Unit>
+    <Unit name="N.s/m2">
+      <BaseUnit kg="1" m="-1" s="-1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Orifice" description="Valve orifice model when a chamber pressure leaves [Pr, Ps]">
       <Enumeration>
         <Item name="paper" value="1" description="Eqs. (2)-(3) verbatim, sqrt arguments clamped at 0 (no reverse flow)"/>
         <Item name="two_way" value="2" description="Turbulent orifice with signed sqrt: flow reverses outside [Pr, Ps]"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Init" description="How the plant starts">
+      <Enumeration>
+        <Item name="given" value="1" description="From P1_start, P2_start, v_start and y_start"/>
+        <Item name="equilibrium" value="2" description="At rest at y_start: P1, P2 and u_trim solved at fmi2ExitInitializationMode, v = -d"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -166,6 +175,42 @@
     <ScalarVariable name="n_rhs" valueReference="32" description="Right-hand-side evaluations since initialization" causality="output" variability="discrete" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
+    <ScalarVariable name="end_stops" valueReference="33" description="End stops at y_min and y_max (Hunt-Crossley contact); false: the paper&apos;s open stroke, leaving it is an error" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_min" valueReference="34" description="Lower end stop; default leaves a dead volume V0 + S1*y_min = 5.5e-5 m3 in chamber 1 (-V0/S1 &lt; y_min &lt; y_max)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="-0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_max" valueReference="35" description="Upper end stop; default leaves a dead volume V0 - S2*y_max = 5.3e-5 m3 in chamber 2 (y_min &lt; y_max &lt; V0/S2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.27"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_stop" valueReference="36" description="End-stop contact stiffness (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="1e9"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_stop" valueReference="37" description="End-stop Hunt-Crossley damping: contact force k_stop*delta + d_stop*delta*d(delta)/dt, never pulling (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m2" min="0" start="5e9"/>
+    </ScalarVariable>
+    <ScalarVariable name="cavitation" valueReference="38" description="Pressure-dependent bulk modulus with entrained air (pressures stay &gt; 0); false: the constant B of the paper" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="air_fraction" valueReference="39" description="Undissolved air per liquid volume at atmospheric pressure, used with cavitation (0 &lt;= air_fraction &lt; 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.005"/>
+    </ScalarVariable>
+    <ScalarVariable name="n_poly" valueReference="40" description="Polytropic index of the entrained air, used with cavitation (&gt;= 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="1" start="1.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_dissolve" valueReference="41" description="Absolute pressure at and above which all entrained air is dissolved: there the bulk modulus is B (&gt; 101325 Pa)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="3000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="init" valueReference="42" description="Start: 1 = given (P1_start, P2_start, v_start, y_start), 2 = equilibrium at y_start (P1, P2, u_trim solved, v = -d)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Init" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="u_trim" valueReference="43" description="Holding current of init = equilibrium: u = u_trim keeps the rod at y_start (0 with init = given)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="A"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_stop" valueReference="44" description="End-stop contact force on the rod (0 between the stops)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -178,6 +223,8 @@
       <Unknown index="31" dependencies=""/>
       <Unknown index="32" dependencies=""/>
       <Unknown index="33" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="25"/>
@@ -189,6 +236,8 @@
       <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="33"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
