@@ -284,13 +284,21 @@ impl Params {
     /// rod [N] (hydraulic, friction, spring, `−F_load`, and the end stops
     /// beyond a stop). An equilibrium with `dy/dt = 0` is a zero of all
     /// three with `v = −d`.
+    ///
+    /// Beyond a stop, the chambers see the rod's actual speed `v + d`
+    /// instead of `v`: the stop holds the rod (`dy/dt → 0`, so `v → −d`),
+    /// and the perturbation `d` must not keep compressing a chamber whose
+    /// volume no longer changes (with `v`, P1 and P2 would drift without
+    /// bound at a stop whenever `d ≠ 0`).
     #[inline]
     pub fn balance(&self, x: &State, u: f64, d: f64, f_load: f64) -> (f64, f64, f64) {
         let (p1, p2, v, y) = (x[P1], x[P2], x[V], x[Y]);
-        let n1 = self.q1(p1, u) - self.S1 * v;
-        let n2 = self.q2(p2, u) + self.S2 * v;
+        let contact = self.in_contact(y);
+        let w = if contact { v + d } else { v };
+        let n1 = self.q1(p1, u) - self.S1 * w;
+        let n2 = self.q2(p2, u) + self.S2 * w;
         let mut force = self.S1 * p1 - self.S2 * p2 - self.b * v - self.kl * y - f_load;
-        if self.in_contact(y) {
+        if contact {
             force += self.stop_force(y, v + d);
         }
         (n1, n2, force)

@@ -56,6 +56,40 @@ fn full_current_holds_the_rod_at_each_stop_and_pulling_away_releases_it() {
 }
 
 #[test]
+fn held_at_a_stop_against_the_perturbation_d_the_pressures_settle() {
+    // d moves y but not the chambers' volume flows in (1a)-(1b); at a stop
+    // the rod is held (dy/dt = 0, v = -d), and the pressures must not drift.
+    let p = Params {
+        kl: 0.0,
+        cavitation: true,
+        ..Params::NOMINAL
+    };
+    let x0 = State::new(P_START_DEFAULT, P_START_DEFAULT, 0.0, 0.0);
+    let mut plant = Plant::new(p, x0, SolverSettings::DEFAULT).unwrap();
+    plant.set_inputs(0.02, 0.1, 0.0);
+    let h = 1e-3;
+    for i in 0..4000 {
+        plant.advance(i as f64 * h, h).unwrap();
+    }
+    let x4 = plant.state();
+    for i in 4000..5000 {
+        plant.advance(i as f64 * h, h).unwrap();
+    }
+    let x5 = plant.state();
+    println!("at 4 s {x4:?}\nat 5 s {x5:?}");
+    assert!((x5[Y] - p.y_max).abs() < 1e-3 && (x5[V] + 0.1).abs() < 1e-6);
+    for k in [P1, P2] {
+        assert!(x5[k] >= 0.0 && x5[k] <= 1.001 * p.Ps, "{k}: {}", x5[k]);
+        assert!(
+            (x5[k] - x4[k]).abs() < 1e-3 * p.Ps,
+            "drift {k}: {} -> {}",
+            x4[k],
+            x5[k]
+        );
+    }
+}
+
+#[test]
 fn contact_force_is_exactly_zero_between_the_stops_and_the_rhs_is_the_papers() {
     let on = Params::NOMINAL;
     let off = Params {
