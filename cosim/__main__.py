@@ -1,12 +1,14 @@
-"""Command line: `python -m cosim run [...]` and `python -m cosim ssp [...]`."""
+"""Command line: `python -m cosim run [...]`, `python -m cosim ssp [...]` and
+`python -m cosim limits [...]`."""
 
 from __future__ import annotations
 
 import argparse
 import os
+import pathlib
 import sys
 
-from . import report, runner, scenarios, ssp
+from . import limits, report, runner, scenarios, ssp
 
 
 def main(argv=None) -> int:
@@ -24,7 +26,19 @@ def main(argv=None) -> int:
     s.add_argument("--scenario", default=ssp.SSP_SCENARIO, help=f"bound scenario (default: {ssp.SSP_SCENARIO})")
     s.add_argument("--out", default="results")
     s.add_argument("--file", default=str(scenarios.DEFAULT_FILE))
+    lim = sub.add_parser("limits", help="figures of end stops, cavitation and the still start")
+    lim.add_argument("--out", default="results")
+    lim.add_argument("--dist", help="directory holding the two FMUs (default: dist/)")
     args = ap.parse_args(argv)
+
+    if args.cmd == "limits":
+        fmus = None
+        if args.dist:
+            fmus = {k: os.path.join(args.dist, p.name) for k, p in runner.FMUS.items()}
+        for name in limits.write_all(args.out, fmus):
+            print(f"wrote {args.out}/{name}")
+        print((pathlib.Path(args.out) / "limits.md").read_text())
+        return 0
 
     try:
         chosen = scenarios.select(scenarios.load(args.file), args.scenario if args.cmd == "run" else [args.scenario])

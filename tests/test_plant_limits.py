@@ -177,3 +177,15 @@ def test_paper_scenario_with_default_end_stops_is_bit_identical_to_none(name):
     for col in runner.BUFFER:
         assert np.array_equal(a.data[col], b.data[col]), col
     assert a["y"].max() < 0.25
+
+
+def test_cosim_limits_writes_its_figures_and_numbers(tmpdir_path):
+    from cosim import limits
+
+    names = limits.write_all(tmpdir_path)
+    for n in ("stroke_end.png", "cavitation_start.png", "still_start.png", "limits.md"):
+        assert n in names and (tmpdir_path / n).stat().st_size > 0
+    text = (tmpdir_path / "limits.md").read_text()
+    assert "cavitation = true" in text and "u_trim =" in text
+    cav = np.loadtxt(tmpdir_path / "cavitation_start.csv", delimiter=",", skiprows=1)
+    assert cav[:, 1:3].min() < 0.0 <= cav[:, 3:5].min()
