@@ -42,6 +42,9 @@ def main(argv=None) -> int:
     for r in rows:
         if r["error"]:
             print(f"cosim: scenario {r['name']!r} failed:\n{r['error']}", file=sys.stderr)
+    from . import plots
+
+    plots.plot_comparisons(rows, args.out)
     report.write_summary(rows, args.out, args.jobs)
     print(report.table(rows))
     dis = report.disagreements(rows)

@@ -6,7 +6,9 @@ Definitions (issue 5):
 - overshoot: (max y - y_ref) / y_ref;
 - SSE: (y_ref - mean of y over the last 0.5 s) / y_ref;
 - velocity ripple: std of (v + d) over t >= 1 s (NaN for shorter runs);
-- P1/P2 ranges: min and max over the run.
+- P1/P2 ranges: min and max over the run;
+- u std: standard deviation of the valve current u over the last second
+  (chattering shows as about u_max).
 """
 
 from __future__ import annotations
@@ -41,10 +43,17 @@ def velocity_ripple(t, v, d, t_from=1.0):
     return float(np.std(np.asarray(v)[sel] + d)) if sel.any() else float("nan")
 
 
-def compute(t, y, v, p1, p2, y_ref, d):
+def u_std(t, u, window=1.0):
+    """Standard deviation of u over the last `window` seconds."""
+    t = np.asarray(t)
+    return float(np.std(np.asarray(u)[t >= t[-1] - window - 1e-12]))
+
+
+def compute(t, y, v, p1, p2, y_ref, d, u=None):
     """All scalar metrics as a dict (SI units, ratios as fractions)."""
     ts, settled = settling_time(t, y, y_ref)
     return {
+        "u_std": float("nan") if u is None else u_std(t, u),
         "ts5": ts,
         "settled": settled,
         "overshoot": overshoot(y, y_ref),

@@ -88,3 +88,44 @@ def plot_run(run, out_dir: pathlib.Path) -> list[str]:
         fig.tight_layout()
         names.append(_save(fig, out_dir / f"{sc.name}_observer.png"))
     return names
+
+
+def _read_csv(path: pathlib.Path):
+    import numpy as np
+
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    return {name: data[name] for name in data.dtype.names}
+
+
+def plot_comparison(sc, other, out_dir: pathlib.Path) -> str:
+    """`<sc.name>_vs_<other.name>.png`: y, u and sigma of two scenarios, read
+    from their CSVs in `out_dir` (run both first)."""
+    a, b = (_read_csv(out_dir / f"{s.name}.csv") for s in (sc, other))
+    fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    for run, s, style in ((b, other, dict(lw=0.7, color="tab:red")),
+                          (a, sc, dict(lw=1.0, color="tab:blue"))):
+        label = f"{s.name} (h = {s.step:g} s)"
+        ax[0].plot(run["t"], run["y"], label=label, **style)
+        ax[1].plot(run["t"], run["u"] * 1e3, label=label, **style)
+        ax[2].plot(run["t"], run["sigma"], label=label, **style)
+    ax[0].axhline(sc.y_ref, color="k", ls="--", lw=0.8)
+    ax[0].axhspan(0.95 * sc.y_ref, 1.05 * sc.y_ref, color="g", alpha=0.15)
+    ax[0].set_ylabel("position y [m]")
+    ax[0].legend(loc="lower right")
+    ax[1].set_ylabel("u [mA]")
+    ax[2].set_ylabel("σ [Pa]")
+    ax[2].set_xlabel("t [s]")
+    fig.suptitle(f"{sc.title} vs {other.title}")
+    fig.tight_layout()
+    return _save(fig, out_dir / f"{sc.name}_vs_{other.name}.png")
+
+
+def plot_comparisons(rows, out_dir) -> None:
+    """Adds row["comparison"] = [figure] for each row whose scenario names a
+    `compare` scenario that also ran without error."""
+    by_name = {r["scenario"].name: r for r in rows}
+    for r in rows:
+        other = by_name.get(r["scenario"].compare)
+        if r["error"] or not other or other["error"]:
+            continue
+        r["comparison"] = [plot_comparison(r["scenario"], other["scenario"], pathlib.Path(out_dir))]

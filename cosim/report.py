@@ -23,20 +23,22 @@ def _ts(m):
 
 def table(rows) -> str:
     """The summary table as Markdown."""
-    head = ("| # | scenario | SSE % | paper | Ts5% [s] | paper | overshoot % | paper "
-            "| v ripple [mm/s] | P1 range [bar] | P2 range [bar] | plant steps/s | plant RHS/s "
-            "| wall [s] |")
+    head = ("| # | scenario | h [s] | SSE % | paper | Ts5% [s] | paper | overshoot % | paper "
+            "| v ripple [mm/s] | u std [mA] | P1 range [bar] | P2 range [bar] | plant steps/s "
+            "| plant RHS/s | wall [s] |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for i, r in enumerate(rows, 1):
         sc = r["scenario"]
         if r["error"]:
-            lines.append(f"| {i} | {sc.name} | FAILED: {r['error'].splitlines()[0]} |" + " |" * 11)
+            lines.append(f"| {i} | {sc.name} | {sc.step:g} | FAILED: {r['error'].splitlines()[0]} |"
+                         + " |" * 12)
             continue
         m, p = r["metrics"], sc.paper
         ts_paper = f"{p['ts5']:.2f}" if "ts5" in p else "–"
         lines.append(
-            f"| {i} | {sc.name} | {_pct(m['sse'])} | {_pct(p.get('sse'), 1)} | {_ts(m)} | {ts_paper} "
-            f"| {_pct(m['overshoot'], 1)} | {_pct(p.get('overshoot'), 1)} | {1e3 * m['v_ripple']:.2f} "
+            f"| {i} | {sc.name} | {sc.step:g} | {_pct(m['sse'])} | {_pct(p.get('sse'), 1)} | {_ts(m)} "
+            f"| {ts_paper} | {_pct(m['overshoot'], 1)} | {_pct(p.get('overshoot'), 1)} "
+            f"| {1e3 * m['v_ripple']:.2f} | {1e3 * m['u_std']:.2f} "
             f"| {m['P1_min'] / 1e5:.1f} – {m['P1_max'] / 1e5:.1f} "
             f"| {m['P2_min'] / 1e5:.1f} – {m['P2_max'] / 1e5:.1f} "
             f"| {m['plant_steps_per_s']:.0f} | {m['plant_rhs_per_s']:.0f} | {m['wall']:.2f} |")
@@ -89,16 +91,20 @@ def summary_markdown(rows, jobs) -> str:
         "# Closed-loop results (fmpy co-simulation)",
         "",
         (f"y_ref = {sc0.y_ref} m, d = {sc0.d:+g} m/s, plant kl = {sc0.plant.get('kl')} N/m, "
-         f"controller kl = {sc0.controller.get('kl')} N/m, communication step "
-         f"{sc0.step:g} s, {sc0.stop_time:g} s. " if sc0 else "")
+         f"controller kl = {sc0.controller.get('kl')} N/m, communication step h as listed, "
+         f"{sc0.stop_time:g} s. " if sc0 else "")
         + "Ts5% is the last time |y − y_ref| > 5 % of y_ref; overshoot is "
         "(max y − y_ref)/y_ref; SSE is (y_ref − mean y over the last 0.5 s)/y_ref; "
-        "v ripple is the std of v + d over t ≥ 1 s; plant steps/s and RHS/s are the plant "
+        "v ripple is the std of v + d over t ≥ 1 s; u std is the std of u over the last "
+        "second; plant steps/s and RHS/s are the plant "
         "integrator's accepted internal steps and right-hand-side evaluations per simulated "
         "second (outputs n_steps, n_rhs at the end). Paper values from READING-NOTES; "
         "nothing is tuned to match them.",
         "",
         table(rows),
+        "",
+        *[f"![{r['scenario'].name} against {r['scenario'].compare}]({f})"
+          for r in rows for f in r.get("comparison", [])],
         "",
         f"Wall time per scenario: FMU instantiation and simulation (not figures), {jobs} parallel job(s) on "
         f"{os.cpu_count()} × {cpu}.",

@@ -304,7 +304,7 @@ def simulate(sc: Scenario, fmus=None, coupling="gauss_seidel", progress=_stderr_
                 slave.close()
     t = np.arange(n + 1) * h
     data = {name: rec[:, i] for i, name in enumerate(BUFFER)}
-    m = metrics.compute(t, data["y"], data["v"], data["P1"], data["P2"], sc.y_ref, sc.d)
+    m = metrics.compute(t, data["y"], data["v"], data["P1"], data["P2"], sc.y_ref, sc.d, data["u"])
     m["wall"] = wall
     m["plant_steps_per_s"] = stats[0] / (n * h)
     m["plant_rhs_per_s"] = stats[1] / (n * h)

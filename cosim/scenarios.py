@@ -26,6 +26,7 @@ class Scenario:
     controller: dict = field(default_factory=dict)
     paper: dict = field(default_factory=dict)
     likely_reason: str = ""
+    compare: str = ""  # another scenario's name: draw <name>_vs_<compare>.png (y, u, sigma)
 
     @property
     def n_steps(self) -> int:

@@ -75,12 +75,21 @@ def test_compute_ranges():
 
 # --- scenario file ----------------------------------------------------------
 
+PAPER_SEVEN = ["p", "pi", "pi_antiwindup", "ismc", "realizable_sign", "realizable_smooth", "observer"]
+SAMPLED = ["realizable_sign_1ms_implicit", "realizable_sign_1ms_explicit", "realizable_sign_05ms_implicit",
+           "observer_1ms_implicit", "observer_05ms_implicit"]
+
+
 def test_scenarios_file():
     scs = scenarios.load()
-    assert [s.name for s in scs] == ["p", "pi", "pi_antiwindup", "ismc", "realizable_sign",
-                                    "realizable_smooth", "observer"]
+    assert [s.name for s in scs] == PAPER_SEVEN + SAMPLED
     for s in scs:
-        assert (s.y_ref, s.d, s.stop_time, s.step) == (0.2, 0.1, 3.0, 1e-5)
+        paper = s.name in PAPER_SEVEN
+        assert (s.y_ref, s.d, s.stop_time) == (0.2, 0.1, 3.0)
+        assert s.step == 1e-5 if paper else s.step in (1e-3, 5e-4)
+        # The paper's runs use the law they were published with.
+        assert s.controller["discretization"] == ("explicit" if paper else
+                                                  "explicit" if s.name.endswith("_explicit") else "implicit")
         assert s.plant["kl"] == 150000.0 and s.controller["kl"] == 125000.0
         assert s.controller["u_max"] == 0.02
         assert s.plant["P1_start"] == s.plant["P2_start"] == (300e5 + 1e5) / 2

@@ -12,7 +12,7 @@ pub mod reference;
 
 use fmi_host::{Instance, Library};
 use fmi2_export::{Model, NoLog};
-use fmu_controller::{Controller, Feedback, Law, Switching};
+use fmu_controller::{Controller, Discretization, Feedback, Law, Switching};
 use fmu_plant::physics::{P1, P2, V, Y};
 use fmu_plant::{P_START_DEFAULT, Params, Plant, SolverSettings, State};
 use std::hint::black_box;
@@ -72,9 +72,15 @@ pub fn plant_inproc(settings: SolverSettings) -> Plant {
 }
 
 /// The in-process controller of scenario 5 (ISMC_realizable, λ = 90, sign,
-/// full state), initialized.
+/// full state, explicit as in the paper's runs), initialized.
 pub fn controller_inproc() -> Controller {
+    controller_inproc_with(Discretization::Explicit)
+}
+
+/// [`controller_inproc`] with the discretization `disc`.
+pub fn controller_inproc_with(disc: Discretization) -> Controller {
     let mut c = Controller::new();
+    c.set_discretization(disc);
     c.set_law(Law::IsmcRealizable);
     c.set_switching(Switching::Sign);
     c.set_feedback(Feedback::FullState);
@@ -133,8 +139,18 @@ pub fn plant_fmi_with(
     Ok(inst)
 }
 
-/// A controller instance through the C ABI, initialized as scenario 5.
+/// A controller instance through the C ABI, initialized as scenario 5
+/// (explicit, as in the paper's runs).
 pub fn controller_fmi(lib: &Arc<Library>, stop: f64) -> Result<Instance, String> {
+    controller_fmi_with(lib, stop, Discretization::Explicit)
+}
+
+/// [`controller_fmi`] with the discretization `disc`.
+pub fn controller_fmi_with(
+    lib: &Arc<Library>,
+    stop: f64,
+    disc: Discretization,
+) -> Result<Instance, String> {
     let inst = Instance::new(
         lib,
         "controller",
@@ -153,6 +169,7 @@ pub fn controller_fmi(lib: &Arc<Library>, stop: f64) -> Result<Instance, String>
             (vr_ctrl("feedback"), Feedback::FullState as i32),
             (vr_ctrl("law"), Law::IsmcRealizable as i32),
             (vr_ctrl("switching"), Switching::Sign as i32),
+            (vr_ctrl("discretization"), disc as i32),
         ],
     )?;
     Ok(inst)
@@ -288,10 +305,20 @@ pub struct ClosedLoop {
 /// fmi2SetReal(u), plant fmi2DoStep, controller fmi2DoStep, plant
 /// fmi2GetReal(y, v, P1, P2, F_hyd).
 pub fn closed_loop_fmi(bin: &Binaries, h: f64, n: usize) -> Result<ClosedLoop, String> {
+    closed_loop_fmi_with(bin, h, n, Discretization::Explicit)
+}
+
+/// [`closed_loop_fmi`] with the controller's discretization `disc`.
+pub fn closed_loop_fmi_with(
+    bin: &Binaries,
+    h: f64,
+    n: usize,
+    disc: Discretization,
+) -> Result<ClosedLoop, String> {
     let t_start = Instant::now();
     let stop = n as f64 * h;
     let plant = plant_fmi(&bin.plant, stop)?;
-    let ctrl = controller_fmi(&bin.controller, stop)?;
+    let ctrl = controller_fmi_with(&bin.controller, stop, disc)?;
     let (pf, cf) = (*plant.fns(), *ctrl.fns());
     let (pc, cc) = (plant.c, ctrl.c);
     let c_in: [u32; 5] = ["y_ref", "y", "v", "P1", "P2"].map(vr_ctrl);
@@ -354,9 +381,18 @@ pub fn closed_loop_inproc(h: f64, n: usize) -> Result<ClosedLoop, String> {
 /// t_k = k·h, k = 0..=n): the realistic arguments of the RHS and controller
 /// benchmarks.
 pub fn closed_loop_inproc_rec(h: f64, n: usize) -> Result<(ClosedLoop, Vec<[f64; 11]>), String> {
+    closed_loop_inproc_rec_with(h, n, Discretization::Explicit)
+}
+
+/// [`closed_loop_inproc_rec`] with the controller's discretization `disc`.
+pub fn closed_loop_inproc_rec_with(
+    h: f64,
+    n: usize,
+    disc: Discretization,
+) -> Result<(ClosedLoop, Vec<[f64; 11]>), String> {
     let t_start = Instant::now();
     let mut plant = plant_inproc(SolverSettings::DEFAULT);
-    let mut ctrl = controller_inproc();
+    let mut ctrl = controller_inproc_with(disc);
     let mut rec = vec![[0.0f64; 11]; n + 1];
     let x = plant.state();
     let mut row = [0.0f64; 11];
@@ -391,4 +427,71 @@ pub fn closed_loop_inproc_rec(h: f64, n: usize) -> Result<(ClosedLoop, Vec<[f64;
         },
         rec,
     ))
+}
+
+/// Step-response figures of one closed loop, defined as in `cosim/metrics.py`.
+#[derive(Debug, Clone, Copy)]
+pub struct Response {
+    /// Last time |y − y_ref| > 5 % of y_ref [s].
+    pub ts5: f64,
+    /// (max y − y_ref)/y_ref.
+    pub overshoot: f64,
+    /// (y_ref − mean y over the last 0.5 s)/y_ref.
+    pub sse: f64,
+    /// Standard deviation of u over the last second [A].
+    pub u_std: f64,
+    /// Smallest and largest chamber pressure after 50 ms [Pa].
+    pub p_range: (f64, f64),
+}
+
+/// Scenario 5's plant (true kl, d = 0.1 m/s) in process, closed over 3 s at
+/// step `h` with a controller configured by `setup` (then initialized), the
+/// same master as [`closed_loop_inproc`].
+pub fn response_inproc(h: f64, setup: impl FnOnce(&mut Controller)) -> Result<Response, String> {
+    let mut c = Controller::new();
+    c.inputs.y_ref = Y_REF;
+    c.params.u_max = U_MAX;
+    c.params.kl = KL_NOMINAL;
+    setup(&mut c);
+    c.initialize(&mut NoLog)?;
+    let mut plant = plant_inproc(SolverSettings::DEFAULT);
+    let n = (3.0 / h).round() as usize;
+    let mut rows = Vec::with_capacity(n + 1);
+    for k in 0..=n {
+        let t = k as f64 * h;
+        let x = plant.state();
+        c.set_inputs(Y_REF, x[Y], x[V], x[P1], x[P2]);
+        let u = c.output_u();
+        rows.push((t, x[Y], u, x[P1].min(x[P2]), x[P1].max(x[P2])));
+        if k == n {
+            break;
+        }
+        plant.set_inputs(u, D, 0.0);
+        plant.advance(t, h).map_err(|e| e.message)?;
+        c.do_step(t, h, &mut NoLog).map_err(|e| e.message)?;
+    }
+    let t_end = n as f64 * h;
+    let ts5 = rows
+        .iter()
+        .rev()
+        .find(|r| (r.1 - Y_REF).abs() > 0.05 * Y_REF)
+        .map_or(0.0, |r| r.0);
+    let overshoot = rows.iter().map(|r| r.1).fold(f64::MIN, f64::max) / Y_REF - 1.0;
+    let mean = |v: Vec<f64>| v.iter().sum::<f64>() / v.len() as f64;
+    let tail = |w: f64| rows.iter().filter(move |r| r.0 >= t_end - w - 1e-12);
+    let sse = (Y_REF - mean(tail(0.5).map(|r| r.1).collect())) / Y_REF;
+    let us: Vec<f64> = tail(1.0).map(|r| r.2).collect();
+    let um = mean(us.clone());
+    let u_std = mean(us.iter().map(|u| (u - um).powi(2)).collect()).sqrt();
+    let after = rows.iter().filter(|r| r.0 >= 0.05);
+    let p_range = after.fold((f64::MAX, f64::MIN), |(lo, hi), r| {
+        (lo.min(r.3), hi.max(r.4))
+    });
+    Ok(Response {
+        ts5,
+        overshoot,
+        sse,
+        u_std,
+        p_range,
+    })
 }

@@ -15,6 +15,7 @@
 use fmi2_export::{Model, NoLog};
 use fmu_bench::harness::{Summary, ns_per_iter, sample};
 use fmu_bench::*;
+use fmu_controller::{Discretization, Feedback, Law, Switching};
 use fmu_plant::physics::{P1, P2, Y};
 use fmu_plant::solver::dp5_step;
 use fmu_plant::{SolverSettings, State};
@@ -52,9 +53,8 @@ fn parse_args() -> Opts {
             "--quick" => o.quick = true,
             "--fmpy" => o.fmpy = args.next(),
             "--wp-csv" => o.wp_csv = args.next(),
-            "rhs" | "dostep" | "closed" | "wp" | "prof-dostep" | "prof-closed" | "fingerprint" => {
-                o.sections.push(a)
-            }
+            "rhs" | "dostep" | "closed" | "wp" | "sampled" | "prof-dostep" | "prof-closed"
+            | "fingerprint" => o.sections.push(a),
             "-h" | "--help" => {
                 eprintln!(
                     "usage: fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] \
@@ -69,7 +69,9 @@ fn parse_args() -> Opts {
         }
     }
     if o.sections.is_empty() {
-        o.sections = ["rhs", "dostep", "closed", "wp"].map(String::from).to_vec();
+        o.sections = ["rhs", "dostep", "closed", "wp", "sampled"]
+            .map(String::from)
+            .to_vec();
     }
     o
 }
@@ -84,6 +86,7 @@ fn main() {
             "dostep" => dostep_section(&o, &mut out),
             "closed" => closed_section(&o, &mut out),
             "wp" => wp_section(&o, &mut out),
+            "sampled" => sampled_section(&o, &mut out),
             "prof-dostep" => prof_dostep(),
             "prof-closed" => prof_closed(),
             "fingerprint" => fingerprint(&mut out),
@@ -616,6 +619,152 @@ fn closed_section(o: &Opts, out: &mut String) -> Res {
     if !fmpy_extra.is_empty() {
         out.push('\n');
     }
+    Ok(())
+}
+
+// ------------------------------------------- 5. the controller at sampled rates
+
+fn disc_name(d: Discretization) -> &'static str {
+    d.name()
+}
+
+fn sampled_section(o: &Opts, out: &mut String) -> Res {
+    let runs = if o.quick { 2 } else { 7 };
+    let discs = [Discretization::Explicit, Discretization::Implicit];
+    writeln!(out, "## 5. The controller at sampled rates\n").unwrap();
+
+    // (a) The controller alone, replaying scenario 5's recorded inputs.
+    writeln!(
+        out,
+        "Controller cost per communication step, in process: fmi2SetReal of the 5 \
+         inputs, u read once, one `do_step` (`Controller::set_inputs`, `output_u`, \
+         `do_step`), replaying the inputs recorded in scenario 5 with the same \
+         discretization, 3 s. Full-state feedback, so the observer runs only as a \
+         monitor; explicit splits each step into ceil(h/internal_step) sub-steps of the \
+         law and the observer, implicit solves the law once and steps only the \
+         observer. Median [min–max] of {runs} runs.\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "| discretization | h [s] | ns per communication step |"
+    )
+    .unwrap();
+    writeln!(out, "|---|---|---|").unwrap();
+    for h in [1e-5f64, 1e-3] {
+        let n = (3.0 / h).round() as usize;
+        for d in discs {
+            let (_, rec) = closed_loop_inproc_rec_with(h, n, d)?;
+            let s = sample(1, runs, || {
+                let mut c = controller_inproc_with(d);
+                ns_per_iter(n as u64, |k| {
+                    let r = &rec[k as usize];
+                    c.set_inputs(r[0], r[1], r[2], r[3], r[4]);
+                    black_box(c.output_u());
+                    c.do_step(k as f64 * h, h, &mut NoLog).unwrap();
+                })
+            });
+            writeln!(out, "| {} | {h:e} | {} |", disc_name(d), s.show(1)).unwrap();
+        }
+    }
+
+    // (b) Scenario 5 through the native master over the C ABI.
+    let bin = Binaries::load()?;
+    writeln!(
+        out,
+        "\nScenario 5 through the native master over the C ABI (the loop of section 3) \
+         for both discretizations at h = 1e-5 s (300 000 steps) and 1e-3 s (3 000 \
+         steps), loop wall only. Median [min–max] of {runs} runs (+1 warm-up).\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "| discretization | h [s] | loop wall [s] | ns per communication step | y(3 s) [m] |"
+    )
+    .unwrap();
+    writeln!(out, "|---|---|---|---|---|").unwrap();
+    for h in [1e-5f64, 1e-3] {
+        let n = (3.0 / h).round() as usize;
+        for d in discs {
+            let mut walls = vec![];
+            let mut last = f64::NAN;
+            for r in 0..=runs {
+                let c = closed_loop_fmi_with(&bin, h, n, d)?;
+                if r > 0 {
+                    walls.push(c.loop_secs);
+                }
+                last = c.last[1];
+            }
+            let w = Summary::of(&walls);
+            let per = w.scale(1e9 / n as f64);
+            writeln!(
+                out,
+                "| {} | {h:e} | {} | {} | {last:.10} |",
+                disc_name(d),
+                w.show(4),
+                per.show(0)
+            )
+            .unwrap();
+            if h == 1e-5 && d == Discretization::Implicit {
+                target(
+                    "scenario 5, native master, implicit, h = 1e-5 s, per communication step",
+                    "≤ 350 ns",
+                    format!("{} ns", per.show(0)),
+                    per.median <= 350.0,
+                );
+            }
+        }
+    }
+
+    // (c) Step responses against the step size.
+    writeln!(
+        out,
+        "\nStep responses against the communication step (scenario 5's plant in \
+         process, true kl = 150 000 N/m, d = 0.1 m/s, y_ref = 0.2 m, 3 s; the \
+         definitions of `cosim/metrics.py`; u std over the last second, pressures \
+         after 50 ms). λ = 90, ISMC_realizable.\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "| feedback, switching | discretization | h [s] | Ts5% [s] | overshoot % | SSE % \
+         | u std [mA] | pressures [bar] |"
+    )
+    .unwrap();
+    writeln!(out, "|---|---|---|---|---|---|---|---|").unwrap();
+    let configs = [
+        (Feedback::FullState, Switching::Sign),
+        (Feedback::Observer, Switching::Sat),
+        (Feedback::Observer, Switching::Sign),
+    ];
+    for (fb, sw) in configs {
+        for d in discs {
+            for h in [1e-5f64, 1e-4, 2e-4, 5e-4, 1e-3, 2e-3] {
+                let r = response_inproc(h, |c| {
+                    c.set_law(Law::IsmcRealizable);
+                    c.set_switching(sw);
+                    c.set_feedback(fb);
+                    c.set_discretization(d);
+                    c.params.lambda = LAMBDA;
+                })?;
+                writeln!(
+                    out,
+                    "| {}, {} | {} | {h:e} | {:.3} | {:.1} | {:.3} | {:.2} | {:.0} – {:.0} |",
+                    fb.name(),
+                    sw.name(),
+                    disc_name(d),
+                    r.ts5,
+                    100.0 * r.overshoot,
+                    100.0 * r.sse,
+                    1e3 * r.u_std,
+                    r.p_range.0 / 1e5,
+                    r.p_range.1 / 1e5
+                )
+                .unwrap();
+            }
+        }
+    }
+    writeln!(out).unwrap();
     Ok(())
 }
 

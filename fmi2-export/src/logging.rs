@@ -100,4 +100,7 @@ impl Log for LogCtx {
         self.warned = true;
         self.send(fmi2Status::fmi2Warning, "logStatusWarning", message);
     }
+    fn advisory(&mut self, message: &str) {
+        self.send(fmi2Status::fmi2Warning, "logStatusWarning", message);
+    }
 }

@@ -24,11 +24,13 @@
 //! ```
 
 pub mod gains;
+pub mod implicit;
 pub mod laws;
 pub mod model;
 pub mod observer;
 
 pub use gains::{Design, Gains};
+pub use implicit::{Discretization, Hydraulics};
 pub use laws::{AntiWindup, Law, Switching};
 pub use model::{Controller, Feedback, INFO, Inputs, Params, State};
 pub use observer::{ObserverParams, ObserverState};

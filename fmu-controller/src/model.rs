@@ -8,6 +8,7 @@ use fmi2_export::{
 };
 
 use crate::gains::{Design, Gains};
+use crate::implicit::{self, Discretization, Hydraulics};
 use crate::laws::{AntiWindup, Config, Law, Operating, Switching};
 use crate::observer::{ObserverParams, ObserverState, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
 
@@ -64,6 +65,8 @@ pub struct Params {
     pub feedback: i32,
     /// [`AntiWindup`] item.
     pub antiwindup: i32,
+    /// [`Discretization`] item.
+    pub discretization: i32,
     pub k0: f64,
     pub ki: f64,
     /// Back-calculation tracking time constant [s].
@@ -87,9 +90,15 @@ pub struct Params {
     pub tau_z2: f64,
     pub tau_z1: f64,
     pub internal_step: f64,
+    /// Nominal hydraulics of the implicit law: B, Ps, Pr, V0, k.
+    pub bulk: f64,
+    pub ps: f64,
+    pub pr: f64,
+    pub v0: f64,
+    pub k: f64,
 }
 
-const N_REAL_PARAMS: usize = 22;
+const N_REAL_PARAMS: usize = 27;
 
 impl Params {
     fn reals(&self) -> [f64; N_REAL_PARAMS] {
@@ -116,6 +125,11 @@ impl Params {
             self.tau_z2,
             self.tau_z1,
             self.internal_step,
+            self.bulk,
+            self.ps,
+            self.pr,
+            self.v0,
+            self.k,
         ]
     }
 
@@ -143,6 +157,11 @@ impl Params {
             self.tau_z2,
             self.tau_z1,
             self.internal_step,
+            self.bulk,
+            self.ps,
+            self.pr,
+            self.v0,
+            self.k,
         ] = r;
     }
 
@@ -198,6 +217,24 @@ impl Params {
     pub fn feedback(&self) -> Option<Feedback> {
         Feedback::from_index(self.feedback)
     }
+
+    /// The nominal hydraulics of the implicit law.
+    pub fn hydraulics(&self) -> Hydraulics {
+        Hydraulics {
+            bulk: self.bulk,
+            ps: self.ps,
+            pr: self.pr,
+            v0: self.v0,
+            k: self.k,
+        }
+    }
+
+    /// Whether the law is computed by [`implicit`] (a sliding-mode law with
+    /// discretization = implicit).
+    pub fn is_implicit(&self) -> bool {
+        self.discretization == Discretization::Implicit as i32
+            && Law::from_index(self.law).is_some_and(Law::is_sliding)
+    }
 }
 
 /// The controller's dynamic state.
@@ -210,6 +247,11 @@ pub struct State {
     pub y_prev: f64,
     /// Whether `y_prev` holds a sample (false until the first step).
     pub have_prev: bool,
+    /// The last communication step [s] (0 before the first): the implicit
+    /// law's sampling period for the next u_k.
+    pub h_prev: f64,
+    /// Whether the explicit-discretization step warning was logged.
+    pub warned_step: bool,
 }
 
 /// The paper's controller as an FMI 2.0 Co-Simulation model.
@@ -259,12 +301,62 @@ impl Controller {
         self.params.feedback = f as i32;
     }
 
+    pub fn set_discretization(&mut self, d: Discretization) {
+        self.params.discretization = d as i32;
+    }
+
     /// The law evaluated at the current state and inputs (None if an
     /// enumeration parameter is invalid).
     pub fn operating(&self) -> Option<Operating> {
         let cfg = self.params.config()?;
-        let (v, e) = self.feedback_signals(self.params.feedback()?, &self.state.observer);
+        let fb = self.params.feedback()?;
+        if self.params.is_implicit() {
+            let (step, _) = self.implicit_law(&cfg, fb, self.sampling_period());
+            return Some(Operating {
+                y_tilde: self.inputs.y - self.inputs.y_ref,
+                sigma: step.sigma,
+                u_raw: step.u_raw,
+                u: step.u,
+            });
+        }
+        let (v, e) = self.feedback_signals(fb, &self.state.observer);
         Some(cfg.evaluate(self.inputs.y_ref, self.inputs.y, v, e, self.state.y_int))
+    }
+
+    /// The period the implicit law predicts over: the last communication
+    /// step, or the DefaultExperiment's before the first step.
+    fn sampling_period(&self) -> f64 {
+        if self.state.h_prev > 0.0 {
+            self.state.h_prev
+        } else {
+            INFO.default_experiment.step_size
+        }
+    }
+
+    /// The implicit law's samples at the current inputs and state.
+    fn implicit_sample(&self, fb: Feedback) -> implicit::Sample {
+        let (v, e) = self.feedback_signals(fb, &self.state.observer);
+        implicit::Sample {
+            y_ref: self.inputs.y_ref,
+            y: self.inputs.y,
+            v,
+            e,
+            p: match fb {
+                Feedback::FullState => Some((self.inputs.p1, self.inputs.p2)),
+                Feedback::Observer => None,
+            },
+            y_int: self.state.y_int,
+        }
+    }
+
+    /// u_k of the implicit law for a sampling period `h`.
+    fn implicit_law(
+        &self,
+        cfg: &Config,
+        fb: Feedback,
+        h: f64,
+    ) -> (implicit::Step, implicit::Prediction) {
+        implicit::law(cfg, &self.params.hydraulics(), h, &self.implicit_sample(fb))
     }
 
     /// u_k [A], saturated per (4), for the current state and inputs.
@@ -353,6 +445,12 @@ impl Controller {
                 p.antiwindup
             )
         })?;
+        let discretization = Discretization::from_index(p.discretization).ok_or_else(|| {
+            format!(
+                "discretization = {} is not an item of DiscretizationType (1..=2)",
+                p.discretization
+            )
+        })?;
         for (v, name) in p.reals().iter().zip(REAL_PARAM_NAMES) {
             if !v.is_finite() {
                 return Err(format!("{name} = {} is not finite", num(*v)));
@@ -381,6 +479,17 @@ impl Controller {
         non_negative(p.kl, "kl")?;
         positive(p.u_max, "u_max", " (eq. 4)")?;
         positive(p.internal_step, "internal_step", "")?;
+        positive(p.bulk, "B", " (nominal model of discretization = implicit)")?;
+        positive(p.v0, "V0", " (nominal model of discretization = implicit)")?;
+        positive(p.k, "k", " (nominal model of discretization = implicit)")?;
+        non_negative(p.pr, "Pr")?;
+        if p.ps <= p.pr {
+            return Err(format!(
+                "Ps = {} violates Ps > Pr = {} (nominal model of discretization = implicit)",
+                num(p.ps),
+                num(p.pr)
+            ));
+        }
         positive(p.l1, "L1", " (eq. 25)")?;
         positive(p.l2, "L2", " (eq. 26)")?;
         positive(p.l3, "L3", " (eq. 27)")?;
@@ -445,9 +554,12 @@ impl Controller {
                 ));
             }
             // Eq. (19) with sigma of (6) is der(y_int) = -(C4/C3)*y_int + ...;
-            // the explicit sub-step is stable only for internal_step*C4/C3 < 2.
+            // the explicit sub-step is stable only for internal_step*C4/C3 < 2
+            // (the implicit law takes sigma at the end of the step: no bound).
             let stiffness = p.internal_step * gains.c4 / gains.c3;
-            if stiffness.is_nan() || stiffness >= 2.0 {
+            if discretization == Discretization::Explicit
+                && (stiffness.is_nan() || stiffness >= 2.0)
+            {
                 return Err(format!(
                     "internal_step*C4/C3 = {} must be < 2 for the explicit sub-steps of eq. (19) \
                      to be stable (internal_step = {}, C4/C3 = {} with lambda = {} close to the \
@@ -488,6 +600,26 @@ impl Controller {
         Ok((cfg, feedback))
     }
 
+    /// Logs once, as advice (the step's status stays fmi2OK), that an
+    /// explicit sliding-mode law is stepped above the limit where it chatters.
+    fn warn_explicit_step(&mut self, cfg: &Config, h: f64, log: &mut dyn Log) {
+        if self.state.warned_step || !cfg.law.is_sliding() {
+            return;
+        }
+        let limit = implicit::explicit_step_limit(cfg, &self.params.hydraulics());
+        if h > limit {
+            self.state.warned_step = true;
+            log.advisory(&format!(
+                "communication step h = {h} s is above {limit:.3e} s, the limit above which \
+                 discretization = explicit chatters with law = {} (the valve's one-step \
+                 change of sigma, h*G0*u_max/S1, exceeds {}); \
+                 set discretization = implicit or reduce h",
+                cfg.law.name(),
+                implicit::LIMIT_RULE
+            ));
+        }
+    }
+
     /// Resets the states to their start values.
     fn reset_state(&mut self) {
         let p = &self.params;
@@ -496,6 +628,8 @@ impl Controller {
             observer: ObserverState::start(p.y_hat_start, p.v_hat_start, p.e_hat_start),
             y_prev: self.inputs.y,
             have_prev: false,
+            h_prev: 0.0,
+            warned_step: false,
         };
     }
 }
@@ -524,17 +658,23 @@ const REAL_PARAM_NAMES: [&str; N_REAL_PARAMS] = [
     "tau_z2",
     "tau_z1",
     "internal_step",
+    "B",
+    "Ps",
+    "Pr",
+    "V0",
+    "k",
 ];
 
 /// Names of the saved inputs and states, in the order of [`Model::save`].
-const STATE_NAMES: [&str; 12] = [
+const STATE_NAMES: [&str; 13] = [
     "y_ref", "y", "v", "P1", "P2", "y_int", "y_hat", "v_hat", "E_hat", "z2", "z1", "y_prev",
+    "h_prev",
 ];
 
 /// The largest number of internal steps in one communication step.
 const MAX_SUBSTEPS: f64 = 1e9;
 
-const STATE_MAGIC: &[u8; 8] = b"ISMCst01";
+const STATE_MAGIC: &[u8; 8] = b"ISMCst02";
 
 impl Model for Controller {
     fn info() -> &'static ModelInfo<Self> {
@@ -555,6 +695,7 @@ impl Model for Controller {
                 switching: 0,
                 feedback: 0,
                 antiwindup: 0,
+                discretization: 0,
                 k0: 0.0,
                 ki: 0.0,
                 tt: 0.0,
@@ -577,12 +718,19 @@ impl Model for Controller {
                 tau_z2: 0.0,
                 tau_z1: 0.0,
                 internal_step: 0.0,
+                bulk: 0.0,
+                ps: 0.0,
+                pr: 0.0,
+                v0: 0.0,
+                k: 0.0,
             },
             state: State {
                 y_int: 0.0,
                 observer: ObserverState::start(0.0, 0.0, 0.0),
                 y_prev: 0.0,
                 have_prev: false,
+                h_prev: 0.0,
+                warned_step: false,
             },
         }
     }
@@ -619,7 +767,7 @@ impl Model for Controller {
         self.check().map(|_| ())
     }
 
-    fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), StepError> {
+    fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), StepError> {
         let fail = |message: String| StepError { t_good: t, message };
         let good_h = h.is_finite() && h > 0.0;
         if !good_h {
@@ -647,17 +795,31 @@ impl Model for Controller {
         } else {
             y
         };
-        for i in 1..=n {
-            // The law: inputs held at their t_k samples, states advancing.
-            let (v, e) = self.feedback_signals(feedback, &self.state.observer);
-            let at = cfg.evaluate(y_ref, y, v, e, self.state.y_int);
-            self.state.y_int += dt * cfg.y_int_rate(&at);
-            // The observer: y interpolated from the previous sample to this one.
-            let y_obs = y_from + (y - y_from) * (i as f64 / n as f64);
-            self.state.observer.step(&op, y_obs, &factors);
+        if self.params.is_implicit() {
+            // u_k as output at t_k, then y_int(t_k + h) consistent with it.
+            let (step, _) = self.implicit_law(&cfg, feedback, self.sampling_period());
+            let sample = self.implicit_sample(feedback);
+            let pred = implicit::predict(&cfg, &self.params.hydraulics(), h, &sample);
+            self.state.y_int = implicit::y_int_next(&cfg, &pred, h, &sample, step.u);
+            for i in 1..=n {
+                let y_obs = y_from + (y - y_from) * (i as f64 / n as f64);
+                self.state.observer.step(&op, y_obs, &factors);
+            }
+        } else {
+            self.warn_explicit_step(&cfg, h, log);
+            for i in 1..=n {
+                // The law: inputs held at their t_k samples, states advancing.
+                let (v, e) = self.feedback_signals(feedback, &self.state.observer);
+                let at = cfg.evaluate(y_ref, y, v, e, self.state.y_int);
+                self.state.y_int += dt * cfg.y_int_rate(&at);
+                // The observer: y interpolated from the previous sample to this one.
+                let y_obs = y_from + (y - y_from) * (i as f64 / n as f64);
+                self.state.observer.step(&op, y_obs, &factors);
+            }
         }
         self.state.y_prev = y;
         self.state.have_prev = true;
+        self.state.h_prev = h;
         if !(self.state.y_int.is_finite() && self.state.observer.is_finite()) {
             self.state = saved;
             return Err(fail(format!(
@@ -676,11 +838,15 @@ impl Model for Controller {
         w.i32(self.params.switching);
         w.i32(self.params.feedback);
         w.i32(self.params.antiwindup);
+        w.i32(self.params.discretization);
         w.f64s(&self.params.reals());
         let s = &self.state;
         let o = &s.observer;
-        w.f64s(&[s.y_int, o.y_hat, o.v_hat, o.delta, o.z2, o.z1, s.y_prev]);
+        w.f64s(&[
+            s.y_int, o.y_hat, o.v_hat, o.delta, o.z2, o.z1, s.y_prev, s.h_prev,
+        ]);
         w.bool(s.have_prev);
+        w.bool(s.warned_step);
     }
 
     fn load(&mut self, r: &mut Reader) -> Result<(), String> {
@@ -693,9 +859,11 @@ impl Model for Controller {
         params.switching = r.i32()?;
         params.feedback = r.i32()?;
         params.antiwindup = r.i32()?;
+        params.discretization = r.i32()?;
         params.set_reals(r.f64s()?);
-        let [y_int, y_hat, v_hat, delta, z2, z1, y_prev] = r.f64s()?;
+        let [y_int, y_hat, v_hat, delta, z2, z1, y_prev, h_prev] = r.f64s()?;
         let have_prev = r.bool()?;
+        let warned_step = r.bool()?;
         r.finish()?;
         let mut next = Controller {
             inputs: Inputs {
@@ -717,10 +885,12 @@ impl Model for Controller {
                 },
                 y_prev,
                 have_prev,
+                h_prev,
+                warned_step,
             },
         };
         let all = [
-            y_ref, y, v, p1, p2, y_int, y_hat, v_hat, delta, z2, z1, y_prev,
+            y_ref, y, v, p1, p2, y_int, y_hat, v_hat, delta, z2, z1, y_prev, h_prev,
         ];
         if let Some((x, name)) = all
             .iter()
@@ -760,6 +930,8 @@ static UNITS: &[Unit] = &[
     units::AMPERE,
     units::A_PER_M,
     units::A_PER_M_S,
+    units::M3,
+    units::FLOW_GAIN,
 ];
 
 static LAW_TYPE: EnumType = EnumType {
@@ -807,6 +979,21 @@ static ANTIWINDUP_TYPE: EnumType = EnumType {
         (
             "back_calculation",
             "back-calculation: der(y_int) = y - y_ref - (sat(u) - u)/(ki*Tt)",
+        ),
+    ],
+};
+
+static DISCRETIZATION_TYPE: EnumType = EnumType {
+    name: "DiscretizationType",
+    description: "Discretization of the sliding-mode laws at the communication step.",
+    items: &[
+        (
+            "explicit",
+            "u_k = -u_max*switch(sigma_k), y_int in internal sub-steps; chatters above a step limit",
+        ),
+        (
+            "implicit",
+            "backward Euler (Acary-Brogliato): u_k puts sigma(t_k + h) of the nominal model on the switching law",
         ),
     ],
 };
@@ -1236,6 +1423,59 @@ static VARIABLES: &[Variable<Controller>] = &[
         "Surface gain C4 = +lambda^3*(m+m0)/S1 (15, sign corrected)."
     )
     .tunable(),
+    enum_param!(
+        42,
+        "discretization",
+        DISCRETIZATION_TYPE,
+        Discretization::Implicit,
+        discretization,
+        "Discretization of the sliding-mode laws (ISMC, ISMC_realizable): explicit u_k = -u_max*switch(sigma_k), or implicit u_k from sigma at t_k + h predicted with the nominal model (chattering-free at any step)."
+    ),
+    param!(
+        43,
+        "B",
+        "Pa",
+        2.2e9,
+        Z,
+        bulk,
+        "Nominal bulk modulus (design; discretization = implicit)."
+    ),
+    param!(
+        44,
+        "Ps",
+        "Pa",
+        3e7,
+        Z,
+        ps,
+        "Nominal supply pressure, absolute (design; discretization = implicit)."
+    ),
+    param!(
+        45,
+        "Pr",
+        "Pa",
+        1e5,
+        Z,
+        pr,
+        "Nominal return pressure, absolute (design; discretization = implicit)."
+    ),
+    param!(
+        46,
+        "V0",
+        "m3",
+        0.458e-3,
+        Z,
+        v0,
+        "Nominal chamber volume at y = 0 (design; discretization = implicit)."
+    ),
+    param!(
+        47,
+        "k",
+        "m3/(s.A.Pa0.5)",
+        1.46e-5,
+        Z,
+        k,
+        "Nominal servo-valve flow gain (design; discretization = implicit)."
+    ),
 ];
 
 /// The static table of `IntegralSMC`.
@@ -1246,12 +1486,20 @@ pub static INFO: ModelInfo<Controller> = ModelInfo {
     version: env!("CARGO_PKG_VERSION"),
     variables: VARIABLES,
     units: UNITS,
-    enums: &[&LAW_TYPE, &SWITCHING_TYPE, &FEEDBACK_TYPE, &ANTIWINDUP_TYPE],
+    enums: &[
+        &LAW_TYPE,
+        &SWITCHING_TYPE,
+        &FEEDBACK_TYPE,
+        &ANTIWINDUP_TYPE,
+        &DISCRETIZATION_TYPE,
+    ],
     log_categories: &[],
+    // The same DefaultExperiment as the plant's (whose solver tolerance it
+    // is; the controller has no error-controlled solver).
     default_experiment: DefaultExperiment {
         start_time: 0.0,
         stop_time: 3.0,
-        tolerance: 1e-6,
-        step_size: 1e-5,
+        tolerance: 1e-8,
+        step_size: 1e-4,
     },
 };

@@ -2,10 +2,14 @@
 
 use fmi2_export::{Causality, Kind, Model, NoLog, Reader, Writer};
 use fmu_controller::laws::AntiWindup;
-use fmu_controller::{Controller, Feedback, INFO, Law, Switching};
+use fmu_controller::{Controller, Discretization, Feedback, INFO, Law, Switching};
 
+/// A fresh controller with the explicit discretization, the law these tests
+/// check (the implicit law has its own tests in `implicit.rs`).
 fn fresh() -> Controller {
-    fmi2_export::fresh::<Controller>()
+    let mut c = fmi2_export::fresh::<Controller>();
+    c.set_discretization(Discretization::Explicit);
+    c
 }
 
 #[test]
@@ -422,9 +426,9 @@ fn load_rejects_bad_buffers_and_keeps_the_state() {
             .unwrap_err()
             .contains("magic")
     );
-    // A NaN where y_int sits (after magic, 5 inputs, 4 enums, 22 parameters).
+    // A NaN where y_int sits (after magic, 5 inputs, 5 enums, 27 parameters).
     let mut nan = snap.clone();
-    let at = 8 + 5 * 8 + 4 * 4 + 22 * 8;
+    let at = 8 + 5 * 8 + 5 * 4 + 27 * 8;
     nan[at..at + 8].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
     let e = target.load(&mut Reader::new(&nan)).unwrap_err();
     assert!(e.contains("y_int"), "{e}");

@@ -1063,10 +1063,12 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
     units: UNITS,
     enums: &[&ORIFICE_TYPE],
     log_categories: &[],
+    // The same DefaultExperiment as the controller's: the paper's 3 s at a
+    // communication step both FMUs support.
     default_experiment: DefaultExperiment {
         start_time: 0.0,
-        stop_time: 2.0,
+        stop_time: 3.0,
         tolerance: SolverSettings::DEFAULT.rtol,
-        step_size: 1e-3,
+        step_size: 1e-4,
     },
 };

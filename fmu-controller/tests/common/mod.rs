@@ -4,7 +4,7 @@
 #![allow(dead_code)]
 
 use fmi2_export::{Model, NoLog};
-use fmu_controller::Controller;
+use fmu_controller::{Controller, Discretization};
 
 pub const B: f64 = 2.2e9;
 pub const PS: f64 = 300e5;
@@ -144,9 +144,11 @@ pub fn sse(s: &[Sample], y_ref: f64) -> f64 {
     (y_ref - tail.iter().sum::<f64>() / tail.len() as f64) / y_ref
 }
 
-/// A controller with start values, `setup` applied, then initialised.
+/// A controller with start values and the explicit discretization (the
+/// law these tests check), `setup` applied, then initialised.
 pub fn controller(setup: impl FnOnce(&mut Controller)) -> Controller {
     let mut c = fmi2_export::fresh::<Controller>();
+    c.set_discretization(Discretization::Explicit);
     setup(&mut c);
     c.initialize(&mut NoLog).expect("initialize");
     c

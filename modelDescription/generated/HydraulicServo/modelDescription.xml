@@ -65,7 +65,7 @@
     <Category name="logStatusFatal" description="Calls that returned fmi2Fatal."/>
     <Category name="logAll" description="Everything, including every FMI call."/>
   </LogCategories>
-  <DefaultExperiment startTime="0" stopTime="2" tolerance="1e-8" stepSize="0.001"/>
+  <DefaultExperiment startTime="0" stopTime="3" tolerance="1e-8" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="u" valueReference="0" description="Servo-valve current (saturation is the controller&apos;s job)" causality="input" variability="continuous">
       <Real unit="A" start="0"/>

@@ -1,0 +1,340 @@
+//! The implicit (backward-Euler) discretization of the sliding-mode laws, after
+//! Acary & Brogliato (*Implicit Euler numerical scheme and chattering-free
+//! implementation of sliding mode systems*, Systems & Control Letters 59,
+//! 2010): u_k is chosen so that the surface predicted at the next sample,
+//! σ_{k+1}, is on the switching law evaluated *at σ_{k+1}*, not at σ_k.
+//!
+//! # The one-step model
+//! Over one sampling period h the command u_k is held. With the controller's
+//! nominal model (eqs. 1–3 with the design kl, d = 0 because d is unknown,
+//! leakage neglected) one explicit Euler step of the plant from the samples
+//! at t_k gives, for σ of (6):
+//!
+//! ```text
+//!   σ_{k+1} = σ_k + h·(C4·ẏ_int + C3·v + C2·v̇ + Ė/S1)
+//!   v̇      = (E − b·v − kl·y)/(m + m0)                              (1c)
+//!   Ė      = S1·Ṗ1 − S2·Ṗ2 = −B·(S1²/V1 + S2²/V2)·v + G±·u          (1a), (1b)
+//!   G+     = B·k·(S1·√(Ps − P1)/V1 + S2·√(P2 − Pr)/V2)   for u ≥ 0   (2), (3)
+//!   G−     = B·k·(S1·√(P1 − Pr)/V1 + S2·√(Ps − P2)/V2)   for u < 0
+//! ```
+//!
+//! with V1 = V0 + S1·y and V2 = V0 − S2·y. The integral state is discretized
+//! consistently, with σ at the end of the step: ẏ_int = ỹ_k for ISMC (5) and
+//! ẏ_int = ỹ_k − σ_{k+1}/C3 for the realizable reference (19). So
+//!
+//! ```text
+//!   D·σ_{k+1} = σ̃ + h·(G±/S1)·u,   σ̃ = σ_k + h·a_k,
+//!   a_k = C4·ỹ_k + C3·v + C2·v̇ + Ė_free/S1,    D = 1 + h·C4/C3 (19), D = 1 (5).
+//! ```
+//!
+//! σ_{k+1} increases with u in both valve directions (G± ≥ 0), so the
+//! equation u = −u_max·s(σ_{k+1}(u)) has exactly one solution, and its sign
+//! is that of −σ̃. For s = sign it is the projection of the equivalent control
+//! onto [−u_max, u_max]:
+//!
+//! ```text
+//!   u_k = sat(−σ̃·S1/(h·G±), u_max),   G± the gain of the direction −sign(σ̃),
+//! ```
+//!
+//! which puts σ_{k+1} = 0 whenever that needs |u| ≤ u_max (no chattering) and
+//! is −u_max·sign(σ̃) otherwise; for |σ_k| > h·|a_k| that is the explicit
+//! law's −u_max·sign(σ_k). For s = sat(σ/φ) the same linear equation gives
+//! u_k = sat(−u_max·σ̃/(D·φ + u_max·h·G±/S1), u_max); for s = tanh(A·σ) it is
+//! solved by a safeguarded Newton iteration. The integral state then takes
+//! σ_{k+1} of the command actually applied.
+//!
+//! # Feedback
+//! With full-state feedback v, P1, P2 (and E) are the measured samples. With
+//! the observer, v and E are the observer's v̂ and Δ, and the chamber
+//! pressures that set G± are estimated from Δ with the steady flow balance of
+//! the valve direction (the valve's two orifices pass the flows S1·ẏ and
+//! S2·ẏ): (Ps − P1)/S1² = (P2 − Pr)/S2² for u ≥ 0 and
+//! (P1 − Pr)/S1² = (Ps − P2)/S2² for u < 0, with E = S1·P1 − S2·P2. An error
+//! in G± only scales the one-step correction: σ contracts as long as the true
+//! gain is below twice the estimate.
+
+use crate::laws::{Config, Law, Switching, saturate};
+
+/// Which discretization the sliding-mode laws use; the numbers are the FMI items.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Discretization {
+    /// u_k = −u_max·s(σ_k), integral state integrated in internal sub-steps.
+    Explicit = 1,
+    /// u_k from σ_{k+1} predicted with the nominal model (this module).
+    Implicit = 2,
+}
+
+impl Discretization {
+    pub const ALL: [Discretization; 2] = [Discretization::Explicit, Discretization::Implicit];
+
+    /// The discretization with FMI enumeration item `i` (1-based).
+    pub fn from_index(i: i32) -> Option<Discretization> {
+        Discretization::ALL.into_iter().find(|d| *d as i32 == i)
+    }
+
+    /// The enumeration item's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Discretization::Explicit => "explicit",
+            Discretization::Implicit => "implicit",
+        }
+    }
+}
+
+/// The nominal hydraulics the implicit law predicts with (eqs. 1a, 1b, 2, 3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hydraulics {
+    /// Bulk modulus B [Pa].
+    pub bulk: f64,
+    /// Supply pressure Ps [Pa].
+    pub ps: f64,
+    /// Return pressure Pr [Pa].
+    pub pr: f64,
+    /// Chamber volume at y = 0, V0 [m³].
+    pub v0: f64,
+    /// Valve flow gain k [m³/(s·A·√Pa)].
+    pub k: f64,
+}
+
+impl Hydraulics {
+    /// The paper's values.
+    pub const PAPER: Hydraulics = Hydraulics {
+        bulk: 2.2e9,
+        ps: 300e5,
+        pr: 1e5,
+        v0: 0.458e-3,
+        k: 1.46e-5,
+    };
+}
+
+/// The samples at t_k the law uses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub y_ref: f64,
+    /// Measured y [m].
+    pub y: f64,
+    /// Fed-back velocity [m/s] (v, or v̂ with the observer).
+    pub v: f64,
+    /// Fed-back force E = S1·P1 − S2·P2 [N] (or Δ with the observer).
+    pub e: f64,
+    /// Chamber pressures [Pa], or `None` to estimate them from `e`.
+    pub p: Option<(f64, f64)>,
+    /// ỹ_int at t_k [m·s].
+    pub y_int: f64,
+}
+
+/// The law's answer for one sampling period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    /// σ_k of (6) [Pa].
+    pub sigma: f64,
+    /// The command that solves the implicit equation before projection onto
+    /// [−u_max, u_max] [A] (±∞ when the valve has no authority).
+    pub u_raw: f64,
+    /// u_k, held over [t_k, t_k + h) [A].
+    pub u: f64,
+}
+
+/// The parts of the one-step prediction that do not depend on u.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Prediction {
+    /// σ_k [Pa].
+    pub sigma: f64,
+    /// σ̃ = σ_k + h·a_k [Pa].
+    pub sigma_free: f64,
+    /// dσ_{k+1}·D/du for u ≥ 0 and for u < 0: h·G±/S1 [Pa/A].
+    pub slope: (f64, f64),
+    /// D = 1 + h·C4/C3 for the realizable reference, 1 otherwise.
+    pub d: f64,
+}
+
+impl Prediction {
+    /// σ_{k+1} for the command `u` held over the step.
+    pub fn sigma_next(&self, u: f64) -> f64 {
+        let slope = if u >= 0.0 { self.slope.0 } else { self.slope.1 };
+        (self.sigma_free + slope * u) / self.d
+    }
+}
+
+fn root(x: f64) -> f64 {
+    x.max(0.0).sqrt()
+}
+
+/// The valve gains (G+, G−) of eqs. (2)–(3) in Ė [N/(s·A)].
+fn valve_gains(cfg: &Config, hyd: &Hydraulics, y: f64, p1: f64, p2: f64) -> (f64, f64) {
+    let d = &cfg.design;
+    let (v1, v2) = (hyd.v0 + d.s1 * y, hyd.v0 - d.s2 * y);
+    if v1 <= 0.0 || v2 <= 0.0 {
+        return (0.0, 0.0); // outside the stroke: no model
+    }
+    let bk = hyd.bulk * hyd.k;
+    let plus = bk * (d.s1 * root(hyd.ps - p1) / v1 + d.s2 * root(p2 - hyd.pr) / v2);
+    let minus = bk * (d.s1 * root(p1 - hyd.pr) / v1 + d.s2 * root(hyd.ps - p2) / v2);
+    (plus, minus)
+}
+
+/// P1, P2 consistent with the force `e` under the steady flow balance of each
+/// valve direction: ((P1, P2) for u ≥ 0, (P1, P2) for u < 0).
+pub fn pressures_from_force(cfg: &Config, hyd: &Hydraulics, e: f64) -> [(f64, f64); 2] {
+    let d = &cfg.design;
+    let r = (d.s2 / d.s1).powi(2);
+    let den = d.s1 + d.s2 * r;
+    // u ≥ 0: P2 = Pr + r·(Ps − P1).
+    let p1p = (e + d.s2 * hyd.pr + d.s2 * r * hyd.ps) / den;
+    // u < 0: P2 = Ps − r·(P1 − Pr).
+    let p1m = (e + d.s2 * hyd.ps - d.s2 * r * hyd.pr) / den;
+    [
+        (p1p, hyd.pr + r * (hyd.ps - p1p)),
+        (p1m, hyd.ps - r * (p1m - hyd.pr)),
+    ]
+}
+
+/// The one-step prediction of σ from the samples `s`, for a period `h`.
+pub fn predict(cfg: &Config, hyd: &Hydraulics, h: f64, s: &Sample) -> Prediction {
+    let (g, d) = (&cfg.gains, &cfg.design);
+    let sigma = crate::laws::sigma(g, d, s.y_int, s.y, s.y_ref, s.v, s.e); // (6)
+    let (v1, v2) = (hyd.v0 + d.s1 * s.y, hyd.v0 - d.s2 * s.y);
+    let v_dot = (s.e - d.b * s.v - d.kl * s.y) / d.mass(); // (1c), nominal kl, d = 0
+    let e_free = -hyd.bulk * (d.s1 * d.s1 / v1 + d.s2 * d.s2 / v2) * s.v; // (1a)-(1b), u = 0
+    let e_free = if e_free.is_finite() { e_free } else { 0.0 };
+    let a = g.c4 * (s.y - s.y_ref) + g.c3 * s.v + g.c2 * v_dot + e_free / d.s1;
+    let gains = match s.p {
+        Some((p1, p2)) => valve_gains(cfg, hyd, s.y, p1, p2),
+        None => {
+            let [(p1p, p2p), (p1m, p2m)] = pressures_from_force(cfg, hyd, s.e);
+            (
+                valve_gains(cfg, hyd, s.y, p1p, p2p).0,
+                valve_gains(cfg, hyd, s.y, p1m, p2m).1,
+            )
+        }
+    };
+    let dd = if cfg.law == Law::IsmcRealizable {
+        1.0 + h * g.c4 / g.c3 // (19) with σ_{k+1}
+    } else {
+        1.0
+    };
+    Prediction {
+        sigma,
+        sigma_free: sigma + h * a,
+        slope: (h * gains.0 / d.s1, h * gains.1 / d.s1),
+        d: dd,
+    }
+}
+
+/// Solves u = −u_max·s(σ_{k+1}(u)) for the prediction `p`.
+pub fn solve(cfg: &Config, p: &Prediction) -> Step {
+    let u_max = cfg.u_max;
+    let sf = p.sigma_free;
+    if sf == 0.0 || !sf.is_finite() {
+        return Step {
+            sigma: p.sigma,
+            u_raw: 0.0,
+            u: 0.0,
+        };
+    }
+    // The command opposes σ̃; its direction picks the valve gain.
+    let (dir, slope) = if sf > 0.0 {
+        (-1.0, p.slope.1)
+    } else {
+        (1.0, p.slope.0)
+    };
+    let u_raw = match cfg.switching {
+        Switching::Sign => {
+            if slope > 0.0 {
+                -sf / slope
+            } else {
+                dir * f64::INFINITY
+            }
+        }
+        Switching::Sat => -u_max * sf / (p.d * cfg.phi + u_max * slope),
+        Switching::Tanh => solve_tanh(cfg.a, u_max, sf, slope, p.d),
+    };
+    Step {
+        sigma: p.sigma,
+        u_raw,
+        u: saturate(u_raw, u_max),
+    }
+}
+
+/// The root of F(u) = u + u_max·tanh(A·(σ̃ + slope·u)/D) on [−u_max, u_max]
+/// (F increases; F(0) has the sign of σ̃), by Newton's method, falling back
+/// to bisection whenever a Newton step leaves the bracket or does not halve
+/// |F|.
+fn solve_tanh(a: f64, u_max: f64, sf: f64, slope: f64, d: f64) -> f64 {
+    let f = |u: f64| {
+        let t = (a * (sf + slope * u) / d).tanh();
+        (u + u_max * t, 1.0 + u_max * a * slope / d * (1.0 - t * t))
+    };
+    let (mut lo, mut hi) = if sf > 0.0 {
+        (-u_max, 0.0)
+    } else {
+        (0.0, u_max)
+    };
+    let mut u = 0.0;
+    let (mut fu, mut dfu) = f(u);
+    for _ in 0..200 {
+        if fu == 0.0 || hi - lo <= 1e-15 * u_max {
+            break;
+        }
+        if fu > 0.0 {
+            hi = u;
+        } else {
+            lo = u;
+        }
+        let newton = u - fu / dfu;
+        let mut next = 0.5 * (lo + hi);
+        let mut f_next = f(next);
+        if newton > lo && newton < hi {
+            let f_newton = f(newton);
+            if f_newton.0.abs() <= 0.5 * fu.abs() {
+                (next, f_next) = (newton, f_newton);
+            }
+        }
+        if (next - u).abs() <= 1e-16 * u_max {
+            return next;
+        }
+        u = next;
+        (fu, dfu) = f_next;
+    }
+    u
+}
+
+/// u_k for the samples `s` and period `h`, and the prediction it came from.
+pub fn law(cfg: &Config, hyd: &Hydraulics, h: f64, s: &Sample) -> (Step, Prediction) {
+    let p = predict(cfg, hyd, h, s);
+    (solve(cfg, &p), p)
+}
+
+/// ỹ_int at t_k + h for the command `u` held over the step (consistent with
+/// the prediction: σ at the end of the step in (19)).
+pub fn y_int_next(cfg: &Config, p: &Prediction, h: f64, s: &Sample, u: f64) -> f64 {
+    let y_tilde = s.y - s.y_ref;
+    match cfg.law {
+        Law::IsmcRealizable => s.y_int + h * (y_tilde - p.sigma_next(u) / cfg.gains.c3), // (19)
+        _ => s.y_int + h * y_tilde,                                                      // (5)
+    }
+}
+
+/// What [`explicit_step_limit`] bounds, for the warning's text.
+pub const LIMIT_RULE: &str = "the sigma of a 2 mm position error, 3*lambda^2*(m+m0)/S1 * 2 mm";
+
+/// Position error [m] whose σ the explicit law's one-step jump may reach.
+pub const CHATTER_BAND: f64 = 2e-3;
+
+/// The valve gain G0/S1 [Pa/(s·A)] at rest in the middle of the stroke
+/// (y = 0, P1 = P2 = (Ps + Pr)/2), where both directions have the same gain.
+pub fn nominal_gain(cfg: &Config, hyd: &Hydraulics) -> f64 {
+    let p = 0.5 * (hyd.ps + hyd.pr);
+    valve_gains(cfg, hyd, 0.0, p, p).0 / cfg.design.s1
+}
+
+/// The communication step above which the explicit sign law chatters: while
+/// it switches, u_k = ±u_max held for h moves σ by about h·(G0/S1)·u_max per
+/// step, and σ has to stay below the value 3λ²(m+m0)/S1·δ (= C3 + kl/S1, the
+/// sliding dynamics' stiffness in position) that a position error δ = 2 mm
+/// gives. So h_max = 3λ²(m+m0)·δ/(G0·u_max).
+pub fn explicit_step_limit(cfg: &Config, hyd: &Hydraulics) -> f64 {
+    let d = &cfg.design;
+    let lambda_sq = (cfg.gains.c3 * d.s1 + d.kl) / (3.0 * d.mass());
+    3.0 * lambda_sq * d.mass() * CHATTER_BAND / (nominal_gain(cfg, hyd) * d.s1 * cfg.u_max)
+}
