@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs every benchmark of issue 7 and writes results/bench.md (with the
+# Runs every benchmark (issue 7; section 5: the controller at sampled rates) and writes results/bench.md (with the
 # machine and the date), results/work_precision.{csv,png} and
 # results/bench_fmpy.json.
 #
@@ -58,7 +58,7 @@ echo "bench.sh: fmpy runner, scenario 5 ($FMPY_RUNS runs)" >&2
 
 echo "bench.sh: fmu-bench (RHS, doStep, closed loop, work-precision)" >&2
 BODY=$(target/release/fmu-bench $QUICK --fmpy results/bench_fmpy.json \
-  --wp-csv results/work_precision.csv rhs dostep closed wp)
+  --wp-csv results/work_precision.csv rhs dostep closed wp sampled)
 "$PY" bench/work_precision.py results/work_precision.csv results/work_precision.png >&2
 LOAD_AFTER=$(cut -d' ' -f1-3 /proc/loadavg)
 
@@ -88,6 +88,7 @@ DIRTY=$(git status --porcelain 2>/dev/null | grep -q . && echo " (with uncommitt
   echo "Each test binary compiles the C ABI (\`fmi2-export/src/c_api.rs\`) under a counting"
   echo "\`#[global_allocator]\` and asserts zero allocations on the calling thread over 20 000+"
   echo "fmi2SetReal / fmi2DoStep / fmi2GetReal rounds after initialization (plant: h = 1e-5 s and"
-  echo "1e-3 s; controller: scenario 5 and the observer law), with debug logging off."
+  echo "1e-3 s; controller: scenario 5 and the observer law, each with both discretizations),"
+  echo "with debug logging off."
 } > results/bench.md
 echo "bench.sh: wrote results/bench.md" >&2

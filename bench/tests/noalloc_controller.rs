@@ -8,7 +8,7 @@ mod common;
 
 use common::{allocs, assert_counter_sees_allocations, callbacks};
 use fmi2_export::types::fmi2Status::fmi2OK;
-use fmu_controller::{Feedback, Law, Switching};
+use fmu_controller::{Discretization, Feedback, Law, Switching};
 use std::ffi::CString;
 
 type FmuModel = fmu_controller::Controller;
@@ -18,8 +18,9 @@ fn vr(name: &str) -> u32 {
     fmu_controller::INFO.by_name(name).expect(name).vr
 }
 
-/// Scenario 5 (sign) and the observer law (sat, observer feedback).
-fn run_without_allocation(law: Law, switching: Switching, feedback: Feedback) {
+/// Scenario 5 (sign) and the observer law (sat, observer feedback), with
+/// either discretization.
+fn run_without_allocation(law: Law, switching: Switching, feedback: Feedback, d: Discretization) {
     assert_counter_sees_allocations();
     let cb = callbacks();
     let guid = CString::new(fmi2_export::guid(&fmu_controller::INFO)).unwrap();
@@ -46,9 +47,14 @@ fn run_without_allocation(law: Law, switching: Switching, feedback: Feedback) {
         let reals = [vr("lambda"), vr("u_max"), vr("kl"), vr("y_ref")];
         let x = [90.0, 0.02, 125000.0, 0.2];
         assert_eq!(fmi2SetReal(c, reals.as_ptr(), 4, x.as_ptr()) as i32, ok);
-        let ints = [vr("law"), vr("switching"), vr("feedback")];
-        let e = [law as i32, switching as i32, feedback as i32];
-        assert_eq!(fmi2SetInteger(c, ints.as_ptr(), 3, e.as_ptr()) as i32, ok);
+        let ints = [
+            vr("law"),
+            vr("switching"),
+            vr("feedback"),
+            vr("discretization"),
+        ];
+        let e = [law as i32, switching as i32, feedback as i32, d as i32];
+        assert_eq!(fmi2SetInteger(c, ints.as_ptr(), 4, e.as_ptr()) as i32, ok);
         assert_eq!(fmi2ExitInitializationMode(c) as i32, ok);
     }
     let inputs = ["y_ref", "y", "v", "P1", "P2"].map(vr);
@@ -96,10 +102,14 @@ fn run_without_allocation(law: Law, switching: Switching, feedback: Feedback) {
 
 #[test]
 fn scenario_5_set_get_step_do_not_allocate() {
-    run_without_allocation(Law::IsmcRealizable, Switching::Sign, Feedback::FullState);
+    for d in Discretization::ALL {
+        run_without_allocation(Law::IsmcRealizable, Switching::Sign, Feedback::FullState, d);
+    }
 }
 
 #[test]
 fn observer_law_set_get_step_do_not_allocate() {
-    run_without_allocation(Law::IsmcRealizable, Switching::Sat, Feedback::Observer);
+    for d in Discretization::ALL {
+        run_without_allocation(Law::IsmcRealizable, Switching::Sat, Feedback::Observer, d);
+    }
 }

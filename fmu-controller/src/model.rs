@@ -805,6 +805,11 @@ impl Model for Controller {
                 let y_obs = y_from + (y - y_from) * (i as f64 / n as f64);
                 self.state.observer.step(&op, y_obs, &factors);
             }
+            // The implicit law brings the loop exactly to rest, where the
+            // observer's estimates decay into subnormal numbers that cost
+            // about 100 times a normal operation; they are below any physical
+            // meaning (< 2.2e-308), so they are set to 0.
+            self.state.observer.flush_subnormals();
         } else {
             self.warn_explicit_step(&cfg, h, log);
             for i in 1..=n {

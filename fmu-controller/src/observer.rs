@@ -148,6 +148,22 @@ impl ObserverState {
         self.delta += dt * p.l1 * s1; // (25)
     }
 
+    /// Sets every component of magnitude below f64::MIN_POSITIVE (a
+    /// subnormal number) to 0.
+    pub fn flush_subnormals(&mut self) {
+        for x in [
+            &mut self.y_hat,
+            &mut self.v_hat,
+            &mut self.delta,
+            &mut self.z2,
+            &mut self.z1,
+        ] {
+            if x.is_subnormal() {
+                *x = 0.0;
+            }
+        }
+    }
+
     /// Whether every component is finite.
     pub fn is_finite(&self) -> bool {
         [self.y_hat, self.v_hat, self.delta, self.z2, self.z1]
