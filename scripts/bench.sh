@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every benchmark (issue 7; section 5: the controller at sampled rates) and writes results/bench.md (with the
+# Runs every benchmark (sections 1-5, the last one the controller at sampled
+# rates) and writes results/bench.md (with the
 # machine and the date), results/work_precision.{csv,png} and
 # results/bench_fmpy.json.
 #
