@@ -156,7 +156,7 @@ def libcosim_variant(ssp_path, work_dir) -> pathlib.Path:
     """Extracts the SSP into `work_dir` for libcosim and returns that directory.
 
     libcosim drops FMI 2.0 Enumeration variables from the models it loads, so
-    the SSP's law/switching/feedback bindings would be ignored (with a
+    the SSP's law/switching/feedback/discretization bindings would be ignored (with a
     warning). In the extracted copy, each FMU's modelDescription.xml declares
     its Enumeration variables as Integer; the binary is unchanged (FMI 2.0 sets
     both with fmi2SetInteger) and so is the GUID. The archive itself is not
