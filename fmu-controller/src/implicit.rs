@@ -225,11 +225,19 @@ pub fn predict(cfg: &Config, hyd: &Hydraulics, h: f64, s: &Sample) -> Prediction
 pub fn solve(cfg: &Config, p: &Prediction) -> Step {
     let u_max = cfg.u_max;
     let sf = p.sigma_free;
-    if sf == 0.0 || !sf.is_finite() {
+    if sf == 0.0 || sf.is_nan() {
         return Step {
             sigma: p.sigma,
             u_raw: 0.0,
             u: 0.0,
+        };
+    }
+    if sf.is_infinite() {
+        // Samples far outside the model's range: the sign law's limit.
+        return Step {
+            sigma: p.sigma,
+            u_raw: -sf,
+            u: -u_max * sf.signum(),
         };
     }
     // The command opposes σ̃; its direction picks the valve gain.

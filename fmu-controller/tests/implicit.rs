@@ -269,3 +269,16 @@ fn controller_runs_the_implicit_law_once_per_step_with_a_consistent_integral() {
     let expected = y_int + h * (x[3] - 0.2); // (19) with σ_k+1 = 0
     assert!((c.y_int() - expected).abs() <= 1e-12 * expected.abs().max(1e-6));
 }
+
+#[test]
+fn extreme_samples_give_a_finite_command_at_the_limit() {
+    let hyd = Hydraulics::PAPER;
+    for sw in [Switching::Sign, Switching::Sat, Switching::Tanh] {
+        let cfg = config(Law::IsmcRealizable, sw, 90.0);
+        for (y_int, sign) in [(1e300, -1.0), (-1e300, 1.0)] {
+            let x = STATES[0];
+            let (step, _) = implicit::law(&cfg, &hyd, 1e-3, &sample(&x, y_int));
+            assert_eq!(step.u, sign * U_MAX, "{sw:?} y_int {y_int}");
+        }
+    }
+}
