@@ -48,6 +48,9 @@ def perturbations(var, x):
     return [x * (1 + 1e-3), 10 * x, -x]
 
 
+INIT_ONLY = "init_only"
+
+
 def same(a, b):
     return a == b or (isinstance(a, float) and math.isnan(a) and math.isnan(b))
 
@@ -57,6 +60,9 @@ def observe(make, which, configs, section):
     dec = declared(which)[section]
     seen = {n: set() for n in dec}
     for cfg in configs:
+        if section == "Outputs" and cfg.get(INIT_ONLY):
+            continue
+        cfg = {n: v for n, v in cfg.items() if n != INIT_ONLY}
         c = make(which)
         md_vars = c.var
         if section == "InitialUnknowns":
@@ -95,6 +101,10 @@ PLANT_CONFIGS = [
     # Pressures outside [Pr, Ps], where the two orifice models differ.
     {"u": 0.01, "P1_start": 3.5e7, "P2_start": 5e4},
     {"u": -0.01, "P1_start": 5e4, "P2_start": 3.5e7},
+    # The rod starting just beyond the upper end stop, moving: the contact
+    # force shows. Initialization refuses such a start, so this point serves
+    # the InitialUnknowns only.
+    {"u": 0.01, "y_start": 0.271, "v_start": 0.01, INIT_ONLY: True},
 ]
 
 # Operating points away from saturation, so each gain shows: y_ref = 0.01 m
@@ -114,7 +124,7 @@ def tanh_slope(c):
 
 EDGES = (1 + 1e-9, 1 - 1e-9)
 
-CONTROLLER_CONFIGS = [{"law": law, "y_ref": 0.01} for law in (1, 2, 3)] + [
+CONTROLLER_CONFIGS_ONE = [{"law": law, "y_ref": 0.01} for law in (1, 2, 3)] + [
     {"law": law, "y_ref": 0.01, "u_max": at_limit("u_max", "u", f)} for law in (1, 2, 3) for f in EDGES
 ] + [
     {"law": law, "feedback": fb, "y": 0.05, "v": 0.05, "v_hat_start": 0.05, **sw}
@@ -123,6 +133,16 @@ CONTROLLER_CONFIGS = [{"law": law, "y_ref": 0.01} for law in (1, 2, 3)] + [
     for sw in ({"switching": 1}, {"switching": 2, "A": 1e-9}, {"switching": 2, "A": tanh_slope},
                {"switching": 3, "phi": 1e9},
                *({"switching": 3, "phi": at_limit("phi", "sigma", f)} for f in EDGES))
+]
+# Each point with both discretizations of the sliding-mode laws (1 = explicit,
+# 2 = implicit: its u also depends on the nominal hydraulics B, Ps, Pr, V0, k).
+CONTROLLER_CONFIGS = [{**c, "discretization": d} for c in CONTROLLER_CONFIGS_ONE for d in (1, 2)] + [
+    # The implicit law at its limit: y 1 um either side of y_ref keeps its
+    # one-step command below u_max, in both valve directions, and u_max set
+    # at |u| makes `saturated` flip with the nominal hydraulics.
+    {"law": 5, "discretization": 2, "y": 0.2, "v": 0.0, "y_ref": 0.2 + dy,
+     "u_max": at_limit("u_max", "u", f)}
+    for dy in (1e-6, -1e-6) for f in EDGES
 ]
 
 

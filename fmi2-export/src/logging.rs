@@ -121,7 +121,4 @@ impl Log for LogCtx {
         self.degraded = true;
         self.send(fmi2Status::fmi2Warning, "logStatusWarning", message);
     }
-    fn advisory(&mut self, message: &str) {
-        self.send(fmi2Status::fmi2Warning, "logStatusWarning", message);
-    }
 }

@@ -21,12 +21,6 @@ pub trait Log {
     fn wants_warnings(&self) -> bool {
         true
     }
-    /// A warning passed to the logger with status fmi2Warning that leaves
-    /// the call's own status alone (advice for the user that must not stop
-    /// a master that halts on fmi2Warning). The default sends it as an event.
-    fn advisory(&mut self, message: &str) {
-        self.event("logStatusWarning", message);
-    }
 }
 
 /// A log that drops everything: for pure-Rust use of a model.

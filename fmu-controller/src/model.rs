@@ -609,7 +609,7 @@ impl Controller {
         let limit = implicit::explicit_step_limit(cfg, &self.params.hydraulics());
         if h > limit {
             self.state.warned_step = true;
-            log.advisory(&format!(
+            log.warning(&format!(
                 "communication step h = {h} s is above {limit:.3e} s, the limit above which \
                  discretization = explicit chatters with law = {} (the valve's one-step \
                  change of sigma, h*G0*u_max/S1, exceeds {}); \
@@ -1532,7 +1532,8 @@ const SIGMA_INIT: &[&str] = &[
 ];
 
 /// u (4)-(5) and `saturated`: sigma's knowns, plus the law, its switching
-/// and gains, and the limit (ki multiplies y_int = 0 at initialization).
+/// and gains, the limit, and the discretization with the nominal hydraulics
+/// the implicit law uses (ki multiplies y_int = 0 at initialization).
 const U_INIT: &[&str] = &[
     "y_ref",
     "y",
@@ -1547,6 +1548,12 @@ const U_INIT: &[&str] = &[
     "A",
     "phi",
     "u_max",
+    "discretization",
+    "B",
+    "Ps",
+    "Pr",
+    "V0",
+    "k",
     "m",
     "m0",
     "S1",

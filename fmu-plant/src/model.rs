@@ -1461,6 +1461,18 @@ const INITIAL_DEPENDENCIES: &[fmi2_export::InitialDependency] = &[
     ("n_steps", &[]),
     ("n_rhs", &[]),
     ("u_trim", &[]),
-    ("F_stop", &[]),
+    (
+        "F_stop",
+        &[
+            "y_start",
+            "v_start",
+            "d",
+            "end_stops",
+            "y_min",
+            "y_max",
+            "k_stop",
+            "d_stop",
+        ],
+    ),
     ("n_cavitation_events", &[]),
 ];

@@ -1,9 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<<<<<<< HEAD
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{22e59c68-b378-5415-02ad-729c5c20a96e}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
-=======
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{1406c182-6573-9a7f-8385-31682f8f94f4}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
->>>>>>> issue-13
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{517b2eba-a062-9426-6666-c15d96bcb7ac}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicServo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -179,10 +175,6 @@
     <ScalarVariable name="n_rhs" valueReference="32" description="Right-hand-side evaluations since initialization" causality="output" variability="discrete" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-<<<<<<< HEAD
-    <ScalarVariable name="n_cavitation_events" valueReference="33" description="Excursions of P1 or P2 below 0 Pa absolute since initialization (each also logged as a warning; eq. (1) has no cavitation limit)" causality="output" variability="discrete" initial="calculated">
-      <Integer/>
-=======
     <ScalarVariable name="end_stops" valueReference="33" description="End stops at y_min and y_max (Hunt-Crossley contact); false: the paper&apos;s open stroke, leaving it is an error" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
@@ -218,7 +210,9 @@
     </ScalarVariable>
     <ScalarVariable name="F_stop" valueReference="44" description="End-stop contact force on the rod (0 between the stops)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
->>>>>>> issue-13
+    </ScalarVariable>
+    <ScalarVariable name="n_cavitation_events" valueReference="45" description="Excursions of P1 or P2 below 0 Pa absolute since initialization (each also logged as a warning; eq. (1) has no cavitation limit)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -232,8 +226,9 @@
       <Unknown index="31" dependencies=""/>
       <Unknown index="32" dependencies=""/>
       <Unknown index="33" dependencies=""/>
-<<<<<<< HEAD
-      <Unknown index="34" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="25" dependencies="20" dependenciesKind="dependent"/>
@@ -245,24 +240,9 @@
       <Unknown index="31" dependencies="8 9 17 18" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="32" dependencies=""/>
       <Unknown index="33" dependencies=""/>
-      <Unknown index="34" dependencies=""/>
-=======
       <Unknown index="44" dependencies=""/>
-      <Unknown index="45" dependencies=""/>
-    </Outputs>
-    <InitialUnknowns>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
->>>>>>> issue-13
+      <Unknown index="45" dependencies="2 19 20 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="46" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

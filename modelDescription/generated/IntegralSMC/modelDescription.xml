@@ -272,13 +272,13 @@
       <Unknown index="38" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="33" dependencies="1 2 3 4 5 8 13 17 18 19 20 21 22 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="34" dependencies=""/>
       <Unknown index="35" dependencies="26" dependenciesKind="dependent"/>
       <Unknown index="36" dependencies="27" dependenciesKind="dependent"/>
       <Unknown index="37" dependencies="28" dependenciesKind="dependent"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="39" dependencies="19 20" dependenciesKind="dependent dependent"/>
       <Unknown index="40" dependencies="13 17 18 19 21" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="41" dependencies="13 17 18 19 22" dependenciesKind="dependent dependent dependent dependent dependent"/>
