@@ -44,7 +44,9 @@ def test_out_of_order_call_is_an_error_with_a_message(make, key):
     with pytest.raises(FMICallException) as e:
         c.slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-4)
     assert e.value.status == 3
-    assert c.logged("fmi2DoStep: not allowed in state Instantiated"), c.text()
+    assert c.logged("fmi2DoStep: not allowed in state Instantiated (FMI 2.0 section 4.2.4); "
+                    "the instance is now in the Error state: fmi2SetFMUstate (to a state saved "
+                    "earlier) or fmi2Reset recovers it."), c.text()
 
 
 def test_state_restore_is_bit_identical(make, key):

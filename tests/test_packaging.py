@@ -15,6 +15,9 @@ EXPECTED = [
     "documentation/index.html",
     "documentation/variables.md",
     "documentation/model.md",
+    "documentation/licenses/LICENSE-MIT",
+    "documentation/licenses/LICENSE-APACHE",
+    "documentation/licenses/README.md",
 ]
 
 
@@ -22,7 +25,10 @@ EXPECTED = [
 def test_layout_order_and_timestamps(key, ident):
     with zipfile.ZipFile(FMUS[key]) as z:
         infos = z.infolist()
-        assert [i.filename for i in infos] == [e.format(id=ident) for e in EXPECTED]
+        head = [i.filename for i in infos][:len(EXPECTED)]
+        assert head == [e.format(id=ident) for e in EXPECTED]
+        # Then the linked crates' licence files, nothing else.
+        assert all(i.filename.startswith("documentation/licenses/") for i in infos[len(EXPECTED):])
         assert {i.date_time for i in infos} == {(1980, 1, 1, 0, 0, 0)}
         xml = z.read("modelDescription.xml").decode()
         assert f'modelIdentifier="{ident}"' in xml

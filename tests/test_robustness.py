@@ -589,7 +589,9 @@ def test_a_parameter_out_of_range_fails_exit_initialization_naming_it(make, whic
     _enter(c, params)
     m = mark(c)
     st = raw(c, "fmi2ExitInitializationMode", c.slave.component)
-    assert_error(c, st, m, "fmi2ExitInitializationMode", *needles)
+    assert_error(c, st, m, "fmi2ExitInitializationMode", *needles,
+                 "the instance is now in the Error state: fmi2SetFMUstate (to a state saved "
+                 "earlier) or fmi2Reset recovers it.")
     # Nothing runs with the refused parameters.
     m = mark(c)
     assert_error(c, CALLS["fmi2DoStep"](c), m, "fmi2DoStep: not allowed in state Error")

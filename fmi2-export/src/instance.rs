@@ -171,11 +171,9 @@ impl<M: Model> Instance<M> {
     }
 
     /// Logs a failure of `func`, records the status and moves to the Error
-    /// or Fatal state as the standard requires.
+    /// or Fatal state as the standard requires. A message that leaves the
+    /// instance in the Error state says how to get out of it.
     pub fn fail(&mut self, func: Func, status: fmi2Status, message: &str) -> fmi2Status {
-        let text = format!("{}: {message}", func.name());
-        self.log
-            .send(status, LogCtx::status_category(status), &text);
         self.sim.worst = self.sim.worst.max(status);
         match status {
             fmi2Status::fmi2Fatal => self.sim.state = MachineState::Fatal,
@@ -184,6 +182,12 @@ impl<M: Model> Instance<M> {
             }
             _ => {}
         }
+        let mut text = format!("{}: {message}", func.name());
+        if self.sim.state == MachineState::Error {
+            text = format!("{}; {ERROR_STATE_RECOVERY}", text.trim_end_matches('.'));
+        }
+        self.log
+            .send(status, LogCtx::status_category(status), &text);
         status
     }
 
@@ -202,6 +206,10 @@ impl<M: Model> Drop for Instance<M> {
         }
     }
 }
+
+/// Appended to every message that leaves an instance in the Error state.
+pub const ERROR_STATE_RECOVERY: &str = "the instance is now in the Error state: \
+    fmi2SetFMUstate (to a state saved earlier) or fmi2Reset recovers it.";
 
 /// Text of a caught panic.
 pub fn panic_text(p: &(dyn std::any::Any + Send)) -> String {

@@ -459,7 +459,11 @@ fn call_order_is_enforced() {
     unsafe {
         let c = new_instance(&cb);
         assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), fmi2Error);
-        assert!(logged("fmi2DoStep: not allowed in state Instantiated"));
+        assert!(logged(
+            "fmi2DoStep: not allowed in state Instantiated (FMI 2.0 section 4.2.4); \
+             the instance is now in the Error state: fmi2SetFMUstate (to a state saved earlier) \
+             or fmi2Reset recovers it."
+        ));
         // After an error only the permitted calls work; Reset recovers.
         assert_eq!(fmi2EnterInitializationMode(c), fmi2Error);
         assert_eq!(fmi2Reset(c), fmi2OK);

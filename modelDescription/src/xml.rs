@@ -44,6 +44,14 @@ const CO_SIMULATION_FLAGS: &[(&str, &str)] = &[
     ("providesDirectionalDerivative", "false"),
 ];
 
+/// The `license` attribute: the expression and where the texts are.
+fn license() -> String {
+    format!(
+        "{}; texts in documentation/licenses/",
+        crate::licenses::LICENSE
+    )
+}
+
 /// The complete modelDescription.xml of a model, byte-identical for the same
 /// table (no timestamps).
 pub fn model_description<M>(info: &ModelInfo<M>, generation_tool: &str) -> Result<String, String> {
@@ -63,6 +71,8 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
             ("guid", guid(info)),
             ("description", s(info.description)),
             ("version", s(info.version)),
+            ("copyright", s(crate::licenses::COPYRIGHT)),
+            ("license", license()),
             ("generationTool", s(tool)),
             ("variableNamingConvention", s("structured")),
             ("numberOfEventIndicators", s("0")),

@@ -4,9 +4,12 @@
 //! from the variable table, writes a copy under `<generated-dir>/<id>/` (kept
 //! in git, so a change to the table shows in review), and zips
 //! `<dist-dir>/<id>.fmu` with entries in a fixed order and fixed timestamps,
-//! so two builds give the same bytes. Given a README, it also rewrites the
+//! so two builds give the same bytes. `documentation/licenses/` holds the
+//! project's licences and those of the crates linked into the binary, listed
+//! from `cargo metadata`. Given a README, it also rewrites the
 //! variables tables between `<!-- variables:ID -->` and `<!-- /variables:ID -->`.
 
+use model_description::licenses;
 use model_description::models::{Fmu, all};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -20,10 +23,18 @@ fn fail(msg: String) -> ! {
     std::process::exit(1)
 }
 
-fn files(fmu: &Fmu, lib: &Path) -> Result<Vec<(String, Vec<u8>, u32)>, String> {
+fn files(
+    fmu: &Fmu,
+    lib: &Path,
+    meta: &serde_json::Value,
+) -> Result<Vec<(String, Vec<u8>, u32)>, String> {
     let xml = (fmu.xml)(TOOL).map_err(|e| format!("{}: {e}", fmu.key))?;
     let binary = std::fs::read(lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-    Ok(vec![
+    let crates = licenses::linked_crates(meta, fmu.cargo_package)?;
+    let licence_files = licenses::entries(fmu.model_identifier, &crates)
+        .into_iter()
+        .map(|(name, data)| (format!("documentation/licenses/{name}"), data, 0o644));
+    let mut entries = vec![
         ("modelDescription.xml".into(), xml.into_bytes(), 0o644),
         (
             format!("binaries/linux64/{}.so", fmu.model_identifier),
@@ -45,7 +56,17 @@ fn files(fmu: &Fmu, lib: &Path) -> Result<Vec<(String, Vec<u8>, u32)>, String> {
             fmu.notes.as_bytes().to_vec(),
             0o644,
         ),
-    ])
+    ];
+    entries.extend(licence_files);
+    Ok(entries)
+}
+
+/// Whether a packed entry also goes to the generated copy kept in git: all
+/// but the binary and the licence texts (their list, licenses/README.md, does).
+fn kept_in_git(name: &str) -> bool {
+    !name.starts_with("binaries/")
+        && (!name.starts_with("documentation/licenses/")
+            || name == "documentation/licenses/README.md")
 }
 
 fn zip_to(path: &Path, entries: &[(String, Vec<u8>, u32)]) -> Result<(), String> {
@@ -72,6 +93,7 @@ fn main() {
         _ => fail("usage: fmu-pack <target-dir> <dist-dir> <generated-dir> [README.md]".into()),
     };
     std::fs::create_dir_all(dist).unwrap_or_else(|e| fail(format!("{}: {e}", dist.display())));
+    let meta = licenses::metadata().unwrap_or_else(|e| fail(e));
     for fmu in all() {
         let lib = target.join(fmu.cargo_lib);
         if !lib.is_file() {
@@ -80,13 +102,16 @@ fn main() {
                 lib.display()
             ));
         }
-        let entries = files(&fmu, &lib).unwrap_or_else(|e| fail(e));
+        let entries = files(&fmu, &lib, &meta).unwrap_or_else(|e| fail(e));
         let out = dist.join(format!("{}.fmu", fmu.model_identifier));
         zip_to(&out, &entries).unwrap_or_else(|e| fail(e));
         let dir = generated.join(fmu.model_identifier);
         std::fs::create_dir_all(&dir).unwrap_or_else(|e| fail(e.to_string()));
-        for (name, data, _) in entries.iter().filter(|(n, ..)| !n.starts_with("binaries")) {
+        for (name, data, _) in entries.iter().filter(|(n, ..)| kept_in_git(n)) {
             let p = dir.join(name.trim_start_matches("documentation/"));
+            if let Some(parent) = p.parent() {
+                std::fs::create_dir_all(parent).unwrap_or_else(|e| fail(e.to_string()));
+            }
             std::fs::write(&p, data).unwrap_or_else(|e| fail(format!("{}: {e}", p.display())));
         }
         println!("fmu-pack: wrote {}", out.display());

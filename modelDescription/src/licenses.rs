@@ -1,0 +1,272 @@
+//! The licences shipped in each FMU's `documentation/licenses/`: the
+//! project's own, and those of every crate statically linked into the FMU's
+//! binary, found from `cargo metadata` (the cdylib's dependency graph,
+//! normal dependencies only, proc-macros left out since they run at build
+//! time and are not linked).
+
+use serde_json::Value;
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+use std::process::Command;
+
+/// The project's licence expression (the workspace's `license`).
+pub const LICENSE: &str = env!("CARGO_PKG_LICENSE");
+/// The project's copyright line, as in LICENSE-MIT.
+pub const COPYRIGHT: &str = "Copyright (c) 2026 The hydraulic-servo-fmu authors";
+/// The platform the FMU binaries are built for (`binaries/linux64`).
+const PLATFORM: &str = "x86_64-unknown-linux-gnu";
+
+const PROJECT_MIT: &str = include_str!("../../LICENSE-MIT");
+const PROJECT_APACHE: &str = include_str!("../../LICENSE-APACHE");
+
+/// One linked crate from outside this workspace.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Crate {
+    pub name: String,
+    pub version: String,
+    pub license: String,
+    pub repository: String,
+    /// (file name, text) of the licence files in the crate's source.
+    pub files: Vec<(String, Vec<u8>)>,
+}
+
+/// The workspace's `cargo metadata`, restricted to the FMUs' platform.
+pub fn metadata() -> Result<Value, String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let manifest = concat!(env!("CARGO_MANIFEST_DIR"), "/../Cargo.toml");
+    let out = Command::new(cargo)
+        .args([
+            "metadata",
+            "--format-version",
+            "1",
+            "--filter-platform",
+            PLATFORM,
+        ])
+        .args(["--manifest-path", manifest])
+        .output()
+        .map_err(|e| format!("cargo metadata: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "cargo metadata failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    serde_json::from_slice(&out.stdout).map_err(|e| format!("cargo metadata: {e}"))
+}
+
+fn str_of<'a>(v: &'a Value, key: &str) -> &'a str {
+    v.get(key).and_then(Value::as_str).unwrap_or("")
+}
+
+fn is_proc_macro(pkg: &Value) -> bool {
+    pkg["targets"].as_array().into_iter().flatten().any(|t| {
+        t["kind"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .any(|k| k == "proc-macro")
+    })
+}
+
+/// Whether a resolve-graph edge is a normal (not dev, not build) dependency.
+fn is_normal(dep: &Value) -> bool {
+    dep["dep_kinds"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .any(|k| k["kind"].is_null())
+}
+
+/// The optional dependencies (by package name) that `node`'s enabled
+/// features switch on: an implicit feature named after the dependency,
+/// `dep:name`, or `name/feature` (not the weak `name?/feature`).
+fn activated_optional(pkg: &Value, node: &Value) -> BTreeSet<String> {
+    let enabled: Vec<&str> = node["features"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_str)
+        .collect();
+    let mut on: BTreeSet<String> = enabled.iter().map(|f| f.to_string()).collect();
+    for f in &enabled {
+        for item in pkg["features"][*f].as_array().into_iter().flatten() {
+            let item = item.as_str().unwrap_or("");
+            if let Some(dep) = item.strip_prefix("dep:") {
+                on.insert(dep.into());
+            } else if let Some((dep, _)) = item.split_once('/')
+                && !dep.ends_with('?')
+            {
+                on.insert(dep.into());
+            }
+        }
+    }
+    // Map dependency names (renames included) to package names.
+    let mut out = BTreeSet::new();
+    for d in pkg["dependencies"].as_array().into_iter().flatten() {
+        let local = d["rename"].as_str().unwrap_or(str_of(d, "name"));
+        if d["optional"].as_bool() == Some(true) && on.contains(local) {
+            out.insert(str_of(d, "name").to_string());
+        }
+    }
+    out
+}
+
+/// Whether `pkg` always (non-optionally) depends on package `name`.
+fn required(pkg: &Value, name: &str) -> bool {
+    pkg["dependencies"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .any(|d| str_of(d, "name") == name && d["kind"].is_null() && d["optional"] != true)
+}
+
+/// Licence files of a crate: LICENSE*, LICENCE*, COPYING*, NOTICE* and the
+/// manifest's `license-file`, sorted by name.
+fn licence_files(pkg: &Value) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let manifest = Path::new(str_of(pkg, "manifest_path"));
+    let dir = manifest.parent().ok_or("manifest without a directory")?;
+    let mut names = BTreeSet::new();
+    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let up = name.to_uppercase();
+        let is_licence = ["LICENSE", "LICENCE", "COPYING", "NOTICE"]
+            .iter()
+            .any(|p| up.starts_with(p));
+        if is_licence && e.path().is_file() {
+            names.insert(name);
+        }
+    }
+    if let Some(f) = pkg["license_file"].as_str()
+        && let Some(name) = Path::new(f).file_name()
+    {
+        names.insert(name.to_string_lossy().into_owned());
+    }
+    names
+        .into_iter()
+        .map(|n| {
+            let p = dir.join(&n);
+            std::fs::read(&p)
+                .map(|t| (n, t))
+                .map_err(|e| format!("{}: {e}", p.display()))
+        })
+        .collect()
+}
+
+/// The crates outside the workspace linked into the cdylib `package`, by
+/// name and version.
+pub fn linked_crates(meta: &Value, package: &str) -> Result<Vec<Crate>, String> {
+    let packages: BTreeMap<&str, &Value> = meta["packages"]
+        .as_array()
+        .ok_or("cargo metadata: no packages")?
+        .iter()
+        .map(|p| (str_of(p, "id"), p))
+        .collect();
+    let nodes: BTreeMap<&str, &Value> = meta["resolve"]["nodes"]
+        .as_array()
+        .ok_or("cargo metadata: no resolve graph")?
+        .iter()
+        .map(|n| (str_of(n, "id"), n))
+        .collect();
+    let members: BTreeSet<&str> = meta["workspace_members"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_str)
+        .collect();
+    let root = packages
+        .values()
+        .find(|p| str_of(p, "name") == package && members.contains(str_of(p, "id")))
+        .ok_or_else(|| format!("cargo metadata: no workspace package {package}"))?;
+
+    let mut seen = BTreeSet::new();
+    let mut todo = vec![str_of(root, "id")];
+    while let Some(id) = todo.pop() {
+        if !seen.insert(id) {
+            continue;
+        }
+        let node = nodes
+            .get(id)
+            .ok_or_else(|| format!("no resolve node {id}"))?;
+        // The resolve graph also lists optional dependencies whose feature is
+        // off; only those a feature activates are linked.
+        let this = packages[id];
+        let optional_on = activated_optional(this, node);
+        for dep in node["deps"].as_array().into_iter().flatten() {
+            let pkg = str_of(dep, "pkg");
+            let Some(p) = packages.get(pkg) else { continue };
+            let name = str_of(p, "name");
+            let linked = required(this, name) || optional_on.contains(name);
+            if is_normal(dep) && linked && !is_proc_macro(p) {
+                todo.push(pkg);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for id in seen.into_iter().filter(|id| !members.contains(id)) {
+        let p = packages[id];
+        out.push(Crate {
+            name: str_of(p, "name").into(),
+            version: str_of(p, "version").into(),
+            license: str_of(p, "license").into(),
+            repository: str_of(p, "repository").into(),
+            files: licence_files(p)?,
+        });
+    }
+    out.sort_by(|a, b| (&a.name, &a.version).cmp(&(&b.name, &b.version)));
+    Ok(out)
+}
+
+/// The `documentation/licenses/` entries (path below it, bytes) for an FMU
+/// whose binary is `model_identifier`.
+pub fn entries(model_identifier: &str, crates: &[Crate]) -> Vec<(String, Vec<u8>)> {
+    let mut out = vec![
+        ("LICENSE-MIT".to_string(), PROJECT_MIT.as_bytes().to_vec()),
+        (
+            "LICENSE-APACHE".to_string(),
+            PROJECT_APACHE.as_bytes().to_vec(),
+        ),
+        (
+            "README.md".to_string(),
+            index(model_identifier, crates).into_bytes(),
+        ),
+    ];
+    for c in crates {
+        for (name, text) in &c.files {
+            out.push((format!("{}-{}/{name}", c.name, c.version), text.clone()));
+        }
+    }
+    out
+}
+
+/// The list of licences, generated from the crates' metadata.
+pub fn index(model_identifier: &str, crates: &[Crate]) -> String {
+    let mut s = format!(
+        "# Licences of {model_identifier}.fmu\n\n\
+         {COPYRIGHT}. This FMU is licensed under {LICENSE} \
+         (`LICENSE-MIT`, `LICENSE-APACHE`), at your option.\n\n\
+         Its binary `binaries/linux64/{model_identifier}.so` statically links the Rust \
+         standard library (MIT OR Apache-2.0) and the crates below. This list is generated \
+         by the packager from `cargo metadata` (the normal dependencies of the FMU's cdylib); \
+         each crate's licence files, as published in it, are in the directory named after the \
+         crate.\n\n\
+         | crate | version | licence | source | files |\n|---|---|---|---|---|\n"
+    );
+    for c in crates {
+        let files: Vec<String> = c
+            .files
+            .iter()
+            .map(|(n, _)| format!("`{}-{}/{n}`", c.name, c.version))
+            .collect();
+        let files = if files.is_empty() {
+            "(the crate ships no licence file)".to_string()
+        } else {
+            files.join(", ")
+        };
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            c.name, c.version, c.license, c.repository, files
+        ));
+    }
+    s
+}
