@@ -2,9 +2,14 @@
 
 Per scenario: `<name>_states.png` (position with y_ref and the +-5 % band,
 velocity, pressures with lines at Pr and Ps; Figs. 2-4, 6, 8, 10),
-`<name>_control.png` (u and sigma; Figs. 7, 9, 11) and, for observer
-scenarios, `<name>_observer.png` (y_hat vs y, v_hat vs v + d, E_hat vs E;
-Fig. 12).
+`<name>_control.png` (u, and sigma on a symmetric-log axis so the sliding
+phase near 0 shows next to the 1e8 Pa reaching phase; Figs. 7, 9, 11) and,
+for observer scenarios, `<name>_observer.png` (y_hat vs y, v_hat vs v + d,
+E_hat vs E; Fig. 12) and `<name>_observer_start.png` (the same over the
+first 20 ms, where the observer converges).
+
+Across scenarios: `laws_y.png`, every scenario's y(t) on one axis, read
+from the scenarios' CSV files.
 """
 
 from __future__ import annotations
@@ -18,6 +23,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 BAR = 1e5
+SIGMA_LINEAR = 1e4  # Pa: sigma's symmetric-log axis is linear within +-this
+OBSERVER_START = 0.02  # s: the span of <name>_observer_start.png
+OVERLAY = "laws_y.png"
 
 
 def _save(fig, path: pathlib.Path):
@@ -60,31 +68,78 @@ def plot_run(run, out_dir: pathlib.Path) -> list[str]:
     ax[0].plot(t, run["u"] * 1e3, lw=0.7)
     ax[0].set_ylabel("u [mA]")
     ax[1].plot(t, run["sigma"], lw=0.7)
-    ax[1].set_ylabel("σ [Pa]")
+    ax[1].set_yscale("symlog", linthresh=SIGMA_LINEAR)
+    ax[1].axhline(0.0, color="k", lw=0.5)
+    if sc.controller.get("switching") == "sat":
+        phi = parameter(sc, "controller", "phi")
+        for s in (phi, -phi):
+            ax[1].axhline(s, color="g", ls="--", lw=0.8)
+        ax[1].annotate("±φ", (t[-1], phi), ha="right", va="bottom")
+    ax[1].set_ylabel(f"σ [Pa] (symlog, linear within ±{SIGMA_LINEAR:g})")
     ax[1].set_xlabel("t [s]")
-    fig.suptitle(f"{sc.title}: control and sliding surface")
+    fig.suptitle(f"{sc.title}: control and sliding surface", fontsize=10)
     fig.tight_layout()
     names.append(_save(fig, out_dir / f"{sc.name}_control.png"))
 
     if sc.observer:
-        fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
-        ax[0].plot(t, run["y"], label="y")
-        ax[0].plot(t, run["y_hat"], "--", label="ŷ")
-        ax[0].set_ylabel("[m]")
-        ax[1].plot(t, run["v"] + sc.d, label="v + d")
-        ax[1].plot(t, run["v_hat"], "--", lw=0.7, label="v̂")
-        ax[1].set_ylabel("[m/s]")
-        ax[2].plot(t, run["E"], label="E = S1·P1 − S2·P2")
-        dkl = parameter(sc, "plant", "kl") - parameter(sc, "controller", "kl")
-        b = parameter(sc, "controller", "b")
-        ax[2].plot(t, run["E"] + b * sc.d - dkl * run["y"], ":", color="k", lw=0.8,
-                   label="E + b·d − δkl·y (eq. 36)")
-        ax[2].plot(t, run["E_hat"], "--", lw=0.7, label="Ê")
-        ax[2].set_ylabel("[N]")
-        ax[2].set_xlabel("t [s]")
-        for a in ax:
-            a.legend(loc="best")
-        fig.suptitle(f"{sc.title}: observer (paper Fig. 12)")
-        fig.tight_layout()
-        names.append(_save(fig, out_dir / f"{sc.name}_observer.png"))
+        names.append(_observer(run, out_dir, t.size, f"{sc.name}_observer.png",
+                               f"{sc.title}: observer (paper Fig. 12)"))
+        n = int((t <= OBSERVER_START + 1e-12).sum())
+        names.append(_observer(run, out_dir, n, f"{sc.name}_observer_start.png",
+                               f"observer, first {1e3 * OBSERVER_START:g} ms"))
     return names
+
+
+def _observer(run, out_dir, n, name, title):
+    """y_hat, v_hat, E_hat against the plant's y, v + d, E over the first n samples."""
+    from .runner import parameter
+
+    sc, t = run.scenario, run.t[:n]
+    fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    ax[0].plot(t, run["y"][:n], label="y")
+    ax[0].plot(t, run["y_hat"][:n], "--", label="ŷ")
+    ax[0].set_ylabel("[m]")
+    ax[1].plot(t, run["v"][:n] + sc.d, label="v + d")
+    ax[1].plot(t, run["v_hat"][:n], "--", lw=0.7, label="v̂")
+    ax[1].set_ylabel("[m/s]")
+    ax[2].plot(t, run["E"][:n], label="E = S1·P1 − S2·P2")
+    dkl = parameter(sc, "plant", "kl") - parameter(sc, "controller", "kl")
+    b = parameter(sc, "controller", "b")
+    ax[2].plot(t, run["E"][:n] + b * sc.d - dkl * run["y"][:n], ":", color="k", lw=0.8,
+               label="E + b·d − δkl·y (eq. 36)")
+    ax[2].plot(t, run["E_hat"][:n], "--", lw=0.7, label="Ê")
+    ax[2].set_ylabel("[N]")
+    ax[2].set_xlabel("t [s]")
+    for a in ax:
+        a.legend(loc="best")
+    if n < run.t.size:
+        ax[2].set_xlabel(f"t [s] (first {1e3 * t[-1]:g} ms)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return _save(fig, out_dir / name)
+
+
+def plot_overlay(out_dir, rows) -> str | None:
+    """`laws_y.png`: y(t) of every scenario of `rows` that ran, read back from
+    its CSV in `out_dir`, with y_ref and the +-5 % band. None if none ran."""
+    from .csvfile import read
+
+    out_dir = pathlib.Path(out_dir)
+    ok = [r for r in rows if not r["error"] and (out_dir / f"{r['name']}.csv").is_file()]
+    if not ok:
+        return None
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for i, r in enumerate(ok, 1):
+        cols, units = read(out_dir / f"{r['name']}.csv")
+        if units["t"] != "s" or units["y"] != "m":
+            raise ValueError(f"{r['name']}.csv: t and y must be in s and m, not {units}")
+        ax.plot(cols["t"], cols["y"], lw=0.9, label=f"{i}. {r['scenario'].title}")
+    y_ref = ok[0]["scenario"].y_ref
+    ax.axhline(y_ref, color="k", ls="--", lw=0.8)
+    ax.axhspan(0.95 * y_ref, 1.05 * y_ref, color="g", alpha=0.12, label="y_ref ±5 %")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("position y [m]")
+    ax.legend(loc="lower right", fontsize=7.5)
+    ax.set_title("Rod position y(t) of each scenario")
+    fig.tight_layout()
+    return _save(fig, out_dir / OVERLAY)

@@ -23,19 +23,20 @@ def _ts(m):
 
 def table(rows) -> str:
     """The summary table as Markdown."""
-    head = ("| # | scenario | SSE % | paper | Ts5% [s] | paper | overshoot % | paper "
+    head = ("| # | scenario | name | SSE % | paper | Ts5% [s] | paper | overshoot % | paper "
             "| v ripple [mm/s] | P1 range [bar] | P2 range [bar] | plant steps/s | plant RHS/s "
             "| wall [s] |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for i, r in enumerate(rows, 1):
         sc = r["scenario"]
         if r["error"]:
-            lines.append(f"| {i} | {sc.name} | FAILED: {r['error'].splitlines()[0]} |" + " |" * 11)
+            lines.append(f"| {i} | {sc.title} | `{sc.name}` | FAILED: {r['error'].splitlines()[0]} |"
+                         + " |" * 11)
             continue
         m, p = r["metrics"], sc.paper
         ts_paper = f"{p['ts5']:.2f}" if "ts5" in p else "–"
         lines.append(
-            f"| {i} | {sc.name} | {_pct(m['sse'])} | {_pct(p.get('sse'), 1)} | {_ts(m)} | {ts_paper} "
+            f"| {i} | {sc.title} | `{sc.name}` | {_pct(m['sse'])} | {_pct(p.get('sse'), 1)} | {_ts(m)} | {ts_paper} "
             f"| {_pct(m['overshoot'], 1)} | {_pct(p.get('overshoot'), 1)} | {1e3 * m['v_ripple']:.2f} "
             f"| {m['P1_min'] / 1e5:.1f} – {m['P1_max'] / 1e5:.1f} "
             f"| {m['P2_min'] / 1e5:.1f} – {m['P2_max'] / 1e5:.1f} "
@@ -76,8 +77,13 @@ def disagreements(rows) -> list[str]:
     return out
 
 
-def summary_markdown(rows, jobs) -> str:
-    """The whole of results/summary.md."""
+def summary_markdown(rows, jobs, fmus=None) -> str:
+    """The whole of results/summary.md; `fmus` (role -> path, default the
+    runner's) are the FMUs whose GUIDs it records."""
+    from . import provenance
+    from .runner import FMUS
+
+    fmus = {**FMUS, **(fmus or {})}
     try:
         cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo")
                    if line.startswith("model name"))
@@ -88,6 +94,11 @@ def summary_markdown(rows, jobs) -> str:
     parts = [
         "# Closed-loop results (fmpy co-simulation)",
         "",
+        *provenance.lines(fmus),
+        "",
+        "A scenario is rerun by its name: `hydraulic-servo run --scenario NAME` "
+        "(or `python -m cosim run --scenario NAME` from the repository).",
+        "",
         (f"y_ref = {sc0.y_ref} m, d = {sc0.d:+g} m/s, plant kl = {sc0.plant.get('kl')} N/m, "
          f"controller kl = {sc0.controller.get('kl')} N/m, communication step "
          f"{sc0.step:g} s, {sc0.stop_time:g} s. " if sc0 else "")
@@ -95,8 +106,8 @@ def summary_markdown(rows, jobs) -> str:
         "(max y − y_ref)/y_ref; SSE is (y_ref − mean y over the last 0.5 s)/y_ref; "
         "v ripple is the std of v + d over t ≥ 1 s; plant steps/s and RHS/s are the plant "
         "integrator's accepted internal steps and right-hand-side evaluations per simulated "
-        "second (outputs n_steps, n_rhs at the end). Paper values from READING-NOTES; "
-        "nothing is tuned to match them.",
+        "second (outputs n_steps, n_rhs at the end). Paper values as read in "
+        "docs/paper-notes.md; nothing is tuned to match them.",
         "",
         table(rows),
         "",
@@ -114,9 +125,9 @@ def summary_markdown(rows, jobs) -> str:
     return "\n".join(parts)
 
 
-def write_summary(rows, out_dir, jobs) -> str:
+def write_summary(rows, out_dir, jobs, fmus=None) -> str:
     """Writes results/summary.md atomically and returns its text."""
-    text = summary_markdown(rows, jobs)
+    text = summary_markdown(rows, jobs, fmus)
     path = pathlib.Path(out_dir) / "summary.md"
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".part")

@@ -42,7 +42,7 @@ from fmpy.fmi2 import (
     fmi2CallbackLoggerTYPE,
 )
 
-from . import metrics
+from . import csvfile, metrics
 from .scenarios import Scenario
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -316,7 +316,7 @@ def write_csv(run: Run, path: pathlib.Path):
     idx = np.unique(np.r_[np.arange(0, len(run.t), max(1, run.scenario.csv_every)), len(run.t) - 1])
     table = np.column_stack([run[c] if c != "E" else run.data["E"] for c in CSV_COLUMNS])[idx]
     tmp = path.with_name(path.name + ".part")
-    np.savetxt(tmp, table, delimiter=",", header=",".join(CSV_COLUMNS), comments="", fmt="%.10g")
+    np.savetxt(tmp, table, delimiter=",", header=csvfile.header(CSV_COLUMNS), comments="", fmt="%.10g")
     os.replace(tmp, path)
 
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what the build and the tests need on a fresh machine: cbindgen
-# (crates.io), the pinned Python packages in .venv (PyPI), and Debian tools.
+# (crates.io), the pinned Python packages in .venv (PyPI), the cosim package
+# in .venv (editable, with its `hydraulic-servo` command), and Debian tools.
 # Idempotent: it skips what is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,4 +35,11 @@ if [ ! -x .venv/bin/python ] || ! cmp -s requirements.txt .venv/requirements.ins
   python3 -m venv .venv
   .venv/bin/pip install --quiet --disable-pip-version-check -r requirements.txt
   cp requirements.txt .venv/requirements.installed
+  rm -f .venv/pyproject.installed
+fi
+# The runner itself (cosim/, editable), with its console script `hydraulic-servo`.
+if [ ! -x .venv/bin/hydraulic-servo ] || ! cmp -s pyproject.toml .venv/pyproject.installed; then
+  echo "setup: installing the cosim package (pip install -e .)"
+  .venv/bin/pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps -e .
+  cp pyproject.toml .venv/pyproject.installed
 fi
