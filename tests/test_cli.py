@@ -13,9 +13,7 @@ import zipfile
 import pytest
 
 from conftest import FMUS, ROOT
-
-sys.path.insert(0, str(ROOT))
-from cosim import csvfile  # noqa: E402
+from cosim import csvfile
 
 SCRIPT = pathlib.Path(sys.executable).with_name("hydraulic-servo")
 
