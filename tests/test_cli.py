@@ -72,7 +72,7 @@ def test_summary_records_date_commit_guids_and_names(scenario_run):
         assert guid(fmus / p.name) in text, p.name
     assert "- Date: 20" in text and " UTC" in text
     assert "`realizable_sign`" in text
-    assert "READING-NOTES" not in text
+    assert "docs/paper-notes.md" in text
 
 
 @pytest.mark.parametrize("how", ["option", "environment"])

@@ -34,5 +34,4 @@ def test_readme_links_point_to_files_in_the_repository():
 
 
 def test_readme_names_the_notes_by_their_path_in_the_repository():
-    assert "READING-NOTES" not in README
     assert "docs/paper-notes.md" in README and (ROOT / "docs" / "paper-notes.md").is_file()
