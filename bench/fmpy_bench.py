@@ -8,8 +8,8 @@ JSON object read by `fmu-bench --fmpy`:
 
 - `wall_*`: the runner's own wall time (`Run.wall`: FMU extraction, model
   description, instantiation, initialization and the 300 000-step loop);
-- `setup_*`: the same setup alone (two `runner.Slave`s, `initialize`,
-  `close`), timed separately;
+- `setup_*`: the same setup alone (two `cosim.fmu.FMU`s, the runner's
+  wrapper: instantiate, init, close), timed separately;
 - `loop_*`: wall - median setup, the loop's share (an estimate);
 - `ctypes_call_ns`: one fmi2GetReal(5 values) through fmpy's ctypes function
   from a Python loop, the per-call floor of the runner's loop (6 calls/step);
@@ -35,6 +35,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from cosim import runner, scenarios  # noqa: E402
+from cosim.fmu import FMU  # noqa: E402
 
 SCENARIO = "realizable_sign"
 
@@ -45,22 +46,22 @@ def summary(prefix: str, xs: list[float]) -> dict:
 
 def setup_time(sc) -> float:
     t0 = time.perf_counter()
-    plant = runner.Slave(runner.FMUS["plant"], "plant")
-    ctrl = runner.Slave(runner.FMUS["controller"], "controller")
-    plant.initialize({**sc.plant, "d": sc.d}, sc.stop_time)
-    ctrl.initialize({**sc.controller, "y_ref": sc.y_ref}, sc.stop_time)
+    plant = FMU(runner.FMUS["plant"], "plant").instantiate()
+    ctrl = FMU(runner.FMUS["controller"], "controller").instantiate()
+    plant.init({**sc.plant, "d": sc.d}, stop=sc.stop_time)
+    ctrl.init({**sc.controller, "y_ref": sc.y_ref}, stop=sc.stop_time)
     ctrl.close()
     plant.close()
     return time.perf_counter() - t0
 
 
 def ctypes_call_ns(sc, calls: int = 300_000) -> float:
-    plant = runner.Slave(runner.FMUS["plant"], "plant")
+    plant = FMU(runner.FMUS["plant"], "plant").instantiate()
     try:
-        plant.initialize({**sc.plant, "d": sc.d}, sc.stop_time)
+        plant.init({**sc.plant, "d": sc.d}, stop=sc.stop_time)
         vr = plant.vrs(runner.PLANT_OUT)
         buf = (c_double * 5)()
-        get, c = plant.get_real, plant.fmu.component
+        get, c = plant.get_real, plant.slave.component
         t0 = time.perf_counter()
         for _ in range(calls):
             get(c, vr, 5, buf)

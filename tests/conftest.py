@@ -1,22 +1,16 @@
-"""Shared fixtures: the built FMUs, and FMU2Slave instances whose log
-messages are captured so tests can check their text."""
+"""Shared fixtures: the built FMUs, and FMU instances (`cosim.fmu.FMU`, the
+project's one wrapper) whose log messages tests can check by their text."""
 
 import math
 import pathlib
 import shutil
 import tempfile
-from ctypes import byref
 
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
 from fmpy.fmi1 import FMICallException  # noqa: F401  (re-exported for tests)
+
+from cosim import fmu
+from cosim.fmu import MESSAGES  # noqa: F401  (every instance's messages: name, status, category, text)
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 DIST = ROOT / "dist"
@@ -31,107 +25,26 @@ def pytest_configure(config):
         raise pytest.UsageError(f"missing {missing}: run ./build-fmu.sh first")
 
 
-# fmpy's native logger proxy (it formats the variadic arguments) forwards to
-# one Python logger per process: the one registered last. So every instance
-# logs into this one list, tagged with its instance name, and each
-# instantiation registers it again in case other code (the cosim runner)
-# registered its own in between.
-MESSAGES = []
-_ALIVE = []
-
-
-def _global_logger(env, name, status, category, message):
-    MESSAGES.append(
-        (name.decode(), status, category.decode(), message.decode(errors="replace"))
-    )
-
-
 def _callbacks():
-    from fmpy import calloc, free
-    from fmpy.logging import addLoggerProxy
-
-    cb = fmi2CallbackFunctions()
-    cb.logger = fmi2CallbackLoggerTYPE(_global_logger)
-    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    addLoggerProxy(byref(cb))
-    _ALIVE.append(cb)  # ctypes callbacks must outlive every instance using them
-    return cb
+    """The process's callbacks, registered anew with fmpy's logger proxy."""
+    return fmu.callbacks()
 
 
-_COUNTER = [0]
-
-
-class Captured:
-    """An FMU2Slave whose log messages (status, category, message) are kept.
-    Each instance gets a unique instance name, by which messages are told apart."""
+class Captured(fmu.FMU):
+    """An FMU instance for tests: a unique instance name (by which its
+    messages are told apart), fmpy's exceptions as they are, and no
+    fmi2Terminate before fmi2FreeInstance."""
 
     def __init__(self, path, instance_name="inst", guid=None, logging_on=False):
-        self.path = pathlib.Path(path)
-        self.md = read_model_description(str(self.path))
-        self.unzip = extract(str(self.path))
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.var = {v.name: v for v in self.md.modelVariables}
-        _COUNTER[0] += 1
-        self.name = f"{instance_name}-{_COUNTER[0]}"
-        self.slave = FMU2Slave(
-            guid=guid or self.md.guid,
-            unzipDirectory=self.unzip,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName=self.name,
-        )
+        super().__init__(path, instance_name, guid=guid, unique=True, raw_errors=True)
         self.logging_on = logging_on
-
-    @property
-    def messages(self):
-        return [(s, c, m) for n, s, c, m in MESSAGES if n == self.name]
 
     def instantiate(self):
         self._cb = _callbacks()
-        self.slave.instantiate(callbacks=self._cb, loggingOn=self.logging_on)
-        return self
-
-    def init(self, params=None, start=0.0, stop=None):
-        s = self.slave
-        s.setupExperiment(startTime=start, stopTime=stop)
-        s.enterInitializationMode()
-        for name, value in (params or {}).items():
-            self.set(name, value)
-        s.exitInitializationMode()
-        return self
-
-    def set(self, name, value):
-        v = self.var[name]
-        if v.type == "Real":
-            self.slave.setReal([v.valueReference], [float(value)])
-        elif v.type in ("Integer", "Enumeration"):
-            if isinstance(value, str):
-                items = [i.name for i in v.declaredType.items]
-                value = items.index(value) + 1
-            self.slave.setInteger([v.valueReference], [int(value)])
-        elif v.type == "Boolean":
-            self.slave.setBoolean([v.valueReference], [bool(value)])
-
-    def get(self, name):
-        v = self.var[name]
-        if v.type == "Real":
-            return self.slave.getReal([v.valueReference])[0]
-        if v.type in ("Integer", "Enumeration"):
-            return self.slave.getInteger([v.valueReference])[0]
-        return self.slave.getBoolean([v.valueReference])[0]
-
-    def logged(self, needle):
-        return any(needle in m for _, _, m in self.messages)
-
-    def text(self):
-        return "\n".join(f"[{s}] {c}: {m}" for s, c, m in self.messages)
+        return super().instantiate(logging_on=self.logging_on)
 
     def free(self):
-        try:
-            self.slave.freeInstance()
-        except Exception:
-            pass
-        shutil.rmtree(self.unzip, ignore_errors=True)
+        self.close(terminate=False)
 
 
 @pytest.fixture

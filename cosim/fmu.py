@@ -1,0 +1,240 @@
+"""The one FMU wrapper of the co-simulation runner, the tests and the benchmarks.
+
+`FMU` is an fmpy `FMU2Slave` with its model description, its variables by
+name, typed `set`/`get` by name (Enumerations by item name, through
+`enum_value`, which honours the declared item values), initialization, and
+the log messages of this instance.
+
+fmpy's native logger proxy (it formats the variadic arguments C passes)
+forwards to one Python logger per process: the one registered last. So this
+module owns the process's only set of callbacks and its only logger, which
+files every message of every instance in `MESSAGES`, tagged with the instance
+name; each instantiation registers it again, in case other code (fmpy's
+`simulate_fmu`, for example) registered its own in between.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import itertools
+import pathlib
+import shutil
+from ctypes import byref, c_uint
+
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+
+STATUS = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
+LOG_TAIL = 40  # log messages quoted in an error report
+
+# Every log message of every instance, in arrival order:
+# (instance name, status, category, message). Only ever changed in place.
+MESSAGES: list[tuple[str, int, str, str]] = []
+
+
+class CosimError(RuntimeError):
+    """An FMU returned Discard/Error/Fatal, or produced non-finite outputs."""
+
+
+class UnknownName(CosimError, KeyError, ValueError):
+    """A variable or Enumeration item that the model description does not declare."""
+
+    def __str__(self):
+        return str(self.args[0])
+
+
+def _text(b) -> str:
+    return "" if b is None else b.decode(errors="replace")
+
+
+def _logger(env, name, status, category, message):
+    MESSAGES.append((_text(name), status, _text(category), _text(message)))
+
+
+_CALLBACKS: list = []
+
+
+def callbacks() -> fmi2CallbackFunctions:
+    """The process's one set of FMI callbacks, registered with fmpy's logger
+    proxy (again, so that it is the proxy's current logger)."""
+    if not _CALLBACKS:
+        from fmpy import calloc, free
+
+        cb = fmi2CallbackFunctions()
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        _CALLBACKS.extend([cb, fmi2CallbackLoggerTYPE(_logger)])  # kept alive for the process
+    from fmpy.logging import addLoggerProxy
+
+    cb, logger = _CALLBACKS
+    cb.logger = logger  # the proxy replaces it with its own function and calls this one
+    addLoggerProxy(byref(cb))
+    return cb
+
+
+def forget(name: str):
+    """Drops the stored messages of instance `name`."""
+    MESSAGES[:] = [m for m in MESSAGES if m[0] != name]
+
+
+def enum_value(var, item: str) -> int:
+    """The value of Enumeration item `item` of `var`'s declared type: the
+    item's declared `value`, else its 1-based position."""
+    items = var.declaredType.items
+    for i, it in enumerate(items, start=1):
+        if it.name == item:
+            return int(it.value) if getattr(it, "value", None) not in (None, "") else i
+    raise UnknownName(f"{var.name}: no item {item!r} in {[it.name for it in items]}")
+
+
+_SERIAL = itertools.count(1)
+
+
+class FMU:
+    """One FMU2Slave instance of the Co-Simulation FMU at `path`.
+
+    `name` is the instance name (with `unique`, a serial number is appended,
+    so that instances are told apart in `MESSAGES`); `role` names the FMU in
+    error messages. With `raw_errors` fmpy's exceptions (FMICallException,
+    "Failed to instantiate model") propagate as they are; without, they become
+    CosimError with the call, the status and the instance's last messages.
+    """
+
+    def __init__(self, path, name: str, *, role: str | None = None, guid: str | None = None,
+                 unique: bool = False, raw_errors: bool = False):
+        self.path = pathlib.Path(path)
+        self.role = role or name
+        self.raw_errors = raw_errors
+        if not self.path.is_file():
+            raise CosimError(f"{self.role}: {self.path} is missing; run ./build-fmu.sh")
+        self.md = read_model_description(str(self.path))
+        self.var = {v.name: v for v in self.md.modelVariables}
+        self.vr = {name: v.valueReference for name, v in self.var.items()}
+        self.name = f"{name}-{next(_SERIAL)}" if unique else name
+        forget(self.name)  # an earlier instance's messages under the same name
+        self.unzip = extract(str(self.path))
+        try:
+            self.slave = FMU2Slave(guid=guid or self.md.guid, unzipDirectory=self.unzip,
+                                   modelIdentifier=self.md.coSimulation.modelIdentifier,
+                                   instanceName=self.name)
+        except BaseException:
+            shutil.rmtree(self.unzip, ignore_errors=True)
+            raise
+        self.instantiated = False
+
+    # -- log ----------------------------------------------------------------
+
+    @property
+    def messages(self) -> list[tuple[int, str, str]]:
+        """This instance's log messages: (status, category, message)."""
+        return [(s, c, m) for n, s, c, m in MESSAGES if n == self.name]
+
+    def logged(self, needle: str) -> bool:
+        return any(needle in m for _, _, m in self.messages)
+
+    def text(self) -> str:
+        return "\n".join(f"[{s}] {c}: {m}" for s, c, m in self.messages)
+
+    def log_text(self) -> str:
+        """The last LOG_TAIL messages, indented, for an error report."""
+        lines = [f"    [{STATUS.get(s, s)}] {c}: {m}" for s, c, m in self.messages[-LOG_TAIL:]]
+        return "\n".join(lines) or "    (no log messages)"
+
+    # -- errors -------------------------------------------------------------
+
+    def error(self, what: str, status=None, t=None) -> CosimError:
+        at = "" if t is None else f" at t = {t:.6g} s"
+        st = "" if status is None else f" returned {STATUS.get(status, status)}"
+        return CosimError(f"{self.role} FMU ({self.path.name}): {what}{st}{at}\n"
+                          f"  log messages:\n{self.log_text()}")
+
+    def call(self, what: str, fn, *args, **kw):
+        """Calls an fmpy wrapper; see `raw_errors` for what a failure raises."""
+        if self.raw_errors:
+            return fn(*args, **kw)
+        try:
+            return fn(*args, **kw)
+        except FMICallException as e:
+            raise self.error(what, e.status) from None
+        except Exception as e:  # e.g. "Failed to instantiate model"
+            raise self.error(f"{what}: {e}") from None
+
+    # -- life cycle ---------------------------------------------------------
+
+    def instantiate(self, logging_on: bool = False) -> FMU:
+        self.call("instantiate", self.slave.instantiate, callbacks=callbacks(), loggingOn=logging_on)
+        self.instantiated = True
+        dll = self.slave.dll
+        self.set_real, self.get_real, self.do_step = dll.fmi2SetReal, dll.fmi2GetReal, dll.fmi2DoStep
+        return self
+
+    def init(self, params: dict | None = None, start: float = 0.0, stop: float | None = None) -> FMU:
+        """setupExperiment, enterInitializationMode, `params` by name, exitInitializationMode."""
+        self.call("setupExperiment", self.slave.setupExperiment, startTime=start, stopTime=stop)
+        self.call("enterInitializationMode", self.slave.enterInitializationMode)
+        for name, value in (params or {}).items():
+            self.set(name, value)
+        self.call("exitInitializationMode", self.slave.exitInitializationMode)
+        return self
+
+    def close(self, terminate: bool = True):
+        """fmi2Terminate (if instantiated and `terminate`), fmi2FreeInstance, and
+        removes the extracted files. Never raises."""
+        if terminate and self.instantiated:
+            try:
+                self.slave.terminate()
+            except Exception:
+                pass
+        try:
+            self.slave.freeInstance()
+        except Exception:
+            pass
+        shutil.rmtree(self.unzip, ignore_errors=True)
+
+    # -- variables ----------------------------------------------------------
+
+    def variable(self, name: str):
+        if name not in self.var:
+            raise UnknownName(f"{self.role} FMU has no variable {name!r} "
+                              f"(known: {', '.join(sorted(self.var))})")
+        return self.var[name]
+
+    def vrs(self, names) -> ctypes.Array:
+        """A c_uint array of the value references of `names`."""
+        missing = [n for n in names if n not in self.var]
+        if missing:
+            raise UnknownName(f"{self.role} FMU has no variable(s) {missing}")
+        return (c_uint * len(names))(*(self.vr[n] for n in names))
+
+    def set(self, name: str, value):
+        """Sets a variable by name; Enumerations by item name or number."""
+        v = self.variable(name)
+        vr = [v.valueReference]
+        if v.type == "Real":
+            self.call(f"setReal({name})", self.slave.setReal, vr, [float(value)])
+        elif v.type in ("Integer", "Enumeration"):
+            if isinstance(value, str):
+                value = enum_value(v, value)
+            self.call(f"setInteger({name})", self.slave.setInteger, vr, [int(value)])
+        elif v.type == "Boolean":
+            self.call(f"setBoolean({name})", self.slave.setBoolean, vr, [bool(value)])
+        else:
+            self.call(f"setString({name})", self.slave.setString, vr, [str(value)])
+
+    def get(self, name: str):
+        v = self.variable(name)
+        vr = [v.valueReference]
+        if v.type == "Real":
+            return self.call(f"getReal({name})", self.slave.getReal, vr)[0]
+        if v.type in ("Integer", "Enumeration"):
+            return self.call(f"getInteger({name})", self.slave.getInteger, vr)[0]
+        if v.type == "Boolean":
+            return self.call(f"getBoolean({name})", self.slave.getBoolean, vr)[0]
+        return self.call(f"getString({name})", self.slave.getString, vr)[0]
