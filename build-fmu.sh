@@ -3,7 +3,9 @@
 #   1. the release cdylibs,
 #   2. the C header with cbindgen (include/hydraulic_servo_fmu.h, committed),
 #   3. modelDescription.xml and documentation/ from the variable tables, and
-#      the zip archives with fixed entry order and timestamps (fmu-pack).
+#      the zip archives with fixed entry order and timestamps (fmu-pack);
+#   4. target/release/cosim-loop, the native master `python -m cosim sweep` runs
+#      (a separate cargo call, so it cannot change the FMUs' feature set).
 set -euo pipefail
 cd "$(dirname "$0")"
 export PATH="$HOME/.cargo/bin:$PATH"
@@ -19,3 +21,4 @@ cbindgen --quiet --config cbindgen.toml --lang c fmi2-export/src/c_api.rs \
   -o include/hydraulic_servo_fmu.h
 cargo run --release --quiet -p model-description --bin fmu-pack -- \
   target/release dist modelDescription/generated README.md
+cargo build --release --quiet -p fmi-host --bin cosim-loop

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import pathlib
 import tomllib
 from dataclasses import dataclass, field
@@ -66,3 +67,43 @@ def select(scenarios: list[Scenario], names: list[str] | None) -> list[Scenario]
     if unknown:
         raise ValueError(f"unknown scenario(s) {unknown}; known: {list(by_name)}")
     return [by_name[n] for n in names]
+
+
+COMPONENTS = ("plant", "controller")
+# Variables that are the master's constant sources rather than FMU settings.
+MASTER_SOURCES = {"plant.d": "d", "controller.y_ref": "y_ref"}
+
+
+def split_key(key: str) -> tuple[str, str]:
+    """("plant", "kl") from "plant.kl"; ValueError for another component."""
+    comp, dot, name = key.partition(".")
+    if not dot or comp not in COMPONENTS or not name:
+        raise ValueError(f"{key!r}: expected plant.NAME or controller.NAME")
+    return comp, name
+
+
+def parse_assignment(text: str) -> tuple[str, float | str]:
+    """("plant.kl", 150000.0) from "plant.kl=150000"; a value that is not a
+    number stays a string (an Enumeration item name)."""
+    key, eq, value = text.partition("=")
+    if not eq or not value:
+        raise ValueError(f"{text!r}: expected COMPONENT.NAME=VALUE")
+    split_key(key)
+    try:
+        return key, float(value)
+    except ValueError:
+        return key, value
+
+
+def override(sc: Scenario, values: dict) -> Scenario:
+    """A copy of `sc` with each "COMPONENT.NAME" of `values` set on top of its
+    tables; plant.d and controller.y_ref set the master's sources d and y_ref."""
+    plant, controller = dict(sc.plant), dict(sc.controller)
+    fields = {}
+    for key, value in values.items():
+        comp, name = split_key(key)
+        if key in MASTER_SOURCES:
+            fields[MASTER_SOURCES[key]] = float(value)
+        else:
+            (plant if comp == "plant" else controller)[name] = value
+    return dataclasses.replace(sc, plant=plant, controller=controller, **fields)

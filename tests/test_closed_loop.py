@@ -171,3 +171,20 @@ def test_p_leaves_error(runs):
 def test_pi_winds_up(runs):
     pi, aw = runs["pi"].metrics, runs["pi_antiwindup"].metrics
     assert pi["ts5"] > aw["ts5"], f"PI: {fmt(pi)}; PI_antiwindup: {fmt(aw)}"
+
+
+# --- the native master (cosim-loop) against the fmpy runner -------------------
+
+@pytest.mark.parametrize("name", [s.name for s in scenarios.load()])
+def test_native_loop_equals_fmpy_runner(runs, name):
+    """cosim-loop (Rust, the FMUs' C ABI) gives the fmpy runner's record and
+    metrics bit for bit, on each of the paper's seven scenarios."""
+    from cosim import native
+
+    ref = runs[name]
+    got = native.simulate(ref.scenario)
+    assert got.status == "ok", got.status
+    for col in native.COLUMNS:
+        assert np.array_equal(got.data[col], ref[col]), f"{col} differs"
+    want = {k: v for k, v in ref.metrics.items() if k != "wall"}
+    assert got.metrics == want

@@ -1,0 +1,171 @@
+"""The closed loop of a scenario through `cosim-loop`, the native master of
+`fmi-host` (Rust, dlopen, the FMUs' C ABI), instead of fmpy's ctypes calls.
+
+Same FMU binaries (extracted from the same `.fmu` files), same parameters,
+same coupling (Gauss-Seidel, as `cosim.runner.simulate`), the same record of
+y, v, P1, P2 at every communication point and the same metrics function
+(`cosim.metrics.compute`): a scenario gives bit-identical metrics either way.
+One process per run; a failed run (an FMU error,
+the rod leaving the stroke) comes back as a status, not an exception.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import os
+import pathlib
+import subprocess
+import time
+import zipfile
+from dataclasses import dataclass, field
+
+import numpy as np
+from fmpy import read_model_description
+
+from . import metrics
+from .fmu import CosimError, enum_value
+from .scenarios import Scenario
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+FMUS = {"plant": ROOT / "dist" / "HydraulicServo.fmu", "controller": ROOT / "dist" / "IntegralSMC.fmu"}
+PLANT_VRS = ["u", "d", "y", "v", "P1", "P2", "n_steps", "n_rhs"]  # cosim-loop's --plant-vrs
+CONTROLLER_VRS = ["y_ref", "y", "v", "P1", "P2", "u"]  # and --controller-vrs
+COLUMNS = ["y", "v", "P1", "P2"]  # the record, one row per communication point
+
+
+def binary() -> pathlib.Path:
+    """The `cosim-loop` executable: $COSIM_LOOP, else this checkout's release build."""
+    return pathlib.Path(os.environ.get("COSIM_LOOP") or ROOT / "target" / "release" / "cosim-loop")
+
+
+@dataclass(frozen=True)
+class FmuFile:
+    """What the native master needs of one `.fmu`: its variables, GUID, the
+    extracted linux64 binary, and the archive's SHA-256 (to tell builds apart)."""
+
+    path: str
+    guid: str
+    sha256: str
+    library: str
+    variables: dict = field(repr=False, hash=False, compare=False)
+
+
+@functools.lru_cache(maxsize=16)
+def _fmu_file(path: str, mtime_ns: int, size: int) -> FmuFile:
+    data = pathlib.Path(path).read_bytes()
+    sha = hashlib.sha256(data).hexdigest()
+    md = read_model_description(path)
+    ident = md.coSimulation.modelIdentifier
+    lib = ROOT / "target" / "cosim-native" / sha[:16] / f"{ident}.so"
+    if not lib.is_file():
+        lib.parent.mkdir(parents=True, exist_ok=True)
+        with zipfile.ZipFile(path) as z:
+            blob = z.read(f"binaries/linux64/{ident}.so")
+        tmp = lib.with_name(f"{lib.name}.{os.getpid()}.part")
+        tmp.write_bytes(blob)
+        os.replace(tmp, lib)  # atomic: concurrent workers may extract the same file
+    return FmuFile(path, md.guid, sha, str(lib), {v.name: v for v in md.modelVariables})
+
+
+def fmu_file(path) -> FmuFile:
+    """The FmuFile of `path` (cached per process while the file is unchanged)."""
+    p = pathlib.Path(path).resolve()
+    if not p.is_file():
+        raise CosimError(f"{p} is missing; run ./build-fmu.sh")
+    st = p.stat()
+    return _fmu_file(str(p), st.st_mtime_ns, st.st_size)
+
+
+def _fmt(x: float) -> str:
+    return repr(float(x))  # shortest round-trip form: Rust reads back the same double
+
+
+def _settings(f: FmuFile, side: str, values: dict) -> list[str]:
+    """--real/--int arguments setting `values` (by variable name) on `side`."""
+    args = []
+    for name, value in values.items():
+        v = f.variables.get(name)
+        if v is None:
+            raise CosimError(f"{side} FMU has no variable {name!r} (known: {', '.join(sorted(f.variables))})")
+        if v.type == "Real":
+            args += ["--real", side, str(v.valueReference), _fmt(value)]
+        elif v.type in ("Integer", "Enumeration"):
+            value = enum_value(v, value) if isinstance(value, str) else int(value)
+            args += ["--int", side, str(v.valueReference), str(value)]
+        else:
+            raise CosimError(f"{side}.{name}: {v.type} variables are not supported by the native loop")
+    return args
+
+
+def command(sc: Scenario, fmus=None) -> list[str]:
+    """The `cosim-loop` command line of scenario `sc`."""
+    fmus = {**FMUS, **(fmus or {})}
+    plant, ctrl = fmu_file(fmus["plant"]), fmu_file(fmus["controller"])
+
+    def vrs(f, names):
+        return ",".join(str(f.variables[n].valueReference) for n in names)
+
+    return [str(binary()),
+            "--plant", plant.library, plant.guid, "--controller", ctrl.library, ctrl.guid,
+            "--plant-vrs", vrs(plant, PLANT_VRS), "--controller-vrs", vrs(ctrl, CONTROLLER_VRS),
+            "--step", _fmt(sc.step), "--steps", str(sc.n_steps), "--y-ref", _fmt(sc.y_ref),
+            "--d", _fmt(sc.d), "--stop", _fmt(sc.stop_time),
+            *_settings(plant, "plant", {**sc.plant, "d": sc.d}),
+            *_settings(ctrl, "controller", {**sc.controller, "y_ref": sc.y_ref})]
+
+
+@dataclass
+class NativeRun:
+    """One run: `status` is "ok" or the error; on success the record and metrics."""
+
+    scenario: Scenario
+    status: str
+    t: np.ndarray | None = None
+    data: dict = field(default_factory=dict, repr=False)  # COLUMNS name -> array
+    metrics: dict = field(default_factory=dict)
+    wall: float = 0.0  # process start to metrics, [s]
+    loop_s: float = 0.0  # the native loop alone, [s]
+
+
+def simulate(sc: Scenario, fmus=None) -> NativeRun:
+    """Runs `sc` through `cosim-loop`; never raises for a failed run."""
+    wall0 = time.perf_counter()
+    run = NativeRun(sc, "ok")
+    try:
+        cmd = command(sc, fmus)
+        if not pathlib.Path(cmd[0]).is_file():
+            raise CosimError(f"{cmd[0]} is missing; run ./build-fmu.sh")
+        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, check=False)
+        if proc.returncode != 0:
+            how = (f"killed by signal {-proc.returncode}" if proc.returncode < 0
+                   else f"exit code {proc.returncode}")
+            raise CosimError(f"cosim-loop failed ({how}): {proc.stderr.decode(errors='replace').strip()}")
+        line, _, body = proc.stdout.partition(b"\n")
+        head = json.loads(line)
+        run.loop_s = head["loop_s"] or 0.0
+        if head["status"] != "ok":
+            run.status = head["status"]
+            return run
+        n, h = sc.n_steps, sc.step
+        rec = np.frombuffer(body, dtype="<f8")
+        if head["samples"] != n + 1 or rec.size != (n + 1) * len(COLUMNS):
+            raise CosimError(f"cosim-loop returned {rec.size} values for {n + 1} samples")
+        rec = rec.reshape(n + 1, len(COLUMNS))
+        bad = ~np.isfinite(rec).all(axis=1)
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise CosimError(f"non-finite {[c for c, ok in zip(COLUMNS, np.isfinite(rec[k])) if not ok]} "
+                             f"at t = {k * h:.6g} s")
+        run.t = np.arange(n + 1) * h
+        run.data = {c: rec[:, i] for i, c in enumerate(COLUMNS)}
+        d = run.data
+        run.metrics = metrics.compute(run.t, d["y"], d["v"], d["P1"], d["P2"], sc.y_ref, sc.d)
+        run.metrics["plant_steps_per_s"] = head["plant_steps"] / (n * h)
+        run.metrics["plant_rhs_per_s"] = head["plant_rhs"] / (n * h)
+    except Exception as e:  # noqa: BLE001  (a status, by design)
+        run.status = str(e) if isinstance(e, CosimError) else f"{type(e).__name__}: {e}"
+    finally:
+        run.wall = time.perf_counter() - wall0
+    return run

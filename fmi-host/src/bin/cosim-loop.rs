@@ -1,0 +1,282 @@
+//! `cosim-loop`: one closed-loop run of a plant FMU and a controller FMU over
+//! their C ABI ([`fmi_host::closed_loop`]), for the Python sweep
+//! (`python -m cosim sweep`), which calls it once per sample.
+//!
+//! ```text
+//! cosim-loop --plant LIB GUID --controller LIB GUID
+//!            --plant-vrs U,D,Y,V,P1,P2[,N_STEPS,N_RHS] --controller-vrs Y_REF,Y,V,P1,P2,U
+//!            --step H --steps N --y-ref Y_REF --d D [--stop T]
+//!            [--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]...
+//! ```
+//!
+//! `--real`/`--int` set parameters in initialization mode, in the order given.
+//! The coupling is the Python runner's Gauss–Seidel order; the record is the
+//! plant's y, v, P1, P2 at t_k = k·h for k = 0..=N.
+//!
+//! Output on stdout: one line of JSON (`status` "ok" or the error message,
+//! `samples`, `columns`, the plant's solver statistics and the timings), then,
+//! if the run succeeded, `samples` rows of the columns as little-endian f64.
+//! A failed run (an FMU error, the rod leaving the stroke) is a JSON status
+//! with exit code 0; wrong arguments exit with code 2 and a message on stderr.
+
+use fmi_host::Library;
+use fmi_host::closed_loop::{ClosedLoop, ControllerVrs, PlantVrs, Setup, Side};
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+
+const USAGE: &str = "usage: cosim-loop --plant LIB GUID --controller LIB GUID \
+--plant-vrs U,D,Y,V,P1,P2[,N_STEPS,N_RHS] --controller-vrs Y_REF,Y,V,P1,P2,U \
+--step H --steps N --y-ref Y_REF --d D [--stop T] \
+[--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]...";
+
+/// The parsed command line.
+#[derive(Default)]
+struct Args {
+    plant: Option<(String, String)>,
+    controller: Option<(String, String)>,
+    plant_vrs: Vec<u32>,
+    controller_vrs: Vec<u32>,
+    step: Option<f64>,
+    steps: Option<u64>,
+    y_ref: Option<f64>,
+    d: Option<f64>,
+    stop: Option<f64>,
+    reals: [Vec<(u32, f64)>; 2],
+    ints: [Vec<(u32, i32)>; 2],
+}
+
+fn parse_num<T: std::str::FromStr>(what: &str, s: &str) -> Result<T, String> {
+    s.parse::<T>()
+        .map_err(|_| format!("{what}: cannot read {s:?} as a number"))
+}
+
+fn parse_vrs(what: &str, s: &str) -> Result<Vec<u32>, String> {
+    s.split(',').map(|x| parse_num(what, x)).collect()
+}
+
+fn side_index(s: &str) -> Result<usize, String> {
+    match s {
+        "plant" => Ok(0),
+        "controller" => Ok(1),
+        _ => Err(format!("expected plant or controller, not {s:?}")),
+    }
+}
+
+fn parse(argv: &[String]) -> Result<Args, String> {
+    let mut a = Args::default();
+    let mut it = argv.iter();
+    while let Some(flag) = it.next() {
+        let mut next = |n: &str| {
+            it.next()
+                .map(String::as_str)
+                .ok_or(format!("{flag}: missing {n}"))
+        };
+        match flag.as_str() {
+            "--plant" => a.plant = Some((next("LIB")?.into(), next("GUID")?.into())),
+            "--controller" => a.controller = Some((next("LIB")?.into(), next("GUID")?.into())),
+            "--plant-vrs" => a.plant_vrs = parse_vrs(flag, next("VRS")?)?,
+            "--controller-vrs" => a.controller_vrs = parse_vrs(flag, next("VRS")?)?,
+            "--step" => a.step = Some(parse_num(flag, next("H")?)?),
+            "--steps" => a.steps = Some(parse_num(flag, next("N")?)?),
+            "--y-ref" => a.y_ref = Some(parse_num(flag, next("Y_REF")?)?),
+            "--d" => a.d = Some(parse_num(flag, next("D")?)?),
+            "--stop" => a.stop = Some(parse_num(flag, next("T")?)?),
+            "--real" => {
+                let i = side_index(next("plant|controller")?)?;
+                let vr = parse_num(flag, next("VR")?)?;
+                a.reals[i].push((vr, parse_num(flag, next("VALUE")?)?));
+            }
+            "--int" => {
+                let i = side_index(next("plant|controller")?)?;
+                let vr = parse_num(flag, next("VR")?)?;
+                a.ints[i].push((vr, parse_num(flag, next("VALUE")?)?));
+            }
+            _ => return Err(format!("unknown argument {flag:?}")),
+        }
+    }
+    Ok(a)
+}
+
+/// The run the arguments describe, and the plant's statistics VRs (if given).
+fn setup(a: Args) -> Result<(Setup, Option<[u32; 2]>, u64), String> {
+    let missing = |what: &str| format!("missing {what}");
+    let load = |(lib, guid): (String, String), reals, ints| -> Result<Side, String> {
+        Ok(Side {
+            lib: Library::load(Path::new(&lib))?,
+            guid,
+            reals,
+            ints,
+        })
+    };
+    let [pr, cr] = a.reals;
+    let [pi, ci] = a.ints;
+    let pv = &a.plant_vrs;
+    let cv = &a.controller_vrs;
+    if pv.len() != 6 && pv.len() != 8 {
+        return Err("--plant-vrs needs 6 or 8 value references".into());
+    }
+    if cv.len() != 6 {
+        return Err("--controller-vrs needs 6 value references".into());
+    }
+    let h = a.step.ok_or(missing("--step"))?;
+    let n = a.steps.ok_or(missing("--steps"))?;
+    let s = Setup {
+        plant: load(a.plant.ok_or(missing("--plant"))?, pr, pi)?,
+        controller: load(a.controller.ok_or(missing("--controller"))?, cr, ci)?,
+        plant_vrs: PlantVrs {
+            u: pv[0],
+            d: pv[1],
+            y: pv[2],
+            v: pv[3],
+            p1: pv[4],
+            p2: pv[5],
+        },
+        controller_vrs: ControllerVrs {
+            y_ref: cv[0],
+            y: cv[1],
+            v: cv[2],
+            p1: cv[3],
+            p2: cv[4],
+            u: cv[5],
+        },
+        h,
+        y_ref: a.y_ref.ok_or(missing("--y-ref"))?,
+        d: a.d.ok_or(missing("--d"))?,
+        stop_time: a.stop,
+    };
+    let stats = (pv.len() == 8).then(|| [pv[6], pv[7]]);
+    Ok((s, stats, n))
+}
+
+/// What one run produced.
+struct Outcome {
+    status: String,
+    record: Vec<f64>,
+    stats: [f64; 2],
+    init_s: f64,
+    loop_s: f64,
+}
+
+/// Runs `n` steps, recording y, v, P1, P2 at every communication point.
+fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
+    let t0 = Instant::now();
+    let mut out = Outcome {
+        status: "ok".into(),
+        record: Vec::new(),
+        stats: [f64::NAN; 2],
+        init_s: 0.0,
+        loop_s: 0.0,
+    };
+    let mut lp = match ClosedLoop::new(s, "cosim-loop") {
+        Ok(lp) => lp,
+        Err(e) => {
+            out.status = format!("initialization: {e}");
+            return out;
+        }
+    };
+    out.init_s = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let mut rec = Vec::with_capacity(4 * (n as usize + 1));
+    let result = (|| -> Result<(), String> {
+        for _ in 0..n {
+            let x = lp.step()?;
+            rec.extend_from_slice(&[x.y, x.v, x.p1, x.p2]);
+        }
+        // The point t_N: the plant's outputs, and the controller's exchange
+        // (as the Python runner does for its last record row).
+        let (pv, cv) = (s.plant_vrs, s.controller_vrs);
+        let mut x = [0.0; 4];
+        lp.plant
+            .check(lp.plant.get_real(&[pv.y, pv.v, pv.p1, pv.p2], &mut x))
+            .map_err(|e| format!("t = {}: plant fmi2GetReal: {e}", lp.time()))?;
+        let inputs = [s.y_ref, x[0], x[1], x[2], x[3]];
+        let mut u = [0.0];
+        let st = lp
+            .controller
+            .set_real(&[cv.y_ref, cv.y, cv.v, cv.p1, cv.p2], &inputs)
+            | lp.controller.get_real(&[cv.u], &mut u);
+        lp.controller
+            .check(st)
+            .map_err(|e| format!("t = {}: controller final exchange: {e}", lp.time()))?;
+        rec.extend_from_slice(&x);
+        if let Some(vrs) = stats_vrs {
+            let st = lp.plant.get_real(&vrs, &mut out.stats);
+            lp.plant
+                .check(st)
+                .map_err(|e| format!("plant fmi2GetReal(n_steps, n_rhs): {e}"))?;
+        }
+        Ok(())
+    })();
+    out.loop_s = t1.elapsed().as_secs_f64();
+    match result {
+        Ok(()) => out.record = rec,
+        Err(e) => out.status = e,
+    }
+    out
+}
+
+/// `s` as a JSON string literal.
+fn json_str(s: &str) -> String {
+    let mut o = String::with_capacity(s.len() + 2);
+    o.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            '\n' => o.push_str("\\n"),
+            '\r' => o.push_str("\\r"),
+            '\t' => o.push_str("\\t"),
+            c if (c as u32) < 0x20 => o.push_str(&format!("\\u{:04x}", c as u32)),
+            c => o.push(c),
+        }
+    }
+    o.push('"');
+    o
+}
+
+/// `x` as a JSON number (shortest round-trip form), or null if not finite.
+fn json_num(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:?}")
+    } else {
+        "null".into()
+    }
+}
+
+fn main() -> ExitCode {
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let (s, stats_vrs, n) = match parse(&argv).and_then(setup) {
+        Ok(x) => x,
+        Err(e) => {
+            eprintln!("cosim-loop: {e}\n{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    let out = run(&s, stats_vrs, n);
+    let samples = out.record.len() / 4;
+    let header = format!(
+        "{{\"status\": {}, \"samples\": {samples}, \"columns\": [\"y\", \"v\", \"P1\", \"P2\"], \
+         \"plant_steps\": {}, \"plant_rhs\": {}, \"init_s\": {}, \"loop_s\": {}}}\n",
+        json_str(&out.status),
+        json_num(out.stats[0]),
+        json_num(out.stats[1]),
+        json_num(out.init_s),
+        json_num(out.loop_s),
+    );
+    let mut bytes = Vec::with_capacity(header.len() + 8 * out.record.len());
+    bytes.extend_from_slice(header.as_bytes());
+    for x in &out.record {
+        bytes.extend_from_slice(&x.to_le_bytes());
+    }
+    let mut stdout = std::io::stdout().lock();
+    if stdout
+        .write_all(&bytes)
+        .and_then(|_| stdout.flush())
+        .is_err()
+    {
+        return ExitCode::from(1);
+    }
+    ExitCode::SUCCESS
+}
