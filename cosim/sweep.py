@@ -286,13 +286,15 @@ def plot(sw: Sweep, path: pathlib.Path):
             axis = ax[i][j]
             axis.scatter(x, [scale * r[col] for r in ok], s=14, color="C0", label="runs")
             if failed:
-                axis.scatter([r[a.key] for r in failed], [0.0] * len(failed), marker="x", color="C3",
-                             label=f"failed ({len(failed)})")
+                axis.scatter([r[a.key] for r in failed], [0.03] * len(failed), marker="x", color="C3",
+                             transform=axis.get_xaxis_transform(), label=f"failed ({len(failed)}, no value)")
             if ref is not None:
                 axis.axhline(ref, color="C1", ls="--", label=f"paper: {ref:g}")
             nominal = _nominal(sw.scenario, a.key)
             if nominal is not None and a.lo <= nominal <= a.hi:
                 axis.axvline(nominal, color="0.5", ls=":", label=f"scenario: {nominal:g}")
+            pad = 0.04 * (a.hi - a.lo) or 0.04 * max(1.0, abs(a.lo))
+            axis.set_xlim(a.lo - pad, a.hi + pad)
             axis.set_xlabel(a.key)
             axis.set_ylabel(label)
             axis.grid(alpha=0.3)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every benchmark of issue 7 and writes results/bench.md (with the
-# machine and the date), results/work_precision.{csv,png} and
-# results/bench_fmpy.json.
+# machine and the date), results/work_precision.{csv,png},
+# results/bench_fmpy.json and results/bench_sweep.md (sweep throughput).
 #
 #   scripts/bench.sh            # full run (about 1 minute on 2 cores)
 #   scripts/bench.sh --quick    # fewer repetitions, for a smoke test
@@ -15,9 +15,11 @@ export PATH="$HOME/.cargo/bin:$PATH"
 
 QUICK=""
 FMPY_RUNS=5
+SWEEP_RUNS=3
 if [[ "${1:-}" == "--quick" ]]; then
   QUICK="--quick"
   FMPY_RUNS=2
+  SWEEP_RUNS=1
 fi
 PY=.venv/bin/python
 [[ -x "$PY" ]] || { echo "bench.sh: $PY is missing: run scripts/setup.sh" >&2; exit 1; }
@@ -60,6 +62,8 @@ echo "bench.sh: fmu-bench (RHS, doStep, closed loop, work-precision)" >&2
 BODY=$(target/release/fmu-bench $QUICK --fmpy results/bench_fmpy.json \
   --wp-csv results/work_precision.csv rhs dostep closed wp)
 "$PY" bench/work_precision.py results/work_precision.csv results/work_precision.png >&2
+echo "bench.sh: sweep throughput (python -m cosim sweep, 40 samples)" >&2
+"$PY" bench/sweep_bench.py --samples 40 --runs "$SWEEP_RUNS" --out results/bench_sweep.md >/dev/null
 LOAD_AFTER=$(cut -d' ' -f1-3 /proc/loadavg)
 
 CPU=$(grep -m1 '^model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
@@ -81,6 +85,8 @@ DIRTY=$(git status --porcelain 2>/dev/null | grep -q . && echo " (with uncommitt
   echo "- Figures: median [min–max] over repeated runs; each section says what one run is."
   echo
   echo "${BODY}"
+  echo
+  cat results/bench_sweep.md
   echo
   echo "## No heap allocation after initialization"
   echo
