@@ -176,6 +176,8 @@ def run(sc: Scenario, axes: list[Axis], *, samples=None, seed=0, grid=False, sch
     from tqdm import tqdm
 
     t_start = time.perf_counter() if t_start is None else t_start
+    if sc.n_steps < 1:  # (n_steps raises for a step that does not divide the stop time)
+        raise ValueError(f"{sc.name}: no communication step to run")
     check_axes(axes, fmus)
     points = draw(axes, samples, seed, grid)
     files = {**native.FMUS, **(fmus or {})}
@@ -186,8 +188,6 @@ def run(sc: Scenario, axes: list[Axis], *, samples=None, seed=0, grid=False, sch
         fmus = {k: str(pathlib.Path(v).resolve()) for k, v in fmus.items()}
     tasks = [{"sample": i, "values": p, "scenario": scenarios.override(sc, p), "fmus": fmus,
               "sha256": sha} for i, p in enumerate(points)]
-    for t in tasks:
-        t["scenario"].n_steps  # noqa: B018  (raises for a step that does not divide the stop time)
     cluster = None
     if scheduler:
         client, where = Client(scheduler, timeout="30s"), scheduler
