@@ -26,10 +26,9 @@ from fmpy import read_model_description
 
 from . import metrics
 from .fmu import CosimError, enum_value
+from .runner import FMUS, ROOT
 from .scenarios import Scenario
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
-FMUS = {"plant": ROOT / "dist" / "HydraulicServo.fmu", "controller": ROOT / "dist" / "IntegralSMC.fmu"}
 PLANT_VRS = ["u", "d", "y", "v", "P1", "P2", "n_steps", "n_rhs"]  # cosim-loop's --plant-vrs
 CONTROLLER_VRS = ["y_ref", "y", "v", "P1", "P2", "u"]  # and --controller-vrs
 COLUMNS = ["y", "v", "P1", "P2"]  # the record, one row per communication point
