@@ -1,6 +1,6 @@
-"""Command line: `python -m cosim run [...]`, `python -m cosim ssp [...]` and
-`python -m cosim limits [...]`; installed (`pip install -e .`), the same as
-`hydraulic-servo run [...]`.
+"""Command line: `python -m cosim run [...]`, `python -m cosim sweep [...]`,
+`python -m cosim ssp [...]` and `python -m cosim limits [...]`; installed
+(`pip install -e .`), the same as `hydraulic-servo run [...]` and so on.
 
 The FMUs are taken from `--dist DIR`, else from the directory in the
 environment variable HYDRAULIC_SERVO_DIST, else from the repository's dist/."""
@@ -11,22 +11,17 @@ import argparse
 import os
 import pathlib
 import sys
+import time
 
 from . import limits, report, runner, scenarios, ssp
 
 
-DIST_ENV = "HYDRAULIC_SERVO_DIST"
-
-
-def fmus_in(dist) -> dict:
-    """role -> FMU path: in `dist`, else in $HYDRAULIC_SERVO_DIST, else the repository's dist/."""
-    dist = dist or os.environ.get(DIST_ENV)
-    if not dist:
-        return dict(runner.FMUS)
-    return {k: pathlib.Path(dist).expanduser().resolve() / p.name for k, p in runner.FMUS.items()}
+DIST_ENV = runner.DIST_ENV
+fmus_in = runner.fmus_in
 
 
 def main(argv=None, prog="python -m cosim") -> int:
+    t_start = time.perf_counter()
     ap = argparse.ArgumentParser(prog=prog, description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -39,6 +34,22 @@ def main(argv=None, prog="python -m cosim") -> int:
     run.add_argument("--quiet", action="store_true", help="no progress lines")
     run.add_argument("--dist", help=f"directory holding the two FMUs (default: ${DIST_ENV}, "
                      "else the repository's dist/)")
+    run.add_argument("--set", action="append", default=[], metavar="COMPONENT.NAME=VALUE",
+                     help="set plant.NAME or controller.NAME on top of the scenario (repeatable)")
+    sw = sub.add_parser("sweep", help="robustness sweep of one scenario on Dask; write sweep.csv/png, summary.md")
+    sw.add_argument("scenario", metavar="SCENARIO", help="scenario name in the scenario file")
+    sw.add_argument("--vary", action="append", required=True, metavar="COMPONENT.NAME=LO:HI",
+                    help="parameter range (repeatable); with --grid COMPONENT.NAME=LO:HI:COUNT")
+    sw.add_argument("--samples", type=int, help="number of samples (Latin hypercube; not with --grid)")
+    sw.add_argument("--seed", type=int, default=0, help="seed of the sampling (default: 0)")
+    sw.add_argument("--grid", action="store_true", help="full-factorial grid instead of random samples")
+    sw.add_argument("--scheduler", metavar="ADDRESS",
+                    help="Dask scheduler, e.g. tcp://HOST:8786 (default: a LocalCluster on this machine)")
+    sw.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    sw.add_argument("--file", default=str(scenarios.DEFAULT_FILE), help="scenario file (TOML)")
+    sw.add_argument("--dist", help=f"directory holding the two FMUs (default: ${DIST_ENV}, "
+                    "else the repository's dist/)")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
     s = sub.add_parser("ssp", help=f"write results/{ssp.ARCHIVE}")
     s.add_argument("--scenario", default=ssp.SSP_SCENARIO, help=f"bound scenario (default: {ssp.SSP_SCENARIO})")
     s.add_argument("--out", default="results")
@@ -50,6 +61,11 @@ def main(argv=None, prog="python -m cosim") -> int:
     lim.add_argument("--dist", help=f"directory holding the two FMUs (default: ${DIST_ENV}, "
                      "else the repository's dist/)")
     args = ap.parse_args(argv)
+    if args.cmd == "sweep":
+        from . import sweep
+
+        args.argv = argv
+        return sweep.main(args, t_start)
 
     if args.cmd == "limits":
         for name in limits.write_all(args.out, fmus_in(args.dist)):
@@ -59,6 +75,9 @@ def main(argv=None, prog="python -m cosim") -> int:
 
     try:
         chosen = scenarios.select(scenarios.load(args.file), args.scenario if args.cmd == "run" else [args.scenario])
+        if args.cmd == "run" and args.set:
+            values = dict(scenarios.parse_assignment(a) for a in args.set)
+            chosen = [scenarios.override(sc, values) for sc in chosen]
     except (ValueError, OSError) as e:
         print(f"cosim: {e}", file=sys.stderr)
         return 2

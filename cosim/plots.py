@@ -159,12 +159,16 @@ def _observer(run, out_dir, n, name, title):
 
 
 def plot_overlay(out_dir, rows) -> str | None:
-    """`laws_y.png`: y(t) of every scenario of `rows` that ran, read back from
-    its CSV in `out_dir`, with y_ref and the +-5 % band. None if none ran."""
+    """`laws_y.png`: y(t) of every scenario of `rows` that ran at the first
+    one's step, read back from its CSV in `out_dir`, with y_ref and the
+    +-5 % band. None if none ran."""
     from .csvfile import read
 
     out_dir = pathlib.Path(out_dir)
-    ok = [r for r in rows if not r["error"] and (out_dir / f"{r['name']}.csv").is_file()]
+    # The scenarios at the first one's step (the paper's seven at 10 us).
+    step = rows[0]["scenario"].step if rows else None
+    ok = [r for r in rows if not r["error"] and r["scenario"].step == step
+          and (out_dir / f"{r['name']}.csv").is_file()]
     if not ok:
         return None
     fig, ax = plt.subplots(figsize=(8, 5))
