@@ -38,17 +38,15 @@ pub fn u_sine(t: f64) -> f64 {
 /// The plant's value reference of `name`, from its variable table.
 pub fn vr_plant(name: &str) -> u32 {
     fmu_plant::INFO
-        .by_name(name)
+        .vr(name)
         .unwrap_or_else(|| panic!("plant has no {name}"))
-        .vr
 }
 
 /// The controller's value reference of `name`, from its variable table.
 pub fn vr_ctrl(name: &str) -> u32 {
     fmu_controller::INFO
-        .by_name(name)
+        .vr(name)
         .unwrap_or_else(|| panic!("controller has no {name}"))
-        .vr
 }
 
 /// The nominal plant with the true spring kl = 150000 N/m.

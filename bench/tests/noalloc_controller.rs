@@ -15,7 +15,7 @@ type FmuModel = fmu_controller::Controller;
 include!("../../fmi2-export/src/c_api.rs");
 
 fn vr(name: &str) -> u32 {
-    fmu_controller::INFO.by_name(name).expect(name).vr
+    fmu_controller::INFO.vr(name).expect(name)
 }
 
 /// Scenario 5 (sign) and the observer law (sat, observer feedback).

@@ -14,7 +14,7 @@ type FmuModel = fmu_plant::Plant;
 include!("../../fmi2-export/src/c_api.rs");
 
 fn vr(name: &str) -> u32 {
-    fmu_plant::INFO.by_name(name).expect(name).vr
+    fmu_plant::INFO.vr(name).expect(name)
 }
 
 #[test]

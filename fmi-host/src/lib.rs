@@ -18,7 +18,7 @@ pub mod closed_loop;
 
 /// The value reference of the variable `name` in model `M`'s table.
 pub fn vr_of<M: fmi2_export::Model>(name: &str) -> Option<u32> {
-    M::info().by_name(name).map(|v| v.vr)
+    M::info().vr(name)
 }
 
 macro_rules! fmi_functions {

@@ -52,11 +52,10 @@ fn step(inst: &Instance, which: &str, k: usize) {
 
 fn outputs<M: Model>(inst: &Instance) -> Vec<f64> {
     let vrs: Vec<u32> = M::info()
-        .variables
-        .iter()
-        .filter(|v| v.causality == fmi2_export::Causality::Output)
-        .filter(|v| v.base_type() == fmi2_export::BaseType::Real)
-        .map(|v| v.vr)
+        .indexed()
+        .filter(|(_, v)| v.causality == fmi2_export::Causality::Output)
+        .filter(|(_, v)| v.base_type() == fmi2_export::BaseType::Real)
+        .map(|(vr, _)| vr)
         .collect();
     let mut x = vec![0.0; vrs.len()];
     assert_eq!(inst.get_real(&vrs, &mut x), 0, "{}", inst.last_message());

@@ -432,7 +432,7 @@ impl<M: Model> Fuzz<M> {
         let snap = fmustate::deserialize::<M>(&self.guid, &blob)
             .unwrap_or_else(|e| panic!("the FMU's own serialized state does not decode: {e}"));
         let mut w = Writer::default();
-        snap.model.save(&mut w);
+        fmi2_export::save(&snap.model, &mut w);
         let s = snap.sim;
         Data {
             model: w.buf,
@@ -490,10 +490,10 @@ impl<M: Model> Fuzz<M> {
 
     fn random_vrs(&mut self, n: usize, ty: BaseType) -> Vec<u32> {
         let vars = M::info().variables;
-        let typed: Vec<u32> = vars
-            .iter()
-            .filter(|v| v.base_type() == ty)
-            .map(|v| v.vr)
+        let typed: Vec<u32> = M::info()
+            .indexed()
+            .filter(|(_, v)| v.base_type() == ty)
+            .map(|(vr, _)| vr)
             .collect();
         let tame = self.tame;
         (0..n)
@@ -501,7 +501,7 @@ impl<M: Model> Fuzz<M> {
                 0 => vars.len() as u32,
                 1 => u32::MAX,
                 2 => self.rng.next() as u32,
-                3 | 4 => vars[self.rng.below(vars.len())].vr,
+                3 | 4 => self.rng.below(vars.len()) as u32,
                 _ if !typed.is_empty() => {
                     let settable: Vec<u32> = typed
                         .iter()
@@ -514,7 +514,7 @@ impl<M: Model> Fuzz<M> {
                         typed[self.rng.below(typed.len())]
                     }
                 }
-                _ => vars[self.rng.below(vars.len())].vr,
+                _ => self.rng.below(vars.len()) as u32,
             })
             .collect()
     }

@@ -140,7 +140,7 @@ fn data<M: Model>(inst: &Instance, guid: &str) -> (Vec<u8>, [u64; 3]) {
     inst.free_state(&mut s).unwrap();
     let snap = fmustate::deserialize::<M>(guid, &blob).unwrap();
     let mut w = fmi2_export::Writer::default();
-    snap.model.save(&mut w);
+    fmi2_export::save(&snap.model, &mut w);
     let t = [
         snap.sim.time,
         snap.sim.start_time,
@@ -154,10 +154,9 @@ fn exercise<M: Model>(lib: &Arc<Library>, guid: &str, seed: u64) -> (usize, usiz
     let good = seeds(lib, guid);
     let inst = Instance::new(lib, "victim", guid, false).unwrap();
     let reals: Vec<u32> = M::info()
-        .variables
-        .iter()
-        .filter(|v| v.base_type() == fmi2_export::BaseType::Real)
-        .map(|v| v.vr)
+        .indexed()
+        .filter(|(_, v)| v.base_type() == fmi2_export::BaseType::Real)
+        .map(|(vr, _)| vr)
         .collect();
     let (mut accepted, mut refused) = (0, 0);
     for i in 0..MUTANTS {

@@ -8,7 +8,7 @@
 
 use crate::fmustate;
 use crate::guid::guid;
-use crate::instance::{Fail, Instance, Outcome, Snapshot, error, panic_text, with_instance};
+use crate::instance::{Fail, Instance, Outcome, Snapshot, error, with_instance};
 use crate::logging::LogCtx;
 use crate::machine::{Func, MachineState};
 use crate::model::{Log, Model};
@@ -57,6 +57,11 @@ unsafe fn c_str<'a>(p: fmi2String, what: &str) -> Result<&'a str, Fail> {
         .map_err(|_| error(format!("{what} is not valid UTF-8")))
 }
 
+/// The value reference of a table variable (for error messages).
+fn vr_of<M: Model>(v: &Variable<M>) -> u32 {
+    M::info().vr(v.name).unwrap_or(u32::MAX)
+}
+
 /// The variable with value reference `vr` and base type `ty`.
 fn lookup<M: Model>(vr: fmi2ValueReference, ty: BaseType) -> Result<&'static Variable<M>, Fail> {
     let info: &'static ModelInfo<M> = M::info();
@@ -75,7 +80,7 @@ fn lookup<M: Model>(vr: fmi2ValueReference, ty: BaseType) -> Result<&'static Var
 }
 
 /// Whether `v` may be set in `state`; the error says why not.
-fn check_settable<M>(v: &Variable<M>, state: MachineState) -> Result<(), Fail> {
+fn check_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Result<(), Fail> {
     let ok = match state {
         MachineState::Instantiated | MachineState::InitializationMode => v.settable_during_init(),
         _ => v.settable_after_init(),
@@ -94,8 +99,8 @@ fn check_settable<M>(v: &Variable<M>, state: MachineState) -> Result<(), Fail> {
         _ => format!("{:?}", v.causality).to_lowercase(),
     };
     Err(error(format!(
-        "{} (vr {}) is {why}; it cannot be set in state {state:?}",
-        v.name, v.vr
+        "{} (vr {vr}) is {why}; it cannot be set in state {state:?}",
+        v.name
     )))
 }
 
@@ -223,23 +228,20 @@ pub unsafe fn instantiate<M: Model>(
         if let Err(e) = info.check() {
             return refuse(&log, format!("internal variable table error: {e}"));
         }
-        let resource_dir = if resource_location.is_null() {
+        // The location is checked (a master passing a bad one is told so),
+        // but not kept: no model of this layer reads resources.
+        if resource_location.is_null() {
             log.warning("resourceLocation is NULL; this FMU needs no resources");
-            None
         } else {
             // SAFETY: non-null, NUL-terminated.
             let text = unsafe { CStr::from_ptr(resource_location) }.to_string_lossy();
-            match file_uri_to_path(&text) {
-                Ok(p) => Some(p),
-                Err(e) => {
-                    log.warning(&format!(
-                        "resourceLocation not usable ({e}); this FMU needs no resources"
-                    ));
-                    None
-                }
+            if let Err(e) = file_uri_to_path(&text) {
+                log.warning(&format!(
+                    "resourceLocation not usable ({e}); this FMU needs no resources"
+                ));
             }
-        };
-        let inst = Instance::<M>::new(log, logging_on != fmi2False, expected, resource_dir);
+        }
+        let inst = Instance::<M>::new(log, logging_on != fmi2False, expected);
         if inst.log.tracing() {
             inst.log.send(fmi2OK, "logAll", "fmi2Instantiate");
         }
@@ -461,7 +463,8 @@ pub unsafe fn get_real<M: Model>(
             } else {
                 Err(error(format!(
                     "{} (vr {}) = {x} is not finite",
-                    v.name, v.vr
+                    v.name,
+                    vr_of(v)
                 )))
             }
         }
@@ -554,7 +557,7 @@ fn set_all<M: Model, T: Copy>(
     let (mut ranged, mut tunable) = (false, false);
     for (i, (&r, &x)) in vrs.iter().zip(values).enumerate() {
         let v = lookup::<M>(r, ty)?;
-        check_settable(v, state)?;
+        check_settable(v, r, state)?;
         check(v, x)?;
         ranged |= has_range(v);
         tunable |= v.causality == crate::Causality::Parameter;
@@ -622,7 +625,8 @@ pub unsafe fn set_real<M: Model>(
                     } else {
                         Err(error(format!(
                             "{} (vr {}) = {x} refused: not finite; the value is kept",
-                            v.name, v.vr
+                            v.name,
+                            vr_of(v)
                         )))
                     }
                 },
@@ -1025,9 +1029,4 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             store(inst, state, snap)
         })
     }
-}
-
-/// Used by the C template for a panic outside any instance.
-pub fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
-    panic_text(p)
 }

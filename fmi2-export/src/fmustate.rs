@@ -5,7 +5,7 @@
 //! layer's [`Sim`] · the model's payload (u64 length + bytes).
 
 use crate::bytes::{Reader, Writer};
-use crate::guid::fnv1a;
+use crate::guid::{FNV_OFFSET, fnv1a};
 use crate::instance::{Sim, Snapshot};
 use crate::machine::{Func, MachineState};
 use crate::model::Model;
@@ -14,7 +14,6 @@ use crate::types::fmi2Status;
 pub const MAGIC: &[u8; 8] = b"RSFMI2ST";
 pub const FORMAT_VERSION: u32 = 1;
 const HEADER: usize = 8 + 4 + 8;
-const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 
 fn status_from(x: u32) -> Option<fmi2Status> {
     use fmi2Status::*;
@@ -92,7 +91,7 @@ pub fn serialize<M: Model>(guid: &str, snap: &Snapshot<M>) -> Vec<u8> {
     body.f64(s.last_successful_time);
     body.u32(s.worst as u32);
     let mut model = Writer::default();
-    snap.model.save(&mut model);
+    crate::model::save(&snap.model, &mut model);
     body.bytes(&model.buf);
 
     let mut out = Vec::with_capacity(HEADER + body.buf.len());
@@ -162,9 +161,7 @@ pub fn deserialize<M: Model>(guid: &str, data: &[u8]) -> Result<Snapshot<M>, Str
     r.finish()?;
     let mut model = M::blank();
     let mut mr = Reader::new(payload);
-    model
-        .load(&mut mr)
-        .map_err(|e| format!("model state: {e}"))?;
+    crate::model::load(&mut model, &mut mr).map_err(|e| format!("model state: {e}"))?;
     mr.finish().map_err(|e| format!("model state: {e}"))?;
     Ok(Snapshot { sim, model })
 }

@@ -12,7 +12,8 @@ pub fn fnv1a(mut h: u64, data: &[u8]) -> u64 {
     h
 }
 
-const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+/// The FNV-1a 64 offset basis.
+pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// The GUID of a model, as `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`.
 pub fn guid<M>(info: &ModelInfo<M>) -> String {
@@ -22,12 +23,12 @@ pub fn guid<M>(info: &ModelInfo<M>) -> String {
     text.push_str(info.model_name);
     text.push('\u{1f}');
     text.push_str(info.version);
-    for v in info.variables {
+    for (vr, v) in info.indexed() {
         text.push('\u{1e}');
         text.push_str(&format!(
             "{}|{}|{}|{:?}|{:?}|{:?}|{:?}",
             v.name,
-            v.vr,
+            vr,
             v.base_type().name(),
             v.causality,
             v.variability,

@@ -6,7 +6,6 @@ use crate::machine::{Func, MachineState};
 use crate::model::{Model, fresh};
 use crate::types::fmi2Status;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::path::PathBuf;
 
 const INSTANCE_MAGIC: u64 = 0x4853_464d_5553_5256;
 
@@ -116,7 +115,6 @@ pub struct Instance<M: Model> {
     pub log: LogCtx,
     /// loggingOn as given to fmi2Instantiate, restored by fmi2Reset.
     pub logging_at_start: bool,
-    pub resource_dir: Option<PathBuf>,
     pub guid: String,
     pub sim: Sim,
     pub model: M,
@@ -129,12 +127,11 @@ pub struct Instance<M: Model> {
 unsafe impl<M: Model> Send for Instance<M> {}
 
 impl<M: Model> Instance<M> {
-    pub fn new(log: LogCtx, logging_on: bool, guid: String, resource_dir: Option<PathBuf>) -> Self {
+    pub fn new(log: LogCtx, logging_on: bool, guid: String) -> Self {
         Instance {
             magic: magic::<M>(),
             log,
             logging_at_start: logging_on,
-            resource_dir,
             guid,
             sim: Sim::new(),
             model: fresh::<M>(),

@@ -8,6 +8,7 @@
 
 pub mod api;
 pub mod bytes;
+pub mod decl;
 pub mod fmustate;
 pub mod guid;
 pub mod instance;
@@ -20,8 +21,9 @@ pub mod units;
 pub mod uri;
 
 pub use bytes::{Reader, Writer};
+pub use decl::Access;
 pub use guid::guid;
-pub use model::{Log, Model, NoLog, StepError, fresh};
+pub use model::{Log, Model, NoLog, StepError, fresh, load, save};
 pub use table::{
     BaseType, Causality, DefaultExperiment, EnumType, Initial, Kind, ModelInfo, Unit, Variability,
     Variable,

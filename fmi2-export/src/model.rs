@@ -1,7 +1,7 @@
 //! The one trait a model implements. Everything else is the layer's job.
 
 use crate::bytes::{Reader, Writer};
-use crate::table::ModelInfo;
+use crate::table::{Kind, ModelInfo};
 
 /// Where a model sends its log messages. The layer filters by category.
 pub trait Log {
@@ -71,11 +71,15 @@ pub trait Model: Clone + Send + 'static {
     /// its last good point and return that time with the message.
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), StepError>;
 
-    /// Writes the complete model state (parameters, inputs, states).
-    fn save(&self, w: &mut Writer);
+    /// Writes the state that is not a variable (the model's states, solver
+    /// history, flags). The variables with a setter are saved by the layer
+    /// through their accessors, see [`save`].
+    fn save_state(&self, w: &mut Writer);
 
-    /// Reads what [`Model::save`] wrote into `self`.
-    fn load(&mut self, r: &mut Reader) -> Result<(), String>;
+    /// Reads what [`Model::save_state`] wrote. `self` is a blank model with
+    /// the saved variables already applied through their setters; on error
+    /// the layer discards it.
+    fn load_state(&mut self, r: &mut Reader) -> Result<(), String>;
 }
 
 /// Why a step failed, and where the model stopped.
@@ -89,7 +93,6 @@ pub struct StepError {
 /// A model with the table's start values applied through the setters: the
 /// state of a freshly instantiated FMU, usable without any FFI.
 pub fn fresh<M: Model>() -> M {
-    use crate::table::Kind;
     let mut m = M::blank();
     for v in M::info().variables {
         match &v.kind {
@@ -117,4 +120,54 @@ pub fn fresh<M: Model>() -> M {
         }
     }
     m
+}
+
+/// Writes the complete model: every variable with a setter (parameters and
+/// inputs), in table order, through its getter, then [`Model::save_state`].
+pub fn save<M: Model>(m: &M, w: &mut Writer) {
+    for v in M::info().variables {
+        match &v.kind {
+            Kind::Real {
+                get, set: Some(_), ..
+            } => w.f64(get(m)),
+            Kind::Integer {
+                get, set: Some(_), ..
+            }
+            | Kind::Enumeration {
+                get, set: Some(_), ..
+            } => w.i32(get(m)),
+            Kind::Boolean {
+                get, set: Some(_), ..
+            } => w.bool(get(m)),
+            _ => {}
+        }
+    }
+    m.save_state(w);
+}
+
+/// Reads what [`save`] wrote into `m`: the variables are applied to a blank
+/// model through their setters (a non-finite Real is refused, as
+/// fmi2SetReal refuses it), then [`Model::load_state`] reads the rest. On
+/// error `m` is unchanged.
+pub fn load<M: Model>(m: &mut M, r: &mut Reader) -> Result<(), String> {
+    let mut n = M::blank();
+    for v in M::info().variables {
+        match &v.kind {
+            Kind::Real { set: Some(f), .. } => {
+                let x = r.f64()?;
+                if !x.is_finite() {
+                    return Err(format!("saved {} = {x} is not finite", v.name));
+                }
+                f(&mut n, x)
+            }
+            Kind::Integer { set: Some(f), .. } | Kind::Enumeration { set: Some(f), .. } => {
+                f(&mut n, r.i32()?)
+            }
+            Kind::Boolean { set: Some(f), .. } => f(&mut n, r.bool()?),
+            _ => {}
+        }
+    }
+    n.load_state(r)?;
+    *m = n;
+    Ok(())
 }

@@ -97,10 +97,10 @@ impl BaseType {
     }
 }
 
-/// One scalar variable. Its value reference is its index in the table.
+/// One scalar variable, declared once (see [`crate::decl`]). Its value
+/// reference is its position in the table.
 pub struct Variable<M> {
     pub name: &'static str,
-    pub vr: u32,
     pub description: &'static str,
     pub causality: Causality,
     pub variability: Variability,
@@ -108,161 +108,9 @@ pub struct Variable<M> {
     pub kind: Kind<M>,
     /// For outputs: the inputs it depends on directly (direct feedthrough).
     pub depends_on: &'static [&'static str],
-}
-
-/// Constructors for the common kinds of variable, usable in `static` tables.
-impl<M> Variable<M> {
-    /// A fixed Real parameter (`initial="exact"`).
-    #[allow(clippy::too_many_arguments)]
-    pub const fn real_parameter(
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        unit: &'static str,
-        start: f64,
-        (min, max): (Option<f64>, Option<f64>),
-        get: fn(&M) -> f64,
-        set: fn(&mut M, f64),
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            kind: Kind::Real {
-                unit,
-                start: Some(start),
-                min,
-                max,
-                get,
-                set: Some(set),
-            },
-            depends_on: &[],
-        }
-    }
-
-    /// A continuous Real input with a start value.
-    pub const fn real_input(
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        unit: &'static str,
-        start: f64,
-        get: fn(&M) -> f64,
-        set: fn(&mut M, f64),
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            initial: None,
-            kind: Kind::Real {
-                unit,
-                start: Some(start),
-                min: None,
-                max: None,
-                get,
-                set: Some(set),
-            },
-            depends_on: &[],
-        }
-    }
-
-    /// A Real output (`initial="calculated"`), depending directly on the
-    /// inputs named in `depends_on`.
-    pub const fn real_output(
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        unit: &'static str,
-        variability: Variability,
-        depends_on: &'static [&'static str],
-        get: fn(&M) -> f64,
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::Output,
-            variability,
-            initial: Some(Initial::Calculated),
-            kind: Kind::Real {
-                unit,
-                start: None,
-                min: None,
-                max: None,
-                get,
-                set: None,
-            },
-            depends_on,
-        }
-    }
-
-    /// A fixed Real calculated parameter (`initial="calculated"`).
-    pub const fn real_calculated(
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        unit: &'static str,
-        get: fn(&M) -> f64,
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::CalculatedParameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Calculated),
-            kind: Kind::Real {
-                unit,
-                start: None,
-                min: None,
-                max: None,
-                get,
-                set: None,
-            },
-            depends_on: &[],
-        }
-    }
-
-    /// The same variable with `variability="tunable"`: a parameter the master
-    /// may change between steps (checked by `Model::retune`), or a calculated
-    /// parameter that follows tunable ones.
-    pub const fn tunable(mut self) -> Self {
-        self.variability = Variability::Tunable;
-        self
-    }
-
-    /// A fixed Enumeration parameter; `start` is an item number (from 1).
-    pub const fn enum_parameter(
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        ty: &'static EnumType,
-        start: i32,
-        get: fn(&M) -> i32,
-        set: fn(&mut M, i32),
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            kind: Kind::Enumeration {
-                ty,
-                start: Some(start),
-                get,
-                set: Some(set),
-            },
-            depends_on: &[],
-        }
-    }
+    /// For initial unknowns: the variables it depends on at initialization
+    /// (`None`: the XML declares no `<InitialUnknowns>` entry of its own).
+    pub initial_depends_on: Option<&'static [&'static str]>,
 }
 
 impl<M> Variable<M> {
@@ -346,12 +194,38 @@ pub const STANDARD_LOG_CATEGORIES: &[(&str, &str)] = &[
 impl<M> ModelInfo<M> {
     /// The variable with value reference `vr`, if it exists.
     pub fn variable(&self, vr: u32) -> Option<&Variable<M>> {
-        self.variables.get(vr as usize).filter(|v| v.vr == vr)
+        self.variables.get(vr as usize)
     }
 
     /// The variable named `name`.
     pub fn by_name(&self, name: &str) -> Option<&Variable<M>> {
         self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The value reference (table position) of the variable named `name`.
+    pub fn vr(&self, name: &str) -> Option<u32> {
+        self.variables
+            .iter()
+            .position(|v| v.name == name)
+            .map(|i| i as u32)
+    }
+
+    /// `(value reference, variable)` in table order.
+    pub fn indexed(&self) -> impl Iterator<Item = (u32, &Variable<M>)> + '_ {
+        (0u32..).zip(self.variables.iter())
+    }
+
+    /// The first Real parameter whose current value in `m` is not finite,
+    /// as `(name, value)`, in table order.
+    pub fn non_finite_parameter(&self, m: &M) -> Option<(&'static str, f64)> {
+        self.variables.iter().find_map(|v| match &v.kind {
+            Kind::Real { get, .. }
+                if v.causality == Causality::Parameter && !get(m).is_finite() =>
+            {
+                Some((v.name, get(m)))
+            }
+            _ => None,
+        })
     }
 
     /// All log categories: the standard ones, then the model's.
@@ -362,14 +236,10 @@ impl<M> ModelInfo<M> {
             .copied()
     }
 
-    /// Checks the table's own consistency: value references equal indices,
-    /// names are unique, units and enumeration types are declared, and every
+    /// Checks the table's own consistency: names are unique, units and enumeration types are declared, and every
     /// causality/variability/initial combination is one FMI 2.0 allows.
     pub fn check(&self) -> Result<(), String> {
         for (i, v) in self.variables.iter().enumerate() {
-            if v.vr as usize != i {
-                return Err(format!("{}: value reference {} at index {i}", v.name, v.vr));
-            }
             if self.variables[..i].iter().any(|w| w.name == v.name) {
                 return Err(format!("{}: duplicate name", v.name));
             }
@@ -407,6 +277,11 @@ impl<M> ModelInfo<M> {
                 match self.by_name(d) {
                     Some(w) if w.causality == Causality::Input => {}
                     _ => return Err(format!("{}: depends on '{d}', not an input", v.name)),
+                }
+            }
+            for d in v.initial_depends_on.unwrap_or(&[]) {
+                if self.by_name(d).is_none() {
+                    return Err(format!("{}: initially depends on unknown '{d}'", v.name));
                 }
             }
         }

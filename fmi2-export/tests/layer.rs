@@ -2,11 +2,12 @@
 //! x' = k·u, with an input that makes the step panic and one that fails it.
 #![allow(non_snake_case)]
 
+use fmi2_export::decl::{input, output, parameter};
 use fmi2_export::types::fmi2Status::*;
 use fmi2_export::types::*;
 use fmi2_export::{
-    Causality, DefaultExperiment, EnumType, Initial, Kind, Log, Model, ModelInfo, Reader,
-    StepError, Unit, Variability, Variable, Writer,
+    DefaultExperiment, EnumType, Log, Model, ModelInfo, Reader, StepError, Unit, Variable, Writer,
+    field,
 };
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::sync::Mutex;
@@ -30,87 +31,15 @@ static MODE: EnumType = EnumType {
     ],
 };
 
-static VARS: [Variable<Tiny>; 5] = [
-    Variable {
-        name: "k",
-        vr: 0,
-        description: "gain",
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        kind: Kind::Real {
-            unit: "1/s",
-            start: Some(2.0),
-            min: Some(0.0),
-            max: Some(10.0),
-            get: |m| m.k,
-            set: Some(|m, x| m.k = x),
-        },
-        depends_on: &[],
-    },
-    Variable {
-        name: "u",
-        vr: 1,
-        description: "input",
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        initial: None,
-        kind: Kind::Real {
-            unit: "1",
-            start: Some(0.0),
-            min: None,
-            max: None,
-            get: |m| m.u,
-            set: Some(|m, x| m.u = x),
-        },
-        depends_on: &[],
-    },
-    Variable {
-        name: "x",
-        vr: 2,
-        description: "state",
-        causality: Causality::Output,
-        variability: Variability::Continuous,
-        initial: Some(Initial::Calculated),
-        kind: Kind::Real {
-            unit: "1",
-            start: None,
-            min: None,
-            max: None,
-            get: |m| m.x,
-            set: None,
-        },
-        depends_on: &[],
-    },
-    Variable {
-        name: "mode",
-        vr: 3,
-        description: "step behaviour",
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        kind: Kind::Enumeration {
-            ty: &MODE,
-            start: Some(1),
-            get: |m| m.mode,
-            set: Some(|m, x| m.mode = x),
-        },
-        depends_on: &[],
-    },
-    Variable {
-        name: "flag",
-        vr: 4,
-        description: "a boolean parameter",
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        kind: Kind::Boolean {
-            start: Some(false),
-            get: |m| m.flag,
-            set: Some(|m, x| m.flag = x),
-        },
-        depends_on: &[],
-    },
+static VARS: &[Variable<Tiny>] = &[
+    parameter("k", "gain")
+        .min(0.0)
+        .max(10.0)
+        .real("1/s", 2.0, field!(k)),
+    input("u", "input").real("1", 0.0, field!(u)),
+    output("x", "state").real_out("1", |m| m.x),
+    parameter("mode", "step behaviour").enumeration(&MODE, 1, field!(mode)),
+    parameter("flag", "a boolean parameter").boolean(false, field!(flag)),
 ];
 
 static INFO: ModelInfo<Tiny> = ModelInfo {
@@ -118,7 +47,7 @@ static INFO: ModelInfo<Tiny> = ModelInfo {
     model_identifier: "Tiny",
     description: "test model",
     version: "1",
-    variables: &VARS,
+    variables: VARS,
     units: &[
         Unit {
             name: "1",
@@ -175,15 +104,11 @@ impl Model for Tiny {
             }
         }
     }
-    fn save(&self, w: &mut Writer) {
-        w.f64s(&[self.k, self.u, self.x]);
-        w.i32(self.mode);
-        w.bool(self.flag);
+    fn save_state(&self, w: &mut Writer) {
+        w.f64(self.x);
     }
-    fn load(&mut self, r: &mut Reader) -> Result<(), String> {
-        [self.k, self.u, self.x] = r.f64s()?;
-        self.mode = r.i32()?;
-        self.flag = r.bool()?;
+    fn load_state(&mut self, r: &mut Reader) -> Result<(), String> {
+        self.x = r.f64()?;
         Ok(())
     }
 }

@@ -1,10 +1,11 @@
 //! `Controller`: the FMI model `IntegralSMC` and its variable table.
 
+use fmi2_export::decl::{calculated_parameter, input, output, parameter};
 use fmi2_export::table::fmt_real as num;
 use fmi2_export::units;
 use fmi2_export::{
-    Causality, DefaultExperiment, EnumType, Initial, Kind, Log, Model, ModelInfo, Reader,
-    StepError, Unit, Variability, Variable, Writer,
+    Access, DefaultExperiment, EnumType, Log, Model, ModelInfo, Reader, StepError, Unit, Variable,
+    Writer, field,
 };
 
 use crate::gains::{Design, Gains};
@@ -89,63 +90,7 @@ pub struct Params {
     pub internal_step: f64,
 }
 
-const N_REAL_PARAMS: usize = 22;
-
 impl Params {
-    fn reals(&self) -> [f64; N_REAL_PARAMS] {
-        [
-            self.k0,
-            self.ki,
-            self.tt,
-            self.lambda,
-            self.a,
-            self.phi,
-            self.u_max,
-            self.m,
-            self.m0,
-            self.s1,
-            self.s2,
-            self.b,
-            self.kl,
-            self.l1,
-            self.l2,
-            self.l3,
-            self.y_hat_start,
-            self.v_hat_start,
-            self.e_hat_start,
-            self.tau_z2,
-            self.tau_z1,
-            self.internal_step,
-        ]
-    }
-
-    fn set_reals(&mut self, r: [f64; N_REAL_PARAMS]) {
-        [
-            self.k0,
-            self.ki,
-            self.tt,
-            self.lambda,
-            self.a,
-            self.phi,
-            self.u_max,
-            self.m,
-            self.m0,
-            self.s1,
-            self.s2,
-            self.b,
-            self.kl,
-            self.l1,
-            self.l2,
-            self.l3,
-            self.y_hat_start,
-            self.v_hat_start,
-            self.e_hat_start,
-            self.tau_z2,
-            self.tau_z1,
-            self.internal_step,
-        ] = r;
-    }
-
     /// The nominal design plant.
     pub fn design(&self) -> Design {
         Design {
@@ -353,10 +298,8 @@ impl Controller {
                 p.antiwindup
             )
         })?;
-        for (v, name) in p.reals().iter().zip(REAL_PARAM_NAMES) {
-            if !v.is_finite() {
-                return Err(format!("{name} = {} is not finite", num(*v)));
-            }
+        if let Some((name, v)) = INFO.non_finite_parameter(self) {
+            return Err(format!("{name} = {} is not finite", num(v)));
         }
         let positive = |v: f64, name: &str, why: &str| -> Result<(), String> {
             if v > 0.0 {
@@ -500,36 +443,8 @@ impl Controller {
     }
 }
 
-/// Names of [`Params::reals`], in order.
-const REAL_PARAM_NAMES: [&str; N_REAL_PARAMS] = [
-    "k0",
-    "ki",
-    "Tt",
-    "lambda",
-    "A",
-    "phi",
-    "u_max",
-    "m",
-    "m0",
-    "S1",
-    "S2",
-    "b",
-    "kl",
-    "L1",
-    "L2",
-    "L3",
-    "y_hat_start",
-    "v_hat_start",
-    "E_hat_start",
-    "tau_z2",
-    "tau_z1",
-    "internal_step",
-];
-
-/// Names of the saved inputs and states, in the order of [`Model::save`].
-const STATE_NAMES: [&str; 12] = [
-    "y_ref", "y", "v", "P1", "P2", "y_int", "y_hat", "v_hat", "E_hat", "z2", "z1", "y_prev",
-];
+/// Names of the saved states, in the order of [`Model::save_state`].
+const STATE_NAMES: [&str; 7] = ["y_int", "y_hat", "v_hat", "E_hat", "z2", "z1", "y_prev"];
 
 /// The largest number of internal steps in one communication step.
 const MAX_SUBSTEPS: f64 = 1e9;
@@ -668,69 +583,39 @@ impl Model for Controller {
         Ok(())
     }
 
-    fn save(&self, w: &mut Writer) {
+    /// Inputs and parameters are variables, saved by the layer; this is
+    /// the rest: the integral and observer states.
+    fn save_state(&self, w: &mut Writer) {
         w.u64(u64::from_le_bytes(*STATE_MAGIC));
-        let i = &self.inputs;
-        w.f64s(&[i.y_ref, i.y, i.v, i.p1, i.p2]);
-        w.i32(self.params.law);
-        w.i32(self.params.switching);
-        w.i32(self.params.feedback);
-        w.i32(self.params.antiwindup);
-        w.f64s(&self.params.reals());
         let s = &self.state;
         let o = &s.observer;
         w.f64s(&[s.y_int, o.y_hat, o.v_hat, o.delta, o.z2, o.z1, s.y_prev]);
         w.bool(s.have_prev);
     }
 
-    fn load(&mut self, r: &mut Reader) -> Result<(), String> {
+    fn load_state(&mut self, r: &mut Reader) -> Result<(), String> {
         if r.u64()? != u64::from_le_bytes(*STATE_MAGIC) {
             return Err("not an IntegralSMC state (bad magic)".to_string());
         }
-        let [y_ref, y, v, p1, p2] = r.f64s()?;
-        let mut params = self.params;
-        params.law = r.i32()?;
-        params.switching = r.i32()?;
-        params.feedback = r.i32()?;
-        params.antiwindup = r.i32()?;
-        params.set_reals(r.f64s()?);
-        let [y_int, y_hat, v_hat, delta, z2, z1, y_prev] = r.f64s()?;
+        let all: [f64; 7] = r.f64s()?;
         let have_prev = r.bool()?;
         r.finish()?;
-        let mut next = Controller {
-            inputs: Inputs {
-                y_ref,
-                y,
-                v,
-                p1,
-                p2,
-            },
-            params,
-            state: State {
-                y_int,
-                observer: ObserverState {
-                    y_hat,
-                    v_hat,
-                    delta,
-                    z2,
-                    z1,
-                },
-                y_prev,
-                have_prev,
-            },
-        };
-        let all = [
-            y_ref, y, v, p1, p2, y_int, y_hat, v_hat, delta, z2, z1, y_prev,
-        ];
-        if let Some((x, name)) = all
-            .iter()
-            .chain(next.params.reals().iter())
-            .zip(STATE_NAMES.iter().chain(REAL_PARAM_NAMES.iter()))
-            .find(|(x, _)| !x.is_finite())
-        {
+        if let Some((x, name)) = all.iter().zip(STATE_NAMES).find(|(x, _)| !x.is_finite()) {
             return Err(format!("state holds a non-finite {name} = {x}"));
         }
-        std::mem::swap(self, &mut next);
+        let [y_int, y_hat, v_hat, delta, z2, z1, y_prev] = all;
+        self.state = State {
+            y_int,
+            observer: ObserverState {
+                y_hat,
+                v_hat,
+                delta,
+                z2,
+                z1,
+            },
+            y_prev,
+            have_prev,
+        };
         Ok(())
     }
 }
@@ -823,419 +708,100 @@ static FEEDBACK_TYPE: EnumType = EnumType {
     ],
 };
 
-macro_rules! input {
-    ($vr:expr, $name:literal, $unit:literal, $start:expr, $field:ident, $desc:literal) => {
-        Variable::real_input(
-            $vr,
-            $name,
-            $desc,
-            $unit,
-            $start,
-            |c: &Controller| c.inputs.$field,
-            |c: &mut Controller, x| c.inputs.$field = x,
-        )
-    };
-}
-
-macro_rules! enum_param {
-    ($vr:expr, $name:literal, $ty:expr, $start:expr, $field:ident, $desc:literal) => {
-        Variable::enum_parameter(
-            $vr,
-            $name,
-            $desc,
-            &$ty,
-            $start as i32,
-            |c: &Controller| c.params.$field,
-            |c: &mut Controller, x| c.params.$field = x,
-        )
-    };
-}
-
-macro_rules! param {
-    ($vr:expr, $name:literal, $unit:literal, $start:expr, $min:expr, $field:ident, $desc:literal) => {
-        param!(
-            $vr,
-            $name,
-            $unit,
-            $start,
-            $min,
-            $field,
-            $desc,
-            |_c: &mut Controller, _x: f64| {}
-        )
-    };
-    ($vr:expr, $name:literal, $unit:literal, $start:expr, $min:expr, $field:ident, $desc:literal, $also:expr) => {
-        Variable::real_parameter(
-            $vr,
-            $name,
-            $desc,
-            $unit,
-            $start,
-            ($min, None),
-            |c: &Controller| c.params.$field,
-            |c: &mut Controller, x| {
-                c.params.$field = x;
-                ($also)(c, x);
-            },
-        )
-    };
-}
-
-macro_rules! output {
-    ($vr:expr, $name:literal, $unit:literal, $get:expr, $deps:expr, $desc:literal) => {
-        Variable::real_output(
-            $vr,
-            $name,
-            $desc,
-            $unit,
-            Variability::Continuous,
-            $deps,
-            $get,
-        )
-    };
-}
-
-macro_rules! calculated {
-    ($vr:expr, $name:literal, $unit:literal, $field:ident, $desc:literal) => {
-        Variable::real_calculated($vr, $name, $desc, $unit, |c: &Controller| {
-            c.params.gains().$field
-        })
-    };
-}
-
 const ALL_INPUTS: &[&str] = &["y_ref", "y", "v", "P1", "P2"];
 const P_MID: f64 = 15.05e6;
-const Z: Option<f64> = Some(0.0);
 
+fn set_y_hat_start(c: &mut Controller, x: f64) {
+    c.params.y_hat_start = x;
+    c.state.observer.y_hat = x;
+}
+
+fn set_v_hat_start(c: &mut Controller, x: f64) {
+    c.params.v_hat_start = x;
+    c.state.observer.v_hat = x;
+    c.state.observer.z2 = x;
+}
+
+fn set_e_hat_start(c: &mut Controller, x: f64) {
+    c.params.e_hat_start = x;
+    c.state.observer.delta = x;
+    c.state.observer.z1 = x;
+}
+
+#[rustfmt::skip]
 static VARIABLES: &[Variable<Controller>] = &[
-    input!(0, "y_ref", "m", 0.2, y_ref, "Reference rod position y_ref."),
-    input!(1, "y", "m", 0.0, y, "Measured rod position y."),
-    input!(
-        2,
-        "v",
-        "m/s",
-        0.0,
-        v,
-        "Rod velocity v (state of eq. 1c); used only with feedback = full_state."
-    ),
-    input!(
-        3,
-        "P1",
-        "Pa",
-        P_MID,
-        p1,
-        "Chamber pressure P1 (absolute); used only with feedback = full_state."
-    ),
-    input!(
-        4,
-        "P2",
-        "Pa",
-        P_MID,
-        p2,
-        "Chamber pressure P2 (absolute); used only with feedback = full_state."
-    ),
-    enum_param!(5, "law", LAW_TYPE, Law::IsmcRealizable, law, "Control law."),
-    enum_param!(
-        6,
-        "switching",
-        SWITCHING_TYPE,
-        Switching::Sign,
-        switching,
-        "Switching function of the sliding-mode laws."
-    ),
-    enum_param!(
-        7,
-        "feedback",
-        FEEDBACK_TYPE,
-        crate::model::Feedback::FullState,
-        feedback,
-        "Source of v and E in the sliding surface (6)."
-    ),
-    enum_param!(
-        8,
-        "antiwindup",
-        ANTIWINDUP_TYPE,
-        AntiWindup::Clamping,
-        antiwindup,
-        "Anti-windup scheme of law = PI_antiwindup: conditional integration (clamping) or back-calculation with tracking time Tt."
-    ),
-    param!(
-        9,
-        "k0",
-        "A/m",
-        0.5,
-        Z,
-        k0,
-        "Proportional gain of P, PI, PI_antiwindup."
-    )
-    .tunable(),
-    param!(
-        10,
-        "ki",
-        "A/(m.s)",
-        0.5,
-        Z,
-        ki,
-        "Integral gain of PI, PI_antiwindup."
-    )
-    .tunable(),
-    param!(
-        11,
-        "Tt",
-        "s",
-        1.0,
-        Z,
-        tt,
-        "Tracking time constant Tt of antiwindup = back_calculation (law = PI_antiwindup): der(y_int) gets -(sat(u) - u)/(ki*Tt)."
-    )
-    .tunable(),
-    param!(
-        12,
-        "lambda",
-        "1/s",
-        90.0,
-        Z,
-        lambda,
-        "Triple pole -lambda of the sliding dynamics (12); ISMC_realizable needs lambda > sqrt(kl/(3*(m+m0))) (21)."
-    )
-    .tunable(),
-    param!(
-        13,
-        "A",
-        "1/Pa",
-        2e-6,
-        Z,
-        a,
-        "Slope of switching = tanh: tanh(A*sigma)."
-    )
-    .tunable(),
-    param!(
-        14,
-        "phi",
-        "Pa",
-        5e5,
-        Z,
-        phi,
-        "Boundary-layer width of switching = sat: sat(sigma/phi)."
-    )
-    .tunable(),
-    param!(
-        15,
-        "u_max",
-        "A",
-        0.02,
-        Z,
-        u_max,
-        "Valve current limit of the saturation (4)."
-    )
-    .tunable(),
-    param!(16, "m", "kg", 20.0, Z, m, "Nominal load mass (design)."),
-    param!(17, "m0", "kg", 50.0, Z, m0, "Nominal rod mass (design)."),
-    param!(
-        18,
-        "S1",
-        "m2",
-        3.1e-3,
-        Z,
-        s1,
-        "Piston area, chamber 1 (design)."
-    ),
-    param!(
-        19,
-        "S2",
-        "m2",
-        1.5e-3,
-        Z,
-        s2,
-        "Piston area, chamber 2 (design)."
-    ),
-    param!(
-        20,
-        "b",
-        "N.s/m",
-        590.0,
-        Z,
-        b,
-        "Nominal friction coefficient (design)."
-    ),
-    param!(
-        21,
-        "kl",
-        "N/m",
-        125000.0,
-        Z,
-        kl,
-        "Nominal spring constant (design); E_e = kl*y_ref in sigma."
-    ),
-    param!(22, "L1", "N/s", 1e7, Z, l1, "Observer gain L1 of eq. (25)."),
-    param!(
-        23,
-        "L2",
-        "m/s2",
-        3000.0,
-        Z,
-        l2,
-        "Observer gain L2 of eq. (26)."
-    ),
-    param!(
-        24,
-        "L3",
-        "m/s",
-        30.0,
-        Z,
-        l3,
-        "Observer gain L3 of eq. (27)."
-    ),
-    param!(
-        25,
-        "y_hat_start",
-        "m",
-        -0.1,
-        None,
-        y_hat_start,
-        "Observer start y_hat(0).",
-        |c: &mut Controller, x| c.state.observer.y_hat = x
-    ),
-    param!(
-        26,
-        "v_hat_start",
-        "m/s",
-        0.0,
-        None,
-        v_hat_start,
-        "Observer start v_hat(0).",
-        |c: &mut Controller, x| {
-            c.state.observer.v_hat = x;
-            c.state.observer.z2 = x;
-        }
-    ),
-    param!(
-        27,
-        "E_hat_start",
-        "N",
-        0.0,
-        None,
-        e_hat_start,
-        "Observer start Delta(0) (E_hat).",
-        |c: &mut Controller, x| {
-            c.state.observer.delta = x;
-            c.state.observer.z1 = x;
-        }
-    ),
-    param!(
-        28,
-        "tau_z2",
-        "s",
-        TAU_Z2_DEFAULT,
-        Z,
-        tau_z2,
-        "Time constant of the first-order filter giving z2 = [v_hat + L3*sign(y - y_hat)]_eq (29), Utkin's equivalent-control method; choose >= the communication step."
-    ),
-    param!(
-        29,
-        "tau_z1",
-        "s",
-        TAU_Z1_DEFAULT,
-        Z,
-        tau_z1,
-        "Time constant of the first-order filter giving z1 = [Delta + (m+m0)*L2*sign(z2 - v_hat)]_eq (28); choose >= the communication step."
-    ),
-    param!(
-        30,
-        "internal_step",
-        "s",
-        1e-6,
-        Z,
-        internal_step,
-        "Largest internal integration step: each communication step h is split into ceil(h/internal_step) equal sub-steps."
-    ),
-    output!(
-        31,
-        "u",
-        "A",
-        |c: &Controller| c.output_u(),
-        ALL_INPUTS,
-        "Valve current u_k, saturated per (4); direct feedthrough, held over the communication step."
-    ),
-    output!(
-        32,
-        "sigma",
-        "Pa",
-        |c: &Controller| c.sigma(),
-        ALL_INPUTS,
-        "Sliding surface sigma of (6) at the current inputs."
-    ),
-    output!(
-        33,
-        "y_int",
-        "m.s",
-        |c: &Controller| c.y_int(),
-        &[],
-        "Integral state y_int (integral of y - y_ref, with the law's correction; 0 for P)."
-    ),
-    output!(
-        34,
-        "y_hat",
-        "m",
-        |c: &Controller| c.y_hat(),
-        &[],
-        "Observer estimate of y (27)."
-    ),
-    output!(
-        35,
-        "v_hat",
-        "m/s",
-        |c: &Controller| c.v_hat(),
-        &[],
-        "Observer estimate of v + d (26)."
-    ),
-    output!(
-        36,
-        "E_hat",
-        "N",
-        |c: &Controller| c.e_hat(),
-        &[],
-        "Observer state Delta (25): estimate of E = S1*P1 - S2*P2 up to b*d - dkl*y (36)."
-    ),
-    Variable {
-        name: "saturated",
-        vr: 37,
-        description: "Whether the law's command is at or beyond +-u_max.",
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        initial: Some(Initial::Calculated),
-        kind: Kind::Boolean {
-            start: None,
-            get: |c: &Controller| c.is_saturated(),
-            set: None,
-        },
-        depends_on: ALL_INPUTS,
-    },
-    calculated!(38, "C1", "1", c1, "Surface gain C1 = -S2/S1 (9).").tunable(),
-    calculated!(
-        39,
-        "C2",
-        "Pa.s/m",
-        c2,
-        "Surface gain C2 = (3*lambda*(m+m0) - b)/S1 (13)."
-    )
-    .tunable(),
-    calculated!(
-        40,
-        "C3",
-        "Pa/m",
-        c3,
-        "Surface gain C3 = (3*lambda^2*(m+m0) - kl)/S1 (14)."
-    )
-    .tunable(),
-    calculated!(
-        41,
-        "C4",
-        "Pa/(m.s)",
-        c4,
-        "Surface gain C4 = +lambda^3*(m+m0)/S1 (15, sign corrected)."
-    )
-    .tunable(),
+    input("y_ref", "Reference rod position y_ref.").real("m", 0.2, field!(inputs.y_ref)),
+    input("y", "Measured rod position y.").real("m", 0.0, field!(inputs.y)),
+    input("v", "Rod velocity v (state of eq. 1c); used only with feedback = full_state.")
+        .real("m/s", 0.0, field!(inputs.v)),
+    input("P1", "Chamber pressure P1 (absolute); used only with feedback = full_state.")
+        .real("Pa", P_MID, field!(inputs.p1)),
+    input("P2", "Chamber pressure P2 (absolute); used only with feedback = full_state.")
+        .real("Pa", P_MID, field!(inputs.p2)),
+    parameter("law", "Control law.")
+        .enumeration(&LAW_TYPE, Law::IsmcRealizable as i32, field!(params.law)),
+    parameter("switching", "Switching function of the sliding-mode laws.")
+        .enumeration(&SWITCHING_TYPE, Switching::Sign as i32, field!(params.switching)),
+    parameter("feedback", "Source of v and E in the sliding surface (6).")
+        .enumeration(&FEEDBACK_TYPE, Feedback::FullState as i32, field!(params.feedback)),
+    parameter("antiwindup", "Anti-windup scheme of law = PI_antiwindup: conditional integration (clamping) or back-calculation with tracking time Tt.")
+        .enumeration(&ANTIWINDUP_TYPE, AntiWindup::Clamping as i32, field!(params.antiwindup)),
+    parameter("k0", "Proportional gain of P, PI, PI_antiwindup.")
+        .min(0.0).tunable().real("A/m", 0.5, field!(params.k0)),
+    parameter("ki", "Integral gain of PI, PI_antiwindup.")
+        .min(0.0).tunable().real("A/(m.s)", 0.5, field!(params.ki)),
+    parameter("Tt", "Tracking time constant Tt of antiwindup = back_calculation (law = PI_antiwindup): der(y_int) gets -(sat(u) - u)/(ki*Tt).")
+        .min(0.0).tunable().real("s", 1.0, field!(params.tt)),
+    parameter("lambda", "Triple pole -lambda of the sliding dynamics (12); ISMC_realizable needs lambda > sqrt(kl/(3*(m+m0))) (21).")
+        .min(0.0).tunable().real("1/s", 90.0, field!(params.lambda)),
+    parameter("A", "Slope of switching = tanh: tanh(A*sigma).")
+        .min(0.0).tunable().real("1/Pa", 2e-6, field!(params.a)),
+    parameter("phi", "Boundary-layer width of switching = sat: sat(sigma/phi).")
+        .min(0.0).tunable().real("Pa", 5e5, field!(params.phi)),
+    parameter("u_max", "Valve current limit of the saturation (4).")
+        .min(0.0).tunable().real("A", 0.02, field!(params.u_max)),
+    parameter("m", "Nominal load mass (design).").min(0.0).real("kg", 20.0, field!(params.m)),
+    parameter("m0", "Nominal rod mass (design).").min(0.0).real("kg", 50.0, field!(params.m0)),
+    parameter("S1", "Piston area, chamber 1 (design).").min(0.0).real("m2", 3.1e-3, field!(params.s1)),
+    parameter("S2", "Piston area, chamber 2 (design).").min(0.0).real("m2", 1.5e-3, field!(params.s2)),
+    parameter("b", "Nominal friction coefficient (design).").min(0.0).real("N.s/m", 590.0, field!(params.b)),
+    parameter("kl", "Nominal spring constant (design); E_e = kl*y_ref in sigma.")
+        .min(0.0).real("N/m", 125000.0, field!(params.kl)),
+    parameter("L1", "Observer gain L1 of eq. (25).").min(0.0).real("N/s", 1e7, field!(params.l1)),
+    parameter("L2", "Observer gain L2 of eq. (26).").min(0.0).real("m/s2", 3000.0, field!(params.l2)),
+    parameter("L3", "Observer gain L3 of eq. (27).").min(0.0).real("m/s", 30.0, field!(params.l3)),
+    parameter("y_hat_start", "Observer start y_hat(0).")
+        .real("m", -0.1, Access { get: |c| c.params.y_hat_start, set: set_y_hat_start }),
+    parameter("v_hat_start", "Observer start v_hat(0).")
+        .real("m/s", 0.0, Access { get: |c| c.params.v_hat_start, set: set_v_hat_start }),
+    parameter("E_hat_start", "Observer start Delta(0) (E_hat).")
+        .real("N", 0.0, Access { get: |c| c.params.e_hat_start, set: set_e_hat_start }),
+    parameter("tau_z2", "Time constant of the first-order filter giving z2 = [v_hat + L3*sign(y - y_hat)]_eq (29), Utkin's equivalent-control method; choose >= the communication step.")
+        .min(0.0).real("s", TAU_Z2_DEFAULT, field!(params.tau_z2)),
+    parameter("tau_z1", "Time constant of the first-order filter giving z1 = [Delta + (m+m0)*L2*sign(z2 - v_hat)]_eq (28); choose >= the communication step.")
+        .min(0.0).real("s", TAU_Z1_DEFAULT, field!(params.tau_z1)),
+    parameter("internal_step", "Largest internal integration step: each communication step h is split into ceil(h/internal_step) equal sub-steps.")
+        .min(0.0).real("s", 1e-6, field!(params.internal_step)),
+    output("u", "Valve current u_k, saturated per (4); direct feedthrough, held over the communication step.")
+        .depends_on(ALL_INPUTS).real_out("A", Controller::output_u),
+    output("sigma", "Sliding surface sigma of (6) at the current inputs.")
+        .depends_on(ALL_INPUTS).real_out("Pa", Controller::sigma),
+    output("y_int", "Integral state y_int (integral of y - y_ref, with the law's correction; 0 for P).")
+        .real_out("m.s", Controller::y_int),
+    output("y_hat", "Observer estimate of y (27).").real_out("m", Controller::y_hat),
+    output("v_hat", "Observer estimate of v + d (26).").real_out("m/s", Controller::v_hat),
+    output("E_hat", "Observer state Delta (25): estimate of E = S1*P1 - S2*P2 up to b*d - dkl*y (36).")
+        .real_out("N", Controller::e_hat),
+    output("saturated", "Whether the law's command is at or beyond +-u_max.")
+        .discrete().depends_on(ALL_INPUTS).boolean_out(Controller::is_saturated),
+    calculated_parameter("C1", "Surface gain C1 = -S2/S1 (9).")
+        .tunable().real_out("1", |c| c.params.gains().c1),
+    calculated_parameter("C2", "Surface gain C2 = (3*lambda*(m+m0) - b)/S1 (13).")
+        .tunable().real_out("Pa.s/m", |c| c.params.gains().c2),
+    calculated_parameter("C3", "Surface gain C3 = (3*lambda^2*(m+m0) - kl)/S1 (14).")
+        .tunable().real_out("Pa/m", |c| c.params.gains().c3),
+    calculated_parameter("C4", "Surface gain C4 = +lambda^3*(m+m0)/S1 (15, sign corrected).")
+        .tunable().real_out("Pa/(m.s)", |c| c.params.gains().c4),
 ];
 
 /// The static table of `IntegralSMC`.

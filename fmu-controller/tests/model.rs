@@ -354,7 +354,7 @@ fn with_full_state_feedback_the_same_change_matters() {
 
 fn saved(c: &Controller) -> Vec<u8> {
     let mut w = Writer::default();
-    c.save(&mut w);
+    fmi2_export::save(c, &mut w);
     w.buf
 }
 
@@ -375,7 +375,7 @@ fn save_load_round_trip_continues_bit_identically() {
         b.set_law(Law::P);
         b.params.lambda = 15.0;
         b.params.u_max = 1.0;
-        b.load(&mut Reader::new(&snap)).unwrap();
+        fmi2_export::load(&mut b, &mut Reader::new(&snap)).unwrap();
         assert_eq!(saved(&b), snap);
         for k in 500..1500 {
             drive(&mut a, k, 0.4);
@@ -386,7 +386,7 @@ fn save_load_round_trip_continues_bit_identically() {
             assert_eq!(state_bits(&a), state_bits(&b));
         }
         // Restoring the earlier snapshot rewinds.
-        a.load(&mut Reader::new(&snap)).unwrap();
+        fmi2_export::load(&mut a, &mut Reader::new(&snap)).unwrap();
         assert_eq!(saved(&a), snap);
     }
 }
@@ -401,7 +401,7 @@ fn load_rejects_bad_buffers_and_keeps_the_state() {
     let before = target.clone();
     for n in 0..snap.len() {
         assert!(
-            target.load(&mut Reader::new(&snap[..n])).is_err(),
+            fmi2_export::load(&mut target, &mut Reader::new(&snap[..n])).is_err(),
             "prefix {n}"
         );
         assert_eq!(target, before);
@@ -409,29 +409,30 @@ fn load_rejects_bad_buffers_and_keeps_the_state() {
     let mut long = snap.clone();
     long.push(0);
     assert!(
-        target
-            .load(&mut Reader::new(&long))
+        fmi2_export::load(&mut target, &mut Reader::new(&long))
             .unwrap_err()
             .contains("trailing")
     );
+    // The variables come first (5 inputs, 4 enums, 22 parameters), then the
+    // model's magic and its states.
+    let magic_at = 5 * 8 + 4 * 4 + 22 * 8;
     let mut bad = snap.clone();
-    bad[0] ^= 1;
+    bad[magic_at] ^= 1;
     assert!(
-        target
-            .load(&mut Reader::new(&bad))
+        fmi2_export::load(&mut target, &mut Reader::new(&bad))
             .unwrap_err()
             .contains("magic")
     );
-    // A NaN where y_int sits (after magic, 5 inputs, 4 enums, 22 parameters).
+    // A NaN where y_int sits (after 5 inputs, 4 enums, 22 parameters, magic).
     let mut nan = snap.clone();
     let at = 8 + 5 * 8 + 4 * 4 + 22 * 8;
     nan[at..at + 8].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
-    let e = target.load(&mut Reader::new(&nan)).unwrap_err();
+    let e = fmi2_export::load(&mut target, &mut Reader::new(&nan)).unwrap_err();
     assert!(e.contains("y_int"), "{e}");
     // The last byte is a boolean: 2 is not one.
     let mut b = snap.clone();
     *b.last_mut().unwrap() = 2;
-    assert!(target.load(&mut Reader::new(&b)).is_err());
+    assert!(fmi2_export::load(&mut target, &mut Reader::new(&b)).is_err());
     assert_eq!(target, before);
 }
 

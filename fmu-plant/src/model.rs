@@ -3,10 +3,11 @@
 
 use crate::physics::{Orifice, P1, P2, Params, State, V, Y};
 use crate::solver::{Dopri5, Failure, Stats};
+use fmi2_export::decl::{input, output, parameter};
 use fmi2_export::units;
 use fmi2_export::{
-    Causality, DefaultExperiment, EnumType, Initial, Kind, Log, Model, ModelInfo, NoLog, Reader,
-    StepError, Unit, Variability, Variable, Writer,
+    Access, DefaultExperiment, EnumType, Log, Model, ModelInfo, NoLog, Reader, StepError, Unit,
+    Variable, Writer, field,
 };
 use std::cell::Cell;
 
@@ -212,32 +213,8 @@ impl Plant {
         let fail = |name: &str, v: f64, rule: &str| -> Result<Orifice, String> {
             Err(format!("parameter {name} = {v:e} violates the rule {rule}"))
         };
-        let named = [
-            ("B", p.B),
-            ("Ps", p.Ps),
-            ("Pr", p.Pr),
-            ("m0", p.m0),
-            ("S1", p.S1),
-            ("S2", p.S2),
-            ("V0", p.V0),
-            ("m", p.m),
-            ("b", p.b),
-            ("kl", p.kl),
-            ("k", p.k),
-            ("alpha", p.alpha),
-            ("gamma", p.gamma),
-            ("P1_start", self.x_start[P1]),
-            ("P2_start", self.x_start[P2]),
-            ("v_start", self.x_start[V]),
-            ("y_start", self.x_start[Y]),
-            ("rtol", self.settings.rtol),
-            ("atol", self.settings.atol),
-            ("max_step", self.settings.max_step),
-        ];
-        for (name, v) in named {
-            if !v.is_finite() {
-                return fail(name, v, "must be finite");
-            }
+        if let Some((name, v)) = INFO.non_finite_parameter(self) {
+            return fail(name, v, "must be finite");
         }
         for (name, v) in [("B", p.B), ("S1", p.S1), ("S2", p.S2), ("V0", p.V0)] {
             if !(v > 0.0) {
@@ -378,28 +355,6 @@ impl Plant {
             ));
         }
         self.cavitating = below;
-    }
-
-    fn write(&self, w: &mut Writer) {
-        let p = &self.params;
-        w.u32(SAVE_MAGIC);
-        w.f64s(&[
-            p.B, p.Ps, p.Pr, p.m0, p.S1, p.S2, p.V0, p.m, p.b, p.kl, p.k, p.alpha, p.gamma,
-        ]);
-        w.i32(self.orifice_code);
-        w.f64s(self.x_start.as_slice());
-        w.f64s(&[
-            self.settings.rtol,
-            self.settings.atol,
-            self.settings.max_step,
-        ]);
-        w.f64s(&[self.u, self.d, self.f_load]);
-        w.f64s(self.x.as_slice());
-        w.bool(self.initialized);
-        w.bool(self.cavitating);
-        w.bool(self.master_tol.is_some());
-        w.f64(self.master_tol.unwrap_or(0.0));
-        self.solver.save(w);
     }
 }
 
@@ -543,23 +498,23 @@ impl Model for Plant {
         }
     }
 
-    fn save(&self, w: &mut Writer) {
-        self.write(w);
+    /// Parameters, inputs and `x_start` are variables, saved by the layer;
+    /// this is the rest: the state, the flags and the solver's history.
+    fn save_state(&self, w: &mut Writer) {
+        w.u32(SAVE_MAGIC);
+        w.f64s(self.x.as_slice());
+        w.bool(self.initialized);
+        w.bool(self.cavitating);
+        w.bool(self.master_tol.is_some());
+        w.f64(self.master_tol.unwrap_or(0.0));
+        self.solver.save(w);
     }
 
-    #[allow(non_snake_case)]
-    fn load(&mut self, r: &mut Reader) -> Result<(), String> {
+    fn load_state(&mut self, r: &mut Reader) -> Result<(), String> {
         let magic = r.u32()?;
         if magic != SAVE_MAGIC {
             return Err(format!("not a HydraulicServo state (tag {magic:#x})"));
         }
-        let [B, Ps, Pr, m0, S1, S2, V0, m, b, kl, k, alpha, gamma] = r.f64s::<13>()?;
-        let code = r.i32()?;
-        let orifice = Orifice::from_code(code)
-            .ok_or_else(|| format!("saved orifice = {code} is not 1 (paper) or 2 (two_way)"))?;
-        let x_start: [f64; 4] = r.f64s()?;
-        let [rtol, atol, max_step] = r.f64s::<3>()?;
-        let [u, d, f_load] = r.f64s::<3>()?;
         let x: [f64; 4] = r.f64s()?;
         let initialized = r.bool()?;
         let cavitating = r.bool()?;
@@ -570,49 +525,22 @@ impl Model for Plant {
                 "saved master tolerance {master_tol} is not finite and > 0"
             ));
         }
-        let mut n = Plant::blank();
-        n.params = Params {
-            B,
-            Ps,
-            Pr,
-            m0,
-            S1,
-            S2,
-            V0,
-            m,
-            b,
-            kl,
-            k,
-            alpha,
-            gamma,
-            orifice,
-        };
-        n.orifice_code = code;
-        n.x_start = State::from(x_start);
-        n.settings = SolverSettings {
-            rtol,
-            atol,
-            max_step,
-        };
-        n.u = u;
-        n.d = d;
-        n.f_load = f_load;
-        n.x = State::from(x);
-        n.initialized = initialized;
-        n.cavitating = cavitating;
-        n.master_tol = has_master_tol.then_some(master_tol);
-        let (rtol_eff, atol_eff) = n.effective_tolerances();
-        n.solver = Dopri5::new(rtol_eff, atol_eff, max_step, nominal_scale(&n.params));
-        n.solver.load(r)?;
+        self.x = State::from(x);
+        self.initialized = initialized;
+        self.cavitating = cavitating;
+        self.master_tol = has_master_tol.then_some(master_tol);
+        let (rtol_eff, atol_eff) = self.effective_tolerances();
+        let max_step = self.settings.max_step;
+        self.solver = Dopri5::new(rtol_eff, atol_eff, max_step, nominal_scale(&self.params));
+        self.solver.load(r)?;
         if initialized {
-            n.check().map_err(|e| format!("saved state: {e}"))?;
-            if !n.x.iter().all(|v| v.is_finite()) || !n.params.in_stroke(n.x[Y]) {
+            self.check().map_err(|e| format!("saved state: {e}"))?;
+            if !self.x.iter().all(|v| v.is_finite()) || !self.params.in_stroke(self.x[Y]) {
                 return Err(
                     "saved state: the plant state is non-finite or out of the stroke".into(),
                 );
             }
         }
-        *self = n;
         Ok(())
     }
 }
@@ -655,401 +583,87 @@ pub static ORIFICE_TYPE: EnumType = EnumType {
     ],
 };
 
-macro_rules! input {
-    ($vr:expr, $name:literal, $desc:literal, $unit:literal, $setter:ident, |$p:ident| $get:expr) => {
-        Variable::real_input(
-            $vr,
-            $name,
-            $desc,
-            $unit,
-            0.0,
-            |$p: &Plant| $get,
-            |p: &mut Plant, v: f64| p.$setter(v),
-        )
-    };
+/// Setter of the initial state `x_start[I]`: before initialization the
+/// outputs show the start value.
+fn set_start<const I: usize>(p: &mut Plant, v: f64) {
+    p.x_start[I] = v;
+    if !p.initialized {
+        p.x[I] = v;
+        p.solver.invalidate();
+    }
 }
 
-macro_rules! param {
-    ($vr:expr, $name:literal, $desc:literal, $unit:literal, $start:expr, $min:expr, $max:expr,
-     |$p:ident| $field:expr) => {
-        Variable::real_parameter(
-            $vr,
-            $name,
-            $desc,
-            $unit,
-            $start,
-            ($min, $max),
-            |$p: &Plant| $field,
-            |$p: &mut Plant, v: f64| $field = v,
-        )
-    };
+fn set_orifice(p: &mut Plant, v: i32) {
+    p.orifice_code = v;
+    if let Some(o) = Orifice::from_code(v) {
+        p.params.orifice = o;
+    }
 }
 
-macro_rules! start {
-    ($vr:expr, $name:literal, $desc:literal, $unit:literal, $start:expr, $min:expr, $max:expr,
-     $i:expr) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            description: $desc,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            kind: Kind::Real {
-                unit: $unit,
-                start: Some($start),
-                min: $min,
-                max: $max,
-                get: |p: &Plant| p.x_start[$i],
-                set: Some(|p: &mut Plant, v: f64| {
-                    p.x_start[$i] = v;
-                    if !p.initialized {
-                        // Outputs read during initialization show the start.
-                        p.x[$i] = v;
-                        p.solver.invalidate();
-                    }
-                }),
-            },
-            depends_on: &[],
-        }
-    };
-}
+const NOM: Params = Params::NOMINAL;
+const SOLVER: SolverSettings = SolverSettings::DEFAULT;
 
-macro_rules! output {
-    ($vr:expr, $name:literal, $desc:literal, $unit:literal, $var:ident, $deps:expr,
-     |$p:ident| $get:expr) => {
-        Variable::real_output(
-            $vr,
-            $name,
-            $desc,
-            $unit,
-            Variability::$var,
-            $deps,
-            |$p: &Plant| $get,
-        )
-    };
-}
-
-const ZERO: Option<f64> = Some(0.0);
-
-static VARIABLES: [Variable<Plant>; 33] = [
-    input!(
-        0,
-        "u",
-        "Servo-valve current (saturation is the controller's job)",
-        "A",
-        set_u,
-        |p| p.u
-    ),
-    input!(
-        1,
-        "d",
-        "Velocity perturbation of eq. (1d): dy/dt = v + d",
-        "m/s",
-        set_d,
-        |p| p.d
-    ),
-    input!(
-        2,
-        "F_load",
-        "External force on the rod, opposing extension; enters (1c) as -F_load",
-        "N",
-        set_f_load,
-        |p| p.f_load
-    ),
-    param!(
-        3,
-        "B",
-        "Effective bulk modulus of the fluid (> 0)",
-        "Pa",
-        2.2e9,
-        ZERO,
-        None,
-        |p| p.params.B
-    ),
-    param!(
-        4,
-        "Ps",
-        "Supply pressure, absolute (> Pr)",
-        "Pa",
-        300e5,
-        ZERO,
-        None,
-        |p| p.params.Ps
-    ),
-    param!(
-        5,
-        "Pr",
-        "Return pressure, absolute (>= 0)",
-        "Pa",
-        1e5,
-        ZERO,
-        None,
-        |p| p.params.Pr
-    ),
-    param!(
-        6,
-        "m0",
-        "Rod mass (m + m0 > 0)",
-        "kg",
-        50.0,
-        ZERO,
-        None,
-        |p| p.params.m0
-    ),
-    param!(
-        7,
-        "S1",
-        "Piston area on the chamber-1 (cap) side (> 0)",
-        "m2",
-        3.1e-3,
-        ZERO,
-        None,
-        |p| p.params.S1
-    ),
-    param!(
-        8,
-        "S2",
-        "Piston area on the chamber-2 (rod) side (> 0)",
-        "m2",
-        1.5e-3,
-        ZERO,
-        None,
-        |p| p.params.S2
-    ),
-    param!(
-        9,
-        "V0",
-        "Chamber volume at y = 0 (> 0); chamber volumes are V0 + S1*y and V0 - S2*y",
-        "m3",
-        0.458e-3,
-        ZERO,
-        None,
-        |p| p.params.V0
-    ),
-    param!(
-        10,
-        "m",
-        "Load mass (m + m0 > 0)",
-        "kg",
-        20.0,
-        ZERO,
-        None,
-        |p| p.params.m
-    ),
-    param!(
-        11,
-        "b",
-        "Viscous friction coefficient (>= 0)",
-        "kg/s",
-        590.0,
-        ZERO,
-        None,
-        |p| p.params.b
-    ),
-    param!(
-        12,
-        "kl",
-        "Load spring stiffness (>= 0)",
-        "N/m",
-        125000.0,
-        ZERO,
-        None,
-        |p| p.params.kl
-    ),
-    param!(
-        13,
-        "k",
-        "Servo-valve flow gain (>= 0)",
-        "m3/(s.A.Pa0.5)",
-        1.46e-5,
-        ZERO,
-        None,
-        |p| p.params.k
-    ),
-    param!(
-        14,
-        "alpha",
-        "Servo-valve leakage coefficient (>= 0)",
-        "m3/(s.Pa)",
-        4.605e-13,
-        ZERO,
-        None,
-        |p| p.params.alpha
-    ),
-    param!(
-        15,
-        "gamma",
-        "Leakage reduction with opening, 1/(1 + gamma*|u|) (>= 0; 1/A, the paper prints s-1)",
-        "1/A",
-        10622.0,
-        ZERO,
-        None,
-        |p| p.params.gamma
-    ),
-    start!(
-        16,
-        "P1_start",
-        "Initial chamber-1 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr",
-        "Pa",
-        P_START_DEFAULT,
-        ZERO,
-        None,
-        P1
-    ),
-    start!(
-        17,
-        "P2_start",
-        "Initial chamber-2 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr",
-        "Pa",
-        P_START_DEFAULT,
-        ZERO,
-        None,
-        P2
-    ),
-    start!(
-        18,
-        "v_start",
-        "Initial rod velocity",
-        "m/s",
-        0.0,
-        None,
-        None,
-        V
-    ),
-    start!(
-        19,
-        "y_start",
-        "Initial rod position, inside the stroke -V0/S1 < y < V0/S2",
-        "m",
-        0.0,
-        None,
-        None,
-        Y
-    ),
-    param!(
-        20,
-        "rtol",
-        "Integrator relative tolerance (0 < rtol <= 0.1)",
-        "1",
-        SolverSettings::DEFAULT.rtol,
-        ZERO,
-        Some(0.1),
-        |p| p.settings.rtol
-    ),
-    param!(
-        21,
-        "atol",
-        "Integrator absolute tolerance, relative to the nominal values Ps (pressures), 1 m/s, 1 m (> 0)",
-        "1",
-        SolverSettings::DEFAULT.atol,
-        ZERO,
-        None,
-        |p| p.settings.atol
-    ),
-    param!(
-        22,
-        "max_step",
-        "Largest internal integrator step (> 0)",
-        "s",
-        SolverSettings::DEFAULT.max_step,
-        ZERO,
-        None,
-        |p| p.settings.max_step
-    ),
-    Variable {
-        name: "orifice",
-        vr: 23,
-        description: "Orifice model when a chamber pressure leaves [Pr, Ps]: 1 = paper, 2 = two_way",
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        kind: Kind::Enumeration {
-            ty: &ORIFICE_TYPE,
-            start: Some(1),
-            get: |p: &Plant| p.orifice_code,
-            set: Some(|p: &mut Plant, v: i32| {
-                p.orifice_code = v;
-                if let Some(o) = Orifice::from_code(v) {
-                    p.params.orifice = o;
-                }
-            }),
-        },
-        depends_on: &[],
-    },
-    output!(24, "y", "Rod position", "m", Continuous, &[], |p| p.x[Y]),
-    output!(
-        25,
-        "v",
-        "Rod velocity state of eq. (1c) (the rod moves at v + d)",
-        "m/s",
-        Continuous,
-        &[],
-        |p| p.x[V]
-    ),
-    output!(
-        26,
-        "P1",
-        "Chamber-1 pressure, absolute",
-        "Pa",
-        Continuous,
-        &[],
-        |p| p.x[P1]
-    ),
-    output!(
-        27,
-        "P2",
-        "Chamber-2 pressure, absolute",
-        "Pa",
-        Continuous,
-        &[],
-        |p| p.x[P2]
-    ),
-    output!(
-        28,
-        "Q1",
-        "Valve flow into chamber 1, eq. (2)",
-        "m3/s",
-        Continuous,
-        &["u"],
-        |p| p.q1()
-    ),
-    output!(
-        29,
-        "Q2",
-        "Valve flow into chamber 2, eq. (3)",
-        "m3/s",
-        Continuous,
-        &["u"],
-        |p| p.q2()
-    ),
-    output!(
-        30,
-        "F_hyd",
-        "Hydraulic force S1*P1 - S2*P2",
-        "N",
-        Continuous,
-        &[],
-        |p| p.f_hyd()
-    ),
-    output!(
-        31,
-        "n_steps",
-        "Accepted internal integrator steps since initialization",
-        "1",
-        Discrete,
-        &[],
-        |p| p.solver.stats.accepted as f64
-    ),
-    output!(
-        32,
-        "n_rhs",
-        "Right-hand-side evaluations since initialization",
-        "1",
-        Discrete,
-        &[],
-        |p| p.solver.stats.rhs as f64
-    ),
+#[rustfmt::skip]
+static VARIABLES: &[Variable<Plant>] = &[
+    input("u", "Servo-valve current (saturation is the controller's job)")
+        .real("A", 0.0, Access { get: |p| p.u, set: Plant::set_u }),
+    input("d", "Velocity perturbation of eq. (1d): dy/dt = v + d")
+        .real("m/s", 0.0, Access { get: |p| p.d, set: Plant::set_d }),
+    input("F_load", "External force on the rod, opposing extension; enters (1c) as -F_load")
+        .real("N", 0.0, Access { get: |p| p.f_load, set: Plant::set_f_load }),
+    parameter("B", "Effective bulk modulus of the fluid (> 0)")
+        .min(0.0).real("Pa", NOM.B, field!(params.B)),
+    parameter("Ps", "Supply pressure, absolute (> Pr)")
+        .min(0.0).real("Pa", NOM.Ps, field!(params.Ps)),
+    parameter("Pr", "Return pressure, absolute (>= 0)")
+        .min(0.0).real("Pa", NOM.Pr, field!(params.Pr)),
+    parameter("m0", "Rod mass (m + m0 > 0)")
+        .min(0.0).real("kg", NOM.m0, field!(params.m0)),
+    parameter("S1", "Piston area on the chamber-1 (cap) side (> 0)")
+        .min(0.0).real("m2", NOM.S1, field!(params.S1)),
+    parameter("S2", "Piston area on the chamber-2 (rod) side (> 0)")
+        .min(0.0).real("m2", NOM.S2, field!(params.S2)),
+    parameter("V0", "Chamber volume at y = 0 (> 0); chamber volumes are V0 + S1*y and V0 - S2*y")
+        .min(0.0).real("m3", NOM.V0, field!(params.V0)),
+    parameter("m", "Load mass (m + m0 > 0)")
+        .min(0.0).real("kg", NOM.m, field!(params.m)),
+    parameter("b", "Viscous friction coefficient (>= 0)")
+        .min(0.0).real("kg/s", NOM.b, field!(params.b)),
+    parameter("kl", "Load spring stiffness (>= 0)")
+        .min(0.0).real("N/m", NOM.kl, field!(params.kl)),
+    parameter("k", "Servo-valve flow gain (>= 0)")
+        .min(0.0).real("m3/(s.A.Pa0.5)", NOM.k, field!(params.k)),
+    parameter("alpha", "Servo-valve leakage coefficient (>= 0)")
+        .min(0.0).real("m3/(s.Pa)", NOM.alpha, field!(params.alpha)),
+    parameter("gamma", "Leakage reduction with opening, 1/(1 + gamma*|u|) (>= 0; 1/A, the paper prints s-1)")
+        .min(0.0).real("1/A", NOM.gamma, field!(params.gamma)),
+    parameter("P1_start", "Initial chamber-1 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr")
+        .min(0.0).real("Pa", P_START_DEFAULT, Access { get: |p| p.x_start[P1], set: set_start::<P1> }),
+    parameter("P2_start", "Initial chamber-2 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr")
+        .min(0.0).real("Pa", P_START_DEFAULT, Access { get: |p| p.x_start[P2], set: set_start::<P2> }),
+    parameter("v_start", "Initial rod velocity")
+        .real("m/s", 0.0, Access { get: |p| p.x_start[V], set: set_start::<V> }),
+    parameter("y_start", "Initial rod position, inside the stroke -V0/S1 < y < V0/S2")
+        .real("m", 0.0, Access { get: |p| p.x_start[Y], set: set_start::<Y> }),
+    parameter("rtol", "Integrator relative tolerance (0 < rtol <= 0.1)")
+        .min(0.0).max(0.1).real("1", SOLVER.rtol, field!(settings.rtol)),
+    parameter("atol", "Integrator absolute tolerance, relative to the nominal values Ps (pressures), 1 m/s, 1 m (> 0)")
+        .min(0.0).real("1", SOLVER.atol, field!(settings.atol)),
+    parameter("max_step", "Largest internal integrator step (> 0)")
+        .min(0.0).real("s", SOLVER.max_step, field!(settings.max_step)),
+    parameter("orifice", "Orifice model when a chamber pressure leaves [Pr, Ps]: 1 = paper, 2 = two_way")
+        .enumeration(&ORIFICE_TYPE, 1, Access { get: |p| p.orifice_code, set: set_orifice }),
+    output("y", "Rod position").real_out("m", |p| p.x[Y]),
+    output("v", "Rod velocity state of eq. (1c) (the rod moves at v + d)").real_out("m/s", |p| p.x[V]),
+    output("P1", "Chamber-1 pressure, absolute").real_out("Pa", |p| p.x[P1]),
+    output("P2", "Chamber-2 pressure, absolute").real_out("Pa", |p| p.x[P2]),
+    output("Q1", "Valve flow into chamber 1, eq. (2)").depends_on(&["u"]).real_out("m3/s", Plant::q1),
+    output("Q2", "Valve flow into chamber 2, eq. (3)").depends_on(&["u"]).real_out("m3/s", Plant::q2),
+    output("F_hyd", "Hydraulic force S1*P1 - S2*P2").real_out("N", Plant::f_hyd),
+    output("n_steps", "Accepted internal integrator steps since initialization")
+        .discrete().real_out("1", |p| p.solver.stats.accepted as f64),
+    output("n_rhs", "Right-hand-side evaluations since initialization")
+        .discrete().real_out("1", |p| p.solver.stats.rhs as f64),
 ];
 
 /// The model's identity and table.
@@ -1059,7 +673,7 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
     description: "Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), \
                   integrated by an adaptive Dormand-Prince 5(4) inside each communication step",
     version: env!("CARGO_PKG_VERSION"),
-    variables: &VARIABLES,
+    variables: VARIABLES,
     units: UNITS,
     enums: &[&ORIFICE_TYPE],
     log_categories: &[],

@@ -59,7 +59,7 @@ fn table_is_consistent() {
         ]
     );
     for (i, v) in INFO.variables.iter().enumerate() {
-        assert_eq!(v.vr as usize, i);
+        assert_eq!(INFO.vr(v.name), Some(i as u32));
         let deps: &[&str] = if matches!(v.name, "Q1" | "Q2") {
             &["u"]
         } else {
@@ -363,12 +363,12 @@ fn save_load_continues_bit_identically() {
     a.initialize(&mut NoLog).unwrap();
     drive(&mut a, 0, 300);
     let mut w = Writer::default();
-    a.save(&mut w);
+    fmi2_export::save(&a, &mut w);
     let cont_a = drive(&mut a, 300, 300);
 
     let mut b = fresh::<Plant>();
     let mut r = Reader::new(&w.buf);
-    b.load(&mut r).unwrap();
+    fmi2_export::load(&mut b, &mut r).unwrap();
     r.finish().unwrap();
     assert_eq!(get_enum(&b, "orifice"), 2);
     assert_eq!(get_real(&b, "F_load"), 500.0);
@@ -378,23 +378,30 @@ fn save_load_continues_bit_identically() {
     // Every truncation fails, and leaves the target untouched.
     let before = bits(&b);
     for n in 0..w.buf.len() {
-        assert!(b.load(&mut Reader::new(&w.buf[..n])).is_err(), "prefix {n}");
+        assert!(
+            fmi2_export::load(&mut b, &mut Reader::new(&w.buf[..n])).is_err(),
+            "prefix {n}"
+        );
     }
     assert_eq!(bits(&b), before);
-    // A bad orifice value (right after the tag and 13 parameters) fails.
+    // The variables come first, in table order: 23 Reals (3 inputs, 13
+    // parameters, 4 starts, 3 solver settings), then the orifice, then the
+    // model's tag. A bad orifice value fails.
+    let orifice_at = 23 * 8;
+    let tag_at = orifice_at + 4;
     let mut bad = w.buf.clone();
-    bad[4 + 13 * 8..4 + 13 * 8 + 4].copy_from_slice(&7i32.to_le_bytes());
-    let e = b.load(&mut Reader::new(&bad)).unwrap_err();
+    bad[orifice_at..orifice_at + 4].copy_from_slice(&7i32.to_le_bytes());
+    let e = fmi2_export::load(&mut b, &mut Reader::new(&bad)).unwrap_err();
     assert!(e.contains("orifice"), "{e}");
-    // A corrupted parameter fails the initialization rules.
+    // A corrupted parameter (B, after the 3 inputs) fails the initialization rules.
     let mut bad = w.buf.clone();
-    bad[4..12].copy_from_slice(&(-1.0f64).to_bits().to_le_bytes());
-    let e = b.load(&mut Reader::new(&bad)).unwrap_err();
+    bad[24..32].copy_from_slice(&(-1.0f64).to_bits().to_le_bytes());
+    let e = fmi2_export::load(&mut b, &mut Reader::new(&bad)).unwrap_err();
     assert!(e.contains("B"), "{e}");
     // A wrong tag fails.
     let mut bad = w.buf.clone();
-    bad[0] ^= 0xff;
-    assert!(b.load(&mut Reader::new(&bad)).is_err());
+    bad[tag_at] ^= 0xff;
+    assert!(fmi2_export::load(&mut b, &mut Reader::new(&bad)).is_err());
 }
 
 struct Capture {

@@ -6,9 +6,8 @@ use fmi2_export::table::{Kind, ModelInfo, fmt_real};
 /// One row per variable: name, vr, causality, variability, type, unit,
 /// start, range, description.
 fn rows<M>(info: &ModelInfo<M>) -> Vec<[String; 9]> {
-    info.variables
-        .iter()
-        .map(|v| {
+    info.indexed()
+        .map(|(vr, v)| {
             let (ty, unit, range) = match &v.kind {
                 Kind::Real { unit, min, max, .. } => (
                     "Real".to_string(),
@@ -34,7 +33,7 @@ fn rows<M>(info: &ModelInfo<M>) -> Vec<[String; 9]> {
             };
             [
                 v.name.to_string(),
-                v.vr.to_string(),
+                vr.to_string(),
                 lower_camel(v.causality),
                 lower_camel(v.variability),
                 ty,

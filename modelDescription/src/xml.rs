@@ -147,10 +147,10 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
     )?;
 
     start(&mut w, "ModelVariables", &[], false)?;
-    for v in info.variables {
+    for (vr, v) in info.indexed() {
         let mut attrs = vec![
             ("name", s(v.name)),
-            ("valueReference", s(v.vr)),
+            ("valueReference", s(vr)),
             ("description", s(v.description)),
             ("causality", lower_camel(v.causality)),
             ("variability", lower_camel(v.variability)),
@@ -193,22 +193,21 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
 
     // ModelStructure: indices are 1-based positions, and vr == position - 1.
     let index = |name: &str| {
-        info.by_name(name)
-            .map(|v| (v.vr + 1).to_string())
+        info.vr(name)
+            .map(|vr| (vr + 1).to_string())
             .unwrap_or_default()
     };
     start(&mut w, "ModelStructure", &[], false)?;
     let outputs: Vec<_> = info
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
+        .indexed()
+        .filter(|(_, v)| v.causality == Causality::Output)
         .collect();
     if !outputs.is_empty() {
         start(&mut w, "Outputs", &[], false)?;
-        for v in &outputs {
+        for (vr, v) in &outputs {
             let deps: Vec<String> = v.depends_on.iter().map(|d| index(d)).collect();
             let kinds: Vec<&str> = v.depends_on.iter().map(|_| "dependent").collect();
-            let mut a = vec![("index", s(v.vr + 1)), ("dependencies", deps.join(" "))];
+            let mut a = vec![("index", s(vr + 1)), ("dependencies", deps.join(" "))];
             if !kinds.is_empty() {
                 a.push(("dependenciesKind", kinds.join(" ")));
             }
@@ -217,9 +216,8 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
         end(&mut w, "Outputs")?;
     }
     let initial_unknowns: Vec<_> = info
-        .variables
-        .iter()
-        .filter(|v| {
+        .indexed()
+        .filter(|(_, v)| {
             matches!(
                 v.causality,
                 Causality::Output | Causality::CalculatedParameter
@@ -228,8 +226,17 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
         .collect();
     if !initial_unknowns.is_empty() {
         start(&mut w, "InitialUnknowns", &[], false)?;
-        for v in initial_unknowns {
-            start(&mut w, "Unknown", &[("index", s(v.vr + 1))], true)?;
+        for (vr, v) in initial_unknowns {
+            let mut a = vec![("index", s(vr + 1))];
+            if let Some(deps) = v.initial_depends_on {
+                let idx: Vec<String> = deps.iter().map(|d| index(d)).collect();
+                let kinds: Vec<&str> = deps.iter().map(|_| "dependent").collect();
+                a.push(("dependencies", idx.join(" ")));
+                if !kinds.is_empty() {
+                    a.push(("dependenciesKind", kinds.join(" ")));
+                }
+            }
+            start(&mut w, "Unknown", &a, true)?;
         }
         end(&mut w, "InitialUnknowns")?;
     }

@@ -1,0 +1,277 @@
+//! The one way a model declares a variable: a causality constructor, then
+//! optional attributes, then, last, the type with its unit, start value and
+//! accessor (last, so that the closures' model type is inferred from the
+//! table's type).
+//!
+//! ```
+//! use fmi2_export::decl::{input, output, parameter};
+//! use fmi2_export::{Access, Variable, field};
+//! struct M { k: f64, u: f64, x: f64, n: i32 }
+//! static VARIABLES: &[Variable<M>] = &[
+//!     parameter("k", "Gain (>= 0)").min(0.0).tunable().real("1/s", 2.0, field!(k)),
+//!     input("u", "Input").real("1", 0.0, field!(u)),
+//!     output("x", "State").depends_on(&["u"]).real_out("1", |m| m.x),
+//!     output("n", "Steps taken").discrete().integer_out(|m| m.n),
+//! ];
+//! ```
+//!
+//! The value reference of a variable is its position in the table, so it
+//! is never written down and cannot disagree with the table. The layer
+//! derives everything else from these declarations: dispatch, the XML, the
+//! docs, the GUID, start values ([`crate::fresh`]) and the variables'
+//! part of a serialized FMU state ([`crate::save`], [`crate::load`]).
+
+use crate::table::{Causality, EnumType, Initial, Kind, Variability, Variable};
+
+/// A variable's getter and setter.
+pub struct Access<M, T> {
+    pub get: fn(&M) -> T,
+    pub set: fn(&mut M, T),
+}
+
+/// An [`Access`] to a plain field (or place) of the model:
+/// `field!(params.B)`, `field!(x_start[0])`.
+#[macro_export]
+macro_rules! field {
+    ($($place:tt)+) => {
+        $crate::Access {
+            get: |m| m.$($place)+,
+            set: |m, v| m.$($place)+ = v,
+        }
+    };
+}
+
+/// Name, description, causality and attributes of a variable, before its type.
+#[derive(Clone, Copy)]
+pub struct Decl {
+    name: &'static str,
+    description: &'static str,
+    causality: Causality,
+    variability: Variability,
+    initial: Option<Initial>,
+    min: Option<f64>,
+    max: Option<f64>,
+    depends_on: &'static [&'static str],
+    initial_depends_on: Option<&'static [&'static str]>,
+}
+
+const fn decl(
+    name: &'static str,
+    description: &'static str,
+    causality: Causality,
+    variability: Variability,
+    initial: Option<Initial>,
+) -> Decl {
+    Decl {
+        name,
+        description,
+        causality,
+        variability,
+        initial,
+        min: None,
+        max: None,
+        depends_on: &[],
+        initial_depends_on: None,
+    }
+}
+
+/// A parameter (`fixed`, `initial="exact"`); `.tunable()` makes it tunable.
+pub const fn parameter(name: &'static str, description: &'static str) -> Decl {
+    decl(
+        name,
+        description,
+        Causality::Parameter,
+        Variability::Fixed,
+        Some(Initial::Exact),
+    )
+}
+
+/// A continuous input (`.discrete()` for a discrete one).
+pub const fn input(name: &'static str, description: &'static str) -> Decl {
+    decl(
+        name,
+        description,
+        Causality::Input,
+        Variability::Continuous,
+        None,
+    )
+}
+
+/// A continuous output, `initial="calculated"` (`.discrete()` for a
+/// discrete one, `.depends_on(..)` for direct feedthrough).
+pub const fn output(name: &'static str, description: &'static str) -> Decl {
+    decl(
+        name,
+        description,
+        Causality::Output,
+        Variability::Continuous,
+        Some(Initial::Calculated),
+    )
+}
+
+/// A fixed calculated parameter (`initial="calculated"`).
+pub const fn calculated_parameter(name: &'static str, description: &'static str) -> Decl {
+    decl(
+        name,
+        description,
+        Causality::CalculatedParameter,
+        Variability::Fixed,
+        Some(Initial::Calculated),
+    )
+}
+
+impl Decl {
+    const fn with<M>(self, kind: Kind<M>) -> Variable<M> {
+        Variable {
+            name: self.name,
+            description: self.description,
+            causality: self.causality,
+            variability: self.variability,
+            initial: self.initial,
+            kind,
+            depends_on: self.depends_on,
+            initial_depends_on: self.initial_depends_on,
+        }
+    }
+
+    const fn real_kind<M>(
+        &self,
+        unit: &'static str,
+        start: Option<f64>,
+        get: fn(&M) -> f64,
+        set: Option<fn(&mut M, f64)>,
+    ) -> Kind<M> {
+        Kind::Real {
+            unit,
+            start,
+            min: self.min,
+            max: self.max,
+            get,
+            set,
+        }
+    }
+
+    const fn int_bound(x: Option<f64>) -> Option<i32> {
+        match x {
+            Some(x) => Some(x as i32),
+            None => None,
+        }
+    }
+
+    const fn unbounded(&self) {
+        assert!(
+            self.min.is_none() && self.max.is_none(),
+            "min/max on a Boolean or Enumeration"
+        );
+    }
+
+    /// A settable Real with its start value.
+    pub const fn real<M>(self, unit: &'static str, start: f64, a: Access<M, f64>) -> Variable<M> {
+        self.with(self.real_kind(unit, Some(start), a.get, Some(a.set)))
+    }
+
+    /// A read-only Real (an output or a calculated parameter).
+    pub const fn real_out<M>(self, unit: &'static str, get: fn(&M) -> f64) -> Variable<M> {
+        self.with(self.real_kind(unit, None, get, None))
+    }
+
+    /// A settable Integer with its start value.
+    pub const fn integer<M>(self, start: i32, a: Access<M, i32>) -> Variable<M> {
+        self.with(Kind::Integer {
+            start: Some(start),
+            min: Self::int_bound(self.min),
+            max: Self::int_bound(self.max),
+            get: a.get,
+            set: Some(a.set),
+        })
+    }
+
+    /// A read-only Integer.
+    pub const fn integer_out<M>(self, get: fn(&M) -> i32) -> Variable<M> {
+        self.with(Kind::Integer {
+            start: None,
+            min: Self::int_bound(self.min),
+            max: Self::int_bound(self.max),
+            get,
+            set: None,
+        })
+    }
+
+    /// A settable Boolean with its start value.
+    pub const fn boolean<M>(self, start: bool, a: Access<M, bool>) -> Variable<M> {
+        self.unbounded();
+        self.with(Kind::Boolean {
+            start: Some(start),
+            get: a.get,
+            set: Some(a.set),
+        })
+    }
+
+    /// A read-only Boolean.
+    pub const fn boolean_out<M>(self, get: fn(&M) -> bool) -> Variable<M> {
+        self.unbounded();
+        self.with(Kind::Boolean {
+            start: None,
+            get,
+            set: None,
+        })
+    }
+
+    /// A settable Enumeration; `start` is an item number (from 1).
+    pub const fn enumeration<M>(
+        self,
+        ty: &'static EnumType,
+        start: i32,
+        a: Access<M, i32>,
+    ) -> Variable<M> {
+        self.unbounded();
+        self.with(Kind::Enumeration {
+            ty,
+            start: Some(start),
+            get: a.get,
+            set: Some(a.set),
+        })
+    }
+}
+
+/// Optional attributes, in any order before the type.
+impl Decl {
+    /// The lower bound of a Real or Integer (checked by the layer).
+    pub const fn min(mut self, x: f64) -> Self {
+        self.min = Some(x);
+        self
+    }
+
+    /// The upper bound of a Real or Integer (checked by the layer).
+    pub const fn max(mut self, x: f64) -> Self {
+        self.max = Some(x);
+        self
+    }
+
+    /// `variability="tunable"`: a parameter the master may change between
+    /// steps (checked by `Model::retune`), or a calculated parameter that
+    /// follows tunable ones.
+    pub const fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
+        self
+    }
+
+    /// `variability="discrete"` (inputs and outputs).
+    pub const fn discrete(mut self) -> Self {
+        self.variability = Variability::Discrete;
+        self
+    }
+
+    /// The inputs an output depends on directly (`<Outputs>` dependencies).
+    pub const fn depends_on(mut self, inputs: &'static [&'static str]) -> Self {
+        self.depends_on = inputs;
+        self
+    }
+
+    /// The variables an initial unknown depends on (`<InitialUnknowns>`
+    /// dependencies, for example an output on its `*_start` parameter).
+    pub const fn initial_depends_on(mut self, vars: &'static [&'static str]) -> Self {
+        self.initial_depends_on = Some(vars);
+        self
+    }
+}
