@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Builds dist/HydraulicServo.fmu and dist/IntegralSMC.fmu:
+# Builds dist/<ModelIdentifier>.fmu for every model of the model list
+# (modelDescription/src/models.rs, printed by `fmu-pack list`):
 #   1. the release cdylibs,
 #   2. the C header with cbindgen (include/hydraulic_servo_fmu.h, committed),
+#      and the value-reference constants (include/fmu_value_references.h),
 #   3. modelDescription.xml and documentation/ from the variable tables, and
 #      the zip archives with fixed entry order and timestamps (fmu-pack).
 set -euo pipefail
@@ -14,8 +16,11 @@ need() {
 need cargo "install the Rust toolchain (rustup)"
 need cbindgen "run scripts/setup.sh (cargo install --locked cbindgen --version 0.29.4)"
 
-cargo build --release --quiet -p hydraulic-servo -p integral-smc
+cargo build --release --quiet -p model-description --bin fmu-pack
+packages=()
+while read -r package _; do packages+=(-p "$package"); done < <(target/release/fmu-pack list)
+cargo build --release --quiet "${packages[@]}"
 cbindgen --quiet --config cbindgen.toml --lang c fmi2-export/src/c_api.rs \
   -o include/hydraulic_servo_fmu.h
-cargo run --release --quiet -p model-description --bin fmu-pack -- \
-  target/release dist modelDescription/generated README.md
+target/release/fmu-pack target/release dist modelDescription/generated README.md \
+  include/fmu_value_references.h

@@ -5,6 +5,7 @@
 
 #include <stddef.h>
 #include "fmi2FunctionTypes.h"
+#include "fmu_value_references.h"
 
 #ifdef __cplusplus
 extern "C" {

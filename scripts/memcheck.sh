@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Memory check of both FMUs (issue 6): C-ABI tests of fmi-host run under
+# Memory check of the FMUs: C-ABI tests of fmi-host run under
 # valgrind against the release binaries target/release/*.so, failing on any
 # leak (definite, indirect or possible) or invalid access:
 #   memory          1,000 instantiate/step/free, 1,000 get/set/free FMU-state
@@ -20,9 +20,11 @@ if ! command -v valgrind >/dev/null; then
   echo "memcheck.sh: valgrind is missing (apt-get install valgrind)" >&2
   exit 1
 fi
-for so in target/release/libhydraulic_servo.so target/release/libintegral_smc.so; do
+[ -x target/release/fmu-pack ] || { echo "memcheck.sh: run ./build-fmu.sh first" >&2; exit 1; }
+while read -r _ lib _; do
+  so=target/release/$lib
   [ -f "$so" ] || { echo "memcheck.sh: $so is missing: run ./build-fmu.sh first" >&2; exit 1; }
-done
+done < <(target/release/fmu-pack list)
 
 tests=("$@")
 [ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation)

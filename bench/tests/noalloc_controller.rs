@@ -1,7 +1,7 @@
 //! No heap allocation in fmi2SetReal, fmi2DoStep and fmi2GetReal of the
 //! controller after initialization (issue 7). The C ABI is compiled into this
-//! test binary, under its counting global allocator, by including the same
-//! template the IntegralSMC cdylib includes.
+//! test binary, under its counting global allocator, by the same
+//! `export_fmu!` line as the IntegralSMC cdylib.
 #![allow(non_snake_case)]
 
 mod common;
@@ -11,8 +11,8 @@ use fmi2_export::types::fmi2Status::fmi2OK;
 use fmu_controller::{Feedback, Law, Switching};
 use std::ffi::CString;
 
-type FmuModel = fmu_controller::Controller;
-include!("../../fmi2-export/src/c_api.rs");
+fmi2_export::export_fmu!(fmu_controller::Controller);
+use __fmi2_functions::*;
 
 fn vr(name: &str) -> u32 {
     fmu_controller::INFO.vr(name).expect(name)

@@ -1,7 +1,7 @@
 //! No heap allocation in fmi2SetReal, fmi2DoStep and fmi2GetReal of the
 //! plant after initialization (issue 7). The C ABI is compiled into this test
-//! binary, under its counting global allocator, by including the same
-//! template the HydraulicServo cdylib includes.
+//! binary, under its counting global allocator, by the same
+//! `export_fmu!` line as the HydraulicServo cdylib.
 #![allow(non_snake_case)]
 
 mod common;
@@ -10,8 +10,8 @@ use common::{allocs, assert_counter_sees_allocations, callbacks};
 use fmi2_export::types::fmi2Status::fmi2OK;
 use std::ffi::CString;
 
-type FmuModel = fmu_plant::Plant;
-include!("../../fmi2-export/src/c_api.rs");
+fmi2_export::export_fmu!(fmu_plant::Plant);
+use __fmi2_functions::*;
 
 fn vr(name: &str) -> u32 {
     fmu_plant::INFO.vr(name).expect(name)

@@ -1,18 +1,17 @@
 // The FMI 2.0 Co-Simulation C ABI, written out literally so that cbindgen
-// sees every symbol. It is not a module of fmi2-export: each FMU crate
-// includes it after defining `type FmuModel = …;`, and every body forwards
-// to the generic implementation in `fmi2_export::api`. The boundary there
+// sees every symbol. It is not a module of fmi2-export: build.rs turns it
+// into the `export_fmu!(Model)` macro (with `type FmuModel = Model;` and
+// `fmi2_export::` read as `$crate::`), and every body forwards to the
+// generic implementation in `fmi2_export::api`. The boundary there
 // (`with_instance`) checks pointers and call order and catches panics.
 //
 // Safety: every function is called by an FMI master, which must pass the
 // pointers and lengths the FMI 2.0 standard describes; NULL pointers are
 // detected and answered with fmi2Error (or NULL from fmi2Instantiate).
 
-use fmi2_export::api;
-use fmi2_export::machine::Func;
+use fmi2_export::export::{Func, api, size_t};
 #[allow(unused_imports)]
 use fmi2_export::types::*;
-use libc::size_t;
 
 /// Returns "default".
 #[unsafe(no_mangle)]

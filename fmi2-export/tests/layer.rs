@@ -113,8 +113,8 @@ impl Model for Tiny {
     }
 }
 
-type FmuModel = Tiny;
-include!("../src/c_api.rs");
+fmi2_export::export_fmu!(crate::Tiny);
+use __fmi2_functions::*;
 
 // ------------------------------------------------------------- harness
 

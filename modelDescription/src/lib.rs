@@ -3,6 +3,7 @@
 //! runtime dispatches on. Nobody edits the XML by hand.
 
 pub mod docs;
+pub mod header;
 pub mod models;
 pub mod xml;
 

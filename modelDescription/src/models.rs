@@ -1,5 +1,6 @@
-//! The two FMUs of this workspace, by a short name, with what the packager
-//! needs to know about each.
+//! The one list of the FMUs of this workspace, with what the packager
+//! needs to know about each. `build-fmu.sh`, `scripts/memcheck.sh` and
+//! the README tables read it (`fmu-pack list`); nothing else names them.
 
 use fmi2_export::{Model, ModelInfo};
 
@@ -7,8 +8,12 @@ use fmi2_export::{Model, ModelInfo};
 pub struct Fmu {
     pub key: &'static str,
     pub model_identifier: &'static str,
-    /// The cdylib's file name as cargo writes it.
-    pub cargo_lib: &'static str,
+    /// The cdylib's cargo package.
+    pub package: &'static str,
+    /// The cdylib's file name as cargo writes it (`lib<package>.so`, with
+    /// `_` for `-`).
+    pub cargo_lib: String,
+    pub vr_enum: fn() -> String,
     pub xml: fn(&str) -> Result<String, String>,
     pub markdown: fn() -> String,
     pub html: fn(&str) -> String,
@@ -16,12 +21,14 @@ pub struct Fmu {
     pub notes: &'static str,
 }
 
-fn entry<M: Model>(key: &'static str, cargo_lib: &'static str, notes: &'static str) -> Fmu {
+fn entry<M: Model>(key: &'static str, package: &'static str, notes: &'static str) -> Fmu {
     let info: &'static ModelInfo<M> = M::info();
     Fmu {
         key,
         model_identifier: info.model_identifier,
-        cargo_lib,
+        package,
+        cargo_lib: format!("lib{}.so", package.replace('-', "_")),
+        vr_enum: || crate::header::value_reference_enum(M::info()),
         xml: |tool| crate::model_description(M::info(), tool),
         markdown: || crate::variables_markdown(M::info()),
         html: |notes| crate::variables_html(M::info(), notes),
@@ -29,17 +36,17 @@ fn entry<M: Model>(key: &'static str, cargo_lib: &'static str, notes: &'static s
     }
 }
 
-/// Both FMUs, plant first.
+/// Every FMU, plant first.
 pub fn all() -> Vec<Fmu> {
     vec![
         entry::<fmu_plant::Plant>(
             "plant",
-            "libhydraulic_servo.so",
+            "hydraulic-servo",
             include_str!("../../fmu-plant/README.md"),
         ),
         entry::<fmu_controller::Controller>(
             "controller",
-            "libintegral_smc.so",
+            "integral-smc",
             include_str!("../../fmu-controller/README.md"),
         ),
     ]

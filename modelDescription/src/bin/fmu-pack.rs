@@ -1,11 +1,15 @@
-//! Packs the FMUs: `fmu-pack <target-dir> <dist-dir> <generated-dir> [README.md]`.
+//! Packs the FMUs: `fmu-pack <target-dir> <dist-dir> <generated-dir> [README.md [HEADER.h]]`;
+//! `fmu-pack list` prints one line per FMU of the model list:
+//! `<cdylib package> <cdylib file> <model identifier>` (what the scripts read).
 //!
 //! For each model it generates modelDescription.xml and the documentation
 //! from the variable table, writes a copy under `<generated-dir>/<id>/` (kept
 //! in git, so a change to the table shows in review), and zips
 //! `<dist-dir>/<id>.fmu` with entries in a fixed order and fixed timestamps,
 //! so two builds give the same bytes. Given a README, it also rewrites the
-//! variables tables between `<!-- variables:ID -->` and `<!-- /variables:ID -->`.
+//! variables tables between `<!-- variables:ID -->` and `<!-- /variables:ID -->`
+//! (a model without markers has no README table), and given a header path it
+//! writes the value-reference constants of every model there.
 
 use model_description::models::{Fmu, all};
 use std::io::Write;
@@ -66,14 +70,30 @@ fn zip_to(path: &Path, entries: &[(String, Vec<u8>, u32)]) -> Result<(), String>
 
 fn main() {
     let args: Vec<PathBuf> = std::env::args_os().skip(1).map(PathBuf::from).collect();
-    let (target, dist, generated, readme) = match args.as_slice() {
-        [t, d, g] => (t, d, g, None),
-        [t, d, g, r] => (t, d, g, Some(r)),
-        _ => fail("usage: fmu-pack <target-dir> <dist-dir> <generated-dir> [README.md]".into()),
+    if args.len() == 1 && args[0] == Path::new("list") {
+        for fmu in all() {
+            println!("{} {} {}", fmu.package, fmu.cargo_lib, fmu.model_identifier);
+        }
+        return;
+    }
+    let (target, dist, generated, readme, header) = match args.as_slice() {
+        [t, d, g] => (t, d, g, None, None),
+        [t, d, g, r] => (t, d, g, Some(r), None),
+        [t, d, g, r, h] => (t, d, g, Some(r), Some(h)),
+        _ => fail(
+            "usage: fmu-pack list | fmu-pack <target-dir> <dist-dir> <generated-dir> \
+             [README.md [HEADER.h]]"
+                .into(),
+        ),
     };
+    if let Some(h) = header {
+        let enums: Vec<String> = all().iter().map(|f| (f.vr_enum)()).collect();
+        let text = model_description::header::value_references_h(&enums);
+        std::fs::write(h, text).unwrap_or_else(|e| fail(format!("{}: {e}", h.display())));
+    }
     std::fs::create_dir_all(dist).unwrap_or_else(|e| fail(format!("{}: {e}", dist.display())));
     for fmu in all() {
-        let lib = target.join(fmu.cargo_lib);
+        let lib = target.join(&fmu.cargo_lib);
         if !lib.is_file() {
             fail(format!(
                 "{} is missing: build it first (cargo build --release)",
@@ -104,11 +124,15 @@ fn splice_readme(path: &Path, id: &str, table: &str) -> Result<(), String> {
         format!("<!-- variables:{id} -->"),
         format!("<!-- /variables:{id} -->"),
     );
-    let (Some(a), Some(b)) = (text.find(&open), text.find(&close)) else {
-        return Err(format!(
-            "{}: markers {open} … {close} not found",
-            path.display()
-        ));
+    let (a, b) = match (text.find(&open), text.find(&close)) {
+        (Some(a), Some(b)) if a < b => (a, b),
+        (None, None) => return Ok(()),
+        _ => {
+            return Err(format!(
+                "{}: markers {open} … {close} incomplete or out of order",
+                path.display()
+            ));
+        }
     };
     let new = format!("{}{open}\n{table}{}", &text[..a], &text[b..]);
     if new != text {
