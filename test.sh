@@ -11,6 +11,9 @@ echo "== cargo fmt / clippy"
 cargo fmt --all --check
 rustfmt --edition 2024 --check fmi2-export/src/c_api.rs
 cargo clippy --workspace --all-targets --quiet -- -D warnings
+# Every unsafe block says why it is sound, and holds one unsafe operation.
+cargo clippy --workspace --quiet -- -D clippy::undocumented_unsafe_blocks \
+  -D clippy::multiple_unsafe_ops_per_block
 
 echo "== build the FMUs"
 ./build-fmu.sh

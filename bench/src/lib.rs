@@ -198,11 +198,11 @@ pub fn open_loop_fmi(lib: &Arc<Library>, h: f64, n: usize) -> Result<OpenLoop, S
         let t = k as f64 * h;
         let u = u_sine(t);
         // SAFETY: a live instance; arrays of length 1.
-        unsafe {
-            status |= (f.fmi2SetReal)(c, &vu, 1, &u);
-            status |= (f.fmi2DoStep)(c, t, h, 1);
-            status |= (f.fmi2GetReal)(c, &vy, 1, &mut y);
-        }
+        status |= unsafe { (f.fmi2SetReal)(c, &vu, 1, &u) };
+        // SAFETY: a live instance; arrays of length 1.
+        status |= unsafe { (f.fmi2DoStep)(c, t, h, 1) };
+        // SAFETY: a live instance; arrays of length 1.
+        status |= unsafe { (f.fmi2GetReal)(c, &vy, 1, &mut y) };
         black_box(y);
     }
     let secs = t0.elapsed().as_secs_f64();
@@ -307,22 +307,24 @@ pub fn closed_loop_fmi(bin: &Binaries, h: f64, n: usize) -> Result<ClosedLoop, S
     let t_loop = Instant::now();
     for (k, r) in rec.iter_mut().take(n).enumerate() {
         let t = k as f64 * h;
-        // SAFETY: as above.
-        unsafe {
-            status |= (cf.fmi2SetReal)(cc, c_in.as_ptr(), 5, row[0..5].as_ptr());
-            status |= (cf.fmi2GetReal)(cc, c_out.as_ptr(), 5, row[6..11].as_mut_ptr());
-            *r = row;
-            status |= (pf.fmi2SetReal)(pc, &p_u, 1, &row[6]);
-            status |= (pf.fmi2DoStep)(pc, t, h, 1);
-            status |= (cf.fmi2DoStep)(cc, t, h, 1);
-            status |= (pf.fmi2GetReal)(pc, p_out.as_ptr(), 5, row[1..6].as_mut_ptr());
-        }
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (cf.fmi2SetReal)(cc, c_in.as_ptr(), 5, row[0..5].as_ptr()) };
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (cf.fmi2GetReal)(cc, c_out.as_ptr(), 5, row[6..11].as_mut_ptr()) };
+        *r = row;
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (pf.fmi2SetReal)(pc, &p_u, 1, &row[6]) };
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (pf.fmi2DoStep)(pc, t, h, 1) };
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (cf.fmi2DoStep)(cc, t, h, 1) };
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (pf.fmi2GetReal)(pc, p_out.as_ptr(), 5, row[1..6].as_mut_ptr()) };
     }
-    // SAFETY: as above.
-    unsafe {
-        status |= (cf.fmi2SetReal)(cc, c_in.as_ptr(), 5, row[0..5].as_ptr());
-        status |= (cf.fmi2GetReal)(cc, c_out.as_ptr(), 5, row[6..11].as_mut_ptr());
-    }
+    // SAFETY: live instances; every array has the length passed.
+    status |= unsafe { (cf.fmi2SetReal)(cc, c_in.as_ptr(), 5, row[0..5].as_ptr()) };
+    // SAFETY: live instances; every array has the length passed.
+    status |= unsafe { (cf.fmi2GetReal)(cc, c_out.as_ptr(), 5, row[6..11].as_mut_ptr()) };
     rec[n] = row;
     let loop_secs = t_loop.elapsed().as_secs_f64();
     if status > 1 {

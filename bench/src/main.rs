@@ -374,12 +374,12 @@ fn dostep_section(o: &Opts, out: &mut String) -> Res {
     let mut y = 0.0;
     let mut st = 0;
     let mut rows: Vec<(&str, Summary)> = Vec::new();
-    // SAFETY (all blocks below): a live instance; arrays of the stated length.
     rows.push((
         "fmi2GetReal(y), 1 value",
         sample(2, runs, || {
-            ns_per_iter(iters, |_| unsafe {
-                st |= (f.fmi2GetReal)(c, &vy, 1, &mut y);
+            ns_per_iter(iters, |_| {
+                // SAFETY: a live instance; an array of length 1.
+                st |= unsafe { (f.fmi2GetReal)(c, &vy, 1, &mut y) };
                 black_box(y);
             })
         }),
@@ -387,8 +387,9 @@ fn dostep_section(o: &Opts, out: &mut String) -> Res {
     rows.push((
         "fmi2GetReal(y, v, P1, P2, F_hyd), 5 values",
         sample(2, runs, || {
-            ns_per_iter(iters, |_| unsafe {
-                st |= (f.fmi2GetReal)(c, p_out.as_ptr(), 5, y5.as_mut_ptr());
+            ns_per_iter(iters, |_| {
+                // SAFETY: a live instance; arrays of length 5.
+                st |= unsafe { (f.fmi2GetReal)(c, p_out.as_ptr(), 5, y5.as_mut_ptr()) };
                 black_box(&y5);
             })
         }),
@@ -396,9 +397,10 @@ fn dostep_section(o: &Opts, out: &mut String) -> Res {
     rows.push((
         "fmi2SetReal(u), 1 value, alternating between two values",
         sample(2, runs, || {
-            ns_per_iter(iters, |k| unsafe {
+            ns_per_iter(iters, |k| {
                 let u = if k & 1 == 0 { 0.01 } else { 0.011 };
-                st |= (f.fmi2SetReal)(c, &vu, 1, &u);
+                // SAFETY: a live instance; arrays of length 1.
+                st |= unsafe { (f.fmi2SetReal)(c, &vu, 1, &u) };
             })
         }),
     ));

@@ -102,7 +102,7 @@ impl Digest {
     pub fn push(&mut self, s: &Sample) {
         self.last = s.bits();
         for b in self.last {
-            self.hash = fmi2_export::guid::fnv1a(self.hash, &b.to_le_bytes());
+            self.hash = fmi2_export::export::fnv1a(self.hash, &b.to_le_bytes());
         }
         self.samples += 1;
     }

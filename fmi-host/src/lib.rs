@@ -32,10 +32,11 @@ macro_rules! fmi_functions {
             /// `lib` must be an FMI 2.0 binary exporting these symbols with the
             /// standard's signatures.
             unsafe fn resolve(lib: &libloading::Library) -> Result<Fns, String> {
-                Ok(Fns { $($name: unsafe {
-                    *lib.get::<$ty>(concat!(stringify!($name), "\0").as_bytes())
+                Ok(Fns { $($name:
+                    // SAFETY: per this function's contract the symbol has type `$ty`.
+                    *unsafe { lib.get::<$ty>(concat!(stringify!($name), "\0").as_bytes()) }
                         .map_err(|e| format!("{}: {e}", stringify!($name)))?
-                },)* })
+                ,)* })
             }
         }
     };
@@ -222,25 +223,22 @@ impl Instance {
         ints: &[(u32, i32)],
     ) -> Result<(), String> {
         let f = self.fns();
-        // SAFETY: a live instance; arrays of the stated length.
-        unsafe {
-            self.check((f.fmi2SetupExperiment)(
-                self.c,
-                0,
-                0.0,
-                0.0,
-                stop.is_some() as c_int,
-                stop.unwrap_or(0.0),
-            ))?;
-            self.check((f.fmi2EnterInitializationMode)(self.c))?;
-            for &(vr, x) in reals {
-                self.check((f.fmi2SetReal)(self.c, &vr, 1, &x))?;
-            }
-            for &(vr, x) in ints {
-                self.check((f.fmi2SetInteger)(self.c, &vr, 1, &x))?;
-            }
-            self.check((f.fmi2ExitInitializationMode)(self.c))
+        let stop_defined = stop.is_some() as c_int;
+        let stop = stop.unwrap_or(0.0);
+        // SAFETY: a live instance.
+        self.check(unsafe { (f.fmi2SetupExperiment)(self.c, 0, 0.0, 0.0, stop_defined, stop) })?;
+        // SAFETY: a live instance.
+        self.check(unsafe { (f.fmi2EnterInitializationMode)(self.c) })?;
+        for &(vr, x) in reals {
+            // SAFETY: a live instance; arrays of length 1.
+            self.check(unsafe { (f.fmi2SetReal)(self.c, &vr, 1, &x) })?;
         }
+        for &(vr, x) in ints {
+            // SAFETY: a live instance; arrays of length 1.
+            self.check(unsafe { (f.fmi2SetInteger)(self.c, &vr, 1, &x) })?;
+        }
+        // SAFETY: a live instance.
+        self.check(unsafe { (f.fmi2ExitInitializationMode)(self.c) })
     }
 
     /// Ok for fmi2OK and fmi2Warning, else Err with the status and the last message.
@@ -318,18 +316,13 @@ impl Instance {
     pub fn serialize(&self, s: fmi2FMUstate) -> Result<Vec<u8>, String> {
         let f = self.fns();
         let mut n: size_t = 0;
-        // SAFETY: a live instance, valid out pointers, a buffer of `n` bytes.
-        unsafe {
-            self.check((f.fmi2SerializedFMUstateSize)(self.c, s, &mut n))?;
-            let mut buf = vec![0u8; n];
-            self.check((f.fmi2SerializeFMUstate)(
-                self.c,
-                s,
-                buf.as_mut_ptr() as *mut c_char,
-                n,
-            ))?;
-            Ok(buf)
-        }
+        // SAFETY: a live instance and a valid out pointer.
+        self.check(unsafe { (f.fmi2SerializedFMUstateSize)(self.c, s, &mut n) })?;
+        let mut buf = vec![0u8; n];
+        let out = buf.as_mut_ptr() as *mut c_char;
+        // SAFETY: a live instance and a buffer of `n` bytes.
+        self.check(unsafe { (f.fmi2SerializeFMUstate)(self.c, s, out, n) })?;
+        Ok(buf)
     }
 
     /// fmi2DeSerializeFMUstate into a new state.

@@ -28,9 +28,10 @@
 mod common;
 use common::*;
 use fmi_host::{Instance, Library, Messages, callbacks};
-use fmi2_export::api::time_tolerance;
+use fmi2_export::export::deserialize;
+use fmi2_export::export::time_tolerance;
 use fmi2_export::types::*;
-use fmi2_export::{BaseType, Kind, Model, Writer, fmustate};
+use fmi2_export::{BaseType, Kind, Model, Writer};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 use libc::{c_char, c_int, size_t};
@@ -330,7 +331,7 @@ struct Data {
 }
 
 fn fnv(bytes: &[u8]) -> u64 {
-    fmi2_export::guid::fnv1a(0xcbf2_9ce4_8422_2325, bytes)
+    fmi2_export::export::fnv1a(0xcbf2_9ce4_8422_2325, bytes)
 }
 
 impl<M: Model> Fuzz<M> {
@@ -429,7 +430,7 @@ impl<M: Model> Fuzz<M> {
         inst.free_state(&mut st)
             .expect("fmi2FreeFMUstate for a check");
         self.stats.calls += 4;
-        let snap = fmustate::deserialize::<M>(&self.guid, &blob)
+        let snap = deserialize::<M>(&self.guid, &blob)
             .unwrap_or_else(|e| panic!("the FMU's own serialized state does not decode: {e}"));
         let mut w = Writer::default();
         fmi2_export::save(&snap.model, &mut w);

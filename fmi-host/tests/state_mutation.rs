@@ -15,8 +15,9 @@
 mod common;
 use common::*;
 use fmi_host::{Instance, Library};
+use fmi2_export::Model;
+use fmi2_export::export::deserialize;
 use fmi2_export::types::fmi2FMUstate;
-use fmi2_export::{Model, fmustate};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 use std::sync::Arc;
@@ -41,7 +42,7 @@ impl Rng {
 
 fn fix_checksum(b: &mut [u8]) {
     if b.len() >= 20 {
-        let sum = fmi2_export::guid::fnv1a(0xcbf2_9ce4_8422_2325, &b[20..]);
+        let sum = fmi2_export::export::fnv1a(0xcbf2_9ce4_8422_2325, &b[20..]);
         b[12..20].copy_from_slice(&sum.to_le_bytes());
     }
 }
@@ -138,7 +139,7 @@ fn data<M: Model>(inst: &Instance, guid: &str) -> (Vec<u8>, [u64; 3]) {
     let mut s = inst.get_state().unwrap();
     let blob = inst.serialize(s).unwrap();
     inst.free_state(&mut s).unwrap();
-    let snap = fmustate::deserialize::<M>(guid, &blob).unwrap();
+    let snap = deserialize::<M>(guid, &blob).unwrap();
     let mut w = fmi2_export::Writer::default();
     fmi2_export::save(&snap.model, &mut w);
     let t = [

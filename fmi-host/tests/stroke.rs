@@ -58,7 +58,7 @@ fn drive_out(u: f64) -> Result<String, String> {
                 let mut s = p.get_state()?;
                 let blob = p.serialize(s)?;
                 p.free_state(&mut s)?;
-                let snap = fmi2_export::fmustate::deserialize::<Plant>(&plant_guid(), &blob)?;
+                let snap = fmi2_export::export::deserialize::<Plant>(&plant_guid(), &blob)?;
                 let t_good = snap.sim.time;
                 if !(t <= t_good
                     && t_good < t + h

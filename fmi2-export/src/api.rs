@@ -8,7 +8,7 @@
 
 use crate::fmustate;
 use crate::guid::guid;
-use crate::instance::{Fail, Instance, Outcome, Snapshot, error, with_instance};
+use crate::instance::{Fail, Instance, Outcome, Snapshot, error, handle, with_instance};
 use crate::logging::LogCtx;
 use crate::machine::{Func, MachineState};
 use crate::model::{Log, Model};
@@ -288,29 +288,31 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: size_t,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::SetDebugLogging, |inst| {
-            let on = logging_on != fmi2False;
-            let names = in_slice(categories, n, "categories")?;
-            if names.is_empty() {
-                inst.log.set_all(on);
-                return Ok(fmi2OK);
-            }
-            let mut idx = Vec::with_capacity(names.len());
-            for &p in names {
-                let name = c_str(p, "a category name")?;
-                let i = inst.log.index(name).ok_or_else(|| {
-                    error(format!(
-                        "unknown log category '{name}'; this FMU declares: {}",
-                        inst.log.categories.join(", ")
-                    ))
-                })?;
-                idx.push(i);
-            }
-            idx.into_iter().for_each(|i| inst.log.enabled[i] = on);
-            Ok(fmi2OK)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::SetDebugLogging, |inst| {
+        let on = logging_on != fmi2False;
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let names = unsafe { in_slice(categories, n, "categories") }?;
+        if names.is_empty() {
+            inst.log.set_all(on);
+            return Ok(fmi2OK);
+        }
+        let mut idx = Vec::with_capacity(names.len());
+        for &p in names {
+            // SAFETY: a non-NULL string from the master is NUL-terminated (FMI 2.0).
+            let name = unsafe { c_str(p, "a category name") }?;
+            let i = inst.log.index(name).ok_or_else(|| {
+                error(format!(
+                    "unknown log category '{name}'; this FMU declares: {}",
+                    inst.log.categories.join(", ")
+                ))
+            })?;
+            idx.push(i);
+        }
+        idx.into_iter().for_each(|i| inst.log.enabled[i] = on);
+        Ok(fmi2OK)
+    })
 }
 
 // --------------------------------------------------------- initialization
@@ -327,34 +329,34 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::SetupExperiment, |inst| {
-            if !start_time.is_finite() {
-                return Err(error(format!("startTime = {start_time} is not finite")));
-            }
-            let stop = (stop_time_defined != fmi2False).then_some(stop_time);
-            if let Some(s) = stop
-                && !(s.is_finite() && s >= start_time)
-            {
-                return Err(error(format!(
-                    "stopTime = {s} must be finite and >= startTime = {start_time}"
-                )));
-            }
-            let tol = (tolerance_defined != fmi2False).then_some(tolerance);
-            if let Some(t) = tol
-                && !(t.is_finite() && t > 0.0)
-            {
-                return Err(error(format!("tolerance = {t} must be finite and > 0")));
-            }
-            inst.model.set_master_tolerance(tol);
-            let sim = &mut inst.sim;
-            sim.start_time = start_time;
-            sim.stop_time = stop;
-            sim.tolerance = tol;
-            sim.set_time(start_time);
-            Ok(fmi2OK)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::SetupExperiment, |inst| {
+        if !start_time.is_finite() {
+            return Err(error(format!("startTime = {start_time} is not finite")));
+        }
+        let stop = (stop_time_defined != fmi2False).then_some(stop_time);
+        if let Some(s) = stop
+            && !(s.is_finite() && s >= start_time)
+        {
+            return Err(error(format!(
+                "stopTime = {s} must be finite and >= startTime = {start_time}"
+            )));
+        }
+        let tol = (tolerance_defined != fmi2False).then_some(tolerance);
+        if let Some(t) = tol
+            && !(t.is_finite() && t > 0.0)
+        {
+            return Err(error(format!("tolerance = {t} must be finite and > 0")));
+        }
+        inst.model.set_master_tolerance(tol);
+        let sim = &mut inst.sim;
+        sim.start_time = start_time;
+        sim.stop_time = stop;
+        sim.tolerance = tol;
+        sim.set_time(start_time);
+        Ok(fmi2OK)
+    })
 }
 
 /// fmi2EnterInitializationMode.
@@ -362,12 +364,12 @@ pub unsafe fn setup_experiment<M: Model>(
 /// # Safety
 /// See the module documentation.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::EnterInitializationMode, |inst| {
-            inst.sim.state = MachineState::InitializationMode;
-            Ok(fmi2OK)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::EnterInitializationMode, |inst| {
+        inst.sim.state = MachineState::InitializationMode;
+        Ok(fmi2OK)
+    })
 }
 
 /// fmi2ExitInitializationMode: checks every variable against the table's
@@ -376,23 +378,23 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
 /// # Safety
 /// See the module documentation.
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::ExitInitializationMode, |inst| {
-            for v in M::info().variables {
-                if v.settable_during_init() {
-                    check_range(v, &inst.model)?;
-                }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::ExitInitializationMode, |inst| {
+        for v in M::info().variables {
+            if v.settable_during_init() {
+                check_range(v, &inst.model)?;
             }
-            let mut model = inst.model.clone();
-            model.initialize(&mut inst.log).map_err(error)?;
-            inst.model = model;
-            let sim = &mut inst.sim;
-            sim.state = MachineState::StepComplete;
-            sim.set_time(sim.start_time);
-            inst.log.event("logEvents", "initialization done");
-            Ok(fmi2OK)
-        })
-    }
+        }
+        let mut model = inst.model.clone();
+        model.initialize(&mut inst.log).map_err(error)?;
+        inst.model = model;
+        let sim = &mut inst.sim;
+        sim.state = MachineState::StepComplete;
+        sim.set_time(sim.start_time);
+        inst.log.event("logEvents", "initialization done");
+        Ok(fmi2OK)
+    })
 }
 
 /// fmi2Terminate.
@@ -400,12 +402,12 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
 /// # Safety
 /// See the module documentation.
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::Terminate, |inst| {
-            inst.sim.state = MachineState::Terminated;
-            Ok(fmi2OK)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::Terminate, |inst| {
+        inst.sim.state = MachineState::Terminated;
+        Ok(fmi2OK)
+    })
 }
 
 /// fmi2Reset: back to the freshly instantiated condition.
@@ -413,12 +415,12 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
 /// # Safety
 /// See the module documentation.
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::Reset, |inst| {
-            inst.reset();
-            Ok(fmi2OK)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::Reset, |inst| {
+        inst.reset();
+        Ok(fmi2OK)
+    })
 }
 
 // ------------------------------------------------------------ get and set
@@ -433,16 +435,18 @@ unsafe fn get_all<M: Model, T>(
     value: *mut T,
     read: impl Fn(&'static Variable<M>, &M) -> Result<T, Fail>,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, func, |inst| {
-            let vrs = in_slice(vr, nvr, "vr")?;
-            let out = out_slice(value, nvr, "value")?;
-            for (o, &r) in out.iter_mut().zip(vrs) {
-                *o = read(lookup::<M>(r, ty)?, &inst.model)?;
-            }
-            Ok(fmi2OK)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, func, |inst| {
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
+        // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
+        let out = unsafe { out_slice(value, nvr, "value") }?;
+        for (o, &r) in out.iter_mut().zip(vrs) {
+            *o = read(lookup::<M>(r, ty)?, &inst.model)?;
+        }
+        Ok(fmi2OK)
+    })
 }
 
 /// fmi2GetReal. A non-finite value is never returned with fmi2OK.
@@ -470,6 +474,7 @@ pub unsafe fn get_real<M: Model>(
         }
         _ => Err(error(format!("{} is not a Real", v.name))),
     };
+    // SAFETY: the caller's contract is get_all's (module documentation).
     unsafe { get_all(c, Func::GetReal, BaseType::Real, vr, nvr, value, read) }
 }
 
@@ -487,6 +492,7 @@ pub unsafe fn get_integer<M: Model>(
         Kind::Integer { get, .. } | Kind::Enumeration { get, .. } => Ok(get(m)),
         _ => Err(error(format!("{} is not an Integer", v.name))),
     };
+    // SAFETY: the caller's contract is get_all's (module documentation).
     unsafe { get_all(c, Func::GetInteger, BaseType::Integer, vr, nvr, value, read) }
 }
 
@@ -504,6 +510,7 @@ pub unsafe fn get_boolean<M: Model>(
         Kind::Boolean { get, .. } => Ok(if get(m) { fmi2True } else { fmi2False }),
         _ => Err(error(format!("{} is not a Boolean", v.name))),
     };
+    // SAFETY: the caller's contract is get_all's (module documentation).
     unsafe { get_all(c, Func::GetBoolean, BaseType::Boolean, vr, nvr, value, read) }
 }
 
@@ -517,16 +524,18 @@ pub unsafe fn get_string<M: Model>(
     nvr: size_t,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::GetString, |_| {
-            let vrs = in_slice(vr, nvr, "vr")?;
-            out_slice(value, nvr, "value")?;
-            match vrs.first() {
-                Some(&r) => lookup::<M>(r, BaseType::String).map(|_| fmi2OK),
-                None => Ok(fmi2OK),
-            }
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::GetString, |_| {
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
+        // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
+        unsafe { out_slice(value, nvr, "value") }?;
+        match vrs.first() {
+            Some(&r) => lookup::<M>(r, BaseType::String).map(|_| fmi2OK),
+            None => Ok(fmi2OK),
+        }
+    })
 }
 
 /// Whether the table gives `v` a minimum or a maximum.
@@ -610,34 +619,36 @@ pub unsafe fn set_real<M: Model>(
     nvr: size_t,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::SetReal, |inst| {
-            let vrs = in_slice(vr, nvr, "vr")?;
-            let values = in_slice(value, nvr, "value")?;
-            set_all(
-                inst,
-                vrs,
-                values,
-                BaseType::Real,
-                |v, x: f64| {
-                    if x.is_finite() {
-                        Ok(())
-                    } else {
-                        Err(error(format!(
-                            "{} (vr {}) = {x} refused: not finite; the value is kept",
-                            v.name,
-                            vr_of(v)
-                        )))
-                    }
-                },
-                |v, m, x| {
-                    if let Kind::Real { set: Some(f), .. } = v.kind {
-                        f(m, x)
-                    }
-                },
-            )
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::SetReal, |inst| {
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let values = unsafe { in_slice(value, nvr, "value") }?;
+        set_all(
+            inst,
+            vrs,
+            values,
+            BaseType::Real,
+            |v, x: f64| {
+                if x.is_finite() {
+                    Ok(())
+                } else {
+                    Err(error(format!(
+                        "{} (vr {}) = {x} refused: not finite; the value is kept",
+                        v.name,
+                        vr_of(v)
+                    )))
+                }
+            },
+            |v, m, x| {
+                if let Kind::Real { set: Some(f), .. } = v.kind {
+                    f(m, x)
+                }
+            },
+        )
+    })
 }
 
 /// fmi2SetInteger (Integers and Enumerations; an enumeration value must be
@@ -651,36 +662,38 @@ pub unsafe fn set_integer<M: Model>(
     nvr: size_t,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::SetInteger, |inst| {
-            let vrs = in_slice(vr, nvr, "vr")?;
-            let values = in_slice(value, nvr, "value")?;
-            set_all(
-                inst,
-                vrs,
-                values,
-                BaseType::Integer,
-                |v, x: i32| match v.kind {
-                    Kind::Enumeration { ty, .. } if x < 1 || x as usize > ty.items.len() => {
-                        Err(error(format!(
-                            "{} = {x} is not an item of {} (1..={}: {})",
-                            v.name,
-                            ty.name,
-                            ty.items.len(),
-                            ty.items.iter().map(|i| i.0).collect::<Vec<_>>().join(", ")
-                        )))
-                    }
-                    _ => Ok(()),
-                },
-                |v, m, x| match v.kind {
-                    Kind::Integer { set: Some(f), .. } | Kind::Enumeration { set: Some(f), .. } => {
-                        f(m, x)
-                    }
-                    _ => {}
-                },
-            )
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::SetInteger, |inst| {
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let values = unsafe { in_slice(value, nvr, "value") }?;
+        set_all(
+            inst,
+            vrs,
+            values,
+            BaseType::Integer,
+            |v, x: i32| match v.kind {
+                Kind::Enumeration { ty, .. } if x < 1 || x as usize > ty.items.len() => {
+                    Err(error(format!(
+                        "{} = {x} is not an item of {} (1..={}: {})",
+                        v.name,
+                        ty.name,
+                        ty.items.len(),
+                        ty.items.iter().map(|i| i.0).collect::<Vec<_>>().join(", ")
+                    )))
+                }
+                _ => Ok(()),
+            },
+            |v, m, x| match v.kind {
+                Kind::Integer { set: Some(f), .. } | Kind::Enumeration { set: Some(f), .. } => {
+                    f(m, x)
+                }
+                _ => {}
+            },
+        )
+    })
 }
 
 /// fmi2SetBoolean.
@@ -693,24 +706,26 @@ pub unsafe fn set_boolean<M: Model>(
     nvr: size_t,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::SetBoolean, |inst| {
-            let vrs = in_slice(vr, nvr, "vr")?;
-            let values = in_slice(value, nvr, "value")?;
-            set_all(
-                inst,
-                vrs,
-                values,
-                BaseType::Boolean,
-                |_, _: fmi2Boolean| Ok(()),
-                |v, m, x| {
-                    if let Kind::Boolean { set: Some(f), .. } = v.kind {
-                        f(m, x != fmi2False)
-                    }
-                },
-            )
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::SetBoolean, |inst| {
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let values = unsafe { in_slice(value, nvr, "value") }?;
+        set_all(
+            inst,
+            vrs,
+            values,
+            BaseType::Boolean,
+            |_, _: fmi2Boolean| Ok(()),
+            |v, m, x| {
+                if let Kind::Boolean { set: Some(f), .. } = v.kind {
+                    f(m, x != fmi2False)
+                }
+            },
+        )
+    })
 }
 
 /// fmi2SetString: these models have no String variables.
@@ -723,16 +738,18 @@ pub unsafe fn set_string<M: Model>(
     nvr: size_t,
     value: *const fmi2String,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::SetString, |_| {
-            let vrs = in_slice(vr, nvr, "vr")?;
-            in_slice(value, nvr, "value")?;
-            match vrs.first() {
-                Some(&r) => lookup::<M>(r, BaseType::String).map(|_| fmi2OK),
-                None => Ok(fmi2OK),
-            }
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::SetString, |_| {
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        unsafe { in_slice(value, nvr, "value") }?;
+        match vrs.first() {
+            Some(&r) => lookup::<M>(r, BaseType::String).map(|_| fmi2OK),
+            None => Ok(fmi2OK),
+        }
+    })
 }
 
 // -------------------------------------------------------------- stepping
@@ -753,45 +770,45 @@ pub unsafe fn do_step<M: Model>(
     communication_step_size: fmi2Real,
     _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::DoStep, |inst| {
-            let (t, h) = (current_communication_point, communication_step_size);
-            if !(h.is_finite() && h > 0.0) {
-                return Err(error(format!(
-                    "communicationStepSize = {h} must be finite and > 0; the state is kept"
-                )));
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::DoStep, |inst| {
+        let (t, h) = (current_communication_point, communication_step_size);
+        if !(h.is_finite() && h > 0.0) {
+            return Err(error(format!(
+                "communicationStepSize = {h} must be finite and > 0; the state is kept"
+            )));
+        }
+        let now = inst.sim.time;
+        if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
+            return Err(error(format!(
+                "currentCommunicationPoint = {t} but the FMU is at t = {now} \
+                 (tolerance {:e}); the state is kept",
+                time_tolerance(now)
+            )));
+        }
+        if let Some(stop) = inst.sim.stop_time
+            && now + h > stop + time_tolerance(stop)
+        {
+            return Err(error(format!(
+                "a step of {h} from t = {now} passes the stop time {stop}; the state is kept"
+            )));
+        }
+        match inst.model.do_step(now, h, &mut inst.log) {
+            Ok(()) => {
+                inst.sim.advance(h);
+                Ok(fmi2OK)
             }
-            let now = inst.sim.time;
-            if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
-                return Err(error(format!(
-                    "currentCommunicationPoint = {t} but the FMU is at t = {now} \
-                     (tolerance {:e}); the state is kept",
-                    time_tolerance(now)
-                )));
+            Err(e) => {
+                inst.sim.set_time(e.t_good);
+                Err(error(format!(
+                    "step from t = {now} with h = {h} failed: {}; \
+                     the FMU stays at its last good point t = {}",
+                    e.message, e.t_good
+                )))
             }
-            if let Some(stop) = inst.sim.stop_time
-                && now + h > stop + time_tolerance(stop)
-            {
-                return Err(error(format!(
-                    "a step of {h} from t = {now} passes the stop time {stop}; the state is kept"
-                )));
-            }
-            match inst.model.do_step(now, h, &mut inst.log) {
-                Ok(()) => {
-                    inst.sim.advance(h);
-                    Ok(fmi2OK)
-                }
-                Err(e) => {
-                    inst.sim.set_time(e.t_good);
-                    Err(error(format!(
-                        "step from t = {now} with h = {h} failed: {}; \
-                         the FMU stays at its last good point t = {}",
-                        e.message, e.t_good
-                    )))
-                }
-            }
-        })
-    }
+        }
+    })
 }
 
 /// fmi2CancelStep: steps never run asynchronously, so there is nothing to cancel.
@@ -799,11 +816,11 @@ pub unsafe fn do_step<M: Model>(
 /// # Safety
 /// See the module documentation.
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::CancelStep, |_| {
-            Err(error("this FMU never runs a step asynchronously"))
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::CancelStep, |_| {
+        Err(error("this FMU never runs a step asynchronously"))
+    })
 }
 
 /// fmi2GetStatus and its typed siblings. `kind` arrives as a C int.
@@ -817,27 +834,28 @@ pub unsafe fn get_status<M: Model, T>(
     value: *mut T,
     answer: impl FnOnce(&Instance<M>, Fmi2StatusKind) -> Option<T>,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, func, |inst| {
-            let k = Fmi2StatusKind::try_from(kind)
-                .map_err(|x| error(format!("status kind {x} is not an fmi2StatusKind")))?;
-            let out = value.as_mut().ok_or_else(|| error("value is NULL"))?;
-            match answer(inst, k) {
-                Some(x) => {
-                    *out = x;
-                    Ok(fmi2OK)
-                }
-                None => {
-                    let msg = format!(
-                        "{}: no information for {k:?} (this FMU steps synchronously)",
-                        func.name()
-                    );
-                    inst.log.send(fmi2Discard, "logStatusDiscard", &msg);
-                    Ok(fmi2Discard)
-                }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, func, |inst| {
+        let k = Fmi2StatusKind::try_from(kind)
+            .map_err(|x| error(format!("status kind {x} is not an fmi2StatusKind")))?;
+        // SAFETY: a non-NULL value pointer from the master is writable (FMI 2.0).
+        let out = unsafe { value.as_mut() }.ok_or_else(|| error("value is NULL"))?;
+        match answer(inst, k) {
+            Some(x) => {
+                *out = x;
+                Ok(fmi2OK)
             }
-        })
-    }
+            None => {
+                let msg = format!(
+                    "{}: no information for {k:?} (this FMU steps synchronously)",
+                    func.name()
+                );
+                inst.log.send(fmi2Discard, "logStatusDiscard", &msg);
+                Ok(fmi2Discard)
+            }
+        }
+    })
 }
 
 /// The fmi2Get*Status answers this layer can give.
@@ -856,31 +874,21 @@ pub fn boolean_status<M: Model>(_: &Instance<M>, k: Fmi2StatusKind) -> Option<fm
 /// # Safety
 /// See the module documentation.
 pub unsafe fn not_offered<M: Model>(c: fmi2Component, func: Func, why: &str) -> fmi2Status {
-    unsafe { with_instance::<M>(c, func, |_| Err(error(why.to_string()))) }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, func, |_| Err(error(why.to_string())))
 }
 
 // -------------------------------------------------------------- FMU state
 
-/// Whether `p` is a live state of this instance.
-fn owned<M: Model>(inst: &Instance<M>, p: fmi2FMUstate) -> bool {
-    !p.is_null() && inst.states.iter().any(|&s| s as fmi2FMUstate == p)
-}
-
-/// Stores `snap` in `*state`: reused if it is one of ours, allocated if NULL.
-unsafe fn store<M: Model>(
-    inst: &mut Instance<M>,
-    state: *mut fmi2FMUstate,
-    snap: Snapshot<M>,
-) -> Outcome {
-    // SAFETY: checked for NULL by the caller.
-    let slot = unsafe { &mut *state };
+/// Stores `snap` in `*slot`: reused if it is one of ours, allocated if NULL.
+fn store<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate, snap: Snapshot<M>) -> Outcome {
     if slot.is_null() {
-        let p = Box::into_raw(Box::new(snap));
-        inst.states.push(p);
-        *slot = p as fmi2FMUstate;
-    } else if owned(inst, *slot) {
-        // SAFETY: one of our live boxes.
-        unsafe { *(*slot as *mut Snapshot<M>) = snap };
+        let b = Box::new(snap);
+        *slot = handle(&b);
+        inst.states.push(b);
+    } else if let Some(i) = inst.state_index(*slot) {
+        *inst.states[i] = snap;
     } else {
         return Err(error(
             "*FMUstate is neither NULL nor a state of this instance",
@@ -889,23 +897,33 @@ unsafe fn store<M: Model>(
     Ok(fmi2OK)
 }
 
+/// The live state of this instance with handle `p`.
+fn live<M: Model>(inst: &Instance<M>, p: fmi2FMUstate, what: &str) -> Result<usize, Fail> {
+    inst.state_index(p).ok_or_else(|| {
+        error(format!(
+            "FMUstate is NULL or not a live state of this instance{what}"
+        ))
+    })
+}
+
 /// fmi2GetFMUstate.
 ///
 /// # Safety
 /// See the module documentation.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::GetFMUstate, |inst| {
-            if state.is_null() {
-                return Err(error("FMUstate is NULL"));
-            }
-            let snap = Snapshot {
-                sim: inst.sim,
-                model: inst.model.clone(),
-            };
-            store(inst, state, snap)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::GetFMUstate, |inst| {
+        // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
+        let Some(slot) = (unsafe { state.as_mut() }) else {
+            return Err(error("FMUstate is NULL"));
+        };
+        let snap = Snapshot {
+            sim: inst.sim,
+            model: inst.model.clone(),
+        };
+        store(inst, slot, snap)
+    })
 }
 
 /// fmi2SetFMUstate: restores data and machine state from a state of ours.
@@ -913,19 +931,15 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 /// # Safety
 /// See the module documentation.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::SetFMUstate, |inst| {
-            if !owned(inst, state) {
-                return Err(error(
-                    "FMUstate is NULL or not a live state of this instance; the state is kept",
-                ));
-            }
-            let snap = &*(state as *const Snapshot<M>);
-            inst.sim = snap.sim;
-            inst.model = snap.model.clone();
-            Ok(fmi2OK)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::SetFMUstate, |inst| {
+        let i = live(inst, state, "; the state is kept")?;
+        let snap = &inst.states[i];
+        inst.sim = snap.sim;
+        inst.model = snap.model.clone();
+        Ok(fmi2OK)
+    })
 }
 
 /// fmi2FreeFMUstate. Freeing a state twice (or a foreign pointer) is refused.
@@ -933,24 +947,25 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 /// # Safety
 /// See the module documentation.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::FreeFMUstate, |inst| {
-            let Some(slot) = state.as_mut() else {
-                return Err(error("FMUstate is NULL"));
-            };
-            if slot.is_null() {
-                return Ok(fmi2OK);
-            }
-            let Some(i) = inst.states.iter().position(|&s| s as fmi2FMUstate == *slot) else {
-                return Err(error(
-                    "not a live state of this instance (already freed?); nothing freed",
-                ));
-            };
-            drop(Box::from_raw(inst.states.swap_remove(i)));
-            *slot = ptr::null_mut();
-            Ok(fmi2OK)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::FreeFMUstate, |inst| {
+        // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
+        let Some(slot) = (unsafe { state.as_mut() }) else {
+            return Err(error("FMUstate is NULL"));
+        };
+        if slot.is_null() {
+            return Ok(fmi2OK);
+        }
+        let Some(i) = inst.state_index(*slot) else {
+            return Err(error(
+                "not a live state of this instance (already freed?); nothing freed",
+            ));
+        };
+        drop(inst.states.swap_remove(i));
+        *slot = ptr::null_mut();
+        Ok(fmi2OK)
+    })
 }
 
 /// fmi2SerializedFMUstateSize.
@@ -962,18 +977,15 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: fmi2FMUstate,
     size: *mut size_t,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::SerializedFMUstateSize, |inst| {
-            if !owned(inst, state) {
-                return Err(error(
-                    "FMUstate is NULL or not a live state of this instance",
-                ));
-            }
-            let out = size.as_mut().ok_or_else(|| error("size is NULL"))?;
-            *out = fmustate::serialize(&inst.guid, &*(state as *const Snapshot<M>)).len();
-            Ok(fmi2OK)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::SerializedFMUstateSize, |inst| {
+        let i = live(inst, state, "")?;
+        // SAFETY: a non-NULL size_t* from the master is writable (FMI 2.0).
+        let out = unsafe { size.as_mut() }.ok_or_else(|| error("size is NULL"))?;
+        *out = fmustate::serialize(&inst.guid, &inst.states[i]).len();
+        Ok(fmi2OK)
+    })
 }
 
 /// fmi2SerializeFMUstate. `size` must be what fmi2SerializedFMUstateSize said.
@@ -986,25 +998,22 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut fmi2Byte,
     size: size_t,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::SerializeFMUstate, |inst| {
-            if !owned(inst, state) {
-                return Err(error(
-                    "FMUstate is NULL or not a live state of this instance",
-                ));
-            }
-            let data = fmustate::serialize(&inst.guid, &*(state as *const Snapshot<M>));
-            if size != data.len() {
-                return Err(error(format!(
-                    "size = {size}, but the serialized state has {} bytes",
-                    data.len()
-                )));
-            }
-            let out = out_slice(bytes as *mut u8, size, "serializedState")?;
-            out.copy_from_slice(&data);
-            Ok(fmi2OK)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::SerializeFMUstate, |inst| {
+        let i = live(inst, state, "")?;
+        let data = fmustate::serialize(&inst.guid, &inst.states[i]);
+        if size != data.len() {
+            return Err(error(format!(
+                "size = {size}, but the serialized state has {} bytes",
+                data.len()
+            )));
+        }
+        // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
+        let out = unsafe { out_slice(bytes as *mut u8, size, "serializedState") }?;
+        out.copy_from_slice(&data);
+        Ok(fmi2OK)
+    })
 }
 
 /// fmi2DeSerializeFMUstate. Anything but an intact state of this FMU is
@@ -1018,15 +1027,17 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: size_t,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Func::DeSerializeFMUstate, |inst| {
-            if state.is_null() {
-                return Err(error("FMUstate is NULL"));
-            }
-            let data = in_slice(bytes as *const u8, size, "serializedState")?;
-            let snap = fmustate::deserialize::<M>(&inst.guid, data)
-                .map_err(|e| error(format!("{e}; the instance keeps its own state")))?;
-            store(inst, state, snap)
-        })
-    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::DeSerializeFMUstate, |inst| {
+        // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
+        let Some(slot) = (unsafe { state.as_mut() }) else {
+            return Err(error("FMUstate is NULL"));
+        };
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let data = unsafe { in_slice(bytes as *const u8, size, "serializedState") }?;
+        let snap = fmustate::deserialize::<M>(&inst.guid, data)
+            .map_err(|e| error(format!("{e}; the instance keeps its own state")))?;
+        store(inst, slot, snap)
+    })
 }

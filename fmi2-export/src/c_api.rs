@@ -34,6 +34,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: size_t,
     categories: *const fmi2String,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_debug_logging::<FmuModel>(c, loggingOn, nCategories, categories) }
 }
 
@@ -49,6 +50,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     visible: fmi2Boolean,
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::instantiate::<FmuModel>(
             instanceName,
@@ -66,6 +68,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::free_instance::<FmuModel>(c) }
 }
 
@@ -80,6 +83,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stopTimeDefined: fmi2Boolean,
     stopTime: fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::setup_experiment::<FmuModel>(
             c,
@@ -96,6 +100,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::enter_initialization_mode::<FmuModel>(c) }
 }
 
@@ -103,6 +108,7 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::exit_initialization_mode::<FmuModel>(c) }
 }
 
@@ -110,6 +116,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::terminate::<FmuModel>(c) }
 }
 
@@ -117,6 +124,7 @@ pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::reset::<FmuModel>(c) }
 }
 
@@ -129,6 +137,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: size_t,
     value: *mut fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_real::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -141,6 +150,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: size_t,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_integer::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -153,6 +163,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: size_t,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_boolean::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -165,6 +176,7 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: size_t,
     value: *mut fmi2String,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_string::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -177,6 +189,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: size_t,
     value: *const fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_real::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -189,6 +202,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: size_t,
     value: *const fmi2Integer,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_integer::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -201,6 +215,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: size_t,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_boolean::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -213,6 +228,7 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: size_t,
     value: *const fmi2String,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_string::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -223,6 +239,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_fmu_state::<FmuModel>(c, FMUstate) }
 }
 
@@ -230,6 +247,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 /// `c` must be NULL or a live instance; any `FMUstate` value is checked.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_fmu_state::<FmuModel>(c, FMUstate) }
 }
 
@@ -240,6 +258,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::free_fmu_state::<FmuModel>(c, FMUstate) }
 }
 
@@ -251,6 +270,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut size_t,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::serialized_fmu_state_size::<FmuModel>(c, FMUstate, size) }
 }
 
@@ -263,6 +283,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: size_t,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::serialize_fmu_state::<FmuModel>(c, FMUstate, serializedState, size) }
 }
 
@@ -275,6 +296,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: size_t,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::deserialize_fmu_state::<FmuModel>(c, serializedState, size, FMUstate) }
 }
 
@@ -292,6 +314,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dvKnown: *const fmi2Real,
     _dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::not_offered::<FmuModel>(
             c,
@@ -313,6 +336,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::not_offered::<FmuModel>(
             c,
@@ -334,6 +358,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::not_offered::<FmuModel>(
             c,
@@ -352,6 +377,7 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::do_step::<FmuModel>(
             c,
@@ -368,6 +394,7 @@ pub unsafe extern "C" fn fmi2DoStep(
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::cancel_step::<FmuModel>(c) }
 }
 
@@ -379,6 +406,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_status::<FmuModel, fmi2Status>(c, Func::GetStatus, s, value, |_, _| None) }
 }
 
@@ -390,6 +418,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_status::<FmuModel, _>(c, Func::GetRealStatus, s, value, api::real_status) }
 }
 
@@ -401,6 +430,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::get_status::<FmuModel, fmi2Integer>(c, Func::GetIntegerStatus, s, value, |_, _| None)
     }
@@ -414,6 +444,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::get_status::<FmuModel, _>(c, Func::GetBooleanStatus, s, value, api::boolean_status)
     }
@@ -427,6 +458,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     s: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::get_status::<FmuModel, fmi2String>(c, Func::GetStringStatus, s, value, |_, _| None)
     }

@@ -118,13 +118,12 @@ pub struct Instance<M: Model> {
     pub guid: String,
     pub sim: Sim,
     pub model: M,
-    /// FMU states handed out by this instance and not yet freed.
-    pub states: Vec<*mut Snapshot<M>>,
+    /// FMU states handed out by this instance and not yet freed. The
+    /// master's `fmi2FMUstate` is the address of one of these boxes, and is
+    /// only ever compared with them ([`Instance::state_index`]), never cast
+    /// back.
+    pub states: Vec<Box<Snapshot<M>>>,
 }
-
-// SAFETY: the raw pointers in `states` are owned boxes of this instance; the
-// standard lets an instance move between threads but not be shared.
-unsafe impl<M: Model> Send for Instance<M> {}
 
 impl<M: Model> Instance<M> {
     pub fn new(log: LogCtx, logging_on: bool, guid: String) -> Self {
@@ -184,20 +183,23 @@ impl<M: Model> Instance<M> {
         status
     }
 
+    /// The position in `states` of the state whose handle is `p`.
+    pub fn state_index(&self, p: *mut libc::c_void) -> Option<usize> {
+        if p.is_null() {
+            return None;
+        }
+        self.states.iter().position(|b| handle(b) == p)
+    }
+
     /// Marks the instance as freed, so a stale pointer is recognised.
     pub fn invalidate(&mut self) {
         self.magic = 0;
     }
 }
 
-impl<M: Model> Drop for Instance<M> {
-    fn drop(&mut self) {
-        for p in self.states.drain(..) {
-            // SAFETY: every pointer in `states` came from Box::into_raw and is
-            // removed from the list when freed, so each is freed once.
-            drop(unsafe { Box::from_raw(p) });
-        }
-    }
+/// The `fmi2FMUstate` handed to the master for a state: its box's address.
+pub fn handle<M>(b: &Snapshot<M>) -> *mut libc::c_void {
+    (b as *const Snapshot<M>).cast_mut().cast()
 }
 
 /// Text of a caught panic.
@@ -211,18 +213,17 @@ pub fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
-/// The boundary around every function that takes an instance: checks the
-/// pointer and the state machine, runs `body` under `catch_unwind`, logs
-/// failures and keeps the worst status. A panic becomes fmi2Fatal.
-///
-/// # Safety
-/// `c` must be NULL or a live instance of this FMU.
-pub unsafe fn with_instance<M: Model>(
-    c: *mut libc::c_void,
+/// The boundary around every function that takes an instance: refuses a
+/// component that is not one of ours (`None` from [`Instance::from_ptr`],
+/// the one place a component pointer is converted), checks the state
+/// machine, runs `body` under `catch_unwind`, logs failures and keeps the
+/// worst status. A panic becomes fmi2Fatal.
+pub fn with_instance<M: Model>(
+    inst: Option<&mut Instance<M>>,
     func: Func,
     body: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi2Status {
-    let Some(inst) = (unsafe { Instance::<M>::from_ptr(c) }) else {
+    let Some(inst) = inst else {
         return fmi2Status::fmi2Error;
     };
     if !func.allowed_in(inst.sim.state) {
