@@ -86,4 +86,12 @@ typedef enum {
     IntegralSMC_vr_C4 = 41,
 } IntegralSMC_ValueReference;
 
+/* Dahlquist: value references (fmi2ValueReference). */
+typedef enum {
+    Dahlquist_vr_k = 0,
+    Dahlquist_vr_x_start = 1,
+    Dahlquist_vr_x = 2,
+    Dahlquist_vr_steps = 3,
+} Dahlquist_ValueReference;
+
 #endif /* FMU_VALUE_REFERENCES_H */

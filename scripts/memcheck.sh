@@ -7,10 +7,11 @@
 #                   error paths (refused calls, garbage states, double frees,
 #                   foreign and NULL components);
 #   random_calls    the randomized call sequences (25,000 calls per FMU);
-#   state_mutation  4,000 mutated serialized states per FMU.
+#   state_mutation  4,000 mutated serialized states per FMU;
+#   example_fmu     50 step/state cycles of the example FMU (Dahlquist).
 # All at their full size (about a minute in total on 2 cores).
 #
-# Usage: scripts/memcheck.sh [test names, default: all three]
+# Usage: scripts/memcheck.sh [test names, default: all four]
 # Needs: valgrind (Debian package `valgrind`), and ./build-fmu.sh run first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,7 +28,7 @@ while read -r _ lib _; do
 done < <(target/release/fmu-pack list)
 
 tests=("$@")
-[ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation)
+[ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation example_fmu)
 for t in "${tests[@]}"; do
   bin=$(cargo test -p fmi-host --test "$t" --no-run --message-format=json 2>/dev/null |
     python3 -c 'import json, sys

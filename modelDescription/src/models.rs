@@ -49,5 +49,10 @@ pub fn all() -> Vec<Fmu> {
             "integral-smc",
             include_str!("../../fmu-controller/README.md"),
         ),
+        entry::<fmu_dahlquist::Dahlquist>(
+            "dahlquist",
+            "dahlquist",
+            include_str!("../../fmu-dahlquist/README.md"),
+        ),
     ]
 }

@@ -1,0 +1,3 @@
+//! `Dahlquist.fmu`'s binary.
+
+fmi2_export::export_fmu!(fmu_dahlquist::Dahlquist);

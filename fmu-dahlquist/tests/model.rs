@@ -1,0 +1,60 @@
+//! The Dahlquist model without FFI: against the analytic solution, its
+//! parameter rule, and its state round trip.
+
+use fmi2_export::{Model, NoLog, Reader, Writer, fresh};
+use fmu_dahlquist::{Dahlquist, INFO};
+
+#[test]
+fn table_is_consistent() {
+    INFO.check().unwrap();
+    let names: Vec<&str> = INFO.variables.iter().map(|v| v.name).collect();
+    assert_eq!(names, ["k", "x_start", "x", "steps"]);
+}
+
+#[test]
+fn steps_follow_the_analytic_solution() {
+    let mut m = fresh::<Dahlquist>();
+    m.k = 0.7;
+    m.x_start = 2.0;
+    m.initialize(&mut NoLog).unwrap();
+    let h = 0.01;
+    for n in 0..500 {
+        m.do_step(n as f64 * h, h, &mut NoLog).unwrap();
+    }
+    // x(5) = 2·exp(-3.5), computed independently of the stepping.
+    let exact = 2.0 * (-3.5f64).exp();
+    assert!((m.x - exact).abs() < 1e-13 * exact, "{} vs {exact}", m.x);
+    assert_eq!(m.steps, 500);
+}
+
+#[test]
+fn a_negative_or_nan_rate_is_refused_by_name() {
+    for k in [-1.0, f64::NAN] {
+        let mut m = fresh::<Dahlquist>();
+        m.k = k;
+        let e = m.initialize(&mut NoLog).unwrap_err();
+        assert!(e.contains("parameter k"), "{e}");
+    }
+}
+
+#[test]
+fn save_and_load_continue_identically() {
+    let mut a = fresh::<Dahlquist>();
+    a.k = 2.0;
+    a.initialize(&mut NoLog).unwrap();
+    a.do_step(0.0, 0.1, &mut NoLog).unwrap();
+    let mut w = Writer::default();
+    fmi2_export::save(&a, &mut w);
+    let mut b = fresh::<Dahlquist>();
+    fmi2_export::load(&mut b, &mut Reader::new(&w.buf)).unwrap();
+    assert_eq!(a, b);
+    a.do_step(0.1, 0.1, &mut NoLog).unwrap();
+    b.do_step(0.1, 0.1, &mut NoLog).unwrap();
+    assert_eq!(a.x.to_bits(), b.x.to_bits());
+    // Truncations fail and leave the target as it was.
+    let before = b.clone();
+    for n in 0..w.buf.len() {
+        assert!(fmi2_export::load(&mut b, &mut Reader::new(&w.buf[..n])).is_err());
+    }
+    assert_eq!(b, before);
+}

@@ -1,0 +1,45 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Dahlquist" guid="{158104cd-cf0d-a29c-cd19-6113f8952740}" description="Dahlquist&apos;s test equation der(x) = -k*x, stepped by its exact solution" version="0.1.0" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="Dahlquist" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Events: initialization, solver statistics, state save/restore."/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning."/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard."/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error."/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal."/>
+    <Category name="logAll" description="Everything, including every FMI call."/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="5" tolerance="1e-6" stepSize="0.1"/>
+  <ModelVariables>
+    <ScalarVariable name="k" valueReference="0" description="Decay rate (&gt;= 0)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_start" valueReference="1" description="Initial value of x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="x" valueReference="2" description="The state x = x_start*exp(-k*t)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="steps" valueReference="3" description="Communication steps since initialization" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="3" dependencies=""/>
+      <Unknown index="4" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="3" dependencies="2" dependenciesKind="dependent"/>
+      <Unknown index="4" dependencies=""/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
