@@ -78,7 +78,7 @@ pub fn controller_inproc() -> Controller {
     c.set_feedback(Feedback::FullState);
     c.params.lambda = LAMBDA;
     c.params.u_max = U_MAX;
-    c.params.kl = KL_NOMINAL;
+    c.params.design.kl = KL_NOMINAL;
     c.inputs.y_ref = Y_REF;
     c.initialize(&mut NoLog).expect("controller parameters");
     c
@@ -184,6 +184,20 @@ pub struct OpenLoop {
     pub rhs: u64,
 }
 
+impl OpenLoop {
+    /// The result of an in-process run that took `secs`, ending at `p`.
+    fn of(secs: f64, p: &Plant) -> OpenLoop {
+        let s = p.stats();
+        OpenLoop {
+            secs,
+            x: state_array(&p.state()),
+            steps: s.accepted,
+            rejected: s.rejected,
+            rhs: s.rhs,
+        }
+    }
+}
+
 /// `n` communication steps of `h` through the C ABI: per step
 /// fmi2SetReal(u), fmi2DoStep(t, h), fmi2GetReal(y), u = 0.02·sin(2π·5·t).
 pub fn open_loop_fmi(lib: &Arc<Library>, h: f64, n: usize) -> Result<OpenLoop, String> {
@@ -232,14 +246,7 @@ pub fn open_loop_inproc(h: f64, n: usize) -> Result<OpenLoop, String> {
         p.advance(t, h).map_err(|e| e.message)?;
         black_box(p.state()[Y]);
     }
-    let secs = t0.elapsed().as_secs_f64();
-    Ok(OpenLoop {
-        secs,
-        x: state_array(&p.state()),
-        steps: p.stats().accepted,
-        rejected: p.stats().rejected,
-        rhs: p.stats().rhs,
-    })
+    Ok(OpenLoop::of(t0.elapsed().as_secs_f64(), &p))
 }
 
 /// The work–precision case of issue 3 in process: u held on the 1 ms grid,
@@ -252,14 +259,7 @@ pub fn open_loop_issue3(settings: SolverSettings) -> Result<OpenLoop, String> {
         p.set_inputs(reference::u_open_loop(k), D, 0.0);
         p.advance(k as f64 * h, h).map_err(|e| e.message)?;
     }
-    let secs = t0.elapsed().as_secs_f64();
-    Ok(OpenLoop {
-        secs,
-        x: state_array(&p.state()),
-        steps: p.stats().accepted,
-        rejected: p.stats().rejected,
-        rhs: p.stats().rhs,
-    })
+    Ok(OpenLoop::of(t0.elapsed().as_secs_f64(), &p))
 }
 
 /// Columns of the closed loop's record, as in the fmpy runner's buffer.

@@ -5,6 +5,12 @@
 //! Every function takes raw pointers from the master. Each one checks them
 //! for NULL; beyond that, the caller (the master) must pass pointers that are
 //! valid for the lengths it states, as the FMI standard requires.
+//!
+//! Every function repeats the same frame on purpose: its `# Safety` note,
+//! the one conversion of the component pointer (`Instance::from_ptr`, with
+//! its `SAFETY` comment) and the boundary `with_instance`. The repetition
+//! keeps each FMI entry point's single unsafe step visible where it is
+//! taken, instead of hiding it in a macro.
 
 use crate::fmustate;
 use crate::guid::guid;

@@ -73,12 +73,8 @@ pub struct Params {
     pub a: f64,
     pub phi: f64,
     pub u_max: f64,
-    pub m: f64,
-    pub m0: f64,
-    pub s1: f64,
-    pub s2: f64,
-    pub b: f64,
-    pub kl: f64,
+    /// The nominal plant of the design.
+    pub design: Design,
     pub l1: f64,
     pub l2: f64,
     pub l3: f64,
@@ -93,14 +89,7 @@ pub struct Params {
 impl Params {
     /// The nominal design plant.
     pub fn design(&self) -> Design {
-        Design {
-            m: self.m,
-            m0: self.m0,
-            s1: self.s1,
-            s2: self.s2,
-            b: self.b,
-            kl: self.kl,
-        }
+        self.design
     }
 
     /// C1..C4 from λ and the design plant.
@@ -133,9 +122,9 @@ impl Params {
             l3: self.l3,
             tau_z2: self.tau_z2,
             tau_z1: self.tau_z1,
-            mass: self.m + self.m0,
-            b: self.b,
-            kl: self.kl,
+            mass: self.design.mass(),
+            b: self.design.b,
+            kl: self.design.kl,
         }
     }
 
@@ -267,7 +256,7 @@ impl Controller {
         match fb {
             Feedback::FullState => (
                 self.inputs.v,
-                self.params.s1 * self.inputs.p1 - self.params.s2 * self.inputs.p2,
+                self.params.design.s1 * self.inputs.p1 - self.params.design.s2 * self.inputs.p2,
             ),
             // v̂ estimates v + d, the physical velocity (0 at rest); Δ estimates
             // E + b·d − δkl·y, which at the perturbed plant's rest equals kl·y.
@@ -315,13 +304,14 @@ impl Controller {
                 Err(format!("{name} = {} violates {name} >= 0", num(v)))
             }
         };
-        non_negative(p.m, "m")?;
-        non_negative(p.m0, "m0")?;
-        positive(p.m + p.m0, "m + m0", "")?;
-        positive(p.s1, "S1", "")?;
-        positive(p.s2, "S2", "")?;
-        non_negative(p.b, "b")?;
-        non_negative(p.kl, "kl")?;
+        let d = &p.design;
+        non_negative(d.m, "m")?;
+        non_negative(d.m0, "m0")?;
+        positive(d.m + d.m0, "m + m0", "")?;
+        positive(d.s1, "S1", "")?;
+        positive(d.s2, "S2", "")?;
+        non_negative(d.b, "b")?;
+        non_negative(d.kl, "kl")?;
         positive(p.u_max, "u_max", " (eq. 4)")?;
         positive(p.internal_step, "internal_step", "")?;
         positive(p.l1, "L1", " (eq. 25)")?;
@@ -477,12 +467,14 @@ impl Model for Controller {
                 a: 0.0,
                 phi: 0.0,
                 u_max: 0.0,
-                m: 0.0,
-                m0: 0.0,
-                s1: 0.0,
-                s2: 0.0,
-                b: 0.0,
-                kl: 0.0,
+                design: Design {
+                    m: 0.0,
+                    m0: 0.0,
+                    s1: 0.0,
+                    s2: 0.0,
+                    b: 0.0,
+                    kl: 0.0,
+                },
                 l1: 0.0,
                 l2: 0.0,
                 l3: 0.0,
@@ -760,13 +752,13 @@ static VARIABLES: &[Variable<Controller>] = &[
         .min(0.0).tunable().real("Pa", 5e5, field!(params.phi)),
     parameter("u_max", "Valve current limit of the saturation (4).")
         .min(0.0).tunable().real("A", 0.02, field!(params.u_max)),
-    parameter("m", "Nominal load mass (design).").min(0.0).real("kg", 20.0, field!(params.m)),
-    parameter("m0", "Nominal rod mass (design).").min(0.0).real("kg", 50.0, field!(params.m0)),
-    parameter("S1", "Piston area, chamber 1 (design).").min(0.0).real("m2", 3.1e-3, field!(params.s1)),
-    parameter("S2", "Piston area, chamber 2 (design).").min(0.0).real("m2", 1.5e-3, field!(params.s2)),
-    parameter("b", "Nominal friction coefficient (design).").min(0.0).real("N.s/m", 590.0, field!(params.b)),
+    parameter("m", "Nominal load mass (design).").min(0.0).real("kg", 20.0, field!(params.design.m)),
+    parameter("m0", "Nominal rod mass (design).").min(0.0).real("kg", 50.0, field!(params.design.m0)),
+    parameter("S1", "Piston area, chamber 1 (design).").min(0.0).real("m2", 3.1e-3, field!(params.design.s1)),
+    parameter("S2", "Piston area, chamber 2 (design).").min(0.0).real("m2", 1.5e-3, field!(params.design.s2)),
+    parameter("b", "Nominal friction coefficient (design).").min(0.0).real("N.s/m", 590.0, field!(params.design.b)),
     parameter("kl", "Nominal spring constant (design); E_e = kl*y_ref in sigma.")
-        .min(0.0).real("N/m", 125000.0, field!(params.kl)),
+        .min(0.0).real("N/m", 125000.0, field!(params.design.kl)),
     parameter("L1", "Observer gain L1 of eq. (25).").min(0.0).real("N/s", 1e7, field!(params.l1)),
     parameter("L2", "Observer gain L2 of eq. (26).").min(0.0).real("m/s2", 3000.0, field!(params.l2)),
     parameter("L3", "Observer gain L3 of eq. (27).").min(0.0).real("m/s", 30.0, field!(params.l3)),

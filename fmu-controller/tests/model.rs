@@ -202,8 +202,14 @@ fn initialize_refuses_bad_configurations_with_the_condition() {
             }),
             &["Tt = 0", "Tt > 0", "back_calculation"],
         ),
-        (Box::new(|c| c.params.s1 = 0.0), &["S1 = 0", "S1 > 0"]),
-        (Box::new(|c| c.params.m = -1.0), &["m = -1", "m >= 0"]),
+        (
+            Box::new(|c| c.params.design.s1 = 0.0),
+            &["S1 = 0", "S1 > 0"],
+        ),
+        (
+            Box::new(|c| c.params.design.m = -1.0),
+            &["m = -1", "m >= 0"],
+        ),
         (Box::new(|c| c.params.l1 = 0.0), &["L1 = 0", "(eq. 25)"]),
         (Box::new(|c| c.params.l3 = -30.0), &["L3 = -30"]),
         (

@@ -14,6 +14,8 @@ pub struct Fmu {
     /// `_` for `-`).
     pub cargo_lib: String,
     pub vr_enum: fn() -> String,
+    /// How many variables the table declares.
+    pub n_variables: usize,
     pub xml: fn(&str) -> Result<String, String>,
     pub markdown: fn() -> String,
     pub html: fn(&str) -> String,
@@ -29,6 +31,7 @@ fn entry<M: Model>(key: &'static str, package: &'static str, notes: &'static str
         package,
         cargo_lib: format!("lib{}.so", package.replace('-', "_")),
         vr_enum: || crate::header::value_reference_enum(M::info()),
+        n_variables: info.variables.len(),
         xml: |tool| crate::model_description(M::info(), tool),
         markdown: || crate::variables_markdown(M::info()),
         html: |notes| crate::variables_html(M::info(), notes),

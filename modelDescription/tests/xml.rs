@@ -100,7 +100,12 @@ fn required_attributes_and_sections() {
                 }
             }
         }
-        assert!(n_vars > 5);
+        assert_eq!(
+            n_vars, fmu.n_variables,
+            "{}: one ScalarVariable per table entry",
+            fmu.key
+        );
+        assert!(n_vars > 0);
         // Output indices point at outputs.
         let vars: Vec<_> = els.iter().filter(|e| e.0 == "ScalarVariable").collect();
         let outputs_at = els.iter().position(|e| e.0 == "Outputs").unwrap();
@@ -112,5 +117,7 @@ fn required_attributes_and_sections() {
             assert_eq!(attr(&vars[idx - 1].1, "causality"), Some("output"));
         }
     }
-    assert_ne!(guids[0], guids[1], "two FMUs share a GUID");
+    for (i, g) in guids.iter().enumerate() {
+        assert!(!guids[..i].contains(g), "two FMUs share the GUID {g}");
+    }
 }
