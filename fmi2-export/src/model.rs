@@ -146,20 +146,14 @@ pub fn save<M: Model>(m: &M, w: &mut Writer) {
 }
 
 /// Reads what [`save`] wrote into `m`: the variables are applied to a blank
-/// model through their setters (a non-finite Real is refused, as
-/// fmi2SetReal refuses it), then [`Model::load_state`] reads the rest. On
-/// error `m` is unchanged.
+/// model through their setters, then [`Model::load_state`] reads the rest
+/// and judges the whole (which values it accepts, and when, is the
+/// model's rule, as at initialization). On error `m` is unchanged.
 pub fn load<M: Model>(m: &mut M, r: &mut Reader) -> Result<(), String> {
     let mut n = M::blank();
     for v in M::info().variables {
         match &v.kind {
-            Kind::Real { set: Some(f), .. } => {
-                let x = r.f64()?;
-                if !x.is_finite() {
-                    return Err(format!("saved {} = {x} is not finite", v.name));
-                }
-                f(&mut n, x)
-            }
+            Kind::Real { set: Some(f), .. } => f(&mut n, r.f64()?),
             Kind::Integer { set: Some(f), .. } | Kind::Enumeration { set: Some(f), .. } => {
                 f(&mut n, r.i32()?)
             }

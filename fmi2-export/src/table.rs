@@ -218,12 +218,22 @@ impl<M> ModelInfo<M> {
     /// The first Real parameter whose current value in `m` is not finite,
     /// as `(name, value)`, in table order.
     pub fn non_finite_parameter(&self, m: &M) -> Option<(&'static str, f64)> {
+        self.first_non_finite(m, |v| v.causality == Causality::Parameter)
+    }
+
+    /// The first settable Real (input or parameter) whose current value in
+    /// `m` is not finite, as `(name, value)`, in table order.
+    pub fn non_finite_settable(&self, m: &M) -> Option<(&'static str, f64)> {
+        self.first_non_finite(m, |v| matches!(v.kind, Kind::Real { set: Some(_), .. }))
+    }
+
+    fn first_non_finite(
+        &self,
+        m: &M,
+        which: impl Fn(&Variable<M>) -> bool,
+    ) -> Option<(&'static str, f64)> {
         self.variables.iter().find_map(|v| match &v.kind {
-            Kind::Real { get, .. }
-                if v.causality == Causality::Parameter && !get(m).is_finite() =>
-            {
-                Some((v.name, get(m)))
-            }
+            Kind::Real { get, .. } if which(v) && !get(m).is_finite() => Some((v.name, get(m))),
             _ => None,
         })
     }

@@ -595,6 +595,9 @@ impl Model for Controller {
         if let Some((x, name)) = all.iter().zip(STATE_NAMES).find(|(x, _)| !x.is_finite()) {
             return Err(format!("state holds a non-finite {name} = {x}"));
         }
+        if let Some((name, x)) = INFO.non_finite_settable(self) {
+            return Err(format!("state holds a non-finite {name} = {x}"));
+        }
         let [y_int, y_hat, v_hat, delta, z2, z1, y_prev] = all;
         self.state = State {
             y_int,
