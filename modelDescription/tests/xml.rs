@@ -121,3 +121,37 @@ fn required_attributes_and_sections() {
         assert!(!guids[..i].contains(g), "two FMUs share the GUID {g}");
     }
 }
+
+/// The C constants say what the XML says: `<id>_vr_<name>` equals the
+/// variable's valueReference, for every variable of every model, and the
+/// committed header holds exactly these enums.
+#[test]
+fn value_reference_constants_match_the_xml() {
+    let mut enums = Vec::new();
+    for fmu in all() {
+        let xml = (fmu.xml)("test").unwrap();
+        let text = (fmu.vr_enum)();
+        let els = elements(&xml);
+        let mut n = 0;
+        for e in els.iter().filter(|e| e.0 == "ScalarVariable") {
+            let name = attr(&e.1, "name")
+                .unwrap()
+                .replace(|c: char| !c.is_ascii_alphanumeric(), "_");
+            let vr = attr(&e.1, "valueReference").unwrap();
+            let line = format!("    {}_vr_{name} = {vr},\n", fmu.model_identifier);
+            assert!(text.contains(&line), "{line:?} not in\n{text}");
+            n += 1;
+        }
+        assert_eq!(text.matches(" = ").count(), n, "{}", fmu.key);
+        enums.push(text);
+    }
+    let committed = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../include/fmu_value_references.h"
+    ))
+    .unwrap();
+    assert_eq!(
+        committed,
+        model_description::header::value_references_h(&enums)
+    );
+}
