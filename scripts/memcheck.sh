@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Memory check of both FMUs (issue 6): C-ABI tests of fmi-host run under
+# Memory check of the FMUs: C-ABI tests of fmi-host run under
 # valgrind against the release binaries target/release/*.so, failing on any
 # leak (definite, indirect or possible) or invalid access:
 #   memory          1,000 instantiate/step/free, 1,000 get/set/free FMU-state
@@ -7,10 +7,11 @@
 #                   error paths (refused calls, garbage states, double frees,
 #                   foreign and NULL components);
 #   random_calls    the randomized call sequences (25,000 calls per FMU);
-#   state_mutation  4,000 mutated serialized states per FMU.
+#   state_mutation  4,000 mutated serialized states per FMU;
+#   example_fmu     50 step/state cycles of the example FMU (Dahlquist).
 # All at their full size (about a minute in total on 2 cores).
 #
-# Usage: scripts/memcheck.sh [test names, default: all three]
+# Usage: scripts/memcheck.sh [test names, default: all four]
 # Needs: valgrind (Debian package `valgrind`), and ./build-fmu.sh run first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,12 +21,14 @@ if ! command -v valgrind >/dev/null; then
   echo "memcheck.sh: valgrind is missing (apt-get install valgrind)" >&2
   exit 1
 fi
-for so in target/release/libhydraulic_servo.so target/release/libintegral_smc.so; do
+[ -x target/release/fmu-pack ] || { echo "memcheck.sh: run ./build-fmu.sh first" >&2; exit 1; }
+while read -r _ lib _; do
+  so=target/release/$lib
   [ -f "$so" ] || { echo "memcheck.sh: $so is missing: run ./build-fmu.sh first" >&2; exit 1; }
-done
+done < <(target/release/fmu-pack list)
 
 tests=("$@")
-[ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation)
+[ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation example_fmu)
 for t in "${tests[@]}"; do
   bin=$(cargo test -p fmi-host --test "$t" --no-run --message-format=json 2>/dev/null |
     python3 -c 'import json, sys

@@ -4,6 +4,7 @@ project's one wrapper) whose log messages tests can check by their text."""
 import math
 import pathlib
 import shutil
+import subprocess
 import tempfile
 
 import pytest
@@ -19,8 +20,24 @@ CONTROLLER = DIST / "IntegralSMC.fmu"
 FMUS = {"plant": PLANT, "controller": CONTROLLER}
 
 
+def _model_list():
+    """The workspace's model list as `fmu-pack list` prints it:
+    (cdylib package, cdylib file, model identifier) per FMU."""
+    pack = ROOT / "target" / "release" / "fmu-pack"
+    if not pack.is_file():
+        raise pytest.UsageError(f"missing {pack}: run ./build-fmu.sh first")
+    out = subprocess.run([str(pack), "list"], capture_output=True, text=True, check=True,
+                         timeout=60).stdout
+    return [tuple(line.split()) for line in out.splitlines() if line.strip()]
+
+
+# Every FMU the build packs: model identifier -> (cdylib package, dist/<id>.fmu).
+PACKED = {ident: (package, DIST / f"{ident}.fmu") for package, _, ident in _model_list()}
+
+
 def pytest_configure(config):
     missing = [str(p) for p in FMUS.values() if not p.is_file()]
+    missing += [str(p) for _, p in PACKED.values() if not p.is_file()]
     if missing:
         raise pytest.UsageError(f"missing {missing}: run ./build-fmu.sh first")
 

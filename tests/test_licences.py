@@ -9,9 +9,7 @@ import zipfile
 
 import pytest
 
-from conftest import FMUS, ROOT
-
-PACKAGES = {"plant": "hydraulic-servo", "controller": "integral-smc"}
+from conftest import PACKED, ROOT
 
 
 def linked_crates(package):
@@ -29,9 +27,13 @@ def linked_crates(package):
     return crates
 
 
-@pytest.mark.parametrize("key", ["plant", "controller"])
-def test_fmu_ships_the_project_licences_and_attributes(key):
-    with zipfile.ZipFile(FMUS[key]) as z:
+def test_every_fmu_of_the_model_list_is_checked():
+    assert {"HydraulicServo", "IntegralSMC", "Dahlquist"} <= set(PACKED)
+
+
+@pytest.mark.parametrize("ident", sorted(PACKED))
+def test_fmu_ships_the_project_licences_and_attributes(ident):
+    with zipfile.ZipFile(PACKED[ident][1]) as z:
         names = set(z.namelist())
         for lic in ("LICENSE-MIT", "LICENSE-APACHE"):
             assert z.read(f"documentation/licenses/{lic}") == (ROOT / lic).read_bytes()
@@ -44,10 +46,11 @@ def test_fmu_ships_the_project_licences_and_attributes(key):
     assert root.get("copyright") == mit_copyright
 
 
-@pytest.mark.parametrize("key", ["plant", "controller"])
-def test_fmu_ships_a_licence_for_every_linked_crate(key):
-    expected = linked_crates(PACKAGES[key])
-    with zipfile.ZipFile(FMUS[key]) as z:
+@pytest.mark.parametrize("ident", sorted(PACKED))
+def test_fmu_ships_a_licence_for_every_linked_crate(ident):
+    package, path = PACKED[ident]
+    expected = linked_crates(package)
+    with zipfile.ZipFile(path) as z:
         names = z.namelist()
         index = z.read("documentation/licenses/README.md").decode()
     dirs = {n.split("/")[2] for n in names

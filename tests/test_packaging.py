@@ -7,7 +7,7 @@ import zipfile
 
 import pytest
 
-from conftest import FMUS, ROOT
+from conftest import PACKED, ROOT
 
 EXPECTED = [
     "modelDescription.xml",
@@ -21,9 +21,9 @@ EXPECTED = [
 ]
 
 
-@pytest.mark.parametrize("key,ident", [("plant", "HydraulicServo"), ("controller", "IntegralSMC")])
-def test_layout_order_and_timestamps(key, ident):
-    with zipfile.ZipFile(FMUS[key]) as z:
+@pytest.mark.parametrize("ident", sorted(PACKED))
+def test_layout_order_and_timestamps(ident):
+    with zipfile.ZipFile(PACKED[ident][1]) as z:
         infos = z.infolist()
         head = [i.filename for i in infos][:len(EXPECTED)]
         assert head == [e.format(id=ident) for e in EXPECTED]
@@ -42,7 +42,7 @@ def test_repacking_gives_identical_bytes(tmp_path):
            "--", str(ROOT / "target" / "release"), str(tmp_path / "dist"), str(tmp_path / "gen")]
     out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
-    for path in FMUS.values():
+    for _, path in PACKED.values():
         assert (tmp_path / "dist" / path.name).read_bytes() == path.read_bytes(), path.name
 
 

@@ -38,17 +38,15 @@ pub fn u_sine(t: f64) -> f64 {
 /// The plant's value reference of `name`, from its variable table.
 pub fn vr_plant(name: &str) -> u32 {
     fmu_plant::INFO
-        .by_name(name)
+        .vr(name)
         .unwrap_or_else(|| panic!("plant has no {name}"))
-        .vr
 }
 
 /// The controller's value reference of `name`, from its variable table.
 pub fn vr_ctrl(name: &str) -> u32 {
     fmu_controller::INFO
-        .by_name(name)
+        .vr(name)
         .unwrap_or_else(|| panic!("controller has no {name}"))
-        .vr
 }
 
 /// The nominal plant with the true spring kl = 150000 N/m.
@@ -86,7 +84,7 @@ pub fn controller_inproc_with(disc: Discretization) -> Controller {
     c.set_feedback(Feedback::FullState);
     c.params.lambda = LAMBDA;
     c.params.u_max = U_MAX;
-    c.params.kl = KL_NOMINAL;
+    c.params.design.kl = KL_NOMINAL;
     c.inputs.y_ref = Y_REF;
     c.initialize(&mut NoLog).expect("controller parameters");
     c
@@ -203,6 +201,20 @@ pub struct OpenLoop {
     pub rhs: u64,
 }
 
+impl OpenLoop {
+    /// The result of an in-process run that took `secs`, ending at `p`.
+    fn of(secs: f64, p: &Plant) -> OpenLoop {
+        let s = p.stats();
+        OpenLoop {
+            secs,
+            x: state_array(&p.state()),
+            steps: s.accepted,
+            rejected: s.rejected,
+            rhs: s.rhs,
+        }
+    }
+}
+
 /// `n` communication steps of `h` through the C ABI: per step
 /// fmi2SetReal(u), fmi2DoStep(t, h), fmi2GetReal(y), u = 0.02·sin(2π·5·t).
 pub fn open_loop_fmi(lib: &Arc<Library>, h: f64, n: usize) -> Result<OpenLoop, String> {
@@ -217,11 +229,11 @@ pub fn open_loop_fmi(lib: &Arc<Library>, h: f64, n: usize) -> Result<OpenLoop, S
         let t = k as f64 * h;
         let u = u_sine(t);
         // SAFETY: a live instance; arrays of length 1.
-        unsafe {
-            status |= (f.fmi2SetReal)(c, &vu, 1, &u);
-            status |= (f.fmi2DoStep)(c, t, h, 1);
-            status |= (f.fmi2GetReal)(c, &vy, 1, &mut y);
-        }
+        status |= unsafe { (f.fmi2SetReal)(c, &vu, 1, &u) };
+        // SAFETY: a live instance; arrays of length 1.
+        status |= unsafe { (f.fmi2DoStep)(c, t, h, 1) };
+        // SAFETY: a live instance; arrays of length 1.
+        status |= unsafe { (f.fmi2GetReal)(c, &vy, 1, &mut y) };
         black_box(y);
     }
     let secs = t0.elapsed().as_secs_f64();
@@ -251,14 +263,7 @@ pub fn open_loop_inproc(h: f64, n: usize) -> Result<OpenLoop, String> {
         p.advance(t, h).map_err(|e| e.message)?;
         black_box(p.state()[Y]);
     }
-    let secs = t0.elapsed().as_secs_f64();
-    Ok(OpenLoop {
-        secs,
-        x: state_array(&p.state()),
-        steps: p.stats().accepted,
-        rejected: p.stats().rejected,
-        rhs: p.stats().rhs,
-    })
+    Ok(OpenLoop::of(t0.elapsed().as_secs_f64(), &p))
 }
 
 /// The work–precision case of issue 3 in process: u held on the 1 ms grid,
@@ -271,14 +276,7 @@ pub fn open_loop_issue3(settings: SolverSettings) -> Result<OpenLoop, String> {
         p.set_inputs(reference::u_open_loop(k), D, 0.0);
         p.advance(k as f64 * h, h).map_err(|e| e.message)?;
     }
-    let secs = t0.elapsed().as_secs_f64();
-    Ok(OpenLoop {
-        secs,
-        x: state_array(&p.state()),
-        steps: p.stats().accepted,
-        rejected: p.stats().rejected,
-        rhs: p.stats().rhs,
-    })
+    Ok(OpenLoop::of(t0.elapsed().as_secs_f64(), &p))
 }
 
 /// Columns of the closed loop's record, as in the fmpy runner's buffer.
@@ -336,22 +334,24 @@ pub fn closed_loop_fmi_with(
     let t_loop = Instant::now();
     for (k, r) in rec.iter_mut().take(n).enumerate() {
         let t = k as f64 * h;
-        // SAFETY: as above.
-        unsafe {
-            status |= (cf.fmi2SetReal)(cc, c_in.as_ptr(), 5, row[0..5].as_ptr());
-            status |= (cf.fmi2GetReal)(cc, c_out.as_ptr(), 5, row[6..11].as_mut_ptr());
-            *r = row;
-            status |= (pf.fmi2SetReal)(pc, &p_u, 1, &row[6]);
-            status |= (pf.fmi2DoStep)(pc, t, h, 1);
-            status |= (cf.fmi2DoStep)(cc, t, h, 1);
-            status |= (pf.fmi2GetReal)(pc, p_out.as_ptr(), 5, row[1..6].as_mut_ptr());
-        }
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (cf.fmi2SetReal)(cc, c_in.as_ptr(), 5, row[0..5].as_ptr()) };
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (cf.fmi2GetReal)(cc, c_out.as_ptr(), 5, row[6..11].as_mut_ptr()) };
+        *r = row;
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (pf.fmi2SetReal)(pc, &p_u, 1, &row[6]) };
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (pf.fmi2DoStep)(pc, t, h, 1) };
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (cf.fmi2DoStep)(cc, t, h, 1) };
+        // SAFETY: live instances; every array has the length passed.
+        status |= unsafe { (pf.fmi2GetReal)(pc, p_out.as_ptr(), 5, row[1..6].as_mut_ptr()) };
     }
-    // SAFETY: as above.
-    unsafe {
-        status |= (cf.fmi2SetReal)(cc, c_in.as_ptr(), 5, row[0..5].as_ptr());
-        status |= (cf.fmi2GetReal)(cc, c_out.as_ptr(), 5, row[6..11].as_mut_ptr());
-    }
+    // SAFETY: live instances; every array has the length passed.
+    status |= unsafe { (cf.fmi2SetReal)(cc, c_in.as_ptr(), 5, row[0..5].as_ptr()) };
+    // SAFETY: live instances; every array has the length passed.
+    status |= unsafe { (cf.fmi2GetReal)(cc, c_out.as_ptr(), 5, row[6..11].as_mut_ptr()) };
     rec[n] = row;
     let loop_secs = t_loop.elapsed().as_secs_f64();
     if status > 1 {
@@ -451,7 +451,7 @@ pub fn response_inproc(h: f64, setup: impl FnOnce(&mut Controller)) -> Result<Re
     let mut c = Controller::new();
     c.inputs.y_ref = Y_REF;
     c.params.u_max = U_MAX;
-    c.params.kl = KL_NOMINAL;
+    c.params.design.kl = KL_NOMINAL;
     setup(&mut c);
     c.initialize(&mut NoLog)?;
     let mut plant = plant_inproc(SolverSettings::DEFAULT);

@@ -28,9 +28,10 @@
 mod common;
 use common::*;
 use fmi_host::{Instance, Library, Messages, callbacks};
-use fmi2_export::api::time_tolerance;
+use fmi2_export::export::deserialize;
+use fmi2_export::export::time_tolerance;
 use fmi2_export::types::*;
-use fmi2_export::{BaseType, Kind, Model, Writer, fmustate};
+use fmi2_export::{BaseType, Kind, Model, Writer};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 use libc::{c_char, c_int, size_t};
@@ -330,7 +331,7 @@ struct Data {
 }
 
 fn fnv(bytes: &[u8]) -> u64 {
-    fmi2_export::guid::fnv1a(0xcbf2_9ce4_8422_2325, bytes)
+    fmi2_export::export::fnv1a(0xcbf2_9ce4_8422_2325, bytes)
 }
 
 impl<M: Model> Fuzz<M> {
@@ -429,10 +430,10 @@ impl<M: Model> Fuzz<M> {
         inst.free_state(&mut st)
             .expect("fmi2FreeFMUstate for a check");
         self.stats.calls += 4;
-        let snap = fmustate::deserialize::<M>(&self.guid, &blob)
+        let snap = deserialize::<M>(&self.guid, &blob)
             .unwrap_or_else(|e| panic!("the FMU's own serialized state does not decode: {e}"));
         let mut w = Writer::default();
-        snap.model.save(&mut w);
+        fmi2_export::save(&snap.model, &mut w);
         let s = snap.sim;
         Data {
             model: w.buf,
@@ -490,10 +491,10 @@ impl<M: Model> Fuzz<M> {
 
     fn random_vrs(&mut self, n: usize, ty: BaseType) -> Vec<u32> {
         let vars = M::info().variables;
-        let typed: Vec<u32> = vars
-            .iter()
-            .filter(|v| v.base_type() == ty)
-            .map(|v| v.vr)
+        let typed: Vec<u32> = M::info()
+            .indexed()
+            .filter(|(_, v)| v.base_type() == ty)
+            .map(|(vr, _)| vr)
             .collect();
         let tame = self.tame;
         (0..n)
@@ -501,7 +502,7 @@ impl<M: Model> Fuzz<M> {
                 0 => vars.len() as u32,
                 1 => u32::MAX,
                 2 => self.rng.next() as u32,
-                3 | 4 => vars[self.rng.below(vars.len())].vr,
+                3 | 4 => self.rng.below(vars.len()) as u32,
                 _ if !typed.is_empty() => {
                     let settable: Vec<u32> = typed
                         .iter()
@@ -514,7 +515,7 @@ impl<M: Model> Fuzz<M> {
                         typed[self.rng.below(typed.len())]
                     }
                 }
-                _ => vars[self.rng.below(vars.len())].vr,
+                _ => self.rng.below(vars.len()) as u32,
             })
             .collect()
     }

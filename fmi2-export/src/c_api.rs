@@ -1,18 +1,17 @@
 // The FMI 2.0 Co-Simulation C ABI, written out literally so that cbindgen
-// sees every symbol. It is not a module of fmi2-export: each FMU crate
-// includes it after defining `type FmuModel = …;`, and every body forwards
-// to the generic implementation in `fmi2_export::api`. The boundary there
+// sees every symbol. It is not a module of fmi2-export: build.rs turns it
+// into the `export_fmu!(Model)` macro (with `type FmuModel = Model;` and
+// `fmi2_export::` read as `$crate::`), and every body forwards to the
+// generic implementation in `fmi2_export::api`. The boundary there
 // (`with_instance`) checks pointers and call order and catches panics.
 //
 // Safety: every function is called by an FMI master, which must pass the
 // pointers and lengths the FMI 2.0 standard describes; NULL pointers are
 // detected and answered with fmi2Error (or NULL from fmi2Instantiate).
 
-use fmi2_export::api;
-use fmi2_export::machine::Func;
+use fmi2_export::export::{Func, api, size_t};
 #[allow(unused_imports)]
 use fmi2_export::types::*;
-use libc::size_t;
 
 /// Returns "default".
 #[unsafe(no_mangle)]
@@ -35,6 +34,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: size_t,
     categories: *const fmi2String,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_debug_logging::<FmuModel>(c, loggingOn, nCategories, categories) }
 }
 
@@ -50,6 +50,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     visible: fmi2Boolean,
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::instantiate::<FmuModel>(
             instanceName,
@@ -67,6 +68,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::free_instance::<FmuModel>(c) }
 }
 
@@ -81,6 +83,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stopTimeDefined: fmi2Boolean,
     stopTime: fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::setup_experiment::<FmuModel>(
             c,
@@ -97,6 +100,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::enter_initialization_mode::<FmuModel>(c) }
 }
 
@@ -104,6 +108,7 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::exit_initialization_mode::<FmuModel>(c) }
 }
 
@@ -111,6 +116,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::terminate::<FmuModel>(c) }
 }
 
@@ -118,6 +124,7 @@ pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::reset::<FmuModel>(c) }
 }
 
@@ -130,6 +137,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: size_t,
     value: *mut fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_real::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -142,6 +150,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: size_t,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_integer::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -154,6 +163,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: size_t,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_boolean::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -166,6 +176,7 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: size_t,
     value: *mut fmi2String,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_string::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -178,6 +189,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: size_t,
     value: *const fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_real::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -190,6 +202,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: size_t,
     value: *const fmi2Integer,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_integer::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -202,6 +215,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: size_t,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_boolean::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -214,6 +228,7 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: size_t,
     value: *const fmi2String,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_string::<FmuModel>(c, vr, nvr, value) }
 }
 
@@ -224,6 +239,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_fmu_state::<FmuModel>(c, FMUstate) }
 }
 
@@ -231,6 +247,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 /// `c` must be NULL or a live instance; any `FMUstate` value is checked.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::set_fmu_state::<FmuModel>(c, FMUstate) }
 }
 
@@ -241,6 +258,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::free_fmu_state::<FmuModel>(c, FMUstate) }
 }
 
@@ -252,6 +270,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut size_t,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::serialized_fmu_state_size::<FmuModel>(c, FMUstate, size) }
 }
 
@@ -264,6 +283,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: size_t,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::serialize_fmu_state::<FmuModel>(c, FMUstate, serializedState, size) }
 }
 
@@ -276,6 +296,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: size_t,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::deserialize_fmu_state::<FmuModel>(c, serializedState, size, FMUstate) }
 }
 
@@ -293,6 +314,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dvKnown: *const fmi2Real,
     _dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::not_offered::<FmuModel>(
             c,
@@ -314,6 +336,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::not_offered::<FmuModel>(
             c,
@@ -335,6 +358,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::not_offered::<FmuModel>(
             c,
@@ -353,6 +377,7 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::do_step::<FmuModel>(
             c,
@@ -369,6 +394,7 @@ pub unsafe extern "C" fn fmi2DoStep(
 /// `c` must be NULL or a live instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::cancel_step::<FmuModel>(c) }
 }
 
@@ -380,6 +406,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_status::<FmuModel, fmi2Status>(c, Func::GetStatus, s, value, |_, _| None) }
 }
 
@@ -391,6 +418,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe { api::get_status::<FmuModel, _>(c, Func::GetRealStatus, s, value, api::real_status) }
 }
 
@@ -402,6 +430,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::get_status::<FmuModel, fmi2Integer>(c, Func::GetIntegerStatus, s, value, |_, _| None)
     }
@@ -415,6 +444,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::get_status::<FmuModel, _>(c, Func::GetBooleanStatus, s, value, api::boolean_status)
     }
@@ -428,6 +458,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     s: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
         api::get_status::<FmuModel, fmi2String>(c, Func::GetStringStatus, s, value, |_, _| None)
     }

@@ -6,7 +6,6 @@ use crate::machine::{Func, MachineState};
 use crate::model::{Model, fresh};
 use crate::types::fmi2Status;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::path::PathBuf;
 
 const INSTANCE_MAGIC: u64 = 0x4853_464d_5553_5256;
 
@@ -116,25 +115,22 @@ pub struct Instance<M: Model> {
     pub log: LogCtx,
     /// loggingOn as given to fmi2Instantiate, restored by fmi2Reset.
     pub logging_at_start: bool,
-    pub resource_dir: Option<PathBuf>,
     pub guid: String,
     pub sim: Sim,
     pub model: M,
-    /// FMU states handed out by this instance and not yet freed.
-    pub states: Vec<*mut Snapshot<M>>,
+    /// FMU states handed out by this instance and not yet freed. The
+    /// master's `fmi2FMUstate` is the address of one of these boxes, and is
+    /// only ever compared with them ([`Instance::state_index`]), never cast
+    /// back.
+    pub states: Vec<Box<Snapshot<M>>>,
 }
 
-// SAFETY: the raw pointers in `states` are owned boxes of this instance; the
-// standard lets an instance move between threads but not be shared.
-unsafe impl<M: Model> Send for Instance<M> {}
-
 impl<M: Model> Instance<M> {
-    pub fn new(log: LogCtx, logging_on: bool, guid: String, resource_dir: Option<PathBuf>) -> Self {
+    pub fn new(log: LogCtx, logging_on: bool, guid: String) -> Self {
         Instance {
             magic: magic::<M>(),
             log,
             logging_at_start: logging_on,
-            resource_dir,
             guid,
             sim: Sim::new(),
             model: fresh::<M>(),
@@ -191,20 +187,23 @@ impl<M: Model> Instance<M> {
         status
     }
 
+    /// The position in `states` of the state whose handle is `p`.
+    pub fn state_index(&self, p: *mut libc::c_void) -> Option<usize> {
+        if p.is_null() {
+            return None;
+        }
+        self.states.iter().position(|b| handle(b) == p)
+    }
+
     /// Marks the instance as freed, so a stale pointer is recognised.
     pub fn invalidate(&mut self) {
         self.magic = 0;
     }
 }
 
-impl<M: Model> Drop for Instance<M> {
-    fn drop(&mut self) {
-        for p in self.states.drain(..) {
-            // SAFETY: every pointer in `states` came from Box::into_raw and is
-            // removed from the list when freed, so each is freed once.
-            drop(unsafe { Box::from_raw(p) });
-        }
-    }
+/// The `fmi2FMUstate` handed to the master for a state: its box's address.
+pub fn handle<M>(b: &Snapshot<M>) -> *mut libc::c_void {
+    (b as *const Snapshot<M>).cast_mut().cast()
 }
 
 /// Appended to every message that leaves an instance in the Error state.
@@ -222,18 +221,17 @@ pub fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
-/// The boundary around every function that takes an instance: checks the
-/// pointer and the state machine, runs `body` under `catch_unwind`, logs
-/// failures and keeps the worst status. A panic becomes fmi2Fatal.
-///
-/// # Safety
-/// `c` must be NULL or a live instance of this FMU.
-pub unsafe fn with_instance<M: Model>(
-    c: *mut libc::c_void,
+/// The boundary around every function that takes an instance: refuses a
+/// component that is not one of ours (`None` from [`Instance::from_ptr`],
+/// the one place a component pointer is converted), checks the state
+/// machine, runs `body` under `catch_unwind`, logs failures and keeps the
+/// worst status. A panic becomes fmi2Fatal.
+pub fn with_instance<M: Model>(
+    inst: Option<&mut Instance<M>>,
     func: Func,
     body: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi2Status {
-    let Some(inst) = (unsafe { Instance::<M>::from_ptr(c) }) else {
+    let Some(inst) = inst else {
         return fmi2Status::fmi2Error;
     };
     if !func.allowed_in(inst.sim.state) {

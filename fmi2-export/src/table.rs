@@ -97,10 +97,10 @@ impl BaseType {
     }
 }
 
-/// One scalar variable. Its value reference is its index in the table.
+/// One scalar variable, declared once (see [`crate::decl`]). Its value
+/// reference is its position in the table.
 pub struct Variable<M> {
     pub name: &'static str,
-    pub vr: u32,
     pub description: &'static str,
     pub causality: Causality,
     pub variability: Variability,
@@ -108,166 +108,10 @@ pub struct Variable<M> {
     pub kind: Kind<M>,
     /// For outputs: the inputs it depends on directly (direct feedthrough).
     pub depends_on: &'static [&'static str],
-}
-
-/// The knowns one InitialUnknown depends on during initialization:
-/// `(unknown, knowns)`, the knowns being inputs and parameters with
-/// `initial="exact"` (FMI 2.0 section 2.2.8).
-pub type InitialDependency = (&'static str, &'static [&'static str]);
-
-/// Constructors for the common kinds of variable, usable in `static` tables.
-impl<M> Variable<M> {
-    /// A fixed Real parameter (`initial="exact"`).
-    #[allow(clippy::too_many_arguments)]
-    pub const fn real_parameter(
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        unit: &'static str,
-        start: f64,
-        (min, max): (Option<f64>, Option<f64>),
-        get: fn(&M) -> f64,
-        set: fn(&mut M, f64),
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            kind: Kind::Real {
-                unit,
-                start: Some(start),
-                min,
-                max,
-                get,
-                set: Some(set),
-            },
-            depends_on: &[],
-        }
-    }
-
-    /// A continuous Real input with a start value.
-    pub const fn real_input(
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        unit: &'static str,
-        start: f64,
-        get: fn(&M) -> f64,
-        set: fn(&mut M, f64),
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            initial: None,
-            kind: Kind::Real {
-                unit,
-                start: Some(start),
-                min: None,
-                max: None,
-                get,
-                set: Some(set),
-            },
-            depends_on: &[],
-        }
-    }
-
-    /// A Real output (`initial="calculated"`), depending directly on the
-    /// inputs named in `depends_on`.
-    pub const fn real_output(
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        unit: &'static str,
-        variability: Variability,
-        depends_on: &'static [&'static str],
-        get: fn(&M) -> f64,
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::Output,
-            variability,
-            initial: Some(Initial::Calculated),
-            kind: Kind::Real {
-                unit,
-                start: None,
-                min: None,
-                max: None,
-                get,
-                set: None,
-            },
-            depends_on,
-        }
-    }
-
-    /// A fixed Real calculated parameter (`initial="calculated"`).
-    pub const fn real_calculated(
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        unit: &'static str,
-        get: fn(&M) -> f64,
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::CalculatedParameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Calculated),
-            kind: Kind::Real {
-                unit,
-                start: None,
-                min: None,
-                max: None,
-                get,
-                set: None,
-            },
-            depends_on: &[],
-        }
-    }
-
-    /// The same variable with `variability="tunable"`: a parameter the master
-    /// may change between steps (checked by `Model::retune`), or a calculated
-    /// parameter that follows tunable ones.
-    pub const fn tunable(mut self) -> Self {
-        self.variability = Variability::Tunable;
-        self
-    }
-
-    /// A fixed Enumeration parameter; `start` is an item number (from 1).
-    pub const fn enum_parameter(
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        ty: &'static EnumType,
-        start: i32,
-        get: fn(&M) -> i32,
-        set: fn(&mut M, i32),
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            kind: Kind::Enumeration {
-                ty,
-                start: Some(start),
-                get,
-                set: Some(set),
-            },
-            depends_on: &[],
-        }
-    }
+    /// For initial unknowns: the knowns (inputs and exact parameters) it
+    /// depends on at initialization; `None` for every other variable (both
+    /// checked by [`ModelInfo::check`]).
+    pub initial_depends_on: Option<&'static [&'static str]>,
 }
 
 impl<M> Variable<M> {
@@ -289,6 +133,15 @@ impl<M> Variable<M> {
     pub fn settable_after_init(&self) -> bool {
         self.causality == Causality::Input
             || (self.causality == Causality::Parameter && self.variability == Variability::Tunable)
+    }
+
+    /// Whether it is an InitialUnknown of ModelStructure: an output or a
+    /// calculated parameter whose `initial` is `calculated` or `approx`.
+    pub fn is_initial_unknown(&self) -> bool {
+        matches!(
+            self.causality,
+            Causality::Output | Causality::CalculatedParameter
+        ) && matches!(self.initial, Some(Initial::Approx | Initial::Calculated))
     }
 
     /// The start value as XML text, if any.
@@ -333,10 +186,6 @@ pub struct ModelInfo<M: 'static> {
     /// Model-specific log categories, in addition to the layer's standard ones.
     pub log_categories: &'static [(&'static str, &'static str)],
     pub default_experiment: DefaultExperiment,
-    /// ModelStructure `<InitialUnknowns>`: every InitialUnknown, with the
-    /// knowns it depends on. All must be listed: a master reads a missing
-    /// `dependencies` attribute as "depends on every known".
-    pub initial_dependencies: &'static [InitialDependency],
 }
 
 /// Log categories every FMU of this layer declares.
@@ -359,7 +208,7 @@ pub const STANDARD_LOG_CATEGORIES: &[(&str, &str)] = &[
 impl<M> ModelInfo<M> {
     /// The variable with value reference `vr`, if it exists.
     pub fn variable(&self, vr: u32) -> Option<&Variable<M>> {
-        self.variables.get(vr as usize).filter(|v| v.vr == vr)
+        self.variables.get(vr as usize)
     }
 
     /// The variable named `name`.
@@ -367,23 +216,50 @@ impl<M> ModelInfo<M> {
         self.variables.iter().find(|v| v.name == name)
     }
 
-    /// The InitialUnknowns of ModelStructure: outputs and calculated
-    /// parameters whose `initial` is `calculated` or `approx`, in table order.
-    pub fn initial_unknowns(&self) -> impl Iterator<Item = &Variable<M>> + '_ {
-        self.variables.iter().filter(|v| {
-            matches!(
-                v.causality,
-                Causality::Output | Causality::CalculatedParameter
-            ) && matches!(v.initial, Some(Initial::Approx | Initial::Calculated))
+    /// The value reference (table position) of the variable named `name`.
+    pub fn vr(&self, name: &str) -> Option<u32> {
+        self.variables
+            .iter()
+            .position(|v| v.name == name)
+            .map(|i| i as u32)
+    }
+
+    /// `(value reference, variable)` in table order.
+    pub fn indexed(&self) -> impl Iterator<Item = (u32, &Variable<M>)> + '_ {
+        (0u32..).zip(self.variables.iter())
+    }
+
+    /// The first Real parameter whose current value in `m` is not finite,
+    /// as `(name, value)`, in table order.
+    pub fn non_finite_parameter(&self, m: &M) -> Option<(&'static str, f64)> {
+        self.first_non_finite(m, |v| v.causality == Causality::Parameter)
+    }
+
+    /// The first settable Real (input or parameter) whose current value in
+    /// `m` is not finite, as `(name, value)`, in table order.
+    pub fn non_finite_settable(&self, m: &M) -> Option<(&'static str, f64)> {
+        self.first_non_finite(m, |v| matches!(v.kind, Kind::Real { set: Some(_), .. }))
+    }
+
+    fn first_non_finite(
+        &self,
+        m: &M,
+        which: impl Fn(&Variable<M>) -> bool,
+    ) -> Option<(&'static str, f64)> {
+        self.variables.iter().find_map(|v| match &v.kind {
+            Kind::Real { get, .. } if which(v) && !get(m).is_finite() => Some((v.name, get(m))),
+            _ => None,
         })
+    }
+
+    /// The InitialUnknowns of ModelStructure, in table order.
+    pub fn initial_unknowns(&self) -> impl Iterator<Item = &Variable<M>> + '_ {
+        self.variables.iter().filter(|v| v.is_initial_unknown())
     }
 
     /// The knowns the InitialUnknown `name` depends on, if declared.
     pub fn initial_dependencies_of(&self, name: &str) -> Option<&'static [&'static str]> {
-        self.initial_dependencies
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, d)| *d)
+        self.by_name(name).and_then(|v| v.initial_depends_on)
     }
 
     /// All log categories: the standard ones, then the model's.
@@ -394,14 +270,10 @@ impl<M> ModelInfo<M> {
             .copied()
     }
 
-    /// Checks the table's own consistency: value references equal indices,
-    /// names are unique, units and enumeration types are declared, and every
+    /// Checks the table's own consistency: names are unique, units and enumeration types are declared, and every
     /// causality/variability/initial combination is one FMI 2.0 allows.
     pub fn check(&self) -> Result<(), String> {
         for (i, v) in self.variables.iter().enumerate() {
-            if v.vr as usize != i {
-                return Err(format!("{}: value reference {} at index {i}", v.name, v.vr));
-            }
             if self.variables[..i].iter().any(|w| w.name == v.name) {
                 return Err(format!("{}: duplicate name", v.name));
             }
@@ -442,34 +314,35 @@ impl<M> ModelInfo<M> {
                 }
             }
         }
-        for v in self.initial_unknowns() {
-            let n = self
-                .initial_dependencies
-                .iter()
-                .filter(|(n, _)| *n == v.name)
-                .count();
-            if n != 1 {
+        // ModelStructure <InitialUnknowns>: every InitialUnknown declares
+        // the knowns it depends on, since a master reads a missing
+        // `dependencies` attribute as "depends on every known".
+        for v in self.variables {
+            let Some(knowns) = v.initial_depends_on else {
+                if v.is_initial_unknown() {
+                    return Err(format!(
+                        "{}: InitialUnknown without initial_depends_on",
+                        v.name
+                    ));
+                }
+                continue;
+            };
+            if !v.is_initial_unknown() {
                 return Err(format!(
-                    "{}: InitialUnknown with {n} dependency declarations (needs 1)",
+                    "{}: initial dependencies given, not an InitialUnknown",
                     v.name
                 ));
             }
-        }
-        for (name, knowns) in self.initial_dependencies {
-            if !self.initial_unknowns().any(|v| v.name == *name) {
-                return Err(format!(
-                    "{name}: initial dependencies given, not an InitialUnknown"
-                ));
-            }
-            for k in *knowns {
+            for k in knowns {
                 match self.by_name(k) {
                     Some(w)
                         if w.causality == Causality::Input || w.initial == Some(Initial::Exact) => {
                     }
                     _ => {
                         return Err(format!(
-                            "{name}: depends at initialization on '{k}', not an input or an \
-                             exact parameter"
+                            "{}: depends at initialization on '{k}', not an input or an \
+                             exact parameter",
+                            v.name
                         ));
                     }
                 }

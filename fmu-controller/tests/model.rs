@@ -206,8 +206,14 @@ fn initialize_refuses_bad_configurations_with_the_condition() {
             }),
             &["Tt = 0", "Tt > 0", "back_calculation"],
         ),
-        (Box::new(|c| c.params.s1 = 0.0), &["S1 = 0", "S1 > 0"]),
-        (Box::new(|c| c.params.m = -1.0), &["m = -1", "m >= 0"]),
+        (
+            Box::new(|c| c.params.design.s1 = 0.0),
+            &["S1 = 0", "S1 > 0"],
+        ),
+        (
+            Box::new(|c| c.params.design.m = -1.0),
+            &["m = -1", "m >= 0"],
+        ),
         (Box::new(|c| c.params.l1 = 0.0), &["L1 = 0", "(eq. 25)"]),
         (Box::new(|c| c.params.l3 = -30.0), &["L3 = -30"]),
         (
@@ -358,7 +364,7 @@ fn with_full_state_feedback_the_same_change_matters() {
 
 fn saved(c: &Controller) -> Vec<u8> {
     let mut w = Writer::default();
-    c.save(&mut w);
+    fmi2_export::save(c, &mut w);
     w.buf
 }
 
@@ -379,7 +385,7 @@ fn save_load_round_trip_continues_bit_identically() {
         b.set_law(Law::P);
         b.params.lambda = 15.0;
         b.params.u_max = 1.0;
-        b.load(&mut Reader::new(&snap)).unwrap();
+        fmi2_export::load(&mut b, &mut Reader::new(&snap)).unwrap();
         assert_eq!(saved(&b), snap);
         for k in 500..1500 {
             drive(&mut a, k, 0.4);
@@ -390,7 +396,7 @@ fn save_load_round_trip_continues_bit_identically() {
             assert_eq!(state_bits(&a), state_bits(&b));
         }
         // Restoring the earlier snapshot rewinds.
-        a.load(&mut Reader::new(&snap)).unwrap();
+        fmi2_export::load(&mut a, &mut Reader::new(&snap)).unwrap();
         assert_eq!(saved(&a), snap);
     }
 }
@@ -405,7 +411,7 @@ fn load_rejects_bad_buffers_and_keeps_the_state() {
     let before = target.clone();
     for n in 0..snap.len() {
         assert!(
-            target.load(&mut Reader::new(&snap[..n])).is_err(),
+            fmi2_export::load(&mut target, &mut Reader::new(&snap[..n])).is_err(),
             "prefix {n}"
         );
         assert_eq!(target, before);
@@ -413,29 +419,30 @@ fn load_rejects_bad_buffers_and_keeps_the_state() {
     let mut long = snap.clone();
     long.push(0);
     assert!(
-        target
-            .load(&mut Reader::new(&long))
+        fmi2_export::load(&mut target, &mut Reader::new(&long))
             .unwrap_err()
             .contains("trailing")
     );
+    // The variables come first (5 inputs, 5 enums, 27 real parameters), then
+    // the model's magic and its states.
+    let magic_at = 5 * 8 + 5 * 4 + 27 * 8;
     let mut bad = snap.clone();
-    bad[0] ^= 1;
+    bad[magic_at] ^= 1;
     assert!(
-        target
-            .load(&mut Reader::new(&bad))
+        fmi2_export::load(&mut target, &mut Reader::new(&bad))
             .unwrap_err()
             .contains("magic")
     );
-    // A NaN where y_int sits (after magic, 5 inputs, 5 enums, 27 parameters).
+    // A NaN where y_int sits (after the variables and the magic).
     let mut nan = snap.clone();
-    let at = 8 + 5 * 8 + 5 * 4 + 27 * 8;
+    let at = magic_at + 8;
     nan[at..at + 8].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
-    let e = target.load(&mut Reader::new(&nan)).unwrap_err();
+    let e = fmi2_export::load(&mut target, &mut Reader::new(&nan)).unwrap_err();
     assert!(e.contains("y_int"), "{e}");
     // The last byte is a boolean: 2 is not one.
     let mut b = snap.clone();
     *b.last_mut().unwrap() = 2;
-    assert!(target.load(&mut Reader::new(&b)).is_err());
+    assert!(fmi2_export::load(&mut target, &mut Reader::new(&b)).is_err());
     assert_eq!(target, before);
 }
 

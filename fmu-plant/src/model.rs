@@ -4,10 +4,11 @@
 use crate::physics::{Orifice, P_ATM, P1, P2, Params, State, V, Y};
 use crate::solver::{Dopri5, Failure, Stats};
 use crate::trim::trim;
+use fmi2_export::decl::{input, output, parameter};
 use fmi2_export::units;
 use fmi2_export::{
-    Causality, DefaultExperiment, EnumType, Initial, Kind, Log, Model, ModelInfo, NoLog, Reader,
-    StepError, Unit, Variability, Variable, Writer,
+    Access, DefaultExperiment, EnumType, Log, Model, ModelInfo, NoLog, Reader, StepError, Unit,
+    Variable, Writer, field,
 };
 use std::cell::Cell;
 
@@ -239,39 +240,8 @@ impl Plant {
         let fail = |name: &str, v: f64, rule: &str| -> Result<Orifice, String> {
             Err(format!("parameter {name} = {v:e} violates the rule {rule}"))
         };
-        let named = [
-            ("B", p.B),
-            ("Ps", p.Ps),
-            ("Pr", p.Pr),
-            ("m0", p.m0),
-            ("S1", p.S1),
-            ("S2", p.S2),
-            ("V0", p.V0),
-            ("m", p.m),
-            ("b", p.b),
-            ("kl", p.kl),
-            ("k", p.k),
-            ("alpha", p.alpha),
-            ("gamma", p.gamma),
-            ("P1_start", self.x_start[P1]),
-            ("P2_start", self.x_start[P2]),
-            ("v_start", self.x_start[V]),
-            ("y_start", self.x_start[Y]),
-            ("rtol", self.settings.rtol),
-            ("atol", self.settings.atol),
-            ("max_step", self.settings.max_step),
-            ("y_min", p.y_min),
-            ("y_max", p.y_max),
-            ("k_stop", p.k_stop),
-            ("d_stop", p.d_stop),
-            ("air_fraction", p.air_fraction),
-            ("n_poly", p.n_poly),
-            ("P_dissolve", p.P_dissolve),
-        ];
-        for (name, v) in named {
-            if !v.is_finite() {
-                return fail(name, v, "must be finite");
-            }
+        if let Some((name, v)) = INFO.non_finite_parameter(self) {
+            return fail(name, v, "must be finite");
         }
         for (name, v) in [("B", p.B), ("S1", p.S1), ("S2", p.S2), ("V0", p.V0)] {
             if !(v > 0.0) {
@@ -510,36 +480,6 @@ impl Plant {
         }
         self.at_stop = now;
     }
-
-    fn write(&self, w: &mut Writer) {
-        let p = &self.params;
-        w.u32(SAVE_MAGIC);
-        w.f64s(&[
-            p.B, p.Ps, p.Pr, p.m0, p.S1, p.S2, p.V0, p.m, p.b, p.kl, p.k, p.alpha, p.gamma,
-        ]);
-        w.i32(self.orifice_code);
-        w.bool(p.end_stops);
-        w.f64s(&[p.y_min, p.y_max, p.k_stop, p.d_stop]);
-        w.bool(p.cavitation);
-        w.f64s(&[p.air_fraction, p.n_poly, p.P_dissolve]);
-        w.i32(self.init_code);
-        w.f64(self.u_trim);
-        w.bool(self.at_stop);
-        w.f64s(self.x_start.as_slice());
-        w.f64s(&[
-            self.settings.rtol,
-            self.settings.atol,
-            self.settings.max_step,
-        ]);
-        w.f64s(&[self.u, self.d, self.f_load]);
-        w.f64s(self.x.as_slice());
-        w.bool(self.initialized);
-        w.bool(self.cavitating);
-        w.i32(self.n_cavitation);
-        w.bool(self.master_tol.is_some());
-        w.f64(self.master_tol.unwrap_or(0.0));
-        self.solver.save(w);
-    }
 }
 
 impl Model for Plant {
@@ -715,30 +655,28 @@ impl Model for Plant {
         }
     }
 
-    fn save(&self, w: &mut Writer) {
-        self.write(w);
+    /// Parameters, inputs and `x_start` are variables, saved by the layer;
+    /// this is the rest: the state, the flags and the solver's history.
+    fn save_state(&self, w: &mut Writer) {
+        w.u32(SAVE_MAGIC);
+        w.f64(self.u_trim);
+        w.bool(self.at_stop);
+        w.f64s(self.x.as_slice());
+        w.bool(self.initialized);
+        w.bool(self.cavitating);
+        w.i32(self.n_cavitation);
+        w.bool(self.master_tol.is_some());
+        w.f64(self.master_tol.unwrap_or(0.0));
+        self.solver.save(w);
     }
 
-    #[allow(non_snake_case)]
-    fn load(&mut self, r: &mut Reader) -> Result<(), String> {
+    fn load_state(&mut self, r: &mut Reader) -> Result<(), String> {
         let magic = r.u32()?;
         if magic != SAVE_MAGIC {
             return Err(format!("not a HydraulicServo state (tag {magic:#x})"));
         }
-        let [B, Ps, Pr, m0, S1, S2, V0, m, b, kl, k, alpha, gamma] = r.f64s::<13>()?;
-        let code = r.i32()?;
-        let orifice = Orifice::from_code(code)
-            .ok_or_else(|| format!("saved orifice = {code} is not 1 (paper) or 2 (two_way)"))?;
-        let end_stops = r.bool()?;
-        let [y_min, y_max, k_stop, d_stop] = r.f64s::<4>()?;
-        let cavitation = r.bool()?;
-        let [air_fraction, n_poly, P_dissolve] = r.f64s::<3>()?;
-        let init_code = r.i32()?;
         let u_trim = r.f64()?;
         let at_stop = r.bool()?;
-        let x_start: [f64; 4] = r.f64s()?;
-        let [rtol, atol, max_step] = r.f64s::<3>()?;
-        let [u, d, f_load] = r.f64s::<3>()?;
         let x: [f64; 4] = r.f64s()?;
         let initialized = r.bool()?;
         let cavitating = r.bool()?;
@@ -755,65 +693,28 @@ impl Model for Plant {
                 "saved master tolerance {master_tol} is not finite and > 0"
             ));
         }
-        let mut n = Plant::blank();
-        n.params = Params {
-            B,
-            Ps,
-            Pr,
-            m0,
-            S1,
-            S2,
-            V0,
-            m,
-            b,
-            kl,
-            k,
-            alpha,
-            gamma,
-            orifice,
-            end_stops,
-            y_min,
-            y_max,
-            k_stop,
-            d_stop,
-            cavitation,
-            air_fraction,
-            n_poly,
-            P_dissolve,
-        };
-        n.init_code = init_code;
-        n.u_trim = u_trim;
-        n.at_stop = at_stop;
-        n.orifice_code = code;
-        n.x_start = State::from(x_start);
-        n.settings = SolverSettings {
-            rtol,
-            atol,
-            max_step,
-        };
-        n.u = u;
-        n.d = d;
-        n.f_load = f_load;
-        n.x = State::from(x);
-        n.initialized = initialized;
-        n.cavitating = cavitating;
-        n.n_cavitation = n_cavitation;
-        n.master_tol = has_master_tol.then_some(master_tol);
-        let (rtol_eff, atol_eff) = n.effective_tolerances();
-        n.solver = Dopri5::new(rtol_eff, atol_eff, max_step, nominal_scale(&n.params));
-        n.solver.load(r)?;
+        self.u_trim = u_trim;
+        self.at_stop = at_stop;
+        self.x = State::from(x);
+        self.initialized = initialized;
+        self.cavitating = cavitating;
+        self.n_cavitation = n_cavitation;
+        self.master_tol = has_master_tol.then_some(master_tol);
+        let (rtol_eff, atol_eff) = self.effective_tolerances();
+        let max_step = self.settings.max_step;
+        self.solver = Dopri5::new(rtol_eff, atol_eff, max_step, nominal_scale(&self.params));
+        self.solver.load(r)?;
         if initialized {
-            n.check().map_err(|e| format!("saved state: {e}"))?;
-            if !n.x.iter().all(|v| v.is_finite())
-                || !n.params.in_stroke(n.x[Y])
-                || !n.u_trim.is_finite()
+            self.check().map_err(|e| format!("saved state: {e}"))?;
+            if !self.x.iter().all(|v| v.is_finite())
+                || !self.params.in_stroke(self.x[Y])
+                || !self.u_trim.is_finite()
             {
                 return Err(
                     "saved state: the plant state is non-finite or out of the stroke".into(),
                 );
             }
         }
-        *self = n;
         Ok(())
     }
 }
@@ -854,26 +755,6 @@ pub static INIT_TYPE: EnumType = EnumType {
     ],
 };
 
-/// A fixed Boolean parameter.
-macro_rules! flag {
-    ($vr:expr, $name:literal, $desc:literal, $start:expr, |$p:ident| $field:expr) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            description: $desc,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            kind: Kind::Boolean {
-                start: Some($start),
-                get: |$p: &Plant| $field,
-                set: Some(|$p: &mut Plant, v: bool| $field = v),
-            },
-            depends_on: &[],
-        }
-    };
-}
-
 /// The `orifice` enumeration.
 pub static ORIFICE_TYPE: EnumType = EnumType {
     name: "Orifice",
@@ -890,529 +771,131 @@ pub static ORIFICE_TYPE: EnumType = EnumType {
     ],
 };
 
-macro_rules! input {
-    ($vr:expr, $name:literal, $desc:literal, $unit:literal, $setter:ident, |$p:ident| $get:expr) => {
-        Variable::real_input(
-            $vr,
-            $name,
-            $desc,
-            $unit,
-            0.0,
-            |$p: &Plant| $get,
-            |p: &mut Plant, v: f64| p.$setter(v),
-        )
-    };
+/// Setter of the initial state `x_start[I]`: before initialization the
+/// outputs show the start value.
+fn set_start<const I: usize>(p: &mut Plant, v: f64) {
+    p.x_start[I] = v;
+    if !p.initialized {
+        p.x[I] = v;
+        p.solver.invalidate();
+    }
 }
 
-macro_rules! param {
-    ($vr:expr, $name:literal, $desc:literal, $unit:literal, $start:expr, $min:expr, $max:expr,
-     |$p:ident| $field:expr) => {
-        Variable::real_parameter(
-            $vr,
-            $name,
-            $desc,
-            $unit,
-            $start,
-            ($min, $max),
-            |$p: &Plant| $field,
-            |$p: &mut Plant, v: f64| $field = v,
-        )
-    };
+fn set_orifice(p: &mut Plant, v: i32) {
+    p.orifice_code = v;
+    if let Some(o) = Orifice::from_code(v) {
+        p.params.orifice = o;
+    }
 }
 
-macro_rules! start {
-    ($vr:expr, $name:literal, $desc:literal, $unit:literal, $start:expr, $min:expr, $max:expr,
-     $i:expr) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            description: $desc,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            kind: Kind::Real {
-                unit: $unit,
-                start: Some($start),
-                min: $min,
-                max: $max,
-                get: |p: &Plant| p.x_start[$i],
-                set: Some(|p: &mut Plant, v: f64| {
-                    p.x_start[$i] = v;
-                    if !p.initialized {
-                        // Outputs read during initialization show the start.
-                        p.x[$i] = v;
-                        p.solver.invalidate();
-                    }
-                }),
-            },
-            depends_on: &[],
-        }
-    };
-}
+const NOM: Params = Params::NOMINAL;
+const SOLVER: SolverSettings = SolverSettings::DEFAULT;
 
-macro_rules! output {
-    ($vr:expr, $name:literal, $desc:literal, $unit:literal, $var:ident, $deps:expr,
-     |$p:ident| $get:expr) => {
-        Variable::real_output(
-            $vr,
-            $name,
-            $desc,
-            $unit,
-            Variability::$var,
-            $deps,
-            |$p: &Plant| $get,
-        )
-    };
-}
-
-const ZERO: Option<f64> = Some(0.0);
-
-static VARIABLES: [Variable<Plant>; 46] = [
-    input!(
-        0,
-        "u",
-        "Servo-valve current (saturation is the controller's job)",
-        "A",
-        set_u,
-        |p| p.u
-    ),
-    input!(
-        1,
-        "d",
-        "Velocity perturbation of eq. (1d): dy/dt = v + d",
-        "m/s",
-        set_d,
-        |p| p.d
-    ),
-    input!(
-        2,
-        "F_load",
-        "External force on the rod, opposing extension; enters (1c) as -F_load",
-        "N",
-        set_f_load,
-        |p| p.f_load
-    ),
-    param!(
-        3,
-        "B",
-        "Effective bulk modulus of the fluid (> 0)",
-        "Pa",
-        2.2e9,
-        ZERO,
-        None,
-        |p| p.params.B
-    ),
-    param!(
-        4,
-        "Ps",
-        "Supply pressure, absolute (> Pr)",
-        "Pa",
-        300e5,
-        ZERO,
-        None,
-        |p| p.params.Ps
-    ),
-    param!(
-        5,
-        "Pr",
-        "Return pressure, absolute (>= 0)",
-        "Pa",
-        1e5,
-        ZERO,
-        None,
-        |p| p.params.Pr
-    ),
-    param!(
-        6,
-        "m0",
-        "Rod mass (m + m0 > 0)",
-        "kg",
-        50.0,
-        ZERO,
-        None,
-        |p| p.params.m0
-    ),
-    param!(
-        7,
-        "S1",
-        "Piston area on the chamber-1 (cap) side (> 0)",
-        "m2",
-        3.1e-3,
-        ZERO,
-        None,
-        |p| p.params.S1
-    ),
-    param!(
-        8,
-        "S2",
-        "Piston area on the chamber-2 (rod) side (> 0)",
-        "m2",
-        1.5e-3,
-        ZERO,
-        None,
-        |p| p.params.S2
-    ),
-    param!(
-        9,
-        "V0",
-        "Chamber volume at y = 0 (> 0); chamber volumes are V0 + S1*y and V0 - S2*y",
-        "m3",
-        0.458e-3,
-        ZERO,
-        None,
-        |p| p.params.V0
-    ),
-    param!(
-        10,
-        "m",
-        "Load mass (m + m0 > 0)",
-        "kg",
-        20.0,
-        ZERO,
-        None,
-        |p| p.params.m
-    ),
-    param!(
-        11,
-        "b",
-        "Viscous friction coefficient (>= 0)",
-        "kg/s",
-        590.0,
-        ZERO,
-        None,
-        |p| p.params.b
-    ),
-    param!(
-        12,
-        "kl",
-        "Load spring stiffness (>= 0)",
-        "N/m",
-        125000.0,
-        ZERO,
-        None,
-        |p| p.params.kl
-    ),
-    param!(
-        13,
-        "k",
-        "Servo-valve flow gain (>= 0)",
-        "m3/(s.A.Pa0.5)",
-        1.46e-5,
-        ZERO,
-        None,
-        |p| p.params.k
-    ),
-    param!(
-        14,
-        "alpha",
-        "Servo-valve leakage coefficient (>= 0)",
-        "m3/(s.Pa)",
-        4.605e-13,
-        ZERO,
-        None,
-        |p| p.params.alpha
-    ),
-    param!(
-        15,
-        "gamma",
-        "Leakage reduction with opening, 1/(1 + gamma*|u|) (>= 0; 1/A, the paper prints s-1)",
-        "1/A",
-        10622.0,
-        ZERO,
-        None,
-        |p| p.params.gamma
-    ),
-    start!(
-        16,
-        "P1_start",
-        "Initial chamber-1 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr",
-        "Pa",
-        P_START_DEFAULT,
-        ZERO,
-        None,
-        P1
-    ),
-    start!(
-        17,
-        "P2_start",
-        "Initial chamber-2 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr",
-        "Pa",
-        P_START_DEFAULT,
-        ZERO,
-        None,
-        P2
-    ),
-    start!(
-        18,
-        "v_start",
-        "Initial rod velocity",
-        "m/s",
-        0.0,
-        None,
-        None,
-        V
-    ),
-    start!(
-        19,
-        "y_start",
-        "Initial rod position, inside the stroke -V0/S1 < y < V0/S2",
-        "m",
-        0.0,
-        None,
-        None,
-        Y
-    ),
-    param!(
-        20,
-        "rtol",
-        "Integrator relative tolerance (0 < rtol <= 0.1)",
-        "1",
-        SolverSettings::DEFAULT.rtol,
-        ZERO,
-        Some(0.1),
-        |p| p.settings.rtol
-    ),
-    param!(
-        21,
-        "atol",
-        "Integrator absolute tolerance, relative to the nominal values Ps (pressures), 1 m/s, 1 m (> 0)",
-        "1",
-        SolverSettings::DEFAULT.atol,
-        ZERO,
-        None,
-        |p| p.settings.atol
-    ),
-    param!(
-        22,
-        "max_step",
-        "Largest internal integrator step (> 0)",
-        "s",
-        SolverSettings::DEFAULT.max_step,
-        ZERO,
-        None,
-        |p| p.settings.max_step
-    ),
-    Variable {
-        name: "orifice",
-        vr: 23,
-        description: "Orifice model when a chamber pressure leaves [Pr, Ps]: 1 = paper, 2 = two_way",
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        kind: Kind::Enumeration {
-            ty: &ORIFICE_TYPE,
-            start: Some(1),
-            get: |p: &Plant| p.orifice_code,
-            set: Some(|p: &mut Plant, v: i32| {
-                p.orifice_code = v;
-                if let Some(o) = Orifice::from_code(v) {
-                    p.params.orifice = o;
-                }
-            }),
-        },
-        depends_on: &[],
-    },
-    output!(24, "y", "Rod position", "m", Continuous, &[], |p| p.x[Y]),
-    output!(
-        25,
-        "v",
-        "Rod velocity state of eq. (1c) (the rod moves at v + d)",
-        "m/s",
-        Continuous,
-        &[],
-        |p| p.x[V]
-    ),
-    output!(
-        26,
-        "P1",
-        "Chamber-1 pressure, absolute",
-        "Pa",
-        Continuous,
-        &[],
-        |p| p.x[P1]
-    ),
-    output!(
-        27,
-        "P2",
-        "Chamber-2 pressure, absolute",
-        "Pa",
-        Continuous,
-        &[],
-        |p| p.x[P2]
-    ),
-    output!(
-        28,
-        "Q1",
-        "Valve flow into chamber 1, eq. (2)",
-        "m3/s",
-        Continuous,
-        &["u"],
-        |p| p.q1()
-    ),
-    output!(
-        29,
-        "Q2",
-        "Valve flow into chamber 2, eq. (3)",
-        "m3/s",
-        Continuous,
-        &["u"],
-        |p| p.q2()
-    ),
-    output!(
-        30,
-        "F_hyd",
-        "Hydraulic force S1*P1 - S2*P2",
-        "N",
-        Continuous,
-        &[],
-        |p| p.f_hyd()
-    ),
-    output!(
-        31,
-        "n_steps",
-        "Accepted internal integrator steps since initialization",
-        "1",
-        Discrete,
-        &[],
-        |p| p.solver.stats.accepted as f64
-    ),
-    output!(
-        32,
-        "n_rhs",
-        "Right-hand-side evaluations since initialization",
-        "1",
-        Discrete,
-        &[],
-        |p| p.solver.stats.rhs as f64
-    ),
-    flag!(
-        33,
-        "end_stops",
-        "End stops at y_min and y_max (Hunt-Crossley contact); false: the paper's open stroke, leaving it is an error",
-        true,
-        |p| p.params.end_stops
-    ),
-    param!(
-        34,
-        "y_min",
-        "Lower end stop; default leaves a dead volume V0 + S1*y_min = 5.5e-5 m3 in chamber 1 (-V0/S1 < y_min < y_max)",
-        "m",
-        Params::NOMINAL.y_min,
-        None,
-        None,
-        |p| p.params.y_min
-    ),
-    param!(
-        35,
-        "y_max",
-        "Upper end stop; default leaves a dead volume V0 - S2*y_max = 5.3e-5 m3 in chamber 2 (y_min < y_max < V0/S2)",
-        "m",
-        Params::NOMINAL.y_max,
-        None,
-        None,
-        |p| p.params.y_max
-    ),
-    param!(
-        36,
-        "k_stop",
-        "End-stop contact stiffness (> 0)",
-        "N/m",
-        Params::NOMINAL.k_stop,
-        ZERO,
-        None,
-        |p| p.params.k_stop
-    ),
-    param!(
-        37,
-        "d_stop",
-        "End-stop Hunt-Crossley damping: contact force k_stop*delta + d_stop*delta*d(delta)/dt, never pulling (>= 0)",
-        "N.s/m2",
-        Params::NOMINAL.d_stop,
-        ZERO,
-        None,
-        |p| p.params.d_stop
-    ),
-    flag!(
-        38,
-        "cavitation",
-        "Pressure-dependent bulk modulus with entrained air (pressures stay > 0); false: the constant B of the paper",
-        false,
-        |p| p.params.cavitation
-    ),
-    param!(
-        39,
-        "air_fraction",
-        "Undissolved air per liquid volume at atmospheric pressure, used with cavitation (0 <= air_fraction < 1)",
-        "1",
-        Params::NOMINAL.air_fraction,
-        ZERO,
-        Some(1.0),
-        |p| p.params.air_fraction
-    ),
-    param!(
-        40,
-        "n_poly",
-        "Polytropic index of the entrained air, used with cavitation (>= 1)",
-        "1",
-        Params::NOMINAL.n_poly,
-        Some(1.0),
-        None,
-        |p| p.params.n_poly
-    ),
-    param!(
-        41,
-        "P_dissolve",
-        "Absolute pressure at and above which all entrained air is dissolved: there the bulk modulus is B (> 101325 Pa)",
-        "Pa",
-        Params::NOMINAL.P_dissolve,
-        ZERO,
-        None,
-        |p| p.params.P_dissolve
-    ),
-    Variable::enum_parameter(
-        42,
-        "init",
-        "Start: 1 = given (P1_start, P2_start, v_start, y_start), 2 = equilibrium at y_start (P1, P2, u_trim solved, v = -d)",
-        &INIT_TYPE,
-        INIT_GIVEN,
-        |p: &Plant| p.init_code,
-        |p: &mut Plant, v: i32| p.init_code = v,
-    ),
-    output!(
-        43,
-        "u_trim",
-        "Holding current of init = equilibrium: u = u_trim keeps the rod at y_start (0 with init = given)",
-        "A",
-        Discrete,
-        &[],
-        |p| p.u_trim
-    ),
-    output!(
-        44,
-        "F_stop",
-        "End-stop contact force on the rod (0 between the stops)",
-        "N",
-        Continuous,
-        &[],
-        |p| p.params.stop_force(p.x[Y], p.x[V] + p.d)
-    ),
-    Variable {
-        name: "n_cavitation_events",
-        vr: 45,
-        description: "Excursions of P1 or P2 below 0 Pa absolute since initialization (each also \
-                      logged as a warning; eq. (1) has no cavitation limit)",
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        initial: Some(Initial::Calculated),
-        kind: Kind::Integer {
-            start: None,
-            min: None,
-            max: None,
-            get: |p: &Plant| p.n_cavitation,
-            set: None,
-        },
-        depends_on: &[],
-    },
+#[rustfmt::skip]
+static VARIABLES: &[Variable<Plant>] = &[
+    input("u", "Servo-valve current (saturation is the controller's job)")
+        .real("A", 0.0, Access { get: |p| p.u, set: Plant::set_u }),
+    input("d", "Velocity perturbation of eq. (1d): dy/dt = v + d")
+        .real("m/s", 0.0, Access { get: |p| p.d, set: Plant::set_d }),
+    input("F_load", "External force on the rod, opposing extension; enters (1c) as -F_load")
+        .real("N", 0.0, Access { get: |p| p.f_load, set: Plant::set_f_load }),
+    parameter("B", "Effective bulk modulus of the fluid (> 0)")
+        .min(0.0).real("Pa", NOM.B, field!(params.B)),
+    parameter("Ps", "Supply pressure, absolute (> Pr)")
+        .min(0.0).real("Pa", NOM.Ps, field!(params.Ps)),
+    parameter("Pr", "Return pressure, absolute (>= 0)")
+        .min(0.0).real("Pa", NOM.Pr, field!(params.Pr)),
+    parameter("m0", "Rod mass (m + m0 > 0)")
+        .min(0.0).real("kg", NOM.m0, field!(params.m0)),
+    parameter("S1", "Piston area on the chamber-1 (cap) side (> 0)")
+        .min(0.0).real("m2", NOM.S1, field!(params.S1)),
+    parameter("S2", "Piston area on the chamber-2 (rod) side (> 0)")
+        .min(0.0).real("m2", NOM.S2, field!(params.S2)),
+    parameter("V0", "Chamber volume at y = 0 (> 0); chamber volumes are V0 + S1*y and V0 - S2*y")
+        .min(0.0).real("m3", NOM.V0, field!(params.V0)),
+    parameter("m", "Load mass (m + m0 > 0)")
+        .min(0.0).real("kg", NOM.m, field!(params.m)),
+    parameter("b", "Viscous friction coefficient (>= 0)")
+        .min(0.0).real("kg/s", NOM.b, field!(params.b)),
+    parameter("kl", "Load spring stiffness (>= 0)")
+        .min(0.0).real("N/m", NOM.kl, field!(params.kl)),
+    parameter("k", "Servo-valve flow gain (>= 0)")
+        .min(0.0).real("m3/(s.A.Pa0.5)", NOM.k, field!(params.k)),
+    parameter("alpha", "Servo-valve leakage coefficient (>= 0)")
+        .min(0.0).real("m3/(s.Pa)", NOM.alpha, field!(params.alpha)),
+    parameter("gamma", "Leakage reduction with opening, 1/(1 + gamma*|u|) (>= 0; 1/A, the paper prints s-1)")
+        .min(0.0).real("1/A", NOM.gamma, field!(params.gamma)),
+    parameter("P1_start", "Initial chamber-1 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr")
+        .min(0.0).real("Pa", P_START_DEFAULT, Access { get: |p| p.x_start[P1], set: set_start::<P1> }),
+    parameter("P2_start", "Initial chamber-2 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr")
+        .min(0.0).real("Pa", P_START_DEFAULT, Access { get: |p| p.x_start[P2], set: set_start::<P2> }),
+    parameter("v_start", "Initial rod velocity")
+        .real("m/s", 0.0, Access { get: |p| p.x_start[V], set: set_start::<V> }),
+    parameter("y_start", "Initial rod position, inside the stroke -V0/S1 < y < V0/S2")
+        .real("m", 0.0, Access { get: |p| p.x_start[Y], set: set_start::<Y> }),
+    parameter("rtol", "Integrator relative tolerance (0 < rtol <= 0.1)")
+        .min(0.0).max(0.1).real("1", SOLVER.rtol, field!(settings.rtol)),
+    parameter("atol", "Integrator absolute tolerance, relative to the nominal values Ps (pressures), 1 m/s, 1 m (> 0)")
+        .min(0.0).real("1", SOLVER.atol, field!(settings.atol)),
+    parameter("max_step", "Largest internal integrator step (> 0)")
+        .min(0.0).real("s", SOLVER.max_step, field!(settings.max_step)),
+    parameter("orifice", "Orifice model when a chamber pressure leaves [Pr, Ps]: 1 = paper, 2 = two_way")
+        .enumeration(&ORIFICE_TYPE, 1, Access { get: |p| p.orifice_code, set: set_orifice }),
+    // At initialization the state outputs depend only on their start values
+    // (not on u), the flows (2)-(3) on u and the valve and supply
+    // parameters, F_hyd on the areas and start pressures.
+    output("y", "Rod position")
+        .initial_depends_on(&["y_start"]).real_out("m", |p| p.x[Y]),
+    output("v", "Rod velocity state of eq. (1c) (the rod moves at v + d)")
+        .initial_depends_on(&["v_start"]).real_out("m/s", |p| p.x[V]),
+    output("P1", "Chamber-1 pressure, absolute")
+        .initial_depends_on(&["P1_start"]).real_out("Pa", |p| p.x[P1]),
+    output("P2", "Chamber-2 pressure, absolute")
+        .initial_depends_on(&["P2_start"]).real_out("Pa", |p| p.x[P2]),
+    output("Q1", "Valve flow into chamber 1, eq. (2)")
+        .depends_on(&["u"])
+        .initial_depends_on(&["u", "Ps", "Pr", "k", "alpha", "gamma", "P1_start", "orifice"])
+        .real_out("m3/s", Plant::q1),
+    output("Q2", "Valve flow into chamber 2, eq. (3)")
+        .depends_on(&["u"])
+        .initial_depends_on(&["u", "Ps", "Pr", "k", "alpha", "gamma", "P2_start", "orifice"])
+        .real_out("m3/s", Plant::q2),
+    output("F_hyd", "Hydraulic force S1*P1 - S2*P2")
+        .initial_depends_on(&["S1", "S2", "P1_start", "P2_start"]).real_out("N", Plant::f_hyd),
+    output("n_steps", "Accepted internal integrator steps since initialization")
+        .discrete().initial_depends_on(&[]).real_out("1", |p| p.solver.stats.accepted as f64),
+    output("n_rhs", "Right-hand-side evaluations since initialization")
+        .discrete().initial_depends_on(&[]).real_out("1", |p| p.solver.stats.rhs as f64),
+    // Beyond the paper: end stops, cavitation and the still start (appended,
+    // so the paper's variables keep their value references).
+    parameter("end_stops", "End stops at y_min and y_max (Hunt-Crossley contact); false: the paper's open stroke, leaving it is an error")
+        .boolean(true, field!(params.end_stops)),
+    parameter("y_min", "Lower end stop; default leaves a dead volume V0 + S1*y_min = 5.5e-5 m3 in chamber 1 (-V0/S1 < y_min < y_max)")
+        .real("m", NOM.y_min, field!(params.y_min)),
+    parameter("y_max", "Upper end stop; default leaves a dead volume V0 - S2*y_max = 5.3e-5 m3 in chamber 2 (y_min < y_max < V0/S2)")
+        .real("m", NOM.y_max, field!(params.y_max)),
+    parameter("k_stop", "End-stop contact stiffness (> 0)")
+        .min(0.0).real("N/m", NOM.k_stop, field!(params.k_stop)),
+    parameter("d_stop", "End-stop Hunt-Crossley damping: contact force k_stop*delta + d_stop*delta*d(delta)/dt, never pulling (>= 0)")
+        .min(0.0).real("N.s/m2", NOM.d_stop, field!(params.d_stop)),
+    parameter("cavitation", "Pressure-dependent bulk modulus with entrained air (pressures stay > 0); false: the constant B of the paper")
+        .boolean(false, field!(params.cavitation)),
+    parameter("air_fraction", "Undissolved air per liquid volume at atmospheric pressure, used with cavitation (0 <= air_fraction < 1)")
+        .min(0.0).max(1.0).real("1", NOM.air_fraction, field!(params.air_fraction)),
+    parameter("n_poly", "Polytropic index of the entrained air, used with cavitation (>= 1)")
+        .min(1.0).real("1", NOM.n_poly, field!(params.n_poly)),
+    parameter("P_dissolve", "Absolute pressure at and above which all entrained air is dissolved: there the bulk modulus is B (> 101325 Pa)")
+        .min(0.0).real("Pa", NOM.P_dissolve, field!(params.P_dissolve)),
+    parameter("init", "Start: 1 = given (P1_start, P2_start, v_start, y_start), 2 = equilibrium at y_start (P1, P2, u_trim solved, v = -d)")
+        .enumeration(&INIT_TYPE, INIT_GIVEN, field!(init_code)),
+    output("u_trim", "Holding current of init = equilibrium: u = u_trim keeps the rod at y_start (0 with init = given)")
+        .discrete().initial_depends_on(&[]).real_out("A", |p| p.u_trim),
+    output("F_stop", "End-stop contact force on the rod (0 between the stops)")
+        .initial_depends_on(&["y_start", "v_start", "d", "end_stops", "y_min", "y_max", "k_stop", "d_stop"])
+        .real_out("N", |p| p.params.stop_force(p.x[Y], p.x[V] + p.d)),
+    output("n_cavitation_events", "Excursions of P1 or P2 below 0 Pa absolute since initialization (each also \
+                                   logged as a warning; eq. (1) has no cavitation limit)")
+        .discrete().initial_depends_on(&[]).integer_out(|p| p.n_cavitation),
 ];
 
 /// The model's identity and table.
@@ -1422,7 +905,7 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
     description: "Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), \
                   integrated by an adaptive Dormand-Prince 5(4) inside each communication step",
     version: env!("CARGO_PKG_VERSION"),
-    variables: &VARIABLES,
+    variables: VARIABLES,
     units: UNITS,
     enums: &[&ORIFICE_TYPE, &INIT_TYPE],
     log_categories: &[],
@@ -1434,45 +917,4 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
         tolerance: SolverSettings::DEFAULT.rtol,
         step_size: 1e-4,
     },
-    initial_dependencies: INITIAL_DEPENDENCIES,
 };
-
-/// What each output depends on at initialization: the state outputs only on
-/// their start values (not on u), the flows (2)-(3) on u and the valve and
-/// supply parameters, F_hyd on the areas and start pressures.
-const INITIAL_DEPENDENCIES: &[fmi2_export::InitialDependency] = &[
-    ("y", &["y_start"]),
-    ("v", &["v_start"]),
-    ("P1", &["P1_start"]),
-    ("P2", &["P2_start"]),
-    (
-        "Q1",
-        &[
-            "u", "Ps", "Pr", "k", "alpha", "gamma", "P1_start", "orifice",
-        ],
-    ),
-    (
-        "Q2",
-        &[
-            "u", "Ps", "Pr", "k", "alpha", "gamma", "P2_start", "orifice",
-        ],
-    ),
-    ("F_hyd", &["S1", "S2", "P1_start", "P2_start"]),
-    ("n_steps", &[]),
-    ("n_rhs", &[]),
-    ("u_trim", &[]),
-    (
-        "F_stop",
-        &[
-            "y_start",
-            "v_start",
-            "d",
-            "end_stops",
-            "y_min",
-            "y_max",
-            "k_stop",
-            "d_stop",
-        ],
-    ),
-    ("n_cavitation_events", &[]),
-];

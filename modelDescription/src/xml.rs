@@ -157,10 +157,10 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
     )?;
 
     start(&mut w, "ModelVariables", &[], false)?;
-    for v in info.variables {
+    for (vr, v) in info.indexed() {
         let mut attrs = vec![
             ("name", s(v.name)),
-            ("valueReference", s(v.vr)),
+            ("valueReference", s(vr)),
             ("description", s(v.description)),
             ("causality", lower_camel(v.causality)),
             ("variability", lower_camel(v.variability)),
@@ -206,7 +206,8 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
     let dependency_attrs = |names: &[&str]| {
         let mut idx: Vec<u32> = names
             .iter()
-            .filter_map(|d| info.by_name(d).map(|v| v.vr + 1))
+            .filter_map(|d| info.vr(d))
+            .map(|vr| vr + 1)
             .collect();
         idx.sort_unstable();
         let deps: Vec<String> = idx.iter().map(|i| i.to_string()).collect();
@@ -218,27 +219,29 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
     };
     start(&mut w, "ModelStructure", &[], false)?;
     let outputs: Vec<_> = info
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
+        .indexed()
+        .filter(|(_, v)| v.causality == Causality::Output)
         .collect();
     if !outputs.is_empty() {
         start(&mut w, "Outputs", &[], false)?;
-        for v in &outputs {
-            let mut a = vec![("index", s(v.vr + 1))];
+        for (vr, v) in &outputs {
+            let mut a = vec![("index", s(vr + 1))];
             a.extend(dependency_attrs(v.depends_on));
             start(&mut w, "Unknown", &a, true)?;
         }
         end(&mut w, "Outputs")?;
     }
-    let initial_unknowns: Vec<_> = info.initial_unknowns().collect();
+    let initial_unknowns: Vec<_> = info
+        .indexed()
+        .filter(|(_, v)| v.is_initial_unknown())
+        .collect();
     if !initial_unknowns.is_empty() {
         start(&mut w, "InitialUnknowns", &[], false)?;
-        for v in initial_unknowns {
-            let mut a = vec![("index", s(v.vr + 1))];
+        for (vr, v) in initial_unknowns {
+            let mut a = vec![("index", s(vr + 1))];
             // Undeclared (refused by ModelInfo::check): no attribute, i.e.
             // "depends on everything".
-            if let Some(d) = info.initial_dependencies_of(v.name) {
+            if let Some(d) = v.initial_depends_on {
                 a.extend(dependency_attrs(d));
             }
             start(&mut w, "Unknown", &a, true)?;
