@@ -19,8 +19,18 @@ def test_readme_has_python_examples():
     assert len(BLOCKS) >= 3
 
 
+SSP_ARCHIVE = "results/hydraulic_servo_loop.ssp"
+
+
 @pytest.mark.parametrize("code", BLOCKS, ids=[f"block{i + 1}" for i in range(len(BLOCKS))])
 def test_readme_python_block_runs_as_pasted(code):
+    if SSP_ARCHIVE in code:
+        # The README writes the archive with `python -m cosim ssp` just before
+        # the block that simulates it.
+        assert f"`python -m cosim ssp` writes `{SSP_ARCHIVE}`" in README
+        made = subprocess.run([sys.executable, "-m", "cosim", "ssp"], cwd=ROOT, capture_output=True,
+                              text=True, timeout=600)
+        assert made.returncode == 0, made.stderr
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          timeout=600)
     assert out.returncode == 0, f"stdout:\n{out.stdout}\nstderr:\n{out.stderr}"

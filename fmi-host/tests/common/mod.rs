@@ -1,6 +1,6 @@
 //! Shared by the C-ABI tests: the release binaries of both FMUs, their GUIDs
-//! and value references (from the models' own tables), and scenario 5 of
-//! issue 5 as a [`Setup`].
+//! and value references (from the models' own tables), and the paper's
+//! scenario 5 as a [`Setup`].
 #![allow(dead_code)]
 
 use fmi_host::closed_loop::{ControllerVrs, PlantVrs, Setup, Side};
@@ -80,10 +80,10 @@ pub fn controller_vrs() -> ControllerVrs {
     }
 }
 
-/// Communication step of issue 5.
+/// Communication step of the paper's scenarios.
 pub const H: f64 = 1e-5;
 
-/// Scenario 5 of issue 5 (cosim/scenarios.toml, `realizable_sign`): plant
+/// Scenario 5 (cosim/scenarios.toml, `realizable_sign`): plant
 /// kl = 150000 N/m, y = v = 0 and P1 = P2 = (Ps + Pr)/2 at t = 0, d = 0.1 m/s;
 /// controller ISMC_realizable, lambda = 90, sign switching, full-state
 /// feedback, u_max = 0.02 A, nominal kl = 125000 N/m; y_ref = 0.2 m; h = 1e-5 s.
@@ -102,6 +102,7 @@ pub fn scenario5() -> Setup {
                 (p("P2_start"), 15.05e6),
             ],
             ints: vec![],
+            bools: vec![],
         },
         controller: Side {
             lib: controller_lib(),
@@ -116,6 +117,7 @@ pub fn scenario5() -> Setup {
                 (c("switching"), item::<Controller>("switching", "sign")),
                 (c("feedback"), item::<Controller>("feedback", "full_state")),
             ],
+            bools: vec![],
         },
         plant_vrs: plant_vrs(),
         controller_vrs: controller_vrs(),
