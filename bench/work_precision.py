@@ -1,4 +1,4 @@
-"""Work-precision plot of the plant's solver settings (issue 7, benchmark 4).
+"""Work-precision plot of the plant's solver settings (benchmark 4).
 
     .venv/bin/python bench/work_precision.py results/work_precision.csv results/work_precision.png
 
@@ -48,7 +48,7 @@ def main(src: str, dst: str) -> int:
     axes[0].set_ylabel("relative error at t = 1 s vs RK4 (h = 1e-7 s)")
     axes[0].plot([], [], "k*", ms=12, label="default rtol = atol = 1e-8")
     axes[1].legend(fontsize=7, loc="upper right")
-    fig.suptitle("HydraulicServo DP5(4): work-precision, open loop of issue 3 "
+    fig.suptitle("HydraulicServo DP5(4): work-precision, open-loop reference run "
                  "(u on a 1 ms grid, d = 0.1 m/s, kl = 150000 N/m)", fontsize=10)
     fig.tight_layout()
     fig.savefig(dst, dpi=120)

@@ -1,6 +1,6 @@
-"""Step-response metrics of issue 5, computed from full-rate signals.
+"""Step-response metrics, computed from full-rate signals.
 
-Definitions (issue 5):
+Definitions:
 - Ts5 %: the last time |y - y_ref| > 5 % of y_ref (0 if never; the last sample
   time, with `settled` False, if y ends outside the band);
 - overshoot: (max y - y_ref) / y_ref;

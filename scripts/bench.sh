@@ -73,7 +73,7 @@ COMMIT=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 DIRTY=$(git status --porcelain 2>/dev/null | grep -q . && echo " (with uncommitted changes)" || true)
 
 {
-  echo "# Benchmarks (issue 7)"
+  echo "# Benchmarks"
   echo
   echo "Written by \`scripts/bench.sh${QUICK:+ --quick}\` on $(date -u '+%Y-%m-%d %H:%M UTC')."
   echo

@@ -1,9 +1,9 @@
-"""The paper's closed loop through fmpy (issue 5): the metrics on synthetic
-signals, scenario loading, the runner's failure handling, and the thresholds
-of issue 5 on the seven scenarios of cosim/scenarios.toml.
+"""The paper's closed loop through fmpy: the metrics on synthetic
+signals, scenario loading, the runner's failure handling, and the project's
+thresholds on the seven scenarios of cosim/scenarios.toml.
 
 The scenarios run once per session, in parallel processes (module fixture).
-The thresholds are the issue's; they are not to be loosened.
+The thresholds are fixed; they are not to be loosened.
 """
 
 import math
@@ -121,7 +121,7 @@ def test_fmu_error_is_reported_and_no_csv(tmp_path):
     assert not list(tmp_path.glob("*.csv")) and not list(tmp_path.glob("*.part"))
 
 
-# --- the closed loop (issue 5 thresholds) -------------------------------------
+# --- the closed loop (thresholds) ---------------------------------------------
 
 @pytest.fixture(scope="module")
 def runs():

@@ -1,4 +1,4 @@
-"""The generic FMI layer, checked through fmpy on both FMUs (issue 2)."""
+"""The generic FMI layer, checked through fmpy on both FMUs."""
 
 import subprocess
 import sys

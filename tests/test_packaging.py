@@ -1,5 +1,5 @@
 """The .fmu archives: layout, fixed entry order and timestamps, and a
-rebuild from the same binaries gives the same bytes (issue 2)."""
+rebuild from the same binaries gives the same bytes."""
 
 import pathlib
 import subprocess

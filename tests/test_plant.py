@@ -1,5 +1,5 @@
 """The plant FMU through fmpy: the result does not depend on the
-communication step (issue 3), checked against an independent RK4 of
+communication step, checked against an independent RK4 of
 eqs. (1)-(3) written here from the paper."""
 
 import math

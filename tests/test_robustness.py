@@ -1,8 +1,8 @@
-"""Robustness of both FMUs against bad input (issue 6, "Bad input" table),
-through fmpy: one test per row, for each FMU where the row applies. Each test
-checks the returned status AND the text the FMU logged, and where the row says
-so, that the instance kept its state (compared through its own serialized
-FMU state: the model's payload and the layer's clock, bit for bit).
+"""Robustness of both FMUs against bad input, through fmpy: one test per
+case, for each FMU where the case applies. Each test checks the returned
+status AND the text the FMU logged, and where the case says so, that the
+instance kept its state (compared through its own serialized FMU state: the
+model's payload and the layer's clock, bit for bit).
 
 The randomized call sequences, memory cycles, threads and determinism are
 Rust tests of the native host (fmi-host/tests/)."""

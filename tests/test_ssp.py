@@ -6,7 +6,7 @@ per step, after all FMUs have stepped, so the plant integrates [t_k, t_k + h]
 with the u the controller computed from y_{k-1} (a Jacobi coupling), one
 communication step (10 us) later than in the fmpy runner (Gauss-Seidel: u_k
 from y_k). The test measures libcosim against both:
-- the fmpy runner as is: within 1e-3 m over the whole run (issue 5);
+- the fmpy runner as is: within 1e-3 m over the whole run;
 - the fmpy runner with coupling="jacobi" (libcosim's order): within 1e-9 m,
   i.e. the one-step delay accounts for the whole difference.
 

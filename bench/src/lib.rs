@@ -1,4 +1,4 @@
-//! Benchmarks of issue 7: the cases, the loops through the C ABI and in
+//! The benchmarks: the cases, the loops through the C ABI and in
 //! process, and the harness. The binary `fmu-bench` runs them and prints
 //! Markdown; `scripts/bench.sh` writes `results/bench.md`.
 //!
@@ -19,7 +19,7 @@ use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Instant;
 
-/// The true spring of the open-loop case (issue 3) and of the closed loop [N/m].
+/// The true spring of the open-loop reference case and of the closed loop [N/m].
 pub const KL_TRUE: f64 = 150_000.0;
 /// The constant velocity perturbation d [m/s].
 pub const D: f64 = 0.1;
@@ -266,9 +266,9 @@ pub fn open_loop_inproc(h: f64, n: usize) -> Result<OpenLoop, String> {
     Ok(OpenLoop::of(t0.elapsed().as_secs_f64(), &p))
 }
 
-/// The work–precision case of issue 3 in process: u held on the 1 ms grid,
+/// The work–precision case (the open-loop reference run) in process: u held on the 1 ms grid,
 /// one communication step per 1 ms, to t = 1 s, with `settings`.
-pub fn open_loop_issue3(settings: SolverSettings) -> Result<OpenLoop, String> {
+pub fn open_loop_reference(settings: SolverSettings) -> Result<OpenLoop, String> {
     let mut p = plant_inproc(settings);
     let h = 1e-3;
     let t0 = Instant::now();

@@ -1,4 +1,4 @@
-//! `fmu-bench`: runs the benchmarks of issue 7 and prints Markdown sections
+//! `fmu-bench`: runs the benchmarks and prints Markdown sections
 //! (the body of `results/bench.md`; `scripts/bench.sh` adds the machine).
 //!
 //! ```text
@@ -99,7 +99,7 @@ fn main() {
     }
     let targets = TARGETS.lock().unwrap();
     if !targets.is_empty() {
-        writeln!(out, "## Targets of issue 7 (this run)\n").unwrap();
+        writeln!(out, "## Targets (this run)\n").unwrap();
         writeln!(
             out,
             "| target | goal | measured (median [min–max]) | met |\n|---|---|---|---|"
@@ -796,7 +796,7 @@ fn wp_section(o: &Opts, out: &mut String) -> Res {
     writeln!(out, "## 4. Work–precision of the plant's solver settings\n").unwrap();
     writeln!(
         out,
-        "Open-loop case of issue 3: u held on a 1 ms grid, u_k = 0.02·sin(2π·5·t_k), \
+        "Open-loop reference case: u held on a 1 ms grid, u_k = 0.02·sin(2π·5·t_k), \
          d = 0.1 m/s, kl = 150000 N/m, 0 → 1 s, one `Plant::advance` per 1 ms \
          (in process, max_step = 1e-3 s). Error = |x − x_ref| / |x_ref| at t = 1 s \
          against an independent fixed-step RK4 at 1e-7 s (`bench/src/reference.rs`; \
@@ -819,9 +819,9 @@ fn wp_section(o: &Opts, out: &mut String) -> Res {
             atol,
             ..SolverSettings::DEFAULT
         };
-        let first = open_loop_issue3(settings)?;
+        let first = open_loop_reference(settings)?;
         let wall = sample(1, runs, || {
-            open_loop_issue3(settings)
+            open_loop_reference(settings)
                 .map(|r| r.secs)
                 .unwrap_or(f64::NAN)
         })

@@ -52,12 +52,12 @@ pub fn rk4_step(kl: f64, x: &mut [f64; 4], u: f64, d: f64, h: f64) {
     }
 }
 
-/// The open-loop input of issue 3: u held on a 1 ms grid, u_k = 0.02·sin(2π·5·t_k).
+/// The open-loop reference input: u held on a 1 ms grid, u_k = 0.02·sin(2π·5·t_k).
 pub fn u_open_loop(k: usize) -> f64 {
     0.02 * (2.0 * std::f64::consts::PI * 5.0 * (k as f64 * 1e-3)).sin()
 }
 
-/// The open-loop run of issue 3 (d = 0.1 m/s, kl = 150000 N/m, P1 = P2 =
+/// The open-loop reference run (d = 0.1 m/s, kl = 150000 N/m, P1 = P2 =
 /// (Ps + Pr)/2, v = y = 0) to t = 1 s with a fixed RK4 step of 1 ms / `sub`.
 /// Returns [P1, P2, v, y] at 1 s.
 pub fn open_loop_rk4(sub: usize) -> [f64; 4] {

@@ -1,5 +1,5 @@
 //! No heap allocation in fmi2SetReal, fmi2DoStep and fmi2GetReal of the
-//! controller after initialization (issue 7). The C ABI is compiled into this
+//! controller after initialization. The C ABI is compiled into this
 //! test binary, under its counting global allocator, by the same
 //! `export_fmu!` line as the IntegralSMC cdylib.
 #![allow(non_snake_case)]

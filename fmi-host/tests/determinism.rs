@@ -1,4 +1,4 @@
-//! Determinism of the closed loop of scenario 5 (issue 5) through the C ABI,
+//! Determinism of the closed loop of scenario 5 through the C ABI,
 //! 3 s at h = 1e-5 s (300,000 communication steps), each bit-identical:
 //! the same run twice, a run with a state restored halfway (in the same
 //! instances and, serialized, in new ones), and a run after fmi2Reset.

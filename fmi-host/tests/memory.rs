@@ -1,4 +1,4 @@
-//! Memory cycles (issue 6), for each FMU through the C ABI: 1,000
+//! Memory cycles, for each FMU through the C ABI: 1,000
 //! instantiate/step/free cycles, 1,000 get/set/free FMU-state cycles and 100
 //! serialize/deserialize cycles, plus the error paths that allocate (refused
 //! calls, garbage states, double frees, foreign components). On their own

@@ -1,5 +1,5 @@
-//! Randomized call sequences through the C ABI (issue 6, "Abuse and
-//! endurance"): for each FMU, a fixed-seed xorshift PRNG drives more than
+//! Randomized call sequences through the C ABI (abuse and
+//! endurance): for each FMU, a fixed-seed xorshift PRNG drives more than
 //! 20,000 calls of random FMI functions with random arguments (NaN, ±Inf,
 //! huge, negative, zero, NULL arrays and NULL out-pointers where the standard
 //! lets the FMU detect them, foreign FMU states, the other FMU's component,

@@ -1,4 +1,4 @@
-//! Deserialization under mutation (issue 6; in place of a cargo-fuzz target,
+//! Deserialization under mutation (in place of a cargo-fuzz target,
 //! which needs tools this workspace does not install): a fixed-seed
 //! xorshift PRNG mutates good serialized states of each FMU (bit flips, byte
 //! overwrites with special values, truncation, insertion) and, in most cases,

@@ -1,4 +1,4 @@
-//! The rod driven out of the stroke (issue 6, "Bad input"), through the C
+//! The rod driven out of the stroke (bad input), through the C
 //! ABI, for a range of valve currents from u_max to far beyond it, in both
 //! directions: each run must end in fmi2Error within a bounded number of
 //! steps and a bounded time (a watchdog catches a hang at the stroke end),

@@ -1,5 +1,5 @@
-//! Thread safety (issue 6): 8 plant and 8 controller instances on 8 threads,
-//! each thread running the closed loop of scenario 5 (issue 5; 3 s at
+//! Thread safety: 8 plant and 8 controller instances on 8 threads,
+//! each thread running the closed loop of scenario 5 (3 s at
 //! h = 1e-5 s) through the C ABI at the same time. Every thread's result is
 //! bit-identical to a single-threaded run. Half of the loops are created on
 //! the main thread and moved to their worker (the standard lets an instance

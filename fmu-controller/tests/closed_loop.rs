@@ -1,6 +1,6 @@
 //! The paper's scenarios, closed natively around an independent test-only model
 //! of the plant (1)–(3) (RK4, 1 µs), with the true spring 1.2·kl and d = 0.1 m/s,
-//! y_ref = 0.2 m, h = 1e-5 s, 3 s. The criteria are issue 5's.
+//! y_ref = 0.2 m, h = 1e-5 s, 3 s. The criteria are the project's closed-loop thresholds.
 //! Print the figures with `cargo test --release --test closed_loop -- --nocapture`.
 
 mod common;

@@ -25,8 +25,8 @@ pub struct SolverSettings {
 }
 
 impl SolverSettings {
-    /// The defaults: tuned so that the result at 1 s of the open-loop run of
-    /// issue 3 agrees across communication steps 1e-5…1e-3 s and with a
+    /// The defaults: tuned so that the result at 1 s of the open-loop
+    /// reference run agrees across communication steps 1e-5…1e-3 s and with a
     /// fixed-step reference to < 1e-6 (y) and < 1e-5 (P1, P2) relative.
     pub const DEFAULT: SolverSettings = SolverSettings {
         rtol: 1e-8,
@@ -556,7 +556,8 @@ impl Model for Plant {
                 log.event(
                     "logEvents",
                     &format!(
-                        "init = equilibrium at y_start = {:e} m: P1 = {:e} Pa, P2 = {:e} Pa,                          v = {:e} m/s, u_trim = {:e} A ({} Newton iterations, residual {:e})",
+                        "init = equilibrium at y_start = {:e} m: P1 = {:e} Pa, P2 = {:e} Pa, \
+                         v = {:e} m/s, u_trim = {:e} A ({} Newton iterations, residual {:e})",
                         tr.x[Y], tr.x[P1], tr.x[P2], tr.x[V], tr.u, tr.iterations, tr.residual
                     ),
                 );

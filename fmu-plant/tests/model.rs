@@ -272,7 +272,7 @@ fn initialize_rejects_each_bad_parameter() {
     m.initialize(&mut NoLog).unwrap();
 }
 
-/// The open-loop run of issue 3 through the model with communication step
+/// The open-loop reference run through the model with communication step
 /// `hc`: returns the state at t = 1 s and the solver statistics.
 fn open_loop(hc: f64) -> ([f64; 4], Stats) {
     let mut m = fresh::<Plant>();

@@ -61,12 +61,12 @@ pub fn rk4_step(p: &P, x: &mut [f64; 4], u: f64, d: f64, h: f64) {
     }
 }
 
-/// The open-loop input of issue 3: u held on a 1 ms grid.
+/// The open-loop reference input: u held on a 1 ms grid.
 pub fn u_open_loop(k: usize) -> f64 {
     0.02 * (2.0 * std::f64::consts::PI * 5.0 * (k as f64 * 1e-3)).sin()
 }
 
-/// The open-loop run of issue 3 (d = 0.1, kl = 150000, default start) to
+/// The open-loop reference run (d = 0.1, kl = 150000, default start) to
 /// t = 1 s with a fixed RK4 step of 1 ms / `sub`.
 pub fn open_loop_rk4(sub: usize) -> [f64; 4] {
     let p = P { kl: 150000.0 };
