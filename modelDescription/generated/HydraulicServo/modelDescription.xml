@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{fbdccdeb-b521-4eb9-ab84-6de059cd7e54}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{517b2eba-a062-9426-6666-c15d96bcb7ac}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicServo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -48,6 +48,9 @@
     <Unit name="1">
       <BaseUnit/>
     </Unit>
+    <Unit name="N.s/m2">
+      <BaseUnit kg="1" m="-1" s="-1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Orifice" description="Valve orifice model when a chamber pressure leaves [Pr, Ps]">
@@ -56,16 +59,22 @@
         <Item name="two_way" value="2" description="Turbulent orifice with signed sqrt: flow reverses outside [Pr, Ps]"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="Init" description="How the plant starts">
+      <Enumeration>
+        <Item name="given" value="1" description="From P1_start, P2_start, v_start and y_start"/>
+        <Item name="equilibrium" value="2" description="At rest at y_start: P1, P2 and u_trim solved at fmi2ExitInitializationMode, v = -d"/>
+      </Enumeration>
+    </SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events: initialization, solver statistics, state save/restore."/>
-    <Category name="logStatusWarning" description="Calls that returned fmi2Warning."/>
+    <Category name="logStatusWarning" description="Warnings: conditions that do not stop the computation (the call returns fmi2OK) and degraded results (the call returns fmi2Warning)."/>
     <Category name="logStatusDiscard" description="Calls that returned fmi2Discard."/>
     <Category name="logStatusError" description="Calls that returned fmi2Error."/>
     <Category name="logStatusFatal" description="Calls that returned fmi2Fatal."/>
     <Category name="logAll" description="Everything, including every FMI call."/>
   </LogCategories>
-  <DefaultExperiment startTime="0" stopTime="2" tolerance="1e-8" stepSize="0.001"/>
+  <DefaultExperiment startTime="0" stopTime="3" tolerance="1e-8" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="u" valueReference="0" description="Servo-valve current (saturation is the controller&apos;s job)" causality="input" variability="continuous">
       <Real unit="A" start="0"/>
@@ -166,6 +175,45 @@
     <ScalarVariable name="n_rhs" valueReference="32" description="Right-hand-side evaluations since initialization" causality="output" variability="discrete" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
+    <ScalarVariable name="end_stops" valueReference="33" description="End stops at y_min and y_max (Hunt-Crossley contact); false: the paper&apos;s open stroke, leaving it is an error" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_min" valueReference="34" description="Lower end stop; default leaves a dead volume V0 + S1*y_min = 5.5e-5 m3 in chamber 1 (-V0/S1 &lt; y_min &lt; y_max)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="-0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_max" valueReference="35" description="Upper end stop; default leaves a dead volume V0 - S2*y_max = 5.3e-5 m3 in chamber 2 (y_min &lt; y_max &lt; V0/S2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.27"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_stop" valueReference="36" description="End-stop contact stiffness (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="1e9"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_stop" valueReference="37" description="End-stop Hunt-Crossley damping: contact force k_stop*delta + d_stop*delta*d(delta)/dt, never pulling (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m2" min="0" start="5e9"/>
+    </ScalarVariable>
+    <ScalarVariable name="cavitation" valueReference="38" description="Pressure-dependent bulk modulus with entrained air (pressures stay &gt; 0); false: the constant B of the paper" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="air_fraction" valueReference="39" description="Undissolved air per liquid volume at atmospheric pressure, used with cavitation (0 &lt;= air_fraction &lt; 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.005"/>
+    </ScalarVariable>
+    <ScalarVariable name="n_poly" valueReference="40" description="Polytropic index of the entrained air, used with cavitation (&gt;= 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="1" start="1.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_dissolve" valueReference="41" description="Absolute pressure at and above which all entrained air is dissolved: there the bulk modulus is B (&gt; 101325 Pa)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="3000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="init" valueReference="42" description="Start: 1 = given (P1_start, P2_start, v_start, y_start), 2 = equilibrium at y_start (P1, P2, u_trim solved, v = -d)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Init" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="u_trim" valueReference="43" description="Holding current of init = equilibrium: u = u_trim keeps the rod at y_start (0 with init = given)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="A"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_stop" valueReference="44" description="End-stop contact force on the rod (0 between the stops)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="n_cavitation_events" valueReference="45" description="Excursions of P1 or P2 below 0 Pa absolute since initialization (each also logged as a warning; eq. (1) has no cavitation limit)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -178,17 +226,23 @@
       <Unknown index="31" dependencies=""/>
       <Unknown index="32" dependencies=""/>
       <Unknown index="33" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
+      <Unknown index="25" dependencies="20" dependenciesKind="dependent"/>
+      <Unknown index="26" dependencies="19" dependenciesKind="dependent"/>
+      <Unknown index="27" dependencies="17" dependenciesKind="dependent"/>
+      <Unknown index="28" dependencies="18" dependenciesKind="dependent"/>
+      <Unknown index="29" dependencies="1 5 6 14 15 16 17 24" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="30" dependencies="1 5 6 14 15 16 18 24" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="31" dependencies="8 9 17 18" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies="2 19 20 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="46" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{632a7aaa-36d4-2679-e40b-6a6ee6533404}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{c62f9ef9-1891-2b6e-782f-499aa92dfb80}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="IntegralSMC" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -65,6 +65,10 @@
     <Unit name="A/(m.s)">
       <BaseUnit m="-1" s="-1" A="1"/>
     </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+    </Unit>
+    <Unit name="m3/(s.A.Pa0.5)"/>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="LawType" description="Control law.">
@@ -95,16 +99,22 @@
         <Item name="back_calculation" value="2" description="back-calculation: der(y_int) = y - y_ref - (sat(u) - u)/(ki*Tt)"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="DiscretizationType" description="Discretization of the sliding-mode laws at the communication step.">
+      <Enumeration>
+        <Item name="explicit" value="1" description="u_k = -u_max*switch(sigma_k), y_int in internal sub-steps; chatters above a step limit"/>
+        <Item name="implicit" value="2" description="backward Euler (Acary-Brogliato): u_k puts sigma(t_k + h) of the nominal model on the switching law"/>
+      </Enumeration>
+    </SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events: initialization, solver statistics, state save/restore."/>
-    <Category name="logStatusWarning" description="Calls that returned fmi2Warning."/>
+    <Category name="logStatusWarning" description="Warnings: conditions that do not stop the computation (the call returns fmi2OK) and degraded results (the call returns fmi2Warning)."/>
     <Category name="logStatusDiscard" description="Calls that returned fmi2Discard."/>
     <Category name="logStatusError" description="Calls that returned fmi2Error."/>
     <Category name="logStatusFatal" description="Calls that returned fmi2Fatal."/>
     <Category name="logAll" description="Everything, including every FMI call."/>
   </LogCategories>
-  <DefaultExperiment startTime="0" stopTime="3" tolerance="1e-6" stepSize="1e-5"/>
+  <DefaultExperiment startTime="0" stopTime="3" tolerance="1e-8" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="y_ref" valueReference="0" description="Reference rod position y_ref." causality="input" variability="continuous">
       <Real unit="m" start="0.2"/>
@@ -232,6 +242,24 @@
     <ScalarVariable name="C4" valueReference="41" description="Surface gain C4 = +lambda^3*(m+m0)/S1 (15, sign corrected)." causality="calculatedParameter" variability="tunable" initial="calculated">
       <Real unit="Pa/(m.s)"/>
     </ScalarVariable>
+    <ScalarVariable name="discretization" valueReference="42" description="Discretization of the sliding-mode laws (ISMC, ISMC_realizable): explicit u_k = -u_max*switch(sigma_k), or implicit u_k from sigma at t_k + h predicted with the nominal model (chattering-free at any step)." causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="DiscretizationType" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="B" valueReference="43" description="Nominal bulk modulus (design; discretization = implicit)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="2.2e9"/>
+    </ScalarVariable>
+    <ScalarVariable name="Ps" valueReference="44" description="Nominal supply pressure, absolute (design; discretization = implicit)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="3e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="Pr" valueReference="45" description="Nominal return pressure, absolute (design; discretization = implicit)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="100000"/>
+    </ScalarVariable>
+    <ScalarVariable name="V0" valueReference="46" description="Nominal chamber volume at y = 0 (design; discretization = implicit)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" min="0" start="0.000458"/>
+    </ScalarVariable>
+    <ScalarVariable name="k" valueReference="47" description="Nominal servo-valve flow gain (design; discretization = implicit)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3/(s.A.Pa0.5)" min="0" start="1.46e-5"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -244,17 +272,17 @@
       <Unknown index="38" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 8 13 17 18 19 20 21 22 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies="26" dependenciesKind="dependent"/>
+      <Unknown index="36" dependencies="27" dependenciesKind="dependent"/>
+      <Unknown index="37" dependencies="28" dependenciesKind="dependent"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="39" dependencies="19 20" dependenciesKind="dependent dependent"/>
+      <Unknown index="40" dependencies="13 17 18 19 21" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="41" dependencies="13 17 18 19 22" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="42" dependencies="13 17 18 19" dependenciesKind="dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
