@@ -21,27 +21,27 @@ import pathlib
 import numpy as np
 
 from . import runner, scenarios
+from .fmu import FMU
 
 BAR = 1e5
 
 
 def _open_loop(fmus, params: dict, u_of_t, stop: float, h: float, outs):
     """Runs the plant alone with u = u_of_t(t_k); returns t and the outputs after each step."""
-    slave = runner.Slave({**runner.FMUS, **(fmus or {})}["plant"], "plant")
+    plant = FMU({**runner.FMUS, **(fmus or {})}["plant"], "plant").instantiate()
     try:
-        slave.initialize(params, stop)
+        plant.init(params, stop=stop)
         n = round(stop / h)
-        vrs = [slave.vars[o].valueReference for o in outs]
-        vu = [slave.vars["u"].valueReference]
-        rows = [slave.fmu.getReal(vrs)]
+        vrs = [plant.vr[o] for o in outs]
+        vu = [plant.vr["u"]]
+        rows = [plant.slave.getReal(vrs)]
         for k in range(n):
-            slave.fmu.setReal(vu, [u_of_t(k * h)])
-            slave.call("doStep", slave.fmu.doStep, currentCommunicationPoint=k * h, communicationStepSize=h)
-            rows.append(slave.fmu.getReal(vrs))
-        extra = {name: slave.fmu.getReal([slave.vars[name].valueReference])[0]
-                 for name in ("y_min", "y_max", "u_trim", "Ps", "Pr")}
+            plant.slave.setReal(vu, [u_of_t(k * h)])
+            plant.call("doStep", plant.slave.doStep, currentCommunicationPoint=k * h, communicationStepSize=h)
+            rows.append(plant.slave.getReal(vrs))
+        extra = {name: plant.get(name) for name in ("y_min", "y_max", "u_trim", "Ps", "Pr")}
     finally:
-        slave.close()
+        plant.close()
     return np.arange(n + 1) * h, np.array(rows), extra
 
 

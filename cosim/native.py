@@ -3,7 +3,7 @@
 
 Same FMU binaries (extracted from the same `.fmu` files), same parameters,
 same coupling (Gauss-Seidel, as `cosim.runner.simulate`), the same record of
-y, v, P1, P2 at every communication point and the same metrics function
+y, v, P1, P2, u at every communication point and the same metrics function
 (`cosim.metrics.compute`): a scenario gives bit-identical metrics either way.
 One process per run; a failed run (an FMU error,
 the rod leaving the stroke) comes back as a status, not an exception.
@@ -31,7 +31,7 @@ from .scenarios import Scenario
 
 PLANT_VRS = ["u", "d", "y", "v", "P1", "P2", "n_steps", "n_rhs"]  # cosim-loop's --plant-vrs
 CONTROLLER_VRS = ["y_ref", "y", "v", "P1", "P2", "u"]  # and --controller-vrs
-COLUMNS = ["y", "v", "P1", "P2"]  # the record, one row per communication point
+COLUMNS = ["y", "v", "P1", "P2", "u"]  # the record, one row per communication point
 
 
 def binary() -> pathlib.Path:
@@ -93,6 +93,8 @@ def _settings(f: FmuFile, side: str, values: dict) -> list[str]:
         elif v.type in ("Integer", "Enumeration"):
             value = enum_value(v, value) if isinstance(value, str) else int(value)
             args += ["--int", side, str(v.valueReference), str(value)]
+        elif v.type == "Boolean":
+            args += ["--bool", side, str(v.valueReference), "1" if value else "0"]
         else:
             raise CosimError(f"{side}.{name}: {v.type} variables are not supported by the native loop")
     return args
@@ -160,7 +162,7 @@ def simulate(sc: Scenario, fmus=None) -> NativeRun:
         run.t = np.arange(n + 1) * h
         run.data = {c: rec[:, i] for i, c in enumerate(COLUMNS)}
         d = run.data
-        run.metrics = metrics.compute(run.t, d["y"], d["v"], d["P1"], d["P2"], sc.y_ref, sc.d)
+        run.metrics = metrics.compute(run.t, d["y"], d["v"], d["P1"], d["P2"], sc.y_ref, sc.d, d["u"])
         run.metrics["plant_steps_per_s"] = head["plant_steps"] / (n * h)
         run.metrics["plant_rhs_per_s"] = head["plant_rhs"] / (n * h)
     except Exception as e:  # noqa: BLE001  (a status, by design)

@@ -108,9 +108,18 @@ def test_override_sets_tables_and_master_sources():
 
 def test_failed_runs_are_rows_with_their_message(tmp_path):
     """B < 0 is refused at initialization and d = 30 m/s drives the rod out of
-    the stroke: three rows with the FMU's message, one good row, no gap."""
-    cosim("sweep", SCENARIO, "--grid", "--vary", "plant.B=-1e9:2.2e9:2", "--vary", "plant.d=0.1:30:2",
-          "--out", str(tmp_path), "--quiet")
+    the stroke (the paper's open stroke: end stops off): three rows with the
+    FMU's message, one good row, no gap."""
+    open_stroke = tmp_path / "scenarios.toml"
+    open_stroke.write_text(scenarios.DEFAULT_FILE.read_text() + f"""
+[[scenario]]
+name = "open_stroke"
+title = "{SCENARIO} without end stops"
+plant = {{ end_stops = false }}
+controller = {{ law = "ISMC_realizable", switching = "sign", lambda = 90.0 }}
+""")
+    cosim("sweep", "open_stroke", "--file", str(open_stroke), "--grid", "--vary", "plant.B=-1e9:2.2e9:2",
+          "--vary", "plant.d=0.1:30:2", "--out", str(tmp_path), "--quiet")
     rows = sweep.read_csv(tmp_path / "sweep.csv")
     assert [r["sample"] for r in rows] == ["0", "1", "2", "3"]
     status = {(float(r["plant.B"]), float(r["plant.d"])): r["status"] for r in rows}
@@ -147,9 +156,11 @@ def test_sweep_row_equals_a_single_cosim_run(local_sweep, tmp_path):
     row = sweep.read_csv(local_sweep / "sweep.csv")[0]
     cosim("run", "--scenario", SCENARIO, "--set", f"plant.kl={row['plant.kl']}", "--jobs", "1", "--quiet",
           "--out", str(tmp_path))
-    line = next(ln for ln in (tmp_path / "summary.md").read_text().splitlines() if f"| {SCENARIO} |" in ln)
+    lines = (tmp_path / "summary.md").read_text().splitlines()
+    head = [c.strip() for c in next(ln for ln in lines if ln.startswith("| # |")).split("|")]
+    line = next(ln for ln in lines if f"| `{SCENARIO}` |" in ln)
     cells = [c.strip() for c in line.split("|")]
-    ts5, overshoot = cells[5], cells[7]  # the Ts5% and overshoot % columns of summary.md
+    ts5, overshoot = cells[head.index("Ts5% [s]")], cells[head.index("overshoot %")]
     assert ts5 == f"{float(row['Ts5']):.3f}" and overshoot == f"{100 * float(row['overshoot']):.1f}"
     (sc,) = scenarios.select(scenarios.load(), [SCENARIO])
     m = runner.simulate(scenarios.override(sc, {"plant.kl": float(row["plant.kl"])}), progress=None).metrics

@@ -43,6 +43,8 @@ pub struct Side {
     pub reals: Vec<(u32, f64)>,
     /// Integer and Enumeration parameters set in initialization mode.
     pub ints: Vec<(u32, i32)>,
+    /// Boolean parameters set in initialization mode.
+    pub bools: Vec<(u32, bool)>,
 }
 
 /// Everything that defines a run.
@@ -159,10 +161,15 @@ impl ClosedLoop {
     fn initialize(&mut self) -> Result<(), String> {
         let s = &self.setup;
         self.plant
-            .init(s.stop_time, &s.plant.reals, &s.plant.ints)
+            .init_with(s.stop_time, &s.plant.reals, &s.plant.ints, &s.plant.bools)
             .map_err(|e| format!("plant: {e}"))?;
         self.controller
-            .init(s.stop_time, &s.controller.reals, &s.controller.ints)
+            .init_with(
+                s.stop_time,
+                &s.controller.reals,
+                &s.controller.ints,
+                &s.controller.bools,
+            )
             .map_err(|e| format!("controller: {e}"))?;
         self.k = 0;
         Ok(())

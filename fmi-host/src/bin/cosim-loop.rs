@@ -6,12 +6,12 @@
 //! cosim-loop --plant LIB GUID --controller LIB GUID
 //!            --plant-vrs U,D,Y,V,P1,P2[,N_STEPS,N_RHS] --controller-vrs Y_REF,Y,V,P1,P2,U
 //!            --step H --steps N --y-ref Y_REF --d D [--stop T]
-//!            [--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]...
+//!            [--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]... [--bool plant|controller VR 0|1]...
 //! ```
 //!
-//! `--real`/`--int` set parameters in initialization mode, in the order given.
+//! `--real`/`--int`/`--bool` set parameters in initialization mode, in the order given.
 //! The coupling is the Python runner's Gauss–Seidel order; the record is the
-//! plant's y, v, P1, P2 at t_k = k·h for k = 0..=N.
+//! plant's y, v, P1, P2 and the controller's u at t_k = k·h for k = 0..=N.
 //!
 //! Output on stdout: one line of JSON (`status` "ok" or the error message,
 //! `samples`, `columns`, the plant's solver statistics and the timings), then,
@@ -29,7 +29,7 @@ use std::time::Instant;
 const USAGE: &str = "usage: cosim-loop --plant LIB GUID --controller LIB GUID \
 --plant-vrs U,D,Y,V,P1,P2[,N_STEPS,N_RHS] --controller-vrs Y_REF,Y,V,P1,P2,U \
 --step H --steps N --y-ref Y_REF --d D [--stop T] \
-[--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]...";
+[--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]... [--bool plant|controller VR 0|1]...";
 
 /// The parsed command line.
 #[derive(Default)]
@@ -45,6 +45,7 @@ struct Args {
     stop: Option<f64>,
     reals: [Vec<(u32, f64)>; 2],
     ints: [Vec<(u32, i32)>; 2],
+    bools: [Vec<(u32, bool)>; 2],
 }
 
 fn parse_num<T: std::str::FromStr>(what: &str, s: &str) -> Result<T, String> {
@@ -93,6 +94,16 @@ fn parse(argv: &[String]) -> Result<Args, String> {
                 let vr = parse_num(flag, next("VR")?)?;
                 a.ints[i].push((vr, parse_num(flag, next("VALUE")?)?));
             }
+            "--bool" => {
+                let i = side_index(next("plant|controller")?)?;
+                let vr = parse_num(flag, next("VR")?)?;
+                let b = match next("VALUE")? {
+                    "0" | "false" => false,
+                    "1" | "true" => true,
+                    v => return Err(format!("{flag}: expected 0 or 1, not {v:?}")),
+                };
+                a.bools[i].push((vr, b));
+            }
             _ => return Err(format!("unknown argument {flag:?}")),
         }
     }
@@ -102,16 +113,18 @@ fn parse(argv: &[String]) -> Result<Args, String> {
 /// The run the arguments describe, and the plant's statistics VRs (if given).
 fn setup(a: Args) -> Result<(Setup, Option<[u32; 2]>, u64), String> {
     let missing = |what: &str| format!("missing {what}");
-    let load = |(lib, guid): (String, String), reals, ints| -> Result<Side, String> {
+    let load = |(lib, guid): (String, String), reals, ints, bools| -> Result<Side, String> {
         Ok(Side {
             lib: Library::load(Path::new(&lib))?,
             guid,
             reals,
             ints,
+            bools,
         })
     };
     let [pr, cr] = a.reals;
     let [pi, ci] = a.ints;
+    let [pb, cb] = a.bools;
     let pv = &a.plant_vrs;
     let cv = &a.controller_vrs;
     if pv.len() != 6 && pv.len() != 8 {
@@ -123,8 +136,8 @@ fn setup(a: Args) -> Result<(Setup, Option<[u32; 2]>, u64), String> {
     let h = a.step.ok_or(missing("--step"))?;
     let n = a.steps.ok_or(missing("--steps"))?;
     let s = Setup {
-        plant: load(a.plant.ok_or(missing("--plant"))?, pr, pi)?,
-        controller: load(a.controller.ok_or(missing("--controller"))?, cr, ci)?,
+        plant: load(a.plant.ok_or(missing("--plant"))?, pr, pi, pb)?,
+        controller: load(a.controller.ok_or(missing("--controller"))?, cr, ci, cb)?,
         plant_vrs: PlantVrs {
             u: pv[0],
             d: pv[1],
@@ -150,6 +163,9 @@ fn setup(a: Args) -> Result<(Setup, Option<[u32; 2]>, u64), String> {
     Ok((s, stats, n))
 }
 
+/// Values per record row: y, v, P1, P2, u.
+const COLUMNS: usize = 5;
+
 /// What one run produced.
 struct Outcome {
     status: String,
@@ -159,7 +175,7 @@ struct Outcome {
     loop_s: f64,
 }
 
-/// Runs `n` steps, recording y, v, P1, P2 at every communication point.
+/// Runs `n` steps, recording y, v, P1, P2 and u at every communication point.
 fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
     let t0 = Instant::now();
     let mut out = Outcome {
@@ -178,11 +194,11 @@ fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
     };
     out.init_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let mut rec = Vec::with_capacity(4 * (n as usize + 1));
+    let mut rec = Vec::with_capacity(COLUMNS * (n as usize + 1));
     let result = (|| -> Result<(), String> {
         for _ in 0..n {
             let x = lp.step()?;
-            rec.extend_from_slice(&[x.y, x.v, x.p1, x.p2]);
+            rec.extend_from_slice(&[x.y, x.v, x.p1, x.p2, x.u]);
         }
         // The point t_N: the plant's outputs, and the controller's exchange
         // (as the Python runner does for its last record row).
@@ -201,6 +217,7 @@ fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
             .check(st)
             .map_err(|e| format!("t = {}: controller final exchange: {e}", lp.time()))?;
         rec.extend_from_slice(&x);
+        rec.push(u[0]);
         if let Some(vrs) = stats_vrs {
             let st = lp.plant.get_real(&vrs, &mut out.stats);
             lp.plant
@@ -255,9 +272,9 @@ fn main() -> ExitCode {
         }
     };
     let out = run(&s, stats_vrs, n);
-    let samples = out.record.len() / 4;
+    let samples = out.record.len() / COLUMNS;
     let header = format!(
-        "{{\"status\": {}, \"samples\": {samples}, \"columns\": [\"y\", \"v\", \"P1\", \"P2\"], \
+        "{{\"status\": {}, \"samples\": {samples}, \"columns\": [\"y\", \"v\", \"P1\", \"P2\", \"u\"], \
          \"plant_steps\": {}, \"plant_rhs\": {}, \"init_s\": {}, \"loop_s\": {}}}\n",
         json_str(&out.status),
         json_num(out.stats[0]),

@@ -102,6 +102,7 @@ pub fn scenario5() -> Setup {
                 (p("P2_start"), 15.05e6),
             ],
             ints: vec![],
+            bools: vec![],
         },
         controller: Side {
             lib: controller_lib(),
@@ -116,6 +117,7 @@ pub fn scenario5() -> Setup {
                 (c("switching"), item::<Controller>("switching", "sign")),
                 (c("feedback"), item::<Controller>("feedback", "full_state")),
             ],
+            bools: vec![],
         },
         plant_vrs: plant_vrs(),
         controller_vrs: controller_vrs(),
