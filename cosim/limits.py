@@ -20,25 +20,25 @@ import pathlib
 
 import numpy as np
 
-from . import fmu, runner, scenarios
+from . import runner, scenarios
+from .fmu import FMU
 
 BAR = 1e5
 
 
 def _open_loop(fmus, params: dict, u_of_t, stop: float, h: float, outs):
     """Runs the plant alone with u = u_of_t(t_k); returns t and the outputs after each step."""
-    plant = fmu.FMU({**runner.FMUS, **(fmus or {})}["plant"], "plant")
+    plant = FMU({**runner.FMUS, **(fmus or {})}["plant"], "plant").instantiate()
     try:
-        plant.instantiate().init(params, stop=stop)
+        plant.init(params, stop=stop)
         n = round(stop / h)
         vrs = [plant.vr[o] for o in outs]
         vu = [plant.vr["u"]]
-        rows = [plant.call("getReal", plant.slave.getReal, vrs)]
+        rows = [plant.slave.getReal(vrs)]
         for k in range(n):
-            plant.call("setReal(u)", plant.slave.setReal, vu, [u_of_t(k * h)])
-            plant.call("doStep", plant.slave.doStep, currentCommunicationPoint=k * h,
-                       communicationStepSize=h)
-            rows.append(plant.call("getReal", plant.slave.getReal, vrs))
+            plant.slave.setReal(vu, [u_of_t(k * h)])
+            plant.call("doStep", plant.slave.doStep, currentCommunicationPoint=k * h, communicationStepSize=h)
+            rows.append(plant.slave.getReal(vrs))
         extra = {name: plant.get(name) for name in ("y_min", "y_max", "u_trim", "Ps", "Pr")}
     finally:
         plant.close()

@@ -108,14 +108,18 @@ def test_override_sets_tables_and_master_sources():
 
 def test_failed_runs_are_rows_with_their_message(tmp_path):
     """B < 0 is refused at initialization and d = 30 m/s drives the rod out of
-    the stroke (the paper's open stroke, end_stops = false, set through the
-    scenario file): three rows with the FMU's message, one good row, no gap."""
-    text = scenarios.DEFAULT_FILE.read_text()
-    assert "[defaults.plant]\n" in text
-    open_stroke = tmp_path / "open_stroke.toml"
-    open_stroke.write_text(text.replace("[defaults.plant]\n", "[defaults.plant]\nend_stops = false\n", 1))
-    cosim("sweep", SCENARIO, "--grid", "--vary", "plant.B=-1e9:2.2e9:2", "--vary", "plant.d=0.1:30:2",
-          "--file", str(open_stroke), "--out", str(tmp_path), "--quiet")
+    the stroke (the paper's open stroke: end stops off): three rows with the
+    FMU's message, one good row, no gap."""
+    open_stroke = tmp_path / "scenarios.toml"
+    open_stroke.write_text(scenarios.DEFAULT_FILE.read_text() + f"""
+[[scenario]]
+name = "open_stroke"
+title = "{SCENARIO} without end stops"
+plant = {{ end_stops = false }}
+controller = {{ law = "ISMC_realizable", switching = "sign", lambda = 90.0 }}
+""")
+    cosim("sweep", "open_stroke", "--file", str(open_stroke), "--grid", "--vary", "plant.B=-1e9:2.2e9:2",
+          "--vary", "plant.d=0.1:30:2", "--out", str(tmp_path), "--quiet")
     rows = sweep.read_csv(tmp_path / "sweep.csv")
     assert [r["sample"] for r in rows] == ["0", "1", "2", "3"]
     status = {(float(r["plant.B"]), float(r["plant.d"])): r["status"] for r in rows}

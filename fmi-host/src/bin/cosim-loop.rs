@@ -6,12 +6,10 @@
 //! cosim-loop --plant LIB GUID --controller LIB GUID
 //!            --plant-vrs U,D,Y,V,P1,P2[,N_STEPS,N_RHS] --controller-vrs Y_REF,Y,V,P1,P2,U
 //!            --step H --steps N --y-ref Y_REF --d D [--stop T]
-//!            [--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]...
-//!            [--bool plant|controller VR true|false]...
+//!            [--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]... [--bool plant|controller VR 0|1]...
 //! ```
 //!
-//! `--real`/`--int`/`--bool` set parameters in initialization mode, in the
-//! order given (per type: Reals, then Integers, then Booleans).
+//! `--real`/`--int`/`--bool` set parameters in initialization mode, in the order given.
 //! The coupling is the Python runner's Gauss–Seidel order; the record is the
 //! plant's y, v, P1, P2 and the controller's u at t_k = k·h for k = 0..=N.
 //!
@@ -31,8 +29,7 @@ use std::time::Instant;
 const USAGE: &str = "usage: cosim-loop --plant LIB GUID --controller LIB GUID \
 --plant-vrs U,D,Y,V,P1,P2[,N_STEPS,N_RHS] --controller-vrs Y_REF,Y,V,P1,P2,U \
 --step H --steps N --y-ref Y_REF --d D [--stop T] \
-[--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]... \
-[--bool plant|controller VR true|false]...";
+[--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]... [--bool plant|controller VR 0|1]...";
 
 /// The parsed command line.
 #[derive(Default)]
@@ -100,10 +97,10 @@ fn parse(argv: &[String]) -> Result<Args, String> {
             "--bool" => {
                 let i = side_index(next("plant|controller")?)?;
                 let vr = parse_num(flag, next("VR")?)?;
-                let b = match next("true|false")? {
-                    "true" => true,
-                    "false" => false,
-                    other => return Err(format!("{flag}: expected true or false, not {other:?}")),
+                let b = match next("VALUE")? {
+                    "0" | "false" => false,
+                    "1" | "true" => true,
+                    v => return Err(format!("{flag}: expected 0 or 1, not {v:?}")),
                 };
                 a.bools[i].push((vr, b));
             }
@@ -166,6 +163,9 @@ fn setup(a: Args) -> Result<(Setup, Option<[u32; 2]>, u64), String> {
     Ok((s, stats, n))
 }
 
+/// Values per record row: y, v, P1, P2, u.
+const COLUMNS: usize = 5;
+
 /// What one run produced.
 struct Outcome {
     status: String,
@@ -175,10 +175,7 @@ struct Outcome {
     loop_s: f64,
 }
 
-/// The record's columns, one row per communication point.
-const COLUMNS: [&str; 5] = ["y", "v", "P1", "P2", "u"];
-
-/// Runs `n` steps, recording [`COLUMNS`] at every communication point.
+/// Runs `n` steps, recording y, v, P1, P2 and u at every communication point.
 fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
     let t0 = Instant::now();
     let mut out = Outcome {
@@ -197,7 +194,7 @@ fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
     };
     out.init_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let mut rec = Vec::with_capacity(COLUMNS.len() * (n as usize + 1));
+    let mut rec = Vec::with_capacity(COLUMNS * (n as usize + 1));
     let result = (|| -> Result<(), String> {
         for _ in 0..n {
             let x = lp.step()?;
@@ -275,13 +272,11 @@ fn main() -> ExitCode {
         }
     };
     let out = run(&s, stats_vrs, n);
-    let samples = out.record.len() / COLUMNS.len();
-    let columns: Vec<String> = COLUMNS.iter().map(|c| json_str(c)).collect();
+    let samples = out.record.len() / COLUMNS;
     let header = format!(
-        "{{\"status\": {}, \"samples\": {samples}, \"columns\": [{}], \
+        "{{\"status\": {}, \"samples\": {samples}, \"columns\": [\"y\", \"v\", \"P1\", \"P2\", \"u\"], \
          \"plant_steps\": {}, \"plant_rhs\": {}, \"init_s\": {}, \"loop_s\": {}}}\n",
         json_str(&out.status),
-        columns.join(", "),
         json_num(out.stats[0]),
         json_num(out.stats[1]),
         json_num(out.init_s),
