@@ -92,6 +92,7 @@ typedef enum {
     Dahlquist_vr_x_start = 1,
     Dahlquist_vr_x = 2,
     Dahlquist_vr_steps = 3,
+    Dahlquist_vr_der_x_ = 4,
 } Dahlquist_ValueReference;
 
 #endif /* FMU_VALUE_REFERENCES_H */

@@ -195,18 +195,19 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c,
                                    fmi2FMUstate *FMUstate);
 
 /*
- Not offered (providesDirectionalDerivative="false"): fmi2Error.
+ fmi2Error with a message unless the model provides directional
+ derivatives (providesDirectionalDerivative).
 
  # Safety
- `c` must be NULL or a live instance.
+ The arrays must hold `nUnknown` and `nKnown` elements.
  */
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
-                                        const fmi2ValueReference *_vUnknown_ref,
-                                        size_t _nUnknown,
-                                        const fmi2ValueReference *_vKnown_ref,
-                                        size_t _nKnown,
-                                        const fmi2Real *_dvKnown,
-                                        fmi2Real *_dvUnknown);
+                                        const fmi2ValueReference *vUnknown_ref,
+                                        size_t nUnknown,
+                                        const fmi2ValueReference *vKnown_ref,
+                                        size_t nKnown,
+                                        const fmi2Real *dvKnown,
+                                        fmi2Real *dvUnknown);
 
 /*
  Not offered (canInterpolateInputs="false"): fmi2Error.
@@ -278,6 +279,69 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, fmi2StatusKind s, fmi2Boolean *
  `value` must be NULL or writable.
  */
 fmi2Status fmi2GetStringStatus(fmi2Component c, fmi2StatusKind s, fmi2String *value);
+
+/*
+ # Safety
+ `c` must be NULL or a live instance.
+ */
+fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time);
+
+/*
+ # Safety
+ `x` must hold `nx` elements.
+ */
+fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real *x, size_t nx);
+
+/*
+ # Safety
+ `c` must be NULL or a live instance.
+ */
+fmi2Status fmi2EnterEventMode(fmi2Component c);
+
+/*
+ # Safety
+ `fmi2eventInfo` must be NULL or writable.
+ */
+fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *fmi2eventInfo);
+
+/*
+ # Safety
+ `c` must be NULL or a live instance.
+ */
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c);
+
+/*
+ # Safety
+ `enterEventMode` and `terminateSimulation` must be NULL or writable.
+ */
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component c,
+                                       fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                       fmi2Boolean *enterEventMode,
+                                       fmi2Boolean *terminateSimulation);
+
+/*
+ # Safety
+ `derivatives` must hold `nx` elements.
+ */
+fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real *derivatives, size_t nx);
+
+/*
+ # Safety
+ `eventIndicators` must hold `ni` elements.
+ */
+fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real *eventIndicators, size_t ni);
+
+/*
+ # Safety
+ `x` must hold `nx` elements.
+ */
+fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real *x, size_t nx);
+
+/*
+ # Safety
+ `x_nominal` must hold `nx` elements.
+ */
+fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real *x_nominal, size_t nx);
 
 #ifdef __cplusplus
 }  // extern "C"

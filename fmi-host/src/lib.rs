@@ -1,4 +1,4 @@
-//! A small native FMI 2.0 Co-Simulation master: loads an FMU binary with
+//! A small native FMI 2.0 master (Co-Simulation, and Model Exchange calls): loads an FMU binary with
 //! dlopen and calls its C ABI exactly as a C master would. Tests use it to
 //! abuse the ABI; benchmarks use it to time `fmi2DoStep` without Python.
 //!
@@ -83,6 +83,17 @@ fmi_functions! {
         *const f64) -> c_int;
     fmi2GetRealOutputDerivatives: unsafe extern "C" fn(fmi2Component, Vr, size_t, *const c_int,
         *mut f64) -> c_int;
+    fmi2SetTime: unsafe extern "C" fn(fmi2Component, f64) -> c_int;
+    fmi2SetContinuousStates: unsafe extern "C" fn(fmi2Component, *const f64, size_t) -> c_int;
+    fmi2GetContinuousStates: unsafe extern "C" fn(fmi2Component, *mut f64, size_t) -> c_int;
+    fmi2GetDerivatives: unsafe extern "C" fn(fmi2Component, *mut f64, size_t) -> c_int;
+    fmi2GetNominalsOfContinuousStates: unsafe extern "C" fn(fmi2Component, *mut f64, size_t) -> c_int;
+    fmi2GetEventIndicators: unsafe extern "C" fn(fmi2Component, *mut f64, size_t) -> c_int;
+    fmi2EnterEventMode: unsafe extern "C" fn(fmi2Component) -> c_int;
+    fmi2NewDiscreteStates: unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> c_int;
+    fmi2EnterContinuousTimeMode: unsafe extern "C" fn(fmi2Component) -> c_int;
+    fmi2CompletedIntegratorStep: unsafe extern "C" fn(fmi2Component, fmi2Boolean,
+        *mut fmi2Boolean, *mut fmi2Boolean) -> c_int;
 }
 
 /// A loaded FMU binary.
@@ -177,6 +188,27 @@ impl Instance {
         guid: &str,
         logging_on: bool,
     ) -> Result<Instance, String> {
+        Self::of_type(lib, name, guid, logging_on, 1)
+    }
+
+    /// fmi2Instantiate as Model Exchange; Err with the logged text on NULL.
+    pub fn new_me(
+        lib: &Arc<Library>,
+        name: &str,
+        guid: &str,
+        logging_on: bool,
+    ) -> Result<Instance, String> {
+        Self::of_type(lib, name, guid, logging_on, 0)
+    }
+
+    /// fmi2Instantiate with `fmu_type` (0 Model Exchange, 1 Co-Simulation).
+    pub fn of_type(
+        lib: &Arc<Library>,
+        name: &str,
+        guid: &str,
+        logging_on: bool,
+        fmu_type: c_int,
+    ) -> Result<Instance, String> {
         let messages: Box<Messages> = Box::default();
         let cb = Box::new(callbacks(&messages));
         let (n, g) = (
@@ -187,7 +219,7 @@ impl Instance {
         let c = unsafe {
             (lib.fns.fmi2Instantiate)(
                 n.as_ptr(),
-                1,
+                fmu_type,
                 g.as_ptr(),
                 c"file:///tmp".as_ptr(),
                 &*cb,

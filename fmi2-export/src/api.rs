@@ -16,7 +16,7 @@ use crate::fmustate;
 use crate::guid::guid;
 use crate::instance::{Fail, Instance, Outcome, Snapshot, error, handle, with_instance};
 use crate::logging::LogCtx;
-use crate::machine::{Func, MachineState};
+use crate::machine::{Func, Interface, MachineState};
 use crate::model::{Log, Model};
 use crate::table::{BaseType, Kind, ModelInfo, Variable};
 use crate::types::*;
@@ -29,7 +29,7 @@ use std::ptr;
 use fmi2Status::*;
 
 /// A master-supplied input array of `n` elements (NULL allowed when n = 0).
-unsafe fn in_slice<'a, T>(p: *const T, n: size_t, what: &str) -> Result<&'a [T], Fail> {
+pub(crate) unsafe fn in_slice<'a, T>(p: *const T, n: size_t, what: &str) -> Result<&'a [T], Fail> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -41,7 +41,11 @@ unsafe fn in_slice<'a, T>(p: *const T, n: size_t, what: &str) -> Result<&'a [T],
 }
 
 /// A master-supplied output array of `n` elements.
-unsafe fn out_slice<'a, T>(p: *mut T, n: size_t, what: &str) -> Result<&'a mut [T], Fail> {
+pub(crate) unsafe fn out_slice<'a, T>(
+    p: *mut T,
+    n: size_t,
+    what: &str,
+) -> Result<&'a mut [T], Fail> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -89,6 +93,11 @@ fn lookup<M: Model>(vr: fmi2ValueReference, ty: BaseType) -> Result<&'static Var
 fn check_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Result<(), Fail> {
     let ok = match state {
         MachineState::Instantiated | MachineState::InitializationMode => v.settable_during_init(),
+        // FMI 2.0 section 3.2.3: between events only continuous inputs.
+        MachineState::ContinuousTimeMode => {
+            v.causality == crate::Causality::Input
+                && v.variability == crate::Variability::Continuous
+        }
         _ => v.settable_after_init(),
     };
     if ok {
@@ -209,8 +218,9 @@ pub unsafe fn instantiate<M: Model>(
         if name.is_empty() {
             return refuse(&log, "instanceName is NULL or empty".into());
         }
-        match Fmi2Type::try_from(fmu_type) {
-            Ok(Fmi2Type::CoSimulation) => {}
+        let interface = match Fmi2Type::try_from(fmu_type) {
+            Ok(Fmi2Type::CoSimulation) => Interface::CoSimulation,
+            Ok(Fmi2Type::ModelExchange) if M::MODEL_EXCHANGE => Interface::ModelExchange,
             Ok(Fmi2Type::ModelExchange) => {
                 return refuse(
                     &log,
@@ -218,7 +228,7 @@ pub unsafe fn instantiate<M: Model>(
                 );
             }
             Err(x) => return refuse(&log, format!("fmuType {x} is not an fmi2Type")),
-        }
+        };
         let expected = guid(info);
         // SAFETY: NULL is handled by c_str.
         match unsafe { c_str(fmu_guid, "fmuGUID") } {
@@ -247,7 +257,7 @@ pub unsafe fn instantiate<M: Model>(
                 ));
             }
         }
-        let inst = Instance::<M>::new(log, logging_on != fmi2False, expected);
+        let inst = Instance::<M>::new(log, logging_on != fmi2False, expected, interface);
         if inst.log.tracing() {
             inst.log.send(fmi2OK, "logAll", "fmi2Instantiate");
         }
@@ -396,7 +406,10 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
         model.initialize(&mut inst.log).map_err(error)?;
         inst.model = model;
         let sim = &mut inst.sim;
-        sim.state = MachineState::StepComplete;
+        sim.state = match inst.interface {
+            Interface::ModelExchange => MachineState::EventMode,
+            _ => MachineState::StepComplete,
+        };
         sim.set_time(sim.start_time);
         inst.log.event("logEvents", "initialization done");
         Ok(fmi2OK)
@@ -903,6 +916,20 @@ fn store<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate, snap: Snapsh
     Ok(fmi2OK)
 }
 
+/// A state saved by an instance of the other interface (a Co-Simulation
+/// step state in a Model Exchange instance, or the reverse) is refused.
+fn fits<M>(snap: &Snapshot<M>, interface: Interface) -> Result<(), Fail> {
+    if snap.sim.state.belongs_to(interface) {
+        Ok(())
+    } else {
+        Err(error(format!(
+            "the state was saved in {:?}, a state of another interface than this \
+             {interface:?} instance; the state is kept",
+            snap.sim.state
+        )))
+    }
+}
+
 /// The live state of this instance with handle `p`.
 fn live<M: Model>(inst: &Instance<M>, p: fmi2FMUstate, what: &str) -> Result<usize, Fail> {
     inst.state_index(p).ok_or_else(|| {
@@ -942,6 +969,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
     with_instance::<M>(inst, Func::SetFMUstate, |inst| {
         let i = live(inst, state, "; the state is kept")?;
         let snap = &inst.states[i];
+        fits(snap, inst.interface)?;
         inst.sim = snap.sim;
         inst.model = snap.model.clone();
         Ok(fmi2OK)
@@ -1044,6 +1072,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         let data = unsafe { in_slice(bytes as *const u8, size, "serializedState") }?;
         let snap = fmustate::deserialize::<M>(&inst.guid, data)
             .map_err(|e| error(format!("{e}; the instance keeps its own state")))?;
+        fits(&snap, inst.interface)?;
         store(inst, slot, snap)
     })
 }

@@ -1,4 +1,4 @@
-// The FMI 2.0 Co-Simulation C ABI, written out literally so that cbindgen
+// The FMI 2.0 C ABI (Co-Simulation and Model Exchange), written out literally so that cbindgen
 // sees every symbol. It is not a module of fmi2-export: build.rs turns it
 // into the `export_fmu!(Model)` macro (with `type FmuModel = Model;` and
 // `fmi2_export::` read as `$crate::`), and every body forwards to the
@@ -9,7 +9,7 @@
 // pointers and lengths the FMI 2.0 standard describes; NULL pointers are
 // detected and answered with fmi2Error (or NULL from fmi2Instantiate).
 
-use fmi2_export::export::{Func, api, size_t};
+use fmi2_export::export::{Func, api, me, size_t};
 #[allow(unused_imports)]
 use fmi2_export::types::*;
 
@@ -300,26 +300,31 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     unsafe { api::deserialize_fmu_state::<FmuModel>(c, serializedState, size, FMUstate) }
 }
 
-/// Not offered (providesDirectionalDerivative="false"): fmi2Error.
+/// fmi2Error with a message unless the model provides directional
+/// derivatives (providesDirectionalDerivative).
 ///
 /// # Safety
-/// `c` must be NULL or a live instance.
+/// The arrays must hold `nUnknown` and `nKnown` elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
-    _vUnknown_ref: *const fmi2ValueReference,
-    _nUnknown: size_t,
-    _vKnown_ref: *const fmi2ValueReference,
-    _nKnown: size_t,
-    _dvKnown: *const fmi2Real,
-    _dvUnknown: *mut fmi2Real,
+    vUnknown_ref: *const fmi2ValueReference,
+    nUnknown: size_t,
+    vKnown_ref: *const fmi2ValueReference,
+    nKnown: size_t,
+    dvKnown: *const fmi2Real,
+    dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        api::not_offered::<FmuModel>(
+        me::get_directional_derivative::<FmuModel>(
             c,
-            Func::GetDirectionalDerivative,
-            "directional derivatives are not provided (providesDirectionalDerivative=\"false\")",
+            vUnknown_ref,
+            nUnknown,
+            vKnown_ref,
+            nKnown,
+            dvKnown,
+            dvUnknown,
         )
     }
 }
@@ -462,4 +467,123 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     unsafe {
         api::get_status::<FmuModel, fmi2String>(c, Func::GetStringStatus, s, value, |_, _| None)
     }
+}
+
+// ------------------------------------------------------------ Model Exchange
+// (fmi2Error with a message on a Co-Simulation instance; fmi2Instantiate
+// refuses fmi2ModelExchange for a model without Model Exchange.)
+
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
+    unsafe { me::set_time::<FmuModel>(c, time) }
+}
+
+/// # Safety
+/// `x` must hold `nx` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
+    unsafe { me::set_continuous_states::<FmuModel>(c, x, nx) }
+}
+
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
+    unsafe { me::enter_event_mode::<FmuModel>(c) }
+}
+
+/// # Safety
+/// `fmi2eventInfo` must be NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    fmi2eventInfo: *mut fmi2EventInfo,
+) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
+    unsafe { me::new_discrete_states::<FmuModel>(c, fmi2eventInfo) }
+}
+
+/// # Safety
+/// `c` must be NULL or a live instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
+    unsafe { me::enter_continuous_time_mode::<FmuModel>(c) }
+}
+
+/// # Safety
+/// `enterEventMode` and `terminateSimulation` must be NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
+    unsafe {
+        me::completed_integrator_step::<FmuModel>(
+            c,
+            noSetFMUStatePriorToCurrentPoint,
+            enterEventMode,
+            terminateSimulation,
+        )
+    }
+}
+
+/// # Safety
+/// `derivatives` must hold `nx` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetDerivatives(
+    c: fmi2Component,
+    derivatives: *mut fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
+    unsafe { me::get_derivatives::<FmuModel>(c, derivatives, nx) }
+}
+
+/// # Safety
+/// `eventIndicators` must hold `ni` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    eventIndicators: *mut fmi2Real,
+    ni: size_t,
+) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
+    unsafe { me::get_event_indicators::<FmuModel>(c, eventIndicators, ni) }
+}
+
+/// # Safety
+/// `x` must hold `nx` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: fmi2Component,
+    x: *mut fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
+    unsafe { me::get_continuous_states::<FmuModel>(c, x, nx) }
+}
+
+/// # Safety
+/// `x_nominal` must hold `nx` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    // SAFETY: the master passes what this function's contract (above) asks.
+    unsafe { me::get_nominals::<FmuModel>(c, x_nominal, nx) }
 }

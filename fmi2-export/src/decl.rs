@@ -53,6 +53,7 @@ pub struct Decl {
     max: Option<f64>,
     depends_on: &'static [&'static str],
     initial_depends_on: Option<&'static [&'static str]>,
+    derivative_of: Option<&'static str>,
 }
 
 const fn decl(
@@ -72,6 +73,7 @@ const fn decl(
         max: None,
         depends_on: &[],
         initial_depends_on: None,
+        derivative_of: None,
     }
 }
 
@@ -109,6 +111,27 @@ pub const fn output(name: &'static str, description: &'static str) -> Decl {
     )
 }
 
+/// The derivative of the continuous state `state` (Model Exchange): a
+/// continuous local, `initial="calculated"`, with `derivative=` the state's
+/// index in the XML. `.depends_on(..)` names the states and inputs it
+/// depends on (`<Derivatives>`). One per state; their order is the order
+/// of the state vector.
+pub const fn derivative(
+    name: &'static str,
+    description: &'static str,
+    state: &'static str,
+) -> Decl {
+    let mut d = decl(
+        name,
+        description,
+        Causality::Local,
+        Variability::Continuous,
+        Some(Initial::Calculated),
+    );
+    d.derivative_of = Some(state);
+    d
+}
+
 /// A fixed calculated parameter (`initial="calculated"`).
 pub const fn calculated_parameter(name: &'static str, description: &'static str) -> Decl {
     decl(
@@ -131,6 +154,7 @@ impl Decl {
             kind,
             depends_on: self.depends_on,
             initial_depends_on: self.initial_depends_on,
+            derivative_of: self.derivative_of,
         }
     }
 
@@ -262,7 +286,9 @@ impl Decl {
         self
     }
 
-    /// The inputs an output depends on directly (`<Outputs>` dependencies).
+    /// The inputs an output depends on directly (`<Outputs>` dependencies;
+    /// in Model Exchange also states), or the states and inputs a
+    /// derivative depends on (`<Derivatives>`).
     pub const fn depends_on(mut self, inputs: &'static [&'static str]) -> Self {
         self.depends_on = inputs;
         self

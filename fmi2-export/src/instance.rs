@@ -2,7 +2,7 @@
 //! and state checks, panic capture, worst-status bookkeeping and logging.
 
 use crate::logging::LogCtx;
-use crate::machine::{Func, MachineState};
+use crate::machine::{Func, Interface, MachineState};
 use crate::model::{Model, fresh};
 use crate::types::fmi2Status;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -116,6 +116,8 @@ pub struct Instance<M: Model> {
     /// loggingOn as given to fmi2Instantiate, restored by fmi2Reset.
     pub logging_at_start: bool,
     pub guid: String,
+    /// The fmuType of fmi2Instantiate: CoSimulation or ModelExchange.
+    pub interface: Interface,
     pub sim: Sim,
     pub model: M,
     /// FMU states handed out by this instance and not yet freed. The
@@ -126,12 +128,13 @@ pub struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
-    pub fn new(log: LogCtx, logging_on: bool, guid: String) -> Self {
+    pub fn new(log: LogCtx, logging_on: bool, guid: String, interface: Interface) -> Self {
         Instance {
             magic: magic::<M>(),
             log,
             logging_at_start: logging_on,
             guid,
+            interface,
             sim: Sim::new(),
             model: fresh::<M>(),
             states: Vec::new(),
@@ -226,10 +229,23 @@ pub fn with_instance<M: Model>(
     let Some(inst) = inst else {
         return fmi2Status::fmi2Error;
     };
+    let own = func.interface();
+    if own != Interface::Both && own != inst.interface {
+        let msg = format!(
+            "a {own:?} function; this instance was instantiated as {:?}",
+            inst.interface
+        );
+        return inst.fail(func, fmi2Status::fmi2Error, &msg);
+    }
     if !func.allowed_in(inst.sim.state) {
         let msg = format!(
-            "not allowed in state {:?} (FMI 2.0 section 4.2.4)",
-            inst.sim.state
+            "not allowed in state {:?} (FMI 2.0 section {})",
+            inst.sim.state,
+            if inst.interface == Interface::ModelExchange {
+                "3.2.3"
+            } else {
+                "4.2.4"
+            }
         );
         return inst.fail(func, fmi2Status::fmi2Error, &msg);
     }

@@ -1,4 +1,5 @@
-//! A generic FMI 2.0 Co-Simulation export layer.
+//! A generic FMI 2.0 export layer: Co-Simulation, and Model Exchange for
+//! models that opt in.
 //!
 //! A model implements [`Model`] and provides a static [`ModelInfo`] table; the
 //! layer provides everything the standard requires: the C ABI (one line in
@@ -21,6 +22,7 @@ pub(crate) mod guid;
 pub(crate) mod instance;
 pub(crate) mod logging;
 pub(crate) mod machine;
+pub(crate) mod me;
 pub(crate) mod model;
 pub(crate) mod uri;
 
@@ -33,6 +35,9 @@ pub mod export {
     pub mod api {
         pub use crate::api::*;
     }
+    pub mod me {
+        pub use crate::me::*;
+    }
     pub use crate::api::time_tolerance;
     pub use crate::fmustate::deserialize;
     pub use crate::guid::{FNV_OFFSET, fnv1a};
@@ -43,7 +48,7 @@ pub mod export {
 include!(concat!(env!("OUT_DIR"), "/export_fmu.rs"));
 pub use decl::Access;
 pub use guid::guid;
-pub use model::{Log, Model, NoLog, StepError, fresh, load, save};
+pub use model::{DiscreteUpdate, Log, Model, NoLog, StepError, fresh, load, save};
 pub use table::{
     BaseType, Causality, DefaultExperiment, EnumType, Initial, Kind, ModelInfo, Unit, Variability,
     Variable,

@@ -1,8 +1,13 @@
-//! The FMI 2.0 Co-Simulation call-sequence rules (section 4.2.4) as data:
-//! every function has the set of states it may be called in, checked in one
-//! place ([`Func::allowed_in`]).
+//! The FMI 2.0 call-sequence rules as data, for Co-Simulation (section
+//! 4.2.4) and Model Exchange (section 3.2.3): every function has the set of
+//! states it may be called in and the interface it belongs to, checked in
+//! one place ([`Func::allowed_in`], [`Func::interface`]).
 
-/// The states of an FMI 2.0 Co-Simulation slave (after instantiation).
+/// The states of an FMI 2.0 instance (after instantiation). `Instantiated`,
+/// `InitializationMode`, `Terminated`, `Error` and `Fatal` are shared; the
+/// `Step*` states are Co-Simulation's, `EventMode` and `ContinuousTimeMode`
+/// Model Exchange's. The codes (positions) are written into serialized
+/// states, so new states go at the end.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MachineState {
     Instantiated,
@@ -14,6 +19,8 @@ pub enum MachineState {
     Terminated,
     Error,
     Fatal,
+    EventMode,
+    ContinuousTimeMode,
 }
 
 impl MachineState {
@@ -34,6 +41,8 @@ impl MachineState {
             Terminated,
             Error,
             Fatal,
+            EventMode,
+            ContinuousTimeMode,
         ]
         .get(x as usize)
         .copied()
@@ -75,6 +84,38 @@ pub enum Func {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    SetTime,
+    SetContinuousStates,
+    GetContinuousStates,
+    GetDerivatives,
+    GetNominalsOfContinuousStates,
+    GetEventIndicators,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+}
+
+/// Which interface a function belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    Both,
+    CoSimulation,
+    ModelExchange,
+}
+
+impl MachineState {
+    /// Whether an instance of `interface` can be in this state.
+    pub fn belongs_to(self, interface: Interface) -> bool {
+        use MachineState::*;
+        match self {
+            StepComplete | StepInProgress | StepFailed | StepCanceled => {
+                interface != Interface::ModelExchange
+            }
+            EventMode | ContinuousTimeMode => interface != Interface::CoSimulation,
+            _ => true,
+        }
+    }
 }
 
 use MachineState as S;
@@ -88,9 +129,11 @@ const CANC: u16 = S::StepCanceled.bit();
 const TERM: u16 = S::Terminated.bit();
 const ERR: u16 = S::Error.bit();
 const FATAL: u16 = S::Fatal.bit();
+const EVENT: u16 = S::EventMode.bit();
+const CONT: u16 = S::ContinuousTimeMode.bit();
 
 /// States after initialization in which results may be inspected.
-const INSPECT: u16 = DONE | FAIL | CANC | TERM | ERR;
+const INSPECT: u16 = DONE | FAIL | CANC | TERM | ERR | EVENT | CONT;
 
 impl Func {
     /// The C name, for log messages.
@@ -127,23 +170,67 @@ impl Func {
             Func::GetIntegerStatus => "fmi2GetIntegerStatus",
             Func::GetBooleanStatus => "fmi2GetBooleanStatus",
             Func::GetStringStatus => "fmi2GetStringStatus",
+            Func::SetTime => "fmi2SetTime",
+            Func::SetContinuousStates => "fmi2SetContinuousStates",
+            Func::GetContinuousStates => "fmi2GetContinuousStates",
+            Func::GetDerivatives => "fmi2GetDerivatives",
+            Func::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
+            Func::GetEventIndicators => "fmi2GetEventIndicators",
+            Func::EnterEventMode => "fmi2EnterEventMode",
+            Func::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Func::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Func::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
         }
     }
 
-    /// The states the function may be called in, per the standard's table.
-    /// `fmi2FreeInstance` is also accepted after fmi2Fatal so the host can
-    /// always release memory.
+    /// The interface the function belongs to: called on an instance of
+    /// the other interface it is refused, whatever the state.
+    pub const fn interface(self) -> Interface {
+        match self {
+            Func::SetRealInputDerivatives
+            | Func::GetRealOutputDerivatives
+            | Func::DoStep
+            | Func::CancelStep
+            | Func::GetStatus
+            | Func::GetRealStatus
+            | Func::GetIntegerStatus
+            | Func::GetBooleanStatus
+            | Func::GetStringStatus => Interface::CoSimulation,
+            Func::SetTime
+            | Func::SetContinuousStates
+            | Func::GetContinuousStates
+            | Func::GetDerivatives
+            | Func::GetNominalsOfContinuousStates
+            | Func::GetEventIndicators
+            | Func::EnterEventMode
+            | Func::NewDiscreteStates
+            | Func::EnterContinuousTimeMode
+            | Func::CompletedIntegratorStep => Interface::ModelExchange,
+            _ => Interface::Both,
+        }
+    }
+
+    /// The states the function may be called in, per the standard's tables
+    /// (sections 4.2.4 and 3.2.3; an instance only reaches the states of its
+    /// interface). `fmi2FreeInstance` is also accepted after fmi2Fatal so
+    /// the host can always release memory.
     pub const fn mask(self) -> u16 {
         match self {
-            Func::SetDebugLogging => INST | INIT | DONE | BUSY | FAIL | CANC | TERM | ERR,
-            Func::FreeInstance => INST | INIT | DONE | FAIL | CANC | TERM | ERR | FATAL,
+            Func::SetDebugLogging => {
+                INST | INIT | DONE | BUSY | FAIL | CANC | TERM | ERR | EVENT | CONT
+            }
+            Func::FreeInstance => {
+                INST | INIT | DONE | FAIL | CANC | TERM | ERR | FATAL | EVENT | CONT
+            }
             Func::SetupExperiment | Func::EnterInitializationMode => INST,
             Func::ExitInitializationMode => INIT,
-            Func::Terminate => DONE | FAIL | CANC,
+            Func::Terminate => DONE | FAIL | CANC | EVENT | CONT,
             Func::Reset => INST | INIT | INSPECT,
             Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => INIT | INSPECT,
+            // Which variables may be set in which state is checked per
+            // variable (inputs only in ContinuousTimeMode).
             Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => {
-                INST | INIT | DONE
+                INST | INIT | DONE | EVENT | CONT
             }
             Func::GetFMUstate
             | Func::SetFMUstate
@@ -153,7 +240,7 @@ impl Func {
             | Func::DeSerializeFMUstate => INST | INIT | INSPECT,
             Func::GetDirectionalDerivative => INIT | INSPECT,
             Func::SetRealInputDerivatives => INST | INIT | DONE,
-            Func::GetRealOutputDerivatives => INSPECT,
+            Func::GetRealOutputDerivatives => DONE | FAIL | CANC | TERM | ERR,
             Func::DoStep => DONE,
             Func::CancelStep => BUSY,
             Func::GetStatus
@@ -161,6 +248,15 @@ impl Func {
             | Func::GetIntegerStatus
             | Func::GetBooleanStatus
             | Func::GetStringStatus => DONE | BUSY | FAIL | CANC | TERM,
+            Func::SetTime => EVENT | CONT,
+            Func::SetContinuousStates | Func::EnterEventMode | Func::CompletedIntegratorStep => {
+                CONT
+            }
+            Func::NewDiscreteStates | Func::EnterContinuousTimeMode => EVENT,
+            Func::GetContinuousStates | Func::GetDerivatives | Func::GetEventIndicators => {
+                INIT | EVENT | CONT | TERM | ERR
+            }
+            Func::GetNominalsOfContinuousStates => INST | INIT | EVENT | CONT | TERM | ERR,
         }
     }
 
@@ -220,6 +316,10 @@ mod tests {
                         | Func::DeSerializeFMUstate
                         | Func::GetDirectionalDerivative
                         | Func::GetRealOutputDerivatives
+                        | Func::GetContinuousStates
+                        | Func::GetDerivatives
+                        | Func::GetNominalsOfContinuousStates
+                        | Func::GetEventIndicators
                 ),
                 "{f:?} allowed after error"
             );
@@ -251,10 +351,34 @@ mod tests {
         for (i, s) in ALL_STATES.iter().enumerate() {
             assert_eq!(MachineState::from_u32(i as u32), Some(*s));
         }
-        assert_eq!(MachineState::from_u32(9), None);
+        assert_eq!(MachineState::from_u32(11), None);
     }
 
-    const ALL_STATES: [MachineState; 9] = [
+    #[test]
+    fn model_exchange_functions_only_in_their_modes() {
+        assert!(Func::SetContinuousStates.allowed_in(S::ContinuousTimeMode));
+        assert!(!Func::SetContinuousStates.allowed_in(S::EventMode));
+        assert!(Func::NewDiscreteStates.allowed_in(S::EventMode));
+        assert!(!Func::NewDiscreteStates.allowed_in(S::ContinuousTimeMode));
+        assert!(Func::EnterEventMode.allowed_in(S::ContinuousTimeMode));
+        assert!(!Func::EnterEventMode.allowed_in(S::InitializationMode));
+        assert!(!Func::SetTime.allowed_in(S::InitializationMode));
+        for f in ALL {
+            for s in ALL_STATES {
+                if f.allowed_in(s) && f != Func::FreeInstance {
+                    let i = f.interface();
+                    assert!(
+                        s.belongs_to(i),
+                        "{f:?} allowed in {s:?} of another interface"
+                    );
+                }
+            }
+        }
+        assert_eq!(Func::DoStep.interface(), Interface::CoSimulation);
+        assert_eq!(Func::GetDerivatives.interface(), Interface::ModelExchange);
+    }
+
+    const ALL_STATES: [MachineState; 11] = [
         S::Instantiated,
         S::InitializationMode,
         S::StepComplete,
@@ -264,9 +388,11 @@ mod tests {
         S::Terminated,
         S::Error,
         S::Fatal,
+        S::EventMode,
+        S::ContinuousTimeMode,
     ];
 
-    const ALL: [Func; 31] = [
+    const ALL: [Func; 41] = [
         Func::SetDebugLogging,
         Func::FreeInstance,
         Func::SetupExperiment,
@@ -298,5 +424,15 @@ mod tests {
         Func::GetIntegerStatus,
         Func::GetBooleanStatus,
         Func::GetStringStatus,
+        Func::SetTime,
+        Func::SetContinuousStates,
+        Func::GetContinuousStates,
+        Func::GetDerivatives,
+        Func::GetNominalsOfContinuousStates,
+        Func::GetEventIndicators,
+        Func::EnterEventMode,
+        Func::NewDiscreteStates,
+        Func::EnterContinuousTimeMode,
+        Func::CompletedIntegratorStep,
     ];
 }

@@ -31,7 +31,21 @@ impl Log for NoLog {
     }
 }
 
-/// A model served by the layer as an FMI 2.0 Co-Simulation slave.
+/// What a model's discrete-state update (fmi2NewDiscreteStates) reports.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DiscreteUpdate {
+    /// The continuous states were changed (reinitialized) by the event.
+    pub values_of_continuous_states_changed: bool,
+    /// The nominals of the continuous states changed.
+    pub nominals_changed: bool,
+    /// The model asks the master to stop.
+    pub terminate: bool,
+    /// The time of the next time event, if any.
+    pub next_event_time: Option<f64>,
+}
+
+/// A model served by the layer as an FMI 2.0 Co-Simulation slave, and,
+/// if it opts in ([`Model::MODEL_EXCHANGE`]), as a Model Exchange model.
 ///
 /// The layer does: the C ABI, the call-sequence rules, value-reference
 /// dispatch through [`ModelInfo::variables`], start values, min/max checks,
@@ -75,6 +89,90 @@ pub trait Model: Clone + Send + 'static {
     /// history, flags). The variables with a setter are saved by the layer
     /// through their accessors, see [`save`].
     fn save_state(&self, w: &mut Writer);
+
+    // ------------------------------------------------ Model Exchange (opt-in)
+
+    /// Whether the FMU also offers Model Exchange. Its continuous states are
+    /// the variables the table declares a [`crate::decl::derivative`] of, in
+    /// the order of those declarations; the defaults below read states and
+    /// derivatives through the table's getters.
+    const MODEL_EXCHANGE: bool = false;
+
+    /// The number of event indicators (Model Exchange).
+    const N_EVENT_INDICATORS: usize = 0;
+
+    /// Whether [`Model::jacobian`] is implemented
+    /// (`providesDirectionalDerivative`).
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
+
+    /// The master's fmi2SetTime (Model Exchange), a finite time.
+    fn set_time(&mut self, t: f64) {
+        let _ = t;
+    }
+
+    /// The continuous states, `x.len()` = [`ModelInfo::n_states`].
+    fn continuous_states(&self, x: &mut [f64]) {
+        let info = Self::info();
+        for (xi, vr) in x.iter_mut().zip(info.state_vrs()) {
+            if let Some(Kind::Real { get, .. }) = info.variable(vr).map(|v| &v.kind) {
+                *xi = get(self);
+            }
+        }
+    }
+
+    /// Sets the continuous states (every element finite, checked by the
+    /// layer). An error leaves the model unchanged.
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        let _ = x;
+        Err("this model does not accept continuous states".into())
+    }
+
+    /// The state derivatives at the current time, states and inputs. The
+    /// default reads the table's derivative variables.
+    fn derivatives(&self, dx: &mut [f64]) -> Result<(), String> {
+        for (d, (_, v)) in dx.iter_mut().zip(Self::info().derivatives()) {
+            if let Kind::Real { get, .. } = &v.kind {
+                *d = get(self);
+            }
+        }
+        Ok(())
+    }
+
+    /// The nominal values of the continuous states (default 1).
+    fn nominals(&self, nominal: &mut [f64]) {
+        nominal.fill(1.0);
+    }
+
+    /// The event indicators, `z.len()` = [`Model::N_EVENT_INDICATORS`].
+    fn event_indicators(&self, z: &mut [f64]) {
+        let _ = z;
+    }
+
+    /// fmi2NewDiscreteStates at time `t`: the model's event iteration.
+    fn update_discrete_states(
+        &mut self,
+        t: f64,
+        log: &mut dyn Log,
+    ) -> Result<DiscreteUpdate, String> {
+        let _ = (t, log);
+        Ok(DiscreteUpdate::default())
+    }
+
+    /// fmi2CompletedIntegratorStep: `Ok(true)` asks for event mode.
+    fn completed_integrator_step(&mut self, log: &mut dyn Log) -> Result<bool, String> {
+        let _ = log;
+        Ok(false)
+    }
+
+    /// The partial derivatives of `unknowns` with respect to `knowns` at
+    /// the current point, row-major into `jac` (`unknowns.len()` rows of
+    /// `knowns.len()`). The layer has checked the value references: in
+    /// Model Exchange unknowns are derivatives or outputs and knowns states
+    /// or inputs; in Co-Simulation outputs and inputs.
+    fn jacobian(&self, unknowns: &[u32], knowns: &[u32], jac: &mut [f64]) -> Result<(), String> {
+        let _ = (unknowns, knowns, jac);
+        Err("directional derivatives are not provided".into())
+    }
 
     /// Reads what [`Model::save_state`] wrote. `self` is a blank model with
     /// the saved variables already applied through their setters; on error

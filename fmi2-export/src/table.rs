@@ -106,8 +106,12 @@ pub struct Variable<M> {
     pub variability: Variability,
     pub initial: Option<Initial>,
     pub kind: Kind<M>,
-    /// For outputs: the inputs it depends on directly (direct feedthrough).
+    /// For outputs: the inputs it depends on directly (direct feedthrough),
+    /// and in Model Exchange the states; for state derivatives: the states
+    /// and inputs it depends on (`<Derivatives>`).
     pub depends_on: &'static [&'static str],
+    /// For a state derivative (Model Exchange): the name of its state.
+    pub derivative_of: Option<&'static str>,
     /// For initial unknowns: the variables it depends on at initialization
     /// (`None`: the XML declares no `<InitialUnknowns>` entry of its own).
     pub initial_depends_on: Option<&'static [&'static str]>,
@@ -192,6 +196,28 @@ pub const STANDARD_LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 impl<M> ModelInfo<M> {
+    /// The state derivatives (Model Exchange), as `(vr, variable)`, in table
+    /// order: the i-th is the derivative of continuous state i.
+    pub fn derivatives(&self) -> impl Iterator<Item = (u32, &Variable<M>)> + '_ {
+        self.indexed().filter(|(_, v)| v.derivative_of.is_some())
+    }
+
+    /// The number of continuous states: one per declared derivative.
+    pub fn n_states(&self) -> usize {
+        self.derivatives().count()
+    }
+
+    /// The value references of the continuous states, in state order.
+    pub fn state_vrs(&self) -> impl Iterator<Item = u32> + '_ {
+        self.derivatives()
+            .filter_map(|(_, d)| d.derivative_of.and_then(|x| self.vr(x)))
+    }
+
+    /// Whether the variable with value reference `vr` is a continuous state.
+    pub fn is_state(&self, vr: u32) -> bool {
+        self.state_vrs().any(|s| s == vr)
+    }
+
     /// The variable with value reference `vr`, if it exists.
     pub fn variable(&self, vr: u32) -> Option<&Variable<M>> {
         self.variables.get(vr as usize)
@@ -283,10 +309,43 @@ impl<M> ModelInfo<M> {
                 _ => {}
             }
             check_combination(v)?;
+            if let Some(x) = v.derivative_of {
+                match self.by_name(x) {
+                    Some(w)
+                        if w.variability == Variability::Continuous
+                            && w.base_type() == BaseType::Real
+                            && w.derivative_of.is_none() => {}
+                    _ => {
+                        return Err(format!(
+                            "{}: derivative of '{x}', not a continuous Real state",
+                            v.name
+                        ));
+                    }
+                }
+                if v.causality != Causality::Local || v.variability != Variability::Continuous {
+                    return Err(format!(
+                        "{}: a derivative must be a continuous local",
+                        v.name
+                    ));
+                }
+                if self.variables[..i]
+                    .iter()
+                    .any(|w| w.derivative_of == Some(x))
+                {
+                    return Err(format!("{}: '{x}' has two derivatives", v.name));
+                }
+            }
             for d in v.depends_on {
+                let is_state = self.variables.iter().any(|w| w.derivative_of == Some(*d));
                 match self.by_name(d) {
                     Some(w) if w.causality == Causality::Input => {}
-                    _ => return Err(format!("{}: depends on '{d}', not an input", v.name)),
+                    Some(_) if is_state => {}
+                    _ => {
+                        return Err(format!(
+                            "{}: depends on '{d}', neither an input nor a state",
+                            v.name
+                        ));
+                    }
                 }
             }
             for d in v.initial_depends_on.unwrap_or(&[]) {

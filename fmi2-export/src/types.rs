@@ -49,6 +49,18 @@ impl fmi2Status {
     }
 }
 
+/// `fmi2EventInfo`, filled by fmi2NewDiscreteStates.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct fmi2EventInfo {
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    pub terminateSimulation: fmi2Boolean,
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    pub nextEventTimeDefined: fmi2Boolean,
+    pub nextEventTime: fmi2Real,
+}
+
 /// `fmi2Type`, as received from the master.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Fmi2Type {

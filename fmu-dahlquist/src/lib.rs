@@ -1,11 +1,12 @@
-//! Dahlquist's test equation `der(x) = -k·x` as an FMI 2.0 Co-Simulation
-//! model: the smallest model on the generic layer, and the template for a
-//! new one (see ARCHITECTURE.md, "Adding a model").
+//! Dahlquist's test equation `der(x) = -k·x` as an FMI 2.0 model for
+//! Co-Simulation (stepped by the exact solution) and Model Exchange (with
+//! its exact Jacobian): the smallest model on the generic layer, and the
+//! template for a new one (see ARCHITECTURE.md, "Adding a model").
 
 // `!(x >= 0.0)` is deliberate: it is also true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use fmi2_export::decl::{output, parameter};
+use fmi2_export::decl::{derivative, output, parameter};
 use fmi2_export::{
     Access, DefaultExperiment, Log, Model, ModelInfo, Reader, StepError, Variable, Writer, field,
     units,
@@ -24,7 +25,26 @@ pub struct Dahlquist {
     pub steps: i32,
 }
 
+/// Value references (table positions).
+const VR_X: u32 = 2;
+const VR_DER_X: u32 = 4;
+
 impl Dahlquist {
+    /// The right-hand side der(x) = -k·x.
+    pub fn rhs(&self) -> f64 {
+        -self.k * self.x
+    }
+
+    /// The exact partial derivative of `unknown` (der(x) or the output x)
+    /// with respect to `known` (the state x).
+    pub fn partial(&self, unknown: u32, known: u32) -> f64 {
+        match (unknown, known) {
+            (VR_DER_X, VR_X) => -self.k,
+            (VR_X, VR_X) => 1.0,
+            _ => 0.0,
+        }
+    }
+
     fn check(&self) -> Result<(), String> {
         if let Some((name, v)) = INFO.non_finite_parameter(self) {
             return Err(format!("parameter {name} = {v} is not finite"));
@@ -75,6 +95,32 @@ impl Model for Dahlquist {
         Ok(())
     }
 
+    const MODEL_EXCHANGE: bool = true;
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x[0] = self.x;
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        self.x = x[0];
+        Ok(())
+    }
+
+    fn derivatives(&self, dx: &mut [f64]) -> Result<(), String> {
+        dx[0] = self.rhs();
+        Ok(())
+    }
+
+    fn jacobian(&self, unknowns: &[u32], knowns: &[u32], jac: &mut [f64]) -> Result<(), String> {
+        for (row, &u) in jac.chunks_mut(knowns.len().max(1)).zip(unknowns) {
+            for (j, &k) in row.iter_mut().zip(knowns) {
+                *j = self.partial(u, k);
+            }
+        }
+        Ok(())
+    }
+
     fn save_state(&self, w: &mut Writer) {
         w.f64(self.x);
         w.i32(self.steps);
@@ -116,13 +162,17 @@ static VARIABLES: &[Variable<Dahlquist>] = &[
         .discrete()
         .initial_depends_on(&[])
         .integer_out(|m| m.steps),
+    derivative("der(x)", "The state derivative der(x) = -k*x", "x")
+        .depends_on(&["x"])
+        .initial_depends_on(&["k", "x_start"])
+        .real_out("1/s", Dahlquist::rhs),
 ];
 
 /// The model's identity and table.
 pub static INFO: ModelInfo<Dahlquist> = ModelInfo {
     model_name: "Dahlquist",
     model_identifier: "Dahlquist",
-    description: "Dahlquist's test equation der(x) = -k*x, stepped by its exact solution",
+    description: "Dahlquist's test equation der(x) = -k*x (Co-Simulation: stepped by its exact solution; Model Exchange)",
     version: env!("CARGO_PKG_VERSION"),
     variables: VARIABLES,
     units: &[units::ONE, units::PER_SECOND],

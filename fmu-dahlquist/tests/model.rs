@@ -8,7 +8,41 @@ use fmu_dahlquist::{Dahlquist, INFO};
 fn table_is_consistent() {
     INFO.check().unwrap();
     let names: Vec<&str> = INFO.variables.iter().map(|v| v.name).collect();
-    assert_eq!(names, ["k", "x_start", "x", "steps"]);
+    assert_eq!(names, ["k", "x_start", "x", "steps", "der(x)"]);
+    assert_eq!(INFO.n_states(), 1);
+    assert_eq!(
+        INFO.state_vrs().collect::<Vec<_>>(),
+        [INFO.vr("x").unwrap()]
+    );
+}
+
+#[test]
+fn the_jacobian_matches_central_differences() {
+    let (vx, vd) = (INFO.vr("x").unwrap(), INFO.vr("der(x)").unwrap());
+    for (k, x) in [(0.0, 1.0), (0.7, -2.0), (3.0, 5.0), (1e3, 1e-3)] {
+        let mut m = fresh::<Dahlquist>();
+        m.k = k;
+        m.x = x;
+        let mut jac = [0.0; 4];
+        m.jacobian(&[vd, vx], &[vx, vx], &mut jac).unwrap();
+        let h = 1e-6 * x.abs().max(1.0);
+        let f = |x: f64| {
+            let mut n = m.clone();
+            n.set_continuous_states(&[x]).unwrap();
+            let mut dx = [0.0];
+            n.derivatives(&mut dx).unwrap();
+            (dx[0], n.x)
+        };
+        let (dp, xp) = f(x + h);
+        let (dm, xm) = f(x - h);
+        let fd = [(dp - dm) / (2.0 * h), (xp - xm) / (2.0 * h)];
+        assert!(
+            (jac[0] - fd[0]).abs() <= 1e-6 * fd[0].abs().max(1.0),
+            "{jac:?} {fd:?}"
+        );
+        assert!((jac[2] - fd[1]).abs() <= 1e-9, "{jac:?} {fd:?}");
+        assert_eq!(jac[0], jac[1]);
+    }
 }
 
 #[test]

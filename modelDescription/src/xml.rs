@@ -1,8 +1,8 @@
 //! The FMI 2.0 `modelDescription.xml` writer.
 
 use crate::lower_camel;
-use fmi2_export::guid;
 use fmi2_export::table::{Causality, Initial, Kind, ModelInfo, fmt_real};
+use fmi2_export::{Model, guid};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 
@@ -41,17 +41,30 @@ const CO_SIMULATION_FLAGS: &[(&str, &str)] = &[
     ("canNotUseMemoryManagementFunctions", "true"),
     ("canGetAndSetFMUstate", "true"),
     ("canSerializeFMUstate", "true"),
-    ("providesDirectionalDerivative", "false"),
+];
+
+/// The capability flags of the `<ModelExchange>` element, for models that
+/// offer it (`Model::MODEL_EXCHANGE`).
+const MODEL_EXCHANGE_FLAGS: &[(&str, &str)] = &[
+    ("needsExecutionTool", "false"),
+    ("completedIntegratorStepNotNeeded", "false"),
+    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+    ("canNotUseMemoryManagementFunctions", "true"),
+    ("canGetAndSetFMUstate", "true"),
+    ("canSerializeFMUstate", "true"),
 ];
 
 /// The complete modelDescription.xml of a model, byte-identical for the same
 /// table (no timestamps).
-pub fn model_description<M>(info: &ModelInfo<M>, generation_tool: &str) -> Result<String, String> {
+pub fn model_description<M: Model>(
+    info: &ModelInfo<M>,
+    generation_tool: &str,
+) -> Result<String, String> {
     info.check()?;
     write(info, generation_tool).map_err(|e| e.to_string())
 }
 
-fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
+fn write<M: Model>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     start(
@@ -65,13 +78,24 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
             ("version", s(info.version)),
             ("generationTool", s(tool)),
             ("variableNamingConvention", s("structured")),
-            ("numberOfEventIndicators", s("0")),
+            ("numberOfEventIndicators", s(M::N_EVENT_INDICATORS)),
         ],
         false,
     )?;
 
+    let directional = (
+        "providesDirectionalDerivative",
+        s(M::PROVIDES_DIRECTIONAL_DERIVATIVE),
+    );
+    if M::MODEL_EXCHANGE {
+        let mut me = vec![("modelIdentifier", s(info.model_identifier))];
+        me.extend(MODEL_EXCHANGE_FLAGS.iter().map(|(k, v)| (*k, s(v))));
+        me.push(directional.clone());
+        start(&mut w, "ModelExchange", &me, true)?;
+    }
     let mut cs = vec![("modelIdentifier", s(info.model_identifier))];
     cs.extend(CO_SIMULATION_FLAGS.iter().map(|(k, v)| (*k, s(v))));
+    cs.push(directional);
     start(&mut w, "CoSimulation", &cs, true)?;
 
     start(&mut w, "UnitDefinitions", &[], false)?;
@@ -146,6 +170,12 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
         true,
     )?;
 
+    // ModelVariables' `derivative` and ModelStructure: indices are 1-based positions, and vr == position - 1.
+    let index = |name: &str| {
+        info.vr(name)
+            .map(|vr| (vr + 1).to_string())
+            .unwrap_or_default()
+    };
     start(&mut w, "ModelVariables", &[], false)?;
     for (vr, v) in info.indexed() {
         let mut attrs = vec![
@@ -166,6 +196,7 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
                 a.extend(min.map(|x| ("min", fmt_real(x))));
                 a.extend(max.map(|x| ("max", fmt_real(x))));
                 a.extend(start_attr);
+                a.extend(v.derivative_of.map(|x| ("derivative", index(x))));
                 start(&mut w, "Real", &a, true)?;
             }
             Kind::Integer { min, max, .. } => {
@@ -191,12 +222,6 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
     }
     end(&mut w, "ModelVariables")?;
 
-    // ModelStructure: indices are 1-based positions, and vr == position - 1.
-    let index = |name: &str| {
-        info.vr(name)
-            .map(|vr| (vr + 1).to_string())
-            .unwrap_or_default()
-    };
     start(&mut w, "ModelStructure", &[], false)?;
     let outputs: Vec<_> = info
         .indexed()
@@ -215,13 +240,29 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
         }
         end(&mut w, "Outputs")?;
     }
+    let derivatives: Vec<_> = info.derivatives().collect();
+    if !derivatives.is_empty() {
+        start(&mut w, "Derivatives", &[], false)?;
+        for (vr, v) in &derivatives {
+            let deps: Vec<String> = v.depends_on.iter().map(|d| index(d)).collect();
+            let kinds: Vec<&str> = v.depends_on.iter().map(|_| "dependent").collect();
+            let mut a = vec![("index", s(vr + 1)), ("dependencies", deps.join(" "))];
+            if !kinds.is_empty() {
+                a.push(("dependenciesKind", kinds.join(" ")));
+            }
+            start(&mut w, "Unknown", &a, true)?;
+        }
+        end(&mut w, "Derivatives")?;
+    }
     let initial_unknowns: Vec<_> = info
         .indexed()
-        .filter(|(_, v)| {
-            matches!(
+        .filter(|(vr, v)| {
+            (matches!(
                 v.causality,
                 Causality::Output | Causality::CalculatedParameter
-            ) && matches!(v.initial, Some(Initial::Approx | Initial::Calculated))
+            ) || v.derivative_of.is_some()
+                || info.is_state(*vr))
+                && matches!(v.initial, Some(Initial::Approx | Initial::Calculated))
         })
         .collect();
     if !initial_unknowns.is_empty() {

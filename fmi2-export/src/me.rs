@@ -1,0 +1,411 @@
+//! The generic bodies of the FMI 2.0 Model Exchange functions (section 3.2),
+//! and fmi2GetDirectionalDerivative for both interfaces. Same frame as
+//! `api.rs`: one checked conversion of the component pointer, then the
+//! boundary `with_instance`, which also refuses these functions on a
+//! Co-Simulation instance.
+//!
+//! # Safety
+//! As in `api.rs`: the master passes pointers valid for the lengths it
+//! states; NULL is answered with fmi2Error.
+
+use crate::api::{in_slice, out_slice};
+use crate::instance::{Fail, Instance, error, with_instance};
+use crate::machine::{Func, Interface, MachineState};
+use crate::model::Model;
+use crate::table::{BaseType, Causality, ModelInfo};
+use crate::types::*;
+use libc::size_t;
+
+use fmi2Status::*;
+
+fn boolean(b: bool) -> fmi2Boolean {
+    if b { fmi2True } else { fmi2False }
+}
+
+/// The master's vector length must be the model's.
+fn check_len(n: size_t, expected: usize, what: &str) -> Result<(), Fail> {
+    if n == expected {
+        Ok(())
+    } else {
+        Err(error(format!(
+            "{what} = {n}, but this model has {expected}"
+        )))
+    }
+}
+
+/// The first non-finite element of `x`, named by `name(i)`, is an error.
+fn check_finite(x: &[f64], what: impl Fn(usize) -> String) -> Result<(), Fail> {
+    match x.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(error(format!("{} = {} is not finite", what(i), x[i]))),
+    }
+}
+
+/// The name of continuous state `i`.
+fn state_name<M: Model>(i: usize) -> String {
+    let info: &ModelInfo<M> = M::info();
+    info.state_vrs()
+        .nth(i)
+        .and_then(|vr| info.variable(vr))
+        .map_or(format!("state {i}"), |v| format!("state {i} ({})", v.name))
+}
+
+/// The name of derivative `i`.
+fn derivative_name<M: Model>(i: usize) -> String {
+    M::info()
+        .derivatives()
+        .nth(i)
+        .map_or(format!("derivative {i}"), |(_, v)| v.name.to_string())
+}
+
+/// fmi2SetTime. The time must be finite.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::SetTime, |inst| {
+        if !time.is_finite() {
+            return Err(error(format!(
+                "time = {time} is not finite; the time stays {}",
+                inst.sim.time
+            )));
+        }
+        inst.sim.time = time;
+        inst.model.set_time(time);
+        Ok(fmi2OK)
+    })
+}
+
+/// fmi2SetContinuousStates. Every element is checked before any is applied.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn set_continuous_states<M: Model>(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::SetContinuousStates, |inst| {
+        check_len(nx, M::info().n_states(), "nx")?;
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let x = unsafe { in_slice(x, nx, "x") }?;
+        check_finite(x, |i| state_name::<M>(i))
+            .map_err(|f| error(format!("{}; the states are kept", f.message)))?;
+        inst.model
+            .set_continuous_states(x)
+            .map_err(|e| error(format!("{e}; the states are kept")))?;
+        Ok(fmi2OK)
+    })
+}
+
+/// Shared shape of the vector getters: length check, the model's answer,
+/// and never a non-finite value with fmi2OK.
+unsafe fn get_vector<M: Model>(
+    c: fmi2Component,
+    func: Func,
+    out: *mut fmi2Real,
+    n: size_t,
+    expected: fn() -> usize,
+    name: fn(usize) -> String,
+    read: impl FnOnce(&M, &mut [f64]) -> Result<(), String>,
+) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, func, |inst| {
+        check_len(n, expected(), "the vector length")?;
+        // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
+        let out = unsafe { out_slice(out, n, "the output vector") }?;
+        read(&inst.model, out).map_err(error)?;
+        check_finite(out, name).map_err(|f| {
+            error(format!(
+                "{} at t = {} (states and inputs too large for the model?)",
+                f.message, inst.sim.time
+            ))
+        })?;
+        Ok(fmi2OK)
+    })
+}
+
+/// fmi2GetContinuousStates.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_continuous_states<M: Model>(
+    c: fmi2Component,
+    x: *mut fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    let n = || M::info().n_states();
+    let read = |m: &M, x: &mut [f64]| {
+        m.continuous_states(x);
+        Ok(())
+    };
+    // SAFETY: the caller's contract is get_vector's (module documentation).
+    unsafe {
+        get_vector(
+            c,
+            Func::GetContinuousStates,
+            x,
+            nx,
+            n,
+            state_name::<M>,
+            read,
+        )
+    }
+}
+
+/// fmi2GetDerivatives.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_derivatives<M: Model>(
+    c: fmi2Component,
+    dx: *mut fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    let n = || M::info().n_states();
+    let read = |m: &M, dx: &mut [f64]| m.derivatives(dx);
+    // SAFETY: the caller's contract is get_vector's (module documentation).
+    unsafe {
+        get_vector(
+            c,
+            Func::GetDerivatives,
+            dx,
+            nx,
+            n,
+            derivative_name::<M>,
+            read,
+        )
+    }
+}
+
+/// fmi2GetNominalsOfContinuousStates.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_nominals<M: Model>(
+    c: fmi2Component,
+    nominals: *mut fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    let n = || M::info().n_states();
+    let read = |m: &M, x: &mut [f64]| {
+        m.nominals(x);
+        Ok(())
+    };
+    let name = |i| format!("the nominal of {}", state_name::<M>(i));
+    let func = Func::GetNominalsOfContinuousStates;
+    // SAFETY: the caller's contract is get_vector's (module documentation).
+    unsafe { get_vector(c, func, nominals, nx, n, name, read) }
+}
+
+/// fmi2GetEventIndicators.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_event_indicators<M: Model>(
+    c: fmi2Component,
+    z: *mut fmi2Real,
+    ni: size_t,
+) -> fmi2Status {
+    let n = || M::N_EVENT_INDICATORS;
+    let read = |m: &M, z: &mut [f64]| {
+        m.event_indicators(z);
+        Ok(())
+    };
+    let name = |i| format!("event indicator {i}");
+    // SAFETY: the caller's contract is get_vector's (module documentation).
+    unsafe { get_vector(c, Func::GetEventIndicators, z, ni, n, name, read) }
+}
+
+/// fmi2EnterEventMode.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn enter_event_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::EnterEventMode, |inst| {
+        inst.sim.state = MachineState::EventMode;
+        Ok(fmi2OK)
+    })
+}
+
+/// fmi2NewDiscreteStates: one step of the model's event iteration.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn new_discrete_states<M: Model>(
+    c: fmi2Component,
+    event_info: *mut fmi2EventInfo,
+) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::NewDiscreteStates, |inst| {
+        // SAFETY: a non-NULL fmi2EventInfo* from the master is writable (FMI 2.0).
+        let out = unsafe { event_info.as_mut() }.ok_or_else(|| error("fmi2EventInfo is NULL"))?;
+        let mut model = inst.model.clone();
+        let u = model
+            .update_discrete_states(inst.sim.time, &mut inst.log)
+            .map_err(|e| error(format!("{e}; the model is kept")))?;
+        if let Some(t) = u.next_event_time
+            && !t.is_finite()
+        {
+            return Err(error(format!("next event time {t} is not finite")));
+        }
+        inst.model = model;
+        *out = fmi2EventInfo {
+            newDiscreteStatesNeeded: fmi2False,
+            terminateSimulation: boolean(u.terminate),
+            nominalsOfContinuousStatesChanged: boolean(u.nominals_changed),
+            valuesOfContinuousStatesChanged: boolean(u.values_of_continuous_states_changed),
+            nextEventTimeDefined: boolean(u.next_event_time.is_some()),
+            nextEventTime: u.next_event_time.unwrap_or(0.0),
+        };
+        Ok(fmi2OK)
+    })
+}
+
+/// fmi2EnterContinuousTimeMode.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::EnterContinuousTimeMode, |inst| {
+        inst.sim.state = MachineState::ContinuousTimeMode;
+        Ok(fmi2OK)
+    })
+}
+
+/// fmi2CompletedIntegratorStep.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: fmi2Component,
+    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate_simulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::CompletedIntegratorStep, |inst| {
+        // SAFETY: a non-NULL fmi2Boolean* from the master is writable (FMI 2.0).
+        let event =
+            unsafe { enter_event_mode.as_mut() }.ok_or_else(|| error("enterEventMode is NULL"))?;
+        // SAFETY: a non-NULL fmi2Boolean* from the master is writable (FMI 2.0).
+        let stop = unsafe { terminate_simulation.as_mut() }
+            .ok_or_else(|| error("terminateSimulation is NULL"))?;
+        let wants_event = inst
+            .model
+            .completed_integrator_step(&mut inst.log)
+            .map_err(error)?;
+        inst.sim.last_successful_time = inst.sim.time;
+        *event = boolean(wants_event);
+        *stop = fmi2False;
+        Ok(fmi2OK)
+    })
+}
+
+/// Whether `vr` may be an unknown of a directional derivative.
+fn valid_unknown<M: Model>(vr: u32, interface: Interface) -> Result<(), Fail> {
+    let info = M::info();
+    let v = info
+        .variable(vr)
+        .ok_or_else(|| error(format!("unknown value reference {vr}")))?;
+    let ok = v.base_type() == BaseType::Real
+        && (v.causality == Causality::Output
+            || (interface == Interface::ModelExchange && v.derivative_of.is_some()));
+    if ok {
+        return Ok(());
+    }
+    Err(error(format!(
+        "vUnknown_ref {vr} ({}) is not {}",
+        v.name,
+        match interface {
+            Interface::ModelExchange => "a Real output or a state derivative",
+            _ => "a Real output",
+        }
+    )))
+}
+
+/// Whether `vr` may be a known of a directional derivative.
+fn valid_known<M: Model>(vr: u32, interface: Interface) -> Result<(), Fail> {
+    let info = M::info();
+    let v = info
+        .variable(vr)
+        .ok_or_else(|| error(format!("unknown value reference {vr}")))?;
+    let ok = v.base_type() == BaseType::Real
+        && (v.causality == Causality::Input
+            || (interface == Interface::ModelExchange && info.is_state(vr)));
+    if ok {
+        return Ok(());
+    }
+    Err(error(format!(
+        "vKnown_ref {vr} ({}) is not {}",
+        v.name,
+        match interface {
+            Interface::ModelExchange => "a Real input or a continuous state",
+            _ => "a Real input",
+        }
+    )))
+}
+
+/// fmi2GetDirectionalDerivative: `dvUnknown = J · dvKnown`, with `J` from
+/// the model's [`Model::jacobian`] at the current point.
+///
+/// # Safety
+/// See the module documentation.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: fmi2Component,
+    v_unknown: *const fmi2ValueReference,
+    n_unknown: size_t,
+    v_known: *const fmi2ValueReference,
+    n_known: size_t,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M>(inst, Func::GetDirectionalDerivative, |inst| {
+        if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+            return Err(error(
+                "directional derivatives are not provided (providesDirectionalDerivative=\"false\")",
+            ));
+        }
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let unknowns = unsafe { in_slice(v_unknown, n_unknown, "vUnknown_ref") }?;
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let knowns = unsafe { in_slice(v_known, n_known, "vKnown_ref") }?;
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let seed = unsafe { in_slice(dv_known, n_known, "dvKnown") }?;
+        // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
+        let out = unsafe { out_slice(dv_unknown, n_unknown, "dvUnknown") }?;
+        for &vr in unknowns {
+            valid_unknown::<M>(vr, inst.interface)?;
+        }
+        for &vr in knowns {
+            valid_known::<M>(vr, inst.interface)?;
+        }
+        check_finite(seed, |j| format!("dvKnown[{j}]"))?;
+        let mut jac = vec![0.0; unknowns.len() * knowns.len()];
+        inst.model
+            .jacobian(unknowns, knowns, &mut jac)
+            .map_err(error)?;
+        let mut result = vec![0.0; unknowns.len()];
+        for (i, r) in result.iter_mut().enumerate() {
+            let row = &jac[i * knowns.len()..(i + 1) * knowns.len()];
+            *r = row.iter().zip(seed).map(|(a, b)| a * b).sum();
+        }
+        check_finite(&result, |i| format!("dvUnknown[{i}]"))?;
+        out.copy_from_slice(&result);
+        Ok(fmi2OK)
+    })
+}
