@@ -6,12 +6,15 @@
 #                   and 100 serialize/deserialize cycles per FMU, plus the
 #                   error paths (refused calls, garbage states, double frees,
 #                   foreign and NULL components);
-#   random_calls    the randomized call sequences (25,000 calls per FMU);
+#   random_calls    the randomized call sequences (25,000 calls per FMU, and
+#                   25,000 Model Exchange calls of the example FMU);
 #   state_mutation  4,000 mutated serialized states per FMU;
-#   example_fmu     50 step/state cycles of the example FMU (Dahlquist).
+#   example_fmu     50 step/state cycles of the example FMU (Dahlquist);
+#   model_exchange  the example FMU as Model Exchange: every function in
+#                   every state, refusals, derivatives, FMU states.
 # All at their full size (about a minute in total on 2 cores).
 #
-# Usage: scripts/memcheck.sh [test names, default: all four]
+# Usage: scripts/memcheck.sh [test names, default: all five]
 # Needs: valgrind (Debian package `valgrind`), and ./build-fmu.sh run first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,7 +31,7 @@ while read -r _ lib _; do
 done < <(target/release/fmu-pack list)
 
 tests=("$@")
-[ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation example_fmu)
+[ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation example_fmu model_exchange)
 for t in "${tests[@]}"; do
   bin=$(cargo test -p fmi-host --test "$t" --no-run --message-format=json 2>/dev/null |
     python3 -c 'import json, sys

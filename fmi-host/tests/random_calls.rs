@@ -1659,3 +1659,430 @@ fn random_call_sequences_controller() {
         0x5eed_0002_cafe_f00d,
     );
 }
+
+// ------------------------------------------- Model Exchange (the example)
+//
+// The same oracle for a Model Exchange instance of the example FMU
+// (der(x) = -k·x): a shadow of the Model Exchange state machine, written
+// here from the standard's table (section 3.2.3), and of the model's k, x
+// and x_start. After every call: never fmi2Fatal; a call the table forbids
+// returns fmi2Error with "<function>: not allowed in state <state>"; the
+// Co-Simulation functions are refused; every predictable refusal (NaN or
+// infinite states, time and seeds, wrong vector lengths, NULL arrays,
+// parameters outside their states, k < 0) is an fmi2Error with its message;
+// and every answer that succeeds equals the shadow model (x, der(x) = -k·x,
+// the directional derivative -k·dx) bit for bit.
+
+/// The Model Exchange states, named as the layer prints them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum MeS {
+    Instantiated,
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum MeF {
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    SetReal,
+    GetReal,
+    SetTime,
+    SetContinuousStates,
+    GetContinuousStates,
+    GetDerivatives,
+    GetNominalsOfContinuousStates,
+    GetEventIndicators,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    GetDirectionalDerivative,
+    DoStep,
+    GetRealStatus,
+}
+
+const ME_F: [MeF; 20] = [
+    MeF::SetupExperiment,
+    MeF::EnterInitializationMode,
+    MeF::ExitInitializationMode,
+    MeF::Terminate,
+    MeF::Reset,
+    MeF::SetReal,
+    MeF::GetReal,
+    MeF::SetTime,
+    MeF::SetContinuousStates,
+    MeF::GetContinuousStates,
+    MeF::GetDerivatives,
+    MeF::GetNominalsOfContinuousStates,
+    MeF::GetEventIndicators,
+    MeF::EnterEventMode,
+    MeF::NewDiscreteStates,
+    MeF::EnterContinuousTimeMode,
+    MeF::CompletedIntegratorStep,
+    MeF::GetDirectionalDerivative,
+    MeF::DoStep,
+    MeF::GetRealStatus,
+];
+
+impl MeF {
+    fn c_name(self) -> String {
+        format!("fmi2{self:?}")
+    }
+
+    /// FMI 2.0, section 3.2.3; `None` for the Co-Simulation functions.
+    fn allowed(self, s: MeS) -> Option<bool> {
+        use MeS::*;
+        let after_init = s != Instantiated;
+        Some(match self {
+            MeF::SetupExperiment | MeF::EnterInitializationMode => s == Instantiated,
+            MeF::ExitInitializationMode => s == InitializationMode,
+            MeF::Terminate => matches!(s, EventMode | ContinuousTimeMode),
+            MeF::Reset | MeF::GetNominalsOfContinuousStates => true,
+            MeF::SetReal => s != Terminated && s != Error,
+            MeF::GetReal
+            | MeF::GetContinuousStates
+            | MeF::GetDerivatives
+            | MeF::GetEventIndicators
+            | MeF::GetDirectionalDerivative => after_init,
+            MeF::SetTime => matches!(s, EventMode | ContinuousTimeMode),
+            MeF::SetContinuousStates | MeF::EnterEventMode | MeF::CompletedIntegratorStep => {
+                s == ContinuousTimeMode
+            }
+            MeF::NewDiscreteStates | MeF::EnterContinuousTimeMode => s == EventMode,
+            MeF::DoStep | MeF::GetRealStatus => return None,
+        })
+    }
+}
+
+/// The shadow instance: state and the model's values.
+#[derive(Debug, Clone, Copy)]
+struct MeShadow {
+    s: MeS,
+    k: f64,
+    x_start: f64,
+    x: f64,
+}
+
+impl MeShadow {
+    fn fresh() -> Self {
+        // The table's start values.
+        MeShadow {
+            s: MeS::Instantiated,
+            k: 1.0,
+            x_start: 1.0,
+            x: 1.0,
+        }
+    }
+}
+
+#[derive(Debug, Default)]
+struct MeStats {
+    ops: u64,
+    by_status: [u64; 6],
+    refused_by_state: u64,
+    derivatives_checked: u64,
+    jacobians_checked: u64,
+    states_set: u64,
+}
+
+/// A random Real: mostly moderate, sometimes NaN, ±Inf.
+fn me_value(rng: &mut Rng, tame: bool, scale: f64) -> f64 {
+    if rng.wild(tame, 0.1) {
+        rng.pick(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY])
+    } else {
+        (rng.unit() * 2.0 - 1.0) * scale
+    }
+}
+
+/// The next call along the life cycle from `s`.
+fn me_progress(s: MeS, rng: &mut Rng) -> MeF {
+    match s {
+        MeS::Instantiated => rng.pick(&[MeF::SetupExperiment, MeF::EnterInitializationMode]),
+        MeS::InitializationMode => rng.pick(&[MeF::SetReal, MeF::ExitInitializationMode]),
+        MeS::EventMode => rng.pick(&[
+            MeF::NewDiscreteStates,
+            MeF::EnterContinuousTimeMode,
+            MeF::SetReal,
+        ]),
+        MeS::ContinuousTimeMode => rng.pick(&[
+            MeF::SetTime,
+            MeF::SetContinuousStates,
+            MeF::GetDerivatives,
+            MeF::GetDirectionalDerivative,
+            MeF::CompletedIntegratorStep,
+            MeF::EnterEventMode,
+        ]),
+        MeS::Terminated | MeS::Error => MeF::Reset,
+    }
+}
+
+#[test]
+fn random_call_sequences_model_exchange_example() {
+    let lib = fmi_host::Library::load(&fmi_host::workspace_binary("libdahlquist.so"))
+        .unwrap_or_else(|e| panic!("{e}: run ./build-fmu.sh first"));
+    let guid = fmi2_export::guid(<fmu_dahlquist::Dahlquist as Model>::info());
+    let vr = |n: &str| vr::<fmu_dahlquist::Dahlquist>(n);
+    let (vk, vx0, vx, vd) = (vr("k"), vr("x_start"), vr("x"), vr("der(x)"));
+    let mut rng = Rng(0x5eed_0003_0bad_cafe);
+    let mut st = MeStats::default();
+    let t0 = Instant::now();
+    let limit = watchdog();
+    let mut inst = Instance::new_me(&lib, "me-fuzz", &guid, false).expect("instantiate");
+    let mut sh = MeShadow::fresh();
+    let f = *inst.fns();
+    for op in 0..OPS {
+        assert!(t0.elapsed() < limit, "no end after {limit:?} (hang?)");
+        if op % 5000 == 4999 {
+            // A fresh instance now and then (fmi2FreeInstance in any state).
+            inst = Instance::new_me(&lib, "me-fuzz", &guid, op % 2 == 0).expect("instantiate");
+            sh = MeShadow::fresh();
+        }
+        let tame = rng.chance(0.6);
+        let func = if tame {
+            me_progress(sh.s, &mut rng)
+        } else {
+            rng.pick(&ME_F)
+        };
+        let c = inst.c;
+        // What the standard and the model say must happen: None = fmi2OK.
+        let mut expect: Option<&'static str> = None;
+        let mut next = sh;
+        // SAFETY (all calls below): a live instance; every pointer is NULL
+        // (with a length the FMU checks) or valid for the stated length.
+        let status = match func {
+            MeF::SetupExperiment => unsafe { (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0) },
+            MeF::EnterInitializationMode => {
+                next.s = MeS::InitializationMode;
+                unsafe { (f.fmi2EnterInitializationMode)(c) }
+            }
+            MeF::ExitInitializationMode => {
+                if sh.k < 0.0 {
+                    expect = Some("k =");
+                } else {
+                    next.s = MeS::EventMode;
+                    next.x = sh.x_start;
+                }
+                unsafe { (f.fmi2ExitInitializationMode)(c) }
+            }
+            MeF::Terminate => {
+                next.s = MeS::Terminated;
+                unsafe { (f.fmi2Terminate)(c) }
+            }
+            MeF::Reset => {
+                next = MeShadow::fresh();
+                inst.reset()
+            }
+            MeF::SetReal => {
+                let which = if rng.chance(0.7) { vk } else { vx0 };
+                let v = if rng.wild(tame, 0.1) {
+                    -rng.unit()
+                } else {
+                    me_value(&mut rng, tame, 1e3).abs()
+                };
+                let init = matches!(sh.s, MeS::Instantiated | MeS::InitializationMode);
+                if sh.s == MeS::ContinuousTimeMode {
+                    expect = Some("cannot be set in state ContinuousTimeMode");
+                } else if which == vx0 && !init {
+                    expect = Some("cannot change after initialization");
+                } else if !v.is_finite() {
+                    expect = Some("not finite");
+                } else if which == vk && !init && v < 0.0 {
+                    expect = Some("is below its minimum 0");
+                } else if which == vk {
+                    next.k = v;
+                } else {
+                    next.x_start = v;
+                    next.x = v;
+                }
+                inst.set_real(&[which], &[v])
+            }
+            MeF::GetReal => {
+                let mut x = [0.0];
+                let s = inst.get_real(&[vx], &mut x);
+                if s == 0 {
+                    assert_eq!(x[0].to_bits(), sh.x.to_bits(), "x");
+                }
+                s
+            }
+            MeF::SetTime => {
+                let t = me_value(&mut rng, tame, 10.0);
+                if !t.is_finite() {
+                    expect = Some("not finite");
+                }
+                unsafe { (f.fmi2SetTime)(c, t) }
+            }
+            MeF::SetContinuousStates => {
+                let x = me_value(&mut rng, tame, 1e3);
+                let n = if rng.wild(tame, 0.1) { 2 } else { 1 };
+                let null = rng.wild(tame, 0.05);
+                let arr = [x, x];
+                if n != 1 {
+                    expect = Some("nx = 2, but this model has 1");
+                } else if null {
+                    expect = Some("x is NULL");
+                } else if !x.is_finite() {
+                    expect = Some("not finite; the states are kept");
+                } else {
+                    next.x = x;
+                    st.states_set += 1;
+                }
+                let p = if null { ptr::null() } else { arr.as_ptr() };
+                unsafe { (f.fmi2SetContinuousStates)(c, p, n) }
+            }
+            MeF::GetContinuousStates | MeF::GetDerivatives | MeF::GetNominalsOfContinuousStates => {
+                let n = if rng.wild(tame, 0.1) { 0 } else { 1 };
+                if n != 1 {
+                    expect = Some("the vector length = 0, but this model has 1");
+                }
+                let mut out = [f64::NAN; 2];
+                let p = out.as_mut_ptr();
+                let s = unsafe {
+                    match func {
+                        MeF::GetContinuousStates => (f.fmi2GetContinuousStates)(c, p, n),
+                        MeF::GetDerivatives => (f.fmi2GetDerivatives)(c, p, n),
+                        _ => (f.fmi2GetNominalsOfContinuousStates)(c, p, n),
+                    }
+                };
+                if s == 0 {
+                    let want = match func {
+                        MeF::GetContinuousStates => sh.x,
+                        MeF::GetDerivatives => -sh.k * sh.x,
+                        _ => 1.0,
+                    };
+                    assert_eq!(out[0].to_bits(), want.to_bits(), "{func:?} in {:?}", sh.s);
+                    st.derivatives_checked += (func == MeF::GetDerivatives) as u64;
+                }
+                s
+            }
+            MeF::GetEventIndicators => unsafe { (f.fmi2GetEventIndicators)(c, ptr::null_mut(), 0) },
+            MeF::EnterEventMode => {
+                next.s = MeS::EventMode;
+                unsafe { (f.fmi2EnterEventMode)(c) }
+            }
+            MeF::NewDiscreteStates => {
+                let null = rng.wild(tame, 0.1);
+                let mut e = fmi2EventInfo {
+                    newDiscreteStatesNeeded: 1,
+                    terminateSimulation: 1,
+                    nominalsOfContinuousStatesChanged: 1,
+                    valuesOfContinuousStatesChanged: 1,
+                    nextEventTimeDefined: 1,
+                    nextEventTime: 1.0,
+                };
+                if null {
+                    expect = Some("fmi2EventInfo is NULL");
+                }
+                let p = if null {
+                    ptr::null_mut()
+                } else {
+                    &mut e as *mut _
+                };
+                let s = unsafe { (f.fmi2NewDiscreteStates)(c, p) };
+                if s == 0 {
+                    assert_eq!(
+                        (
+                            e.newDiscreteStatesNeeded,
+                            e.terminateSimulation,
+                            e.nextEventTimeDefined
+                        ),
+                        (0, 0, 0)
+                    );
+                }
+                s
+            }
+            MeF::EnterContinuousTimeMode => {
+                next.s = MeS::ContinuousTimeMode;
+                unsafe { (f.fmi2EnterContinuousTimeMode)(c) }
+            }
+            MeF::CompletedIntegratorStep => {
+                let (mut e, mut t) = (1, 1);
+                let s = unsafe { (f.fmi2CompletedIntegratorStep)(c, 1, &mut e, &mut t) };
+                if s == 0 {
+                    assert_eq!((e, t), (0, 0));
+                }
+                s
+            }
+            MeF::GetDirectionalDerivative => {
+                let seed = me_value(&mut rng, tame, 10.0);
+                let known = if rng.wild(tame, 0.1) { vk } else { vx };
+                if known == vk {
+                    expect = Some("is not a Real input or a continuous state");
+                } else if !seed.is_finite() {
+                    expect = Some("dvKnown[0]");
+                }
+                let (u, k, dk, mut du) = ([vd], [known], [seed], [f64::NAN]);
+                let s = unsafe {
+                    (f.fmi2GetDirectionalDerivative)(
+                        c,
+                        u.as_ptr(),
+                        1,
+                        k.as_ptr(),
+                        1,
+                        dk.as_ptr(),
+                        du.as_mut_ptr(),
+                    )
+                };
+                if s == 0 {
+                    assert_eq!(du[0].to_bits(), (-sh.k * seed).to_bits());
+                    st.jacobians_checked += 1;
+                }
+                s
+            }
+            MeF::DoStep => inst.do_step(0.0, 0.1),
+            MeF::GetRealStatus => {
+                let mut x = 0.0;
+                unsafe { (f.fmi2GetRealStatus)(c, 2, &mut x) }
+            }
+        };
+        st.ops += 1;
+        assert!((0..=5).contains(&status), "{func:?}: status {status}");
+        st.by_status[status as usize] += 1;
+        assert_ne!(status, 4, "{func:?}: fmi2Fatal: {}", inst.last_message());
+        let name = func.c_name();
+        match func.allowed(sh.s) {
+            None => {
+                assert_eq!(status, 3, "{name} on Model Exchange");
+                let m = inst.last_message();
+                assert!(
+                    m.contains(&format!("{name}: a CoSimulation function")),
+                    "{m}"
+                );
+                sh.s = MeS::Error;
+            }
+            Some(false) => {
+                assert_eq!(status, 3, "{name} in {:?}", sh.s);
+                let m = inst.last_message();
+                let want = format!("{name}: not allowed in state {:?}", sh.s);
+                assert!(m.contains(&want), "{m}, expected {want}");
+                st.refused_by_state += 1;
+                sh.s = MeS::Error;
+            }
+            Some(true) => match expect {
+                None => {
+                    assert_eq!(status, 0, "{name} in {:?}: {}", sh.s, inst.last_message());
+                    sh = next;
+                }
+                Some(needle) => {
+                    assert_eq!(status, 3, "{name} in {:?}: expected '{needle}'", sh.s);
+                    let m = inst.last_message();
+                    assert!(m.contains(needle), "{name}: '{m}' lacks '{needle}'");
+                    sh.s = MeS::Error;
+                }
+            },
+        }
+    }
+    eprintln!("Dahlquist (Model Exchange): {st:?} in {:?}", t0.elapsed());
+    assert!(st.ops >= 20_000);
+    assert!(st.derivatives_checked > 500, "{st:?}");
+    assert!(st.jacobians_checked > 500, "{st:?}");
+    assert!(st.states_set > 500, "{st:?}");
+    assert!(st.refused_by_state > 500, "{st:?}");
+    assert!(st.by_status[0] > 5000 && st.by_status[3] > 1000, "{st:?}");
+}

@@ -106,6 +106,12 @@ fn check_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Result<()
     let why = match v.causality {
         crate::Causality::Output => "an output".to_string(),
         crate::Causality::CalculatedParameter => "a calculated parameter".to_string(),
+        crate::Causality::Parameter
+            if state == MachineState::ContinuousTimeMode
+                && v.variability == crate::Variability::Tunable =>
+        {
+            "a tunable parameter, settable in EventMode only".to_string()
+        }
         crate::Causality::Parameter => format!(
             "a {:?} parameter and cannot change after initialization",
             v.variability
