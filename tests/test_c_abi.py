@@ -1,6 +1,6 @@
 """The exported symbols against the official FMI 2.0 headers that fmpy ships:
-each function must have exactly the standard's type (-Werror), and be
-exported by both binaries."""
+each function of Co-Simulation and Model Exchange must have exactly the
+standard's type (-Werror), and be exported by every binary."""
 
 import pathlib
 import subprocess
@@ -20,7 +20,10 @@ GetReal GetInteger GetBoolean GetString SetReal SetInteger SetBoolean SetString
 GetFMUstate SetFMUstate FreeFMUstate SerializedFMUstateSize SerializeFMUstate
 DeSerializeFMUstate GetDirectionalDerivative SetRealInputDerivatives
 GetRealOutputDerivatives DoStep CancelStep GetStatus GetRealStatus
-GetIntegerStatus GetBooleanStatus GetStringStatus""".split()
+GetIntegerStatus GetBooleanStatus GetStringStatus
+SetTime SetContinuousStates GetContinuousStates GetDerivatives
+GetNominalsOfContinuousStates GetEventIndicators EnterEventMode
+NewDiscreteStates EnterContinuousTimeMode CompletedIntegratorStep""".split()
 
 CHECK_C = """
 #include "fmi2Functions.h"          /* official: declares every fmi2 function */
@@ -60,9 +63,12 @@ def test_a_wrong_signature_would_be_caught(tmp_path):
     assert subprocess.run(cmd, capture_output=True).returncode != 0
 
 
-@pytest.mark.parametrize("key", ["plant", "controller"])
+BINARIES = {**FMUS, "dahlquist": ROOT / "dist" / "Dahlquist.fmu"}
+
+
+@pytest.mark.parametrize("key", sorted(BINARIES))
 def test_binary_exports_and_links(tmp_path, key):
-    with zipfile.ZipFile(FMUS[key]) as z:
+    with zipfile.ZipFile(BINARIES[key]) as z:
         so = [n for n in z.namelist() if n.startswith("binaries/linux64/")]
         assert len(so) == 1
         lib = tmp_path / pathlib.Path(so[0]).name
