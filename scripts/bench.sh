@@ -58,7 +58,7 @@ echo "bench.sh: fmpy runner, scenario 5 ($FMPY_RUNS runs)" >&2
 
 echo "bench.sh: fmu-bench (RHS, doStep, closed loop, work-precision)" >&2
 BODY=$(target/release/fmu-bench $QUICK --fmpy results/bench_fmpy.json \
-  --wp-csv results/work_precision.csv rhs dostep closed wp)
+  --wp-csv results/work_precision.csv rhs dostep closed wp me)
 "$PY" bench/work_precision.py results/work_precision.csv results/work_precision.png >&2
 LOAD_AFTER=$(cut -d' ' -f1-3 /proc/loadavg)
 

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] [SECTION...]
-//! SECTION: rhs | dostep | closed | wp   (default: all four)
+//! SECTION: rhs | dostep | closed | wp | me   (default: all five)
 //!          prof-dostep | prof-closed     (one untimed run each, for a profiler)
 //!          fingerprint                   (bit patterns of results through the C ABI,
 //!                                         to diff two builds of the FMUs)
@@ -52,13 +52,12 @@ fn parse_args() -> Opts {
             "--quick" => o.quick = true,
             "--fmpy" => o.fmpy = args.next(),
             "--wp-csv" => o.wp_csv = args.next(),
-            "rhs" | "dostep" | "closed" | "wp" | "prof-dostep" | "prof-closed" | "fingerprint" => {
-                o.sections.push(a)
-            }
+            "rhs" | "dostep" | "closed" | "wp" | "me" | "prof-dostep" | "prof-closed"
+            | "fingerprint" => o.sections.push(a),
             "-h" | "--help" => {
                 eprintln!(
                     "usage: fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] \
-                     [rhs|dostep|closed|wp]..."
+                     [rhs|dostep|closed|wp|me]..."
                 );
                 std::process::exit(0);
             }
@@ -69,7 +68,9 @@ fn parse_args() -> Opts {
         }
     }
     if o.sections.is_empty() {
-        o.sections = ["rhs", "dostep", "closed", "wp"].map(String::from).to_vec();
+        o.sections = ["rhs", "dostep", "closed", "wp", "me"]
+            .map(String::from)
+            .to_vec();
     }
     o
 }
@@ -84,6 +85,7 @@ fn main() {
             "dostep" => dostep_section(&o, &mut out),
             "closed" => closed_section(&o, &mut out),
             "wp" => wp_section(&o, &mut out),
+            "me" => me_section(&o, &mut out),
             "prof-dostep" => prof_dostep(),
             "prof-closed" => prof_closed(),
             "fingerprint" => fingerprint(&mut out),
@@ -111,6 +113,99 @@ fn main() {
 }
 
 type Res = Result<(), String>;
+
+// ------------------------------------------------- 5. Model Exchange calls
+
+/// The example FMU's Model Exchange calls through the C ABI against the
+/// bare right-hand side in process: the layer's overhead per call.
+fn me_section(o: &Opts, out: &mut String) -> Res {
+    use fmu_dahlquist::Dahlquist;
+    let runs = if o.quick { 5 } else { 21 };
+    let n: u64 = if o.quick { 200_000 } else { 2_000_000 };
+    let lib_path = match std::env::var_os("FMU_BENCH_LIB_DIR") {
+        Some(d) => std::path::PathBuf::from(d).join("libdahlquist.so"),
+        None => fmi_host::workspace_binary("libdahlquist.so"),
+    };
+    let lib = fmi_host::Library::load(&lib_path)?;
+    let guid = fmi2_export::guid(<Dahlquist as Model>::info());
+    let inst = fmi_host::Instance::new_me(&lib, "bench", &guid, false)?;
+    inst.init(None, &[], &[])?;
+    let f = *inst.fns();
+    // SAFETY: a live instance in EventMode.
+    inst.check(unsafe { (f.fmi2EnterContinuousTimeMode)(inst.c) })?;
+    let mut m = fmi2_export::fresh::<Dahlquist>();
+    m.initialize(&mut NoLog)?;
+    let xs: Vec<f64> = (0..1024).map(|i| 1.0 + i as f64 * 1e-3).collect();
+    let x_of = |i: u64| xs[(i % 1024) as usize];
+
+    let bare = sample(2, runs, || {
+        ns_per_iter(n, |_| {
+            black_box(black_box(&m).rhs());
+        })
+    });
+    let get = sample(2, runs, || {
+        let mut dx = 0.0;
+        ns_per_iter(n, |_| {
+            // SAFETY: a live instance in ContinuousTimeMode, one element.
+            let st = unsafe { (f.fmi2GetDerivatives)(black_box(inst.c), &mut dx, 1) };
+            black_box((st, dx));
+        })
+    });
+    let bare_pair = sample(2, runs, || {
+        ns_per_iter(n, |i| {
+            let mut m = black_box(&m).clone();
+            m.x = x_of(i);
+            black_box(m.rhs());
+        })
+    });
+    let pair = sample(2, runs, || {
+        let mut dx = 0.0;
+        ns_per_iter(n, |i| {
+            let x = x_of(i);
+            // SAFETY: a live instance in ContinuousTimeMode, one element each.
+            let s1 = unsafe { (f.fmi2SetContinuousStates)(black_box(inst.c), &x, 1) };
+            // SAFETY: as above.
+            let s2 = unsafe { (f.fmi2GetDerivatives)(black_box(inst.c), &mut dx, 1) };
+            black_box((s1, s2, dx));
+        })
+    });
+    writeln!(
+        out,
+        "## 5. Model Exchange calls of the example FMU (Dahlquist) through the C ABI\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "One run: {n} calls on one instance in ContinuousTimeMode \
+         (target/release/libdahlquist.so, dlopen, logging off); ns per call, \
+         median [min–max] of {runs} runs. The bare RHS is `Dahlquist::rhs` \
+         (der(x) = -k·x) in process.\n"
+    )
+    .unwrap();
+    writeln!(out, "| call | ns per call |\n|---|---|").unwrap();
+    for (what, s) in [
+        ("bare RHS `Dahlquist::rhs`", bare),
+        ("`fmi2GetDerivatives`", get),
+        ("bare: set x, then RHS", bare_pair),
+        ("`fmi2SetContinuousStates` + `fmi2GetDerivatives`", pair),
+    ] {
+        writeln!(out, "| {what} | {} |", s.show(1)).unwrap();
+    }
+    let over = get.median - bare.median;
+    writeln!(
+        out,
+        "\nOverhead of one fmi2GetDerivatives over the bare RHS (difference of \
+         the medians): {over:.1} ns.\n"
+    )
+    .unwrap();
+    target(
+        "fmi2GetDerivatives overhead over the bare RHS (Dahlquist)",
+        "≤ 50 ns",
+        format!("{over:.1} ns"),
+        over <= 50.0,
+    );
+    Ok(())
+}
 
 // ------------------------------------------------------------------ 1. RHS
 
