@@ -35,6 +35,9 @@ pub fn guid<M>(info: &ModelInfo<M>) -> String {
             v.initial,
             v.start_text()
         ));
+        if let Some(x) = v.derivative_of {
+            text.push_str(&format!("|der {x}"));
+        }
         match &v.kind {
             Kind::Real { unit, min, max, .. } => text.push_str(&format!("|{unit}|{min:?}|{max:?}")),
             Kind::Integer { min, max, .. } => text.push_str(&format!("|{min:?}|{max:?}")),
