@@ -417,6 +417,9 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
             _ => MachineState::StepComplete,
         };
         sim.set_time(sim.start_time);
+        if inst.interface == Interface::ModelExchange {
+            inst.model.set_time(inst.sim.start_time);
+        }
         inst.log.event("logEvents", "initialization done");
         Ok(fmi2OK)
     })

@@ -105,7 +105,8 @@ pub trait Model: Clone + Send + 'static {
     /// (`providesDirectionalDerivative`).
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
 
-    /// The master's fmi2SetTime (Model Exchange), a finite time.
+    /// The current time in Model Exchange: the start time at
+    /// fmi2ExitInitializationMode, then every fmi2SetTime (finite).
     fn set_time(&mut self, t: f64) {
         let _ = t;
     }
