@@ -61,7 +61,7 @@ echo "bench.sh: fmpy runner, scenario 5 ($FMPY_RUNS runs)" >&2
 
 echo "bench.sh: fmu-bench (RHS, doStep, closed loop, work-precision)" >&2
 BODY=$(target/release/fmu-bench $QUICK --fmpy results/bench_fmpy.json \
-  --wp-csv results/work_precision.csv rhs dostep closed wp sampled)
+  --wp-csv results/work_precision.csv rhs dostep closed wp sampled me)
 "$PY" bench/work_precision.py results/work_precision.csv results/work_precision.png >&2
 echo "bench.sh: sweep throughput (python -m cosim sweep, 40 samples)" >&2
 "$PY" bench/sweep_bench.py --samples 40 --runs "$SWEEP_RUNS" --out results/bench_sweep.md >/dev/null

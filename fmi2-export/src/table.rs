@@ -106,8 +106,12 @@ pub struct Variable<M> {
     pub variability: Variability,
     pub initial: Option<Initial>,
     pub kind: Kind<M>,
-    /// For outputs: the inputs it depends on directly (direct feedthrough).
+    /// For outputs: the inputs it depends on directly (direct feedthrough),
+    /// and in Model Exchange the states; for state derivatives: the states
+    /// and inputs it depends on (`<Derivatives>`).
     pub depends_on: &'static [&'static str],
+    /// For a state derivative (Model Exchange): the name of its state.
+    pub derivative_of: Option<&'static str>,
     /// For initial unknowns: the knowns (inputs and exact parameters) it
     /// depends on at initialization; `None` for every other variable (both
     /// checked by [`ModelInfo::check`]).
@@ -135,13 +139,15 @@ impl<M> Variable<M> {
             || (self.causality == Causality::Parameter && self.variability == Variability::Tunable)
     }
 
-    /// Whether it is an InitialUnknown of ModelStructure: an output or a
-    /// calculated parameter whose `initial` is `calculated` or `approx`.
+    /// Whether it is an InitialUnknown of ModelStructure: an output, a
+    /// calculated parameter or a state derivative whose `initial` is
+    /// `calculated` or `approx`.
     pub fn is_initial_unknown(&self) -> bool {
-        matches!(
+        (matches!(
             self.causality,
             Causality::Output | Causality::CalculatedParameter
-        ) && matches!(self.initial, Some(Initial::Approx | Initial::Calculated))
+        ) || self.derivative_of.is_some())
+            && matches!(self.initial, Some(Initial::Approx | Initial::Calculated))
     }
 
     /// The start value as XML text, if any.
@@ -206,6 +212,28 @@ pub const STANDARD_LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 impl<M> ModelInfo<M> {
+    /// The state derivatives (Model Exchange), as `(vr, variable)`, in table
+    /// order: the i-th is the derivative of continuous state i.
+    pub fn derivatives(&self) -> impl Iterator<Item = (u32, &Variable<M>)> + '_ {
+        self.indexed().filter(|(_, v)| v.derivative_of.is_some())
+    }
+
+    /// The number of continuous states: one per declared derivative.
+    pub fn n_states(&self) -> usize {
+        self.derivatives().count()
+    }
+
+    /// The value references of the continuous states, in state order.
+    pub fn state_vrs(&self) -> impl Iterator<Item = u32> + '_ {
+        self.derivatives()
+            .filter_map(|(_, d)| d.derivative_of.and_then(|x| self.vr(x)))
+    }
+
+    /// Whether the variable with value reference `vr` is a continuous state.
+    pub fn is_state(&self, vr: u32) -> bool {
+        self.state_vrs().any(|s| s == vr)
+    }
+
     /// The variable with value reference `vr`, if it exists.
     pub fn variable(&self, vr: u32) -> Option<&Variable<M>> {
         self.variables.get(vr as usize)
@@ -307,10 +335,43 @@ impl<M> ModelInfo<M> {
                 _ => {}
             }
             check_combination(v)?;
+            if let Some(x) = v.derivative_of {
+                match self.by_name(x) {
+                    Some(w)
+                        if w.variability == Variability::Continuous
+                            && w.base_type() == BaseType::Real
+                            && w.derivative_of.is_none() => {}
+                    _ => {
+                        return Err(format!(
+                            "{}: derivative of '{x}', not a continuous Real state",
+                            v.name
+                        ));
+                    }
+                }
+                if v.causality != Causality::Local || v.variability != Variability::Continuous {
+                    return Err(format!(
+                        "{}: a derivative must be a continuous local",
+                        v.name
+                    ));
+                }
+                if self.variables[..i]
+                    .iter()
+                    .any(|w| w.derivative_of == Some(x))
+                {
+                    return Err(format!("{}: '{x}' has two derivatives", v.name));
+                }
+            }
             for d in v.depends_on {
+                let is_state = self.variables.iter().any(|w| w.derivative_of == Some(*d));
                 match self.by_name(d) {
                     Some(w) if w.causality == Causality::Input => {}
-                    _ => return Err(format!("{}: depends on '{d}', not an input", v.name)),
+                    Some(_) if is_state => {}
+                    _ => {
+                        return Err(format!(
+                            "{}: depends on '{d}', neither an input nor a state",
+                            v.name
+                        ));
+                    }
                 }
             }
         }
