@@ -1,5 +1,6 @@
 """Command line: `python -m cosim run [...]`, `python -m cosim sweep [...]`,
-`python -m cosim ssp [...]` and `python -m cosim limits [...]`; installed
+`python -m cosim ssp [...]`, `python -m cosim limits [...]` and
+`python -m cosim linearize [...]`; installed
 (`pip install -e .`), the same as `hydraulic-servo run [...]` and so on.
 
 The FMUs are taken from `--dist DIR`, else from the directory in the
@@ -60,7 +61,17 @@ def main(argv=None, prog="python -m cosim") -> int:
     lim.add_argument("--out", default="results")
     lim.add_argument("--dist", help=f"directory holding the two FMUs (default: ${DIST_ENV}, "
                      "else the repository's dist/)")
+    lin = sub.add_parser("linearize", help="trim the plant at a rod position; write its linear model "
+                         "(linearization.json) and the Bode plot of y/u (bode.png)")
+    lin.add_argument("--y", type=float, default=0.2, help="rod position of the trim point [m] (default: 0.2)")
+    lin.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                     help="set plant parameter NAME (repeatable; true/false for Booleans)")
+    lin.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    lin.add_argument("--dist", help=f"directory holding the two FMUs (default: ${DIST_ENV}, "
+                     "else the repository's dist/)")
     args = ap.parse_args(argv)
+    if args.cmd == "linearize":
+        return _linearize(args)
     if args.cmd == "sweep":
         from . import sweep
 
@@ -106,6 +117,37 @@ def main(argv=None, prog="python -m cosim") -> int:
         print("\nWhere the model disagrees with the paper:\n" + "\n".join(dis))
     print(f"\nwrote {args.out}/summary.md")
     return 1 if any(r["error"] for r in rows) else 0
+
+
+def _parameter(text: str) -> tuple[str, object]:
+    """("kl", 150000.0) from "kl=150000" (or "plant.kl=150000"); true/false
+    become Booleans, other non-numbers stay strings (Enumeration items)."""
+    key, eq, value = text.partition("=")
+    key = key.removeprefix("plant.")
+    if not eq or not key or not value:
+        raise ValueError(f"--set {text!r}: expected NAME=VALUE")
+    if value.lower() in ("true", "false"):
+        return key, value.lower() == "true"
+    try:
+        return key, float(value)
+    except ValueError:
+        return key, value
+
+
+def _linearize(args) -> int:
+    from . import linearize
+    from .fmu import CosimError
+
+    plant = fmus_in(args.dist)["plant"]
+    try:
+        params = dict(_parameter(a) for a in args.set)
+        res = linearize.run(plant, args.y, params, args.out)
+    except (CosimError, ValueError, OSError) as e:
+        print(f"cosim linearize: {e}", file=sys.stderr)
+        return 2
+    print(linearize.describe(res))
+    print(f"wrote {args.out}/linearization.json and {args.out}/bode.png")
+    return 0
 
 
 def cli():

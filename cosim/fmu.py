@@ -24,6 +24,7 @@ from ctypes import byref, c_uint
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (
+    FMU2Model,
     FMU2Slave,
     fmi2CallbackAllocateMemoryTYPE,
     fmi2CallbackFreeMemoryTYPE,
@@ -98,7 +99,9 @@ _SERIAL = itertools.count(1)
 
 
 class FMU:
-    """One FMU2Slave instance of the Co-Simulation FMU at `path`.
+    """One FMU2Slave instance of the Co-Simulation FMU at `path` (with
+    `interface="ModelExchange"`, one FMU2Model instance of its Model Exchange
+    half; `slave` is then that FMU2Model).
 
     `name` is the instance name (with `unique`, a serial number is appended,
     so that instances are told apart in `MESSAGES`); `role` names the FMU in
@@ -108,7 +111,7 @@ class FMU:
     """
 
     def __init__(self, path, name: str, *, role: str | None = None, guid: str | None = None,
-                 unique: bool = False, raw_errors: bool = False):
+                 unique: bool = False, raw_errors: bool = False, interface: str = "CoSimulation"):
         self.path = pathlib.Path(path)
         self.role = role or name
         self.raw_errors = raw_errors
@@ -119,11 +122,18 @@ class FMU:
         self.vr = {name: v.valueReference for name, v in self.var.items()}
         self.name = f"{name}-{next(_SERIAL)}" if unique else name
         forget(self.name)  # an earlier instance's messages under the same name
+        kinds = {"CoSimulation": (FMU2Slave, self.md.coSimulation),
+                 "ModelExchange": (FMU2Model, self.md.modelExchange)}
+        if interface not in kinds:
+            raise ValueError(f"interface {interface!r} is not one of {', '.join(kinds)}")
+        cls, kind = kinds[interface]
+        if kind is None:
+            raise CosimError(f"{self.role}: {self.path} does not declare <{interface}>; "
+                             "rebuild it (./build-fmu.sh)")
         self.unzip = extract(str(self.path))
         try:
-            self.slave = FMU2Slave(guid=guid or self.md.guid, unzipDirectory=self.unzip,
-                                   modelIdentifier=self.md.coSimulation.modelIdentifier,
-                                   instanceName=self.name)
+            self.slave = cls(guid=guid or self.md.guid, unzipDirectory=self.unzip,
+                             modelIdentifier=kind.modelIdentifier, instanceName=self.name)
         except BaseException:
             shutil.rmtree(self.unzip, ignore_errors=True)
             raise
@@ -172,7 +182,8 @@ class FMU:
         self.call("instantiate", self.slave.instantiate, callbacks=callbacks(), loggingOn=logging_on)
         self.instantiated = True
         dll = self.slave.dll
-        self.set_real, self.get_real, self.do_step = dll.fmi2SetReal, dll.fmi2GetReal, dll.fmi2DoStep
+        self.set_real, self.get_real = dll.fmi2SetReal, dll.fmi2GetReal
+        self.do_step = getattr(dll, "fmi2DoStep", None)  # absent from a Model-Exchange-only binary
         return self
 
     def init(self, params: dict | None = None, start: float = 0.0, stop: float | None = None) -> FMU:
