@@ -161,3 +161,20 @@ def test_set_values_appear_in_parameters(tmp_path):
 def test_bad_set_is_refused(tmp_path, capsys):
     assert main(["linearize", "--set", "kl", "--out", str(tmp_path)]) == 2
     assert "expected NAME=VALUE" in capsys.readouterr().err
+
+
+@needs_plant_me
+def test_trim_agrees_with_the_plants_still_start(lin):
+    # The Co-Simulation interface's init = equilibrium solves the same balance
+    # with its own solver (plain Rust, a finite-difference Newton method).
+    from cosim.fmu import FMU
+
+    res, _ = lin
+    f = FMU(PLANT, "still-start", unique=True).instantiate()
+    try:
+        f.init({"init": "equilibrium", "y_start": 0.2})
+        u_trim, P1, P2 = f.get("u_trim"), f.get("P1"), f.get("P2")
+    finally:
+        f.close()
+    assert res["u0"][0] == pytest.approx(u_trim, rel=1e-9)
+    assert res["x0"][:2] == pytest.approx([P1, P2], rel=1e-12)
