@@ -51,6 +51,10 @@ typedef enum {
     HydraulicServo_vr_u_trim = 43,
     HydraulicServo_vr_F_stop = 44,
     HydraulicServo_vr_n_cavitation_events = 45,
+    HydraulicServo_vr_der_P1_ = 46,
+    HydraulicServo_vr_der_P2_ = 47,
+    HydraulicServo_vr_der_v_ = 48,
+    HydraulicServo_vr_der_y_ = 49,
 } HydraulicServo_ValueReference;
 
 /* IntegralSMC: value references (fmi2ValueReference). */

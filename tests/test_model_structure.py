@@ -105,6 +105,12 @@ PLANT_CONFIGS = [
     # force shows. Initialization refuses such a start, so this point serves
     # the InitialUnknowns only.
     {"u": 0.01, "y_start": 0.271, "v_start": 0.01, INIT_ONLY: True},
+    # The same with a perturbation d: beyond a stop the chambers see the rod
+    # speed v + d, so the pressure derivatives depend on the stops.
+    {"u": 0.01, "y_start": 0.271, "v_start": 0.01, "d": 0.05, INIT_ONLY: True},
+    {"u": -0.01, "y_start": -0.051, "v_start": -0.01, "d": -0.05, INIT_ONLY: True},
+    # Low pressures with cavitation: the bulk modulus depends on the air.
+    {"u": 0.01, "cavitation": True, "P1_start": 1e6, "P2_start": 2e5},
 ]
 
 # Operating points away from saturation, so each gain shows: y_ref = 0.01 m

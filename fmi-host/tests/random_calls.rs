@@ -400,7 +400,11 @@ impl<M: Model> Fuzz<M> {
         let (name, ty, guid, cb): (fmi2String, c_int, fmi2String, *const fmi2CallbackFunctions) =
             match case {
                 0 => (c"x".as_ptr(), 1, bad_guid.as_ptr(), &*self.cb),
-                1 => (c"x".as_ptr(), 0, good_guid.as_ptr(), &*self.cb),
+                // Model Exchange is a bad type only for a Co-Simulation-only model.
+                1 => {
+                    let ty = if M::MODEL_EXCHANGE { -1 } else { 0 };
+                    (c"x".as_ptr(), ty, good_guid.as_ptr(), &*self.cb)
+                }
                 2 => (c"x".as_ptr(), 7, good_guid.as_ptr(), &*self.cb),
                 3 => (ptr::null(), 1, good_guid.as_ptr(), &*self.cb),
                 4 => (c"".as_ptr(), 1, good_guid.as_ptr(), &*self.cb),
@@ -1336,7 +1340,13 @@ impl<M: Model> Fuzz<M> {
                         dv.as_ptr(),
                         out.as_mut_ptr(),
                     );
-                    (st, Expect::Error("not provided"), None)
+                    // Value reference 0 is an input of both models: not an unknown.
+                    let why = if M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+                        "is not a Real output"
+                    } else {
+                        "not provided"
+                    };
+                    (st, Expect::Error(why), None)
                 }
                 F::SetRealInputDerivatives => {
                     let vr = [0u32];

@@ -117,3 +117,7 @@ pub const N_S_PER_M2: Unit = Unit {
     name: "N.s/m2",
     base: Some([1, -1, -1, 0]),
 };
+pub const PA_PER_S: Unit = Unit {
+    name: "Pa/s",
+    base: Some([1, -1, -3, 0]),
+};

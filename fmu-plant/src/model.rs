@@ -1,10 +1,10 @@
 //! The FMI model: [`Plant`] implements [`fmi2_export::Model`] over the
 //! physics of [`crate::physics`] and the integrator of [`crate::solver`].
 
-use crate::physics::{Orifice, P_ATM, P1, P2, Params, State, V, Y};
+use crate::physics::{D, F_LOAD, Jacobian, Orifice, P_ATM, P1, P2, Params, State, U, V, Y};
 use crate::solver::{Dopri5, Failure, Stats};
 use crate::trim::trim;
-use fmi2_export::decl::{input, output, parameter};
+use fmi2_export::decl::{derivative, input, output, parameter};
 use fmi2_export::units;
 use fmi2_export::{
     Access, DefaultExperiment, EnumType, Log, Model, ModelInfo, NoLog, Reader, StepError, Unit,
@@ -74,6 +74,8 @@ pub struct Plant {
     /// Whether the rod was beyond an end stop after the last step (contact
     /// begins and ends are logged).
     at_stop: bool,
+    /// Model Exchange: the master's time (fmi2SetTime), for log messages.
+    t: f64,
 }
 
 /// `init`: 1 = the given start values, 2 = the equilibrium at `y_start`.
@@ -431,6 +433,81 @@ impl Plant {
         }
     }
 
+    /// Model Exchange: the inputs must be finite and the rod inside the open
+    /// stroke (both chamber volumes positive), as in Co-Simulation.
+    fn me_check(&self, x: &State) -> Result<(), String> {
+        for (name, v) in [("u", self.u), ("d", self.d), ("F_load", self.f_load)] {
+            if !v.is_finite() {
+                return Err(format!("input {name} = {v} is not finite"));
+            }
+        }
+        let p = &self.params;
+        if !p.in_stroke(x[Y]) {
+            let (lo, hi) = p.stroke();
+            let (v1, v2) = p.volumes(x[Y]);
+            return Err(format!(
+                "the rod leaves the stroke at t = {:e} s (y = {:e} m, chamber volumes {v1:e}, \
+                 {v2:e} m3): violates -V0/S1 < y < V0/S2 ({lo:e} < y < {hi:e} m)",
+                self.t, x[Y]
+            ));
+        }
+        Ok(())
+    }
+
+    /// The analytic Jacobian of eqs. (1a)–(1d) at the current state and
+    /// inputs ([`Params::jacobian`]).
+    pub fn jacobian(&self) -> Jacobian {
+        self.params.jacobian(&self.x, self.u, self.d, self.f_load)
+    }
+
+    /// The row of the variable `vr` (a derivative or a Real output) of the
+    /// Jacobian with respect to `[P1, P2, v, y, u, d, F_load]`.
+    fn jacobian_row(&self, j: &Jacobian, vr: u32) -> Result<[f64; 7], String> {
+        let row_of = |i: usize| {
+            let mut r = [0.0; 7];
+            for (c, e) in r.iter_mut().enumerate() {
+                *e = if c < 4 {
+                    j.fx[(i, c)]
+                } else {
+                    j.fw[(i, c - 4)]
+                };
+            }
+            r
+        };
+        let unit = |c: usize| {
+            let mut r = [0.0; 7];
+            r[c] = 1.0;
+            r
+        };
+        let p = &self.params;
+        let x = &self.x;
+        Ok(match vr {
+            VR_DER_P1 => row_of(P1),
+            VR_DER_P2 => row_of(P2),
+            VR_DER_V => row_of(V),
+            VR_DER_Y => row_of(Y),
+            VR_Y => unit(Y),
+            VR_V => unit(V),
+            VR_P1 => unit(P1),
+            VR_P2 => unit(P2),
+            VR_Q1 => {
+                let (dp, du) = p.dq1(x[P1], self.u);
+                [dp, 0.0, 0.0, 0.0, du, 0.0, 0.0]
+            }
+            VR_Q2 => {
+                let (dp, du) = p.dq2(x[P2], self.u);
+                [0.0, dp, 0.0, 0.0, du, 0.0, 0.0]
+            }
+            VR_F_HYD => [p.S1, -p.S2, 0.0, 0.0, 0.0, 0.0, 0.0],
+            VR_F_STOP => {
+                let (dy, dydot) = p.dstop_force(x[Y], x[V] + self.d);
+                [0.0, 0.0, dydot, dy, 0.0, dydot, 0.0]
+            }
+            VR_N_STEPS | VR_N_RHS | VR_U_TRIM => [0.0; 7],
+            _ => return Err(format!("no partial derivatives of value reference {vr}")),
+        })
+    }
+
     /// Excursions of a chamber pressure below 0 Pa since initialization.
     pub fn cavitation_events(&self) -> i32 {
         self.n_cavitation
@@ -534,6 +611,7 @@ impl Model for Plant {
             init_code: INIT_GIVEN,
             u_trim: 0.0,
             at_stop: false,
+            t: 0.0,
         }
     }
 
@@ -656,6 +734,71 @@ impl Model for Plant {
         }
     }
 
+    const MODEL_EXCHANGE: bool = true;
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    fn set_time(&mut self, t: f64) {
+        self.t = t;
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        let x = State::from_column_slice(x);
+        self.me_check(&x)?;
+        self.set_state(x);
+        Ok(())
+    }
+
+    /// Eqs. (1a)–(1d): the same [`Params::rhs`] the Co-Simulation
+    /// integrator steps.
+    fn derivatives(&self, dx: &mut [f64]) -> Result<(), String> {
+        self.me_check(&self.x)?;
+        let f = self.params.rhs(&self.x, self.u, self.d, self.f_load);
+        dx.copy_from_slice(f.as_slice());
+        Ok(())
+    }
+
+    fn nominals(&self, nominal: &mut [f64]) {
+        // P1, P2, v, y
+        nominal.copy_from_slice(&[1e7, 1e7, 1.0, 0.1]);
+    }
+
+    /// No event indicators: the end stops' contact force is continuous in
+    /// the state, and leaving the open stroke is an error, not an event.
+    /// Cavitation below 0 Pa and the contact changes are counted and logged
+    /// here, as after a Co-Simulation step.
+    fn completed_integrator_step(&mut self, log: &mut dyn Log) -> Result<bool, String> {
+        self.warn_below_zero(self.t, log);
+        self.log_stop(self.t, log);
+        Ok(false)
+    }
+
+    fn jacobian(&self, unknowns: &[u32], knowns: &[u32], jac: &mut [f64]) -> Result<(), String> {
+        self.me_check(&self.x)?;
+        let j = Plant::jacobian(self);
+        let cols = knowns
+            .iter()
+            .map(|&k| match k {
+                VR_P1 => Ok(P1),
+                VR_P2 => Ok(P2),
+                VR_V => Ok(V),
+                VR_Y => Ok(Y),
+                VR_U => Ok(4 + U),
+                VR_D => Ok(4 + D),
+                VR_F_LOAD => Ok(4 + F_LOAD),
+                _ => Err(format!(
+                    "no partial derivatives with respect to value reference {k}"
+                )),
+            })
+            .collect::<Result<Vec<usize>, String>>()?;
+        for (row, &u) in jac.chunks_mut(knowns.len().max(1)).zip(unknowns) {
+            let r = self.jacobian_row(&j, u)?;
+            for (e, &c) in row.iter_mut().zip(&cols) {
+                *e = r[c];
+            }
+        }
+        Ok(())
+    }
+
     /// Parameters, inputs and `x_start` are variables, saved by the layer;
     /// this is the rest: the state, the flags and the solver's history.
     fn save_state(&self, w: &mut Writer) {
@@ -723,6 +866,119 @@ impl Model for Plant {
 // ---------------------------------------------------------------------------
 // The variable table.
 
+/// Value references (table positions) of the variables in the Jacobian.
+pub const VR_U: u32 = 0;
+/// See [`VR_U`].
+pub const VR_D: u32 = 1;
+/// See [`VR_U`].
+pub const VR_F_LOAD: u32 = 2;
+/// See [`VR_U`].
+pub const VR_Y: u32 = 24;
+/// See [`VR_U`].
+pub const VR_V: u32 = 25;
+/// See [`VR_U`].
+pub const VR_P1: u32 = 26;
+/// See [`VR_U`].
+pub const VR_P2: u32 = 27;
+/// See [`VR_U`].
+pub const VR_Q1: u32 = 28;
+/// See [`VR_U`].
+pub const VR_Q2: u32 = 29;
+/// See [`VR_U`].
+pub const VR_F_HYD: u32 = 30;
+/// See [`VR_U`].
+pub const VR_N_STEPS: u32 = 31;
+/// See [`VR_U`].
+pub const VR_N_RHS: u32 = 32;
+/// See [`VR_U`].
+pub const VR_U_TRIM: u32 = 43;
+/// See [`VR_U`].
+pub const VR_F_STOP: u32 = 44;
+/// See [`VR_U`].
+pub const VR_DER_P1: u32 = 46;
+/// See [`VR_U`].
+pub const VR_DER_P2: u32 = 47;
+/// See [`VR_U`].
+pub const VR_DER_V: u32 = 48;
+/// See [`VR_U`].
+pub const VR_DER_Y: u32 = 49;
+
+/// What the state derivatives depend on at initialization (from the start
+/// values, as the state outputs): the inputs and parameters of eqs.
+/// (1a)-(1d), the bulk modulus with cavitation, and the end stops (beyond a
+/// stop the chambers see v + d, and (1c) the contact force).
+const DER_P1_INITIAL: &[&str] = &[
+    "u",
+    "d",
+    "B",
+    "Ps",
+    "Pr",
+    "S1",
+    "V0",
+    "k",
+    "alpha",
+    "gamma",
+    "P1_start",
+    "v_start",
+    "y_start",
+    "orifice",
+    "end_stops",
+    "y_min",
+    "y_max",
+    "cavitation",
+    "air_fraction",
+    "n_poly",
+    "P_dissolve",
+];
+/// See [`DER_P1_INITIAL`].
+const DER_P2_INITIAL: &[&str] = &[
+    "u",
+    "d",
+    "B",
+    "Ps",
+    "Pr",
+    "S2",
+    "V0",
+    "k",
+    "alpha",
+    "gamma",
+    "P2_start",
+    "v_start",
+    "y_start",
+    "orifice",
+    "end_stops",
+    "y_min",
+    "y_max",
+    "cavitation",
+    "air_fraction",
+    "n_poly",
+    "P_dissolve",
+];
+/// See [`DER_P1_INITIAL`].
+const DER_V_INITIAL: &[&str] = &[
+    "d",
+    "F_load",
+    "m0",
+    "S1",
+    "S2",
+    "m",
+    "b",
+    "kl",
+    "P1_start",
+    "P2_start",
+    "v_start",
+    "y_start",
+    "end_stops",
+    "y_min",
+    "y_max",
+    "k_stop",
+    "d_stop",
+];
+
+fn rhs_of(p: &Plant, i: usize) -> f64 {
+    p.params.rhs(&p.x, p.u, p.d, p.f_load)[i]
+}
+
 const UNITS: &[Unit] = &[
     units::AMPERE,
     units::M_PER_S,
@@ -741,6 +997,8 @@ const UNITS: &[Unit] = &[
     units::SECOND,
     units::ONE,
     units::N_S_PER_M2,
+    units::PA_PER_S,
+    units::M_PER_S2,
 ];
 
 /// The `init` enumeration.
@@ -897,6 +1155,21 @@ static VARIABLES: &[Variable<Plant>] = &[
     output("n_cavitation_events", "Excursions of P1 or P2 below 0 Pa absolute since initialization (each also \
                                    logged as a warning; eq. (1) has no cavitation limit)")
         .discrete().initial_depends_on(&[]).integer_out(|p| p.n_cavitation),
+    // Model Exchange: the derivatives of the states P1, P2, v, y (the state
+    // vector's order), appended so every other variable keeps its value
+    // reference. d enters (1a)-(1c) beyond an end stop.
+    derivative("der(P1)", "Eq. (1a): dP1/dt = E(P1)/(V0 + S1*y)*(Q1 - S1*v)", "P1")
+        .depends_on(&["P1", "v", "y", "u", "d"]).initial_depends_on(DER_P1_INITIAL)
+        .real_out("Pa/s", |p| rhs_of(p, P1)),
+    derivative("der(P2)", "Eq. (1b): dP2/dt = E(P2)/(V0 - S2*y)*(Q2 + S2*v)", "P2")
+        .depends_on(&["P2", "v", "y", "u", "d"]).initial_depends_on(DER_P2_INITIAL)
+        .real_out("Pa/s", |p| rhs_of(p, P2)),
+    derivative("der(v)", "Eq. (1c): dv/dt = (S1*P1 - S2*P2 - b*v - kl*y - F_load + F_stop)/(m + m0)", "v")
+        .depends_on(&["P1", "P2", "v", "y", "d", "F_load"]).initial_depends_on(DER_V_INITIAL)
+        .real_out("m/s2", |p| rhs_of(p, V)),
+    derivative("der(y)", "Eq. (1d): dy/dt = v + d", "y")
+        .depends_on(&["v", "d"]).initial_depends_on(&["d", "v_start"])
+        .real_out("m/s", |p| rhs_of(p, Y)),
 ];
 
 /// The model's identity and table.

@@ -6,7 +6,7 @@
 //! All quantities are SI; the valve current `u` is in amperes. State vector
 //! `x = [P1, P2, v, y]` (Pa, Pa, m/s, m).
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
 /// The state vector `[P1, P2, v, y]`.
 pub type State = SVector<f64, 4>;
@@ -308,5 +308,194 @@ impl Params {
 impl Default for Params {
     fn default() -> Self {
         Params::NOMINAL
+    }
+}
+
+/// The analytic Jacobian of [`Params::rhs`]: `fx = ∂f/∂x` (4×4, columns
+/// `P1, P2, v, y`) and `fw = ∂f/∂(u, d, F_load)` (4×3).
+///
+/// Where the right-hand side has a kink, the derivative of the branch that
+/// [`Params::rhs`] evaluates at that point is returned:
+/// - the paper's clamped sqrt `sqrt(max(Δp, 0))` at `Δp ≤ 0`: 0, the
+///   derivative of the clamped side (at `Δp = 0` the other side's is
+///   infinite); `two_way` at `Δp = 0` has an infinite derivative and returns
+///   a non-finite entry (refused by the FMI layer);
+/// - `u = 0` (the valve's metering edges switch, and `|u|` in the leakage):
+///   the right-sided derivative, `u → 0+`;
+/// - the end stops at `y = y_min`, `y = y_max`: the inside's derivative (0),
+///   and 0 where the contact force is clamped at 0 (never pulling);
+/// - the cavitation bulk modulus at `p = P_ATM`: the derivative from below;
+///   at `p ≥ P_dissolve`: 0 (constant `B`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jacobian {
+    /// `∂f/∂x`, `fx[(i, j)] = ∂ẋ_i/∂x_j`.
+    pub fx: SMatrix<f64, 4, 4>,
+    /// `∂f/∂(u, d, F_load)`.
+    pub fw: SMatrix<f64, 4, 3>,
+}
+
+/// Indices of the inputs in [`Jacobian::fw`].
+pub const U: usize = 0;
+/// See [`U`].
+pub const D: usize = 1;
+/// See [`U`].
+pub const F_LOAD: usize = 2;
+
+impl Orifice {
+    /// The derivative of [`Orifice::root`] at `dp` (see [`Jacobian`] for
+    /// the kink at 0).
+    #[inline]
+    pub fn droot(self, dp: f64) -> f64 {
+        match self {
+            Orifice::Paper if dp > 0.0 => 0.5 / dp.sqrt(),
+            Orifice::Paper => 0.0,
+            Orifice::TwoWay => 0.5 / dp.abs().sqrt(),
+        }
+    }
+}
+
+impl Params {
+    /// `(∂Q1/∂P1, ∂Q1/∂u)` of eq. (2).
+    #[inline]
+    pub fn dq1(&self, p1: f64, u: f64) -> (f64, f64) {
+        let o = self.orifice;
+        let (root, droot_dp) = if u >= 0.0 {
+            (o.root(self.Ps - p1), -o.droot(self.Ps - p1))
+        } else {
+            (o.root(p1 - self.Pr), o.droot(p1 - self.Pr))
+        };
+        let (dl_dp, dl_du) = self.dleakage(p1, u);
+        // u·root(Δp) is identically 0 in p at u = 0, whatever root' is.
+        let dp = if u == 0.0 { 0.0 } else { self.k * u * droot_dp };
+        (dp + dl_dp, self.k * root + dl_du)
+    }
+
+    /// `(∂Q2/∂P2, ∂Q2/∂u)` of eq. (3).
+    #[inline]
+    pub fn dq2(&self, p2: f64, u: f64) -> (f64, f64) {
+        let o = self.orifice;
+        let (root, droot_dp) = if u >= 0.0 {
+            (o.root(p2 - self.Pr), o.droot(p2 - self.Pr))
+        } else {
+            (o.root(self.Ps - p2), -o.droot(self.Ps - p2))
+        };
+        let (dl_dp, dl_du) = self.dleakage(p2, u);
+        let dp = if u == 0.0 {
+            0.0
+        } else {
+            -self.k * u * droot_dp
+        };
+        (dp + dl_dp, -self.k * root + dl_du)
+    }
+
+    /// `(∂/∂P, ∂/∂u)` of the leakage term (right-sided in `u` at 0).
+    #[inline]
+    fn dleakage(&self, p: f64, u: f64) -> (f64, f64) {
+        let den = 1.0 + self.gamma * u.abs();
+        let sign = if u >= 0.0 { 1.0 } else { -1.0 };
+        (
+            -2.0 * self.alpha / den,
+            -self.alpha * (self.Ps + self.Pr - 2.0 * p) * self.gamma * sign / (den * den),
+        )
+    }
+
+    /// `(∂F/∂y, ∂F/∂ẏ)` of [`Params::stop_force`] (0 between the stops and
+    /// where the force is clamped at 0).
+    #[inline]
+    pub fn dstop_force(&self, y: f64, ydot: f64) -> (f64, f64) {
+        if !self.end_stops {
+            (0.0, 0.0)
+        } else if y < self.y_min {
+            let delta = self.y_min - y;
+            if self.k_stop * delta - self.d_stop * delta * ydot > 0.0 {
+                (-self.k_stop + self.d_stop * ydot, -self.d_stop * delta)
+            } else {
+                (0.0, 0.0)
+            }
+        } else if y > self.y_max {
+            let delta = y - self.y_max;
+            if self.k_stop * delta + self.d_stop * delta * ydot > 0.0 {
+                (-self.k_stop - self.d_stop * ydot, -self.d_stop * delta)
+            } else {
+                (0.0, 0.0)
+            }
+        } else {
+            (0.0, 0.0)
+        }
+    }
+
+    /// `dE/dp` of [`Params::bulk_modulus`] (see [`Jacobian`] for the kinks).
+    pub fn dbulk_modulus(&self, p: f64) -> f64 {
+        if !self.cavitation || p >= self.P_dissolve || !(p > 0.0) {
+            return 0.0;
+        }
+        let n = self.n_poly;
+        let (theta, dtheta, ddtheta) = if p <= P_ATM {
+            (1.0, 0.0, 0.0)
+        } else {
+            let span = self.P_dissolve - P_ATM;
+            let s = (p - P_ATM) / span;
+            (
+                1.0 - s * s * (3.0 - 2.0 * s),
+                -6.0 * s * (1.0 - s) / span,
+                -6.0 * (1.0 - 2.0 * s) / (span * span),
+            )
+        };
+        let a = self.air_fraction * (P_ATM / p).powf(1.0 / n);
+        let da = -a / (n * p);
+        let num = self.B * (1.0 + a * theta);
+        let dnum = self.B * (da * theta + a * dtheta);
+        let g = theta / (n * p) - dtheta;
+        let dg = dtheta / (n * p) - theta / (n * p * p) - ddtheta;
+        let den = 1.0 + a * self.B * g;
+        let dden = self.B * (da * g + a * dg);
+        (dnum * den - num * dden) / (den * den)
+    }
+
+    /// The Jacobian of eqs. (1a)–(1d) at `x` and the inputs (see
+    /// [`Jacobian`]); like [`Params::rhs`], meaningful inside the stroke.
+    pub fn jacobian(&self, x: &State, u: f64, d: f64, f_load: f64) -> Jacobian {
+        let (p1, p2, v, y) = (x[P1], x[P2], x[V], x[Y]);
+        let (v1, v2) = self.volumes(y);
+        let (n1, n2, _) = self.balance(x, u, d, f_load);
+        let (e1, e2) = (self.bulk_modulus(p1), self.bulk_modulus(p2));
+        let (de1, de2) = (self.dbulk_modulus(p1), self.dbulk_modulus(p2));
+        let (dq1_dp, dq1_du) = self.dq1(p1, u);
+        let (dq2_dp, dq2_du) = self.dq2(p2, u);
+        let contact = self.in_contact(y);
+        // ∂w/∂d of the chambers' rod speed w (v, or v + d beyond a stop).
+        let dw_dd = if contact { 1.0 } else { 0.0 };
+        let (g1, g2) = (e1 / v1, e2 / v2);
+        let mut fx = SMatrix::<f64, 4, 4>::zeros();
+        let mut fw = SMatrix::<f64, 4, 3>::zeros();
+        // (1a): dP1 = E(P1)/(V0 + S1·y)·(Q1 − S1·w)
+        fx[(P1, P1)] = de1 / v1 * n1 + g1 * dq1_dp;
+        fx[(P1, V)] = -g1 * self.S1;
+        fx[(P1, Y)] = -g1 * self.S1 / v1 * n1;
+        fw[(P1, U)] = g1 * dq1_du;
+        fw[(P1, D)] = -g1 * self.S1 * dw_dd;
+        // (1b): dP2 = E(P2)/(V0 − S2·y)·(Q2 + S2·w)
+        fx[(P2, P2)] = de2 / v2 * n2 + g2 * dq2_dp;
+        fx[(P2, V)] = g2 * self.S2;
+        fx[(P2, Y)] = g2 * self.S2 / v2 * n2;
+        fw[(P2, U)] = g2 * dq2_du;
+        fw[(P2, D)] = g2 * self.S2 * dw_dd;
+        // (1c): dv = (S1·P1 − S2·P2 − b·v − kl·y − F_load + F_stop)/(m + m0)
+        let mass = self.m + self.m0;
+        let (ds_dy, ds_dydot) = if contact {
+            self.dstop_force(y, v + d)
+        } else {
+            (0.0, 0.0)
+        };
+        fx[(V, P1)] = self.S1 / mass;
+        fx[(V, P2)] = -self.S2 / mass;
+        fx[(V, V)] = (-self.b + ds_dydot) / mass;
+        fx[(V, Y)] = (-self.kl + ds_dy) / mass;
+        fw[(V, D)] = ds_dydot / mass;
+        fw[(V, F_LOAD)] = -1.0 / mass;
+        // (1d): dy = v + d
+        fx[(Y, V)] = 1.0;
+        fw[(Y, D)] = 1.0;
+        Jacobian { fx, fw }
     }
 }

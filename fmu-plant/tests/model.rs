@@ -112,7 +112,11 @@ fn table_is_consistent() {
             "init",
             "u_trim",
             "F_stop",
-            "n_cavitation_events"
+            "n_cavitation_events",
+            "der(P1)",
+            "der(P2)",
+            "der(v)",
+            "der(y)",
         ]
     );
     // At initialization the states show their start values, whatever u is.
@@ -126,10 +130,15 @@ fn table_is_consistent() {
     }
     for (i, v) in INFO.variables.iter().enumerate() {
         assert_eq!(INFO.vr(v.name), Some(i as u32));
-        let deps: &[&str] = if matches!(v.name, "Q1" | "Q2") {
-            &["u"]
-        } else {
-            &[]
+        // Outputs: direct feedthrough; derivatives: the states and inputs
+        // of eqs. (1a)-(1d) (d beyond an end stop).
+        let deps: &[&str] = match v.name {
+            "Q1" | "Q2" => &["u"],
+            "der(P1)" => &["P1", "v", "y", "u", "d"],
+            "der(P2)" => &["P2", "v", "y", "u", "d"],
+            "der(v)" => &["P1", "P2", "v", "y", "d", "F_load"],
+            "der(y)" => &["v", "d"],
+            _ => &[],
         };
         assert_eq!(v.depends_on, deps, "{}", v.name);
     }
@@ -663,4 +672,34 @@ fn init_equilibrium_starts_at_rest_and_publishes_u_trim() {
         e.contains("init = equilibrium") && e.contains("hydraulic force"),
         "{e}"
     );
+}
+
+#[test]
+fn jacobian_value_references_match_the_table() {
+    use fmu_plant::model::*;
+    for (name, vr) in [
+        ("u", VR_U),
+        ("d", VR_D),
+        ("F_load", VR_F_LOAD),
+        ("y", VR_Y),
+        ("v", VR_V),
+        ("P1", VR_P1),
+        ("P2", VR_P2),
+        ("Q1", VR_Q1),
+        ("Q2", VR_Q2),
+        ("F_hyd", VR_F_HYD),
+        ("n_steps", VR_N_STEPS),
+        ("n_rhs", VR_N_RHS),
+        ("u_trim", VR_U_TRIM),
+        ("F_stop", VR_F_STOP),
+        ("der(P1)", VR_DER_P1),
+        ("der(P2)", VR_DER_P2),
+        ("der(v)", VR_DER_V),
+        ("der(y)", VR_DER_Y),
+    ] {
+        assert_eq!(INFO.vr(name), Some(vr), "{name}");
+    }
+    // The states, in the order of the derivative declarations: P1, P2, v, y.
+    let states: Vec<u32> = INFO.state_vrs().collect();
+    assert_eq!(states, vec![VR_P1, VR_P2, VR_V, VR_Y]);
 }

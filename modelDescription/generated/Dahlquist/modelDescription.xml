@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Dahlquist" guid="{995371c8-78bc-09fb-a927-2376838bced0}" description="Dahlquist&apos;s test equation der(x) = -k*x (Co-Simulation: stepped by its exact solution; Model Exchange)" version="0.1.0" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Dahlquist" guid="{995371c8-78bc-09fb-a927-2376838bced0}" description="Dahlquist&apos;s test equation der(x) = -k*x (Co-Simulation: stepped by its exact solution; Model Exchange)" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="Dahlquist" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Dahlquist" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -12,7 +12,7 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events: initialization, solver statistics, state save/restore."/>
-    <Category name="logStatusWarning" description="Calls that returned fmi2Warning."/>
+    <Category name="logStatusWarning" description="Warnings: conditions that do not stop the computation (the call returns fmi2OK) and degraded results (the call returns fmi2Warning)."/>
     <Category name="logStatusDiscard" description="Calls that returned fmi2Discard."/>
     <Category name="logStatusError" description="Calls that returned fmi2Error."/>
     <Category name="logStatusFatal" description="Calls that returned fmi2Fatal."/>
