@@ -237,9 +237,9 @@ def plot_bode(lin: dict, wn: float, zeta: float, path, y: float):
     for a in (a1, a2):
         a.axvline(wn, color="C3", ls="--", lw=1)
         a.grid(True, which="both", alpha=0.3)
-    a1.annotate(f"hydraulic mode: $\\omega_n$ = {wn:.1f} rad/s ({wn / (2 * math.pi):.1f} Hz), "
-                f"$\\zeta$ = {zeta:.3g}", xy=(wn, a1.get_ylim()[1]), xytext=(-8, -14),
-                textcoords="offset points", ha="right", fontsize=9, color="C3")
+    a1.text(0.02, 0.06, f"hydraulic mode: ω_n = {wn:.1f} rad/s ({wn / (2 * math.pi):.1f} Hz), ζ = {zeta:.3g}",
+            transform=a1.transAxes, fontsize=9, color="C3",
+            bbox=dict(facecolor="white", edgecolor="none", alpha=0.9))
     a1.set_title(f"Plant y/u linearized at the trim point y = {y:g} m (v = 0, d = 0, F_load = 0)",
                  fontsize=10)
     fig.tight_layout()
