@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Runs every benchmark (sections 1-5, the last one the controller at sampled
-# rates) and writes results/bench.md (with the machine and the date),
-# results/work_precision.{csv,png}, results/bench_fmpy.json and
+# Runs every benchmark (sections 1-7: the RHS, doStep, the closed loop, work-precision, the controller at sampled
+# rates, Model Exchange of the example and the plant; fmpy ME vs CS) and writes results/bench.md (with the machine and the date),
+# results/work_precision.{csv,png}, results/bench_fmpy.json, results/bench_fmpy_me.md and
 # results/bench_sweep.md (sweep throughput).
 #
 #   scripts/bench.sh            # full run (about 1 minute on 2 cores)
@@ -59,9 +59,11 @@ LOAD_BEFORE=$(cut -d' ' -f1-3 /proc/loadavg)
 echo "bench.sh: fmpy runner, scenario 5 ($FMPY_RUNS runs)" >&2
 "$PY" bench/fmpy_bench.py --runs "$FMPY_RUNS" --cli --out results/bench_fmpy.json
 
+echo "bench.sh: fmpy, the plant's open-loop second as Model Exchange and Co-Simulation" >&2
+"$PY" bench/fmpy_me_bench.py --runs "$FMPY_RUNS" --out results/bench_fmpy_me.md >/dev/null
 echo "bench.sh: fmu-bench (RHS, doStep, closed loop, work-precision)" >&2
 BODY=$(target/release/fmu-bench $QUICK --fmpy results/bench_fmpy.json \
-  --wp-csv results/work_precision.csv rhs dostep closed wp sampled me)
+  --wp-csv results/work_precision.csv rhs dostep closed wp sampled me me-plant)
 "$PY" bench/work_precision.py results/work_precision.csv results/work_precision.png >&2
 echo "bench.sh: sweep throughput (python -m cosim sweep, 40 samples)" >&2
 "$PY" bench/sweep_bench.py --samples 40 --runs "$SWEEP_RUNS" --out results/bench_sweep.md >/dev/null
@@ -86,6 +88,8 @@ DIRTY=$(git status --porcelain 2>/dev/null | grep -q . && echo " (with uncommitt
   echo "- Figures: median [min–max] over repeated runs; each section says what one run is."
   echo
   echo "${BODY}"
+  echo
+  cat results/bench_fmpy_me.md
   echo
   cat results/bench_sweep.md
   echo

@@ -53,12 +53,12 @@ fn parse_args() -> Opts {
             "--quick" => o.quick = true,
             "--fmpy" => o.fmpy = args.next(),
             "--wp-csv" => o.wp_csv = args.next(),
-            "rhs" | "dostep" | "closed" | "wp" | "sampled" | "me" | "prof-dostep"
+            "rhs" | "dostep" | "closed" | "wp" | "sampled" | "me" | "me-plant" | "prof-dostep"
             | "prof-closed" | "fingerprint" => o.sections.push(a),
             "-h" | "--help" => {
                 eprintln!(
                     "usage: fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] \
-                     [rhs|dostep|closed|wp|me]..."
+                     [rhs|dostep|closed|wp|me|me-plant]..."
                 );
                 std::process::exit(0);
             }
@@ -69,7 +69,7 @@ fn parse_args() -> Opts {
         }
     }
     if o.sections.is_empty() {
-        o.sections = ["rhs", "dostep", "closed", "wp", "sampled", "me"]
+        o.sections = ["rhs", "dostep", "closed", "wp", "sampled", "me", "me-plant"]
             .map(String::from)
             .to_vec();
     }
@@ -88,6 +88,7 @@ fn main() {
             "wp" => wp_section(&o, &mut out),
             "sampled" => sampled_section(&o, &mut out),
             "me" => me_section(&o, &mut out),
+            "me-plant" => me_plant_section(&o, &mut out),
             "prof-dostep" => prof_dostep(),
             "prof-closed" => prof_closed(),
             "fingerprint" => fingerprint(&mut out),
@@ -202,6 +203,123 @@ fn me_section(o: &Opts, out: &mut String) -> Res {
     .unwrap();
     target(
         "fmi2GetDerivatives overhead over the bare RHS (Dahlquist)",
+        "≤ 50 ns",
+        format!("{over:.1} ns"),
+        over <= 50.0,
+    );
+    Ok(())
+}
+
+/// The plant's Model Exchange calls through the C ABI against the bare
+/// physics in process: fmi2GetDerivatives against `Params::rhs`, and one
+/// full Jacobian (4 derivatives by 4 states and 3 inputs: seven
+/// fmi2GetDirectionalDerivative calls of one seed each) against
+/// `Params::jacobian`.
+fn me_plant_section(o: &Opts, out: &mut String) -> Res {
+    use fmu_plant::{Params, Plant};
+    let runs = if o.quick { 5 } else { 21 };
+    let n: u64 = if o.quick { 100_000 } else { 1_000_000 };
+    let lib_path = match std::env::var_os("FMU_BENCH_LIB_DIR") {
+        Some(d) => std::path::PathBuf::from(d).join("libhydraulic_servo.so"),
+        None => fmi_host::workspace_binary("libhydraulic_servo.so"),
+    };
+    let lib = fmi_host::Library::load(&lib_path)?;
+    let guid = fmi2_export::guid(<Plant as Model>::info());
+    let inst = fmi_host::Instance::new_me(&lib, "bench", &guid, false)?;
+    inst.init(None, &[], &[])?;
+    let f = *inst.fns();
+    // SAFETY: a live instance in EventMode.
+    inst.check(unsafe { (f.fmi2EnterContinuousTimeMode)(inst.c) })?;
+    let vr = |name: &str| fmi_host::vr_of::<Plant>(name).ok_or(format!("no {name}"));
+    let (u, d, fl) = (0.01, 0.05, 100.0);
+    inst.check(inst.set_real(&[vr("u")?, vr("d")?, vr("F_load")?], &[u, d, fl]))?;
+    let x = State::new(2e7, 1e7, 0.05, 0.1);
+    // SAFETY: a live instance; an array of 4.
+    inst.check(unsafe { (f.fmi2SetContinuousStates)(inst.c, x.as_ptr(), 4) })?;
+    let p = Params::NOMINAL;
+    let ders = [vr("der(P1)")?, vr("der(P2)")?, vr("der(v)")?, vr("der(y)")?];
+    let knowns = [
+        vr("P1")?,
+        vr("P2")?,
+        vr("v")?,
+        vr("y")?,
+        vr("u")?,
+        vr("d")?,
+        vr("F_load")?,
+    ];
+    let m = n / 10;
+
+    let bare = sample(2, runs, || {
+        ns_per_iter(n, |_| {
+            black_box(black_box(&p).rhs(black_box(&x), u, d, fl));
+        })
+    });
+    let get = sample(2, runs, || {
+        let mut dx = [0.0; 4];
+        ns_per_iter(n, |_| {
+            // SAFETY: a live instance in ContinuousTimeMode, four elements.
+            let st = unsafe { (f.fmi2GetDerivatives)(black_box(inst.c), dx.as_mut_ptr(), 4) };
+            black_box((st, dx));
+        })
+    });
+    let bare_jac = sample(2, runs, || {
+        ns_per_iter(m, |_| {
+            black_box(black_box(&p).jacobian(black_box(&x), u, d, fl));
+        })
+    });
+    let jac = sample(2, runs, || {
+        let mut col = [0.0; 4];
+        ns_per_iter(m, |_| {
+            for k in &knowns {
+                // SAFETY: a live instance; arrays of the stated lengths.
+                let st = unsafe {
+                    (f.fmi2GetDirectionalDerivative)(
+                        black_box(inst.c),
+                        ders.as_ptr(),
+                        4,
+                        k,
+                        1,
+                        &1.0,
+                        col.as_mut_ptr(),
+                    )
+                };
+                black_box((st, col));
+            }
+        })
+    });
+    writeln!(
+        out,
+        "## 6. Model Exchange calls of the plant (HydraulicServo) through the C ABI\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "One instance in ContinuousTimeMode at P1 = 200 bar, P2 = 100 bar, v = 0.05 m/s, \
+         y = 0.1 m, u = 0.01 A, d = 0.05 m/s, F_load = 100 N (target/release/libhydraulic_servo.so, \
+         dlopen, logging off); ns per call, median [min–max] of {runs} runs of {n} calls \
+         ({m} for the Jacobians). The bare figures are `Params::rhs` and `Params::jacobian` \
+         in process; one full Jacobian through the C ABI is seven \
+         fmi2GetDirectionalDerivative calls (one seed per state and input, four derivatives each).\n"
+    )
+    .unwrap();
+    writeln!(out, "| call | ns per call |\n|---|---|").unwrap();
+    for (what, s) in [
+        ("bare RHS `Params::rhs`", bare),
+        ("`fmi2GetDerivatives`", get),
+        ("bare Jacobian `Params::jacobian` (4 x 7)", bare_jac),
+        ("full Jacobian: 7 x `fmi2GetDirectionalDerivative`", jac),
+    ] {
+        writeln!(out, "| {what} | {} |", s.show(1)).unwrap();
+    }
+    let over = get.median - bare.median;
+    writeln!(
+        out,
+        "\nOverhead of one fmi2GetDerivatives over the bare RHS (difference of \
+         the medians): {over:.1} ns.\n"
+    )
+    .unwrap();
+    target(
+        "fmi2GetDerivatives overhead over the bare RHS (HydraulicServo)",
         "≤ 50 ns",
         format!("{over:.1} ns"),
         over <= 50.0,
