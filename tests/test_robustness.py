@@ -183,6 +183,10 @@ def test_instantiate_null_guid_is_null_with_a_message(make, key):
 )
 def test_instantiate_wrong_fmu_type_is_null_with_a_message(make, key, fmu_type, needle):
     c = make(key, instantiate=False)
+    if fmu_type == MODEL_EXCHANGE and c.md.modelExchange is not None:
+        # Both interfaces declared (the plant): Model Exchange is accepted, not refused.
+        assert instantiate_raw(c, fmu_type=fmu_type) is not None
+        return
     assert instantiate_raw(c, fmu_type=fmu_type) is None
     assert_error(c, ERROR, 0, "fmi2Instantiate", needle)
 
