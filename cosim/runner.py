@@ -28,7 +28,7 @@ import os
 import pathlib
 import sys
 import time
-from ctypes import c_double
+from ctypes import c_double, c_int
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -196,9 +196,9 @@ def simulate(sc: Scenario, fmus=None, coupling="gauss_seidel", progress=_stderr_
         rec[n] = row
         wall = time.perf_counter() - wall0
         # The plant's solver statistics (cumulative since initialization).
-        stats = (c_double * 2)()
-        if p_get(pc, plant.vrs(["n_steps", "n_rhs"]), 2, stats) > 1:
-            raise plant.error("fmi2GetReal(n_steps, n_rhs)", None, n * h)
+        stats = (c_int * 2)()
+        if plant.slave.dll.fmi2GetInteger(pc, plant.vrs(["n_steps", "n_rhs"]), 2, stats) > 1:
+            raise plant.error("fmi2GetInteger(n_steps, n_rhs)", None, n * h)
     except CosimError as e:
         raise CosimError(f"scenario {sc.name!r}: {e}") from None
     finally:

@@ -542,12 +542,12 @@ def test_deserializing_a_good_state_works(make, key):
 LAMBDA_MIN = math.sqrt(125000.0 / (3.0 * (20.0 + 50.0)))  # eq. (21), nominal design
 
 OUT_OF_RANGE = [
-    ("plant", {"B": 0.0}, ["B = 0e0 violates the rule B > 0"]),
-    ("plant", {"B": -1.0}, ["B = -1 is below its minimum 0"]),
-    ("plant", {"S1": 0.0}, ["S1 = 0e0 violates the rule S1 > 0"]),
-    ("plant", {"S2": 0.0}, ["S2", "S2 > 0"]),
-    ("plant", {"V0": 0.0}, ["V0 = 0e0 violates the rule V0 > 0"]),
-    ("plant", {"V0": -1e-3}, ["V0 = -0.001 is below its minimum 0"]),
+    ("plant", {"B": 0.0}, ["B = 0 is below its minimum 1000000"]),
+    ("plant", {"B": -1.0}, ["B = -1 is below its minimum 1000000"]),
+    ("plant", {"S1": 0.0}, ["S1 = 0 is below its minimum 0.000001"]),
+    ("plant", {"S2": 0.0}, ["S2 = 0 is below its minimum 0.000001"]),
+    ("plant", {"V0": 0.0}, ["V0 = 0 is below its minimum 0.000000001"]),
+    ("plant", {"V0": -1e-3}, ["V0 = -0.001 is below its minimum 0.000000001"]),
     ("plant", {"Ps": 1e5, "Pr": 1e5}, ["Ps = 1e5 violates the rule Ps > Pr"]),
     ("plant", {"Ps": 5e4, "Pr": 1e5}, ["Ps = 5e4 violates the rule Ps > Pr"]),
     ("plant", {"m": 0.0, "m0": 0.0}, ["m + m0 > 0"]),
@@ -564,7 +564,7 @@ OUT_OF_RANGE = [
     ("plant", {"init": "equilibrium", "F_load": 2e5},
      ["init = equilibrium: no equilibrium at y = 0e0", "hydraulic force"]),
     ("plant", {"rtol": 0.5}, ["rtol = 0.5 is above its maximum 0.1"]),
-    ("plant", {"max_step": 0.0}, ["max_step", "max_step > 0"]),
+    ("plant", {"max_step": 0.0}, ["max_step = 0 is below its minimum 0.000000001"]),
     ("controller", {"law": "ISMC_realizable", "lambda": 20.0},
      ["lambda = 20 violates eq. (21)", "ISMC_realizable"]),
     ("controller", {"law": "ISMC_realizable", "lambda": LAMBDA_MIN},
@@ -572,12 +572,12 @@ OUT_OF_RANGE = [
     ("controller", {"law": "ISMC_realizable", "lambda": 50.0, "kl": 3 * 70 * 50.0**2},
      ["lambda = 50 violates eq. (21)"]),
     ("controller", {"law": "ISMC", "lambda": 0.0}, ["lambda = 0 violates lambda > 0", "law = ISMC"]),
-    ("controller", {"u_max": 0.0}, ["u_max = 0 violates u_max > 0 (eq. 4)"]),
-    ("controller", {"u_max": -0.01}, ["u_max = -0.01 is below its minimum 0"]),
+    ("controller", {"u_max": 0.0}, ["u_max = 0 is below its minimum 0.000001"]),
+    ("controller", {"u_max": -0.01}, ["u_max = -0.01 is below its minimum 0.000001"]),
     ("controller", {"switching": "tanh", "A": 0.0}, ["A = 0 violates A > 0 (required by switching = tanh)"]),
     ("controller", {"switching": "sat", "phi": 0.0},
      ["phi = 0 violates phi > 0 (required by switching = sat)"]),
-    ("controller", {"internal_step": 0.0}, ["internal_step = 0 violates internal_step > 0"]),
+    ("controller", {"internal_step": 0.0}, ["internal_step = 0 is below its minimum 0.000000001"]),
 ]
 
 

@@ -240,8 +240,8 @@ pub fn open_loop_fmi(lib: &Arc<Library>, h: f64, n: usize) -> Result<OpenLoop, S
     if status > 1 {
         return Err(format!("status {status}: {}", inst.last_message()));
     }
-    let mut counts = [0.0; 2];
-    inst.get_real(&[vr_plant("n_steps"), vr_plant("n_rhs")], &mut counts);
+    let mut counts = [0; 2];
+    inst.get_integer(&[vr_plant("n_steps"), vr_plant("n_rhs")], &mut counts);
     Ok(OpenLoop {
         secs,
         x: plant_state_fmi(&inst)?,

@@ -920,18 +920,17 @@ fn fingerprint(out: &mut String) -> Res {
                     return Err(format!("tol {tol:e}, h {h:e}: {}", inst.last_message()));
                 }
             }
-            let names = [
-                "P1", "P2", "v", "y", "Q1", "Q2", "F_hyd", "n_steps", "n_rhs",
-            ];
-            let vrs = names.map(vr_plant);
-            let mut x = [0.0; 9];
-            inst.get_real(&vrs, &mut x);
+            let names = ["P1", "P2", "v", "y", "Q1", "Q2", "F_hyd"];
+            let mut x = [0.0; 7];
+            inst.get_real(&names.map(vr_plant), &mut x);
+            let mut counts = [0; 2];
+            inst.get_integer(&["n_steps", "n_rhs"].map(vr_plant), &mut counts);
             writeln!(
                 out,
                 "open-loop tol {tol:e} h {h:e}: {} steps {} rhs {}",
-                hex(&x[..7]),
-                x[7],
-                x[8]
+                hex(&x),
+                counts[0],
+                counts[1]
             )
             .unwrap();
         }

@@ -1,4 +1,4 @@
-//! No heap allocation in fmi2SetReal, fmi2DoStep and fmi2GetReal of the
+//! No heap allocation in fmi2SetReal, fmi2DoStep, fmi2GetReal and fmi2GetInteger of the
 //! plant after initialization. The C ABI is compiled into this test
 //! binary, under its counting global allocator, by the same
 //! `export_fmu!` line as the HydraulicServo cdylib.
@@ -53,11 +53,10 @@ fn set_step_get_do_not_allocate_after_initialization() {
 
     let vu = vr("u");
     let inputs = [vr("u"), vr("d"), vr("F_load")];
-    let outputs = [
-        "y", "v", "P1", "P2", "Q1", "Q2", "F_hyd", "n_steps", "n_rhs",
-    ]
-    .map(vr);
-    let mut y = [0.0; 9];
+    let outputs = ["y", "v", "P1", "P2", "Q1", "Q2", "F_hyd"].map(vr);
+    let counters = ["n_steps", "n_rhs"].map(vr);
+    let mut y = [0.0; 7];
+    let mut n_steps = [0; 2];
     let mut t_now = 0.0f64;
     // `steps` communication steps of `h`, time computed as the FMU does.
     let mut run = |steps: usize, h: f64| {
@@ -75,7 +74,11 @@ fn set_step_get_do_not_allocate_after_initialization() {
                 }
                 assert_eq!(fmi2DoStep(c, t, h, 1) as i32, ok);
                 assert_eq!(
-                    fmi2GetReal(c, outputs.as_ptr(), 9, y.as_mut_ptr()) as i32,
+                    fmi2GetReal(c, outputs.as_ptr(), 7, y.as_mut_ptr()) as i32,
+                    ok
+                );
+                assert_eq!(
+                    fmi2GetInteger(c, counters.as_ptr(), 2, n_steps.as_mut_ptr()) as i32,
                     ok
                 );
             }
@@ -92,9 +95,9 @@ fn set_step_get_do_not_allocate_after_initialization() {
     let n = allocs() - a0;
     assert_eq!(
         n, 0,
-        "{n} heap allocations in 20500 x (SetReal, DoStep, GetReal) after initialization"
+        "{n} heap allocations in 20500 x (SetReal, DoStep, GetReal, GetInteger) after initialization"
     );
-    assert!(y[7] > 20_500.0, "n_steps = {}", y[7]);
+    assert!(n_steps[0] > 20_500, "n_steps = {}", n_steps[0]);
     // SAFETY: a live instance, freed once.
     unsafe {
         assert_eq!(fmi2Terminate(c) as i32, ok);

@@ -51,6 +51,7 @@ pub struct Decl {
     initial: Option<Initial>,
     min: Option<f64>,
     max: Option<f64>,
+    nominal: Option<f64>,
     depends_on: &'static [&'static str],
     initial_depends_on: Option<&'static [&'static str]>,
 }
@@ -70,6 +71,7 @@ const fn decl(
         initial,
         min: None,
         max: None,
+        nominal: None,
         depends_on: &[],
         initial_depends_on: None,
     }
@@ -146,6 +148,7 @@ impl Decl {
             start,
             min: self.min,
             max: self.max,
+            nominal: self.nominal,
             get,
             set,
         }
@@ -245,6 +248,13 @@ impl Decl {
     /// The upper bound of a Real or Integer (checked by the layer).
     pub const fn max(mut self, x: f64) -> Self {
         self.max = Some(x);
+        self
+    }
+
+    /// `nominal` of a Real (states and inputs: the magnitude a master's
+    /// error control and scaling use).
+    pub const fn nominal(mut self, x: f64) -> Self {
+        self.nominal = Some(x);
         self
     }
 

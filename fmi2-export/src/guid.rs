@@ -36,7 +36,13 @@ pub fn guid<M>(info: &ModelInfo<M>) -> String {
             v.start_text()
         ));
         match &v.kind {
-            Kind::Real { unit, min, max, .. } => text.push_str(&format!("|{unit}|{min:?}|{max:?}")),
+            Kind::Real {
+                unit,
+                min,
+                max,
+                nominal,
+                ..
+            } => text.push_str(&format!("|{unit}|{min:?}|{max:?}|{nominal:?}")),
             Kind::Integer { min, max, .. } => text.push_str(&format!("|{min:?}|{max:?}")),
             Kind::Enumeration { ty, .. } => {
                 text.push_str(ty.name);

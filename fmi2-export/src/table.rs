@@ -53,6 +53,8 @@ pub enum Kind<M> {
         start: Option<f64>,
         min: Option<f64>,
         max: Option<f64>,
+        /// `nominal`: the magnitude a master scales this variable by.
+        nominal: Option<f64>,
         get: fn(&M) -> f64,
         set: Option<fn(&mut M, f64)>,
     },

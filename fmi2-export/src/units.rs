@@ -2,6 +2,32 @@
 
 use crate::table::Unit;
 
+/// A `<DisplayUnit>`: `display = factor * value + offset` (FMI 2.0, 2.2.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DisplayUnit {
+    pub name: &'static str,
+    pub factor: f64,
+    pub offset: f64,
+}
+
+/// The display unit an engineer reads a value of `unit` in (bar, mm, mA,
+/// mm/s), if it has one. The XML's `<DisplayUnit>` and `displayUnit`
+/// attributes and the log messages' numbers ([`crate::fmt`]) both use it.
+pub fn display_unit(unit: &str) -> Option<DisplayUnit> {
+    let (name, factor) = match unit {
+        "Pa" => ("bar", 1e-5),
+        "m" => ("mm", 1e3),
+        "A" => ("mA", 1e3),
+        "m/s" => ("mm/s", 1e3),
+        _ => return None,
+    };
+    Some(DisplayUnit {
+        name,
+        factor,
+        offset: 0.0,
+    })
+}
+
 pub const AMPERE: Unit = Unit {
     name: "A",
     base: Some([0, 0, 0, 1]),

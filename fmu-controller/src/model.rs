@@ -895,14 +895,14 @@ fn set_e_hat_start(c: &mut Controller, x: f64) {
 
 #[rustfmt::skip]
 static VARIABLES: &[Variable<Controller>] = &[
-    input("y_ref", "Reference rod position y_ref.").real("m", 0.2, field!(inputs.y_ref)),
-    input("y", "Measured rod position y.").real("m", 0.0, field!(inputs.y)),
+    input("y_ref", "Reference rod position y_ref.").nominal(0.1).real("m", 0.2, field!(inputs.y_ref)),
+    input("y", "Measured rod position y.").nominal(0.1).real("m", 0.0, field!(inputs.y)),
     input("v", "Rod velocity v (state of eq. 1c); used only with feedback = full_state.")
-        .real("m/s", 0.0, field!(inputs.v)),
+        .nominal(1.0).real("m/s", 0.0, field!(inputs.v)),
     input("P1", "Chamber pressure P1 (absolute); used only with feedback = full_state.")
-        .real("Pa", P_MID, field!(inputs.p1)),
+        .nominal(1e7).real("Pa", P_MID, field!(inputs.p1)),
     input("P2", "Chamber pressure P2 (absolute); used only with feedback = full_state.")
-        .real("Pa", P_MID, field!(inputs.p2)),
+        .nominal(1e7).real("Pa", P_MID, field!(inputs.p2)),
     parameter("law", "Control law.")
         .enumeration(&LAW_TYPE, Law::IsmcRealizable as i32, field!(params.law)),
     parameter("switching", "Switching function of the sliding-mode laws.")
@@ -924,11 +924,11 @@ static VARIABLES: &[Variable<Controller>] = &[
     parameter("phi", "Boundary-layer width of switching = sat: sat(sigma/phi).")
         .min(0.0).tunable().real("Pa", 5e5, field!(params.phi)),
     parameter("u_max", "Valve current limit of the saturation (4).")
-        .min(0.0).tunable().real("A", 0.02, field!(params.u_max)),
+        .min(1e-6).tunable().real("A", 0.02, field!(params.u_max)),
     parameter("m", "Nominal load mass (design).").min(0.0).real("kg", 20.0, field!(params.design.m)),
     parameter("m0", "Nominal rod mass (design).").min(0.0).real("kg", 50.0, field!(params.design.m0)),
-    parameter("S1", "Piston area, chamber 1 (design).").min(0.0).real("m2", 3.1e-3, field!(params.design.s1)),
-    parameter("S2", "Piston area, chamber 2 (design).").min(0.0).real("m2", 1.5e-3, field!(params.design.s2)),
+    parameter("S1", "Piston area, chamber 1 (design).").min(1e-6).real("m2", 3.1e-3, field!(params.design.s1)),
+    parameter("S2", "Piston area, chamber 2 (design).").min(1e-6).real("m2", 1.5e-3, field!(params.design.s2)),
     parameter("b", "Nominal friction coefficient (design).").min(0.0).real("N.s/m", 590.0, field!(params.design.b)),
     parameter("kl", "Nominal spring constant (design); E_e = kl*y_ref in sigma.")
         .min(0.0).real("N/m", 125000.0, field!(params.design.kl)),
@@ -946,7 +946,7 @@ static VARIABLES: &[Variable<Controller>] = &[
     parameter("tau_z1", "Time constant of the first-order filter giving z1 = [Delta + (m+m0)*L2*sign(z2 - v_hat)]_eq (28); choose >= the communication step.")
         .min(0.0).real("s", TAU_Z1_DEFAULT, field!(params.tau_z1)),
     parameter("internal_step", "Largest internal integration step: each communication step h is split into ceil(h/internal_step) equal sub-steps.")
-        .min(0.0).real("s", 1e-6, field!(params.internal_step)),
+        .min(1e-9).real("s", 1e-6, field!(params.internal_step)),
     output("u", "Valve current u_k, saturated per (4); direct feedthrough, held over the communication step.")
         .depends_on(ALL_INPUTS).initial_depends_on(U_INIT).real_out("A", Controller::output_u),
     output("sigma", "Sliding surface sigma of (6) at the current inputs.")
@@ -954,11 +954,11 @@ static VARIABLES: &[Variable<Controller>] = &[
     output("y_int", "Integral state y_int (integral of y - y_ref, with the law's correction; 0 for P).")
         .initial_depends_on(&[]).real_out("m.s", Controller::y_int),
     output("y_hat", "Observer estimate of y (27).")
-        .initial_depends_on(&["y_hat_start"]).real_out("m", Controller::y_hat),
+        .nominal(0.1).initial_depends_on(&["y_hat_start"]).real_out("m", Controller::y_hat),
     output("v_hat", "Observer estimate of v + d (26).")
-        .initial_depends_on(&["v_hat_start"]).real_out("m/s", Controller::v_hat),
+        .nominal(1.0).initial_depends_on(&["v_hat_start"]).real_out("m/s", Controller::v_hat),
     output("E_hat", "Observer state Delta (25): estimate of E = S1*P1 - S2*P2 up to b*d - dkl*y (36).")
-        .initial_depends_on(&["E_hat_start"]).real_out("N", Controller::e_hat),
+        .nominal(1e4).initial_depends_on(&["E_hat_start"]).real_out("N", Controller::e_hat),
     output("saturated", "Whether the law's command is at or beyond +-u_max.")
         .discrete().depends_on(ALL_INPUTS).initial_depends_on(U_INIT)
         .boolean_out(Controller::is_saturated),
@@ -978,15 +978,15 @@ static VARIABLES: &[Variable<Controller>] = &[
     parameter("discretization", "Discretization of the sliding-mode laws (ISMC, ISMC_realizable): explicit u_k = -u_max*switch(sigma_k), or implicit u_k from sigma at t_k + h predicted with the nominal model (chattering-free at any step).")
         .enumeration(&DISCRETIZATION_TYPE, Discretization::Implicit as i32, field!(params.discretization)),
     parameter("B", "Nominal bulk modulus (design; discretization = implicit).")
-        .min(0.0).real("Pa", 2.2e9, field!(params.hydraulics.bulk)),
+        .min(1e6).real("Pa", 2.2e9, field!(params.hydraulics.bulk)),
     parameter("Ps", "Nominal supply pressure, absolute (design; discretization = implicit).")
         .min(0.0).real("Pa", 3e7, field!(params.hydraulics.ps)),
     parameter("Pr", "Nominal return pressure, absolute (design; discretization = implicit).")
         .min(0.0).real("Pa", 1e5, field!(params.hydraulics.pr)),
     parameter("V0", "Nominal chamber volume at y = 0 (design; discretization = implicit).")
-        .min(0.0).real("m3", 0.458e-3, field!(params.hydraulics.v0)),
+        .min(1e-9).real("m3", 0.458e-3, field!(params.hydraulics.v0)),
     parameter("k", "Nominal servo-valve flow gain (design; discretization = implicit).")
-        .min(0.0).real("m3/(s.A.Pa0.5)", 1.46e-5, field!(params.hydraulics.k)),
+        .min(1e-12).real("m3/(s.A.Pa0.5)", 1.46e-5, field!(params.hydraulics.k)),
 ];
 
 /// The static table of `IntegralSMC`.

@@ -792,16 +792,21 @@ fn set_orifice(p: &mut Plant, v: i32) {
 const NOM: Params = Params::NOMINAL;
 const SOLVER: SolverSettings = SolverSettings::DEFAULT;
 
+/// A solver counter as an FMI Integer (saturating at `i32::MAX`).
+fn count(n: u64) -> i32 {
+    i32::try_from(n).unwrap_or(i32::MAX)
+}
+
 #[rustfmt::skip]
 static VARIABLES: &[Variable<Plant>] = &[
     input("u", "Servo-valve current (saturation is the controller's job)")
-        .real("A", 0.0, Access { get: |p| p.u, set: Plant::set_u }),
+        .nominal(0.02).real("A", 0.0, Access { get: |p| p.u, set: Plant::set_u }),
     input("d", "Velocity perturbation of eq. (1d): dy/dt = v + d")
-        .real("m/s", 0.0, Access { get: |p| p.d, set: Plant::set_d }),
+        .nominal(0.1).real("m/s", 0.0, Access { get: |p| p.d, set: Plant::set_d }),
     input("F_load", "External force on the rod, opposing extension; enters (1c) as -F_load")
-        .real("N", 0.0, Access { get: |p| p.f_load, set: Plant::set_f_load }),
+        .nominal(1e4).real("N", 0.0, Access { get: |p| p.f_load, set: Plant::set_f_load }),
     parameter("B", "Effective bulk modulus of the fluid (> 0)")
-        .min(0.0).real("Pa", NOM.B, field!(params.B)),
+        .min(1e6).real("Pa", NOM.B, field!(params.B)),
     parameter("Ps", "Supply pressure, absolute (> Pr)")
         .min(0.0).real("Pa", NOM.Ps, field!(params.Ps)),
     parameter("Pr", "Return pressure, absolute (>= 0)")
@@ -809,11 +814,11 @@ static VARIABLES: &[Variable<Plant>] = &[
     parameter("m0", "Rod mass (m + m0 > 0)")
         .min(0.0).real("kg", NOM.m0, field!(params.m0)),
     parameter("S1", "Piston area on the chamber-1 (cap) side (> 0)")
-        .min(0.0).real("m2", NOM.S1, field!(params.S1)),
+        .min(1e-6).real("m2", NOM.S1, field!(params.S1)),
     parameter("S2", "Piston area on the chamber-2 (rod) side (> 0)")
-        .min(0.0).real("m2", NOM.S2, field!(params.S2)),
+        .min(1e-6).real("m2", NOM.S2, field!(params.S2)),
     parameter("V0", "Chamber volume at y = 0 (> 0); chamber volumes are V0 + S1*y and V0 - S2*y")
-        .min(0.0).real("m3", NOM.V0, field!(params.V0)),
+        .min(1e-9).real("m3", NOM.V0, field!(params.V0)),
     parameter("m", "Load mass (m + m0 > 0)")
         .min(0.0).real("kg", NOM.m, field!(params.m)),
     parameter("b", "Viscous friction coefficient (>= 0)")
@@ -835,24 +840,24 @@ static VARIABLES: &[Variable<Plant>] = &[
     parameter("y_start", "Initial rod position, inside the stroke -V0/S1 < y < V0/S2")
         .real("m", 0.0, Access { get: |p| p.x_start[Y], set: set_start::<Y> }),
     parameter("rtol", "Integrator relative tolerance (0 < rtol <= 0.1)")
-        .min(0.0).max(0.1).real("1", SOLVER.rtol, field!(settings.rtol)),
+        .min(1e-12).max(0.1).real("1", SOLVER.rtol, field!(settings.rtol)),
     parameter("atol", "Integrator absolute tolerance, relative to the nominal values Ps (pressures), 1 m/s, 1 m (> 0)")
-        .min(0.0).real("1", SOLVER.atol, field!(settings.atol)),
+        .min(1e-12).real("1", SOLVER.atol, field!(settings.atol)),
     parameter("max_step", "Largest internal integrator step (> 0)")
-        .min(0.0).real("s", SOLVER.max_step, field!(settings.max_step)),
+        .min(1e-9).real("s", SOLVER.max_step, field!(settings.max_step)),
     parameter("orifice", "Orifice model when a chamber pressure leaves [Pr, Ps]: 1 = paper, 2 = two_way")
         .enumeration(&ORIFICE_TYPE, 1, Access { get: |p| p.orifice_code, set: set_orifice }),
     // At initialization the state outputs depend only on their start values
     // (not on u), the flows (2)-(3) on u and the valve and supply
     // parameters, F_hyd on the areas and start pressures.
     output("y", "Rod position")
-        .initial_depends_on(&["y_start"]).real_out("m", |p| p.x[Y]),
+        .nominal(0.1).initial_depends_on(&["y_start"]).real_out("m", |p| p.x[Y]),
     output("v", "Rod velocity state of eq. (1c) (the rod moves at v + d)")
-        .initial_depends_on(&["v_start"]).real_out("m/s", |p| p.x[V]),
+        .nominal(1.0).initial_depends_on(&["v_start"]).real_out("m/s", |p| p.x[V]),
     output("P1", "Chamber-1 pressure, absolute")
-        .initial_depends_on(&["P1_start"]).real_out("Pa", |p| p.x[P1]),
+        .nominal(1e7).initial_depends_on(&["P1_start"]).real_out("Pa", |p| p.x[P1]),
     output("P2", "Chamber-2 pressure, absolute")
-        .initial_depends_on(&["P2_start"]).real_out("Pa", |p| p.x[P2]),
+        .nominal(1e7).initial_depends_on(&["P2_start"]).real_out("Pa", |p| p.x[P2]),
     output("Q1", "Valve flow into chamber 1, eq. (2)")
         .depends_on(&["u"])
         .initial_depends_on(&["u", "Ps", "Pr", "k", "alpha", "gamma", "P1_start", "orifice"])
@@ -864,9 +869,9 @@ static VARIABLES: &[Variable<Plant>] = &[
     output("F_hyd", "Hydraulic force S1*P1 - S2*P2")
         .initial_depends_on(&["S1", "S2", "P1_start", "P2_start"]).real_out("N", Plant::f_hyd),
     output("n_steps", "Accepted internal integrator steps since initialization")
-        .discrete().initial_depends_on(&[]).real_out("1", |p| p.solver.stats.accepted as f64),
+        .discrete().initial_depends_on(&[]).integer_out(|p| count(p.solver.stats.accepted)),
     output("n_rhs", "Right-hand-side evaluations since initialization")
-        .discrete().initial_depends_on(&[]).real_out("1", |p| p.solver.stats.rhs as f64),
+        .discrete().initial_depends_on(&[]).integer_out(|p| count(p.solver.stats.rhs)),
     // Beyond the paper: end stops, cavitation and the still start (appended,
     // so the paper's variables keep their value references).
     parameter("end_stops", "End stops at y_min and y_max (Hunt-Crossley contact); false: the paper's open stroke, leaving it is an error")

@@ -188,7 +188,10 @@ fn fresh_has_the_nomenclature_defaults() {
     let m = initialized();
     assert_eq!(m.state().as_slice(), &[15.05e6, 15.05e6, 0.0, 0.0]);
     assert!((get_real(&m, "F_hyd") - 24080.0).abs() < 1e-9);
-    assert_eq!(get_real(&m, "n_steps"), 0.0);
+    match &var("n_steps").kind {
+        Kind::Integer { get, .. } => assert_eq!(get(&m), 0),
+        _ => panic!("n_steps is not an Integer"),
+    }
 }
 
 #[test]

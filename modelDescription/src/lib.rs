@@ -2,6 +2,7 @@
 //! documentation from a model's static variable table, the same table the
 //! runtime dispatches on. Nobody edits the XML by hand.
 
+pub mod date;
 pub mod docs;
 pub mod header;
 pub mod licenses;

@@ -16,7 +16,8 @@ pub struct Fmu {
     pub vr_enum: fn() -> String,
     /// How many variables the table declares.
     pub n_variables: usize,
-    pub xml: fn(&str) -> Result<String, String>,
+    /// modelDescription.xml from the generation tool and date.
+    pub xml: fn(&str, &str) -> Result<String, String>,
     pub markdown: fn() -> String,
     pub html: fn(&str) -> String,
     /// The model's own notes, shipped in documentation/.
@@ -32,7 +33,7 @@ fn entry<M: Model>(key: &'static str, package: &'static str, notes: &'static str
         cargo_lib: format!("lib{}.so", package.replace('-', "_")),
         vr_enum: || crate::header::value_reference_enum(M::info()),
         n_variables: info.variables.len(),
-        xml: |tool| crate::model_description(M::info(), tool),
+        xml: |tool, date| crate::model_description(M::info(), tool, date),
         markdown: || crate::variables_markdown(M::info()),
         html: |notes| crate::variables_html(M::info(), notes),
         notes,

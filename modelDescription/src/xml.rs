@@ -3,6 +3,7 @@
 use crate::lower_camel;
 use fmi2_export::guid;
 use fmi2_export::table::{Causality, Kind, ModelInfo, fmt_real};
+use fmi2_export::units::display_unit;
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 
@@ -53,13 +54,17 @@ fn license() -> String {
 }
 
 /// The complete modelDescription.xml of a model, byte-identical for the same
-/// table (no timestamps).
-pub fn model_description<M>(info: &ModelInfo<M>, generation_tool: &str) -> Result<String, String> {
+/// table, tool and `generationDateAndTime` (see [`crate::date`]).
+pub fn model_description<M>(
+    info: &ModelInfo<M>,
+    generation_tool: &str,
+    date: &str,
+) -> Result<String, String> {
     info.check()?;
-    write(info, generation_tool).map_err(|e| e.to_string())
+    write(info, generation_tool, date).map_err(|e| e.to_string())
 }
 
-fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
+fn write<M>(info: &ModelInfo<M>, tool: &str, date: &str) -> std::io::Result<String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     start(
@@ -74,6 +79,7 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
             ("copyright", s(crate::licenses::COPYRIGHT)),
             ("license", license()),
             ("generationTool", s(tool)),
+            ("generationDateAndTime", s(date)),
             ("variableNamingConvention", s("structured")),
             ("numberOfEventIndicators", s("0")),
         ],
@@ -97,6 +103,14 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
                     .map(|(n, e)| (*n, s(e)))
                     .collect();
                 start(&mut w, "BaseUnit", &attrs, true)?;
+                if let Some(d) = display_unit(u.name) {
+                    let a = [
+                        ("name", s(d.name)),
+                        ("factor", fmt_real(d.factor)),
+                        ("offset", fmt_real(d.offset)),
+                    ];
+                    start(&mut w, "DisplayUnit", &a, true)?;
+                }
                 end(&mut w, "Unit")?;
             }
             None => start(&mut w, "Unit", &[("name", s(u.name))], true)?,
@@ -171,10 +185,18 @@ fn write<M>(info: &ModelInfo<M>, tool: &str) -> std::io::Result<String> {
         start(&mut w, "ScalarVariable", &attrs, false)?;
         let start_attr = v.start_text().map(|t| ("start", t));
         match &v.kind {
-            Kind::Real { unit, min, max, .. } => {
+            Kind::Real {
+                unit,
+                min,
+                max,
+                nominal,
+                ..
+            } => {
                 let mut a = vec![("unit", s(unit))];
+                a.extend(display_unit(unit).map(|d| ("displayUnit", s(d.name))));
                 a.extend(min.map(|x| ("min", fmt_real(x))));
                 a.extend(max.map(|x| ("max", fmt_real(x))));
+                a.extend(nominal.map(|x| ("nominal", fmt_real(x))));
                 a.extend(start_attr);
                 start(&mut w, "Real", &a, true)?;
             }

@@ -219,10 +219,12 @@ fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
         rec.extend_from_slice(&x);
         rec.push(u[0]);
         if let Some(vrs) = stats_vrs {
-            let st = lp.plant.get_real(&vrs, &mut out.stats);
+            let mut counts = [0; 2];
+            let st = lp.plant.get_integer(&vrs, &mut counts);
             lp.plant
                 .check(st)
-                .map_err(|e| format!("plant fmi2GetReal(n_steps, n_rhs): {e}"))?;
+                .map_err(|e| format!("plant fmi2GetInteger(n_steps, n_rhs): {e}"))?;
+            out.stats = counts.map(f64::from);
         }
         Ok(())
     })();

@@ -1,18 +1,21 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{517b2eba-a062-9426-6666-c15d96bcb7ac}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{33809170-ac22-5ef4-839a-62911f0ae650}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicServo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="A">
       <BaseUnit A="1"/>
+      <DisplayUnit name="mA" factor="1000" offset="0"/>
     </Unit>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1000" offset="0"/>
     </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -38,6 +41,7 @@
     </Unit>
     <Unit name="m">
       <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000" offset="0"/>
     </Unit>
     <Unit name="m3/s">
       <BaseUnit m="3" s="-1"/>
@@ -77,34 +81,34 @@
   <DefaultExperiment startTime="0" stopTime="3" tolerance="1e-8" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="u" valueReference="0" description="Servo-valve current (saturation is the controller&apos;s job)" causality="input" variability="continuous">
-      <Real unit="A" start="0"/>
+      <Real unit="A" displayUnit="mA" nominal="0.02" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="d" valueReference="1" description="Velocity perturbation of eq. (1d): dy/dt = v + d" causality="input" variability="continuous">
-      <Real unit="m/s" start="0"/>
+      <Real unit="m/s" displayUnit="mm/s" nominal="0.1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="F_load" valueReference="2" description="External force on the rod, opposing extension; enters (1c) as -F_load" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+      <Real unit="N" nominal="10000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="B" valueReference="3" description="Effective bulk modulus of the fluid (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="0" start="2.2e9"/>
+      <Real unit="Pa" displayUnit="bar" min="1000000" start="2.2e9"/>
     </ScalarVariable>
     <ScalarVariable name="Ps" valueReference="4" description="Supply pressure, absolute (&gt; Pr)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="0" start="3e7"/>
+      <Real unit="Pa" displayUnit="bar" min="0" start="3e7"/>
     </ScalarVariable>
     <ScalarVariable name="Pr" valueReference="5" description="Return pressure, absolute (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="0" start="100000"/>
+      <Real unit="Pa" displayUnit="bar" min="0" start="100000"/>
     </ScalarVariable>
     <ScalarVariable name="m0" valueReference="6" description="Rod mass (m + m0 &gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="S1" valueReference="7" description="Piston area on the chamber-1 (cap) side (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" start="0.0031"/>
+      <Real unit="m2" min="1e-6" start="0.0031"/>
     </ScalarVariable>
     <ScalarVariable name="S2" valueReference="8" description="Piston area on the chamber-2 (rod) side (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" start="0.0015"/>
+      <Real unit="m2" min="1e-6" start="0.0015"/>
     </ScalarVariable>
     <ScalarVariable name="V0" valueReference="9" description="Chamber volume at y = 0 (&gt; 0); chamber volumes are V0 + S1*y and V0 - S2*y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" min="0" start="0.000458"/>
+      <Real unit="m3" min="1e-9" start="0.000458"/>
     </ScalarVariable>
     <ScalarVariable name="m" valueReference="10" description="Load mass (m + m0 &gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="20"/>
@@ -125,40 +129,40 @@
       <Real unit="1/A" min="0" start="10622"/>
     </ScalarVariable>
     <ScalarVariable name="P1_start" valueReference="16" description="Initial chamber-1 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="0" start="1.505e7"/>
+      <Real unit="Pa" displayUnit="bar" min="0" start="1.505e7"/>
     </ScalarVariable>
     <ScalarVariable name="P2_start" valueReference="17" description="Initial chamber-2 pressure, in [0, 2*Ps]; default (Ps+Pr)/2 of the nominal Ps, Pr" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="0" start="1.505e7"/>
+      <Real unit="Pa" displayUnit="bar" min="0" start="1.505e7"/>
     </ScalarVariable>
     <ScalarVariable name="v_start" valueReference="18" description="Initial rod velocity" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0"/>
+      <Real unit="m/s" displayUnit="mm/s" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="y_start" valueReference="19" description="Initial rod position, inside the stroke -V0/S1 &lt; y &lt; V0/S2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" displayUnit="mm" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="rtol" valueReference="20" description="Integrator relative tolerance (0 &lt; rtol &lt;= 0.1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="0.1" start="1e-8"/>
+      <Real unit="1" min="1e-12" max="0.1" start="1e-8"/>
     </ScalarVariable>
     <ScalarVariable name="atol" valueReference="21" description="Integrator absolute tolerance, relative to the nominal values Ps (pressures), 1 m/s, 1 m (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" start="1e-8"/>
+      <Real unit="1" min="1e-12" start="1e-8"/>
     </ScalarVariable>
     <ScalarVariable name="max_step" valueReference="22" description="Largest internal integrator step (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.001"/>
+      <Real unit="s" min="1e-9" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="orifice" valueReference="23" description="Orifice model when a chamber pressure leaves [Pr, Ps]: 1 = paper, 2 = two_way" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Orifice" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="y" valueReference="24" description="Rod position" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real unit="m" displayUnit="mm" nominal="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="v" valueReference="25" description="Rod velocity state of eq. (1c) (the rod moves at v + d)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+      <Real unit="m/s" displayUnit="mm/s" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="P1" valueReference="26" description="Chamber-1 pressure, absolute" causality="output" variability="continuous" initial="calculated">
-      <Real unit="Pa"/>
+      <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
     </ScalarVariable>
     <ScalarVariable name="P2" valueReference="27" description="Chamber-2 pressure, absolute" causality="output" variability="continuous" initial="calculated">
-      <Real unit="Pa"/>
+      <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
     </ScalarVariable>
     <ScalarVariable name="Q1" valueReference="28" description="Valve flow into chamber 1, eq. (2)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s"/>
@@ -170,19 +174,19 @@
       <Real unit="N"/>
     </ScalarVariable>
     <ScalarVariable name="n_steps" valueReference="31" description="Accepted internal integrator steps since initialization" causality="output" variability="discrete" initial="calculated">
-      <Real unit="1"/>
+      <Integer/>
     </ScalarVariable>
     <ScalarVariable name="n_rhs" valueReference="32" description="Right-hand-side evaluations since initialization" causality="output" variability="discrete" initial="calculated">
-      <Real unit="1"/>
+      <Integer/>
     </ScalarVariable>
     <ScalarVariable name="end_stops" valueReference="33" description="End stops at y_min and y_max (Hunt-Crossley contact); false: the paper&apos;s open stroke, leaving it is an error" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="y_min" valueReference="34" description="Lower end stop; default leaves a dead volume V0 + S1*y_min = 5.5e-5 m3 in chamber 1 (-V0/S1 &lt; y_min &lt; y_max)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="-0.05"/>
+      <Real unit="m" displayUnit="mm" start="-0.05"/>
     </ScalarVariable>
     <ScalarVariable name="y_max" valueReference="35" description="Upper end stop; default leaves a dead volume V0 - S2*y_max = 5.3e-5 m3 in chamber 2 (y_min &lt; y_max &lt; V0/S2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.27"/>
+      <Real unit="m" displayUnit="mm" start="0.27"/>
     </ScalarVariable>
     <ScalarVariable name="k_stop" valueReference="36" description="End-stop contact stiffness (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" min="0" start="1e9"/>
@@ -200,13 +204,13 @@
       <Real unit="1" min="1" start="1.4"/>
     </ScalarVariable>
     <ScalarVariable name="P_dissolve" valueReference="41" description="Absolute pressure at and above which all entrained air is dissolved: there the bulk modulus is B (&gt; 101325 Pa)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="0" start="3000000"/>
+      <Real unit="Pa" displayUnit="bar" min="0" start="3000000"/>
     </ScalarVariable>
     <ScalarVariable name="init" valueReference="42" description="Start: 1 = given (P1_start, P2_start, v_start, y_start), 2 = equilibrium at y_start (P1, P2, u_trim solved, v = -d)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Init" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="u_trim" valueReference="43" description="Holding current of init = equilibrium: u = u_trim keeps the rod at y_start (0 with init = given)" causality="output" variability="discrete" initial="calculated">
-      <Real unit="A"/>
+      <Real unit="A" displayUnit="mA"/>
     </ScalarVariable>
     <ScalarVariable name="F_stop" valueReference="44" description="End-stop contact force on the rod (0 between the stops)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>

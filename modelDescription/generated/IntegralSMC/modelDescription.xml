@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{c62f9ef9-1891-2b6e-782f-499aa92dfb80}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{e2e9a1e0-3f2c-cf3a-52ca-23a6e1df454c}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="IntegralSMC" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -7,9 +7,11 @@
     </Unit>
     <Unit name="m">
       <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000" offset="0"/>
     </Unit>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1000" offset="0"/>
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
@@ -43,6 +45,7 @@
     </Unit>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5" offset="0"/>
     </Unit>
     <Unit name="1/Pa">
       <BaseUnit kg="-1" m="1" s="2"/>
@@ -58,6 +61,7 @@
     </Unit>
     <Unit name="A">
       <BaseUnit A="1"/>
+      <DisplayUnit name="mA" factor="1000" offset="0"/>
     </Unit>
     <Unit name="A/m">
       <BaseUnit m="-1" A="1"/>
@@ -117,19 +121,19 @@
   <DefaultExperiment startTime="0" stopTime="3" tolerance="1e-8" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="y_ref" valueReference="0" description="Reference rod position y_ref." causality="input" variability="continuous">
-      <Real unit="m" start="0.2"/>
+      <Real unit="m" displayUnit="mm" nominal="0.1" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="y" valueReference="1" description="Measured rod position y." causality="input" variability="continuous">
-      <Real unit="m" start="0"/>
+      <Real unit="m" displayUnit="mm" nominal="0.1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="v" valueReference="2" description="Rod velocity v (state of eq. 1c); used only with feedback = full_state." causality="input" variability="continuous">
-      <Real unit="m/s" start="0"/>
+      <Real unit="m/s" displayUnit="mm/s" nominal="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="P1" valueReference="3" description="Chamber pressure P1 (absolute); used only with feedback = full_state." causality="input" variability="continuous">
-      <Real unit="Pa" start="1.505e7"/>
+      <Real unit="Pa" displayUnit="bar" nominal="1e7" start="1.505e7"/>
     </ScalarVariable>
     <ScalarVariable name="P2" valueReference="4" description="Chamber pressure P2 (absolute); used only with feedback = full_state." causality="input" variability="continuous">
-      <Real unit="Pa" start="1.505e7"/>
+      <Real unit="Pa" displayUnit="bar" nominal="1e7" start="1.505e7"/>
     </ScalarVariable>
     <ScalarVariable name="law" valueReference="5" description="Control law." causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="LawType" start="5"/>
@@ -159,10 +163,10 @@
       <Real unit="1/Pa" min="0" start="2e-6"/>
     </ScalarVariable>
     <ScalarVariable name="phi" valueReference="14" description="Boundary-layer width of switching = sat: sat(sigma/phi)." causality="parameter" variability="tunable" initial="exact">
-      <Real unit="Pa" min="0" start="500000"/>
+      <Real unit="Pa" displayUnit="bar" min="0" start="500000"/>
     </ScalarVariable>
     <ScalarVariable name="u_max" valueReference="15" description="Valve current limit of the saturation (4)." causality="parameter" variability="tunable" initial="exact">
-      <Real unit="A" min="0" start="0.02"/>
+      <Real unit="A" displayUnit="mA" min="1e-6" start="0.02"/>
     </ScalarVariable>
     <ScalarVariable name="m" valueReference="16" description="Nominal load mass (design)." causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="20"/>
@@ -171,10 +175,10 @@
       <Real unit="kg" min="0" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="S1" valueReference="18" description="Piston area, chamber 1 (design)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" start="0.0031"/>
+      <Real unit="m2" min="1e-6" start="0.0031"/>
     </ScalarVariable>
     <ScalarVariable name="S2" valueReference="19" description="Piston area, chamber 2 (design)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" start="0.0015"/>
+      <Real unit="m2" min="1e-6" start="0.0015"/>
     </ScalarVariable>
     <ScalarVariable name="b" valueReference="20" description="Nominal friction coefficient (design)." causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0" start="590"/>
@@ -189,13 +193,13 @@
       <Real unit="m/s2" min="0" start="3000"/>
     </ScalarVariable>
     <ScalarVariable name="L3" valueReference="24" description="Observer gain L3 of eq. (27)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0" start="30"/>
+      <Real unit="m/s" displayUnit="mm/s" min="0" start="30"/>
     </ScalarVariable>
     <ScalarVariable name="y_hat_start" valueReference="25" description="Observer start y_hat(0)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="-0.1"/>
+      <Real unit="m" displayUnit="mm" start="-0.1"/>
     </ScalarVariable>
     <ScalarVariable name="v_hat_start" valueReference="26" description="Observer start v_hat(0)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0"/>
+      <Real unit="m/s" displayUnit="mm/s" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="E_hat_start" valueReference="27" description="Observer start Delta(0) (E_hat)." causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="0"/>
@@ -207,25 +211,25 @@
       <Real unit="s" min="0" start="3e-5"/>
     </ScalarVariable>
     <ScalarVariable name="internal_step" valueReference="30" description="Largest internal integration step: each communication step h is split into ceil(h/internal_step) equal sub-steps." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="1e-6"/>
+      <Real unit="s" min="1e-9" start="1e-6"/>
     </ScalarVariable>
     <ScalarVariable name="u" valueReference="31" description="Valve current u_k, saturated per (4); direct feedthrough, held over the communication step." causality="output" variability="continuous" initial="calculated">
-      <Real unit="A"/>
+      <Real unit="A" displayUnit="mA"/>
     </ScalarVariable>
     <ScalarVariable name="sigma" valueReference="32" description="Sliding surface sigma of (6) at the current inputs." causality="output" variability="continuous" initial="calculated">
-      <Real unit="Pa"/>
+      <Real unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
     <ScalarVariable name="y_int" valueReference="33" description="Integral state y_int (integral of y - y_ref, with the law&apos;s correction; 0 for P)." causality="output" variability="continuous" initial="calculated">
       <Real unit="m.s"/>
     </ScalarVariable>
     <ScalarVariable name="y_hat" valueReference="34" description="Observer estimate of y (27)." causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real unit="m" displayUnit="mm" nominal="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="v_hat" valueReference="35" description="Observer estimate of v + d (26)." causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+      <Real unit="m/s" displayUnit="mm/s" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="E_hat" valueReference="36" description="Observer state Delta (25): estimate of E = S1*P1 - S2*P2 up to b*d - dkl*y (36)." causality="output" variability="continuous" initial="calculated">
-      <Real unit="N"/>
+      <Real unit="N" nominal="10000"/>
     </ScalarVariable>
     <ScalarVariable name="saturated" valueReference="37" description="Whether the law&apos;s command is at or beyond +-u_max." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
@@ -246,19 +250,19 @@
       <Enumeration declaredType="DiscretizationType" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="B" valueReference="43" description="Nominal bulk modulus (design; discretization = implicit)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="0" start="2.2e9"/>
+      <Real unit="Pa" displayUnit="bar" min="1000000" start="2.2e9"/>
     </ScalarVariable>
     <ScalarVariable name="Ps" valueReference="44" description="Nominal supply pressure, absolute (design; discretization = implicit)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="0" start="3e7"/>
+      <Real unit="Pa" displayUnit="bar" min="0" start="3e7"/>
     </ScalarVariable>
     <ScalarVariable name="Pr" valueReference="45" description="Nominal return pressure, absolute (design; discretization = implicit)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="0" start="100000"/>
+      <Real unit="Pa" displayUnit="bar" min="0" start="100000"/>
     </ScalarVariable>
     <ScalarVariable name="V0" valueReference="46" description="Nominal chamber volume at y = 0 (design; discretization = implicit)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" min="0" start="0.000458"/>
+      <Real unit="m3" min="1e-9" start="0.000458"/>
     </ScalarVariable>
     <ScalarVariable name="k" valueReference="47" description="Nominal servo-valve flow gain (design; discretization = implicit)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3/(s.A.Pa0.5)" min="0" start="1.46e-5"/>
+      <Real unit="m3/(s.A.Pa0.5)" min="1e-12" start="1.46e-5"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

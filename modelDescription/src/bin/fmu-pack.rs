@@ -6,15 +6,18 @@
 //! from the variable table, writes a copy under `<generated-dir>/<id>/` (kept
 //! in git, so a change to the table shows in review), and zips
 //! `<dist-dir>/<id>.fmu` with entries in a fixed order and fixed timestamps,
-//! so two builds give the same bytes. `documentation/licenses/` holds the
+//! so two builds give the same bytes. Its `generationDateAndTime` is
+//! `SOURCE_DATE_EPOCH`, else the commit date of `HEAD`, else 1980-01-01
+//! (`model_description::date`); the copy kept in git carries the fixed
+//! 1980-01-01, so it changes only when the table does. `documentation/licenses/` holds the
 //! project's licences and those of the crates linked into the binary, listed
 //! from `cargo metadata`. Given a README, it also rewrites the variables
 //! tables between `<!-- variables:ID -->` and `<!-- /variables:ID -->` (a
 //! model without markers has no README table), and given a header path it
 //! writes the value-reference constants of every model there.
 
-use model_description::licenses;
 use model_description::models::{Fmu, all};
+use model_description::{date, licenses};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
@@ -31,8 +34,9 @@ fn files(
     fmu: &Fmu,
     lib: &Path,
     meta: &serde_json::Value,
+    generated: &str,
 ) -> Result<Vec<(String, Vec<u8>, u32)>, String> {
-    let xml = (fmu.xml)(TOOL).map_err(|e| format!("{}: {e}", fmu.key))?;
+    let xml = (fmu.xml)(TOOL, generated).map_err(|e| format!("{}: {e}", fmu.key))?;
     let binary = std::fs::read(lib).map_err(|e| format!("{}: {e}", lib.display()))?;
     let crates = licenses::linked_crates(meta, fmu.package)?;
     let licence_files = licenses::entries(fmu.model_identifier, &crates)
@@ -114,6 +118,7 @@ fn main() {
     }
     std::fs::create_dir_all(dist).unwrap_or_else(|e| fail(format!("{}: {e}", dist.display())));
     let meta = licenses::metadata().unwrap_or_else(|e| fail(e));
+    let generated_at = date::generation_date().unwrap_or_else(|e| fail(e));
     for fmu in all() {
         let lib = target.join(&fmu.cargo_lib);
         if !lib.is_file() {
@@ -122,13 +127,20 @@ fn main() {
                 lib.display()
             ));
         }
-        let entries = files(&fmu, &lib, &meta).unwrap_or_else(|e| fail(e));
+        let entries = files(&fmu, &lib, &meta, &generated_at).unwrap_or_else(|e| fail(e));
         let out = dist.join(format!("{}.fmu", fmu.model_identifier));
         zip_to(&out, &entries).unwrap_or_else(|e| fail(e));
         let dir = generated.join(fmu.model_identifier);
         std::fs::create_dir_all(&dir).unwrap_or_else(|e| fail(e.to_string()));
         for (name, data, _) in entries.iter().filter(|(n, ..)| kept_in_git(n)) {
             let p = dir.join(name.trim_start_matches("documentation/"));
+            let fixed_date;
+            let data = if name == "modelDescription.xml" {
+                fixed_date = (fmu.xml)(TOOL, date::FALLBACK).unwrap_or_else(|e| fail(e));
+                fixed_date.as_bytes()
+            } else {
+                data.as_slice()
+            };
             if let Some(parent) = p.parent() {
                 std::fs::create_dir_all(parent).unwrap_or_else(|e| fail(e.to_string()));
             }
