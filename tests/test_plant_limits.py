@@ -154,7 +154,7 @@ def test_given_start_has_u_trim_zero_and_is_not_at_rest(make):
 
 
 @pytest.mark.parametrize("params, needles", [
-    ({"y_start": 0.29}, ["y_start = 2.9e-1", "no equilibrium"]),
+    ({"y_start": 0.29}, ["y_start = 0.29 m (290 mm)", "no equilibrium"]),
     ({"F_load": 2e5}, ["init = equilibrium: no equilibrium", "hydraulic force"]),
 ], ids=["beyond_the_stop", "too_much_load"])
 def test_an_unreachable_equilibrium_fails_exit_initialization_with_a_message(make, params, needles):

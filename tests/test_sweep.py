@@ -123,8 +123,8 @@ controller = {{ law = "ISMC_realizable", switching = "sign", lambda = 90.0 }}
     rows = sweep.read_csv(tmp_path / "sweep.csv")
     assert [r["sample"] for r in rows] == ["0", "1", "2", "3"]
     status = {(float(r["plant.B"]), float(r["plant.d"])): r["status"] for r in rows}
-    assert "B = -1000000000 is below its minimum 1000000" in status[-1e9, 0.1]
-    assert "B = -1000000000 is below its minimum 1000000" in status[-1e9, 30.0]
+    assert "B = -1e9 Pa (-1e4 bar) is below its minimum 1000000 Pa (10 bar)" in status[-1e9, 0.1]
+    assert "B = -1e9 Pa (-1e4 bar) is below its minimum 1000000 Pa (10 bar)" in status[-1e9, 30.0]
     assert "the rod leaves the stroke" in status[2.2e9, 30.0]
     assert status[2.2e9, 0.1] == "ok"
     assert all(r["Ts5"] == "" for r in rows if r["status"] != "ok")

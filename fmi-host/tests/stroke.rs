@@ -56,8 +56,10 @@ fn drive_out(u: f64) -> Result<String, String> {
                 if !(-v0 / s1 < y && y < v0 / s2) {
                     return Err(format!("u = {u}: y = {y} outside the stroke"));
                 }
-                if !(msg.contains(" t = ") && msg.contains(&format!("y = {y:e}"))) {
-                    return Err(format!("u = {u}: the message lacks t or y = {y:e}: {msg}"));
+                // The message gives the kept y exactly (and readably).
+                let y_text = format!("y = {}", fmi2_export::fmt::exact(y, "m"));
+                if !(msg.contains(" t = ") && msg.contains(&y_text)) {
+                    return Err(format!("u = {u}: the message lacks t or {y_text}: {msg}"));
                 }
                 // The kept time is the last good point the message names,
                 // inside the failing step.
@@ -68,7 +70,10 @@ fn drive_out(u: f64) -> Result<String, String> {
                 let t_good = snap.sim.time;
                 if !(t <= t_good
                     && t_good < t + h
-                    && msg.contains(&format!("last good point t = {t_good}")))
+                    && msg.contains(&format!(
+                        "last good point t = {}",
+                        fmi2_export::fmt::exact(t_good, "s")
+                    )))
                 {
                     return Err(format!(
                         "u = {u}: kept time {t_good} vs step [{t}, {}]: {msg}",

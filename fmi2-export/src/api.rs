@@ -12,6 +12,7 @@
 //! keeps each FMI entry point's single unsafe step visible where it is
 //! taken, instead of hiding it in a macro.
 
+use crate::fmt::{exact, time as tm};
 use crate::fmustate;
 use crate::guid::guid;
 use crate::instance::{Fail, Instance, Outcome, Snapshot, error, handle, with_instance};
@@ -110,23 +111,32 @@ fn check_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Result<()
     )))
 }
 
-fn range_error<T: std::fmt::Display>(name: &str, x: T, bound: T, which: &str) -> Fail {
+fn range_error(name: &str, x: String, bound: String, which: &str) -> Fail {
     error(format!("{name} = {x} is {which} {bound}"))
 }
 
 /// The table's min/max rules for one variable's current value.
 fn check_range<M>(v: &Variable<M>, m: &M) -> Result<(), Fail> {
     match &v.kind {
-        Kind::Real { get, min, max, .. } => {
+        Kind::Real {
+            get,
+            min,
+            max,
+            unit,
+            ..
+        } => {
             let x = get(m);
+            let both = |b: f64| (exact(x, unit), exact(b, unit));
             if let Some(lo) = *min
                 && x < lo
             {
+                let (x, lo) = both(lo);
                 return Err(range_error(v.name, x, lo, "below its minimum"));
             }
             if let Some(hi) = *max
                 && x > hi
             {
+                let (x, hi) = both(hi);
                 return Err(range_error(v.name, x, hi, "above its maximum"));
             }
         }
@@ -135,12 +145,22 @@ fn check_range<M>(v: &Variable<M>, m: &M) -> Result<(), Fail> {
             if let Some(lo) = *min
                 && x < lo
             {
-                return Err(range_error(v.name, x, lo, "below its minimum"));
+                return Err(range_error(
+                    v.name,
+                    x.to_string(),
+                    lo.to_string(),
+                    "below its minimum",
+                ));
             }
             if let Some(hi) = *max
                 && x > hi
             {
-                return Err(range_error(v.name, x, hi, "above its maximum"));
+                return Err(range_error(
+                    v.name,
+                    x.to_string(),
+                    hi.to_string(),
+                    "above its maximum",
+                ));
             }
         }
         _ => {}
@@ -782,22 +802,28 @@ pub unsafe fn do_step<M: Model>(
         let (t, h) = (current_communication_point, communication_step_size);
         if !(h.is_finite() && h > 0.0) {
             return Err(error(format!(
-                "communicationStepSize = {h} must be finite and > 0; the state is kept"
+                "communicationStepSize = {} must be finite and > 0; the state is kept",
+                exact(h, "s")
             )));
         }
         let now = inst.sim.time;
         if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
             return Err(error(format!(
-                "currentCommunicationPoint = {t} but the FMU is at t = {now} \
-                 (tolerance {:e}); the state is kept",
-                time_tolerance(now)
+                "currentCommunicationPoint = {} but the FMU is at t = {} \
+                 (tolerance {}); the state is kept",
+                exact(t, "s"),
+                exact(now, "s"),
+                tm(time_tolerance(now))
             )));
         }
         if let Some(stop) = inst.sim.stop_time
             && now + h > stop + time_tolerance(stop)
         {
             return Err(error(format!(
-                "a step of {h} from t = {now} passes the stop time {stop}; the state is kept"
+                "a step of {} from t = {} passes the stop time {}; the state is kept",
+                exact(h, "s"),
+                exact(now, "s"),
+                exact(stop, "s")
             )));
         }
         match inst.model.do_step(now, h, &mut inst.log) {
@@ -808,9 +834,12 @@ pub unsafe fn do_step<M: Model>(
             Err(e) => {
                 inst.sim.set_time(e.t_good);
                 Err(error(format!(
-                    "step from t = {now} with h = {h} failed: {}; \
+                    "step from t = {} with h = {} failed: {}; \
                      the FMU stays at its last good point t = {}",
-                    e.message, e.t_good
+                    tm(now),
+                    tm(h),
+                    e.message,
+                    exact(e.t_good, "s")
                 )))
             }
         }

@@ -9,6 +9,7 @@
 // The public API: the model trait, the table and its declarations, the FMI
 // C types, the units, and `export_fmu!`.
 pub mod decl;
+pub mod fmt;
 pub mod table;
 pub mod types;
 pub mod units;

@@ -319,9 +319,9 @@ fn bad_arguments_are_refused_and_state_kept() {
     let cb = callbacks();
     unsafe {
         for (h, what) in [
-            (0.0, "= 0 must"),
-            (-1.0, "= -1 must"),
-            (f64::NAN, "= NaN must"),
+            (0.0, "= 0 s must"),
+            (-1.0, "= -1 s must"),
+            (f64::NAN, "= NaN s must"),
         ] {
             let c = ready(&cb);
             assert_eq!(fmi2DoStep(c, 0.0, h, 1), fmi2Error);
@@ -419,7 +419,7 @@ fn parameter_rules_at_exit_initialization() {
         assert_eq!(set(c, 0, 20.0), fmi2OK, "range is checked at exit of init");
         assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
         assert_eq!(fmi2ExitInitializationMode(c), fmi2Error);
-        assert!(logged("k = 20 is above its maximum 10"));
+        assert!(logged("k = 20 1/s is above its maximum 10 1/s"));
         fmi2FreeInstance(c);
 
         let c = new_instance(&cb);

@@ -5,6 +5,7 @@ use crate::physics::{Orifice, P_ATM, P1, P2, Params, State, V, Y};
 use crate::solver::{Dopri5, Failure, Stats};
 use crate::trim::trim;
 use fmi2_export::decl::{input, output, parameter};
+use fmi2_export::fmt::{exact, exact_of, quantity as q, time as tm};
 use fmi2_export::units;
 use fmi2_export::{
     Access, DefaultExperiment, EnumType, Log, Model, ModelInfo, NoLog, Reader, StepError, Unit,
@@ -238,7 +239,10 @@ impl Plant {
     fn check(&self) -> Result<Orifice, String> {
         let p = &self.params;
         let fail = |name: &str, v: f64, rule: &str| -> Result<Orifice, String> {
-            Err(format!("parameter {name} = {v:e} violates the rule {rule}"))
+            Err(format!(
+                "parameter {name} = {} violates the rule {rule}",
+                exact_of(&INFO, name, v)
+            ))
         };
         if let Some((name, v)) = INFO.non_finite_parameter(self) {
             return fail(name, v, "must be finite");
@@ -255,8 +259,9 @@ impl Plant {
         }
         if !(p.m + p.m0 > 0.0) {
             return Err(format!(
-                "parameters m = {:e}, m0 = {:e} violate the rule m + m0 > 0",
-                p.m, p.m0
+                "parameters m = {}, m0 = {} violate the rule m + m0 > 0",
+                exact(p.m, "kg"),
+                exact(p.m0, "kg")
             ));
         }
         for (name, v) in [
@@ -275,8 +280,9 @@ impl Plant {
         }
         if !(p.Ps > p.Pr) {
             return Err(format!(
-                "parameter Ps = {:e} violates the rule Ps > Pr (Pr = {:e})",
-                p.Ps, p.Pr
+                "parameter Ps = {} violates the rule Ps > Pr (Pr = {})",
+                exact(p.Ps, "Pa"),
+                exact(p.Pr, "Pa")
             ));
         }
         let orifice = match Orifice::from_code(self.orifice_code) {
@@ -294,8 +300,9 @@ impl Plant {
         ] {
             if !(0.0..=2.0 * p.Ps).contains(&v) {
                 return Err(format!(
-                    "parameter {name} = {v:e} violates the rule 0 <= {name} <= 2*Ps = {:e}",
-                    2.0 * p.Ps
+                    "parameter {name} = {} violates the rule 0 <= {name} <= 2*Ps = {}",
+                    exact(v, "Pa"),
+                    q(2.0 * p.Ps, "Pa")
                 ));
             }
         }
@@ -303,8 +310,11 @@ impl Plant {
         let (lo, hi) = p.stroke();
         if !p.in_stroke(y0) {
             return Err(format!(
-                "parameter y_start = {y0:e} violates the rule -V0/S1 < y_start < V0/S2 \
-                 ({lo:e} < y_start < {hi:e}: both chamber volumes positive)"
+                "parameter y_start = {} violates the rule -V0/S1 < y_start < V0/S2 \
+                 ({} < y_start < {}: both chamber volumes positive)",
+                exact(y0, "m"),
+                q(lo, "m"),
+                q(hi, "m")
             ));
         }
         for (name, v) in [
@@ -322,8 +332,9 @@ impl Plant {
         if p.end_stops {
             if !(p.y_min < p.y_max) {
                 return Err(format!(
-                    "parameters y_min = {:e}, y_max = {:e} violate the rule y_min < y_max",
-                    p.y_min, p.y_max
+                    "parameters y_min = {}, y_max = {} violate the rule y_min < y_max",
+                    exact(p.y_min, "m"),
+                    exact(p.y_max, "m")
                 ));
             }
             if !(p.V0 + p.S1 * p.y_min > 0.0) {
@@ -331,7 +342,8 @@ impl Plant {
                     "y_min",
                     p.y_min,
                     &format!(
-                        "y_min > -V0/S1 = {lo:e} (a dead volume V0 + S1*y_min > 0 in chamber 1)"
+                        "y_min > -V0/S1 = {} (a dead volume V0 + S1*y_min > 0 in chamber 1)",
+                        q(lo, "m")
                     ),
                 );
             }
@@ -340,7 +352,8 @@ impl Plant {
                     "y_max",
                     p.y_max,
                     &format!(
-                        "y_max < V0/S2 = {hi:e} (a dead volume V0 - S2*y_max > 0 in chamber 2)"
+                        "y_max < V0/S2 = {} (a dead volume V0 - S2*y_max > 0 in chamber 2)",
+                        q(hi, "m")
                     ),
                 );
             }
@@ -352,10 +365,12 @@ impl Plant {
             }
             if !(p.y_min..=p.y_max).contains(&y0) {
                 return Err(format!(
-                    "parameter y_start = {y0:e} violates the rule y_min <= y_start <= y_max \
-                     ({:e} <= y_start <= {:e}) of the end stops: the rod cannot start beyond \
+                    "parameter y_start = {} violates the rule y_min <= y_start <= y_max \
+                     ({} <= y_start <= {}) of the end stops: the rod cannot start beyond \
                      an end stop, and no equilibrium exists there",
-                    p.y_min, p.y_max
+                    exact(y0, "m"),
+                    q(p.y_min, "m"),
+                    q(p.y_max, "m")
                 ));
             }
         }
@@ -374,7 +389,7 @@ impl Plant {
                 return fail(
                     "P_dissolve",
                     p.P_dissolve,
-                    &format!("P_dissolve > {P_ATM:e} Pa (atmospheric)"),
+                    &format!("P_dissolve > {} (atmospheric)", exact(P_ATM, "Pa")),
                 );
             }
         }
@@ -395,9 +410,15 @@ impl Plant {
         let t = f.t();
         let upper = v2 / p.S2 < v1 / p.S1;
         let bound = if upper {
-            format!("upper stroke end: V0 - S2*y > 0, i.e. y < V0/S2 = {hi:e} m")
+            format!(
+                "upper stroke end: V0 - S2*y > 0, i.e. y < V0/S2 = {}",
+                q(hi, "m")
+            )
         } else {
-            format!("lower stroke end: V0 + S1*y > 0, i.e. y > -V0/S1 = {lo:e} m")
+            format!(
+                "lower stroke end: V0 + S1*y > 0, i.e. y > -V0/S1 = {}",
+                q(lo, "m")
+            )
         };
         // Within 1e-6 of V0 of a stroke end counts as reaching it.
         let at_end = v1.min(v2) < 1e-6 * p.V0;
@@ -406,7 +427,7 @@ impl Plant {
             _ if left_stroke || at_end => "the rod leaves the stroke".to_string(),
             Failure::NonFinite { .. } => "the state becomes non-finite".to_string(),
             Failure::StepUnderflow { h, .. } => {
-                format!("integrator step size underflow (h = {h:e} s)")
+                format!("integrator step size underflow (h = {})", exact(h, "s"))
             }
             Failure::BadStart { .. } => {
                 "the state or its derivative is non-finite or out of the stroke".to_string()
@@ -414,19 +435,25 @@ impl Plant {
             Failure::WorkLimit { trials, .. } => format!(
                 "the integrator needed more than {trials} internal steps in one communication \
                  step (average step below 0.1 us: the inputs drive the plant far outside its \
-                 operating range, u = {:e} A)",
-                self.u
+                 operating range, u = {})",
+                exact(self.u, "A")
             ),
         };
+        let (at, kept) = (tm(t), exact(t, "s"));
+        // The exact y: the message describes the state that is kept.
+        let y = exact(y, "m");
         if left_stroke || at_end || matches!(f, Failure::Domain { .. }) {
             format!(
-                "{what} after t = {t:e} s (y = {y:e} m, chamber volumes {v1:e}, {v2:e} m3): \
-                 violates the {bound}; state kept at t = {t:e} s"
+                "{what} after t = {at} (y = {y}, chamber volumes {}, {}): \
+                 violates the {bound}; state kept at t = {kept}",
+                q(v1, "m3"),
+                q(v2, "m3")
             )
         } else {
             format!(
-                "{what} after t = {t:e} s (y = {y:e} m, stroke {lo:e} < y < {hi:e} m); \
-                 state kept at t = {t:e} s"
+                "{what} after t = {at} (y = {y}, stroke {} < y < {}); state kept at t = {kept}",
+                q(lo, "m"),
+                q(hi, "m")
             )
         }
     }
@@ -450,9 +477,11 @@ impl Plant {
         if below && !self.cavitating && log.wants_warnings() {
             let (name, p) = if p1 < 0.0 { ("P1", p1) } else { ("P2", p2) };
             log.warning(&format!(
-                "{name} = {p:e} Pa is below 0 Pa absolute at t = {t:e} s: eqs. (1a)-(1b) have \
+                "{name} = {} is below 0 Pa absolute at t = {}: eqs. (1a)-(1b) have \
                  no cavitation limit, so the pressures are not physical until they return \
-                 above 0 (warned once per excursion)"
+                 above 0 (warned once per excursion)",
+                q(p, "Pa"),
+                tm(t)
             ));
         }
         self.cavitating = below;
@@ -467,15 +496,20 @@ impl Plant {
         if now != self.at_stop && log.enabled("logEvents") {
             let y = self.x[Y];
             let which = if y < p.y_min || (!now && y < 0.5 * (p.y_min + p.y_max)) {
-                format!("lower end stop y_min = {:e} m", p.y_min)
+                format!("lower end stop y_min = {}", q(p.y_min, "m"))
             } else {
-                format!("upper end stop y_max = {:e} m", p.y_max)
+                format!("upper end stop y_max = {}", q(p.y_max, "m"))
             };
             let f = p.stop_force(y, self.x[V] + self.d);
             let what = if now { "reached the" } else { "left the" };
             log.event(
                 "logEvents",
-                &format!("the rod {what} {which} at t = {t:e} s (y = {y:e} m, stop force {f:e} N)"),
+                &format!(
+                    "the rod {what} {which} at t = {} (y = {}, stop force {})",
+                    tm(t),
+                    q(y, "m"),
+                    q(f, "N")
+                ),
             );
         }
         self.at_stop = now;
@@ -556,9 +590,15 @@ impl Model for Plant {
                 log.event(
                     "logEvents",
                     &format!(
-                        "init = equilibrium at y_start = {:e} m: P1 = {:e} Pa, P2 = {:e} Pa, \
-                         v = {:e} m/s, u_trim = {:e} A ({} Newton iterations, residual {:e})",
-                        tr.x[Y], tr.x[P1], tr.x[P2], tr.x[V], tr.u, tr.iterations, tr.residual
+                        "init = equilibrium at y_start = {}: P1 = {}, P2 = {}, v = {}, \
+                         u_trim = {} ({} Newton iterations, residual {})",
+                        q(tr.x[Y], "m"),
+                        q(tr.x[P1], "Pa"),
+                        q(tr.x[P2], "Pa"),
+                        q(tr.x[V], "m/s"),
+                        exact(tr.u, "A"),
+                        tr.iterations,
+                        q(tr.residual, "1")
                     ),
                 );
             }
@@ -574,14 +614,16 @@ impl Model for Plant {
             log.event(
                 "logEvents",
                 &format!(
-                    "initialized: orifice {:?}, stroke {lo:e} < y < {hi:e} m, rtol {:e}, atol {:e} \
-                     (effective {:e}, {:e} with the master's tolerance), max_step {:e} s",
+                    "initialized: orifice {:?}, stroke {} < y < {}, rtol {}, atol {} \
+                     (effective {}, {} with the master's tolerance), max_step {}",
                     orifice,
-                    self.settings.rtol,
-                    self.settings.atol,
-                    rtol_eff,
-                    atol_eff,
-                    self.settings.max_step
+                    q(lo, "m"),
+                    q(hi, "m"),
+                    q(self.settings.rtol, "1"),
+                    q(self.settings.atol, "1"),
+                    q(rtol_eff, "1"),
+                    q(atol_eff, "1"),
+                    tm(self.settings.max_step)
                 ),
             );
         }
@@ -592,14 +634,21 @@ impl Model for Plant {
         if !(h >= 0.0) || !t.is_finite() || !h.is_finite() {
             return Err(StepError {
                 t_good: t,
-                message: format!("invalid communication step: t = {t:e}, h = {h:e}"),
+                message: format!(
+                    "invalid communication step: t = {}, h = {}",
+                    exact(t, "s"),
+                    exact(h, "s")
+                ),
             });
         }
         for (name, v) in [("u", self.u), ("d", self.d), ("F_load", self.f_load)] {
             if !v.is_finite() {
                 return Err(StepError {
                     t_good: t,
-                    message: format!("input {name} = {v} is not finite; state kept at t = {t:e}"),
+                    message: format!(
+                        "input {name} = {v} is not finite; state kept at t = {}",
+                        exact(t, "s")
+                    ),
                 });
             }
         }
@@ -635,15 +684,17 @@ impl Model for Plant {
                     log.event(
                         "logEvents",
                         &format!(
-                            "step t = {t:e} s, h = {h:e} s: {} accepted, {} rejected, {} rhs \
-                             (total {} / {} / {}), next internal step {:e} s",
+                            "step t = {}, h = {}: {} accepted, {} rejected, {} rhs \
+                             (total {} / {} / {}), next internal step {}",
+                            tm(t),
+                            tm(h),
                             s.accepted - before.accepted,
                             s.rejected - before.rejected,
                             s.rhs - before.rhs,
                             s.accepted,
                             s.rejected,
                             s.rhs,
-                            self.solver.step_guess()
+                            tm(self.solver.step_guess())
                         ),
                     );
                 }

@@ -6,6 +6,7 @@
 //! about a trim point).
 
 use crate::physics::{Params, State};
+use fmi2_export::fmt::{exact, quantity as q};
 use nalgebra::{SMatrix, SVector};
 
 /// Central-difference Jacobian `∂f/∂x` at `x`, with step `dx[j]` in
@@ -201,14 +202,19 @@ pub fn trim(p: &Params, y: f64, d: f64, f_load: f64) -> Result<Trim, String> {
     if !p.in_stroke(y) {
         let (lo, hi) = p.stroke();
         return Err(format!(
-            "no equilibrium at y = {y:e} m: outside the stroke {lo:e} < y < {hi:e} m"
+            "no equilibrium at y = {}: outside the stroke {} < y < {}",
+            exact(y, "m"),
+            q(lo, "m"),
+            q(hi, "m")
         ));
     }
     if p.end_stops && !(p.y_min..=p.y_max).contains(&y) {
         return Err(format!(
-            "no equilibrium at y = {y:e} m: outside the end stops y_min = {:e} m, y_max = {:e} m \
+            "no equilibrium at y = {}: outside the end stops y_min = {}, y_max = {} \
              (a stop would push the rod)",
-            p.y_min, p.y_max
+            exact(y, "m"),
+            q(p.y_min, "m"),
+            q(p.y_max, "m")
         ));
     }
     let v = -d;
@@ -217,9 +223,14 @@ pub fn trim(p: &Params, y: f64, d: f64, f_load: f64) -> Result<Trim, String> {
     let (f_lo, f_hi) = (p.S1 * p.Pr - p.S2 * p.Ps, p.S1 * p.Ps - p.S2 * p.Pr);
     if !(f_req > f_lo && f_req < f_hi) {
         return Err(format!(
-            "no equilibrium at y = {y:e} m: holding it needs a hydraulic force S1*P1 - S2*P2 = \
-             {f_req:e} N (b*v + kl*y + F_load with v = -d = {v:e} m/s), outside what \
-             Pr <= P1, P2 <= Ps can give, {f_lo:e} < F < {f_hi:e} N"
+            "no equilibrium at y = {}: holding it needs a hydraulic force S1*P1 - S2*P2 = \
+             {} (b*v + kl*y + F_load with v = -d = {}), outside what \
+             Pr <= P1, P2 <= Ps can give, {} < F < {}",
+            exact(y, "m"),
+            q(f_req, "N"),
+            q(v, "m/s"),
+            q(f_lo, "N"),
+            q(f_hi, "N")
         ));
     }
     // Start: the pressures split about (Ps + Pr)/2 so that the force balance
@@ -259,23 +270,32 @@ pub fn trim(p: &Params, y: f64, d: f64, f_load: f64) -> Result<Trim, String> {
             residual: s.residual,
         }),
         Err(f) => Err(format!(
-            "no equilibrium found at y = {y:e} m (d = {d:e} m/s, F_load = {f_load:e} N): \
-             Newton's method {}",
+            "no equilibrium found at y = {} (d = {}, F_load = {}): Newton's method {}",
+            exact(y, "m"),
+            exact(d, "m/s"),
+            exact(f_load, "N"),
             match f {
                 NewtonFailure::Singular {
                     iterations,
                     residual,
                 } => format!(
-                    "met a singular Jacobian after {iterations} iterations (residual {residual:e})"
+                    "met a singular Jacobian after {iterations} iterations (residual {})",
+                    q(residual, "1")
                 ),
                 NewtonFailure::NoProgress {
                     iterations,
                     residual,
-                } => format!("stalled after {iterations} iterations (residual {residual:e})"),
+                } => format!(
+                    "stalled after {iterations} iterations (residual {})",
+                    q(residual, "1")
+                ),
                 NewtonFailure::MaxIterations {
                     iterations,
                     residual,
-                } => format!("did not converge in {iterations} iterations (residual {residual:e})"),
+                } => format!(
+                    "did not converge in {iterations} iterations (residual {})",
+                    q(residual, "1")
+                ),
                 NewtonFailure::NonFinite => "met a non-finite residual at the start".to_string(),
             }
         )),

@@ -243,7 +243,8 @@ fn initialize_rejects_each_bad_parameter() {
         assert!(e.contains(name), "{name}: {e}");
         assert!(e.contains(rule), "{name}: {e}");
         assert!(
-            e.contains(&format!("{value:e}")) || !value.is_finite(),
+            e.contains(&format!("{name} = {}", fmi2_export::table::fmt_real(value)))
+                || !value.is_finite(),
             "{e}"
         );
     }
@@ -601,7 +602,7 @@ fn initialize_rejects_bad_end_stop_cavitation_and_init_parameters() {
         ("air_fraction", -0.1, "0 <= air_fraction < 1"),
         ("air_fraction", 1.0, "0 <= air_fraction < 1"),
         ("n_poly", 0.9, "n_poly >= 1"),
-        ("P_dissolve", 1e5, "P_dissolve > 1.01325e5"),
+        ("P_dissolve", 1e5, "P_dissolve > 101325 Pa"),
     ];
     for (flag, cases) in [("end_stops", stops), ("cavitation", cavitation)] {
         for &(name, value, rule) in cases {
@@ -654,7 +655,7 @@ fn init_equilibrium_starts_at_rest_and_publishes_u_trim() {
     set_enum(&mut m, "init", 2);
     let e = m.initialize(&mut NoLog).unwrap_err();
     assert!(
-        e.contains("y_start = 2.9e-1") && e.contains("no equilibrium"),
+        e.contains("y_start = 0.29 m (290 mm)") && e.contains("no equilibrium"),
         "{e}"
     );
     // Unreachable: more load than the cylinder can hold.
