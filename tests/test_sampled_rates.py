@@ -136,9 +136,9 @@ def test_explicit_above_the_step_limit_warns_once_and_returns_ok(make):
     assert len(warned) == 1, c.text()
     status, msg = warned[0]
     assert status == 1, "logged with status fmi2Warning"
-    # It names the step and the limit (1.36e-4 s for the default gains:
+    # It names the step and the limit (0.136 ms for the default gains:
     # 3*lambda^2*(m+m0)*2 mm/(G0*u_max)).
-    assert "h = 0.001 s" in msg and "1.36" in msg, msg
+    assert "h = 0.001 s (1 ms)" in msg and "above 0.136" in msg and " ms," in msg, msg
 
 
 def test_no_warning_below_the_limit_or_with_implicit(make):

@@ -1,6 +1,7 @@
 //! `Controller`: the FMI model `IntegralSMC` and its variable table.
 
 use fmi2_export::decl::{calculated_parameter, input, output, parameter};
+use fmi2_export::fmt::{exact, time as tm};
 use fmi2_export::table::fmt_real as num;
 use fmi2_export::units;
 use fmi2_export::{
@@ -525,10 +526,12 @@ impl Controller {
         if h > limit {
             self.state.warned_step = true;
             log.warning(&format!(
-                "communication step h = {h} s is above {limit:.3e} s, the limit above which \
+                "communication step h = {} is above {}, the limit above which \
                  discretization = explicit chatters with law = {} (the valve's one-step \
                  change of sigma, h*G0*u_max/S1, exceeds {}); \
                  set discretization = implicit or reduce h",
+                exact(h, "s"),
+                tm(limit),
                 cfg.law.name(),
                 implicit::LIMIT_RULE
             ));
@@ -658,7 +661,10 @@ impl Model for Controller {
         let fail = |message: String| StepError { t_good: t, message };
         let good_h = h.is_finite() && h > 0.0;
         if !good_h {
-            return Err(fail(format!("communication step h = {h} must be > 0")));
+            return Err(fail(format!(
+                "communication step h = {} must be > 0",
+                exact(h, "s")
+            )));
         }
         let (cfg, feedback) = match (self.params.config(), self.params.feedback()) {
             (Some(c), Some(f)) => (c, f),
@@ -667,8 +673,9 @@ impl Model for Controller {
         let ratio = h / self.params.internal_step * (1.0 - 1e-12);
         if ratio.is_nan() || ratio > MAX_SUBSTEPS {
             return Err(fail(format!(
-                "h = {h} needs more than {MAX_SUBSTEPS:e} internal steps of internal_step = {}",
-                self.params.internal_step
+                "h = {} needs more than {MAX_SUBSTEPS:e} internal steps of internal_step = {}",
+                exact(h, "s"),
+                exact(self.params.internal_step, "s")
             )));
         }
         let n = (ratio.ceil() as u64).max(1);
@@ -715,8 +722,9 @@ impl Model for Controller {
         if !(self.state.y_int.is_finite() && self.state.observer.is_finite()) {
             self.state = saved;
             return Err(fail(format!(
-                "controller state became non-finite in [{t}, {}]",
-                t + h
+                "controller state became non-finite in [{}, {}]",
+                exact(t, "s"),
+                exact(t + h, "s")
             )));
         }
         Ok(())
