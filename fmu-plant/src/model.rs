@@ -5,6 +5,7 @@ use crate::physics::{D, F_LOAD, Jacobian, Orifice, P_ATM, P1, P2, Params, State,
 use crate::solver::{Dopri5, Failure, Stats};
 use crate::trim::trim;
 use fmi2_export::decl::{derivative, input, output, parameter};
+use fmi2_export::fmt::{exact, exact_of, quantity as q, time as tm};
 use fmi2_export::units;
 use fmi2_export::{
     Access, DefaultExperiment, EnumType, Log, Model, ModelInfo, NoLog, Reader, StepError, Unit,
@@ -240,7 +241,10 @@ impl Plant {
     fn check(&self) -> Result<Orifice, String> {
         let p = &self.params;
         let fail = |name: &str, v: f64, rule: &str| -> Result<Orifice, String> {
-            Err(format!("parameter {name} = {v:e} violates the rule {rule}"))
+            Err(format!(
+                "parameter {name} = {} violates the rule {rule}",
+                exact_of(&INFO, name, v)
+            ))
         };
         if let Some((name, v)) = INFO.non_finite_parameter(self) {
             return fail(name, v, "must be finite");
@@ -257,8 +261,9 @@ impl Plant {
         }
         if !(p.m + p.m0 > 0.0) {
             return Err(format!(
-                "parameters m = {:e}, m0 = {:e} violate the rule m + m0 > 0",
-                p.m, p.m0
+                "parameters m = {}, m0 = {} violate the rule m + m0 > 0",
+                exact(p.m, "kg"),
+                exact(p.m0, "kg")
             ));
         }
         for (name, v) in [
@@ -277,8 +282,9 @@ impl Plant {
         }
         if !(p.Ps > p.Pr) {
             return Err(format!(
-                "parameter Ps = {:e} violates the rule Ps > Pr (Pr = {:e})",
-                p.Ps, p.Pr
+                "parameter Ps = {} violates the rule Ps > Pr (Pr = {})",
+                exact(p.Ps, "Pa"),
+                exact(p.Pr, "Pa")
             ));
         }
         let orifice = match Orifice::from_code(self.orifice_code) {
@@ -296,8 +302,9 @@ impl Plant {
         ] {
             if !(0.0..=2.0 * p.Ps).contains(&v) {
                 return Err(format!(
-                    "parameter {name} = {v:e} violates the rule 0 <= {name} <= 2*Ps = {:e}",
-                    2.0 * p.Ps
+                    "parameter {name} = {} violates the rule 0 <= {name} <= 2*Ps = {}",
+                    exact(v, "Pa"),
+                    q(2.0 * p.Ps, "Pa")
                 ));
             }
         }
@@ -305,8 +312,11 @@ impl Plant {
         let (lo, hi) = p.stroke();
         if !p.in_stroke(y0) {
             return Err(format!(
-                "parameter y_start = {y0:e} violates the rule -V0/S1 < y_start < V0/S2 \
-                 ({lo:e} < y_start < {hi:e}: both chamber volumes positive)"
+                "parameter y_start = {} violates the rule -V0/S1 < y_start < V0/S2 \
+                 ({} < y_start < {}: both chamber volumes positive)",
+                exact(y0, "m"),
+                q(lo, "m"),
+                q(hi, "m")
             ));
         }
         for (name, v) in [
@@ -324,8 +334,9 @@ impl Plant {
         if p.end_stops {
             if !(p.y_min < p.y_max) {
                 return Err(format!(
-                    "parameters y_min = {:e}, y_max = {:e} violate the rule y_min < y_max",
-                    p.y_min, p.y_max
+                    "parameters y_min = {}, y_max = {} violate the rule y_min < y_max",
+                    exact(p.y_min, "m"),
+                    exact(p.y_max, "m")
                 ));
             }
             if !(p.V0 + p.S1 * p.y_min > 0.0) {
@@ -333,7 +344,8 @@ impl Plant {
                     "y_min",
                     p.y_min,
                     &format!(
-                        "y_min > -V0/S1 = {lo:e} (a dead volume V0 + S1*y_min > 0 in chamber 1)"
+                        "y_min > -V0/S1 = {} (a dead volume V0 + S1*y_min > 0 in chamber 1)",
+                        q(lo, "m")
                     ),
                 );
             }
@@ -342,7 +354,8 @@ impl Plant {
                     "y_max",
                     p.y_max,
                     &format!(
-                        "y_max < V0/S2 = {hi:e} (a dead volume V0 - S2*y_max > 0 in chamber 2)"
+                        "y_max < V0/S2 = {} (a dead volume V0 - S2*y_max > 0 in chamber 2)",
+                        q(hi, "m")
                     ),
                 );
             }
@@ -354,10 +367,12 @@ impl Plant {
             }
             if !(p.y_min..=p.y_max).contains(&y0) {
                 return Err(format!(
-                    "parameter y_start = {y0:e} violates the rule y_min <= y_start <= y_max \
-                     ({:e} <= y_start <= {:e}) of the end stops: the rod cannot start beyond \
+                    "parameter y_start = {} violates the rule y_min <= y_start <= y_max \
+                     ({} <= y_start <= {}) of the end stops: the rod cannot start beyond \
                      an end stop, and no equilibrium exists there",
-                    p.y_min, p.y_max
+                    exact(y0, "m"),
+                    q(p.y_min, "m"),
+                    q(p.y_max, "m")
                 ));
             }
         }
@@ -376,7 +391,7 @@ impl Plant {
                 return fail(
                     "P_dissolve",
                     p.P_dissolve,
-                    &format!("P_dissolve > {P_ATM:e} Pa (atmospheric)"),
+                    &format!("P_dissolve > {} (atmospheric)", exact(P_ATM, "Pa")),
                 );
             }
         }
@@ -397,9 +412,15 @@ impl Plant {
         let t = f.t();
         let upper = v2 / p.S2 < v1 / p.S1;
         let bound = if upper {
-            format!("upper stroke end: V0 - S2*y > 0, i.e. y < V0/S2 = {hi:e} m")
+            format!(
+                "upper stroke end: V0 - S2*y > 0, i.e. y < V0/S2 = {}",
+                q(hi, "m")
+            )
         } else {
-            format!("lower stroke end: V0 + S1*y > 0, i.e. y > -V0/S1 = {lo:e} m")
+            format!(
+                "lower stroke end: V0 + S1*y > 0, i.e. y > -V0/S1 = {}",
+                q(lo, "m")
+            )
         };
         // Within 1e-6 of V0 of a stroke end counts as reaching it.
         let at_end = v1.min(v2) < 1e-6 * p.V0;
@@ -408,7 +429,7 @@ impl Plant {
             _ if left_stroke || at_end => "the rod leaves the stroke".to_string(),
             Failure::NonFinite { .. } => "the state becomes non-finite".to_string(),
             Failure::StepUnderflow { h, .. } => {
-                format!("integrator step size underflow (h = {h:e} s)")
+                format!("integrator step size underflow (h = {})", exact(h, "s"))
             }
             Failure::BadStart { .. } => {
                 "the state or its derivative is non-finite or out of the stroke".to_string()
@@ -416,19 +437,25 @@ impl Plant {
             Failure::WorkLimit { trials, .. } => format!(
                 "the integrator needed more than {trials} internal steps in one communication \
                  step (average step below 0.1 us: the inputs drive the plant far outside its \
-                 operating range, u = {:e} A)",
-                self.u
+                 operating range, u = {})",
+                exact(self.u, "A")
             ),
         };
+        let (at, kept) = (tm(t), exact(t, "s"));
+        // The exact y: the message describes the state that is kept.
+        let y = exact(y, "m");
         if left_stroke || at_end || matches!(f, Failure::Domain { .. }) {
             format!(
-                "{what} after t = {t:e} s (y = {y:e} m, chamber volumes {v1:e}, {v2:e} m3): \
-                 violates the {bound}; state kept at t = {t:e} s"
+                "{what} after t = {at} (y = {y}, chamber volumes {}, {}): \
+                 violates the {bound}; state kept at t = {kept}",
+                q(v1, "m3"),
+                q(v2, "m3")
             )
         } else {
             format!(
-                "{what} after t = {t:e} s (y = {y:e} m, stroke {lo:e} < y < {hi:e} m); \
-                 state kept at t = {t:e} s"
+                "{what} after t = {at} (y = {y}, stroke {} < y < {}); state kept at t = {kept}",
+                q(lo, "m"),
+                q(hi, "m")
             )
         }
     }
@@ -527,9 +554,11 @@ impl Plant {
         if below && !self.cavitating && log.wants_warnings() {
             let (name, p) = if p1 < 0.0 { ("P1", p1) } else { ("P2", p2) };
             log.warning(&format!(
-                "{name} = {p:e} Pa is below 0 Pa absolute at t = {t:e} s: eqs. (1a)-(1b) have \
+                "{name} = {} is below 0 Pa absolute at t = {}: eqs. (1a)-(1b) have \
                  no cavitation limit, so the pressures are not physical until they return \
-                 above 0 (warned once per excursion)"
+                 above 0 (warned once per excursion)",
+                q(p, "Pa"),
+                tm(t)
             ));
         }
         self.cavitating = below;
@@ -544,15 +573,20 @@ impl Plant {
         if now != self.at_stop && log.enabled("logEvents") {
             let y = self.x[Y];
             let which = if y < p.y_min || (!now && y < 0.5 * (p.y_min + p.y_max)) {
-                format!("lower end stop y_min = {:e} m", p.y_min)
+                format!("lower end stop y_min = {}", q(p.y_min, "m"))
             } else {
-                format!("upper end stop y_max = {:e} m", p.y_max)
+                format!("upper end stop y_max = {}", q(p.y_max, "m"))
             };
             let f = p.stop_force(y, self.x[V] + self.d);
             let what = if now { "reached the" } else { "left the" };
             log.event(
                 "logEvents",
-                &format!("the rod {what} {which} at t = {t:e} s (y = {y:e} m, stop force {f:e} N)"),
+                &format!(
+                    "the rod {what} {which} at t = {} (y = {}, stop force {})",
+                    tm(t),
+                    q(y, "m"),
+                    q(f, "N")
+                ),
             );
         }
         self.at_stop = now;
@@ -634,9 +668,15 @@ impl Model for Plant {
                 log.event(
                     "logEvents",
                     &format!(
-                        "init = equilibrium at y_start = {:e} m: P1 = {:e} Pa, P2 = {:e} Pa, \
-                         v = {:e} m/s, u_trim = {:e} A ({} Newton iterations, residual {:e})",
-                        tr.x[Y], tr.x[P1], tr.x[P2], tr.x[V], tr.u, tr.iterations, tr.residual
+                        "init = equilibrium at y_start = {}: P1 = {}, P2 = {}, v = {}, \
+                         u_trim = {} ({} Newton iterations, residual {})",
+                        q(tr.x[Y], "m"),
+                        q(tr.x[P1], "Pa"),
+                        q(tr.x[P2], "Pa"),
+                        q(tr.x[V], "m/s"),
+                        exact(tr.u, "A"),
+                        tr.iterations,
+                        q(tr.residual, "1")
                     ),
                 );
             }
@@ -652,14 +692,16 @@ impl Model for Plant {
             log.event(
                 "logEvents",
                 &format!(
-                    "initialized: orifice {:?}, stroke {lo:e} < y < {hi:e} m, rtol {:e}, atol {:e} \
-                     (effective {:e}, {:e} with the master's tolerance), max_step {:e} s",
+                    "initialized: orifice {:?}, stroke {} < y < {}, rtol {}, atol {} \
+                     (effective {}, {} with the master's tolerance), max_step {}",
                     orifice,
-                    self.settings.rtol,
-                    self.settings.atol,
-                    rtol_eff,
-                    atol_eff,
-                    self.settings.max_step
+                    q(lo, "m"),
+                    q(hi, "m"),
+                    q(self.settings.rtol, "1"),
+                    q(self.settings.atol, "1"),
+                    q(rtol_eff, "1"),
+                    q(atol_eff, "1"),
+                    tm(self.settings.max_step)
                 ),
             );
         }
@@ -670,14 +712,21 @@ impl Model for Plant {
         if !(h >= 0.0) || !t.is_finite() || !h.is_finite() {
             return Err(StepError {
                 t_good: t,
-                message: format!("invalid communication step: t = {t:e}, h = {h:e}"),
+                message: format!(
+                    "invalid communication step: t = {}, h = {}",
+                    exact(t, "s"),
+                    exact(h, "s")
+                ),
             });
         }
         for (name, v) in [("u", self.u), ("d", self.d), ("F_load", self.f_load)] {
             if !v.is_finite() {
                 return Err(StepError {
                     t_good: t,
-                    message: format!("input {name} = {v} is not finite; state kept at t = {t:e}"),
+                    message: format!(
+                        "input {name} = {v} is not finite; state kept at t = {}",
+                        exact(t, "s")
+                    ),
                 });
             }
         }
@@ -713,15 +762,17 @@ impl Model for Plant {
                     log.event(
                         "logEvents",
                         &format!(
-                            "step t = {t:e} s, h = {h:e} s: {} accepted, {} rejected, {} rhs \
-                             (total {} / {} / {}), next internal step {:e} s",
+                            "step t = {}, h = {}: {} accepted, {} rejected, {} rhs \
+                             (total {} / {} / {}), next internal step {}",
+                            tm(t),
+                            tm(h),
                             s.accepted - before.accepted,
                             s.rejected - before.rejected,
                             s.rhs - before.rhs,
                             s.accepted,
                             s.rejected,
                             s.rhs,
-                            self.solver.step_guess()
+                            tm(self.solver.step_guess())
                         ),
                     );
                 }
@@ -1050,16 +1101,21 @@ fn set_orifice(p: &mut Plant, v: i32) {
 const NOM: Params = Params::NOMINAL;
 const SOLVER: SolverSettings = SolverSettings::DEFAULT;
 
+/// A solver counter as an FMI Integer (saturating at `i32::MAX`).
+fn count(n: u64) -> i32 {
+    i32::try_from(n).unwrap_or(i32::MAX)
+}
+
 #[rustfmt::skip]
 static VARIABLES: &[Variable<Plant>] = &[
     input("u", "Servo-valve current (saturation is the controller's job)")
-        .real("A", 0.0, Access { get: |p| p.u, set: Plant::set_u }),
+        .nominal(0.02).real("A", 0.0, Access { get: |p| p.u, set: Plant::set_u }),
     input("d", "Velocity perturbation of eq. (1d): dy/dt = v + d")
-        .real("m/s", 0.0, Access { get: |p| p.d, set: Plant::set_d }),
+        .nominal(0.1).real("m/s", 0.0, Access { get: |p| p.d, set: Plant::set_d }),
     input("F_load", "External force on the rod, opposing extension; enters (1c) as -F_load")
-        .real("N", 0.0, Access { get: |p| p.f_load, set: Plant::set_f_load }),
+        .nominal(1e4).real("N", 0.0, Access { get: |p| p.f_load, set: Plant::set_f_load }),
     parameter("B", "Effective bulk modulus of the fluid (> 0)")
-        .min(0.0).real("Pa", NOM.B, field!(params.B)),
+        .min(1e6).real("Pa", NOM.B, field!(params.B)),
     parameter("Ps", "Supply pressure, absolute (> Pr)")
         .min(0.0).real("Pa", NOM.Ps, field!(params.Ps)),
     parameter("Pr", "Return pressure, absolute (>= 0)")
@@ -1067,11 +1123,11 @@ static VARIABLES: &[Variable<Plant>] = &[
     parameter("m0", "Rod mass (m + m0 > 0)")
         .min(0.0).real("kg", NOM.m0, field!(params.m0)),
     parameter("S1", "Piston area on the chamber-1 (cap) side (> 0)")
-        .min(0.0).real("m2", NOM.S1, field!(params.S1)),
+        .min(1e-6).real("m2", NOM.S1, field!(params.S1)),
     parameter("S2", "Piston area on the chamber-2 (rod) side (> 0)")
-        .min(0.0).real("m2", NOM.S2, field!(params.S2)),
+        .min(1e-6).real("m2", NOM.S2, field!(params.S2)),
     parameter("V0", "Chamber volume at y = 0 (> 0); chamber volumes are V0 + S1*y and V0 - S2*y")
-        .min(0.0).real("m3", NOM.V0, field!(params.V0)),
+        .min(1e-9).real("m3", NOM.V0, field!(params.V0)),
     parameter("m", "Load mass (m + m0 > 0)")
         .min(0.0).real("kg", NOM.m, field!(params.m)),
     parameter("b", "Viscous friction coefficient (>= 0)")
@@ -1093,24 +1149,24 @@ static VARIABLES: &[Variable<Plant>] = &[
     parameter("y_start", "Initial rod position, inside the stroke -V0/S1 < y < V0/S2")
         .real("m", 0.0, Access { get: |p| p.x_start[Y], set: set_start::<Y> }),
     parameter("rtol", "Integrator relative tolerance (0 < rtol <= 0.1)")
-        .min(0.0).max(0.1).real("1", SOLVER.rtol, field!(settings.rtol)),
+        .min(1e-12).max(0.1).real("1", SOLVER.rtol, field!(settings.rtol)),
     parameter("atol", "Integrator absolute tolerance, relative to the nominal values Ps (pressures), 1 m/s, 1 m (> 0)")
-        .min(0.0).real("1", SOLVER.atol, field!(settings.atol)),
+        .min(1e-12).real("1", SOLVER.atol, field!(settings.atol)),
     parameter("max_step", "Largest internal integrator step (> 0)")
-        .min(0.0).real("s", SOLVER.max_step, field!(settings.max_step)),
+        .min(1e-9).real("s", SOLVER.max_step, field!(settings.max_step)),
     parameter("orifice", "Orifice model when a chamber pressure leaves [Pr, Ps]: 1 = paper, 2 = two_way")
         .enumeration(&ORIFICE_TYPE, 1, Access { get: |p| p.orifice_code, set: set_orifice }),
     // At initialization the state outputs depend only on their start values
     // (not on u), the flows (2)-(3) on u and the valve and supply
     // parameters, F_hyd on the areas and start pressures.
     output("y", "Rod position")
-        .initial_depends_on(&["y_start"]).real_out("m", |p| p.x[Y]),
+        .nominal(0.1).initial_depends_on(&["y_start"]).real_out("m", |p| p.x[Y]),
     output("v", "Rod velocity state of eq. (1c) (the rod moves at v + d)")
-        .initial_depends_on(&["v_start"]).real_out("m/s", |p| p.x[V]),
+        .nominal(1.0).initial_depends_on(&["v_start"]).real_out("m/s", |p| p.x[V]),
     output("P1", "Chamber-1 pressure, absolute")
-        .initial_depends_on(&["P1_start"]).real_out("Pa", |p| p.x[P1]),
+        .nominal(1e7).initial_depends_on(&["P1_start"]).real_out("Pa", |p| p.x[P1]),
     output("P2", "Chamber-2 pressure, absolute")
-        .initial_depends_on(&["P2_start"]).real_out("Pa", |p| p.x[P2]),
+        .nominal(1e7).initial_depends_on(&["P2_start"]).real_out("Pa", |p| p.x[P2]),
     output("Q1", "Valve flow into chamber 1, eq. (2)")
         .depends_on(&["u"])
         .initial_depends_on(&["u", "Ps", "Pr", "k", "alpha", "gamma", "P1_start", "orifice"])
@@ -1122,9 +1178,9 @@ static VARIABLES: &[Variable<Plant>] = &[
     output("F_hyd", "Hydraulic force S1*P1 - S2*P2")
         .initial_depends_on(&["S1", "S2", "P1_start", "P2_start"]).real_out("N", Plant::f_hyd),
     output("n_steps", "Accepted internal integrator steps since initialization")
-        .discrete().initial_depends_on(&[]).real_out("1", |p| p.solver.stats.accepted as f64),
+        .discrete().initial_depends_on(&[]).integer_out(|p| count(p.solver.stats.accepted)),
     output("n_rhs", "Right-hand-side evaluations since initialization")
-        .discrete().initial_depends_on(&[]).real_out("1", |p| p.solver.stats.rhs as f64),
+        .discrete().initial_depends_on(&[]).integer_out(|p| count(p.solver.stats.rhs)),
     // Beyond the paper: end stops, cavitation and the still start (appended,
     // so the paper's variables keep their value references).
     parameter("end_stops", "End stops at y_min and y_max (Hunt-Crossley contact); false: the paper's open stroke, leaving it is an error")
