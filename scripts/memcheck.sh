@@ -11,10 +11,12 @@
 #   state_mutation  4,000 mutated serialized states per FMU;
 #   example_fmu     50 step/state cycles of the example FMU (Dahlquist);
 #   model_exchange  the example FMU as Model Exchange: every function in
-#                   every state, refusals, derivatives, FMU states.
+#                   every state, refusals, derivatives, FMU states;
+#   plant_me        the plant as Model Exchange: derivatives and Jacobian
+#                   at 200 random points, the stroke guard, non-finite input.
 # All at their full size (about a minute in total on 2 cores).
 #
-# Usage: scripts/memcheck.sh [test names, default: all five]
+# Usage: scripts/memcheck.sh [test names, default: all six]
 # Needs: valgrind (Debian package `valgrind`), and ./build-fmu.sh run first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,7 +33,7 @@ while read -r _ lib _; do
 done < <(target/release/fmu-pack list)
 
 tests=("$@")
-[ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation example_fmu model_exchange)
+[ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation example_fmu model_exchange plant_me)
 for t in "${tests[@]}"; do
   bin=$(cargo test -p fmi-host --test "$t" --no-run --message-format=json 2>/dev/null |
     python3 -c 'import json, sys
