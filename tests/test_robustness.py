@@ -183,6 +183,11 @@ def test_instantiate_null_guid_is_null_with_a_message(make, key):
 )
 def test_instantiate_wrong_fmu_type_is_null_with_a_message(make, key, fmu_type, needle):
     c = make(key, instantiate=False)
+    if key == "plant" and fmu_type == MODEL_EXCHANGE:
+        # The plant offers Model Exchange too (the fixture frees the instance).
+        assert instantiate_raw(c, fmu_type=fmu_type) is not None
+        assert not any(m[0] == ERROR for m in c.messages), c.messages
+        return
     assert instantiate_raw(c, fmu_type=fmu_type) is None
     assert_error(c, ERROR, 0, "fmi2Instantiate", needle)
 
