@@ -90,17 +90,12 @@ def plot_run(run, out_dir: pathlib.Path) -> list[str]:
     return names
 
 
-def _read_csv(path: pathlib.Path):
-    import numpy as np
-
-    data = np.genfromtxt(path, delimiter=",", names=True)
-    return {name: data[name] for name in data.dtype.names}
-
-
 def plot_comparison(sc, other, out_dir: pathlib.Path) -> str:
     """`<sc.name>_vs_<other.name>.png`: y, u and sigma of two scenarios, read
     from their CSVs in `out_dir` (run both first)."""
-    a, b = (_read_csv(out_dir / f"{s.name}.csv") for s in (sc, other))
+    from .csvfile import read
+
+    a, b = (read(out_dir / f"{s.name}.csv")[0] for s in (sc, other))
     fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
     for run, s, style in ((b, other, dict(lw=0.7, color="tab:red")),
                           (a, sc, dict(lw=1.0, color="tab:blue"))):

@@ -103,3 +103,14 @@ def test_default_fmus_are_the_repositorys_dist_from_any_directory(tmp_path):
     with zipfile.ZipFile(tmp_path / "res" / "hydraulic_servo_loop.ssp") as z:
         packed = {pathlib.PurePosixPath(n).name: z.read(n) for n in z.namelist() if n.endswith(".fmu")}
     assert packed == {p.name: p.read_bytes() for p in FMUS.values()}
+
+
+def test_a_scenario_with_a_comparison_writes_its_figure(tmp_path):
+    """Two scenarios where one names the other in `compare` (the 1 ms pair):
+    the run ends with the comparison figure read back from the CSVs, whose
+    headers carry units."""
+    out = run(["run", "--scenario", "realizable_sign_1ms_implicit", "--scenario",
+               "realizable_sign_1ms_explicit", "--jobs", "1", "--quiet", "--out", "res"], cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    figure = tmp_path / "res" / "realizable_sign_1ms_implicit_vs_realizable_sign_1ms_explicit.png"
+    assert figure.is_file() and figure.stat().st_size > 10_000
