@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Dahlquist" guid="{2af1469c-d460-38b4-35e2-3961dca23eb0}" description="Dahlquist&apos;s test equation der(x) = -k*x, stepped by its exact solution" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="Dahlquist" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="Dahlquist" guid="{08a84178-5419-9933-248c-d932e7909170}" description="Dahlquist&apos;s test equation der(x) = -k*x (Co-Simulation: stepped by its exact solution; Model Exchange)" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="Dahlquist" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="Dahlquist" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1">
       <BaseUnit/>
@@ -31,15 +32,22 @@
     <ScalarVariable name="steps" valueReference="3" description="Communication steps since initialization" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
+    <ScalarVariable name="der(x)" valueReference="4" description="The state derivative der(x) = -k*x" causality="local" variability="continuous" initial="calculated">
+      <Real unit="1/s" derivative="3"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
       <Unknown index="3" dependencies=""/>
       <Unknown index="4" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="5" dependencies="3" dependenciesKind="dependent"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="3" dependencies="2" dependenciesKind="dependent"/>
       <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies="1 2" dependenciesKind="dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{33809170-ac22-5ef4-839a-62911f0ae650}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="HydraulicServo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{83dcc00b-0b42-8eea-652b-d72d75cafd20}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="HydraulicServo" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="HydraulicServo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="A">
       <BaseUnit A="1"/>
@@ -54,6 +55,12 @@
     </Unit>
     <Unit name="N.s/m2">
       <BaseUnit kg="1" m="-1" s="-1"/>
+    </Unit>
+    <Unit name="Pa/s">
+      <BaseUnit kg="1" m="-1" s="-3"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -218,6 +225,18 @@
     <ScalarVariable name="n_cavitation_events" valueReference="45" description="Excursions of P1 or P2 below 0 Pa absolute since initialization (each also logged as a warning; eq. (1) has no cavitation limit)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
+    <ScalarVariable name="der(P1)" valueReference="46" description="Eq. (1a): dP1/dt = E(P1)/(V0 + S1*y)*(Q1 - S1*v)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="Pa/s" derivative="27"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(P2)" valueReference="47" description="Eq. (1b): dP2/dt = E(P2)/(V0 - S2*y)*(Q2 + S2*v)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="Pa/s" derivative="28"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v)" valueReference="48" description="Eq. (1c): dv/dt = (S1*P1 - S2*P2 - b*v - kl*y - F_load + F_stop)/(m + m0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="26"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y)" valueReference="49" description="Eq. (1d): dy/dt = v + d" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" displayUnit="mm/s" derivative="25"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -234,6 +253,12 @@
       <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="47" dependencies="1 2 25 26 27" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="48" dependencies="1 2 25 26 28" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="49" dependencies="2 3 25 26 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="50" dependencies="2 26" dependenciesKind="dependent dependent"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="25" dependencies="20" dependenciesKind="dependent"/>
       <Unknown index="26" dependencies="19" dependenciesKind="dependent"/>
@@ -247,6 +272,10 @@
       <Unknown index="44" dependencies=""/>
       <Unknown index="45" dependencies="2 19 20 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies="1 2 4 5 6 8 10 14 15 16 17 19 20 24 34 35 36 39 40 41 42" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="48" dependencies="1 2 4 5 6 9 10 14 15 16 18 19 20 24 34 35 36 39 40 41 42" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="49" dependencies="2 3 7 8 9 11 12 13 17 18 19 20 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="50" dependencies="2 19" dependenciesKind="dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
