@@ -51,7 +51,7 @@ def test_a_tuned_value_that_breaks_a_rule_is_refused_and_nothing_changes(make):
     with pytest.raises(FMICallException) as e:
         c.set("lambda", 15.0)  # violates eq. (21) for ISMC_realizable
     assert e.value.status == 3
-    assert c.logged("lambda = 15 violates eq. (21)"), c.text()
+    assert c.logged("lambda = 15 1/s violates eq. (21)"), c.text()
     assert c.logged("the previous values are kept"), c.text()
     assert (c.get("lambda"), c.get("C3"), c.get("C4"), c.get("y_int"), c.get("u")) == before
 

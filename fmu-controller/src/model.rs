@@ -1,7 +1,7 @@
 //! `Controller`: the FMI model `IntegralSMC` and its variable table.
 
 use fmi2_export::decl::{calculated_parameter, input, output, parameter};
-use fmi2_export::fmt::{exact, time as tm};
+use fmi2_export::fmt::{exact, exact_of, time as tm};
 use fmi2_export::table::fmt_real as num;
 use fmi2_export::units;
 use fmi2_export::{
@@ -367,20 +367,29 @@ impl Controller {
             )
         })?;
         if let Some((name, v)) = INFO.non_finite_parameter(self) {
-            return Err(format!("{name} = {} is not finite", num(v)));
+            return Err(format!(
+                "{name} = {} is not finite",
+                exact_of(&INFO, name, v)
+            ));
         }
         let positive = |v: f64, name: &str, why: &str| -> Result<(), String> {
             if v > 0.0 {
                 Ok(())
             } else {
-                Err(format!("{name} = {} violates {name} > 0{why}", num(v)))
+                Err(format!(
+                    "{name} = {} violates {name} > 0{why}",
+                    exact_of(&INFO, name, v)
+                ))
             }
         };
         let non_negative = |v: f64, name: &str| -> Result<(), String> {
             if v >= 0.0 {
                 Ok(())
             } else {
-                Err(format!("{name} = {} violates {name} >= 0", num(v)))
+                Err(format!(
+                    "{name} = {} violates {name} >= 0",
+                    exact_of(&INFO, name, v)
+                ))
             }
         };
         let d = &p.design;
@@ -402,8 +411,8 @@ impl Controller {
         if hyd.ps <= hyd.pr {
             return Err(format!(
                 "Ps = {} violates Ps > Pr = {}{nominal}",
-                num(hyd.ps),
-                num(hyd.pr)
+                exact(hyd.ps, "Pa"),
+                exact(hyd.pr, "Pa")
             ));
         }
         positive(p.l1, "L1", " (eq. 25)")?;
@@ -450,11 +459,11 @@ impl Controller {
             return Err(format!(
                 "non-finite gains C1 = {}, C2 = {}, C3 = {}, C4 = {} from lambda = {} \
                  (eqs. 9, 13-15 need finite lambda^3*(m+m0)/S1)",
-                num(gains.c1),
-                num(gains.c2),
-                num(gains.c3),
-                num(gains.c4),
-                num(p.lambda)
+                exact_of(&INFO, "C1", gains.c1),
+                exact_of(&INFO, "C2", gains.c2),
+                exact_of(&INFO, "C3", gains.c3),
+                exact_of(&INFO, "C4", gains.c4),
+                exact_of(&INFO, "lambda", p.lambda)
             ));
         }
         if law == Law::IsmcRealizable {
@@ -464,9 +473,9 @@ impl Controller {
                 return Err(format!(
                     "lambda = {} violates eq. (21) lambda > sqrt(kl/(3*(m+m0))) = {} \
                      (C3 = {} must be > 0 so that C4/C3 > 0, eq. 20), required by law = ISMC_realizable",
-                    num(p.lambda),
-                    num(lmin),
-                    num(gains.c3)
+                    exact_of(&INFO, "lambda", p.lambda),
+                    exact(lmin, "1/s"),
+                    exact_of(&INFO, "C3", gains.c3)
                 ));
             }
             // Eq. (19) with sigma of (6) is der(y_int) = -(C4/C3)*y_int + ...;
@@ -481,10 +490,10 @@ impl Controller {
                      to be stable (internal_step = {}, C4/C3 = {} with lambda = {} close to the \
                      eq. (21) bound {}); reduce internal_step or raise lambda",
                     num(stiffness),
-                    num(p.internal_step),
-                    num(gains.c4 / gains.c3),
-                    num(p.lambda),
-                    num(lmin)
+                    exact_of(&INFO, "internal_step", p.internal_step),
+                    exact(gains.c4 / gains.c3, "1/s"),
+                    exact_of(&INFO, "lambda", p.lambda),
+                    exact(lmin, "1/s")
                 ));
             }
         }
@@ -496,8 +505,8 @@ impl Controller {
                 "internal_step/Tt = {} must be < 2 for the explicit sub-steps of the \
                  back-calculation integrator to be stable (internal_step = {}, Tt = {})",
                 num(p.internal_step / p.tt),
-                num(p.internal_step),
-                num(p.tt)
+                exact_of(&INFO, "internal_step", p.internal_step),
+                exact_of(&INFO, "Tt", p.tt)
             ));
         }
         let cfg = Config {
