@@ -22,7 +22,6 @@ V2 = V0 - S2*y, m_t = m + m0; the load spring kl adds kl/m_t to the square.
 
 from __future__ import annotations
 
-import ctypes
 import json
 import math
 import pathlib
