@@ -107,6 +107,7 @@ typedef enum {
     IntegralSMC_vr_Pr = 45,
     IntegralSMC_vr_V0 = 46,
     IntegralSMC_vr_k = 47,
+    IntegralSMC_vr_observer_step = 48,
 } IntegralSMC_ValueReference;
 
 /* Dahlquist: value references (fmi2ValueReference). */

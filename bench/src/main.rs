@@ -856,7 +856,8 @@ fn sampled_section(o: &Opts, out: &mut String) -> Res {
          discretization, 3 s. Full-state feedback, so the observer runs only as a \
          monitor; explicit splits each step into ceil(h/internal_step) sub-steps of the \
          law and the observer, implicit solves the law once and steps only the \
-         observer. Median [min–max] of {runs} runs.\n"
+         observer, in ceil(h/observer_step) sub-steps (observer_step = 1e-5 s). \
+         Median [min–max] of {runs} runs.\n"
     )
     .unwrap();
     writeln!(
@@ -967,6 +968,48 @@ fn sampled_section(o: &Opts, out: &mut String) -> Res {
                     fb.name(),
                     sw.name(),
                     disc_name(d),
+                    r.ts5,
+                    100.0 * r.overshoot,
+                    100.0 * r.sse,
+                    1e3 * r.u_std,
+                    r.p_range.0 / 1e5,
+                    r.p_range.1 / 1e5
+                )
+                .unwrap();
+            }
+        }
+    }
+
+    // (d) The observer's step with the implicit law.
+    writeln!(
+        out,
+        "\nThe observer's step with the implicit law: the default observer_step = 1e-5 s \
+         against 1e-6 s (the explicit law's internal_step) and against one observer step \
+         per communication step (observer_step = h), same runs as above.\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "| switching | h [s] | observer_step [s] | Ts5% [s] | overshoot % | SSE % | u std [mA] \
+         | pressures [bar] |"
+    )
+    .unwrap();
+    writeln!(out, "|---|---|---|---|---|---|---|---|").unwrap();
+    for sw in [Switching::Sat, Switching::Sign] {
+        for h in [1e-4f64, 1e-3] {
+            for obs in [1e-6, 1e-5, h] {
+                let r = response_inproc(h, |c| {
+                    c.set_law(Law::IsmcRealizable);
+                    c.set_switching(sw);
+                    c.set_feedback(Feedback::Observer);
+                    c.set_discretization(Discretization::Implicit);
+                    c.params.lambda = LAMBDA;
+                    c.params.observer_step = obs;
+                })?;
+                writeln!(
+                    out,
+                    "| {} | {h:e} | {obs:e} | {:.3} | {:.1} | {:.3} | {:.2} | {:.0} – {:.0} |",
+                    sw.name(),
                     r.ts5,
                     100.0 * r.overshoot,
                     100.0 * r.sse,

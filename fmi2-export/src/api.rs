@@ -226,13 +226,12 @@ pub unsafe fn instantiate<M: Model>(
                 .into_owned()
         };
         let categories: Vec<&'static str> = info.all_log_categories().map(|(n, _)| n).collect();
-        let mut log = LogCtx {
-            callbacks: cb,
-            instance_name: CString::new(name.clone()).unwrap_or_default(),
-            enabled: vec![logging_on != fmi2False; categories.len()],
+        let mut log = LogCtx::new(
+            cb,
+            CString::new(name.clone()).unwrap_or_default(),
             categories,
-            degraded: false,
-        };
+            logging_on != fmi2False,
+        );
         let refuse = |log: &LogCtx, msg: String| -> fmi2Component {
             log.send(
                 fmi2Error,
@@ -352,7 +351,7 @@ pub unsafe fn set_debug_logging<M: Model>(
             })?;
             idx.push(i);
         }
-        idx.into_iter().for_each(|i| inst.log.enabled[i] = on);
+        idx.into_iter().for_each(|i| inst.log.set(i, on));
         Ok(fmi2OK)
     })
 }

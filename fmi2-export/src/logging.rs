@@ -21,7 +21,9 @@ pub struct LogCtx {
     /// Category names, in declaration order (standard ones first).
     pub categories: Vec<&'static str>,
     /// Which categories are on, same order as `categories`.
-    pub enabled: Vec<bool>,
+    enabled: Vec<bool>,
+    /// Whether any category is on (checked on every call).
+    any_on: bool,
     /// Set when the current call's result is degraded ([`Log::degraded`]).
     pub degraded: bool,
 }
@@ -36,9 +38,35 @@ fn cstring(s: &str) -> CString {
 }
 
 impl LogCtx {
+    /// A context with every category on or off.
+    pub fn new(
+        callbacks: fmi2CallbackFunctions,
+        instance_name: CString,
+        categories: Vec<&'static str>,
+        on: bool,
+    ) -> LogCtx {
+        LogCtx {
+            callbacks,
+            instance_name,
+            enabled: vec![on; categories.len()],
+            any_on: on && !categories.is_empty(),
+            categories,
+            degraded: false,
+        }
+    }
+
     /// Turns debug logging on or off for all categories.
     pub fn set_all(&mut self, on: bool) {
         self.enabled.iter_mut().for_each(|e| *e = on);
+        self.any_on = on && !self.enabled.is_empty();
+    }
+
+    /// Turns category `i` (an [`LogCtx::index`]) on or off.
+    pub fn set(&mut self, i: usize, on: bool) {
+        if let Some(e) = self.enabled.get_mut(i) {
+            *e = on;
+        }
+        self.any_on = self.enabled.iter().any(|&e| e);
     }
 
     /// Index of a category by name.
@@ -48,7 +76,7 @@ impl LogCtx {
 
     fn category_on(&self, category: &str) -> bool {
         // The usual case, debug logging off, without the name search.
-        if !self.enabled.iter().any(|&e| e) {
+        if !self.any_on {
             return false;
         }
         let all = self.index("logAll").is_some_and(|i| self.enabled[i]);

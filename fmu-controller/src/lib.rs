@@ -26,6 +26,7 @@
 pub mod gains;
 pub mod implicit;
 pub mod laws;
+mod memo;
 pub mod model;
 pub mod observer;
 

@@ -12,6 +12,8 @@ use fmi2_export::{
 use crate::gains::{Design, Gains};
 use crate::implicit::{self, Discretization, Hydraulics};
 use crate::laws::{AntiWindup, Config, Law, Operating, Switching};
+use crate::memo::Memo;
+use crate::observer::StepFactors;
 use crate::observer::{ObserverParams, ObserverState, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
 
 /// Which (v, E) the sliding surface uses; the numbers are the FMI items.
@@ -88,6 +90,8 @@ pub struct Params {
     pub tau_z2: f64,
     pub tau_z1: f64,
     pub internal_step: f64,
+    /// Largest observer step with the implicit law [s].
+    pub observer_step: f64,
     /// The nominal hydraulics of the implicit law: B, Ps, Pr, V0, k.
     pub hydraulics: Hydraulics,
 }
@@ -179,6 +183,22 @@ pub struct Controller {
     pub inputs: Inputs,
     pub params: Params,
     state: State,
+    /// The implicit law's last solution: `u`, `sigma` and `saturated`, read
+    /// one after another at a communication point, and the step share it.
+    law_memo: Memo<LawKey, Option<(implicit::Step, implicit::Prediction)>>,
+    /// The observer's last step factors (two `exp_m1`) for (dt, τ_z2, τ_z1).
+    factors_memo: Memo<(f64, f64, f64), StepFactors>,
+}
+
+/// Everything [`Controller::implicit_solution`] depends on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LawKey {
+    params: Params,
+    inputs: Inputs,
+    y_int: f64,
+    v_hat: f64,
+    delta: f64,
+    h: f64,
 }
 
 impl Default for Controller {
@@ -223,10 +243,8 @@ impl Controller {
     /// The law evaluated at the current state and inputs (None if an
     /// enumeration parameter is invalid).
     pub fn operating(&self) -> Option<Operating> {
-        let cfg = self.params.config()?;
-        let fb = self.params.feedback()?;
         if self.params.is_implicit() {
-            let (step, _) = self.implicit_law(&cfg, fb, self.sampling_period());
+            let (step, _) = self.implicit_solution(self.sampling_period())?;
             return Some(Operating {
                 y_tilde: self.inputs.y - self.inputs.y_ref,
                 sigma: step.sigma,
@@ -234,6 +252,8 @@ impl Controller {
                 u: step.u,
             });
         }
+        let cfg = self.params.config()?;
+        let fb = self.params.feedback()?;
         let (v, e) = self.feedback_signals(fb, &self.state.observer);
         Some(cfg.evaluate(self.inputs.y_ref, self.inputs.y, v, e, self.state.y_int))
     }
@@ -264,14 +284,22 @@ impl Controller {
         }
     }
 
-    /// u_k of the implicit law for a sampling period `h`.
-    fn implicit_law(
-        &self,
-        cfg: &Config,
-        fb: Feedback,
-        h: f64,
-    ) -> (implicit::Step, implicit::Prediction) {
-        implicit::law(cfg, &self.params.hydraulics(), h, &self.implicit_sample(fb))
+    /// u_k of the implicit law for a sampling period `h`, and the
+    /// prediction it came from (None if an enumeration is invalid).
+    fn implicit_solution(&self, h: f64) -> Option<(implicit::Step, implicit::Prediction)> {
+        let key = LawKey {
+            params: self.params,
+            inputs: self.inputs,
+            y_int: self.state.y_int,
+            v_hat: self.state.observer.v_hat,
+            delta: self.state.observer.delta,
+            h,
+        };
+        self.law_memo.get_or(key, || {
+            let cfg = self.params.config()?;
+            let sample = self.implicit_sample(self.params.feedback()?);
+            Some(implicit::law(&cfg, &self.params.hydraulics(), h, &sample))
+        })
     }
 
     /// u_k [A], saturated per (4), for the current state and inputs.
@@ -402,6 +430,7 @@ impl Controller {
         non_negative(d.kl, "kl")?;
         positive(p.u_max, "u_max", " (eq. 4)")?;
         positive(p.internal_step, "internal_step", "")?;
+        positive(p.observer_step, "observer_step", "")?;
         let hyd = &p.hydraulics;
         let nominal = " (nominal model of discretization = implicit)";
         positive(hyd.bulk, "B", nominal)?;
@@ -615,6 +644,7 @@ impl Model for Controller {
                 tau_z2: 0.0,
                 tau_z1: 0.0,
                 internal_step: 0.0,
+                observer_step: 0.0,
                 hydraulics: Hydraulics {
                     bulk: 0.0,
                     ps: 0.0,
@@ -631,6 +661,8 @@ impl Model for Controller {
                 h_prev: 0.0,
                 warned_step: false,
             },
+            law_memo: Memo::default(),
+            factors_memo: Memo::default(),
         }
     }
 
@@ -679,18 +711,28 @@ impl Model for Controller {
             (Some(c), Some(f)) => (c, f),
             _ => return Err(fail("invalid enumeration parameter".to_string())),
         };
-        let ratio = h / self.params.internal_step * (1.0 - 1e-12);
+        let implicit = self.params.is_implicit();
+        // The sub-steps: of the law and the observer together (explicit), or
+        // of the observer alone (implicit).
+        let (sub_step, sub_name) = if implicit {
+            (self.params.observer_step, "observer_step")
+        } else {
+            (self.params.internal_step, "internal_step")
+        };
+        let ratio = h / sub_step * (1.0 - 1e-12);
         if ratio.is_nan() || ratio > MAX_SUBSTEPS {
             return Err(fail(format!(
-                "h = {} needs more than {MAX_SUBSTEPS:e} internal steps of internal_step = {}",
+                "h = {} needs more than {MAX_SUBSTEPS:e} internal steps of {sub_name} = {}",
                 exact(h, "s"),
-                exact(self.params.internal_step, "s")
+                exact(sub_step, "s")
             )));
         }
         let n = (ratio.ceil() as u64).max(1);
         let dt = h / n as f64;
         let op = self.params.observer();
-        let factors = op.factors(dt);
+        let factors = self
+            .factors_memo
+            .get_or((dt, op.tau_z2, op.tau_z1), || op.factors(dt));
         let saved = self.state;
         let Inputs { y_ref, y, .. } = self.inputs;
         let y_from = if self.state.have_prev {
@@ -698,11 +740,18 @@ impl Model for Controller {
         } else {
             y
         };
-        if self.params.is_implicit() {
+        if implicit {
             // u_k as output at t_k, then y_int(t_k + h) consistent with it.
-            let (step, _) = self.implicit_law(&cfg, feedback, self.sampling_period());
+            let period = self.sampling_period();
+            let Some((step, pred)) = self.implicit_solution(period) else {
+                return Err(fail("invalid enumeration parameter".to_string()));
+            };
             let sample = self.implicit_sample(feedback);
-            let pred = implicit::predict(&cfg, &self.params.hydraulics(), h, &sample);
+            let pred = if period == h {
+                pred
+            } else {
+                implicit::predict(&cfg, &self.params.hydraulics(), h, &sample)
+            };
             self.state.y_int = implicit::y_int_next(&cfg, &pred, h, &sample, step.u);
             for i in 1..=n {
                 let y_obs = y_from + (y - y_from) * (i as f64 / n as f64);
@@ -1004,6 +1053,8 @@ static VARIABLES: &[Variable<Controller>] = &[
         .min(1e-9).real("m3", 0.458e-3, field!(params.hydraulics.v0)),
     parameter("k", "Nominal servo-valve flow gain (design; discretization = implicit).")
         .min(1e-12).real("m3/(s.A.Pa0.5)", 1.46e-5, field!(params.hydraulics.k)),
+    parameter("observer_step", "Largest step of the observer with discretization = implicit (ISMC, ISMC_realizable): each communication step h is split into ceil(h/observer_step) observer sub-steps. Otherwise the observer shares the law's internal_step.")
+        .min(1e-9).real("s", 1e-5, field!(params.observer_step)),
 ];
 
 /// The static table of `IntegralSMC`.

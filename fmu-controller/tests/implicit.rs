@@ -282,3 +282,39 @@ fn extreme_samples_give_a_finite_command_at_the_limit() {
         }
     }
 }
+
+#[test]
+fn outputs_follow_every_change_of_inputs_and_parameters_between_reads() {
+    // u and sigma are read repeatedly at one communication point; each read
+    // must see the latest inputs and parameters, including ones written
+    // straight into the public fields. The reference is a controller with
+    // the same history whose outputs were never read before the change.
+    let h = 1e-3;
+    let x = STATES[1];
+    let build = || {
+        let mut c = Controller::new();
+        c.set_discretization(Discretization::Implicit);
+        c.initialize(&mut NoLog).unwrap();
+        c.set_inputs(0.2, x[3], x[2], x[0], x[1]);
+        c.do_step(0.0, h, &mut NoLog).unwrap();
+        c
+    };
+    let mut c = build();
+    let (u0, s0) = (c.output_u(), c.sigma());
+    assert_eq!((c.output_u(), c.sigma()), (u0, s0), "repeated reads agree");
+    c.params.lambda = 120.0;
+    let mut r = build();
+    r.params.lambda = 120.0;
+    assert_eq!(c.sigma(), r.sigma(), "lambda written into the field");
+    assert_ne!(c.sigma(), s0);
+    c.params.u_max = 1e-4;
+    let mut r = build();
+    r.params.lambda = 120.0;
+    r.params.u_max = 1e-4;
+    assert_eq!(c.output_u(), r.output_u(), "u_max written into the field");
+    assert_eq!(c.output_u().abs(), 1e-4);
+    c.set_inputs(0.1, x[3], x[2], x[0], x[1]);
+    r.set_inputs(0.1, x[3], x[2], x[0], x[1]);
+    assert_eq!(c.sigma(), r.sigma(), "new y_ref");
+    assert_ne!(c.sigma(), s0);
+}

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{e2e9a1e0-3f2c-cf3a-52ca-23a6e1df454c}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{11cb2ca4-7f9a-2c23-7698-49ef37aeb69c}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="IntegralSMC" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -263,6 +263,9 @@
     </ScalarVariable>
     <ScalarVariable name="k" valueReference="47" description="Nominal servo-valve flow gain (design; discretization = implicit)." causality="parameter" variability="fixed" initial="exact">
       <Real unit="m3/(s.A.Pa0.5)" min="1e-12" start="1.46e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="observer_step" valueReference="48" description="Largest step of the observer with discretization = implicit (ISMC, ISMC_realizable): each communication step h is split into ceil(h/observer_step) observer sub-steps. Otherwise the observer shares the law&apos;s internal_step." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-9" start="1e-5"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
