@@ -311,3 +311,49 @@ impl Decl {
         self
     }
 }
+
+/// Name lists joined at compile time, for dependency lists that share
+/// groups of names: `names!(INPUTS, &["lambda"], DESIGN)` is a
+/// `&'static [&'static str]` with the names of each part in order.
+///
+/// ```
+/// const INPUTS: &[&str] = &["u", "d"];
+/// const KNOWNS: &[&str] = fmi2_export::names!(INPUTS, &["k", "x_start"]);
+/// assert_eq!(KNOWNS, ["u", "d", "k", "x_start"]);
+/// ```
+#[macro_export]
+macro_rules! names {
+    ($($part:expr),+ $(,)?) => {{
+        const PARTS: &[&[&str]] = &[$($part),+];
+        &$crate::decl::join::<{ $crate::decl::joined_len(PARTS) }>(PARTS)
+    }};
+}
+
+/// The number of names in `parts` (for [`names!`]).
+#[doc(hidden)]
+pub const fn joined_len(parts: &[&[&str]]) -> usize {
+    let (mut n, mut i) = (0, 0);
+    while i < parts.len() {
+        n += parts[i].len();
+        i += 1;
+    }
+    n
+}
+
+/// The names of `parts` in order, as one array of `N` (for [`names!`]).
+#[doc(hidden)]
+pub const fn join<const N: usize>(parts: &[&[&'static str]]) -> [&'static str; N] {
+    let mut out = [""; N];
+    let (mut k, mut i) = (0, 0);
+    while i < parts.len() {
+        let mut j = 0;
+        while j < parts[i].len() {
+            out[k] = parts[i][j];
+            k += 1;
+            j += 1;
+        }
+        i += 1;
+    }
+    assert!(k == N, "join: N is not the number of names");
+    out
+}

@@ -38,14 +38,11 @@ pub fn guid<M>(info: &ModelInfo<M>) -> String {
         if let Some(x) = v.derivative_of {
             text.push_str(&format!("|der {x}"));
         }
+        if let Some(r) = v.kind.real_attrs() {
+            let f = format!("|{}|{:?}|{:?}|{:?}", r.unit, r.min, r.max, r.nominal);
+            text.push_str(&f);
+        }
         match &v.kind {
-            Kind::Real {
-                unit,
-                min,
-                max,
-                nominal,
-                ..
-            } => text.push_str(&format!("|{unit}|{min:?}|{max:?}|{nominal:?}")),
             Kind::Integer { min, max, .. } => text.push_str(&format!("|{min:?}|{max:?}")),
             Kind::Enumeration { ty, .. } => {
                 text.push_str(ty.name);
@@ -54,7 +51,7 @@ pub fn guid<M>(info: &ModelInfo<M>) -> String {
                     text.push_str(item);
                 }
             }
-            Kind::Boolean { .. } => {}
+            Kind::Real { .. } | Kind::Boolean { .. } => {}
         }
     }
     let a = fnv1a(FNV_OFFSET, text.as_bytes());

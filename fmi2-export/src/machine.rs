@@ -3,24 +3,43 @@
 //! states it may be called in and the interface it belongs to, checked in
 //! one place ([`Func::allowed_in`], [`Func::interface`]).
 
-/// The states of an FMI 2.0 instance (after instantiation). `Instantiated`,
-/// `InitializationMode`, `Terminated`, `Error` and `Fatal` are shared; the
-/// `Step*` states are Co-Simulation's, `EventMode` and `ContinuousTimeMode`
-/// Model Exchange's. The codes (positions) are written into serialized
-/// states, so new states go at the end.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MachineState {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-    Fatal,
-    EventMode,
-    ContinuousTimeMode,
+/// An enum with `ALL`, its variants in declaration order (so a variant's
+/// code, `v as u32`, is its position in `ALL`), from one list.
+macro_rules! listed_enum {
+    ($(#[$meta:meta])* $vis:vis enum $name:ident { $($variant:ident,)+ }) => {
+        $(#[$meta])*
+        $vis enum $name {
+            $($variant,)+
+        }
+
+        impl $name {
+            /// Every variant, in declaration order.
+            #[allow(dead_code)]
+            pub const ALL: &'static [$name] = &[$($name::$variant,)+];
+        }
+    };
+}
+
+listed_enum! {
+    /// The states of an FMI 2.0 instance (after instantiation). `Instantiated`,
+    /// `InitializationMode`, `Terminated`, `Error` and `Fatal` are shared; the
+    /// `Step*` states are Co-Simulation's, `EventMode` and `ContinuousTimeMode`
+    /// Model Exchange's. The codes (positions) are written into serialized
+    /// states, so new states go at the end.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    pub enum MachineState {
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepInProgress,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+        Fatal,
+        EventMode,
+        ContinuousTimeMode,
+    }
 }
 
 impl MachineState {
@@ -30,70 +49,57 @@ impl MachineState {
 
     /// Decodes the value written into a serialized state.
     pub fn from_u32(x: u32) -> Option<Self> {
-        use MachineState::*;
-        [
-            Instantiated,
-            InitializationMode,
-            StepComplete,
-            StepInProgress,
-            StepFailed,
-            StepCanceled,
-            Terminated,
-            Error,
-            Fatal,
-            EventMode,
-            ContinuousTimeMode,
-        ]
-        .get(x as usize)
-        .copied()
+        Self::ALL.get(x as usize).copied()
     }
 }
 
-/// Every FMI function that takes an instance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[allow(clippy::enum_variant_names)]
-pub enum Func {
-    SetDebugLogging,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-    SetTime,
-    SetContinuousStates,
-    GetContinuousStates,
-    GetDerivatives,
-    GetNominalsOfContinuousStates,
-    GetEventIndicators,
-    EnterEventMode,
-    NewDiscreteStates,
-    EnterContinuousTimeMode,
-    CompletedIntegratorStep,
+listed_enum! {
+    /// Every FMI function that takes an instance.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    #[allow(clippy::enum_variant_names)]
+    pub enum Func {
+        SetDebugLogging,
+        FreeInstance,
+        SetupExperiment,
+        EnterInitializationMode,
+        ExitInitializationMode,
+        Terminate,
+        Reset,
+        GetReal,
+        GetInteger,
+        GetBoolean,
+        GetString,
+        SetReal,
+        SetInteger,
+        SetBoolean,
+        SetString,
+        GetFMUstate,
+        SetFMUstate,
+        FreeFMUstate,
+        SerializedFMUstateSize,
+        SerializeFMUstate,
+        DeSerializeFMUstate,
+        GetDirectionalDerivative,
+        SetRealInputDerivatives,
+        GetRealOutputDerivatives,
+        DoStep,
+        CancelStep,
+        GetStatus,
+        GetRealStatus,
+        GetIntegerStatus,
+        GetBooleanStatus,
+        GetStringStatus,
+        SetTime,
+        SetContinuousStates,
+        GetContinuousStates,
+        GetDerivatives,
+        GetNominalsOfContinuousStates,
+        GetEventIndicators,
+        EnterEventMode,
+        NewDiscreteStates,
+        EnterContinuousTimeMode,
+        CompletedIntegratorStep,
+    }
 }
 
 /// Which interface a function belongs to.
@@ -292,7 +298,7 @@ mod tests {
 
     #[test]
     fn after_error_only_inspection_reset_and_free() {
-        let allowed: Vec<Func> = ALL
+        let allowed: Vec<Func> = Func::ALL
             .iter()
             .copied()
             .filter(|f| f.allowed_in(S::Error))
@@ -330,7 +336,7 @@ mod tests {
 
     #[test]
     fn after_fatal_only_free() {
-        let allowed: Vec<Func> = ALL
+        let allowed: Vec<Func> = Func::ALL
             .iter()
             .copied()
             .filter(|f| f.allowed_in(S::Fatal))
@@ -346,38 +352,8 @@ mod tests {
         assert!(!Func::GetReal.allowed_in(S::Instantiated));
     }
 
-    #[test]
-    fn state_codes_round_trip() {
-        for (i, s) in ALL_STATES.iter().enumerate() {
-            assert_eq!(MachineState::from_u32(i as u32), Some(*s));
-        }
-        assert_eq!(MachineState::from_u32(11), None);
-    }
-
-    #[test]
-    fn model_exchange_functions_only_in_their_modes() {
-        assert!(Func::SetContinuousStates.allowed_in(S::ContinuousTimeMode));
-        assert!(!Func::SetContinuousStates.allowed_in(S::EventMode));
-        assert!(Func::NewDiscreteStates.allowed_in(S::EventMode));
-        assert!(!Func::NewDiscreteStates.allowed_in(S::ContinuousTimeMode));
-        assert!(Func::EnterEventMode.allowed_in(S::ContinuousTimeMode));
-        assert!(!Func::EnterEventMode.allowed_in(S::InitializationMode));
-        assert!(!Func::SetTime.allowed_in(S::InitializationMode));
-        for f in ALL {
-            for s in ALL_STATES {
-                if f.allowed_in(s) && f != Func::FreeInstance {
-                    let i = f.interface();
-                    assert!(
-                        s.belongs_to(i),
-                        "{f:?} allowed in {s:?} of another interface"
-                    );
-                }
-            }
-        }
-        assert_eq!(Func::DoStep.interface(), Interface::CoSimulation);
-        assert_eq!(Func::GetDerivatives.interface(), Interface::ModelExchange);
-    }
-
+    /// The codes written into serialized states, written out here so that
+    /// a reordering of the enum fails.
     const ALL_STATES: [MachineState; 11] = [
         S::Instantiated,
         S::InitializationMode,
@@ -392,47 +368,37 @@ mod tests {
         S::ContinuousTimeMode,
     ];
 
-    const ALL: [Func; 41] = [
-        Func::SetDebugLogging,
-        Func::FreeInstance,
-        Func::SetupExperiment,
-        Func::EnterInitializationMode,
-        Func::ExitInitializationMode,
-        Func::Terminate,
-        Func::Reset,
-        Func::GetReal,
-        Func::GetInteger,
-        Func::GetBoolean,
-        Func::GetString,
-        Func::SetReal,
-        Func::SetInteger,
-        Func::SetBoolean,
-        Func::SetString,
-        Func::GetFMUstate,
-        Func::SetFMUstate,
-        Func::FreeFMUstate,
-        Func::SerializedFMUstateSize,
-        Func::SerializeFMUstate,
-        Func::DeSerializeFMUstate,
-        Func::GetDirectionalDerivative,
-        Func::SetRealInputDerivatives,
-        Func::GetRealOutputDerivatives,
-        Func::DoStep,
-        Func::CancelStep,
-        Func::GetStatus,
-        Func::GetRealStatus,
-        Func::GetIntegerStatus,
-        Func::GetBooleanStatus,
-        Func::GetStringStatus,
-        Func::SetTime,
-        Func::SetContinuousStates,
-        Func::GetContinuousStates,
-        Func::GetDerivatives,
-        Func::GetNominalsOfContinuousStates,
-        Func::GetEventIndicators,
-        Func::EnterEventMode,
-        Func::NewDiscreteStates,
-        Func::EnterContinuousTimeMode,
-        Func::CompletedIntegratorStep,
-    ];
+    #[test]
+    fn state_codes_round_trip() {
+        for (i, s) in ALL_STATES.iter().enumerate() {
+            assert_eq!(MachineState::from_u32(i as u32), Some(*s));
+            assert_eq!(*s as u32, i as u32);
+        }
+        assert_eq!(MachineState::ALL, ALL_STATES);
+        assert_eq!(MachineState::from_u32(11), None);
+    }
+
+    #[test]
+    fn model_exchange_functions_only_in_their_modes() {
+        assert!(Func::SetContinuousStates.allowed_in(S::ContinuousTimeMode));
+        assert!(!Func::SetContinuousStates.allowed_in(S::EventMode));
+        assert!(Func::NewDiscreteStates.allowed_in(S::EventMode));
+        assert!(!Func::NewDiscreteStates.allowed_in(S::ContinuousTimeMode));
+        assert!(Func::EnterEventMode.allowed_in(S::ContinuousTimeMode));
+        assert!(!Func::EnterEventMode.allowed_in(S::InitializationMode));
+        assert!(!Func::SetTime.allowed_in(S::InitializationMode));
+        for &f in Func::ALL {
+            for s in ALL_STATES {
+                if f.allowed_in(s) && f != Func::FreeInstance {
+                    let i = f.interface();
+                    assert!(
+                        s.belongs_to(i),
+                        "{f:?} allowed in {s:?} of another interface"
+                    );
+                }
+            }
+        }
+        assert_eq!(Func::DoStep.interface(), Interface::CoSimulation);
+        assert_eq!(Func::GetDerivatives.interface(), Interface::ModelExchange);
+    }
 }

@@ -79,6 +79,37 @@ pub enum Kind<M> {
     },
 }
 
+/// A Real's declared attributes besides its start and accessors: what the
+/// XML writes and the GUID hashes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RealAttrs {
+    pub unit: &'static str,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub nominal: Option<f64>,
+}
+
+impl<M> Kind<M> {
+    /// The declared attributes of a Real; `None` for the other types.
+    pub fn real_attrs(&self) -> Option<RealAttrs> {
+        match *self {
+            Kind::Real {
+                unit,
+                min,
+                max,
+                nominal,
+                ..
+            } => Some(RealAttrs {
+                unit,
+                min,
+                max,
+                nominal,
+            }),
+            _ => None,
+        }
+    }
+}
+
 /// The FMI base type of a variable, as the C API sees it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BaseType {

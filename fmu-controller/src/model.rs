@@ -1035,53 +1035,17 @@ pub static INFO: ModelInfo<Controller> = ModelInfo {
 /// The knowns sigma (6) depends on at initialization (y_int = 0 there):
 /// the inputs, the design plant and lambda (C1..C4), and, with feedback =
 /// observer, the observer's starts v_hat(0) and Delta(0) instead of v, P1, P2.
-const SIGMA_INIT: &[&str] = &[
-    "y_ref",
-    "y",
-    "v",
-    "P1",
-    "P2",
-    "feedback",
-    "lambda",
-    "m",
-    "m0",
-    "S1",
-    "S2",
-    "b",
-    "kl",
-    "v_hat_start",
-    "E_hat_start",
-];
+const SIGMA_INIT: &[&str] = fmi2_export::names!(
+    ALL_INPUTS,
+    &["feedback", "lambda", "m", "m0", "S1", "S2", "b", "kl"],
+    &["v_hat_start", "E_hat_start"],
+);
 
 /// u (4)-(5) and `saturated`: sigma's knowns, plus the law, its switching
 /// and gains, the limit, and the discretization with the nominal hydraulics
 /// the implicit law uses (ki multiplies y_int = 0 at initialization).
-const U_INIT: &[&str] = &[
-    "y_ref",
-    "y",
-    "v",
-    "P1",
-    "P2",
-    "law",
-    "switching",
-    "feedback",
-    "k0",
-    "lambda",
-    "A",
-    "phi",
-    "u_max",
-    "discretization",
-    "B",
-    "Ps",
-    "Pr",
-    "V0",
-    "k",
-    "m",
-    "m0",
-    "S1",
-    "S2",
-    "b",
-    "kl",
-    "v_hat_start",
-    "E_hat_start",
-];
+const U_INIT: &[&str] = fmi2_export::names!(
+    SIGMA_INIT,
+    &["law", "switching", "k0", "A", "phi", "u_max"],
+    &["discretization", "B", "Ps", "Pr", "V0", "k"],
+);

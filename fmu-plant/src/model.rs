@@ -954,22 +954,21 @@ pub const VR_DER_V: u32 = 48;
 /// See [`VR_U`].
 pub const VR_DER_Y: u32 = 49;
 
-/// What the state derivatives depend on at initialization (from the start
-/// values, as the state outputs): the inputs and parameters of eqs.
-/// (1a)-(1d), the bulk modulus with cavitation, and the end stops (beyond a
-/// stop the chambers see v + d, and (1c) the contact force).
-const DER_P1_INITIAL: &[&str] = &[
+/// What the chamber pressures' derivatives depend on at initialization
+/// (from the start values, as the state outputs), besides the chamber's own
+/// area and pressure start: the inputs and parameters of eqs. (1a)-(1b),
+/// the bulk modulus with cavitation, and the end stops (beyond a stop the
+/// chambers see v + d).
+const CHAMBER_INITIAL: &[&str] = &[
     "u",
     "d",
     "B",
     "Ps",
     "Pr",
-    "S1",
     "V0",
     "k",
     "alpha",
     "gamma",
-    "P1_start",
     "v_start",
     "y_start",
     "orifice",
@@ -981,31 +980,12 @@ const DER_P1_INITIAL: &[&str] = &[
     "n_poly",
     "P_dissolve",
 ];
-/// See [`DER_P1_INITIAL`].
-const DER_P2_INITIAL: &[&str] = &[
-    "u",
-    "d",
-    "B",
-    "Ps",
-    "Pr",
-    "S2",
-    "V0",
-    "k",
-    "alpha",
-    "gamma",
-    "P2_start",
-    "v_start",
-    "y_start",
-    "orifice",
-    "end_stops",
-    "y_min",
-    "y_max",
-    "cavitation",
-    "air_fraction",
-    "n_poly",
-    "P_dissolve",
-];
-/// See [`DER_P1_INITIAL`].
+/// See [`CHAMBER_INITIAL`].
+const DER_P1_INITIAL: &[&str] = fmi2_export::names!(&["S1", "P1_start"], CHAMBER_INITIAL);
+/// See [`CHAMBER_INITIAL`].
+const DER_P2_INITIAL: &[&str] = fmi2_export::names!(&["S2", "P2_start"], CHAMBER_INITIAL);
+/// What der(v) depends on at initialization: eq. (1c) and, beyond a stop,
+/// the contact force.
 const DER_V_INITIAL: &[&str] = &[
     "d",
     "F_load",

@@ -210,43 +210,32 @@ fn write<M: Model>(info: &ModelInfo<M>, tool: &str, date: &str) -> std::io::Resu
             attrs.push(("initial", lower_camel(i)));
         }
         start(&mut w, "ScalarVariable", &attrs, false)?;
-        let start_attr = v.start_text().map(|t| ("start", t));
-        match &v.kind {
-            Kind::Real {
-                unit,
-                min,
-                max,
-                nominal,
-                ..
-            } => {
-                let mut a = vec![("unit", s(unit))];
-                a.extend(display_unit(unit).map(|d| ("displayUnit", s(d.name))));
-                a.extend(min.map(|x| ("min", fmt_real(x))));
-                a.extend(max.map(|x| ("max", fmt_real(x))));
-                a.extend(nominal.map(|x| ("nominal", fmt_real(x))));
-                a.extend(start_attr);
-                a.extend(v.derivative_of.map(|x| ("derivative", index(x))));
-                start(&mut w, "Real", &a, true)?;
-            }
+        // The type element: its own attributes, then start, then (for a
+        // state derivative) derivative.
+        let mut a = Vec::new();
+        if let Some(r) = v.kind.real_attrs() {
+            a.push(("unit", s(r.unit)));
+            a.extend(display_unit(r.unit).map(|d| ("displayUnit", s(d.name))));
+            a.extend(r.min.map(|x| ("min", fmt_real(x))));
+            a.extend(r.max.map(|x| ("max", fmt_real(x))));
+            a.extend(r.nominal.map(|x| ("nominal", fmt_real(x))));
+        }
+        let element = match &v.kind {
+            Kind::Real { .. } => "Real",
             Kind::Integer { min, max, .. } => {
-                let mut a = vec![];
                 a.extend(min.map(|x| ("min", s(x))));
                 a.extend(max.map(|x| ("max", s(x))));
-                a.extend(start_attr);
-                start(&mut w, "Integer", &a, true)?;
+                "Integer"
             }
-            Kind::Boolean { .. } => start(
-                &mut w,
-                "Boolean",
-                &start_attr.into_iter().collect::<Vec<_>>(),
-                true,
-            )?,
+            Kind::Boolean { .. } => "Boolean",
             Kind::Enumeration { ty, .. } => {
-                let mut a = vec![("declaredType", s(ty.name))];
-                a.extend(start_attr);
-                start(&mut w, "Enumeration", &a, true)?;
+                a.push(("declaredType", s(ty.name)));
+                "Enumeration"
             }
-        }
+        };
+        a.extend(v.start_text().map(|t| ("start", t)));
+        a.extend(v.derivative_of.map(|x| ("derivative", index(x))));
+        start(&mut w, element, &a, true)?;
         end(&mut w, "ScalarVariable")?;
     }
     end(&mut w, "ModelVariables")?;
