@@ -125,17 +125,8 @@ fn me_section(o: &Opts, out: &mut String) -> Res {
     use fmu_dahlquist::Dahlquist;
     let runs = if o.quick { 5 } else { 21 };
     let n: u64 = if o.quick { 200_000 } else { 2_000_000 };
-    let lib_path = match std::env::var_os("FMU_BENCH_LIB_DIR") {
-        Some(d) => std::path::PathBuf::from(d).join("libdahlquist.so"),
-        None => fmi_host::workspace_binary("libdahlquist.so"),
-    };
-    let lib = fmi_host::Library::load(&lib_path)?;
-    let guid = fmi2_export::guid(<Dahlquist as Model>::info());
-    let inst = fmi_host::Instance::new_me(&lib, "bench", &guid, false)?;
-    inst.init(None, &[], &[])?;
+    let inst = me_instance::<Dahlquist>("libdahlquist.so")?;
     let f = *inst.fns();
-    // SAFETY: a live instance in EventMode.
-    inst.check(unsafe { (f.fmi2EnterContinuousTimeMode)(inst.c) })?;
     let mut m = fmi2_export::fresh::<Dahlquist>();
     m.initialize(&mut NoLog)?;
     let xs: Vec<f64> = (0..1024).map(|i| 1.0 + i as f64 * 1e-3).collect();
@@ -185,27 +176,15 @@ fn me_section(o: &Opts, out: &mut String) -> Res {
          (der(x) = -k·x) in process.\n"
     )
     .unwrap();
-    writeln!(out, "| call | ns per call |\n|---|---|").unwrap();
-    for (what, s) in [
-        ("bare RHS `Dahlquist::rhs`", bare),
-        ("`fmi2GetDerivatives`", get),
-        ("bare: set x, then RHS", bare_pair),
-        ("`fmi2SetContinuousStates` + `fmi2GetDerivatives`", pair),
-    ] {
-        writeln!(out, "| {what} | {} |", s.show(1)).unwrap();
-    }
-    let over = get.median - bare.median;
-    writeln!(
+    me_table(
         out,
-        "\nOverhead of one fmi2GetDerivatives over the bare RHS (difference of \
-         the medians): {over:.1} ns.\n"
-    )
-    .unwrap();
-    target(
-        "fmi2GetDerivatives overhead over the bare RHS (Dahlquist)",
-        "≤ 50 ns",
-        format!("{over:.1} ns"),
-        over <= 50.0,
+        "Dahlquist",
+        [
+            ("bare RHS `Dahlquist::rhs`", bare),
+            ("`fmi2GetDerivatives`", get),
+            ("bare: set x, then RHS", bare_pair),
+            ("`fmi2SetContinuousStates` + `fmi2GetDerivatives`", pair),
+        ],
     );
     Ok(())
 }
@@ -219,17 +198,8 @@ fn me_plant_section(o: &Opts, out: &mut String) -> Res {
     use fmu_plant::{Params, Plant};
     let runs = if o.quick { 5 } else { 21 };
     let n: u64 = if o.quick { 100_000 } else { 1_000_000 };
-    let lib_path = match std::env::var_os("FMU_BENCH_LIB_DIR") {
-        Some(d) => std::path::PathBuf::from(d).join("libhydraulic_servo.so"),
-        None => fmi_host::workspace_binary("libhydraulic_servo.so"),
-    };
-    let lib = fmi_host::Library::load(&lib_path)?;
-    let guid = fmi2_export::guid(<Plant as Model>::info());
-    let inst = fmi_host::Instance::new_me(&lib, "bench", &guid, false)?;
-    inst.init(None, &[], &[])?;
+    let inst = me_instance::<Plant>("libhydraulic_servo.so")?;
     let f = *inst.fns();
-    // SAFETY: a live instance in EventMode.
-    inst.check(unsafe { (f.fmi2EnterContinuousTimeMode)(inst.c) })?;
     let vr = |name: &str| fmi_host::vr_of::<Plant>(name).ok_or(format!("no {name}"));
     let (u, d, fl) = (0.01, 0.05, 100.0);
     inst.check(inst.set_real(&[vr("u")?, vr("d")?, vr("F_load")?], &[u, d, fl]))?;
@@ -302,16 +272,46 @@ fn me_plant_section(o: &Opts, out: &mut String) -> Res {
          fmi2GetDirectionalDerivative calls (one seed per state and input, four derivatives each).\n"
     )
     .unwrap();
+    me_table(
+        out,
+        "HydraulicServo",
+        [
+            ("bare RHS `Params::rhs`", bare),
+            ("`fmi2GetDerivatives`", get),
+            ("bare Jacobian `Params::jacobian` (4 x 7)", bare_jac),
+            ("full Jacobian: 7 x `fmi2GetDirectionalDerivative`", jac),
+        ],
+    );
+    Ok(())
+}
+
+/// A Model Exchange instance of `M` from `lib_file` (in `FMU_BENCH_LIB_DIR`
+/// if set, else the workspace's release build), initialized, in
+/// ContinuousTimeMode, logging off.
+fn me_instance<M: Model>(lib_file: &str) -> Result<fmi_host::Instance, String> {
+    let lib_path = match std::env::var_os("FMU_BENCH_LIB_DIR") {
+        Some(d) => std::path::PathBuf::from(d).join(lib_file),
+        None => fmi_host::workspace_binary(lib_file),
+    };
+    let lib = fmi_host::Library::load(&lib_path)?;
+    let guid = fmi2_export::guid(M::info());
+    let inst = fmi_host::Instance::new_me(&lib, "bench", &guid, false)?;
+    inst.init(None, &[], &[])?;
+    let f = *inst.fns();
+    // SAFETY: a live instance in EventMode.
+    inst.check(unsafe { (f.fmi2EnterContinuousTimeMode)(inst.c) })?;
+    Ok(inst)
+}
+
+/// The table of a Model Exchange section, rows `[bare RHS, fmi2GetDerivatives,
+/// two more]`, and the overhead of fmi2GetDerivatives over the bare RHS with
+/// its target (≤ 50 ns) for `model`.
+fn me_table(out: &mut String, model: &str, rows: [(&str, Summary); 4]) {
     writeln!(out, "| call | ns per call |\n|---|---|").unwrap();
-    for (what, s) in [
-        ("bare RHS `Params::rhs`", bare),
-        ("`fmi2GetDerivatives`", get),
-        ("bare Jacobian `Params::jacobian` (4 x 7)", bare_jac),
-        ("full Jacobian: 7 x `fmi2GetDirectionalDerivative`", jac),
-    ] {
+    for (what, s) in &rows {
         writeln!(out, "| {what} | {} |", s.show(1)).unwrap();
     }
-    let over = get.median - bare.median;
+    let over = rows[1].1.median - rows[0].1.median;
     writeln!(
         out,
         "\nOverhead of one fmi2GetDerivatives over the bare RHS (difference of \
@@ -319,12 +319,11 @@ fn me_plant_section(o: &Opts, out: &mut String) -> Res {
     )
     .unwrap();
     target(
-        "fmi2GetDerivatives overhead over the bare RHS (HydraulicServo)",
+        &format!("fmi2GetDerivatives overhead over the bare RHS ({model})"),
         "≤ 50 ns",
         format!("{over:.1} ns"),
         over <= 50.0,
     );
-    Ok(())
 }
 
 // ------------------------------------------------------------------ 1. RHS

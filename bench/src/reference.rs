@@ -2,6 +2,11 @@
 //! eqs. (1a)–(1d), (2), (3) written again on plain arrays from the paper's
 //! nomenclature (orifice "paper": sqrt arguments clamped at 0) and a classical
 //! fixed-step RK4. Uses nothing from `fmu_plant::physics` or `fmu_plant::solver`.
+//!
+//! The plant's tests hold the same equations and RK4
+//! (`fmu-plant/tests/common/mod.rs`), on purpose: they cannot depend on this
+//! crate, which depends on the plant, and a reference must not come from the
+//! plant's own code.
 
 const B: f64 = 2.2e9;
 const PS: f64 = 300e5;

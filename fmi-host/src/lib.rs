@@ -156,16 +156,26 @@ unsafe extern "C" fn logger6(
 
 /// The callbacks struct for an instance logging into `sink`.
 pub fn callbacks(sink: &Messages) -> fmi2CallbackFunctions {
-    type Six =
-        unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, *const c_char);
+    callbacks_with(logger6, sink as *const Messages as *mut c_void)
+}
+
+/// A logger as the FMUs call it: the C logger without its variadic tail,
+/// `(env, instanceName, status, category, "%s", text)` (see the module
+/// documentation).
+pub type Logger6 =
+    unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, *const c_char);
+
+/// The callbacks struct with `logger`, the component environment `env`,
+/// and no memory functions.
+pub fn callbacks_with(logger: Logger6, env: *mut c_void) -> fmi2CallbackFunctions {
     type Var = unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, ...);
     fmi2CallbackFunctions {
         // SAFETY: see the module documentation on the variadic logger.
-        logger: Some(unsafe { std::mem::transmute::<Six, Var>(logger6) }),
+        logger: Some(unsafe { std::mem::transmute::<Logger6, Var>(logger) }),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,
-        componentEnvironment: sink as *const Messages as *mut c_void,
+        componentEnvironment: env,
     }
 }
 

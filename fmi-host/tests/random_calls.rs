@@ -99,6 +99,9 @@ enum S {
     Error,
 }
 
+/// The Co-Simulation functions that take an instance. The list repeats the
+/// layer's `Func` on purpose: the shadow is the oracle that checks the
+/// layer's state machine, so it shares no code with it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum F {
     SetDebugLogging,

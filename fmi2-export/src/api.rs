@@ -8,9 +8,11 @@
 //!
 //! Every function repeats the same frame on purpose: its `# Safety` note,
 //! the one conversion of the component pointer (`Instance::from_ptr`, with
-//! its `SAFETY` comment) and the boundary `with_instance`. The repetition
-//! keeps each FMI entry point's single unsafe step visible where it is
-//! taken, instead of hiding it in a macro.
+//! its `SAFETY` comment), the boundary `with_instance`, and, where it takes
+//! arrays from the master, their conversions (`in_slice`, `out_slice`, each
+//! with its own `SAFETY` comment). The copies are intended: they keep each
+//! FMI entry point's unsafe steps visible where they are taken, one per
+//! block, instead of hiding them in a macro.
 
 use crate::fmt::{exact, time as tm};
 use crate::fmustate;

@@ -47,9 +47,7 @@ pub fn allocs() -> usize {
     ALLOCS.with(|c| c.get())
 }
 
-/// The logger is variadic in C; the layer always calls it with "%s" and one
-/// string, so on x86-64 and aarch64 Linux this non-variadic callee is a
-/// valid target (see fmi2-export/tests/layer.rs). It does nothing.
+/// A no-op logger (non-variadic: see `fmi_host::Logger6`).
 unsafe extern "C" fn logger6(
     _env: *mut c_void,
     _name: fmi2String,
@@ -62,17 +60,7 @@ unsafe extern "C" fn logger6(
 
 /// Callbacks with the no-op logger and no memory functions.
 pub fn callbacks() -> fmi2CallbackFunctions {
-    type Six =
-        unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, *const c_char);
-    type Var = unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, ...);
-    fmi2CallbackFunctions {
-        // SAFETY: see the documentation of `logger6`.
-        logger: Some(unsafe { std::mem::transmute::<Six, Var>(logger6) }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    }
+    fmi_host::callbacks_with(logger6, std::ptr::null_mut())
 }
 
 /// The counter works: a heap allocation on this thread is seen.

@@ -1,6 +1,12 @@
 //! Independent reference code for the tests: the plant's equations written
 //! again from the paper on plain arrays, and a classical fixed-step RK4. Uses
 //! nothing from the crate under test.
+//!
+//! The benchmarks' reference (`bench/src/reference.rs`) holds the same
+//! equations and RK4, on purpose: this crate's tests cannot depend on the
+//! bench crate, which depends on this crate, and the reference must not come
+//! from the plant's own code. Each copy is checked against the plant by its
+//! own users (these tests; the work-precision benchmark).
 #![allow(dead_code)]
 
 /// Nominal parameters, with the spring constant as an argument.
