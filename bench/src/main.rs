@@ -859,12 +859,10 @@ fn sampled_section(o: &Opts, out: &mut String) -> Res {
          Median [min–max] of {runs} runs.\n"
     )
     .unwrap();
-    writeln!(
+    table_head(
         out,
-        "| discretization | h [s] | ns per communication step |"
-    )
-    .unwrap();
-    writeln!(out, "|---|---|---|").unwrap();
+        &["discretization", "h [s]", "ns per communication step"],
+    );
     for h in [1e-5f64, 1e-3] {
         let n = (3.0 / h).round() as usize;
         for d in discs {
@@ -891,12 +889,16 @@ fn sampled_section(o: &Opts, out: &mut String) -> Res {
          steps), loop wall only. Median [min–max] of {runs} runs (+1 warm-up).\n"
     )
     .unwrap();
-    writeln!(
+    table_head(
         out,
-        "| discretization | h [s] | loop wall [s] | ns per communication step | y(3 s) [m] |"
-    )
-    .unwrap();
-    writeln!(out, "|---|---|---|---|---|").unwrap();
+        &[
+            "discretization",
+            "h [s]",
+            "loop wall [s]",
+            "ns per communication step",
+            "y(3 s) [m]",
+        ],
+    );
     for h in [1e-5f64, 1e-3] {
         let n = (3.0 / h).round() as usize;
         for d in discs {
@@ -939,13 +941,14 @@ fn sampled_section(o: &Opts, out: &mut String) -> Res {
          after 50 ms). λ = 90, ISMC_realizable.\n"
     )
     .unwrap();
-    writeln!(
+    table_head(
         out,
-        "| feedback, switching | discretization | h [s] | Ts5% [s] | overshoot % | SSE % \
-         | u std [mA] | pressures [bar] |"
-    )
-    .unwrap();
-    writeln!(out, "|---|---|---|---|---|---|---|---|").unwrap();
+        &[
+            &["feedback, switching", "discretization", "h [s]"],
+            RESPONSE_COLUMNS,
+        ]
+        .concat(),
+    );
     let configs = [
         (Feedback::FullState, Switching::Sign),
         (Feedback::Observer, Switching::Sat),
@@ -961,20 +964,8 @@ fn sampled_section(o: &Opts, out: &mut String) -> Res {
                     c.set_discretization(d);
                     c.params.lambda = LAMBDA;
                 })?;
-                writeln!(
-                    out,
-                    "| {}, {} | {} | {h:e} | {:.3} | {:.1} | {:.3} | {:.2} | {:.0} – {:.0} |",
-                    fb.name(),
-                    sw.name(),
-                    disc_name(d),
-                    r.ts5,
-                    100.0 * r.overshoot,
-                    100.0 * r.sse,
-                    1e3 * r.u_std,
-                    r.p_range.0 / 1e5,
-                    r.p_range.1 / 1e5
-                )
-                .unwrap();
+                let (f, s, d) = (fb.name(), sw.name(), disc_name(d));
+                writeln!(out, "| {f}, {s} | {d} | {h:e} | {} |", response_cells(&r)).unwrap();
             }
         }
     }
@@ -987,13 +978,14 @@ fn sampled_section(o: &Opts, out: &mut String) -> Res {
          per communication step (observer_step = h), same runs as above.\n"
     )
     .unwrap();
-    writeln!(
+    table_head(
         out,
-        "| switching | h [s] | observer_step [s] | Ts5% [s] | overshoot % | SSE % | u std [mA] \
-         | pressures [bar] |"
-    )
-    .unwrap();
-    writeln!(out, "|---|---|---|---|---|---|---|---|").unwrap();
+        &[
+            &["switching", "h [s]", "observer_step [s]"],
+            RESPONSE_COLUMNS,
+        ]
+        .concat(),
+    );
     for sw in [Switching::Sat, Switching::Sign] {
         for h in [1e-4f64, 1e-3] {
             for obs in [1e-6, 1e-5, h] {
@@ -1005,23 +997,41 @@ fn sampled_section(o: &Opts, out: &mut String) -> Res {
                     c.params.lambda = LAMBDA;
                     c.params.observer_step = obs;
                 })?;
-                writeln!(
-                    out,
-                    "| {} | {h:e} | {obs:e} | {:.3} | {:.1} | {:.3} | {:.2} | {:.0} – {:.0} |",
-                    sw.name(),
-                    r.ts5,
-                    100.0 * r.overshoot,
-                    100.0 * r.sse,
-                    1e3 * r.u_std,
-                    r.p_range.0 / 1e5,
-                    r.p_range.1 / 1e5
-                )
-                .unwrap();
+                let cells = response_cells(&r);
+                writeln!(out, "| {} | {h:e} | {obs:e} | {cells} |", sw.name()).unwrap();
             }
         }
     }
     writeln!(out).unwrap();
     Ok(())
+}
+
+/// Writes a Markdown table's head row and separator.
+fn table_head(out: &mut String, columns: &[&str]) {
+    writeln!(out, "| {} |", columns.join(" | ")).unwrap();
+    writeln!(out, "|{}", "---|".repeat(columns.len())).unwrap();
+}
+
+/// The columns of [`response_cells`].
+const RESPONSE_COLUMNS: &[&str] = &[
+    "Ts5% [s]",
+    "overshoot %",
+    "SSE %",
+    "u std [mA]",
+    "pressures [bar]",
+];
+
+/// A step response's cells: Ts5%, overshoot, SSE, u std, pressure range.
+fn response_cells(r: &Response) -> String {
+    format!(
+        "{:.3} | {:.1} | {:.3} | {:.2} | {:.0} – {:.0}",
+        r.ts5,
+        100.0 * r.overshoot,
+        100.0 * r.sse,
+        1e3 * r.u_std,
+        r.p_range.0 / 1e5,
+        r.p_range.1 / 1e5
+    )
 }
 
 // ------------------------------------------------------ 4. work–precision
