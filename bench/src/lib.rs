@@ -323,7 +323,9 @@ pub fn closed_loop_fmi_with(
     let c_out: [u32; 5] = ["u", "sigma", "y_hat", "v_hat", "E_hat"].map(vr_ctrl);
     let p_out: [u32; 5] = ["y", "v", "P1", "P2", "F_hyd"].map(vr_plant);
     let p_u = vr_plant("u");
-    let mut rec = vec![[0.0f64; 11]; n + 1];
+    // Written (not zero-mapped) before the clock starts, so the first touch of
+    // each fresh page is not timed inside the loop.
+    let mut rec = vec![[f64::NAN; 11]; n + 1];
     let mut row = [0.0f64; 11];
     row[0] = Y_REF;
     let mut status;
@@ -393,7 +395,9 @@ pub fn closed_loop_inproc_rec_with(
     let t_start = Instant::now();
     let mut plant = plant_inproc(SolverSettings::DEFAULT);
     let mut ctrl = controller_inproc_with(disc);
-    let mut rec = vec![[0.0f64; 11]; n + 1];
+    // Written (not zero-mapped) before the clock starts, so the first touch of
+    // each fresh page is not timed inside the loop.
+    let mut rec = vec![[f64::NAN; 11]; n + 1];
     let x = plant.state();
     let mut row = [0.0f64; 11];
     row[0] = Y_REF;

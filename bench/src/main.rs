@@ -696,8 +696,10 @@ fn closed_section(o: &Opts, out: &mut String) -> Res {
          (per step: controller SetReal ×5, GetReal ×5, record the row, plant SetReal(u), \
          plant DoStep, controller DoStep, plant GetReal ×5). Real-time factor \
          RTF = simulated time / wall time (3 s / wall; > 1 is faster than real time). \
-         *loop* = the 300 000 steps; *total* adds loading the model description (fmpy) \
-         or the binary, instantiation and initialization. Native and in-process: median \
+         *loop* = the 300 000 steps (the record's memory is written before the clock \
+         starts, so first touches of fresh pages are not timed); *total* adds loading \
+         the model description (fmpy) or the binary, instantiation and initialization. \
+         Native and in-process: median \
          [min–max] of {runs} runs (+1 warm-up), alternating.\n"
     )
     .unwrap();
