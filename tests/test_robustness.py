@@ -330,6 +330,22 @@ def test_a_non_finite_input_is_refused_and_the_state_kept(make, key, bad, phase)
     assert kept(c) == before
 
 
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        ((0, 0.0, math.nan, 0, 0.0), "startTime = NaN s is not finite"),
+        ((0, 0.0, 1.0, 1, 0.5), "stopTime = 0.5 s (500 ms) must be finite and >= startTime = 1 s"),
+        ((1, -1e-6, 0.0, 0, 0.0), "tolerance = -1e-6 must be finite and > 0"),
+    ],
+    ids=["start=nan", "stop<start", "tolerance<0"],
+)
+def test_a_bad_setup_experiment_is_refused_with_the_values_and_units(make, key, args, needle):
+    c = make(key)
+    m = mark(c)
+    st = raw(c, "fmi2SetupExperiment", c.slave.component, *args)
+    assert_error(c, st, m, "fmi2SetupExperiment", needle)
+
+
 # ------------------------------------------ row 5: fmi2DoStep refusals
 
 

@@ -376,21 +376,29 @@ pub unsafe fn setup_experiment<M: Model>(
     let inst = unsafe { Instance::<M>::from_ptr(c) };
     with_instance::<M>(inst, Func::SetupExperiment, |inst| {
         if !start_time.is_finite() {
-            return Err(error(format!("startTime = {start_time} is not finite")));
+            return Err(error(format!(
+                "startTime = {} is not finite",
+                exact(start_time, "s")
+            )));
         }
         let stop = (stop_time_defined != fmi2False).then_some(stop_time);
         if let Some(s) = stop
             && !(s.is_finite() && s >= start_time)
         {
             return Err(error(format!(
-                "stopTime = {s} must be finite and >= startTime = {start_time}"
+                "stopTime = {} must be finite and >= startTime = {}",
+                exact(s, "s"),
+                exact(start_time, "s")
             )));
         }
         let tol = (tolerance_defined != fmi2False).then_some(tolerance);
         if let Some(t) = tol
             && !(t.is_finite() && t > 0.0)
         {
-            return Err(error(format!("tolerance = {t} must be finite and > 0")));
+            return Err(error(format!(
+                "tolerance = {} must be finite and > 0",
+                exact(t, "1")
+            )));
         }
         inst.model.set_master_tolerance(tol);
         let sim = &mut inst.sim;

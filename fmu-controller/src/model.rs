@@ -679,12 +679,12 @@ impl Model for Controller {
                     cfg.law.name(),
                     cfg.switching.name(),
                     feedback.name(),
-                    g.c1,
-                    g.c2,
-                    g.c3,
-                    g.c4,
-                    self.params.lambda,
-                    cfg.design.lambda_min()
+                    exact_of(&INFO, "C1", g.c1),
+                    exact_of(&INFO, "C2", g.c2),
+                    exact_of(&INFO, "C3", g.c3),
+                    exact_of(&INFO, "C4", g.c4),
+                    exact_of(&INFO, "lambda", self.params.lambda),
+                    exact_of(&INFO, "lambda", cfg.design.lambda_min())
                 ),
             );
         }
