@@ -76,23 +76,33 @@ fn vr_of<M: Model>(v: &Variable<M>) -> u32 {
 }
 
 /// The variable with value reference `vr` and base type `ty`.
+#[inline]
 fn lookup<M: Model>(vr: fmi2ValueReference, ty: BaseType) -> Result<&'static Variable<M>, Fail> {
     let info: &'static ModelInfo<M> = M::info();
-    let v = info
-        .variable(vr)
-        .ok_or_else(|| error(format!("unknown value reference {vr}")))?;
-    if v.base_type() != ty {
-        return Err(error(format!(
+    match info.variable(vr) {
+        Some(v) if v.base_type() == ty => Ok(v),
+        found => Err(lookup_error(vr, ty, found)),
+    }
+}
+
+/// Why [`lookup`] found no `ty` variable at `vr` (out of line: the hot path
+/// of the getters and setters only branches to it).
+#[cold]
+#[inline(never)]
+fn lookup_error<M>(vr: fmi2ValueReference, ty: BaseType, found: Option<&Variable<M>>) -> Fail {
+    match found {
+        None => error(format!("unknown value reference {vr}")),
+        Some(v) => error(format!(
             "value reference {vr} ({}) is a {}, not a {}",
             v.name,
             v.base_type().name(),
             ty.name()
-        )));
+        )),
     }
-    Ok(v)
 }
 
 /// Whether `v` may be set in `state`; the error says why not.
+#[inline]
 fn check_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Result<(), Fail> {
     let ok = match state {
         MachineState::Instantiated | MachineState::InitializationMode => v.settable_during_init(),
@@ -104,8 +114,16 @@ fn check_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Result<()
         _ => v.settable_after_init(),
     };
     if ok {
-        return Ok(());
+        Ok(())
+    } else {
+        Err(not_settable(v, vr, state))
     }
+}
+
+/// Why [`check_settable`] refused `v` in `state`.
+#[cold]
+#[inline(never)]
+fn not_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Fail {
     let why = match v.causality {
         crate::Causality::Output => "an output".to_string(),
         crate::Causality::CalculatedParameter => "a calculated parameter".to_string(),
@@ -122,10 +140,10 @@ fn check_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Result<()
         .to_lowercase(),
         _ => format!("{:?}", v.causality).to_lowercase(),
     };
-    Err(error(format!(
+    error(format!(
         "{} (vr {vr}) is {why}; it cannot be set in state {state:?}",
         v.name
-    )))
+    ))
 }
 
 fn range_error(name: &str, x: String, bound: String, which: &str) -> Fail {

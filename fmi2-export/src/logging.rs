@@ -74,11 +74,14 @@ impl LogCtx {
         self.categories.iter().position(|c| *c == name)
     }
 
+    /// The usual case, debug logging off, is answered inline, without the
+    /// name search.
+    #[inline]
     fn category_on(&self, category: &str) -> bool {
-        // The usual case, debug logging off, without the name search.
-        if !self.any_on {
-            return false;
-        }
+        self.any_on && self.named_on(category)
+    }
+
+    fn named_on(&self, category: &str) -> bool {
         let all = self.index("logAll").is_some_and(|i| self.enabled[i]);
         all || self.index(category).is_some_and(|i| self.enabled[i])
     }
@@ -108,6 +111,7 @@ impl LogCtx {
     }
 
     /// Whether every FMI call should be traced.
+    #[inline]
     pub fn tracing(&self) -> bool {
         self.category_on("logAll")
     }

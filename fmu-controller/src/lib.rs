@@ -33,5 +33,6 @@ pub mod observer;
 pub use gains::{Design, Gains};
 pub use implicit::{Discretization, Hydraulics};
 pub use laws::{AntiWindup, Law, Switching};
+pub use memo::Tracked;
 pub use model::{Controller, Feedback, INFO, Inputs, Params, State};
 pub use observer::{ObserverParams, ObserverState};

@@ -3,9 +3,60 @@
 //! computed from and answers only when all of them compare equal again, so a
 //! hit returns the same bits as a new evaluation (a NaN argument never hits).
 //! It is not part of the controller's value: not saved in FMU states, and
-//! ignored by `==`.
+//! ignored by `==`. [`Tracked`] stands for a large argument by one number.
 
 use std::cell::Cell;
+use std::ops::{Deref, DerefMut};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// A value and its generation: a number taken afresh from a process-wide
+/// counter whenever the value may change (every mutable access), so two
+/// equal generations always hold equal contents, and a cache can key on the
+/// generation instead of comparing the whole value. `==` compares contents.
+#[derive(Debug, Clone, Copy)]
+pub struct Tracked<T> {
+    value: T,
+    generation: u64,
+}
+
+fn fresh_generation() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(0);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+impl<T> Tracked<T> {
+    pub fn new(value: T) -> Tracked<T> {
+        Tracked {
+            value,
+            generation: fresh_generation(),
+        }
+    }
+
+    /// Equal for two values only if their contents are equal.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+}
+
+impl<T> Deref for Tracked<T> {
+    type Target = T;
+    fn deref(&self) -> &T {
+        &self.value
+    }
+}
+
+impl<T> DerefMut for Tracked<T> {
+    fn deref_mut(&mut self) -> &mut T {
+        self.generation = fresh_generation();
+        &mut self.value
+    }
+}
+
+impl<T: PartialEq> PartialEq for Tracked<T> {
+    fn eq(&self, other: &Tracked<T>) -> bool {
+        self.value == other.value
+    }
+}
 
 /// The last result `V` and the arguments `K` it came from.
 #[derive(Debug, Clone)]
@@ -58,5 +109,23 @@ mod tests {
         assert!(m.get_or(f64::NAN, || f(f64::NAN)).is_nan());
         assert!(m.get_or(f64::NAN, || f(f64::NAN)).is_nan());
         assert_eq!(calls.get(), 4);
+    }
+
+    #[test]
+    fn a_mutable_access_gives_a_new_generation_a_copy_keeps_it() {
+        let mut t = Tracked::new(1.0);
+        let g = t.generation();
+        let copy = t;
+        assert_eq!(copy.generation(), g);
+        assert_eq!(*t, 1.0);
+        assert_eq!(t.generation(), g);
+        *t = 1.0;
+        assert_ne!(t.generation(), g);
+        assert_ne!(
+            Tracked::new(1.0).generation(),
+            Tracked::new(1.0).generation()
+        );
+        // Contents decide equality.
+        assert_eq!(t, copy);
     }
 }

@@ -12,7 +12,7 @@ use fmi2_export::{
 use crate::gains::{Design, Gains};
 use crate::implicit::{self, Discretization, Hydraulics};
 use crate::laws::{AntiWindup, Config, Law, Operating, Switching};
-use crate::memo::Memo;
+use crate::memo::{Memo, Tracked};
 use crate::observer::StepFactors;
 use crate::observer::{ObserverParams, ObserverState, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
 
@@ -181,19 +181,22 @@ pub struct State {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Controller {
     pub inputs: Inputs,
-    pub params: Params,
+    /// Tracked, so that the caches below key on its generation.
+    pub params: Tracked<Params>,
     state: State,
     /// The implicit law's last solution: `u`, `sigma` and `saturated`, read
     /// one after another at a communication point, and the step share it.
     law_memo: Memo<LawKey, Option<(implicit::Step, implicit::Prediction)>>,
     /// The observer's last step factors (two `exp_m1`) for (dt, τ_z2, τ_z1).
     factors_memo: Memo<(f64, f64, f64), StepFactors>,
+    /// The law configuration of the parameters' last generation.
+    config_memo: Memo<u64, Option<Config>>,
 }
 
 /// Everything [`Controller::implicit_solution`] depends on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct LawKey {
-    params: Params,
+    params: u64,
     inputs: Inputs,
     y_int: f64,
     v_hat: f64,
@@ -252,10 +255,16 @@ impl Controller {
                 u: step.u,
             });
         }
-        let cfg = self.params.config()?;
+        let cfg = self.config()?;
         let fb = self.params.feedback()?;
         let (v, e) = self.feedback_signals(fb, &self.state.observer);
         Some(cfg.evaluate(self.inputs.y_ref, self.inputs.y, v, e, self.state.y_int))
+    }
+
+    /// [`Params::config`], computed once per generation of the parameters.
+    fn config(&self) -> Option<Config> {
+        self.config_memo
+            .get_or(self.params.generation(), || self.params.config())
     }
 
     /// The period the implicit law predicts over: the last communication
@@ -288,7 +297,7 @@ impl Controller {
     /// prediction it came from (None if an enumeration is invalid).
     fn implicit_solution(&self, h: f64) -> Option<(implicit::Step, implicit::Prediction)> {
         let key = LawKey {
-            params: self.params,
+            params: self.params.generation(),
             inputs: self.inputs,
             y_int: self.state.y_int,
             v_hat: self.state.observer.v_hat,
@@ -296,7 +305,7 @@ impl Controller {
             h,
         };
         self.law_memo.get_or(key, || {
-            let cfg = self.params.config()?;
+            let cfg = self.config()?;
             let sample = self.implicit_sample(self.params.feedback()?);
             Some(implicit::law(&cfg, &self.params.hydraulics(), h, &sample))
         })
@@ -314,7 +323,7 @@ impl Controller {
 
     /// Whether the law's command is at or beyond ±u_max.
     pub fn is_saturated(&self) -> bool {
-        match (self.params.config(), self.operating()) {
+        match (self.config(), self.operating()) {
             (Some(cfg), Some(op)) => cfg.saturated(&op),
             _ => false,
         }
@@ -614,7 +623,7 @@ impl Model for Controller {
                 p1: 0.0,
                 p2: 0.0,
             },
-            params: Params {
+            params: Tracked::new(Params {
                 law: 0,
                 switching: 0,
                 feedback: 0,
@@ -652,7 +661,7 @@ impl Model for Controller {
                     v0: 0.0,
                     k: 0.0,
                 },
-            },
+            }),
             state: State {
                 y_int: 0.0,
                 observer: ObserverState::start(0.0, 0.0, 0.0),
@@ -663,6 +672,7 @@ impl Model for Controller {
             },
             law_memo: Memo::default(),
             factors_memo: Memo::default(),
+            config_memo: Memo::default(),
         }
     }
 
@@ -707,7 +717,7 @@ impl Model for Controller {
                 exact(h, "s")
             )));
         }
-        let (cfg, feedback) = match (self.params.config(), self.params.feedback()) {
+        let (cfg, feedback) = match (self.config(), self.params.feedback()) {
             (Some(c), Some(f)) => (c, f),
             _ => return Err(fail("invalid enumeration parameter".to_string())),
         };
