@@ -734,7 +734,7 @@ impl Model for Plant {
             return Ok(());
         }
         let before = self.solver.stats;
-        let p = self.params;
+        let p = &self.params;
         let (u, d, fl) = (self.u, self.d, self.f_load);
         let nan = State::repeat(f64::NAN);
         // Time of the latest right-hand-side call outside the stroke.
