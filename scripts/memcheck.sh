@@ -7,7 +7,8 @@
 #                   error paths (refused calls, garbage states, double frees,
 #                   foreign and NULL components);
 #   random_calls    the randomized call sequences (25,000 calls per FMU, and
-#                   25,000 Model Exchange calls of the example FMU);
+#                   100,000 Model Exchange calls each of the example FMU
+#                   and of the plant);
 #   state_mutation  4,000 mutated serialized states per FMU;
 #   example_fmu     50 step/state cycles of the example FMU (Dahlquist);
 #   model_exchange  the example FMU as Model Exchange: every function in

@@ -23,6 +23,12 @@
 //!   data unchanged (compared through its own serialized FMU state);
 //! - every serialized state the FMU hands out is accepted back.
 //!
+//!
+//! The Model Exchange instances of the example FMU and of the plant get the
+//! same kind of oracle from one shared driver (the section "Model
+//! Exchange" below), with a shadow of the Model Exchange state machine
+//! (section 3.2.3).
+//!
 //! A watchdog fails the test if the sequence does not finish in time (a hang).
 
 mod common;
@@ -33,7 +39,7 @@ use fmi2_export::export::time_tolerance;
 use fmi2_export::types::*;
 use fmi2_export::{BaseType, Kind, Model, Writer};
 use fmu_controller::Controller;
-use fmu_plant::Plant;
+use fmu_plant::{Orifice, P_START_DEFAULT, Params, Plant, State};
 use libc::{c_char, c_int, size_t};
 use std::ffi::CString;
 use std::ptr;
@@ -1673,18 +1679,20 @@ fn random_call_sequences_controller() {
     );
 }
 
-// ------------------------------------------- Model Exchange (the example)
+// ---------------------------------------------------------- Model Exchange
 //
-// The same oracle for a Model Exchange instance of the example FMU
-// (der(x) = -k·x): a shadow of the Model Exchange state machine, written
-// here from the standard's table (section 3.2.3), and of the model's k, x
-// and x_start. After every call: never fmi2Fatal; a call the table forbids
-// returns fmi2Error with "<function>: not allowed in state <state>"; the
-// Co-Simulation functions are refused; every predictable refusal (NaN or
-// infinite states, time and seeds, wrong vector lengths, NULL arrays,
-// parameters outside their states, k < 0) is an fmi2Error with its message;
-// and every answer that succeeds equals the shadow model (x, der(x) = -k·x,
-// the directional derivative -k·dx) bit for bit.
+// The same oracle for Model Exchange instances of the example FMU
+// (der(x) = -k·x) and of the plant (P1, P2, v, y): a shadow of the Model
+// Exchange state machine, written here from the standard's table (section
+// 3.2.3), and of the model's values, driven by one function
+// ([`me_fuzz`]) for both; what differs per model is a [`MeModel`]. After
+// every call: never fmi2Fatal; a call the table forbids returns fmi2Error
+// with "<function>: not allowed in state <state>"; the Co-Simulation
+// functions are refused; every predictable refusal (NaN or infinite states,
+// inputs, time and seeds, wrong vector lengths, NULL arrays, parameters
+// outside their states, the model's own rules) is an fmi2Error with its
+// message, after which the states and the readable values are unchanged;
+// and every answer that succeeds equals the shadow model bit for bit.
 
 /// The Model Exchange states, named as the layer prints them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -1776,96 +1784,155 @@ impl MeF {
 
 /// The shadow instance: state and the model's values.
 #[derive(Debug, Clone, Copy)]
-struct MeShadow {
+struct MeShadow<V> {
     s: MeS,
-    k: f64,
-    x_start: f64,
-    x: f64,
+    v: V,
 }
 
-impl MeShadow {
-    fn fresh() -> Self {
-        // The table's start values.
-        MeShadow {
-            s: MeS::Instantiated,
-            k: 1.0,
-            x_start: 1.0,
-            x: 1.0,
-        }
-    }
+/// A directional derivative to ask for, and its predicted answer: the
+/// result, or a needle of the refusal's message.
+struct Directional {
+    unknowns: Vec<u32>,
+    knowns: Vec<u32>,
+    seed: Vec<f64>,
+    want: Result<Vec<f64>, String>,
 }
 
-#[derive(Debug, Default)]
-struct MeStats {
-    ops: u64,
-    by_status: [u64; 6],
-    refused_by_state: u64,
-    derivatives_checked: u64,
-    jacobians_checked: u64,
-    states_set: u64,
+/// One model's part of the Model Exchange oracle: its shadow values, the
+/// random arguments it is driven with, and the answers it must give.
+/// A refusal is predicted as a needle the message must contain; "…" in a
+/// needle separates parts that must all occur.
+trait MeModel {
+    /// The shadow of the model's variables.
+    type Vals: Copy + std::fmt::Debug;
+    /// The values after instantiation and fmi2Reset (the table's starts).
+    fn fresh(&self) -> Self::Vals;
+    /// The number of continuous states.
+    fn nx(&self) -> usize;
+    /// A random fmi2SetReal in state `s` (one the table allows): value
+    /// references, values, and the refusal predicted; without one, `next`
+    /// takes the new values.
+    fn set_real(
+        &self,
+        rng: &mut Rng,
+        tame: bool,
+        s: MeS,
+        next: &mut Self::Vals,
+    ) -> (Vec<u32>, Vec<f64>, Option<String>);
+    /// The refusal fmi2ExitInitializationMode must give; without one,
+    /// `next` becomes the initialized model.
+    fn exit_init(&self, next: &mut Self::Vals) -> Option<String>;
+    /// Value references fmi2GetReal is checked on, with their shadow values.
+    fn readable(&self, v: &Self::Vals) -> (Vec<u32>, Vec<f64>);
+    /// `nx` random states for fmi2SetContinuousStates.
+    fn random_states(&self, rng: &mut Rng, tame: bool) -> Vec<f64>;
+    /// The model's own refusal of finite states.
+    fn refuse_states(&self, x: &[f64]) -> Option<String>;
+    fn set_states(&self, v: &mut Self::Vals, x: &[f64]);
+    fn states(&self, v: &Self::Vals) -> Vec<f64>;
+    /// der(x), evaluated without fmi2GetDerivatives (`inst` may be read),
+    /// or the model's refusal.
+    fn derivatives(&self, inst: &Instance, v: &Self::Vals) -> Result<Vec<f64>, String>;
+    fn nominals(&self) -> Vec<f64>;
+    /// A random fmi2GetDirectionalDerivative and its answer.
+    fn directional(
+        &self,
+        rng: &mut Rng,
+        tame: bool,
+        inst: &Instance,
+        v: &Self::Vals,
+    ) -> Directional;
 }
 
-/// A random Real: mostly moderate, sometimes NaN, ±Inf.
-fn me_value(rng: &mut Rng, tame: bool, scale: f64) -> f64 {
-    if rng.wild(tame, 0.1) {
-        rng.pick(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY])
-    } else {
-        (rng.unit() * 2.0 - 1.0) * scale
-    }
+/// Whether `m` contains every "…"-separated part of `needle`.
+fn has_all(m: &str, needle: &str) -> bool {
+    needle.split('…').all(|p| m.contains(p))
 }
 
-/// The next call along the life cycle from `s`.
-fn me_progress(s: MeS, rng: &mut Rng) -> MeF {
-    match s {
-        MeS::Instantiated => rng.pick(&[MeF::SetupExperiment, MeF::EnterInitializationMode]),
-        MeS::InitializationMode => rng.pick(&[MeF::SetReal, MeF::ExitInitializationMode]),
-        MeS::EventMode => rng.pick(&[
-            MeF::NewDiscreteStates,
-            MeF::EnterContinuousTimeMode,
-            MeF::SetReal,
-        ]),
-        MeS::ContinuousTimeMode => rng.pick(&[
-            MeF::SetTime,
-            MeF::SetContinuousStates,
-            MeF::GetDerivatives,
-            MeF::GetDirectionalDerivative,
-            MeF::CompletedIntegratorStep,
-            MeF::EnterEventMode,
-        ]),
-        MeS::Terminated | MeS::Error => MeF::Reset,
-    }
+/// fmi2GetContinuousStates and fmi2GetReal equal the shadow bit for bit
+/// (the shadow state must allow both).
+fn me_check_kept<M: MeModel>(model: &M, inst: &Instance, v: &M::Vals, why: &str) {
+    let f = *inst.fns();
+    let nx = model.nx();
+    let mut x = vec![f64::NAN; nx];
+    // SAFETY: a live instance; an array of nx.
+    let s = unsafe { (f.fmi2GetContinuousStates)(inst.c, x.as_mut_ptr(), nx) };
+    assert_eq!(s, 0, "{why}: {}", inst.last_message());
+    let want = model.states(v);
+    assert_eq!(
+        bits(&x),
+        bits(&want),
+        "{why}: states {x:?}, shadow {want:?}"
+    );
+    let (vrs, want) = model.readable(v);
+    let mut got = vec![f64::NAN; vrs.len()];
+    assert_eq!(
+        inst.get_real(&vrs, &mut got),
+        0,
+        "{why}: {}",
+        inst.last_message()
+    );
+    assert_eq!(
+        bits(&got),
+        bits(&want),
+        "{why}: values {got:?}, shadow {want:?}"
+    );
 }
 
-#[test]
-fn random_call_sequences_model_exchange_example() {
-    let lib = fmi_host::Library::load(&fmi_host::workspace_binary("libdahlquist.so"))
-        .unwrap_or_else(|e| panic!("{e}: run ./build-fmu.sh first"));
-    let guid = fmi2_export::guid(<fmu_dahlquist::Dahlquist as Model>::info());
-    let vr = |n: &str| vr::<fmu_dahlquist::Dahlquist>(n);
-    let (vk, vx0, vx, vd) = (vr("k"), vr("x_start"), vr("x"), vr("der(x)"));
-    let mut rng = Rng(0x5eed_0003_0bad_cafe);
+fn bits(x: &[f64]) -> Vec<u64> {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+/// Random Model Exchange calls per model (a Model Exchange instance
+/// spends fewer of them between events than a Co-Simulation one between
+/// steps, so there are more).
+const ME_OPS: u64 = 4 * OPS;
+
+/// Drives ME_OPS random Model Exchange calls against the shadow of `model`
+/// and checks every answer (see the section's comment).
+fn me_fuzz<M: MeModel>(
+    label: &str,
+    model: &M,
+    lib: &Arc<Library>,
+    guid: &str,
+    seed: u64,
+) -> MeStats {
+    let ops = ME_OPS;
+    let nx = model.nx();
+    let mut rng = Rng(seed);
     let mut st = MeStats::default();
     let t0 = Instant::now();
     let limit = watchdog();
-    let mut inst = Instance::new_me(&lib, "me-fuzz", &guid, false).expect("instantiate");
-    let mut sh = MeShadow::fresh();
+    let fresh = || MeShadow {
+        s: MeS::Instantiated,
+        v: model.fresh(),
+    };
+    let mut inst = Instance::new_me(lib, "me-fuzz", guid, false).expect("instantiate");
+    let mut sh = fresh();
     let f = *inst.fns();
-    for op in 0..OPS {
-        assert!(t0.elapsed() < limit, "no end after {limit:?} (hang?)");
+    for op in 0..ops {
+        assert!(
+            t0.elapsed() < limit,
+            "{label}: no end after {limit:?} (hang?)"
+        );
         if op % 5000 == 4999 {
             // A fresh instance now and then (fmi2FreeInstance in any state).
-            inst = Instance::new_me(&lib, "me-fuzz", &guid, op % 2 == 0).expect("instantiate");
-            sh = MeShadow::fresh();
+            inst = Instance::new_me(lib, "me-fuzz", guid, op % 2 == 0).expect("instantiate");
+            sh = fresh();
         }
-        let tame = rng.chance(0.6);
-        let func = if tame {
+        // Mostly the next call of the life cycle, with plausible arguments
+        // (tame) but sometimes wild ones; otherwise any call, any arguments.
+        let progress = rng.chance(0.6);
+        let func = if progress {
             me_progress(sh.s, &mut rng)
         } else {
             rng.pick(&ME_F)
         };
+        let tame = progress && !rng.chance(0.1);
+        let allowed = func.allowed(sh.s) == Some(true);
         let c = inst.c;
         // What the standard and the model say must happen: None = fmi2OK.
-        let mut expect: Option<&'static str> = None;
+        let mut expect: Option<String> = None;
         let mut next = sh;
         // SAFETY (all calls below): a live instance; every pointer is NULL
         // (with a length the FMU checks) or valid for the stated length.
@@ -1876,12 +1943,8 @@ fn random_call_sequences_model_exchange_example() {
                 unsafe { (f.fmi2EnterInitializationMode)(c) }
             }
             MeF::ExitInitializationMode => {
-                if sh.k < 0.0 {
-                    expect = Some("k =");
-                } else {
-                    next.s = MeS::EventMode;
-                    next.x = sh.x_start;
-                }
+                expect = model.exit_init(&mut next.v);
+                next.s = MeS::EventMode;
                 unsafe { (f.fmi2ExitInitializationMode)(c) }
             }
             MeF::Terminate => {
@@ -1889,73 +1952,87 @@ fn random_call_sequences_model_exchange_example() {
                 unsafe { (f.fmi2Terminate)(c) }
             }
             MeF::Reset => {
-                next = MeShadow::fresh();
+                next = fresh();
                 inst.reset()
             }
             MeF::SetReal => {
-                let which = if rng.chance(0.7) { vk } else { vx0 };
-                let v = if rng.wild(tame, 0.1) {
-                    -rng.unit()
-                } else {
-                    me_value(&mut rng, tame, 1e3).abs()
-                };
-                let init = matches!(sh.s, MeS::Instantiated | MeS::InitializationMode);
-                if sh.s == MeS::ContinuousTimeMode {
-                    expect = Some("cannot be set in state ContinuousTimeMode");
-                } else if which == vx0 && !init {
-                    expect = Some("cannot change after initialization");
-                } else if !v.is_finite() {
-                    expect = Some("not finite");
-                } else if which == vk && !init && v < 0.0 {
-                    expect = Some("is below its minimum 0");
-                } else if which == vk {
-                    next.k = v;
-                } else {
-                    next.x_start = v;
-                    next.x = v;
-                }
-                inst.set_real(&[which], &[v])
+                let (vrs, vals, e) = model.set_real(&mut rng, tame, sh.s, &mut next.v);
+                expect = e;
+                inst.set_real(&vrs, &vals)
             }
             MeF::GetReal => {
-                let mut x = [0.0];
-                let s = inst.get_real(&[vx], &mut x);
+                let (vrs, want) = model.readable(&sh.v);
+                let mut got = vec![f64::NAN; vrs.len()];
+                let s = inst.get_real(&vrs, &mut got);
                 if s == 0 {
-                    assert_eq!(x[0].to_bits(), sh.x.to_bits(), "x");
+                    assert_eq!(bits(&got), bits(&want), "{label}: {got:?} in {:?}", sh.s);
                 }
                 s
             }
             MeF::SetTime => {
                 let t = me_value(&mut rng, tame, 10.0);
                 if !t.is_finite() {
-                    expect = Some("not finite");
+                    expect = Some("not finite".into());
                 }
                 unsafe { (f.fmi2SetTime)(c, t) }
             }
             MeF::SetContinuousStates => {
-                let x = me_value(&mut rng, tame, 1e3);
-                let n = if rng.wild(tame, 0.1) { 2 } else { 1 };
+                let mut x = model.random_states(&mut rng, tame);
+                let n = if rng.wild(tame, 0.1) { nx + 1 } else { nx };
                 let null = rng.wild(tame, 0.05);
-                let arr = [x, x];
-                if n != 1 {
-                    expect = Some("nx = 2, but this model has 1");
+                if n != nx {
+                    expect = Some(format!("nx = {n}, but this model has {nx}"));
                 } else if null {
-                    expect = Some("x is NULL");
-                } else if !x.is_finite() {
-                    expect = Some("not finite; the states are kept");
+                    expect = Some("x is NULL".into());
+                } else if x.iter().any(|v| !v.is_finite()) {
+                    expect = Some("not finite; the states are kept".into());
+                } else if let Some(e) = model.refuse_states(&x) {
+                    expect = Some(format!("{e}…; the states are kept"));
                 } else {
-                    next.x = x;
-                    st.states_set += 1;
+                    model.set_states(&mut next.v, &x);
+                    st.states_set += allowed as u64;
                 }
-                let p = if null { ptr::null() } else { arr.as_ptr() };
+                x.push(f64::NAN);
+                let p = if null { ptr::null() } else { x.as_ptr() };
                 unsafe { (f.fmi2SetContinuousStates)(c, p, n) }
             }
             MeF::GetContinuousStates | MeF::GetDerivatives | MeF::GetNominalsOfContinuousStates => {
-                let n = if rng.wild(tame, 0.1) { 0 } else { 1 };
-                if n != 1 {
-                    expect = Some("the vector length = 0, but this model has 1");
+                let n = if rng.wild(tame, 0.1) {
+                    rng.pick(&[0, nx + 1])
+                } else {
+                    nx
+                };
+                let null = rng.wild(tame, 0.05);
+                let mut want = Vec::new();
+                if n != nx {
+                    expect = Some(format!("the vector length = {n}, but this model has {nx}"));
+                } else if null {
+                    expect = Some("the output vector is NULL".into());
+                } else if allowed {
+                    // Evaluated before the call, which may read the FMU.
+                    want = match func {
+                        MeF::GetContinuousStates => model.states(&sh.v),
+                        MeF::GetDerivatives => match model.derivatives(&inst, &sh.v) {
+                            Ok(dx) => dx,
+                            Err(e) => {
+                                expect = Some(e);
+                                vec![]
+                            }
+                        },
+                        _ => model.nominals(),
+                    };
+                    if let Some(i) = want.iter().position(|v| !v.is_finite()) {
+                        // Never a non-finite value with fmi2OK.
+                        assert_eq!(func, MeF::GetDerivatives, "{label}: {want:?}");
+                        expect = Some(format!("= {} is not finite at t = ", want[i]));
+                    }
                 }
-                let mut out = [f64::NAN; 2];
-                let p = out.as_mut_ptr();
+                let mut out = vec![f64::NAN; nx + 1];
+                let p = if null {
+                    ptr::null_mut()
+                } else {
+                    out.as_mut_ptr()
+                };
                 let s = unsafe {
                     match func {
                         MeF::GetContinuousStates => (f.fmi2GetContinuousStates)(c, p, n),
@@ -1963,18 +2040,29 @@ fn random_call_sequences_model_exchange_example() {
                         _ => (f.fmi2GetNominalsOfContinuousStates)(c, p, n),
                     }
                 };
-                if s == 0 {
-                    let want = match func {
-                        MeF::GetContinuousStates => sh.x,
-                        MeF::GetDerivatives => -sh.k * sh.x,
-                        _ => 1.0,
-                    };
-                    assert_eq!(out[0].to_bits(), want.to_bits(), "{func:?} in {:?}", sh.s);
+                if s == 0 && expect.is_none() {
+                    assert_eq!(
+                        bits(&out[..nx]),
+                        bits(&want),
+                        "{label}: {func:?} in {:?}: {:?}, expected {want:?}",
+                        sh.s,
+                        &out[..nx]
+                    );
                     st.derivatives_checked += (func == MeF::GetDerivatives) as u64;
                 }
                 s
             }
-            MeF::GetEventIndicators => unsafe { (f.fmi2GetEventIndicators)(c, ptr::null_mut(), 0) },
+            MeF::GetEventIndicators => {
+                // Neither model has event indicators: the empty vector, or
+                // a wrong length.
+                if rng.wild(tame, 0.1) {
+                    expect = Some("the vector length = 1, but this model has 0".into());
+                    let mut z = [f64::NAN];
+                    unsafe { (f.fmi2GetEventIndicators)(c, z.as_mut_ptr(), 1) }
+                } else {
+                    unsafe { (f.fmi2GetEventIndicators)(c, ptr::null_mut(), 0) }
+                }
+            }
             MeF::EnterEventMode => {
                 next.s = MeS::EventMode;
                 unsafe { (f.fmi2EnterEventMode)(c) }
@@ -1990,7 +2078,7 @@ fn random_call_sequences_model_exchange_example() {
                     nextEventTime: 1.0,
                 };
                 if null {
-                    expect = Some("fmi2EventInfo is NULL");
+                    expect = Some("fmi2EventInfo is NULL".into());
                 }
                 let p = if null {
                     ptr::null_mut()
@@ -2023,30 +2111,43 @@ fn random_call_sequences_model_exchange_example() {
                 s
             }
             MeF::GetDirectionalDerivative => {
-                let seed = me_value(&mut rng, tame, 10.0);
-                let known = if rng.wild(tame, 0.1) { vk } else { vx };
-                if known == vk {
-                    expect = Some("is not a Real input or a continuous state");
-                } else if !seed.is_finite() {
-                    expect = Some("dvKnown[0]");
+                if !allowed {
+                    // Refused by the state: no arrays needed.
+                    let n = ptr::null();
+                    unsafe {
+                        (f.fmi2GetDirectionalDerivative)(
+                            c,
+                            n,
+                            0,
+                            n,
+                            0,
+                            ptr::null(),
+                            ptr::null_mut(),
+                        )
+                    }
+                } else {
+                    let d = model.directional(&mut rng, tame, &inst, &sh.v);
+                    if let Err(e) = &d.want {
+                        expect = Some(e.clone());
+                    }
+                    let mut du = vec![f64::NAN; d.unknowns.len()];
+                    let s = unsafe {
+                        (f.fmi2GetDirectionalDerivative)(
+                            c,
+                            d.unknowns.as_ptr(),
+                            d.unknowns.len(),
+                            d.knowns.as_ptr(),
+                            d.knowns.len(),
+                            d.seed.as_ptr(),
+                            du.as_mut_ptr(),
+                        )
+                    };
+                    if let (0, Ok(want)) = (s, &d.want) {
+                        assert_eq!(bits(&du), bits(want), "{label}: {du:?}, expected {want:?}");
+                        st.jacobians_checked += 1;
+                    }
+                    s
                 }
-                let (u, k, dk, mut du) = ([vd], [known], [seed], [f64::NAN]);
-                let s = unsafe {
-                    (f.fmi2GetDirectionalDerivative)(
-                        c,
-                        u.as_ptr(),
-                        1,
-                        k.as_ptr(),
-                        1,
-                        dk.as_ptr(),
-                        du.as_mut_ptr(),
-                    )
-                };
-                if s == 0 {
-                    assert_eq!(du[0].to_bits(), (-sh.k * seed).to_bits());
-                    st.jacobians_checked += 1;
-                }
-                s
             }
             MeF::DoStep => inst.do_step(0.0, 0.1),
             MeF::GetRealStatus => {
@@ -2055,13 +2156,21 @@ fn random_call_sequences_model_exchange_example() {
             }
         };
         st.ops += 1;
-        assert!((0..=5).contains(&status), "{func:?}: status {status}");
+        assert!(
+            (0..=5).contains(&status),
+            "{label}: {func:?}: status {status}"
+        );
         st.by_status[status as usize] += 1;
-        assert_ne!(status, 4, "{func:?}: fmi2Fatal: {}", inst.last_message());
+        assert_ne!(
+            status,
+            4,
+            "{label}: {func:?}: fmi2Fatal: {}",
+            inst.last_message()
+        );
         let name = func.c_name();
         match func.allowed(sh.s) {
             None => {
-                assert_eq!(status, 3, "{name} on Model Exchange");
+                assert_eq!(status, 3, "{label}: {name} on Model Exchange");
                 let m = inst.last_message();
                 assert!(
                     m.contains(&format!("{name}: a CoSimulation function")),
@@ -2070,32 +2179,646 @@ fn random_call_sequences_model_exchange_example() {
                 sh.s = MeS::Error;
             }
             Some(false) => {
-                assert_eq!(status, 3, "{name} in {:?}", sh.s);
+                assert_eq!(status, 3, "{label}: {name} in {:?}", sh.s);
                 let m = inst.last_message();
                 let want = format!("{name}: not allowed in state {:?}", sh.s);
-                assert!(m.contains(&want), "{m}, expected {want}");
+                assert!(m.contains(&want), "{label}: {m}, expected {want}");
                 st.refused_by_state += 1;
                 sh.s = MeS::Error;
             }
             Some(true) => match expect {
                 None => {
-                    assert_eq!(status, 0, "{name} in {:?}: {}", sh.s, inst.last_message());
+                    assert_eq!(
+                        status,
+                        0,
+                        "{label}: {name} in {:?}: {}",
+                        sh.s,
+                        inst.last_message()
+                    );
                     sh = next;
                 }
                 Some(needle) => {
-                    assert_eq!(status, 3, "{name} in {:?}: expected '{needle}'", sh.s);
+                    assert_eq!(
+                        status, 3,
+                        "{label}: {name} in {:?}: expected '{needle}'",
+                        sh.s
+                    );
                     let m = inst.last_message();
-                    assert!(m.contains(needle), "{name}: '{m}' lacks '{needle}'");
+                    assert!(
+                        has_all(&m, &needle),
+                        "{label}: {name}: '{m}' lacks '{needle}'"
+                    );
+                    *st.refusals.entry(needle).or_default() += 1;
+                    // Nothing changed (readable in the Error state unless
+                    // the refusal came before initialization started).
+                    if sh.s != MeS::Instantiated {
+                        me_check_kept(model, &inst, &sh.v, &format!("after '{m}'"));
+                        st.kept_checked += 1;
+                    }
                     sh.s = MeS::Error;
                 }
             },
         }
     }
-    eprintln!("Dahlquist (Model Exchange): {st:?} in {:?}", t0.elapsed());
-    assert!(st.ops >= 20_000);
-    assert!(st.derivatives_checked > 500, "{st:?}");
-    assert!(st.jacobians_checked > 500, "{st:?}");
-    assert!(st.states_set > 500, "{st:?}");
-    assert!(st.refused_by_state > 500, "{st:?}");
-    assert!(st.by_status[0] > 5000 && st.by_status[3] > 1000, "{st:?}");
+    eprintln!("{label} (Model Exchange): {st:?} in {:?}", t0.elapsed());
+    // The run must have reached the interesting parts.
+    assert_eq!(st.ops, ops);
+    assert!(st.derivatives_checked > 1000, "{label}: {st:?}");
+    assert!(st.jacobians_checked > 800, "{label}: {st:?}");
+    assert!(st.states_set > 500, "{label}: {st:?}");
+    assert!(st.refused_by_state > 5000, "{label}: {st:?}");
+    assert!(st.kept_checked > 1000, "{label}: {st:?}");
+    assert!(
+        st.by_status[0] > 20_000 && st.by_status[3] > 5000,
+        "{label}: {st:?}"
+    );
+    st
+}
+
+#[derive(Debug, Default)]
+struct MeStats {
+    ops: u64,
+    by_status: [u64; 6],
+    refused_by_state: u64,
+    derivatives_checked: u64,
+    jacobians_checked: u64,
+    states_set: u64,
+    kept_checked: u64,
+    /// Predicted refusals that happened, by needle.
+    refusals: std::collections::BTreeMap<String, u64>,
+}
+
+/// A random Real: mostly moderate, sometimes NaN, ±Inf.
+fn me_value(rng: &mut Rng, tame: bool, scale: f64) -> f64 {
+    if rng.wild(tame, 0.1) {
+        rng.pick(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY])
+    } else {
+        (rng.unit() * 2.0 - 1.0) * scale
+    }
+}
+
+/// The next call along the life cycle from `s`.
+fn me_progress(s: MeS, rng: &mut Rng) -> MeF {
+    match s {
+        MeS::Instantiated => rng.pick(&[MeF::SetupExperiment, MeF::EnterInitializationMode]),
+        MeS::InitializationMode => rng.pick(&[MeF::SetReal, MeF::ExitInitializationMode]),
+        MeS::EventMode => rng.pick(&[
+            MeF::NewDiscreteStates,
+            MeF::EnterContinuousTimeMode,
+            MeF::SetReal,
+        ]),
+        // Mostly the integrator's calls between two events.
+        MeS::ContinuousTimeMode => rng.pick(&[
+            MeF::SetTime,
+            MeF::SetContinuousStates,
+            MeF::SetContinuousStates,
+            MeF::GetContinuousStates,
+            MeF::GetDerivatives,
+            MeF::GetDerivatives,
+            MeF::GetDirectionalDerivative,
+            MeF::SetReal,
+            MeF::CompletedIntegratorStep,
+            MeF::EnterEventMode,
+        ]),
+        MeS::Terminated | MeS::Error => MeF::Reset,
+    }
+}
+
+// ------------------------------------------- the example FMU (Dahlquist)
+
+/// The example FMU's value references; its shadow is `(k, x_start, x)`.
+struct DahlquistMe {
+    k: u32,
+    x_start: u32,
+    x: u32,
+    der_x: u32,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct DahlquistVals {
+    k: f64,
+    x_start: f64,
+    x: f64,
+}
+
+impl MeModel for DahlquistMe {
+    type Vals = DahlquistVals;
+
+    fn fresh(&self) -> DahlquistVals {
+        // The table's start values.
+        DahlquistVals {
+            k: 1.0,
+            x_start: 1.0,
+            x: 1.0,
+        }
+    }
+
+    fn nx(&self) -> usize {
+        1
+    }
+
+    fn set_real(
+        &self,
+        rng: &mut Rng,
+        tame: bool,
+        s: MeS,
+        next: &mut DahlquistVals,
+    ) -> (Vec<u32>, Vec<f64>, Option<String>) {
+        let which = if rng.chance(0.7) {
+            self.k
+        } else {
+            self.x_start
+        };
+        let v = if rng.wild(tame, 0.1) {
+            -rng.unit()
+        } else {
+            me_value(rng, tame, 1e3).abs()
+        };
+        let init = matches!(s, MeS::Instantiated | MeS::InitializationMode);
+        let expect = if s == MeS::ContinuousTimeMode {
+            Some("cannot be set in state ContinuousTimeMode")
+        } else if which == self.x_start && !init {
+            Some("cannot change after initialization")
+        } else if !v.is_finite() {
+            Some("not finite")
+        } else if which == self.k && !init && v < 0.0 {
+            Some("is below its minimum 0")
+        } else {
+            if which == self.k {
+                next.k = v;
+            } else {
+                next.x_start = v;
+                next.x = v;
+            }
+            None
+        };
+        (vec![which], vec![v], expect.map(String::from))
+    }
+
+    fn exit_init(&self, next: &mut DahlquistVals) -> Option<String> {
+        if next.k < 0.0 {
+            return Some("k =".into());
+        }
+        next.x = next.x_start;
+        None
+    }
+
+    fn readable(&self, v: &DahlquistVals) -> (Vec<u32>, Vec<f64>) {
+        (
+            vec![self.k, self.x_start, self.x],
+            vec![v.k, v.x_start, v.x],
+        )
+    }
+
+    fn random_states(&self, rng: &mut Rng, tame: bool) -> Vec<f64> {
+        vec![me_value(rng, tame, 1e3)]
+    }
+
+    fn refuse_states(&self, _: &[f64]) -> Option<String> {
+        None
+    }
+
+    fn set_states(&self, v: &mut DahlquistVals, x: &[f64]) {
+        v.x = x[0];
+    }
+
+    fn states(&self, v: &DahlquistVals) -> Vec<f64> {
+        vec![v.x]
+    }
+
+    fn derivatives(&self, _: &Instance, v: &DahlquistVals) -> Result<Vec<f64>, String> {
+        Ok(vec![-v.k * v.x])
+    }
+
+    fn nominals(&self) -> Vec<f64> {
+        vec![1.0]
+    }
+
+    fn directional(
+        &self,
+        rng: &mut Rng,
+        tame: bool,
+        _: &Instance,
+        v: &DahlquistVals,
+    ) -> Directional {
+        let seed = me_value(rng, tame, 10.0);
+        let known = if rng.wild(tame, 0.1) { self.k } else { self.x };
+        let want = if known == self.k {
+            Err("is not a Real input or a continuous state".into())
+        } else if !seed.is_finite() {
+            Err("dvKnown[0]".into())
+        } else {
+            Ok(vec![-v.k * seed])
+        };
+        Directional {
+            unknowns: vec![self.der_x],
+            knowns: vec![known],
+            seed: vec![seed],
+            want,
+        }
+    }
+}
+
+#[test]
+fn random_call_sequences_model_exchange_example() {
+    let lib = fmi_host::Library::load(&fmi_host::workspace_binary("libdahlquist.so"))
+        .unwrap_or_else(|e| panic!("{e}: run ./build-fmu.sh first"));
+    let guid = fmi2_export::guid(<fmu_dahlquist::Dahlquist as Model>::info());
+    let vr = |n: &str| vr::<fmu_dahlquist::Dahlquist>(n);
+    let model = DahlquistMe {
+        k: vr("k"),
+        x_start: vr("x_start"),
+        x: vr("x"),
+        der_x: vr("der(x)"),
+    };
+    let st = me_fuzz("Dahlquist", &model, &lib, &guid, 0x5eed_0003_0bad_cafe);
+    for needle in ["k =", "not finite; the states are kept", "dvKnown[0]"] {
+        assert!(st.refusals.contains_key(needle), "{needle}: {st:?}");
+    }
+}
+
+// ------------------------------------------------------------- the plant
+
+/// The plant's value references. Its shadow is the start values, the
+/// states, the inputs and B (the one physical parameter the sequence sets
+/// before initialization); the other parameters keep their start values.
+struct PlantMe {
+    /// P1, P2, v, y (the state vector's order).
+    states: [u32; 4],
+    ders: [u32; 4],
+    /// u, d, F_load.
+    inputs: [u32; 3],
+    /// P1_start, P2_start, v_start, y_start.
+    starts: [u32; 4],
+    b: u32,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct PlantVals {
+    x_start: [f64; 4],
+    x: [f64; 4],
+    /// u, d, F_load.
+    w: [f64; 3],
+    b: f64,
+}
+
+const PLANT_INPUTS: [&str; 3] = ["u", "d", "F_load"];
+const PLANT_STARTS: [&str; 4] = ["P1_start", "P2_start", "v_start", "y_start"];
+/// The plant's current parameters, read through fmi2GetReal,
+/// fmi2GetInteger and fmi2GetBoolean.
+fn plant_params(inst: &Instance) -> Params {
+    let vr = vr::<Plant>;
+    let get = |name: &str| {
+        let mut x = [f64::NAN];
+        assert_eq!(
+            inst.get_real(&[vr(name)], &mut x),
+            0,
+            "{}",
+            inst.last_message()
+        );
+        x[0]
+    };
+    let mut orifice = [0];
+    assert_eq!(inst.get_integer(&[vr("orifice")], &mut orifice), 0);
+    let (bools, mut b) = ([vr("end_stops"), vr("cavitation")], [0; 2]);
+    let f = *inst.fns();
+    // SAFETY: a live instance; arrays of 2.
+    let s = unsafe { (f.fmi2GetBoolean)(inst.c, bools.as_ptr(), 2, b.as_mut_ptr()) };
+    assert_eq!(s, 0, "{}", inst.last_message());
+    Params {
+        B: get("B"),
+        Ps: get("Ps"),
+        Pr: get("Pr"),
+        m0: get("m0"),
+        S1: get("S1"),
+        S2: get("S2"),
+        V0: get("V0"),
+        m: get("m"),
+        b: get("b"),
+        kl: get("kl"),
+        k: get("k"),
+        alpha: get("alpha"),
+        gamma: get("gamma"),
+        orifice: Orifice::from_code(orifice[0]).expect("orifice"),
+        end_stops: b[0] != 0,
+        y_min: get("y_min"),
+        y_max: get("y_max"),
+        k_stop: get("k_stop"),
+        d_stop: get("d_stop"),
+        cavitation: b[1] != 0,
+        air_fraction: get("air_fraction"),
+        n_poly: get("n_poly"),
+        P_dissolve: get("P_dissolve"),
+    }
+}
+
+/// Whether both chamber volumes are positive at `y` (the nominal V0, S1,
+/// S2, which the sequence never changes): -V0/S1 < y < V0/S2.
+fn plant_in_stroke(y: f64) -> bool {
+    let p = Params::NOMINAL;
+    p.V0 + p.S1 * y > 0.0 && p.V0 - p.S2 * y > 0.0
+}
+
+impl PlantMe {
+    /// A random value of state `i` (P1, P2, v, y): tame ones physically
+    /// plausible (pressures in [Pr, Ps], y inside the stroke, beyond the
+    /// end stops too), wild ones anywhere, sometimes not finite.
+    fn state_value(rng: &mut Rng, tame: bool, i: usize) -> f64 {
+        let p = Params::NOMINAL;
+        let (lo, hi) = (-p.V0 / p.S1, p.V0 / p.S2);
+        let between = |rng: &mut Rng, a: f64, b: f64| a + (b - a) * rng.unit();
+        if rng.wild(tame, 0.05) {
+            return rng.pick(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
+        }
+        if rng.wild(tame, 0.05) {
+            // Finite, but too large for the equations.
+            return rng.pick(&[1e300, -1e300]);
+        }
+        let wild = rng.wild(tame, 0.15);
+        match (i, wild) {
+            (0 | 1, false) => between(rng, p.Pr, p.Ps),
+            (0 | 1, true) => between(rng, -1e7, 8e7),
+            (2, false) => between(rng, -0.5, 0.5),
+            (2, true) => between(rng, -50.0, 50.0),
+            (_, false) => between(rng, 0.99 * lo, 0.99 * hi),
+            (_, true) => between(rng, 1.5 * lo, 1.5 * hi),
+        }
+    }
+
+    /// A random input `i` (u, d, F_load): tame ones within ±0.02 A,
+    /// ±0.1 m/s, ±5 kN.
+    fn input_value(rng: &mut Rng, tame: bool, i: usize) -> f64 {
+        let scale = [0.02, 0.1, 5e3][i] * if rng.wild(tame, 0.1) { 100.0 } else { 1.0 };
+        me_value(rng, tame, scale)
+    }
+}
+
+impl MeModel for PlantMe {
+    type Vals = PlantVals;
+
+    fn nx(&self) -> usize {
+        4
+    }
+
+    fn fresh(&self) -> PlantVals {
+        // The table's start values; before initialization the states
+        // follow the start values.
+        let x = [P_START_DEFAULT, P_START_DEFAULT, 0.0, 0.0];
+        PlantVals {
+            x_start: x,
+            x,
+            w: [0.0; 3],
+            b: Params::NOMINAL.B,
+        }
+    }
+
+    fn set_real(
+        &self,
+        rng: &mut Rng,
+        tame: bool,
+        state: MeS,
+        next: &mut PlantVals,
+    ) -> (Vec<u32>, Vec<f64>, Option<String>) {
+        let init = matches!(state, MeS::Instantiated | MeS::InitializationMode);
+        // Before initialization mostly start values and B, then inputs.
+        if rng.chance(if init { 0.3 } else { 0.7 }) {
+            // Inputs, settable in every state that allows fmi2SetReal; all
+            // three at once or one. A refusal keeps all three.
+            let idx: Vec<usize> = if rng.chance(0.3) {
+                vec![0, 1, 2]
+            } else {
+                vec![rng.below(3)]
+            };
+            let vals: Vec<f64> = idx
+                .iter()
+                .map(|&i| Self::input_value(rng, tame, i))
+                .collect();
+            let vrs = idx.iter().map(|&i| self.inputs[i]).collect();
+            let expect = match idx.iter().zip(&vals).find(|(_, v)| !v.is_finite()) {
+                Some((&i, _)) => Some(format!(
+                    "{} (vr {}) = …refused: not finite; the value is kept",
+                    PLANT_INPUTS[i], self.inputs[i]
+                )),
+                None => {
+                    for (&i, &v) in idx.iter().zip(&vals) {
+                        next.w[i] = v;
+                    }
+                    None
+                }
+            };
+            return (vrs, vals, expect);
+        }
+        // A start value or B: fixed parameters.
+        let i = rng.below(5);
+        let (vr, v) = if i < 4 {
+            let p = Params::NOMINAL;
+            let v = match Self::state_value(rng, tame, i) {
+                // A tame start between the end stops.
+                _ if i == 3 && tame => p.y_min + (p.y_max - p.y_min) * rng.unit(),
+                v => v,
+            };
+            (self.starts[i], v)
+        } else {
+            let b = Params::NOMINAL.B;
+            let v = if rng.wild(tame, 0.2) {
+                2e6 * rng.unit()
+            } else {
+                b * (0.5 + 1.5 * rng.unit())
+            };
+            (self.b, v)
+        };
+        let expect = if state == MeS::ContinuousTimeMode {
+            Some("cannot be set in state ContinuousTimeMode".into())
+        } else if !init {
+            Some("a fixed parameter and cannot change after initialization".into())
+        } else if !v.is_finite() {
+            Some("refused: not finite; the value is kept".into())
+        } else {
+            if i < 4 {
+                next.x_start[i] = v;
+                next.x[i] = v;
+            } else {
+                next.b = v;
+            }
+            None
+        };
+        (vec![vr], vec![v], expect)
+    }
+
+    fn exit_init(&self, next: &mut PlantVals) -> Option<String> {
+        // The table's minima in table order (B, P1_start, P2_start), then
+        // the model's rules in its order.
+        let p = Params::NOMINAL;
+        let xs = next.x_start;
+        if next.b < 1e6 {
+            return Some("B = …is below its minimum".into());
+        }
+        for (i, name) in PLANT_STARTS[..2].iter().enumerate() {
+            if xs[i] < 0.0 {
+                return Some(format!("{name} = …is below its minimum"));
+            }
+        }
+        for (i, name) in PLANT_STARTS[..2].iter().enumerate() {
+            if xs[i] > 2.0 * p.Ps {
+                return Some(format!("parameter {name} = …violates the rule 0 <= {name}"));
+            }
+        }
+        if !plant_in_stroke(xs[3]) {
+            return Some("parameter y_start = …violates the rule -V0/S1 < y_start".into());
+        }
+        // With the end stops (the default), between them.
+        if !(p.y_min..=p.y_max).contains(&xs[3]) {
+            return Some("parameter y_start = …violates the rule y_min <= y_start <= y_max".into());
+        }
+        next.x = xs;
+        None
+    }
+
+    fn readable(&self, v: &PlantVals) -> (Vec<u32>, Vec<f64>) {
+        let mut vrs = Vec::with_capacity(12);
+        let mut vals = Vec::with_capacity(12);
+        for (vr, x) in self.states.iter().zip(v.x) {
+            vrs.push(*vr);
+            vals.push(x);
+        }
+        for (vr, x) in self.inputs.iter().zip(v.w) {
+            vrs.push(*vr);
+            vals.push(x);
+        }
+        for (vr, x) in self.starts.iter().zip(v.x_start) {
+            vrs.push(*vr);
+            vals.push(x);
+        }
+        vrs.push(self.b);
+        vals.push(v.b);
+        (vrs, vals)
+    }
+
+    fn random_states(&self, rng: &mut Rng, tame: bool) -> Vec<f64> {
+        (0..4).map(|i| Self::state_value(rng, tame, i)).collect()
+    }
+
+    fn refuse_states(&self, x: &[f64]) -> Option<String> {
+        (!plant_in_stroke(x[3])).then(|| "leaves the stroke".into())
+    }
+
+    fn set_states(&self, v: &mut PlantVals, x: &[f64]) {
+        v.x.copy_from_slice(x);
+    }
+
+    fn states(&self, v: &PlantVals) -> Vec<f64> {
+        v.x.to_vec()
+    }
+
+    /// `Params::rhs` with the parameters the FMU reports: this checks the
+    /// FMI plumbing (the right states, inputs and parameters reach the
+    /// model, the answer reaches the master unchanged), not the physics,
+    /// which the physics module's own tests check.
+    /// Outside the stroke (a start value before initialization) the
+    /// plant refuses.
+    fn derivatives(&self, inst: &Instance, v: &PlantVals) -> Result<Vec<f64>, String> {
+        if !plant_in_stroke(v.x[3]) {
+            return Err("leaves the stroke".into());
+        }
+        let x = State::from(v.x);
+        Ok(plant_params(inst)
+            .rhs(&x, v.w[0], v.w[1], v.w[2])
+            .as_slice()
+            .to_vec())
+    }
+
+    fn nominals(&self) -> Vec<f64> {
+        vec![1e7, 1e7, 1.0, 0.1]
+    }
+
+    /// All four derivatives with respect to one state or input, from
+    /// `Params::jacobian` with the parameters the FMU reports (as in
+    /// [`PlantMe::derivatives`]).
+    fn directional(
+        &self,
+        rng: &mut Rng,
+        tame: bool,
+        inst: &Instance,
+        v: &PlantVals,
+    ) -> Directional {
+        let seed = me_value(rng, tame, 10.0);
+        let col = rng.below(7);
+        let wrong = rng.wild(tame, 0.1);
+        let known = match (wrong, col) {
+            (true, _) => self.b,
+            (false, 0..4) => self.states[col],
+            (false, _) => self.inputs[col - 4],
+        };
+        let want = if wrong {
+            Err("is not a Real input or a continuous state".into())
+        } else if !seed.is_finite() {
+            Err("dvKnown[0]".into())
+        } else if !plant_in_stroke(v.x[3]) {
+            Err("leaves the stroke".into())
+        } else {
+            let x = State::from(v.x);
+            let j = plant_params(inst).jacobian(&x, v.w[0], v.w[1], v.w[2]);
+            let du: Vec<f64> = (0..4)
+                .map(|i| {
+                    let a = if col < 4 {
+                        j.fx[(i, col)]
+                    } else {
+                        j.fw[(i, col - 4)]
+                    };
+                    // The layer's J·seed for one known.
+                    std::iter::once(a * seed).sum::<f64>()
+                })
+                .collect();
+            match du.iter().position(|d| !d.is_finite()) {
+                Some(i) => Err(format!("dvUnknown[{i}] = ")),
+                None => Ok(du),
+            }
+        };
+        Directional {
+            unknowns: self.ders.to_vec(),
+            knowns: vec![known],
+            seed: vec![seed],
+            want,
+        }
+    }
+}
+
+#[test]
+fn random_call_sequences_model_exchange_plant() {
+    let vr = vr::<Plant>;
+    let model = PlantMe {
+        states: ["P1", "P2", "v", "y"].map(vr),
+        ders: ["der(P1)", "der(P2)", "der(v)", "der(y)"].map(vr),
+        inputs: PLANT_INPUTS.map(vr),
+        starts: PLANT_STARTS.map(vr),
+        b: vr("B"),
+    };
+    let st = me_fuzz(
+        "HydraulicServo",
+        &model,
+        &plant_lib(),
+        &plant_guid(),
+        0x5eed_0004_feed_face,
+    );
+    // Each of the plant's own refusals happened, and often enough.
+    let hits = |part: &str| -> u64 {
+        st.refusals
+            .iter()
+            .filter(|(n, _)| n.contains(part))
+            .map(|(_, k)| k)
+            .sum()
+    };
+    for (part, n) in [
+        ("leaves the stroke", 20),
+        ("is not finite at t = ", 2),
+        ("refused: not finite", 50),
+        ("y_start", 5),
+        ("P1_start", 1),
+        ("P2_start", 1),
+        ("B = ", 1),
+        ("dvKnown[0]", 50),
+        ("dvUnknown", 1),
+    ] {
+        assert!(hits(part) >= n, "{part}: {st:?}");
+    }
 }
