@@ -13,8 +13,7 @@ use crate::gains::{Design, Gains};
 use crate::implicit::{self, Discretization, Hydraulics};
 use crate::laws::{AntiWindup, Config, Law, Operating, Switching};
 use crate::memo::{Memo, Tracked};
-use crate::observer::StepFactors;
-use crate::observer::{ObserverParams, ObserverState, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
+use crate::observer::{ObserverParams, ObserverState, StepFactors, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
 
 /// Which (v, E) the sliding surface uses; the numbers are the FMI items.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
