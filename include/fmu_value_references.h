@@ -108,6 +108,7 @@ typedef enum {
     IntegralSMC_vr_V0 = 46,
     IntegralSMC_vr_k = 47,
     IntegralSMC_vr_observer_step = 48,
+    IntegralSMC_vr_observer_horizon = 49,
 } IntegralSMC_ValueReference;
 
 /* Dahlquist: value references (fmi2ValueReference). */

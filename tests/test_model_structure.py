@@ -149,6 +149,13 @@ CONTROLLER_CONFIGS = [{**c, "discretization": d} for c in CONTROLLER_CONFIGS_ONE
     {"law": 5, "discretization": 2, "y": 0.2, "v": 0.0, "y_ref": 0.2 + dy,
      "u_max": at_limit("u_max", "u", f)}
     for dy in (1e-6, -1e-6) for f in EDGES
+] + [
+    # The same with the observer (E_hat_start at the nominal rest force
+    # kl*y_ref keeps sigma small): its command also depends on the law's
+    # horizon, observer_horizon, which `saturated` shows at the limit.
+    {"law": 5, "discretization": 2, "feedback": 2, "y": 0.2, "y_ref": 0.2 + dy,
+     "E_hat_start": 25000.0, "u_max": at_limit("u_max", "u", f)}
+    for dy in (1e-6, -1e-6) for f in EDGES
 ]
 
 

@@ -150,6 +150,44 @@ def test_no_warning_below_the_limit_or_with_implicit(make):
     assert not chatter_warnings(implicit), implicit.text()
 
 
+def range_warnings(c):
+    return [(s, m) for s, _, m in c.messages
+            if "lies outside" in m or "settles with feedback = observer" in m]
+
+
+@pytest.mark.parametrize("h,shown", [(5e-3, "0.005 s"), (1e-6, "1e-6 s")])
+@pytest.mark.parametrize("feedback", ["full_state", "observer"])
+def test_implicit_outside_its_measured_steps_warns_once_and_returns_ok(make, h, shown, feedback):
+    c = make("controller").init({"discretization": "implicit", "feedback": feedback}, stop=1.0)
+    statuses = step_controller(c, h, 5)
+    assert statuses == [0] * 5, "every step returns fmi2OK"
+    warned = range_warnings(c)
+    assert len(warned) == 1, c.text()
+    status, msg = warned[0]
+    assert status == 1, "logged with status fmi2Warning"
+    assert f"h = {shown}" in msg and "outside 2e-6 s ... 2e-3 s" in msg, msg
+    assert f"feedback = {feedback}" in msg, msg
+
+
+def test_explicit_with_the_observer_above_10_us_warns_once(make):
+    c = make("controller").init({"discretization": "explicit", "feedback": "observer"}, stop=1.0)
+    assert step_controller(c, 1e-4, 5) == [0] * 5
+    warned = range_warnings(c)
+    assert len(warned) == 1 and warned[0][0] == 1, c.text()
+    assert "h = 0.0001 s" in warned[0][1] and "above 0.01 ms" in warned[0][1], warned[0][1]
+
+
+@pytest.mark.parametrize("h", [1e-5, 1e-4, 2e-3])
+def test_no_range_warning_inside_the_measured_steps(make, h):
+    for fb in ("full_state", "observer"):
+        c = make("controller").init({"discretization": "implicit", "feedback": fb}, stop=1.0)
+        step_controller(c, h, 3)
+        assert not range_warnings(c), c.text()
+    paper = make("controller").init({"discretization": "explicit", "feedback": "observer"}, stop=1.0)
+    step_controller(paper, 1e-5, 3)
+    assert not range_warnings(paper), paper.text()
+
+
 def test_default_discretization_is_implicit(make):
     c = make("controller")
     var = c.var["discretization"]

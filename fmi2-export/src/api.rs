@@ -982,14 +982,15 @@ fn store<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate, snap: Snapsh
 }
 
 /// A state saved by an instance of the other interface (a Co-Simulation
-/// step state in a Model Exchange instance, or the reverse) is refused.
-fn fits<M>(snap: &Snapshot<M>, interface: Interface) -> Result<(), Fail> {
+/// step state in a Model Exchange instance, or the reverse) is refused;
+/// `kept` says what the refusal leaves as it was.
+fn fits<M>(snap: &Snapshot<M>, interface: Interface, kept: &str) -> Result<(), Fail> {
     if snap.sim.state.belongs_to(interface) {
         Ok(())
     } else {
         Err(error(format!(
             "the state was saved in {:?}, a state of another interface than this \
-             {interface:?} instance; the state is kept",
+             {interface:?} instance; {kept}",
             snap.sim.state
         )))
     }
@@ -1034,7 +1035,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
     with_instance::<M>(inst, Func::SetFMUstate, |inst| {
         let i = live(inst, state, "; the state is kept")?;
         let snap = &inst.states[i];
-        fits(snap, inst.interface)?;
+        fits(snap, inst.interface, "the state is kept")?;
         inst.sim = snap.sim;
         inst.model = snap.model.clone();
         Ok(fmi2OK)
@@ -1137,7 +1138,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         let data = unsafe { in_slice(bytes as *const u8, size, "serializedState") }?;
         let snap = fmustate::deserialize::<M>(&inst.guid, data)
             .map_err(|e| error(format!("{e}; the instance keeps its own state")))?;
-        fits(&snap, inst.interface)?;
+        fits(&snap, inst.interface, "the instance keeps its own state")?;
         store(inst, slot, snap)
     })
 }

@@ -146,6 +146,11 @@ pub struct Prediction {
     pub slope: (f64, f64),
     /// D = 1 + h·C4/C3 for the realizable reference, 1 otherwise.
     pub d: f64,
+    /// The period h it predicts over [s].
+    pub h: f64,
+    /// The hydraulic stiffness B·(S1²/V1 + S2²/V2) of (1a)–(1b) at y_k
+    /// [N/m]: Ė with the valve closed is −stiffness·v.
+    pub stiffness: f64,
 }
 
 impl Prediction {
@@ -154,6 +159,31 @@ impl Prediction {
         let slope = if u >= 0.0 { self.slope.0 } else { self.slope.1 };
         (self.sigma_free + slope * u) / self.d
     }
+
+    /// The one-step model's Ė = valve − stiffness·v under the command `u`:
+    /// its valve term G±·u [N/s] and the stiffness.
+    pub fn e_model(&self, u: f64, s1: f64) -> EModel {
+        let slope = if u >= 0.0 { self.slope.0 } else { self.slope.1 };
+        let valve = slope * s1 / self.h * u;
+        EModel {
+            valve: if valve.is_finite() { valve } else { 0.0 },
+            stiffness: if self.stiffness.is_finite() {
+                self.stiffness
+            } else {
+                0.0
+            },
+        }
+    }
+}
+
+/// Ė of the nominal model, (1a)–(1b) with (2)–(3), under a held command:
+/// Ė = valve − stiffness·v.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EModel {
+    /// G±·u [N/s].
+    pub valve: f64,
+    /// B·(S1²/V1 + S2²/V2) [N/m].
+    pub stiffness: f64,
 }
 
 fn root(x: f64) -> f64 {
@@ -195,7 +225,8 @@ pub fn predict(cfg: &Config, hyd: &Hydraulics, h: f64, s: &Sample) -> Prediction
     let sigma = crate::laws::sigma(g, d, s.y_int, s.y, s.y_ref, s.v, s.e); // (6)
     let (v1, v2) = (hyd.v0 + d.s1 * s.y, hyd.v0 - d.s2 * s.y);
     let v_dot = (s.e - d.b * s.v - d.kl * s.y) / d.mass(); // (1c), nominal kl, d = 0
-    let e_free = -hyd.bulk * (d.s1 * d.s1 / v1 + d.s2 * d.s2 / v2) * s.v; // (1a)-(1b), u = 0
+    let stiffness = hyd.bulk * (d.s1 * d.s1 / v1 + d.s2 * d.s2 / v2);
+    let e_free = -stiffness * s.v; // (1a)-(1b), u = 0
     let e_free = if e_free.is_finite() { e_free } else { 0.0 };
     let a = g.c4 * (s.y - s.y_ref) + g.c3 * s.v + g.c2 * v_dot + e_free / d.s1;
     let gains = match s.p {
@@ -218,6 +249,8 @@ pub fn predict(cfg: &Config, hyd: &Hydraulics, h: f64, s: &Sample) -> Prediction
         sigma_free: sigma + h * a,
         slope: (h * gains.0 / d.s1, h * gains.1 / d.s1),
         d: dd,
+        h,
+        stiffness,
     }
 }
 

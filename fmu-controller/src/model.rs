@@ -10,7 +10,7 @@ use fmi2_export::{
 };
 
 use crate::gains::{Design, Gains};
-use crate::implicit::{self, Discretization, Hydraulics};
+use crate::implicit::{self, Discretization, EModel, Hydraulics};
 use crate::laws::{AntiWindup, Config, Law, Operating, Switching};
 use crate::memo::{Memo, Tracked};
 use crate::observer::{ObserverParams, ObserverState, StepFactors, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
@@ -91,6 +91,8 @@ pub struct Params {
     pub internal_step: f64,
     /// Largest observer step with the implicit law [s].
     pub observer_step: f64,
+    /// Shortest prediction horizon of the implicit law with the observer [s].
+    pub observer_horizon: f64,
     /// The nominal hydraulics of the implicit law: B, Ps, Pr, V0, k.
     pub hydraulics: Hydraulics,
 }
@@ -168,6 +170,9 @@ pub struct State {
     /// The last communication step [s] (0 before the first): the implicit
     /// law's sampling period for the next u_k.
     pub h_prev: f64,
+    /// Ė of the nominal model under the last command u_k: the known input
+    /// of the implicit observer over the last step (zero before it).
+    pub e_model_prev: EModel,
     /// Whether the explicit-discretization step warning was logged.
     pub warned_step: bool,
 }
@@ -190,6 +195,19 @@ pub struct Controller {
     factors_memo: Memo<(f64, f64, f64), StepFactors>,
     /// The law configuration of the parameters' last generation.
     config_memo: Memo<u64, Option<Config>>,
+    /// The implicit observer brought up to the current sample of y.
+    observer_memo: Memo<ObserverKey, ObserverState>,
+}
+
+/// Everything [`Controller::current_observer`] depends on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ObserverKey {
+    params: u64,
+    y: f64,
+    observer: ObserverState,
+    y_prev: f64,
+    h_prev: f64,
+    e_model_prev: EModel,
 }
 
 /// Everything [`Controller::implicit_solution`] depends on.
@@ -246,7 +264,7 @@ impl Controller {
     /// enumeration parameter is invalid).
     pub fn operating(&self) -> Option<Operating> {
         if self.params.is_implicit() {
-            let (step, _) = self.implicit_solution(self.sampling_period())?;
+            let (step, _) = self.implicit_solution(self.horizon())?;
             return Some(Operating {
                 y_tilde: self.inputs.y - self.inputs.y_ref,
                 sigma: step.sigma,
@@ -276,9 +294,20 @@ impl Controller {
         }
     }
 
+    /// The implicit law's prediction horizon: the sampling period, and with
+    /// feedback = observer at least `observer_horizon`.
+    fn horizon(&self) -> f64 {
+        let period = self.sampling_period();
+        if self.params.feedback == Feedback::Observer as i32 {
+            period.max(self.params.observer_horizon)
+        } else {
+            period
+        }
+    }
+
     /// The implicit law's samples at the current inputs and state.
-    fn implicit_sample(&self, fb: Feedback) -> implicit::Sample {
-        let (v, e) = self.feedback_signals(fb, &self.state.observer);
+    fn implicit_sample(&self, fb: Feedback, obs: &ObserverState) -> implicit::Sample {
+        let (v, e) = self.feedback_signals(fb, obs);
         implicit::Sample {
             y_ref: self.inputs.y_ref,
             y: self.inputs.y,
@@ -295,18 +324,59 @@ impl Controller {
     /// u_k of the implicit law for a sampling period `h`, and the
     /// prediction it came from (None if an enumeration is invalid).
     fn implicit_solution(&self, h: f64) -> Option<(implicit::Step, implicit::Prediction)> {
+        let obs = self.current_observer();
         let key = LawKey {
             params: self.params.generation(),
             inputs: self.inputs,
             y_int: self.state.y_int,
-            v_hat: self.state.observer.v_hat,
-            delta: self.state.observer.delta,
+            v_hat: obs.v_hat,
+            delta: obs.delta,
             h,
         };
         self.law_memo.get_or(key, || {
             let cfg = self.config()?;
-            let sample = self.implicit_sample(self.params.feedback()?);
+            let sample = self.implicit_sample(self.params.feedback()?, &obs);
             Some(implicit::law(&cfg, &self.params.hydraulics(), h, &sample))
+        })
+    }
+
+    /// The observer's estimates at the current communication point. With
+    /// the implicit law, the observer is brought from the last sample of y
+    /// to the current one over the last step (y interpolated linearly
+    /// between the two, the nominal model's Ė under the last command as its
+    /// known input), so u_k uses estimates at t_k; otherwise it is the state.
+    fn current_observer(&self) -> ObserverState {
+        let s = &self.state;
+        if !(s.have_prev && self.params.is_implicit()) {
+            return s.observer;
+        }
+        let key = ObserverKey {
+            params: self.params.generation(),
+            y: self.inputs.y,
+            observer: s.observer,
+            y_prev: s.y_prev,
+            h_prev: s.h_prev,
+            e_model_prev: s.e_model_prev,
+        };
+        self.observer_memo.get_or(key, || {
+            let op = self.params.observer();
+            let n = substeps(s.h_prev, self.params.observer_step, "observer_step").unwrap_or(1);
+            let dt = s.h_prev / n as f64;
+            let f = self
+                .factors_memo
+                .get_or((dt, op.tau_z2, op.tau_z1), || op.factors(dt));
+            let mut obs = s.observer;
+            let y = self.inputs.y;
+            for i in 1..=n {
+                let y_obs = s.y_prev + (y - s.y_prev) * (i as f64 / n as f64);
+                obs.step_with(&op, y_obs, &f, &s.e_model_prev);
+            }
+            // The implicit law brings the loop exactly to rest, where the
+            // observer's estimates decay into subnormal numbers that cost
+            // about 100 times a normal operation; they are below any physical
+            // meaning (< 2.2e-308), so they are set to 0.
+            obs.flush_subnormals();
+            obs
         })
     }
 
@@ -337,23 +407,23 @@ impl Controller {
         self.state.y_int
     }
     pub fn y_hat(&self) -> f64 {
-        self.state.observer.y_hat
+        self.current_observer().y_hat
     }
     /// v̂: estimate of v + d.
     pub fn v_hat(&self) -> f64 {
-        self.state.observer.v_hat
+        self.current_observer().v_hat
     }
     /// Δ: estimate of E + b·d − δkl·y.
     pub fn e_hat(&self) -> f64 {
-        self.state.observer.delta
+        self.current_observer().delta
     }
     /// z1 of (28).
     pub fn z1(&self) -> f64 {
-        self.state.observer.z1
+        self.current_observer().z1
     }
     /// z2 of (29).
     pub fn z2(&self) -> f64 {
-        self.state.observer.z2
+        self.current_observer().z2
     }
     /// C1..C4 for the current parameters.
     pub fn gains(&self) -> Gains {
@@ -439,6 +509,7 @@ impl Controller {
         positive(p.u_max, "u_max", " (eq. 4)")?;
         positive(p.internal_step, "internal_step", "")?;
         positive(p.observer_step, "observer_step", "")?;
+        non_negative(p.observer_horizon, "observer_horizon")?;
         let hyd = &p.hydraulics;
         let nominal = " (nominal model of discretization = implicit)";
         positive(hyd.bulk, "B", nominal)?;
@@ -562,10 +633,116 @@ impl Controller {
         Ok((cfg, feedback))
     }
 
+    /// One explicit step: the law and the observer together in
+    /// ceil(h/internal_step) sub-steps, the inputs held at their t_k samples
+    /// and y interpolated from the previous sample to this one.
+    fn explicit_step(
+        &mut self,
+        cfg: &Config,
+        feedback: Feedback,
+        h: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), String> {
+        let n = substeps(h, self.params.internal_step, "internal_step")?;
+        let dt = h / n as f64;
+        let op = self.params.observer();
+        let factors = self
+            .factors_memo
+            .get_or((dt, op.tau_z2, op.tau_z1), || op.factors(dt));
+        let Inputs { y_ref, y, .. } = self.inputs;
+        let y_from = if self.state.have_prev {
+            self.state.y_prev
+        } else {
+            y
+        };
+        self.warn_explicit_step(cfg, feedback, h, log);
+        for i in 1..=n {
+            let (v, e) = self.feedback_signals(feedback, &self.state.observer);
+            let at = cfg.evaluate(y_ref, y, v, e, self.state.y_int);
+            self.state.y_int += dt * cfg.y_int_rate(&at);
+            let y_obs = y_from + (y - y_from) * (i as f64 / n as f64);
+            self.state.observer.step(&op, y_obs, &factors);
+        }
+        Ok(())
+    }
+
+    /// One implicit step: u_k as output at t_k, then y_int(t_k + h)
+    /// consistent with it; the observer keeps its estimates at t_k (brought
+    /// up to this sample) and the model's Ė under u_k, for the next step.
+    fn implicit_step(
+        &mut self,
+        cfg: &Config,
+        feedback: Feedback,
+        h: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), String> {
+        substeps(h, self.params.observer_step, "observer_step")?;
+        self.warn_implicit_step(cfg, feedback, h, log);
+        let obs = self.current_observer();
+        let (period, horizon) = (self.sampling_period(), self.horizon());
+        let (step, pred) = self
+            .implicit_solution(horizon)
+            .ok_or_else(|| "invalid enumeration parameter".to_string())?;
+        let hyd = self.params.hydraulics();
+        let sample = self.implicit_sample(feedback, &obs);
+        // y_int advances by h at the σ the law aims at: σ(t_k + h), predicted
+        // again if the master changed the step, or σ(t_k + horizon) when the
+        // observer's horizon is longer than the step.
+        let target = if horizon == h || horizon > period {
+            pred
+        } else {
+            implicit::predict(cfg, &hyd, h, &sample)
+        };
+        self.state.y_int = implicit::y_int_next(cfg, &target, h, &sample, step.u);
+        // The observer's known input: Ė of the law's one-step model, from the
+        // observer's own estimates (so it uses y and u only, whatever the feedback).
+        let own = match feedback {
+            Feedback::Observer => pred,
+            Feedback::FullState => {
+                let own = self.implicit_sample(Feedback::Observer, &obs);
+                implicit::predict(cfg, &hyd, h, &own)
+            }
+        };
+        self.state.observer = obs;
+        self.state.e_model_prev = own.e_model(step.u, cfg.design.s1);
+        Ok(())
+    }
+
+    /// Logs once, as advice (the step's status stays fmi2OK), that the
+    /// implicit law is stepped outside the steps where it is measured to
+    /// settle without chattering.
+    fn warn_implicit_step(&mut self, cfg: &Config, feedback: Feedback, h: f64, log: &mut dyn Log) {
+        let (lo, hi) = IMPLICIT_STEPS;
+        if self.state.warned_step || (lo * (1.0 - 1e-9)..=hi * (1.0 + 1e-9)).contains(&h) {
+            return;
+        }
+        self.state.warned_step = true;
+        log.warning(&format!(
+            "communication step h = {} lies outside {lo:e} s ... {hi:e} s, the steps \
+             where discretization = implicit is measured to settle without chattering \
+             with law = {}, feedback = {} (the controller's README gives the figures)",
+            exact(h, "s"),
+            cfg.law.name(),
+            feedback.name()
+        ));
+    }
+
     /// Logs once, as advice (the step's status stays fmi2OK), that an
-    /// explicit sliding-mode law is stepped above the limit where it chatters.
-    fn warn_explicit_step(&mut self, cfg: &Config, h: f64, log: &mut dyn Log) {
+    /// explicit sliding-mode law is stepped above the limit where it chatters,
+    /// or with the observer above the step where it settles.
+    fn warn_explicit_step(&mut self, cfg: &Config, feedback: Feedback, h: f64, log: &mut dyn Log) {
         if self.state.warned_step || !cfg.law.is_sliding() {
+            return;
+        }
+        if feedback == Feedback::Observer && h > EXPLICIT_OBSERVER_STEP * (1.0 + 1e-9) {
+            self.state.warned_step = true;
+            log.warning(&format!(
+                "communication step h = {} is above {}, the largest step where \
+                 discretization = explicit settles with feedback = observer (its loop \
+                 limit-cycles from 1e-4 s on); set discretization = implicit or reduce h",
+                exact(h, "s"),
+                tm(EXPLICIT_OBSERVER_STEP)
+            ));
             return;
         }
         let limit = implicit::explicit_step_limit(cfg, &self.params.hydraulics());
@@ -593,20 +770,50 @@ impl Controller {
             y_prev: self.inputs.y,
             have_prev: false,
             h_prev: 0.0,
+            e_model_prev: EModel::default(),
             warned_step: false,
         };
     }
 }
 
 /// Names of the saved states, in the order of [`Model::save_state`].
-const STATE_NAMES: [&str; 8] = [
-    "y_int", "y_hat", "v_hat", "E_hat", "z2", "z1", "y_prev", "h_prev",
+const STATE_NAMES: [&str; 10] = [
+    "y_int",
+    "y_hat",
+    "v_hat",
+    "E_hat",
+    "z2",
+    "z1",
+    "y_prev",
+    "h_prev",
+    "valve_prev",
+    "stiffness_prev",
 ];
+
+/// The communication steps where the implicit law is measured to settle
+/// without chattering, with full state and with the observer [s].
+const IMPLICIT_STEPS: (f64, f64) = (2e-6, 2e-3);
+
+/// The largest step where the explicit law settles with the observer [s].
+const EXPLICIT_OBSERVER_STEP: f64 = 1e-5;
 
 /// The largest number of internal steps in one communication step.
 const MAX_SUBSTEPS: f64 = 1e9;
 
-const STATE_MAGIC: &[u8; 8] = b"ISMCst02";
+/// ceil(h/step) sub-steps (at least 1), or why h needs too many.
+fn substeps(h: f64, step: f64, name: &str) -> Result<u64, String> {
+    let ratio = h / step * (1.0 - 1e-12);
+    if ratio.is_nan() || ratio > MAX_SUBSTEPS {
+        return Err(format!(
+            "h = {} needs more than {MAX_SUBSTEPS:e} internal steps of {name} = {}",
+            exact(h, "s"),
+            exact(step, "s")
+        ));
+    }
+    Ok((ratio.ceil() as u64).max(1))
+}
+
+const STATE_MAGIC: &[u8; 8] = b"ISMCst03";
 
 impl Model for Controller {
     fn info() -> &'static ModelInfo<Self> {
@@ -653,6 +860,7 @@ impl Model for Controller {
                 tau_z1: 0.0,
                 internal_step: 0.0,
                 observer_step: 0.0,
+                observer_horizon: 0.0,
                 hydraulics: Hydraulics {
                     bulk: 0.0,
                     ps: 0.0,
@@ -667,9 +875,11 @@ impl Model for Controller {
                 y_prev: 0.0,
                 have_prev: false,
                 h_prev: 0.0,
+                e_model_prev: EModel::default(),
                 warned_step: false,
             },
             law_memo: Memo::default(),
+            observer_memo: Memo::default(),
             factors_memo: Memo::default(),
             config_memo: Memo::default(),
         }
@@ -720,68 +930,12 @@ impl Model for Controller {
             (Some(c), Some(f)) => (c, f),
             _ => return Err(fail("invalid enumeration parameter".to_string())),
         };
-        let implicit = self.params.is_implicit();
-        // The sub-steps: of the law and the observer together (explicit), or
-        // of the observer alone (implicit).
-        let (sub_step, sub_name) = if implicit {
-            (self.params.observer_step, "observer_step")
-        } else {
-            (self.params.internal_step, "internal_step")
-        };
-        let ratio = h / sub_step * (1.0 - 1e-12);
-        if ratio.is_nan() || ratio > MAX_SUBSTEPS {
-            return Err(fail(format!(
-                "h = {} needs more than {MAX_SUBSTEPS:e} internal steps of {sub_name} = {}",
-                exact(h, "s"),
-                exact(sub_step, "s")
-            )));
-        }
-        let n = (ratio.ceil() as u64).max(1);
-        let dt = h / n as f64;
-        let op = self.params.observer();
-        let factors = self
-            .factors_memo
-            .get_or((dt, op.tau_z2, op.tau_z1), || op.factors(dt));
         let saved = self.state;
-        let Inputs { y_ref, y, .. } = self.inputs;
-        let y_from = if self.state.have_prev {
-            self.state.y_prev
+        let y = self.inputs.y;
+        if self.params.is_implicit() {
+            self.implicit_step(&cfg, feedback, h, log).map_err(fail)?;
         } else {
-            y
-        };
-        if implicit {
-            // u_k as output at t_k, then y_int(t_k + h) consistent with it.
-            let period = self.sampling_period();
-            let Some((step, pred)) = self.implicit_solution(period) else {
-                return Err(fail("invalid enumeration parameter".to_string()));
-            };
-            let sample = self.implicit_sample(feedback);
-            let pred = if period == h {
-                pred
-            } else {
-                implicit::predict(&cfg, &self.params.hydraulics(), h, &sample)
-            };
-            self.state.y_int = implicit::y_int_next(&cfg, &pred, h, &sample, step.u);
-            for i in 1..=n {
-                let y_obs = y_from + (y - y_from) * (i as f64 / n as f64);
-                self.state.observer.step(&op, y_obs, &factors);
-            }
-            // The implicit law brings the loop exactly to rest, where the
-            // observer's estimates decay into subnormal numbers that cost
-            // about 100 times a normal operation; they are below any physical
-            // meaning (< 2.2e-308), so they are set to 0.
-            self.state.observer.flush_subnormals();
-        } else {
-            self.warn_explicit_step(&cfg, h, log);
-            for i in 1..=n {
-                // The law: inputs held at their t_k samples, states advancing.
-                let (v, e) = self.feedback_signals(feedback, &self.state.observer);
-                let at = cfg.evaluate(y_ref, y, v, e, self.state.y_int);
-                self.state.y_int += dt * cfg.y_int_rate(&at);
-                // The observer: y interpolated from the previous sample to this one.
-                let y_obs = y_from + (y - y_from) * (i as f64 / n as f64);
-                self.state.observer.step(&op, y_obs, &factors);
-            }
+            self.explicit_step(&cfg, feedback, h, log).map_err(fail)?;
         }
         self.state.y_prev = y;
         self.state.have_prev = true;
@@ -802,9 +956,18 @@ impl Model for Controller {
     fn save_state(&self, w: &mut Writer) {
         w.u64(u64::from_le_bytes(*STATE_MAGIC));
         let s = &self.state;
-        let o = &s.observer;
+        let (o, m) = (&s.observer, &s.e_model_prev);
         w.f64s(&[
-            s.y_int, o.y_hat, o.v_hat, o.delta, o.z2, o.z1, s.y_prev, s.h_prev,
+            s.y_int,
+            o.y_hat,
+            o.v_hat,
+            o.delta,
+            o.z2,
+            o.z1,
+            s.y_prev,
+            s.h_prev,
+            m.valve,
+            m.stiffness,
         ]);
         w.bool(s.have_prev);
         w.bool(s.warned_step);
@@ -814,7 +977,7 @@ impl Model for Controller {
         if r.u64()? != u64::from_le_bytes(*STATE_MAGIC) {
             return Err("not an IntegralSMC state (bad magic)".to_string());
         }
-        let all: [f64; 8] = r.f64s()?;
+        let all: [f64; 10] = r.f64s()?;
         let have_prev = r.bool()?;
         let warned_step = r.bool()?;
         r.finish()?;
@@ -824,7 +987,29 @@ impl Model for Controller {
         if let Some((name, x)) = INFO.non_finite_settable(self) {
             return Err(format!("state holds a non-finite {name} = {x}"));
         }
-        let [y_int, y_hat, v_hat, delta, z2, z1, y_prev, h_prev] = all;
+        let [
+            y_int,
+            y_hat,
+            v_hat,
+            delta,
+            z2,
+            z1,
+            y_prev,
+            h_prev,
+            valve,
+            stiffness,
+        ] = all;
+        // h_prev sets the sub-steps of the observer's next catch-up.
+        if h_prev < 0.0 {
+            return Err(format!(
+                "state holds a negative h_prev = {}",
+                exact(h_prev, "s")
+            ));
+        }
+        if h_prev > 0.0 && self.params.observer_step > 0.0 {
+            substeps(h_prev, self.params.observer_step, "observer_step")
+                .map_err(|e| format!("state holds h_prev = {}: {e}", exact(h_prev, "s")))?;
+        }
         self.state = State {
             y_int,
             observer: ObserverState {
@@ -837,6 +1022,7 @@ impl Model for Controller {
             y_prev,
             have_prev,
             h_prev,
+            e_model_prev: EModel { valve, stiffness },
             warned_step,
         };
         Ok(())
@@ -1028,12 +1214,12 @@ static VARIABLES: &[Variable<Controller>] = &[
         .depends_on(ALL_INPUTS).initial_depends_on(SIGMA_INIT).real_out("Pa", Controller::sigma),
     output("y_int", "Integral state y_int (integral of y - y_ref, with the law's correction; 0 for P).")
         .initial_depends_on(&[]).real_out("m.s", Controller::y_int),
-    output("y_hat", "Observer estimate of y (27).")
-        .nominal(0.1).initial_depends_on(&["y_hat_start"]).real_out("m", Controller::y_hat),
-    output("v_hat", "Observer estimate of v + d (26).")
-        .nominal(1.0).initial_depends_on(&["v_hat_start"]).real_out("m/s", Controller::v_hat),
-    output("E_hat", "Observer state Delta (25): estimate of E = S1*P1 - S2*P2 up to b*d - dkl*y (36).")
-        .nominal(1e4).initial_depends_on(&["E_hat_start"]).real_out("N", Controller::e_hat),
+    output("y_hat", "Observer estimate of y (27); with discretization = implicit, brought up to the current sample of y.")
+        .depends_on(&["y"]).nominal(0.1).initial_depends_on(&["y_hat_start"]).real_out("m", Controller::y_hat),
+    output("v_hat", "Observer estimate of v + d (26), at the current sample of y with discretization = implicit.")
+        .depends_on(&["y"]).nominal(1.0).initial_depends_on(&["v_hat_start"]).real_out("m/s", Controller::v_hat),
+    output("E_hat", "Observer state Delta (25): estimate of E = S1*P1 - S2*P2 up to b*d - dkl*y (36), at the current sample of y with discretization = implicit.")
+        .depends_on(&["y"]).nominal(1e4).initial_depends_on(&["E_hat_start"]).real_out("N", Controller::e_hat),
     output("saturated", "Whether the law's command is at or beyond +-u_max.")
         .discrete().depends_on(ALL_INPUTS).initial_depends_on(U_INIT)
         .boolean_out(Controller::is_saturated),
@@ -1064,6 +1250,8 @@ static VARIABLES: &[Variable<Controller>] = &[
         .min(1e-12).real("m3/(s.A.Pa0.5)", 1.46e-5, field!(params.hydraulics.k)),
     parameter("observer_step", "Largest step of the observer with discretization = implicit (ISMC, ISMC_realizable): each communication step h is split into ceil(h/observer_step) observer sub-steps. Otherwise the observer shares the law's internal_step.")
         .min(1e-9).real("s", 1e-5, field!(params.observer_step)),
+    parameter("observer_horizon", "Shortest prediction horizon of the implicit law with feedback = observer: u_k puts sigma on the switching law at t_k + max(h, observer_horizon), so that steps shorter than the observer's own time scale do not pass its injection on to u.")
+        .min(0.0).real("s", 1e-4, field!(params.observer_horizon)),
 ];
 
 /// The static table of `IntegralSMC`.
@@ -1103,9 +1291,18 @@ const SIGMA_INIT: &[&str] = fmi2_export::names!(
 
 /// u (4)-(5) and `saturated`: sigma's knowns, plus the law, its switching
 /// and gains, the limit, and the discretization with the nominal hydraulics
-/// the implicit law uses (ki multiplies y_int = 0 at initialization).
+/// and the observer's horizon the implicit law uses (ki multiplies y_int = 0
+/// at initialization).
 const U_INIT: &[&str] = fmi2_export::names!(
     SIGMA_INIT,
     &["law", "switching", "k0", "A", "phi", "u_max"],
-    &["discretization", "B", "Ps", "Pr", "V0", "k"],
+    &[
+        "discretization",
+        "B",
+        "Ps",
+        "Pr",
+        "V0",
+        "k",
+        "observer_horizon"
+    ],
 );

@@ -32,10 +32,17 @@
 //! with the measurement held over a communication step, locks into sub-step
 //! patterns that corrupt the filtered equivalent values.
 //!
-//! The caller feeds y linearly interpolated between the previous and the
-//! current sample (a first-order hold delayed by one communication step), so
-//! the observer does not see the staircase of a held measurement.
+//! The caller feeds y linearly interpolated between two samples, so the
+//! observer does not see the staircase of a held measurement.
+//!
+//! # With the implicit law
+//! [`ObserverState::step_with`] adds the nominal model's Ė under the held
+//! command, valve − stiffness·v̂ ([`EModel`]), as a known drift of (25), so
+//! that Δ follows the command at once and the injection corrects only the
+//! model's error; the plain [`ObserverState::step`] is the paper's observer,
+//! for which E's dynamics are unknown. The controller's README derives it.
 
+use crate::implicit::EModel;
 use crate::laws::saturate;
 
 /// Observer gains, filter time constants and the nominal model used in (26).
@@ -95,6 +102,18 @@ pub struct ObserverState {
     pub z1: f64,
 }
 
+/// The discrete injections of one step: the values in [−1, 1] that stand
+/// for sign(·) in (25), (26) and (27).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Injections {
+    /// For sign(z1 − Δ) in (25).
+    pub s1: f64,
+    /// For sign(z2 − v̂) in (26).
+    pub s2: f64,
+    /// For sign(y − ŷ) in (27).
+    pub s3: f64,
+}
+
 /// Per-step constants, computed once per communication step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepFactors {
@@ -132,6 +151,19 @@ impl ObserverState {
     /// One step of length `f.dt` towards the measurement `y` (its value at the
     /// end of the step).
     pub fn step(&mut self, p: &ObserverParams, y: f64, f: &StepFactors) {
+        self.step_with(p, y, f, &EModel::default());
+    }
+
+    /// [`Self::step`] with the nominal model's Ė = valve − stiffness·v̂ as
+    /// the known drift of (25).
+    /// Returns the three injections, each in [−1, 1].
+    pub fn step_with(
+        &mut self,
+        p: &ObserverParams,
+        y: f64,
+        f: &StepFactors,
+        m: &EModel,
+    ) -> Injections {
         let dt = f.dt;
         // (27): ŷ' = v̂ + L3·sign(y − ŷ), implicit in sign.
         let s3 = saturate((y - self.y_hat - dt * self.v_hat) / (dt * p.l3), 1.0);
@@ -144,8 +176,10 @@ impl ObserverState {
         self.v_hat += dt * (a + p.l2 * s2); // (26)
         self.z1 += f.alpha_z1 * (self.delta + p.mass * p.l2 * s2 - self.z1); // (28)
         // (25): Δ' = L1·sign(z1 − Δ), implicit in sign.
-        let s1 = saturate((self.z1 - self.delta) / (dt * p.l1), 1.0);
-        self.delta += dt * p.l1 * s1; // (25)
+        let e_dot = m.valve - m.stiffness * self.v_hat;
+        let s1 = saturate((self.z1 - self.delta - dt * e_dot) / (dt * p.l1), 1.0);
+        self.delta += dt * (e_dot + p.l1 * s1); // (25)
+        Injections { s1, s2, s3 }
     }
 
     /// Sets every component of magnitude below f64::MIN_POSITIVE (a

@@ -1,4 +1,8 @@
-//! The sliding-mode observer on a synthetic trajectory with known v, E and d.
+//! The paper's sliding-mode observer (the explicit discretization's) on a
+//! synthetic trajectory with known v, E and d. The trajectory does not come
+//! from the controller's command, so these tests use the observer that
+//! does not know u; the implicit law's observer, which does, is tested in
+//! closed loop (`implicit_observer.rs`).
 //!
 //! y(t) = 0.2·(1 − e^(−10t)), so ẏ = 2e^(−10t) = v + d and ÿ = −20e^(−10t) = v̇.
 //! With d = 0.1 m/s and the true spring kl + δkl = 1.2·125000 N/m (δkl = 25000),
@@ -6,7 +10,7 @@
 //! z2 → v + d (33) and Δ → E + b·d − δkl·y (36).
 
 use fmi2_export::{Model, NoLog};
-use fmu_controller::{Controller, Feedback};
+use fmu_controller::{Controller, Discretization, Feedback};
 
 const MASS: f64 = 70.0;
 const B: f64 = 590.0;
@@ -51,6 +55,7 @@ struct Figures {
 fn run(h: f64, t_end: f64) -> Figures {
     let mut c = Controller::new();
     c.set_feedback(Feedback::Observer);
+    c.set_discretization(Discretization::Explicit);
     c.set_inputs(0.2, 0.0, 0.0, 0.0, 0.0);
     c.initialize(&mut NoLog).unwrap();
     assert_eq!(c.y_hat(), -0.1);
@@ -139,6 +144,7 @@ fn observer_keeps_sliding_with_the_measurement_at_rest() {
     // Expected: z2 → 0, Δ → E + b·d − δkl·y = kl·y = 25000 exactly.
     let mut c = Controller::new();
     c.set_feedback(Feedback::Observer);
+    c.set_discretization(Discretization::Explicit);
     c.initialize(&mut NoLog).unwrap();
     let h = 1e-5;
     for k in 0..20_000 {

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{11cb2ca4-7f9a-2c23-7698-49ef37aeb69c}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{0112472a-83fb-206b-c8e3-0f0599416e48}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="IntegralSMC" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -222,13 +222,13 @@
     <ScalarVariable name="y_int" valueReference="33" description="Integral state y_int (integral of y - y_ref, with the law&apos;s correction; 0 for P)." causality="output" variability="continuous" initial="calculated">
       <Real unit="m.s"/>
     </ScalarVariable>
-    <ScalarVariable name="y_hat" valueReference="34" description="Observer estimate of y (27)." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="y_hat" valueReference="34" description="Observer estimate of y (27); with discretization = implicit, brought up to the current sample of y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="mm" nominal="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="v_hat" valueReference="35" description="Observer estimate of v + d (26)." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="v_hat" valueReference="35" description="Observer estimate of v + d (26), at the current sample of y with discretization = implicit." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s" displayUnit="mm/s" nominal="1"/>
     </ScalarVariable>
-    <ScalarVariable name="E_hat" valueReference="36" description="Observer state Delta (25): estimate of E = S1*P1 - S2*P2 up to b*d - dkl*y (36)." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="E_hat" valueReference="36" description="Observer state Delta (25): estimate of E = S1*P1 - S2*P2 up to b*d - dkl*y (36), at the current sample of y with discretization = implicit." causality="output" variability="continuous" initial="calculated">
       <Real unit="N" nominal="10000"/>
     </ScalarVariable>
     <ScalarVariable name="saturated" valueReference="37" description="Whether the law&apos;s command is at or beyond +-u_max." causality="output" variability="discrete" initial="calculated">
@@ -267,25 +267,28 @@
     <ScalarVariable name="observer_step" valueReference="48" description="Largest step of the observer with discretization = implicit (ISMC, ISMC_realizable): each communication step h is split into ceil(h/observer_step) observer sub-steps. Otherwise the observer shares the law&apos;s internal_step." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-9" start="1e-5"/>
     </ScalarVariable>
+    <ScalarVariable name="observer_horizon" valueReference="49" description="Shortest prediction horizon of the implicit law with feedback = observer: u_k puts sigma on the switching law at t_k + max(h, observer_horizon), so that steps shorter than the observer&apos;s own time scale do not pass its injection on to u." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.0001"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
       <Unknown index="32" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="33" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies=""/>
-      <Unknown index="36" dependencies=""/>
-      <Unknown index="37" dependencies=""/>
+      <Unknown index="35" dependencies="2" dependenciesKind="dependent"/>
+      <Unknown index="36" dependencies="2" dependenciesKind="dependent"/>
+      <Unknown index="37" dependencies="2" dependenciesKind="dependent"/>
       <Unknown index="38" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="33" dependencies="1 2 3 4 5 8 13 17 18 19 20 21 22 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="34" dependencies=""/>
       <Unknown index="35" dependencies="26" dependenciesKind="dependent"/>
       <Unknown index="36" dependencies="27" dependenciesKind="dependent"/>
       <Unknown index="37" dependencies="28" dependenciesKind="dependent"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="39" dependencies="19 20" dependenciesKind="dependent dependent"/>
       <Unknown index="40" dependencies="13 17 18 19 21" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="41" dependencies="13 17 18 19 22" dependenciesKind="dependent dependent dependent dependent dependent"/>
