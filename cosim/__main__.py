@@ -1,42 +1,53 @@
-"""Command line: `python -m cosim run [...]`, `python -m cosim sweep [...]`,
-`python -m cosim ssp [...]`, `python -m cosim limits [...]` and
-`python -m cosim linearize [...]`; installed
-(`pip install -e .`), the same as `hydraulic-servo run [...]` and so on.
+"""The co-simulation runner of the hydraulic servo FMUs.
 
-The FMUs are taken from `--dist DIR`, else from the directory in the
-environment variable HYDRAULIC_SERVO_DIST, else from the repository's dist/."""
+Subcommands: run (the scenarios of the scenario file, in parallel), sweep
+(one scenario many times on Dask), ssp (the SSP archive of the loop), limits
+(end stops, cavitation, the still start) and linearize (trim and linear model
+of the plant). "python -m cosim COMMAND" from the repository is the same as
+the installed "hydraulic-servo COMMAND".
+
+The FMUs are taken from --dist DIR, else from the directory in the
+environment variable HYDRAULIC_SERVO_DIST, else from the repository's dist/.
+--set NAME=VALUE takes plant.NAME, controller.NAME or a NAME that only one
+FMU can set; values are read by the variable's declared type (Booleans
+true/false/1/0, Enumerations by item name or number)."""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import pathlib
+import shlex
 import sys
 import time
 
-from . import limits, report, runner, scenarios, ssp
-
+from . import limits, report, runner, scenarios, settings, ssp
 
 DIST_ENV = runner.DIST_ENV
 fmus_in = runner.fmus_in
+DIST_HELP = f"directory holding the two FMUs (default: ${DIST_ENV}, else the repository's dist/)"
+FILE_HELP = "scenario file (TOML; default: the runner's scenarios.toml)"
 
 
-def main(argv=None, prog="python -m cosim") -> int:
-    t_start = time.perf_counter()
+def _parser(prog: str) -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog=prog, description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     run = sub.add_parser("run", help="run scenarios; write CSV, figures and summary.md")
     run.add_argument("--scenario", action="append", metavar="NAME",
-                     help="scenario to run (repeatable; default: all)")
+                     help="scenario to run (repeatable; default: all; --list shows them)")
+    run.add_argument("--list", action="store_true", help="list the scenarios with their titles, and exit")
     run.add_argument("--jobs", type=int, default=os.cpu_count(), help="parallel processes (default: cores)")
-    run.add_argument("--out", default="results", help="output directory (default: results/)")
-    run.add_argument("--file", default=str(scenarios.DEFAULT_FILE), help="scenario file (TOML)")
+    run.add_argument("--out", metavar="DIR", help="output directory (default: results/, or with "
+                     "--set or --step results/<the overrides>/)")
+    run.add_argument("--file", default=str(scenarios.DEFAULT_FILE), help=FILE_HELP)
     run.add_argument("--quiet", action="store_true", help="no progress lines")
-    run.add_argument("--dist", help=f"directory holding the two FMUs (default: ${DIST_ENV}, "
-                     "else the repository's dist/)")
-    run.add_argument("--set", action="append", default=[], metavar="COMPONENT.NAME=VALUE",
-                     help="set plant.NAME or controller.NAME on top of the scenario (repeatable)")
+    run.add_argument("--dist", help=DIST_HELP)
+    run.add_argument("--set", action="append", default=[], metavar="[COMPONENT.]NAME=VALUE",
+                     help="set a plant or controller variable on top of the scenario, or the master's "
+                     "step or stop_time (repeatable)")
+    run.add_argument("--step", metavar="H", help="communication step h [s] (the same as --set step=H)")
     sw = sub.add_parser("sweep", help="robustness sweep of one scenario on Dask; write sweep.csv/png, summary.md")
     sw.add_argument("scenario", metavar="SCENARIO", help="scenario name in the scenario file")
     sw.add_argument("--vary", action="append", required=True, metavar="COMPONENT.NAME=LO:HI",
@@ -46,92 +57,123 @@ def main(argv=None, prog="python -m cosim") -> int:
     sw.add_argument("--grid", action="store_true", help="full-factorial grid instead of random samples")
     sw.add_argument("--scheduler", metavar="ADDRESS",
                     help="Dask scheduler, e.g. tcp://HOST:8786 (default: a LocalCluster on this machine)")
-    sw.add_argument("--out", required=True, metavar="DIR", help="output directory")
-    sw.add_argument("--file", default=str(scenarios.DEFAULT_FILE), help="scenario file (TOML)")
-    sw.add_argument("--dist", help=f"directory holding the two FMUs (default: ${DIST_ENV}, "
-                    "else the repository's dist/)")
+    sw.add_argument("--out", metavar="DIR", help="output directory (default: results/sweep-SCENARIO/)")
+    sw.add_argument("--file", default=str(scenarios.DEFAULT_FILE), help=FILE_HELP)
+    sw.add_argument("--dist", help=DIST_HELP)
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
     s = sub.add_parser("ssp", help=f"write results/{ssp.ARCHIVE}")
     s.add_argument("--scenario", default=ssp.SSP_SCENARIO, help=f"bound scenario (default: {ssp.SSP_SCENARIO})")
-    s.add_argument("--out", default="results")
-    s.add_argument("--file", default=str(scenarios.DEFAULT_FILE))
-    s.add_argument("--dist", help=f"directory holding the two FMUs (default: ${DIST_ENV}, "
-                   "else the repository's dist/)")
+    s.add_argument("--out", default="results", metavar="DIR", help="output directory (default: results/)")
+    s.add_argument("--file", default=str(scenarios.DEFAULT_FILE), help=FILE_HELP)
+    s.add_argument("--dist", help=DIST_HELP)
     lim = sub.add_parser("limits", help="figures of end stops, cavitation and the still start")
-    lim.add_argument("--out", default="results")
-    lim.add_argument("--dist", help=f"directory holding the two FMUs (default: ${DIST_ENV}, "
-                     "else the repository's dist/)")
+    lim.add_argument("--out", default="results", metavar="DIR", help="output directory (default: results/)")
+    lim.add_argument("--dist", help=DIST_HELP)
     lin = sub.add_parser("linearize", help="trim the plant at a rod position; write its linear model "
                          "(linearization.json) and the Bode plot of y/u (bode.png)")
     lin.add_argument("--y", type=float, default=0.2, help="rod position of the trim point [m] (default: 0.2)")
-    lin.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+    lin.add_argument("--set", action="append", default=[], metavar="[plant.]NAME=VALUE",
                      help="set plant parameter NAME (repeatable; true/false for Booleans)")
-    lin.add_argument("--out", required=True, metavar="DIR", help="output directory")
-    lin.add_argument("--dist", help=f"directory holding the two FMUs (default: ${DIST_ENV}, "
-                     "else the repository's dist/)")
-    args = ap.parse_args(argv)
+    lin.add_argument("--out", default="results/linearize", metavar="DIR",
+                     help="output directory (default: results/linearize/)")
+    lin.add_argument("--dist", help=DIST_HELP)
+    return ap
+
+
+def main(argv=None, prog="python -m cosim") -> int:
+    t_start = time.perf_counter()
+    args = _parser(prog).parse_args(argv)
+    args.command = f"{prog} " + shlex.join(sys.argv[1:] if argv is None else argv)
     if args.cmd == "linearize":
         return _linearize(args)
     if args.cmd == "sweep":
         from . import sweep
 
-        args.argv = argv
+        args.argv, args.prog = argv, prog
+        args.out = args.out or f"results/sweep-{args.scenario}"
         return sweep.main(args, t_start)
-
+    if args.cmd == "run" and args.list:
+        return _list(args.file)
+    missing = _missing(fmus_in(args.dist), ("plant", "controller"))
+    if missing:
+        print(missing, file=sys.stderr)
+        return 2
     if args.cmd == "limits":
         for name in limits.write_all(args.out, fmus_in(args.dist)):
             print(f"wrote {args.out}/{name}")
         print((pathlib.Path(args.out) / "limits.md").read_text())
         return 0
-
     try:
         chosen = scenarios.select(scenarios.load(args.file), args.scenario if args.cmd == "run" else [args.scenario])
-        if args.cmd == "run" and args.set:
-            values = dict(scenarios.parse_assignment(a) for a in args.set)
-            chosen = [scenarios.override(sc, values) for sc in chosen]
-    except (ValueError, OSError) as e:
+        if args.cmd == "run":
+            chosen = _overridden(chosen, args)
+    except (ValueError, OSError, TypeError) as e:
         print(f"cosim: {e}", file=sys.stderr)
         return 2
     fmus = fmus_in(args.dist)
-    missing = [str(p) for p in fmus.values() if not p.is_file()]
-    if missing:
-        print(f"cosim: missing {', '.join(missing)}: build them (./build-fmu.sh), or give "
-              f"their directory with --dist or ${DIST_ENV}", file=sys.stderr)
-        return 2
     if args.cmd == "ssp":
         print(f"wrote {ssp.build(chosen[0], args.out, fmus)}")
         return 0
+    return _run(chosen, args, fmus)
 
-    rows = runner.run_many(chosen, jobs=args.jobs, out_dir=args.out, fmus=fmus, progress=not args.quiet)
+
+def _missing(fmus: dict, roles) -> str:
+    """The message for FMUs that are not there, or ""."""
+    missing = [str(fmus[r]) for r in roles if not fmus[r].is_file()]
+    if not missing:
+        return ""
+    return (f"cosim: missing {', '.join(missing)}: build them (./build-fmu.sh), or give "
+            f"their directory with --dist or ${DIST_ENV}")
+
+
+def _list(path) -> int:
+    try:
+        found = scenarios.load(path)
+    except (ValueError, OSError, TypeError) as e:
+        print(f"cosim: {e}", file=sys.stderr)
+        return 2
+    width = max((len(sc.name) for sc in found), default=4)
+    print(f"{'name':<{width}}  {'h [s]':<7} title")
+    for sc in found:
+        print(f"{sc.name:<{width}}  {sc.step:<7g} {sc.title}")
+    return 0
+
+
+def _overridden(chosen, args) -> list:
+    """The scenarios with --set and --step applied, each recording them and
+    the command line; BadSetting (a ValueError) before anything runs."""
+    texts = list(args.set) + ([f"step={args.step}"] if args.step is not None else [])
+    values, given = settings.parse(texts, fmus_in(args.dist))
+    out = []
+    for sc in chosen:
+        sc = dataclasses.replace(scenarios.override(sc, values), overrides=given, command=args.command)
+        sc.n_steps  # noqa: B018  (ValueError for a step that does not divide the stop time)
+        out.append(sc)
+    if args.out is None:
+        args.out = "results" + (f"/{scenarios.overrides_slug(given)}" if given else "")
+    return out
+
+
+def _run(chosen, args, fmus) -> int:
+    jobs = max(1, min(args.jobs or os.cpu_count() or 1, len(chosen)))
+    rows = runner.run_many(chosen, jobs=jobs, out_dir=args.out, fmus=fmus, progress=not args.quiet)
     for r in rows:
         if r["error"]:
-            print(f"cosim: scenario {r['name']!r} failed:\n{r['error']}", file=sys.stderr)
+            print(f"cosim: scenario {r['scenario'].stem!r} failed:\n{r['error']}", file=sys.stderr)
+        for role, status, count, text in report.kinds(r["warnings"]):
+            times = f" ({count} messages of this kind)" if count > 1 else ""
+            print(f"cosim: [{r['scenario'].stem}] {role} FMU {status}{times}: {text}", file=sys.stderr)
     from . import plots
 
     plots.plot_comparisons(rows, args.out)
     plots.plot_overlay(args.out, rows)
-    report.write_summary(rows, args.out, args.jobs, fmus)
+    report.write_summary(rows, args.out, jobs, fmus, args.command)
     print(report.table(rows))
     dis = report.disagreements(rows)
     if dis:
-        print("\nWhere the model disagrees with the paper:\n" + "\n".join(dis))
+        print("\nWhere the model disagrees with the paper, and runs that did not settle:\n" + "\n".join(dis))
     print(f"\nwrote {args.out}/summary.md")
     return 1 if any(r["error"] for r in rows) else 0
-
-
-def _parameter(text: str) -> tuple[str, object]:
-    """("kl", 150000.0) from "kl=150000" (or "plant.kl=150000"); true/false
-    become Booleans, other non-numbers stay strings (Enumeration items)."""
-    key, eq, value = text.partition("=")
-    key = key.removeprefix("plant.")
-    if not eq or not key or not value:
-        raise ValueError(f"--set {text!r}: expected NAME=VALUE")
-    if value.lower() in ("true", "false"):
-        return key, value.lower() == "true"
-    try:
-        return key, float(value)
-    except ValueError:
-        return key, value
 
 
 def _linearize(args) -> int:
@@ -139,9 +181,16 @@ def _linearize(args) -> int:
     from .fmu import CosimError
 
     plant = fmus_in(args.dist)["plant"]
+    missing = _missing({"plant": plant}, ["plant"])
+    if missing:
+        print(missing.replace("cosim:", "cosim linearize:", 1), file=sys.stderr)
+        return 2
     try:
-        params = dict(_parameter(a) for a in args.set)
-        res = linearize.run(plant, args.y, params, args.out)
+        values, given = settings.parse(args.set, {"plant": plant}, components=("plant",), master=False,
+                                       connected=settings.TRIMMED)
+        params = {k.removeprefix("plant."): v for k, v in values.items()}
+        res = linearize.run(plant, args.y, params, args.out,
+                            given={k.removeprefix("plant."): v for k, v in given.items()})
     except (CosimError, ValueError, OSError) as e:
         print(f"cosim linearize: {e}", file=sys.stderr)
         return 2

@@ -146,6 +146,10 @@ class FMU:
         """This instance's log messages: (status, category, message)."""
         return [(s, c, m) for n, s, c, m in MESSAGES if n == self.name]
 
+    def warnings(self) -> list[tuple[int, str, str]]:
+        """This instance's messages of status Warning or worse."""
+        return [m for m in self.messages if m[0] >= 1]
+
     def logged(self, needle: str) -> bool:
         return any(needle in m for _, _, m in self.messages)
 
@@ -235,6 +239,10 @@ class FMU:
                 value = enum_value(v, value)
             self.call(f"setInteger({name})", self.slave.setInteger, vr, [int(value)])
         elif v.type == "Boolean":
+            if isinstance(value, str):  # "false" is not bool("false")
+                if value.strip().lower() not in ("true", "false", "1", "0"):
+                    raise ValueError(f"{name} is Boolean: {value!r} is not true, false, 1 or 0")
+                value = value.strip().lower() in ("true", "1")
             self.call(f"setBoolean({name})", self.slave.setBoolean, vr, [bool(value)])
         else:
             self.call(f"setString({name})", self.slave.setString, vr, [str(value)])

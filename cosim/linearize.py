@@ -219,13 +219,22 @@ def frequency_response(lin: dict, w: np.ndarray, out: str = "y", inp: str = "u")
     return np.array([C[i] @ np.linalg.solve(1j * wk * np.eye(n) - A, B[:, j]) + D[i, j] for wk in w])
 
 
-def plot_bode(lin: dict, wn: float, zeta: float, path, y: float):
+def frequencies(eigenvalues, wn: float) -> np.ndarray:
+    """From a decade below the slowest mode (so that the DC gain shows) to
+    1.5 decades above the hydraulic mode."""
+    slowest = min((abs(z) for z in eigenvalues if abs(z) > 0), default=wn)
+    lo = min(math.log10(slowest) - 1, math.log10(wn) - 3)
+    return np.logspace(lo, math.log10(wn) + 1.5, 800)
+
+
+def plot_bode(lin: dict, wn: float, zeta: float, path, y: float, given: dict | None = None):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    w = np.logspace(math.log10(wn) - 3, math.log10(wn) + 1.5, 600)
+    eig = np.linalg.eigvals(np.asarray(lin["A"]))
+    w = frequencies(eig, wn)
     g = frequency_response(lin, w)
     fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(7, 5.5))
     a1.semilogx(w, 20 * np.log10(np.abs(g)), lw=1.4)
@@ -239,8 +248,16 @@ def plot_bode(lin: dict, wn: float, zeta: float, path, y: float):
     a1.text(0.02, 0.06, f"hydraulic mode: ω_n = {wn:.1f} rad/s ({wn / (2 * math.pi):.1f} Hz), ζ = {zeta:.3g}",
             transform=a1.transAxes, fontsize=9, color="C3",
             bbox=dict(facecolor="white", edgecolor="none", alpha=0.9))
-    a1.set_title(f"Plant y/u linearized at the trim point y = {y:g} m (v = 0, d = 0, F_load = 0)",
-                 fontsize=10)
+    slowest = min(eig, key=abs)
+    for a in (a1, a2):
+        a.axvline(abs(slowest), color="C2", ls=":", lw=1)
+    a2.text(abs(slowest), 0.05, f" slowest pole {slowest.real:.3g} 1/s", transform=a2.get_xaxis_transform(),
+            fontsize=8, color="C2")
+    a1.text(0.02, 0.18, f"DC gain |y/u|(0) = {abs(frequency_response(lin, np.array([0.0]))[0]):.4g} m/A",
+            transform=a1.transAxes, fontsize=9, bbox=dict(facecolor="white", edgecolor="none", alpha=0.9))
+    extra = ", ".join(f"{k} = {v}" for k, v in (given or {}).items())
+    a1.set_title(f"Plant y/u linearized at the trim point y = {y:g} m (v = 0, d = 0, F_load = 0)"
+                 + (f"\nset: {extra}" if extra else ""), fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -251,10 +268,11 @@ def parameters_of(m: MEModel) -> dict:
     return {v.name: m.get(v.name) for v in m.fmu.md.modelVariables if v.causality == "parameter"}
 
 
-def run(path, y: float, params: dict, out_dir) -> dict:
+def run(path, y: float, params: dict, out_dir, given: dict | None = None) -> dict:
     """Trim, linearize, write linearization.json and bode.png; returns the
     JSON's content (`parameters`: every parameter's value in the FMU; `set`:
-    the values given in `params`)."""
+    the values given in `params`). `given` (name -> text) goes into the
+    Bode plot's title."""
     out = pathlib.Path(out_dir)
     m = MEModel(path, params)
     try:
@@ -286,7 +304,7 @@ def run(path, y: float, params: dict, out_dir) -> dict:
     }
     out.mkdir(parents=True, exist_ok=True)
     (out / "linearization.json").write_text(json.dumps(result, indent=1) + "\n")
-    plot_bode(lin, wn, zeta, out / "bode.png", y)
+    plot_bode(lin, wn, zeta, out / "bode.png", y, given)
     return result
 
 

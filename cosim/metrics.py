@@ -8,7 +8,9 @@ Definitions:
 - velocity ripple: std of (v + d) over t >= 1 s (NaN for shorter runs);
 - P1/P2 ranges: min and max over the run;
 - u std: standard deviation of the valve current u over the last second
-  (chattering shows as about u_max).
+  (chattering shows as about u_max);
+- y swing: max - min of y over the last 0.5 s (a loop that still
+  oscillates inside the 5 % band shows here).
 """
 
 from __future__ import annotations
@@ -49,6 +51,13 @@ def u_std(t, u, window=1.0):
     return float(np.std(np.asarray(u)[t >= t[-1] - window - 1e-12]))
 
 
+def swing(t, y, window=0.5):
+    """max - min of y over the last `window` seconds."""
+    t, y = np.asarray(t), np.asarray(y)
+    tail = y[t >= t[-1] - window - 1e-12]
+    return float(tail.max() - tail.min())
+
+
 def compute(t, y, v, p1, p2, y_ref, d, u=None):
     """All scalar metrics as a dict (SI units, ratios as fractions)."""
     ts, settled = settling_time(t, y, y_ref)
@@ -58,6 +67,7 @@ def compute(t, y, v, p1, p2, y_ref, d, u=None):
         "settled": settled,
         "overshoot": overshoot(y, y_ref),
         "sse": steady_state_error(t, y, y_ref),
+        "y_swing": swing(t, y),
         "v_ripple": velocity_ripple(t, v, d),
         "P1_min": float(np.min(p1)),
         "P1_max": float(np.max(p1)),

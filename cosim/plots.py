@@ -28,6 +28,21 @@ OBSERVER_START = 0.02  # s: the span of <name>_observer_start.png
 OVERLAY = "laws_y.png"
 
 
+def caption(fig, sc) -> None:
+    """Writes the command line that made the figure, and the overrides, under it."""
+    lines = []
+    if sc is not None and sc.command:
+        lines.append(f"command: {sc.command}")
+    if sc is not None and sc.overrides:
+        from .scenarios import overrides_text
+
+        lines.append(f"set on top of scenario {sc.name}: {overrides_text(sc.overrides)}")
+    if not lines:
+        return
+    fig.text(0.01, 0.005, "\n".join(lines), fontsize=6, color="0.3", ha="left", va="bottom", wrap=True)
+    fig.tight_layout(rect=(0, 0.018 * (1 + len(lines)), 1, 1))
+
+
 def _save(fig, path: pathlib.Path):
     tmp = path.with_name(path.stem + ".part.png")
     fig.savefig(tmp, dpi=110)
@@ -60,34 +75,74 @@ def plot_run(run, out_dir: pathlib.Path) -> list[str]:
     ax[2].set_ylabel("pressure [bar]")
     ax[2].set_xlabel("t [s]")
     ax[2].legend(loc="best")
-    fig.suptitle(f"{sc.title} (paper {sc.figure})")
+    fig.suptitle(sc.label, fontsize=10)
     fig.tight_layout()
-    names.append(_save(fig, out_dir / f"{sc.name}_states.png"))
+    caption(fig, sc)
+    names.append(_save(fig, out_dir / f"{sc.stem}_states.png"))
 
     fig, ax = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
     ax[0].plot(t, run["u"] * 1e3, lw=0.7)
     ax[0].set_ylabel("u [mA]")
-    ax[1].plot(t, run["sigma"], lw=0.7)
-    ax[1].set_yscale("symlog", linthresh=SIGMA_LINEAR)
-    ax[1].axhline(0.0, color="k", lw=0.5)
-    if sc.controller.get("switching") == "sat":
-        phi = parameter(sc, "controller", "phi")
-        for s in (phi, -phi):
-            ax[1].axhline(s, color="g", ls="--", lw=0.8)
-        ax[1].annotate("±φ", (t[-1], phi), ha="right", va="bottom")
+    _sigma(ax[1], run)
     ax[1].set_ylabel(f"σ [Pa] (symlog, linear within ±{SIGMA_LINEAR:g})")
     ax[1].set_xlabel("t [s]")
-    fig.suptitle(f"{sc.title}: control and sliding surface", fontsize=10)
+    fig.suptitle(f"{sc.label}: control and sliding surface", fontsize=10)
     fig.tight_layout()
-    names.append(_save(fig, out_dir / f"{sc.name}_control.png"))
+    caption(fig, sc)
+    names.append(_save(fig, out_dir / f"{sc.stem}_control.png"))
 
     if sc.observer:
-        names.append(_observer(run, out_dir, t.size, f"{sc.name}_observer.png",
-                               f"{sc.title}: observer (paper Fig. 12)"))
+        paper = "" if sc.overrides else " (paper Fig. 12)"
+        names.append(_observer(run, out_dir, t.size, f"{sc.stem}_observer.png",
+                               f"{sc.label}: observer{paper}"))
         n = int((t <= OBSERVER_START + 1e-12).sum())
-        names.append(_observer(run, out_dir, n, f"{sc.name}_observer_start.png",
-                               f"observer, first {1e3 * OBSERVER_START:g} ms"))
+        names.append(_observer(run, out_dir, n, f"{sc.stem}_observer_start.png",
+                               f"{sc.label}: observer, first {1e3 * OBSERVER_START:g} ms"))
     return names
+
+
+def _label(ax, text, y):
+    """`text` just above the line at `y`, inside the axes' right edge."""
+    ax.annotate(text, xy=(1.0, y), xycoords=("axes fraction", "data"), xytext=(-3, 2),
+                textcoords="offset points", ha="right", va="bottom", fontsize=8,
+                bbox=dict(facecolor="white", edgecolor="none", alpha=0.7, pad=0.5))
+
+
+def _implicit(sc) -> bool:
+    """Whether the controller runs the implicit discretization (item name or number)."""
+    from .runner import parameter
+
+    d = sc.controller.get("discretization")
+    return d == "implicit" if isinstance(d, str) else int(parameter(sc, "controller", "discretization")) == 2
+
+
+def _sigma(ax, run):
+    """σ on a symlog axis; with sat switching the boundary layer ±φ, drawn
+    against the σ the law switches on: σ_k with the explicit law, the
+    predicted σ_(k+1) with the implicit one."""
+    import numpy as np
+    from .runner import parameter
+
+    sc, t = run.scenario, run.t
+    sliding = sc.controller.get("law", "ISMC_realizable") in ("ISMC", "ISMC_realizable")
+    implicit = sliding and _implicit(sc)
+    ax.plot(t, run["sigma"], lw=0.7, label="σ_k of (6) at the sample" if implicit else "σ")
+    ax.set_yscale("symlog", linthresh=SIGMA_LINEAR)
+    ax.axhline(0.0, color="k", lw=0.5)
+    if sliding and sc.controller.get("switching") == "sat":
+        phi, u_max = parameter(sc, "controller", "phi"), parameter(sc, "controller", "u_max")
+        if implicit:
+            u = np.asarray(run["u"])
+            nxt = np.where(np.abs(u) < u_max * (1 - 1e-9), -phi * u / u_max, np.nan)
+            ax.plot(t, nxt, lw=0.9, color="tab:orange",
+                    label="σ_(k+1) the implicit law solves for: −φ·u/u_max (|u| < u_max)")
+        for s in (phi, -phi):
+            ax.axhline(s, color="g", ls="--", lw=0.8)
+        _label(ax, "+φ", phi)
+        _label(ax, "−φ", -phi)
+    if implicit:
+        ax.legend(loc="upper right", fontsize=7)
+        ax.set_title("implicit law: u is set from the predicted σ_(k+1), not from σ_k", fontsize=8)
 
 
 def plot_comparison(sc, other, out_dir: pathlib.Path) -> str:
@@ -95,11 +150,11 @@ def plot_comparison(sc, other, out_dir: pathlib.Path) -> str:
     from their CSVs in `out_dir` (run both first)."""
     from .csvfile import read
 
-    a, b = (read(out_dir / f"{s.name}.csv")[0] for s in (sc, other))
+    a, b = (read(out_dir / f"{s.stem}.csv")[0] for s in (sc, other))
     fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
     for run, s, style in ((b, other, dict(lw=0.7, color="tab:red")),
                           (a, sc, dict(lw=1.0, color="tab:blue"))):
-        label = f"{s.name} (h = {s.step:g} s)"
+        label = f"{s.stem} (h = {s.step:g} s)"
         ax[0].plot(run["t"], run["y"], label=label, **style)
         ax[1].plot(run["t"], run["u"] * 1e3, label=label, **style)
         ax[2].plot(run["t"], run["sigma"], label=label, **style)
@@ -110,9 +165,10 @@ def plot_comparison(sc, other, out_dir: pathlib.Path) -> str:
     ax[1].set_ylabel("u [mA]")
     ax[2].set_ylabel("σ [Pa]")
     ax[2].set_xlabel("t [s]")
-    fig.suptitle(f"{sc.title} vs {other.title}")
+    fig.suptitle(f"{sc.label} vs {other.label}", fontsize=10)
     fig.tight_layout()
-    return _save(fig, out_dir / f"{sc.name}_vs_{other.name}.png")
+    caption(fig, sc)
+    return _save(fig, out_dir / f"{sc.stem}_vs_{other.stem}.png")
 
 
 def plot_comparisons(rows, out_dir) -> None:
@@ -148,8 +204,9 @@ def _observer(run, out_dir, n, name, title):
         a.legend(loc="best")
     if n < run.t.size:
         ax[2].set_xlabel(f"t [s] (first {1e3 * t[-1]:g} ms)")
-    fig.suptitle(title)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
+    caption(fig, sc)
     return _save(fig, out_dir / name)
 
 
@@ -163,15 +220,15 @@ def plot_overlay(out_dir, rows) -> str | None:
     # The scenarios at the first one's step (the paper's seven at 10 us).
     step = rows[0]["scenario"].step if rows else None
     ok = [r for r in rows if not r["error"] and r["scenario"].step == step
-          and (out_dir / f"{r['name']}.csv").is_file()]
+          and (out_dir / f"{r['scenario'].stem}.csv").is_file()]
     if not ok:
         return None
     fig, ax = plt.subplots(figsize=(8, 5))
     for i, r in enumerate(ok, 1):
-        cols, units = read(out_dir / f"{r['name']}.csv")
+        cols, units = read(out_dir / f"{r['scenario'].stem}.csv")
         if units["t"] != "s" or units["y"] != "m":
-            raise ValueError(f"{r['name']}.csv: t and y must be in s and m, not {units}")
-        ax.plot(cols["t"], cols["y"], lw=0.9, label=f"{i}. {r['scenario'].title}")
+            raise ValueError(f"{r['scenario'].stem}.csv: t and y must be in s and m, not {units}")
+        ax.plot(cols["t"], cols["y"], lw=0.9, label=f"{i}. {r['scenario'].label}")
     y_ref = ok[0]["scenario"].y_ref
     ax.axhline(y_ref, color="k", ls="--", lw=0.8)
     ax.axhspan(0.95 * y_ref, 1.05 * y_ref, color="g", alpha=0.12, label="y_ref ±5 %")
@@ -180,4 +237,5 @@ def plot_overlay(out_dir, rows) -> str | None:
     ax.legend(loc="lower right", fontsize=7.5)
     ax.set_title("Rod position y(t) of each scenario")
     fig.tight_layout()
+    caption(fig, ok[0]["scenario"])
     return _save(fig, out_dir / OVERLAY)

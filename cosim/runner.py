@@ -109,6 +109,9 @@ class Run:
     data: dict = field(repr=False)  # BUFFER name -> array of len(t)
     wall: float = 0.0
     metrics: dict = field(default_factory=dict)
+    # The FMUs' messages of status Warning or worse: (role, status, category, message).
+    warnings: list = field(default_factory=list)
+    cavitation_events: int | None = None  # the plant's n_cavitation_events at the end
 
     def __getitem__(self, name):
         return self.t if name == "t" else self.data[name]
@@ -183,7 +186,7 @@ def simulate(sc: Scenario, fmus=None, coupling="gauss_seidel", progress=_stderr_
                 raise CosimError(f"non-finite {cols} at t = {k * h:.6g} s\n"
                                  f"  plant log:\n{plant.log_text()}\n  controller log:\n{ctrl.log_text()}")
             if progress and n >= 10_000:
-                progress(f"[{sc.name}] {round(100 * k1 / n):3d} %  t = {k1 * h:.3f} s  "
+                progress(f"[{sc.stem}] {round(100 * k1 / n):3d} %  t = {k1 * h:.3f} s  "
                          f"({time.perf_counter() - wall0:.1f} s)")
         # The record at t_n: the controller's side of the exchange, in the same order.
         s = 0
@@ -199,6 +202,8 @@ def simulate(sc: Scenario, fmus=None, coupling="gauss_seidel", progress=_stderr_
         stats = (c_int * 2)()
         if plant.slave.dll.fmi2GetInteger(pc, plant.vrs(["n_steps", "n_rhs"]), 2, stats) > 1:
             raise plant.error("fmi2GetInteger(n_steps, n_rhs)", None, n * h)
+        cavitation = plant.get("n_cavitation_events") if "n_cavitation_events" in plant.var else None
+        warnings = [(slave.role, *m) for slave in (plant, ctrl) for m in slave.warnings()]
     except CosimError as e:
         raise CosimError(f"scenario {sc.name!r}: {e}") from None
     finally:
@@ -211,7 +216,7 @@ def simulate(sc: Scenario, fmus=None, coupling="gauss_seidel", progress=_stderr_
     m["wall"] = wall
     m["plant_steps_per_s"] = stats[0] / (n * h)
     m["plant_rhs_per_s"] = stats[1] / (n * h)
-    return Run(sc, t, data, wall, m)
+    return Run(sc, t, data, wall, m, warnings, cavitation)
 
 
 def write_csv(run: Run, path: pathlib.Path):
@@ -231,16 +236,17 @@ def run_one(sc: Scenario, out_dir=None, fmus=None, keep_data=False, progress=Tru
     raising, so one failing scenario does not stop the others; with
     `keep_data` the row also carries the full-rate Run under "run".
     """
-    row = {"name": sc.name, "scenario": sc, "error": None}
+    row = {"name": sc.name, "scenario": sc, "error": None, "warnings": [], "cavitation_events": None}
     try:
         run = simulate(sc, fmus, coupling, _stderr_progress if progress else None)
         row["metrics"] = run.metrics
+        row["warnings"], row["cavitation_events"] = run.warnings, run.cavitation_events
         if out_dir is not None:
             from . import plots
 
             out = pathlib.Path(out_dir)
             out.mkdir(parents=True, exist_ok=True)
-            write_csv(run, out / f"{sc.name}.csv")
+            write_csv(run, out / f"{sc.stem}.csv")
             row["figures"] = plots.plot_run(run, out)
         if keep_data:
             row["run"] = run

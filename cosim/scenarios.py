@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import pathlib
+import re
 import tomllib
 from dataclasses import dataclass, field
 
@@ -28,6 +29,26 @@ class Scenario:
     paper: dict = field(default_factory=dict)
     likely_reason: str = ""
     compare: str = ""  # another scenario's name: draw <name>_vs_<compare>.png (y, u, sigma)
+    # Set on the command line: "COMPONENT.NAME" or "step" -> the value's text as given.
+    overrides: dict = field(default_factory=dict)
+    command: str = ""  # the command line that ran it
+
+    @property
+    def stem(self) -> str:
+        """File stem of this run's CSV and figures: the name, and each override."""
+        return self.name + (f"+{overrides_slug(self.overrides)}" if self.overrides else "")
+
+    @property
+    def label(self) -> str:
+        """The title, with the overrides; with the paper's figure unless overridden."""
+        if self.overrides:
+            return f"{self.title or self.name} with {overrides_text(self.overrides)}"
+        return self.title + (f" (paper {self.figure})" if self.figure else "")
+
+    @property
+    def compared(self) -> bool:
+        """Whether it is compared with the paper: only as the scenario file has it."""
+        return bool(self.paper) and not self.overrides
 
     @property
     def n_steps(self) -> int:
@@ -70,6 +91,16 @@ def select(scenarios: list[Scenario], names: list[str] | None) -> list[Scenario]
     return [by_name[n] for n in names]
 
 
+def overrides_text(overrides: dict) -> str:
+    """"controller.lambda = 60, step = 0.001" from {"controller.lambda": "60", "step": "0.001"}."""
+    return ", ".join(f"{k} = {v}" for k, v in overrides.items())
+
+
+def overrides_slug(overrides: dict) -> str:
+    """A directory or file name part naming the overrides."""
+    return re.sub(r"[^\w.=+-]", "_", "+".join(f"{k}={v}" for k, v in overrides.items()))
+
+
 COMPONENTS = ("plant", "controller")
 # Variables that are the master's constant sources rather than FMU settings.
 MASTER_SOURCES = {"plant.d": "d", "controller.y_ref": "y_ref"}
@@ -98,10 +129,14 @@ def parse_assignment(text: str) -> tuple[str, float | str]:
 
 def override(sc: Scenario, values: dict) -> Scenario:
     """A copy of `sc` with each "COMPONENT.NAME" of `values` set on top of its
-    tables; plant.d and controller.y_ref set the master's sources d and y_ref."""
+    tables; plant.d and controller.y_ref set the master's sources d and y_ref,
+    "step" and "stop_time" the master's own."""
     plant, controller = dict(sc.plant), dict(sc.controller)
     fields = {}
     for key, value in values.items():
+        if key in ("step", "stop_time"):
+            fields[key] = float(value)
+            continue
         comp, name = split_key(key)
         if key in MASTER_SOURCES:
             fields[MASTER_SOURCES[key]] = float(value)
