@@ -52,7 +52,7 @@ def _csv(path, header, cols):
 
 
 def stroke_end(out: pathlib.Path, fmus=None) -> list[str]:
-    from .plots import _save, plt
+    from .plots import _label, _save, plt
 
     outs = ["y", "v", "P1", "P2", "F_stop"]
     t, x, ex = _open_loop(fmus, {"kl": 0.0}, lambda t: 0.02 if t < 1.0 - 1e-9 else -0.02, 2.0, 1e-3, outs)
@@ -60,9 +60,9 @@ def stroke_end(out: pathlib.Path, fmus=None) -> list[str]:
     _csv(out / "stroke_end.csv", ["t", *outs], [t, *x.T])
     fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
     ax[0].plot(t, y, label="y")
-    for v, lab in ((ex["y_min"], "y_min"), (ex["y_max"], "y_max")):
+    for v, lab, above in ((ex["y_min"], "y_min", True), (ex["y_max"], "y_max", False)):
         ax[0].axhline(v, color="k", ls=":", lw=0.8)
-        ax[0].annotate(lab, (t[-1], v), ha="right", va="bottom")
+        _label(ax[0], lab, v, above)  # on the open-stroke side of the stop: inside the axes
     ax[0].set_ylabel("position y [m]")
     ax[1].plot(t, fs / 1e3, lw=0.8)
     ax[1].set_ylabel("end-stop force F_stop [kN]")

@@ -259,7 +259,9 @@ def plot_bode(lin: dict, wn: float, zeta: float, path, y: float, given: dict | N
     a1.set_title(f"Plant y/u linearized at the trim point y = {y:g} m (v = 0, d = 0, F_load = 0)"
                  + (f"\nset: {extra}" if extra else ""), fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    from .plots import metadata
+
+    fig.savefig(path, dpi=110, metadata=metadata(fig))
     plt.close(fig)
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import os
 import pathlib
+import textwrap
 
 import matplotlib
 
@@ -26,6 +27,11 @@ BAR = 1e5
 SIGMA_LINEAR = 1e4  # Pa: sigma's symmetric-log axis is linear within +-this
 OBSERVER_START = 0.02  # s: the span of <name>_observer_start.png
 OVERLAY = "laws_y.png"
+
+
+def _wrap(title: str, width: int = 80) -> str:
+    """A figure title in lines that fit a 7-inch figure at 10 pt."""
+    return textwrap.fill(title, width)
 
 
 def caption(fig, sc) -> None:
@@ -39,13 +45,24 @@ def caption(fig, sc) -> None:
         lines.append(f"set on top of scenario {sc.name}: {overrides_text(sc.overrides)}")
     if not lines:
         return
-    fig.text(0.01, 0.005, "\n".join(lines), fontsize=6, color="0.3", ha="left", va="bottom", wrap=True)
-    fig.tight_layout(rect=(0, 0.018 * (1 + len(lines)), 1, 1))
+    lines = [textwrap.fill(line, 150, subsequent_indent="    ") for line in lines]
+    text = "\n".join(lines)
+    fig.text(0.01, 0.005, text, fontsize=6, color="0.3", ha="left", va="bottom")
+    fig.cosim_caption = " ".join(text.split())
+    fig.tight_layout(rect=(0, 0.016 * (1 + text.count("\n") + 1), 1, 1))
+
+
+def metadata(fig) -> dict:
+    """PNG text chunks: the figure's title and the caption of `caption`."""
+    title = fig._suptitle.get_text() if fig._suptitle is not None else ""
+    if not title and fig.axes:
+        title = fig.axes[0].get_title()
+    return {"Title": " ".join(title.split()), "Description": getattr(fig, "cosim_caption", "")}
 
 
 def _save(fig, path: pathlib.Path):
     tmp = path.with_name(path.stem + ".part.png")
-    fig.savefig(tmp, dpi=110)
+    fig.savefig(tmp, dpi=110, metadata=metadata(fig))
     plt.close(fig)
     os.replace(tmp, path)
     return path.name
@@ -75,7 +92,7 @@ def plot_run(run, out_dir: pathlib.Path) -> list[str]:
     ax[2].set_ylabel("pressure [bar]")
     ax[2].set_xlabel("t [s]")
     ax[2].legend(loc="best")
-    fig.suptitle(sc.label, fontsize=10)
+    fig.suptitle(_wrap(sc.label), fontsize=10)
     fig.tight_layout()
     caption(fig, sc)
     names.append(_save(fig, out_dir / f"{sc.stem}_states.png"))
@@ -86,7 +103,7 @@ def plot_run(run, out_dir: pathlib.Path) -> list[str]:
     _sigma(ax[1], run)
     ax[1].set_ylabel(f"σ [Pa] (symlog, linear within ±{SIGMA_LINEAR:g})")
     ax[1].set_xlabel("t [s]")
-    fig.suptitle(f"{sc.label}: control and sliding surface", fontsize=10)
+    fig.suptitle(_wrap(f"{sc.label}: control and sliding surface"), fontsize=10)
     fig.tight_layout()
     caption(fig, sc)
     names.append(_save(fig, out_dir / f"{sc.stem}_control.png"))
@@ -101,10 +118,10 @@ def plot_run(run, out_dir: pathlib.Path) -> list[str]:
     return names
 
 
-def _label(ax, text, y):
-    """`text` just above the line at `y`, inside the axes' right edge."""
-    ax.annotate(text, xy=(1.0, y), xycoords=("axes fraction", "data"), xytext=(-3, 2),
-                textcoords="offset points", ha="right", va="bottom", fontsize=8,
+def _label(ax, text, y, above=True):
+    """`text` just above (or below) the line at `y`, inside the axes' right edge."""
+    ax.annotate(text, xy=(1.0, y), xycoords=("axes fraction", "data"), xytext=(-3, 2 if above else -2),
+                textcoords="offset points", ha="right", va="bottom" if above else "top", fontsize=8,
                 bbox=dict(facecolor="white", edgecolor="none", alpha=0.7, pad=0.5))
 
 
@@ -138,10 +155,10 @@ def _sigma(ax, run):
                     label="σ_(k+1) the implicit law solves for: −φ·u/u_max (|u| < u_max)")
         for s in (phi, -phi):
             ax.axhline(s, color="g", ls="--", lw=0.8)
-        _label(ax, "+φ", phi)
+        _label(ax, "+φ", phi, above=False)  # inside the band: never past the axes' edge
         _label(ax, "−φ", -phi)
     if implicit:
-        ax.legend(loc="upper right", fontsize=7)
+        ax.legend(loc="lower right", fontsize=7)
         ax.set_title("implicit law: u is set from the predicted σ_(k+1), not from σ_k", fontsize=8)
 
 
@@ -165,7 +182,7 @@ def plot_comparison(sc, other, out_dir: pathlib.Path) -> str:
     ax[1].set_ylabel("u [mA]")
     ax[2].set_ylabel("σ [Pa]")
     ax[2].set_xlabel("t [s]")
-    fig.suptitle(f"{sc.label} vs {other.label}", fontsize=10)
+    fig.suptitle(_wrap(f"{sc.label} vs {other.label}"), fontsize=10)
     fig.tight_layout()
     caption(fig, sc)
     return _save(fig, out_dir / f"{sc.stem}_vs_{other.stem}.png")
@@ -204,7 +221,7 @@ def _observer(run, out_dir, n, name, title):
         a.legend(loc="best")
     if n < run.t.size:
         ax[2].set_xlabel(f"t [s] (first {1e3 * t[-1]:g} ms)")
-    fig.suptitle(title, fontsize=10)
+    fig.suptitle(_wrap(title), fontsize=10)
     fig.tight_layout()
     caption(fig, sc)
     return _save(fig, out_dir / name)

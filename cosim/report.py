@@ -68,14 +68,14 @@ def table(rows) -> str:
     for i, r in enumerate(rows, 1):
         sc = r["scenario"]
         if r["error"]:
-            lines.append(f"| {i} | {sc.label} | `{sc.stem}` | {sc.step:g} | FAILED: {r['error'].splitlines()[0]} |"
+            lines.append(f"| {i} | {sc.label} | `{sc.name}` | {sc.step:g} | FAILED: {r['error'].splitlines()[0]} |"
                          + " |" * 14)
             continue
         m, p = r["metrics"], _paper(sc)
         cav = "–" if r.get("cavitation_events") is None else str(r["cavitation_events"])
         ts_paper = f"{p['ts5']:.2f}" if "ts5" in p else "–"
         lines.append(
-            f"| {i} | {sc.label} | `{sc.stem}` | {sc.step:g} | {_pct(m['sse'])} | {_pct(p.get('sse'), 1)} | {_ts(r)} "
+            f"| {i} | {sc.label} | `{sc.name}` | {sc.step:g} | {_pct(m['sse'])} | {_pct(p.get('sse'), 1)} | {_ts(r)} "
             f"| {ts_paper} | {_pct(m['overshoot'], 1)} | {_pct(p.get('overshoot'), 1)} "
             f"| {1e3 * m['v_ripple']:.2f} | {1e3 * m['u_std']:.2f} "
             f"| {m['P1_min'] / 1e5:.1f} – {m['P1_max'] / 1e5:.1f} "

@@ -265,6 +265,15 @@ def _nominal(sc: Scenario, key: str, fmus=None):
     return float(var.start) if var is not None and var.start not in (None, "") else None
 
 
+def axis_label(key: str, fmus=None) -> str:
+    """"plant.kl [N/m]": the key with its variable's unit from the modelDescription."""
+    comp, name = scenarios.split_key(key)
+    var = native.fmu_file({**native.FMUS, **(fmus or {})}[comp]).variables.get(name)
+    unit = getattr(var, "unit", None) or (getattr(var.declaredType, "unit", None) if var is not None
+                                          and var.declaredType is not None else None)
+    return f"{key} [{unit}]" if unit else key
+
+
 def plot(sw: Sweep, path: pathlib.Path):
     """sweep.png: Ts5 and overshoot against each varied parameter; heat maps for two."""
     import matplotlib
@@ -277,7 +286,7 @@ def plot(sw: Sweep, path: pathlib.Path):
     n = len(sw.axes)
     heat = n == 2 and ok
     ncols = n + (1 if heat else 0)
-    fig, ax = plt.subplots(2, ncols, figsize=(4.2 * ncols, 6.4), squeeze=False)
+    fig, ax = plt.subplots(2, ncols, figsize=(4.2 * ncols, 7.6), squeeze=False)
     specs = [("Ts5", "Ts5% [s]", 1.0, paper.get("ts5")),
              ("overshoot", "overshoot [%]", 100.0, None if "overshoot" not in paper else 100 * paper["overshoot"])]
     for j, a in enumerate(sw.axes):
@@ -295,10 +304,12 @@ def plot(sw: Sweep, path: pathlib.Path):
                 axis.axvline(nominal, color="0.5", ls=":", label=f"scenario: {nominal:g}")
             pad = 0.04 * (a.hi - a.lo) or 0.04 * max(1.0, abs(a.lo))
             axis.set_xlim(a.lo - pad, a.hi + pad)
-            axis.set_xlabel(a.key)
+            axis.set_xlabel(axis_label(a.key))
             axis.set_ylabel(label)
             axis.grid(alpha=0.3)
-            axis.legend(fontsize=7)
+            # Below the axes, where it covers no point.
+            axis.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2,
+                        frameon=False)
     if heat:
         a0, a1 = sw.axes
         for i, (col, label, scale, _) in enumerate(specs):
@@ -316,8 +327,8 @@ def plot(sw: Sweep, path: pathlib.Path):
                 im = axis.hexbin(x, y, C=z, gridsize=max(3, int(math.sqrt(len(ok)) / 1.5)),
                                  reduce_C_function=np.mean, cmap="viridis")
             fig.colorbar(im, ax=axis, label=label)
-            axis.set_xlabel(a0.key)
-            axis.set_ylabel(a1.key)
+            axis.set_xlabel(axis_label(a0.key))
+            axis.set_ylabel(axis_label(a1.key))
             axis.set_title(f"{label.split(' [')[0]}" + ("" if sw.grid else " (mean per cell)"), fontsize=9)
     fig.suptitle(f"sweep of {sw.scenario.name}: {len(sw.rows)} runs, {len(failed)} failed", fontsize=10)
     fig.tight_layout()
@@ -410,10 +421,15 @@ def main(args, t_start: float) -> int:
     except (ValueError, OSError, CosimError) as e:
         print(f"cosim sweep: {e}", file=sys.stderr)
         return 2
-    sw.command = "python -m cosim " + shlex.join(sys.argv[1:] if args.argv is None else args.argv)
+    prog = getattr(args, "prog", "python -m cosim")
+    sw.command = f"{prog} " + shlex.join(sys.argv[1:] if args.argv is None else args.argv)
     out = write_outputs(sw, args.out)
     failed = sum(r["status"] != "ok" for r in sw.rows)
     print(f"{len(sw.rows)} runs ({failed} failed) in {sw.wall:.2f} s "
           f"({sw.wall / max(1, len(sw.rows)):.3f} s per sample, start-up included); "
           f"wrote {out}/sweep.csv, sweep.png, summary.md")
+    if sw.rows and failed == len(sw.rows):
+        first = sw.rows[0]["status"].splitlines()[0]
+        print(f"cosim sweep: every sample failed; the first: {first}", file=sys.stderr)
+        return 1
     return 0
