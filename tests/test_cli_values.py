@@ -292,3 +292,23 @@ def test_top_level_help_has_no_markdown(tmp_path):
 def test_sweep_axes_carry_units():
     assert sweep.axis_label("plant.kl") == "plant.kl [N/m]"
     assert sweep.axis_label("controller.lambda") == "controller.lambda [1/s]"
+
+
+# --- the README on the runner ----------------------------------------------------
+
+README = (pathlib.Path(__file__).resolve().parent.parent / "README.md").read_text()
+
+
+def test_readme_gives_the_number_of_scenarios_paper_sh_runs():
+    from cosim import scenarios
+
+    line = next(ln for ln in README.splitlines() if ln.startswith("./paper.sh"))
+    assert f"run the {len(scenarios.load())} closed-loop scenarios" in line, line
+
+
+def test_readme_shell_blocks_use_the_venv_python():
+    import re
+
+    blocks = re.findall(r"^```sh\n(.*?)^```", README, flags=re.S | re.M)
+    bare = [ln for b in blocks for ln in b.splitlines() if re.match(r"\s*python3? -m cosim", ln)]
+    assert not bare, bare
