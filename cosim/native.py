@@ -128,6 +128,8 @@ class NativeRun:
     metrics: dict = field(default_factory=dict)
     wall: float = 0.0  # process start to metrics, [s]
     loop_s: float = 0.0  # the native loop alone, [s]
+    # The FMUs' messages of status Warning or worse: (side, status, category, message).
+    warnings: list = field(default_factory=list)
 
 
 def simulate(sc: Scenario, fmus=None) -> NativeRun:
@@ -146,6 +148,7 @@ def simulate(sc: Scenario, fmus=None) -> NativeRun:
         line, _, body = proc.stdout.partition(b"\n")
         head = json.loads(line)
         run.loop_s = head["loop_s"] or 0.0
+        run.warnings = [tuple(w) for w in head.get("warnings", [])]
         if head["status"] != "ok":
             run.status = head["status"]
             return run

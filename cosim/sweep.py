@@ -30,6 +30,7 @@ import itertools
 import math
 import os
 import pathlib
+import re
 import shlex
 import sys
 import time
@@ -131,6 +132,7 @@ def run_sample(task: dict) -> dict:
                                  f"({sha[:12]}); build the same FMUs on every machine")
         run = native.simulate(task["scenario"], fmus)
         row["status"] = run.status
+        row["warnings"] = run.warnings
         if run.status == "ok":
             m = run.metrics
             row.update(Ts5=m["ts5"], overshoot=m["overshoot"], SSE=m["sse"], v_ripple=m["v_ripple"],
@@ -388,11 +390,34 @@ def summary_markdown(sw: Sweep) -> str:
         lines += ["## Worst sample (largest Ts5%, then largest overshoot)", "",
                   f"Sample {worst['sample']}: {params}: "
                   + ", ".join(f"{SHOW[m][0]} {_show(m, worst[m])}" for m in METRICS) + ".", ""]
+    lines += warning_lines(rows)
     lines += [f"## Failures: {len(failed)}", ""]
     for r in failed:
         params = ", ".join(f"`{a.key}` = {r[a.key]:.6g}" for a in sw.axes)
         lines.append(f"- sample {r['sample']} ({params}): {r['status'].splitlines()[0]}")
     return "\n".join(lines).rstrip() + "\n"
+
+
+def warning_kinds(rows) -> list[tuple[str, str, int, str]]:
+    """(side, status, samples, first message) per kind of FMU message over the
+    samples (a kind: the message with its numbers blanked)."""
+    from .report import kinds
+
+    seen: dict = {}
+    for r in rows:
+        for side, status, _, text in kinds(r.get("warnings", [])):
+            key = (side, status, re.sub(r"[-+]?\d[\d.]*(e[-+]?\d+)?", "#", text))
+            seen.setdefault(key, [side, status, 0, text])[2] += 1
+    return [tuple(v) for v in seen.values()]
+
+
+def warning_lines(rows) -> list[str]:
+    out = ["## FMU warnings", "",
+           "Messages the FMUs logged with status Warning or worse, once per kind, with the number "
+           "of samples that logged it.", ""]
+    found = warning_kinds(rows)
+    out += [f"- {side} FMU, {status}, in {n} of {len(rows)} samples: {text}" for side, status, n, text in found]
+    return out + ([] if found else ["None."]) + [""]
 
 
 def write_outputs(sw: Sweep, out_dir) -> pathlib.Path:
@@ -428,6 +453,9 @@ def main(args, t_start: float) -> int:
     print(f"{len(sw.rows)} runs ({failed} failed) in {sw.wall:.2f} s "
           f"({sw.wall / max(1, len(sw.rows)):.3f} s per sample, start-up included); "
           f"wrote {out}/sweep.csv, sweep.png, summary.md")
+    for side, status, n, text in warning_kinds(sw.rows):
+        print(f"cosim sweep: [{sw.scenario.name}] {side} FMU {status} in {n} of {len(sw.rows)} samples: {text}",
+              file=sys.stderr)
     if sw.rows and failed == len(sw.rows):
         first = sw.rows[0]["status"].splitlines()[0]
         print(f"cosim sweep: every sample failed; the first: {first}", file=sys.stderr)

@@ -312,3 +312,12 @@ def test_readme_shell_blocks_use_the_venv_python():
     blocks = re.findall(r"^```sh\n(.*?)^```", README, flags=re.S | re.M)
     bare = [ln for b in blocks for ln in b.splitlines() if re.match(r"\s*python3? -m cosim", ln)]
     assert not bare, bare
+
+
+def test_sweep_shows_and_lists_the_fmus_warnings(short):
+    out = hs(["sweep", "short", "--file", "short.toml", "--vary", "plant.kl=140000:160000", "--samples", "2",
+              "--quiet", "--out", "sw"], short)
+    assert out.returncode == 0, out.stderr
+    shown = [ln for ln in out.stderr.splitlines() if "plant FMU Warning" in ln]
+    assert len(shown) == 1 and shown[0].startswith("cosim sweep: [short] plant FMU Warning in 2 of 2 samples: P1 = ")
+    assert "- plant FMU, Warning, in 2 of 2 samples: P1 = " in (short / "sw" / "summary.md").read_text()

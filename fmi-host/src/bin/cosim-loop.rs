@@ -14,7 +14,9 @@
 //! plant's y, v, P1, P2 and the controller's u at t_k = k·h for k = 0..=N.
 //!
 //! Output on stdout: one line of JSON (`status` "ok" or the error message,
-//! `samples`, `columns`, the plant's solver statistics and the timings), then,
+//! `samples`, `columns`, the plant's solver statistics, the timings and
+//! `warnings`, the FMUs' log messages of status Warning or worse as
+//! `[side, status, category, message]`, at most `MAX_WARNINGS` a side), then,
 //! if the run succeeded, `samples` rows of the columns as little-endian f64.
 //! A failed run (an FMU error, the rod leaving the stroke) is a JSON status
 //! with exit code 0; wrong arguments exit with code 2 and a message on stderr.
@@ -166,9 +168,14 @@ fn setup(a: Args) -> Result<(Setup, Option<[u32; 2]>, u64), String> {
 /// Values per record row: y, v, P1, P2, u.
 const COLUMNS: usize = 5;
 
+/// Log messages of one side reported in the JSON header, at most.
+const MAX_WARNINGS: usize = 100;
+
 /// What one run produced.
 struct Outcome {
     status: String,
+    /// (side, status, category, message) of status Warning or worse.
+    warnings: Vec<(&'static str, i32, String, String)>,
     record: Vec<f64>,
     stats: [f64; 2],
     init_s: f64,
@@ -180,6 +187,7 @@ fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
     let t0 = Instant::now();
     let mut out = Outcome {
         status: "ok".into(),
+        warnings: Vec::new(),
         record: Vec::new(),
         stats: [f64::NAN; 2],
         init_s: 0.0,
@@ -229,6 +237,16 @@ fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
         Ok(())
     })();
     out.loop_s = t1.elapsed().as_secs_f64();
+    for (side, inst) in [("plant", &lp.plant), ("controller", &lp.controller)] {
+        if let Ok(m) = inst.messages.lock() {
+            out.warnings.extend(
+                m.iter()
+                    .filter(|(st, _, _)| *st >= 1)
+                    .take(MAX_WARNINGS)
+                    .map(|(st, c, t)| (side, *st, c.clone(), t.clone())),
+            );
+        }
+    }
     match result {
         Ok(()) => out.record = rec,
         Err(e) => out.status = e,
@@ -275,14 +293,27 @@ fn main() -> ExitCode {
     };
     let out = run(&s, stats_vrs, n);
     let samples = out.record.len() / COLUMNS;
+    let warnings: Vec<String> = out
+        .warnings
+        .iter()
+        .map(|(side, st, c, t)| {
+            format!(
+                "[{}, {st}, {}, {}]",
+                json_str(side),
+                json_str(c),
+                json_str(t)
+            )
+        })
+        .collect();
     let header = format!(
         "{{\"status\": {}, \"samples\": {samples}, \"columns\": [\"y\", \"v\", \"P1\", \"P2\", \"u\"], \
-         \"plant_steps\": {}, \"plant_rhs\": {}, \"init_s\": {}, \"loop_s\": {}}}\n",
+         \"plant_steps\": {}, \"plant_rhs\": {}, \"init_s\": {}, \"loop_s\": {}, \"warnings\": [{}]}}\n",
         json_str(&out.status),
         json_num(out.stats[0]),
         json_num(out.stats[1]),
         json_num(out.init_s),
         json_num(out.loop_s),
+        warnings.join(", "),
     );
     let mut bytes = Vec::with_capacity(header.len() + 8 * out.record.len());
     bytes.extend_from_slice(header.as_bytes());
