@@ -146,6 +146,7 @@ def _overridden(chosen, args) -> list:
     values, given = settings.parse(texts, fmus_in(args.dist))
     out = []
     for sc in chosen:
+        settings.check_tables(sc, fmus_in(args.dist))
         sc = dataclasses.replace(scenarios.override(sc, values), overrides=given, command=args.command)
         sc.n_steps  # noqa: B018  (ValueError for a step that does not divide the stop time)
         out.append(sc)

@@ -73,7 +73,15 @@ def load(path: str | pathlib.Path = DEFAULT_FILE) -> list[Scenario]:
     """All scenarios of `path`, in file order, with defaults applied."""
     data = tomllib.loads(pathlib.Path(path).read_text())
     defaults = data.get("defaults", {})
-    scenarios = [Scenario(**_merge(defaults, entry)) for entry in data.get("scenario", [])]
+    keys = {f.name for f in dataclasses.fields(Scenario)} - {"overrides", "command"}
+    scenarios = []
+    for entry in data.get("scenario", []):
+        unknown = sorted(set(_merge(defaults, entry)) - keys)
+        if unknown or "name" not in entry:
+            raise ValueError(f"{path}: scenario {entry.get('name', '(no name)')!r}: "
+                             + (f"unknown key(s) {unknown}; known: {sorted(keys)}" if unknown
+                                else "no name"))
+        scenarios.append(Scenario(**_merge(defaults, entry)))
     names = [s.name for s in scenarios]
     if len(set(names)) != len(names):
         raise ValueError(f"{path}: duplicate scenario names in {names}")

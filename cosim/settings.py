@@ -204,3 +204,27 @@ def parse(texts: list[str], fmus: dict, components=("plant", "controller"), mast
                              f"accepted: {accepted(var)}") from None
         values[f"{comp}.{name}"], given[f"{comp}.{name}"] = value, raw
     return values, given
+
+
+def _text(value) -> str:
+    """A scenario file's value as the command line would give it."""
+    return str(value).lower() if isinstance(value, bool) else str(value)
+
+
+def check_tables(sc, fmus: dict):
+    """BadSetting unless every entry of the scenario's plant and controller
+    tables names a settable variable and has a value of its type."""
+    every = variables(fmus, ("plant", "controller"))
+    for comp in ("plant", "controller"):
+        allowed = {comp: (settable(comp, every[comp], CONNECTED), every[comp])}
+        for name, value in getattr(sc, comp).items():
+            try:
+                resolve(f"{comp}.{name}", allowed, CONNECTED)
+            except BadSetting as e:
+                raise BadSetting(f"scenario {sc.name!r}: {e}") from None
+            var = every[comp][name]
+            try:
+                convert(var, _text(value))
+            except BadSetting as e:
+                raise BadSetting(f"scenario {sc.name!r}: {comp}.{name} is {var.type}; {value!r} is {e}; "
+                                 f"accepted: {accepted(var)}") from None

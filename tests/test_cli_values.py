@@ -321,3 +321,27 @@ def test_sweep_shows_and_lists_the_fmus_warnings(short):
     shown = [ln for ln in out.stderr.splitlines() if "plant FMU Warning" in ln]
     assert len(shown) == 1 and shown[0].startswith("cosim sweep: [short] plant FMU Warning in 2 of 2 samples: P1 = ")
     assert "- plant FMU, Warning, in 2 of 2 samples: P1 = " in (short / "sw" / "summary.md").read_text()
+
+
+@pytest.mark.parametrize("table, needle", [
+    ('plant = { cavitation = "maybe" }', "plant.cavitation is Boolean; 'maybe' is not a Boolean"),
+    ("controller = { lamda = 60.0 }", "did you mean controller.lambda?"),
+    ("plant = { n_steps = 3 }", "plant.n_steps is an output"),
+])
+def test_scenario_file_values_are_checked_before_any_run(tmp_path, table, needle):
+    (tmp_path / "bad.toml").write_text(SHORT + '\n[[scenario]]\nname = "other"\n' + table + "\n")
+    out = hs(["run", "--file", "bad.toml", "--quiet", "--out", "res"], tmp_path)
+    assert out.returncode == 2 and needle in out.stderr and "scenario 'other'" in out.stderr, out.stderr
+    assert not (tmp_path / "res").exists()
+
+
+def test_scenario_file_with_an_unknown_key_is_one_line_and_exit_2(tmp_path):
+    (tmp_path / "bad.toml").write_text(SHORT + 'colour = "red"\n')
+    out = hs(["run", "--file", "bad.toml", "--list"], tmp_path)
+    assert out.returncode == 2 and "unknown key(s) ['colour']" in out.stderr, out.stderr
+
+
+def test_stop_time_from_the_command_line(short):
+    out = run_short(short, "--set", "stop_time=0.02", "--out", "res")
+    assert out.returncode == 0, out.stderr
+    assert len(csvfile.read(short / "res" / "short+stop_time=0.02.csv")[0]["t"]) == 201
