@@ -55,9 +55,8 @@ def _why_not(comp: str, name: str, var, connected: dict) -> str:
         return f"the {comp} FMU has no variable {name!r}"
     if var.causality == "input":
         return f"{comp}.{name} is an input {connected[comp][name]}"
-    kind = {"calculatedParameter": "a calculated parameter"}.get(var.causality, f"an {var.causality}")
-    if var.causality == "local":
-        kind = "a local variable"
+    kind = {"calculatedParameter": "a calculated parameter", "local": "a local variable"}.get(
+        var.causality, f"an {var.causality}")
     return f"{comp}.{name} is {kind} of the {comp} FMU, not settable"
 
 
@@ -119,11 +118,10 @@ def accepted(var) -> str:
         return ", ".join(f"{it.name} ({enum_value(var, it.name)})" for it in items)
     if var.type == "Integer":
         return "an integer"
-    lo = getattr(var, "min", None)
-    hi = getattr(var, "max", None)
-    rng = f" in [{lo if lo is not None else '-inf'}, {hi if hi is not None else 'inf'}]" \
-        if lo is not None or hi is not None else ""
-    return f"a finite number{rng}"
+    lo, hi = getattr(var, "min", None), getattr(var, "max", None)
+    if lo is None and hi is None:
+        return "a finite number"
+    return f"a finite number in [{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}]"
 
 
 def convert(var, text: str):
