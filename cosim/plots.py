@@ -109,9 +109,9 @@ def plot_run(run, out_dir: pathlib.Path) -> list[str]:
     names.append(_save(fig, out_dir / f"{sc.stem}_control.png"))
 
     if sc.observer:
-        paper = "" if sc.overrides else " (paper Fig. 12)"
-        names.append(_observer(run, out_dir, t.size, f"{sc.stem}_observer.png",
-                               f"{sc.label}: observer{paper}"))
+        title = (f"{sc.label}: observer" if sc.overrides or not sc.figure
+                 else f"{sc.title}: observer (paper Fig. 12)")
+        names.append(_observer(run, out_dir, t.size, f"{sc.stem}_observer.png", title))
         n = int((t <= OBSERVER_START + 1e-12).sum())
         names.append(_observer(run, out_dir, n, f"{sc.stem}_observer_start.png",
                                f"{sc.label}: observer, first {1e3 * OBSERVER_START:g} ms"))
