@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Builds dist/<ModelIdentifier>.fmu for every model of the model list
 # (modelDescription/src/models.rs, printed by `fmu-pack list`):
-#   1. the release cdylibs,
+#   1. the release cdylibs, linked by zig (cargo-zigbuild) against glibc 2.17
+#      symbol versions, so that they load on glibc 2.17 and newer. These are
+#      the shipped binaries: target/x86_64-unknown-linux-gnu/release/lib*.so
+#      (the directory of the triple; the host tools stay in target/release/),
 #   2. the C header with cbindgen (include/hydraulic_servo_fmu.h, committed),
 #      and the value-reference constants (include/fmu_value_references.h),
 #   3. modelDescription.xml and documentation/ from the variable tables, and
@@ -17,13 +20,24 @@ need() {
 }
 need cargo "install the Rust toolchain (rustup)"
 need cbindgen "run scripts/setup.sh (cargo install --locked cbindgen --version 0.29.4)"
+need cargo-zigbuild "run scripts/setup.sh (cargo install --locked cargo-zigbuild)"
+# zig itself is the PyPI package `ziglang` in .venv (requirements.txt).
+[ -x .venv/bin/python ] && .venv/bin/python -c 'import ziglang' 2>/dev/null ||
+  { echo "build-fmu.sh: zig is missing: run scripts/setup.sh (ziglang in .venv)" >&2; exit 1; }
+export CARGO_ZIGBUILD_PYTHON_PATH="$PWD/.venv/bin/python"
+
+# The glibc whose symbol versions the shipped binaries may import at most
+# (manylinux2014's level); tests/test_old_glibc.py checks them against it.
+GLIBC_BASELINE=2.17
+TRIPLE=x86_64-unknown-linux-gnu
+BINARIES=target/$TRIPLE/release
 
 cargo build --release --quiet -p model-description --bin fmu-pack
 packages=()
 while read -r package _; do packages+=(-p "$package"); done < <(target/release/fmu-pack list)
-cargo build --release --quiet "${packages[@]}"
+cargo zigbuild --release --quiet --target "$TRIPLE.$GLIBC_BASELINE" "${packages[@]}"
 cbindgen --quiet --config cbindgen.toml --lang c fmi2-export/src/c_api.rs \
   -o include/hydraulic_servo_fmu.h
-target/release/fmu-pack target/release dist modelDescription/generated README.md \
+target/release/fmu-pack "$BINARIES" dist modelDescription/generated README.md \
   include/fmu_value_references.h
 cargo build --release --quiet -p fmi-host --bin cosim-loop

@@ -18,7 +18,7 @@ cargo clippy --workspace --quiet -- -D clippy::undocumented_unsafe_blocks \
 echo "== build the FMUs"
 ./build-fmu.sh
 
-echo "== cargo test (the C-ABI tests load target/release/*.so)"
+echo "== cargo test (the C-ABI tests load the shipped target/x86_64-unknown-linux-gnu/release/*.so)"
 cargo test --workspace --quiet
 
 echo "== memcheck (valgrind)"

@@ -43,8 +43,8 @@ print("identical" if zipfile.ZipFile(fmu).read(member) == open(so, "rb").read() 
 EOF
   fi
 }
-PLANT_SAME=$(same_binary dist/HydraulicServo.fmu target/release/libhydraulic_servo.so binaries/linux64/HydraulicServo.so)
-CTRL_SAME=$(same_binary dist/IntegralSMC.fmu target/release/libintegral_smc.so binaries/linux64/IntegralSMC.so)
+PLANT_SAME=$(same_binary dist/HydraulicServo.fmu target/x86_64-unknown-linux-gnu/release/libhydraulic_servo.so binaries/linux64/HydraulicServo.so)
+CTRL_SAME=$(same_binary dist/IntegralSMC.fmu target/x86_64-unknown-linux-gnu/release/libintegral_smc.so binaries/linux64/IntegralSMC.so)
 
 echo "bench.sh: no-allocation tests (counting global allocator)" >&2
 if cargo test --release --quiet -p fmu-bench --test noalloc_plant --test noalloc_controller \
@@ -83,7 +83,7 @@ DIRTY=$(git status --porcelain 2>/dev/null | grep -q . && echo " (with uncommitt
   echo "- Load average (1, 5, 15 min) before / after the timed runs: ${LOAD_BEFORE} / ${LOAD_AFTER}"
   echo "- $(rustc --version); release profile: opt-level 3, fat LTO, codegen-units 1, no target-cpu flags"
   echo "- Source: commit ${COMMIT}${DIRTY}"
-  echo "- Binaries timed through the C ABI: target/release/libhydraulic_servo.so (${PLANT_SAME} to"
+  echo "- Binaries timed through the C ABI: target/x86_64-unknown-linux-gnu/release/libhydraulic_servo.so (${PLANT_SAME} to"
   echo "  the one in dist/HydraulicServo.fmu) and libintegral_smc.so (${CTRL_SAME} to dist/IntegralSMC.fmu)"
   echo "- Figures: median [min–max] over repeated runs; each section says what one run is."
   echo

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Memory check of the FMUs: C-ABI tests of fmi-host run under
-# valgrind against the release binaries target/release/*.so, failing on any
+# valgrind against the shipped binaries target/x86_64-unknown-linux-gnu/release/*.so, failing on any
 # leak (definite, indirect or possible) or invalid access:
 #   memory          1,000 instantiate/step/free, 1,000 get/set/free FMU-state
 #                   and 100 serialize/deserialize cycles per FMU, plus the
@@ -29,7 +29,7 @@ if ! command -v valgrind >/dev/null; then
 fi
 [ -x target/release/fmu-pack ] || { echo "memcheck.sh: run ./build-fmu.sh first" >&2; exit 1; }
 while read -r _ lib _; do
-  so=target/release/$lib
+  so=target/x86_64-unknown-linux-gnu/release/$lib
   [ -f "$so" ] || { echo "memcheck.sh: $so is missing: run ./build-fmu.sh first" >&2; exit 1; }
 done < <(target/release/fmu-pack list)
 

@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
-# Installs what the build and the tests need on a fresh machine: cbindgen
-# (crates.io), the pinned Python packages in .venv (PyPI), the cosim package
-# in .venv (editable, with its `hydraulic-servo` command), and Debian tools.
+# Installs what the build and the tests need on a fresh machine: cbindgen and
+# cargo-zigbuild (crates.io), the pinned Python packages in .venv (PyPI; zig
+# among them, as `ziglang`), the cosim package in .venv (editable, with its
+# `hydraulic-servo` command), Debian tools, and, as root, the Debian 11 folder
+# in which tests/test_old_glibc.py loads the FMUs (scripts/debian11.sh).
 # Idempotent: it skips what is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 CBINDGEN_VERSION=0.29.4
+# Links the shipped binaries with zig against old glibc symbol versions
+# (build-fmu.sh); the zig it drives is pinned in requirements.txt.
+CARGO_ZIGBUILD_VERSION=0.25.0
 
 if ! command -v cargo >/dev/null; then
   echo "setup: cargo is missing; install the Rust toolchain (rustup) first" >&2
@@ -17,9 +22,18 @@ if ! cbindgen --version 2>/dev/null | grep -q "$CBINDGEN_VERSION"; then
   echo "setup: installing cbindgen $CBINDGEN_VERSION"
   cargo install --locked --quiet cbindgen --version "$CBINDGEN_VERSION"
 fi
+if ! cargo-zigbuild --version 2>/dev/null | grep -q "$CARGO_ZIGBUILD_VERSION"; then
+  echo "setup: installing cargo-zigbuild $CARGO_ZIGBUILD_VERSION"
+  cargo install --locked --quiet cargo-zigbuild --version "$CARGO_ZIGBUILD_VERSION"
+fi
 
+# Debian packages by the command they bring: objdump reads the binaries'
+# glibc versions, debootstrap builds the Debian 11 folder (root only).
 missing=()
-for tool in gcc valgrind; do command -v "$tool" >/dev/null || missing+=("$tool"); done
+for tool in gcc:gcc valgrind:valgrind objdump:binutils debootstrap:debootstrap; do
+  [ "${tool%%:*}" = debootstrap ] && [ "$(id -u)" != 0 ] && continue
+  command -v "${tool%%:*}" >/dev/null || missing+=("${tool#*:}")
+done
 if ((${#missing[@]})); then
   if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
     echo "setup: installing Debian packages: ${missing[*]}"
@@ -42,4 +56,12 @@ if [ ! -x .venv/bin/hydraulic-servo ] || ! cmp -s pyproject.toml .venv/pyproject
   echo "setup: installing the cosim package (pip install -e .)"
   .venv/bin/pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps -e .
   cp pyproject.toml .venv/pyproject.installed
+fi
+# Debian 11 (glibc 2.31) in a cached folder, with its own python3 and fmpy:
+# the old system tests/test_old_glibc.py loads the shipped binaries on. Root
+# only; as another user that test says it is skipped, and why.
+if [ "$(id -u)" = 0 ]; then
+  bash scripts/debian11.sh >/dev/null
+else
+  echo "setup: not root: no Debian 11 folder, tests/test_old_glibc.py will skip its load test" >&2
 fi

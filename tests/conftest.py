@@ -18,6 +18,9 @@ DIST = ROOT / "dist"
 PLANT = DIST / "HydraulicServo.fmu"
 CONTROLLER = DIST / "IntegralSMC.fmu"
 FMUS = {"plant": PLANT, "controller": CONTROLLER}
+# The shipped binaries, as ./build-fmu.sh links them (zig, old glibc symbol
+# versions) and packs them into dist/*.fmu; the host tools stay in target/release.
+BINARIES = ROOT / "target" / "x86_64-unknown-linux-gnu" / "release"
 
 
 def _model_list():
@@ -33,6 +36,8 @@ def _model_list():
 
 # Every FMU the build packs: model identifier -> (cdylib package, dist/<id>.fmu).
 PACKED = {ident: (package, DIST / f"{ident}.fmu") for package, _, ident in _model_list()}
+# And its shipped binary, the file in binaries/linux64/ of that .fmu.
+SHIPPED = {ident: BINARIES / lib for _, lib, ident in _model_list()}
 
 
 def pytest_configure(config):

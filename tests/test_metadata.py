@@ -10,7 +10,7 @@ import zipfile
 
 import pytest
 
-from conftest import FMUS, PACKED, ROOT
+from conftest import BINARIES, FMUS, PACKED, ROOT
 
 # The parameters a model refuses at 0 whatever the other parameters are.
 STRICTLY_POSITIVE = {
@@ -160,7 +160,7 @@ def test_generation_date_is_the_source_date(ident):
 def test_source_date_epoch_sets_the_date_and_repacks_identically(tmp_path):
     env = dict(os.environ, SOURCE_DATE_EPOCH="1700000000")
     cmd = ["cargo", "run", "--release", "--quiet", "-p", "model-description", "--bin", "fmu-pack",
-           "--", str(ROOT / "target" / "release")]
+           "--", str(BINARIES)]
     for out in ["a", "b"]:
         r = subprocess.run(cmd + [str(tmp_path / out), str(tmp_path / f"gen-{out}")], cwd=ROOT,
                            env=env, capture_output=True, text=True, timeout=600)

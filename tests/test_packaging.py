@@ -8,7 +8,7 @@ import zipfile
 
 import pytest
 
-from conftest import PACKED, ROOT
+from conftest import BINARIES, PACKED, ROOT
 
 EXPECTED = [
     "modelDescription.xml",
@@ -43,7 +43,7 @@ def test_layout_order_and_timestamps(ident):
 
 def test_repacking_gives_identical_bytes(tmp_path):
     cmd = ["cargo", "run", "--release", "--quiet", "-p", "model-description", "--bin", "fmu-pack",
-           "--", str(ROOT / "target" / "release"), str(tmp_path / "dist"), str(tmp_path / "gen")]
+           "--", str(BINARIES), str(tmp_path / "dist"), str(tmp_path / "gen")]
     out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     for _, path in PACKED.values():

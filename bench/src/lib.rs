@@ -97,7 +97,7 @@ pub struct Binaries {
 }
 
 impl Binaries {
-    /// `target/release/libhydraulic_servo.so` and `libintegral_smc.so`, or
+    /// `target/x86_64-unknown-linux-gnu/release/libhydraulic_servo.so` and `libintegral_smc.so`, or
     /// the two files in `$FMU_BENCH_LIB_DIR` if set (e.g. a build with
     /// debug symbols for a profiler).
     pub fn load() -> Result<Binaries, String> {

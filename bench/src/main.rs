@@ -171,7 +171,7 @@ fn me_section(o: &Opts, out: &mut String) -> Res {
     writeln!(
         out,
         "One run: {n} calls on one instance in ContinuousTimeMode \
-         (target/release/libdahlquist.so, dlopen, logging off); ns per call, \
+         (target/x86_64-unknown-linux-gnu/release/libdahlquist.so, dlopen, logging off); ns per call, \
          median [min–max] of {runs} runs. The bare RHS is `Dahlquist::rhs` \
          (der(x) = -k·x) in process.\n"
     )
@@ -265,7 +265,7 @@ fn me_plant_section(o: &Opts, out: &mut String) -> Res {
     writeln!(
         out,
         "One instance in ContinuousTimeMode at P1 = 200 bar, P2 = 100 bar, v = 0.05 m/s, \
-         y = 0.1 m, u = 0.01 A, d = 0.05 m/s, F_load = 100 N (target/release/libhydraulic_servo.so, \
+         y = 0.1 m, u = 0.01 A, d = 0.05 m/s, F_load = 100 N (target/x86_64-unknown-linux-gnu/release/libhydraulic_servo.so, \
          dlopen, logging off); ns per call, median [min–max] of {runs} runs of {n} calls \
          ({m} for the Jacobians). The bare figures are `Params::rhs` and `Params::jacobian` \
          in process; one full Jacobian through the C ABI is seven \
@@ -492,7 +492,7 @@ fn dostep_section(o: &Opts, out: &mut String) -> Res {
     writeln!(out, "## 2. Plant doStep through the C ABI vs in process\n").unwrap();
     writeln!(
         out,
-        "`target/release/libhydraulic_servo.so` loaded with dlopen (libloading, \
+        "`target/x86_64-unknown-linux-gnu/release/libhydraulic_servo.so` loaded with dlopen (libloading, \
          `fmi-host`); per communication step fmi2SetReal(u), fmi2DoStep(t, h), \
          fmi2GetReal(y), u = 0.02·sin(2π·5·t), over 1 s; plant kl = 150000 N/m, \
          d = 0.1 m/s, default solver settings (rtol = atol = 1e-8, max_step = 1e-3 s). \

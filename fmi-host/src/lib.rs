@@ -119,11 +119,16 @@ impl Library {
     }
 }
 
-/// The release binary of one of this workspace's FMUs, as built by
-/// `./build-fmu.sh` (`target/release/lib<name>.so`).
+/// Where `./build-fmu.sh` puts the shipped binaries: the cdylibs linked by
+/// zig against old glibc symbol versions, in the directory of the target
+/// triple (the host tools stay in `target/release/`).
+pub const SHIPPED_DIR: &str = "target/x86_64-unknown-linux-gnu/release";
+
+/// The shipped release binary of one of this workspace's FMUs, as built by
+/// `./build-fmu.sh` ([`SHIPPED_DIR`]`/lib<name>.so`, the file in its `.fmu`).
 pub fn workspace_binary(cargo_lib: &str) -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    root.join("target/release").join(cargo_lib)
+    root.join(SHIPPED_DIR).join(cargo_lib)
 }
 
 /// Log messages received by one instance: (status, category, text).

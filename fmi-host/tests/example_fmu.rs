@@ -1,4 +1,4 @@
-//! The example FMU (target/release/libdahlquist.so) through its C ABI:
+//! The example FMU (target/x86_64-unknown-linux-gnu/release/libdahlquist.so) through its C ABI:
 //! stepping against the analytic solution, FMU-state get/set/serialize
 //! cycles, and a refused parameter. Run under valgrind by scripts/memcheck.sh.
 

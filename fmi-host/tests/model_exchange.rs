@@ -1,4 +1,4 @@
-//! The example FMU (target/release/libdahlquist.so) as Model Exchange
+//! The example FMU (target/x86_64-unknown-linux-gnu/release/libdahlquist.so) as Model Exchange
 //! through its C ABI: the call-sequence rules of FMI 2.0 section 3.2.3,
 //! written out here by hand from the standard's table (independent of the
 //! layer's own table), for every function in every state; the

@@ -1,4 +1,4 @@
-//! The plant (target/release/libhydraulic_servo.so) as Model Exchange
+//! The plant (target/x86_64-unknown-linux-gnu/release/libhydraulic_servo.so) as Model Exchange
 //! through its C ABI: fmi2GetDerivatives equals `fmu_plant::physics` bit
 //! for bit, fmi2GetDirectionalDerivative equals the analytic Jacobian, the
 //! nominals, and the stroke guard (an error with a message, the state kept).

@@ -15,13 +15,13 @@ fn load(file: &str) -> Arc<Library> {
     Library::load(&path).unwrap_or_else(|e| panic!("{e}: run ./build-fmu.sh first"))
 }
 
-/// target/release/libhydraulic_servo.so, loaded once per process.
+/// target/x86_64-unknown-linux-gnu/release/libhydraulic_servo.so, loaded once per process.
 pub fn plant_lib() -> Arc<Library> {
     static L: OnceLock<Arc<Library>> = OnceLock::new();
     L.get_or_init(|| load("libhydraulic_servo.so")).clone()
 }
 
-/// target/release/libintegral_smc.so, loaded once per process.
+/// target/x86_64-unknown-linux-gnu/release/libintegral_smc.so, loaded once per process.
 pub fn controller_lib() -> Arc<Library> {
     static L: OnceLock<Arc<Library>> = OnceLock::new();
     L.get_or_init(|| load("libintegral_smc.so")).clone()
