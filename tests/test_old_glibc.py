@@ -184,20 +184,23 @@ def test_scenario_5_in_debian_11_gives_the_hosts_record_bit_for_bit(debian11, in
 # x(1 s) of the example FMU in 100 Co-Simulation steps, through FMU2Slave
 # alone (simulate_fmu's defaults differ between fmpy 0.3.21 and 0.3.32).
 DAHLQUIST_RUN = """
-import sys
+import sys, tempfile
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 md = read_model_description(sys.argv[1])
 x = next(v.valueReference for v in md.modelVariables if v.name == "x")
-fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(sys.argv[1]),
-                modelIdentifier=md.coSimulation.modelIdentifier, instanceName="dahlquist")
-fmu.instantiate()
-fmu.setupExperiment(startTime=0.0, stopTime=1.0)
-fmu.enterInitializationMode()
-fmu.exitInitializationMode()
-for k in range(100):
-    fmu.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
-print(float(fmu.getReal([x])[0]).hex())
+with tempfile.TemporaryDirectory() as unzip:
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(sys.argv[1], unzipdir=unzip),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="dahlquist")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0, stopTime=1.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    for k in range(100):
+        fmu.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+    print(float(fmu.getReal([x])[0]).hex())
+    fmu.terminate()
+    fmu.freeInstance()
 """
 
 
