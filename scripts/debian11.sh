@@ -22,21 +22,23 @@ say() { echo "debian11.sh: $*" >&2; }
 [ "$(id -u)" = 0 ] || { say "needs root (debootstrap, chroot)"; exit 1; }
 command -v debootstrap >/dev/null || { say "debootstrap is missing (apt-get install debootstrap)"; exit 1; }
 
-if [ ! -f "$dir/.base-done" ]; then
+# What the base is made of: a folder made otherwise is made anew.
+base="debootstrap --variant=minbase --include=python3-venv bullseye"
+if ! [ "$(cat "$dir/.base-done" 2>/dev/null)" = "$base" ]; then
   # The mirror of this machine's own Debian sources (label "Debian", not the
   # security archive), as apt resolved it.
   mirror=$(apt-get indextargets --format '$(REPO_URI) $(LABEL)' |
     awk '$2 == "Debian" { print $1; exit }')
   [ -n "$mirror" ] || { say "no Debian mirror in this machine's apt sources"; exit 1; }
-  say "debootstrap --variant=minbase bullseye from $mirror (a few minutes)"
+  say "$base from $mirror (a few minutes)"
   rm -rf "$dir.partial"
   mkdir -p "$(dirname "$dir")"
-  debootstrap --variant=minbase --include=python3-venv bullseye "$dir.partial" "$mirror" \
+  $base "$dir.partial" "$mirror" \
     >"$(dirname "$dir")/debootstrap.log" 2>&1 ||
     { say "debootstrap failed; see $(dirname "$dir")/debootstrap.log"; exit 1; }
   rm -rf "$dir"
   mv "$dir.partial" "$dir"
-  touch "$dir/.base-done"
+  echo "$base" >"$dir/.base-done"
 fi
 
 if ! cmp -s "$reqs" "$dir/opt/requirements.installed"; then
