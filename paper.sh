@@ -2,8 +2,8 @@
 # The README's first command. On a fresh machine with the Rust toolchain and
 # python3: installs what is needed (scripts/setup.sh), builds both FMUs,
 # writes the SSP archive of scenario 5 and the figures of end stops,
-# cavitation and the still start (limits.md), runs the 12 scenarios of
-# cosim/scenarios.toml (the paper's seven, and five at 1 ms and 0.5 ms) in
+# cavitation and the still start (limits.md), runs the 14 scenarios of
+# cosim/scenarios.toml (the paper's seven, and seven at 0.1 ms to 2 ms) in
 # parallel (one process per core) and prints the summary table and the
 # FMUs' warnings.
 # Everything lands in results/ (CSV, PNG, summary.md, limits.md, hydraulic_servo_loop.ssp).

@@ -77,7 +77,8 @@ def test_compute_ranges():
 
 PAPER_SEVEN = ["p", "pi", "pi_antiwindup", "ismc", "realizable_sign", "realizable_smooth", "observer"]
 SAMPLED = ["realizable_sign_1ms_implicit", "realizable_sign_1ms_explicit", "realizable_sign_05ms_implicit",
-           "observer_1ms_implicit", "observer_05ms_implicit"]
+           "observer_1ms_implicit", "observer_05ms_implicit", "observer_01ms_implicit",
+           "observer_2ms_implicit"]
 
 
 def test_scenarios_file():
@@ -86,7 +87,7 @@ def test_scenarios_file():
     for s in scs:
         paper = s.name in PAPER_SEVEN
         assert (s.y_ref, s.d, s.stop_time) == (0.2, 0.1, 3.0)
-        assert s.step == 1e-5 if paper else s.step in (1e-3, 5e-4)
+        assert s.step == 1e-5 if paper else s.step in (2e-3, 1e-3, 5e-4, 1e-4)
         # The paper's runs use the law they were published with.
         assert s.controller["discretization"] == ("explicit" if paper else
                                                   "explicit" if s.name.endswith("_explicit") else "implicit")

@@ -855,30 +855,43 @@ fn sampled_section(o: &Opts, out: &mut String) -> Res {
          inputs, u read once, one `do_step` (`Controller::set_inputs`, `output_u`, \
          `do_step`), replaying the inputs recorded in scenario 5 with the same \
          discretization, 3 s. Full-state feedback, so the observer runs only as a \
-         monitor; explicit splits each step into ceil(h/internal_step) sub-steps of the \
-         law and the observer, implicit solves the law once and steps only the \
-         observer, in ceil(h/observer_step) sub-steps (observer_step = 1e-5 s). \
-         Median [min–max] of {runs} runs.\n"
+         monitor, and with observer feedback (the same recorded inputs; the law then \
+         uses v_hat and E_hat); explicit splits each step into ceil(h/internal_step) \
+         sub-steps of the law and the observer, implicit brings the observer up to the \
+         sample in ceil(h/observer_step) sub-steps (observer_step = 1e-5 s) and solves \
+         the law once. Median [min–max] of {runs} runs.\n"
     )
     .unwrap();
     table_head(
         out,
-        &["discretization", "h [s]", "ns per communication step"],
+        &[
+            "feedback",
+            "discretization",
+            "h [s]",
+            "ns per communication step",
+        ],
     );
     for h in [1e-5f64, 1e-3] {
         let n = (3.0 / h).round() as usize;
         for d in discs {
             let (_, rec) = closed_loop_inproc_rec_with(h, n, d)?;
-            let s = sample(1, runs, || {
-                let mut c = controller_inproc_with(d);
-                ns_per_iter(n as u64, |k| {
-                    let r = &rec[k as usize];
-                    c.set_inputs(r[0], r[1], r[2], r[3], r[4]);
-                    black_box(c.output_u());
-                    c.do_step(k as f64 * h, h, &mut NoLog).unwrap();
-                })
-            });
-            writeln!(out, "| {} | {h:e} | {} |", disc_name(d), s.show(1)).unwrap();
+            for fb in [Feedback::FullState, Feedback::Observer] {
+                let s = sample(1, runs, || {
+                    let mut c = controller_inproc_with(d);
+                    if fb == Feedback::Observer {
+                        c.set_feedback(fb);
+                        c.initialize(&mut NoLog).expect("controller parameters");
+                    }
+                    ns_per_iter(n as u64, |k| {
+                        let r = &rec[k as usize];
+                        c.set_inputs(r[0], r[1], r[2], r[3], r[4]);
+                        black_box(c.output_u());
+                        c.do_step(k as f64 * h, h, &mut NoLog).unwrap();
+                    })
+                });
+                let (f, dn) = (fb.name(), disc_name(d));
+                writeln!(out, "| {f} | {dn} | {h:e} | {} |", s.show(1)).unwrap();
+            }
         }
     }
 
@@ -940,7 +953,8 @@ fn sampled_section(o: &Opts, out: &mut String) -> Res {
         "\nStep responses against the communication step (scenario 5's plant in \
          process, true kl = 150 000 N/m, d = 0.1 m/s, y_ref = 0.2 m, 3 s; the \
          definitions of `cosim/metrics.py`; u std over the last second, pressures \
-         after 50 ms). λ = 90, ISMC_realizable.\n"
+         after 50 ms). λ = 90, ISMC_realizable; every feedback and switching function \
+         with both discretizations.\n"
     )
     .unwrap();
     table_head(
@@ -951,11 +965,10 @@ fn sampled_section(o: &Opts, out: &mut String) -> Res {
         ]
         .concat(),
     );
-    let configs = [
-        (Feedback::FullState, Switching::Sign),
-        (Feedback::Observer, Switching::Sat),
-        (Feedback::Observer, Switching::Sign),
-    ];
+    let switchings = [Switching::Sign, Switching::Tanh, Switching::Sat];
+    let configs = [Feedback::FullState, Feedback::Observer]
+        .into_iter()
+        .flat_map(|fb| switchings.map(|sw| (fb, sw)));
     for (fb, sw) in configs {
         for d in discs {
             for h in [1e-5f64, 1e-4, 2e-4, 5e-4, 1e-3, 2e-3] {

@@ -219,6 +219,30 @@ pub fn pressures_from_force(cfg: &Config, hyd: &Hydraulics, e: f64) -> [(f64, f6
     ]
 }
 
+/// The nominal model's Ė under the command `u` at position `y`, with the
+/// chamber pressures estimated from the force `e` (as with the observer):
+/// what [`Prediction::e_model`] gives, without the rest of the prediction.
+pub fn e_model(cfg: &Config, hyd: &Hydraulics, y: f64, e: f64, u: f64) -> EModel {
+    let d = &cfg.design;
+    let [(p1p, p2p), (p1m, p2m)] = pressures_from_force(cfg, hyd, e);
+    let g = if u >= 0.0 {
+        valve_gains(cfg, hyd, y, p1p, p2p).0
+    } else {
+        valve_gains(cfg, hyd, y, p1m, p2m).1
+    };
+    let (v1, v2) = (hyd.v0 + d.s1 * y, hyd.v0 - d.s2 * y);
+    let stiffness = hyd.bulk * (d.s1 * d.s1 / v1 + d.s2 * d.s2 / v2);
+    let valve = g * u;
+    EModel {
+        valve: if valve.is_finite() { valve } else { 0.0 },
+        stiffness: if stiffness.is_finite() {
+            stiffness
+        } else {
+            0.0
+        },
+    }
+}
+
 /// The one-step prediction of σ from the samples `s`, for a period `h`.
 pub fn predict(cfg: &Config, hyd: &Hydraulics, h: f64, s: &Sample) -> Prediction {
     let (g, d) = (&cfg.gains, &cfg.design);

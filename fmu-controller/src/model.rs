@@ -187,7 +187,8 @@ pub struct Controller {
     pub inputs: Inputs,
     /// Tracked, so that the caches below key on its generation.
     pub params: Tracked<Params>,
-    state: State,
+    /// Tracked, so that the caches below key on its generation.
+    state: Tracked<State>,
     /// The implicit law's last solution: `u`, `sigma` and `saturated`, read
     /// one after another at a communication point, and the step share it.
     law_memo: Memo<LawKey, Option<(implicit::Step, implicit::Prediction)>>,
@@ -199,25 +200,21 @@ pub struct Controller {
     observer_memo: Memo<ObserverKey, ObserverState>,
 }
 
-/// Everything [`Controller::current_observer`] depends on.
+/// Everything [`Controller::current_observer`] depends on: the parameters,
+/// the state and the sample of y.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct ObserverKey {
     params: u64,
+    state: u64,
     y: f64,
-    observer: ObserverState,
-    y_prev: f64,
-    h_prev: f64,
-    e_model_prev: EModel,
 }
 
 /// Everything [`Controller::implicit_solution`] depends on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct LawKey {
     params: u64,
+    state: u64,
     inputs: Inputs,
-    y_int: f64,
-    v_hat: f64,
-    delta: f64,
     h: f64,
 }
 
@@ -324,16 +321,14 @@ impl Controller {
     /// u_k of the implicit law for a sampling period `h`, and the
     /// prediction it came from (None if an enumeration is invalid).
     fn implicit_solution(&self, h: f64) -> Option<(implicit::Step, implicit::Prediction)> {
-        let obs = self.current_observer();
         let key = LawKey {
             params: self.params.generation(),
+            state: self.state.generation(),
             inputs: self.inputs,
-            y_int: self.state.y_int,
-            v_hat: obs.v_hat,
-            delta: obs.delta,
             h,
         };
         self.law_memo.get_or(key, || {
+            let obs = self.current_observer();
             let cfg = self.config()?;
             let sample = self.implicit_sample(self.params.feedback()?, &obs);
             Some(implicit::law(&cfg, &self.params.hydraulics(), h, &sample))
@@ -352,11 +347,8 @@ impl Controller {
         }
         let key = ObserverKey {
             params: self.params.generation(),
+            state: self.state.generation(),
             y: self.inputs.y,
-            observer: s.observer,
-            y_prev: s.y_prev,
-            h_prev: s.h_prev,
-            e_model_prev: s.e_model_prev,
         };
         self.observer_memo.get_or(key, || {
             let op = self.params.observer();
@@ -650,19 +642,18 @@ impl Controller {
             .factors_memo
             .get_or((dt, op.tau_z2, op.tau_z1), || op.factors(dt));
         let Inputs { y_ref, y, .. } = self.inputs;
-        let y_from = if self.state.have_prev {
-            self.state.y_prev
-        } else {
-            y
-        };
         self.warn_explicit_step(cfg, feedback, h, log);
+        // On a copy, written back once (each write of the state takes a new generation).
+        let mut s = *self.state;
+        let y_from = if s.have_prev { s.y_prev } else { y };
         for i in 1..=n {
-            let (v, e) = self.feedback_signals(feedback, &self.state.observer);
-            let at = cfg.evaluate(y_ref, y, v, e, self.state.y_int);
-            self.state.y_int += dt * cfg.y_int_rate(&at);
+            let (v, e) = self.feedback_signals(feedback, &s.observer);
+            let at = cfg.evaluate(y_ref, y, v, e, s.y_int);
+            s.y_int += dt * cfg.y_int_rate(&at);
             let y_obs = y_from + (y - y_from) * (i as f64 / n as f64);
-            self.state.observer.step(&op, y_obs, &factors);
+            s.observer.step(&op, y_obs, &factors);
         }
+        *self.state = s;
         Ok(())
     }
 
@@ -693,18 +684,17 @@ impl Controller {
         } else {
             implicit::predict(cfg, &hyd, h, &sample)
         };
-        self.state.y_int = implicit::y_int_next(cfg, &target, h, &sample, step.u);
+        let y_int = implicit::y_int_next(cfg, &target, h, &sample, step.u);
         // The observer's known input: Ė of the law's one-step model, from the
         // observer's own estimates (so it uses y and u only, whatever the feedback).
-        let own = match feedback {
-            Feedback::Observer => pred,
-            Feedback::FullState => {
-                let own = self.implicit_sample(Feedback::Observer, &obs);
-                implicit::predict(cfg, &hyd, h, &own)
-            }
+        let e_model = match feedback {
+            Feedback::Observer => pred.e_model(step.u, cfg.design.s1),
+            Feedback::FullState => implicit::e_model(cfg, &hyd, sample.y, obs.delta, step.u),
         };
-        self.state.observer = obs;
-        self.state.e_model_prev = own.e_model(step.u, cfg.design.s1);
+        let s = &mut *self.state;
+        s.y_int = y_int;
+        s.observer = obs;
+        s.e_model_prev = e_model;
         Ok(())
     }
 
@@ -764,7 +754,7 @@ impl Controller {
     /// Resets the states to their start values.
     fn reset_state(&mut self) {
         let p = &self.params;
-        self.state = State {
+        self.state = Tracked::new(State {
             y_int: 0.0,
             observer: ObserverState::start(p.y_hat_start, p.v_hat_start, p.e_hat_start),
             y_prev: self.inputs.y,
@@ -772,7 +762,7 @@ impl Controller {
             h_prev: 0.0,
             e_model_prev: EModel::default(),
             warned_step: false,
-        };
+        });
     }
 }
 
@@ -801,16 +791,23 @@ const EXPLICIT_OBSERVER_STEP: f64 = 1e-5;
 const MAX_SUBSTEPS: f64 = 1e9;
 
 /// ceil(h/step) sub-steps (at least 1), or why h needs too many.
+#[inline]
 fn substeps(h: f64, step: f64, name: &str) -> Result<u64, String> {
     let ratio = h / step * (1.0 - 1e-12);
     if ratio.is_nan() || ratio > MAX_SUBSTEPS {
-        return Err(format!(
-            "h = {} needs more than {MAX_SUBSTEPS:e} internal steps of {name} = {}",
-            exact(h, "s"),
-            exact(step, "s")
-        ));
+        return Err(too_many_substeps(h, step, name));
     }
     Ok((ratio.ceil() as u64).max(1))
+}
+
+#[cold]
+#[inline(never)]
+fn too_many_substeps(h: f64, step: f64, name: &str) -> String {
+    format!(
+        "h = {} needs more than {MAX_SUBSTEPS:e} internal steps of {name} = {}",
+        exact(h, "s"),
+        exact(step, "s")
+    )
 }
 
 const STATE_MAGIC: &[u8; 8] = b"ISMCst03";
@@ -869,7 +866,7 @@ impl Model for Controller {
                     k: 0.0,
                 },
             }),
-            state: State {
+            state: Tracked::new(State {
                 y_int: 0.0,
                 observer: ObserverState::start(0.0, 0.0, 0.0),
                 y_prev: 0.0,
@@ -877,7 +874,7 @@ impl Model for Controller {
                 h_prev: 0.0,
                 e_model_prev: EModel::default(),
                 warned_step: false,
-            },
+            }),
             law_memo: Memo::default(),
             observer_memo: Memo::default(),
             factors_memo: Memo::default(),
@@ -937,9 +934,10 @@ impl Model for Controller {
         } else {
             self.explicit_step(&cfg, feedback, h, log).map_err(fail)?;
         }
-        self.state.y_prev = y;
-        self.state.have_prev = true;
-        self.state.h_prev = h;
+        let s = &mut *self.state;
+        s.y_prev = y;
+        s.have_prev = true;
+        s.h_prev = h;
         if !(self.state.y_int.is_finite() && self.state.observer.is_finite()) {
             self.state = saved;
             return Err(fail(format!(
@@ -1010,7 +1008,7 @@ impl Model for Controller {
             substeps(h_prev, self.params.observer_step, "observer_step")
                 .map_err(|e| format!("state holds h_prev = {}: {e}", exact(h_prev, "s")))?;
         }
-        self.state = State {
+        self.state = Tracked::new(State {
             y_int,
             observer: ObserverState {
                 y_hat,
@@ -1024,7 +1022,7 @@ impl Model for Controller {
             h_prev,
             e_model_prev: EModel { valve, stiffness },
             warned_step,
-        };
+        });
         Ok(())
     }
 }
