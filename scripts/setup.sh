@@ -2,8 +2,9 @@
 # Installs what the build and the tests need on a fresh machine: cbindgen and
 # cargo-zigbuild (crates.io), the pinned Python packages in .venv (PyPI; zig
 # among them, as `ziglang`), the cosim package in .venv (editable, with its
-# `hydraulic-servo` command), Debian tools, and, as root, the Debian 11 folder
-# in which tests/test_old_glibc.py loads the FMUs (scripts/debian11.sh).
+# `hydraulic-servo` command), Debian tools (chromium among them), and, as
+# root, the Debian 11 folder in which tests/test_old_glibc.py loads the FMUs
+# (scripts/debian11.sh).
 # Idempotent: it skips what is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,9 +29,10 @@ if ! cargo-zigbuild --version 2>/dev/null | grep -q "$CARGO_ZIGBUILD_VERSION"; t
 fi
 
 # Debian packages by the command they bring: objdump reads the binaries'
-# glibc versions, debootstrap builds the Debian 11 folder (root only).
+# glibc versions, debootstrap builds the Debian 11 folder (root only),
+# chromium opens the FMUs' documentation pages (tests/test_doc_page.py).
 missing=()
-for tool in gcc:gcc valgrind:valgrind objdump:binutils debootstrap:debootstrap; do
+for tool in gcc:gcc valgrind:valgrind objdump:binutils debootstrap:debootstrap chromium:chromium; do
   [ "${tool%%:*}" = debootstrap ] && [ "$(id -u)" != 0 ] && continue
   command -v "${tool%%:*}" >/dev/null || missing+=("${tool#*:}")
 done

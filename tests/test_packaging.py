@@ -16,20 +16,33 @@ EXPECTED = [
     "documentation/index.html",
     "documentation/variables.md",
     "documentation/model.md",
+]
+# After the figures and the reference result of documentation/:
+LICENCES = [
     "documentation/licenses/LICENSE-MIT",
     "documentation/licenses/LICENSE-APACHE",
     "documentation/licenses/README.md",
 ]
+ATTACHMENTS = ("documentation/figures/", "documentation/reference/")
 
 
 @pytest.mark.parametrize("ident", sorted(PACKED))
 def test_layout_order_and_timestamps(ident):
     with zipfile.ZipFile(PACKED[ident][1]) as z:
         infos = z.infolist()
-        head = [i.filename for i in infos][:len(EXPECTED)]
-        assert head == [e.format(id=ident) for e in EXPECTED]
+        names = [i.filename for i in infos]
+        assert names[:len(EXPECTED)] == [e.format(id=ident) for e in EXPECTED]
+        k = len(EXPECTED)
+        while names[k].startswith(ATTACHMENTS):
+            k += 1
+        # The figures (PNG) and the reference result (_ref.csv, _ref.opt).
+        attachments = names[len(EXPECTED):k]
+        assert any(n.endswith(".png") for n in attachments), attachments
+        assert f"documentation/reference/{ident}_ref.csv" in attachments
+        assert f"documentation/reference/{ident}_ref.opt" in attachments
+        assert names[k:k + len(LICENCES)] == LICENCES
         # Then the linked crates' licence files, nothing else.
-        assert all(i.filename.startswith("documentation/licenses/") for i in infos[len(EXPECTED):])
+        assert all(n.startswith("documentation/licenses/") for n in names[k + len(LICENCES):])
         assert {i.date_time for i in infos} == {(1980, 1, 1, 0, 0, 0)}
         xml = z.read("modelDescription.xml").decode()
         assert f'modelIdentifier="{ident}"' in xml

@@ -1,4 +1,5 @@
-//! The variables table for `documentation/`, from the same variable table.
+//! The variables table of `documentation/variables.md` and the README, from
+//! the same variable table (the HTML page is [`crate::page`]).
 
 use crate::lower_camel;
 use fmi2_export::table::{Kind, ModelInfo, fmt_real};
@@ -81,40 +82,5 @@ pub fn variables_markdown<M>(info: &ModelInfo<M>) -> String {
         let cells: Vec<String> = r.iter().map(|c| c.replace('|', "\\|")).collect();
         out.push_str(&format!("| {} |\n", cells.join(" | ")));
     }
-    out
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// `documentation/index.html`: the model's notes and the variables table.
-pub fn variables_html<M>(info: &ModelInfo<M>, notes_markdown: &str) -> String {
-    let mut out = format!(
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{0}</title>\n\
-         <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}\
-         table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px}}\
-         pre{{white-space:pre-wrap}}</style></head><body>\n<h1>{0}</h1>\n<p>{1}</p>\n",
-        esc(info.model_name),
-        esc(info.description)
-    );
-    out.push_str("<h2>Variables</h2>\n<table>\n<tr>");
-    for h in HEADER {
-        out.push_str(&format!("<th>{h}</th>"));
-    }
-    out.push_str("</tr>\n");
-    for r in rows(info) {
-        out.push_str("<tr>");
-        for c in r {
-            out.push_str(&format!("<td>{}</td>", esc(&c)));
-        }
-        out.push_str("</tr>\n");
-    }
-    out.push_str("</table>\n<h2>Model notes</h2>\n<pre>");
-    out.push_str(&esc(notes_markdown));
-    out.push_str("</pre>\n</body></html>\n");
     out
 }

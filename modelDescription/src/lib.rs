@@ -6,10 +6,13 @@ pub mod date;
 pub mod docs;
 pub mod header;
 pub mod licenses;
+pub mod markdown;
+pub mod math;
 pub mod models;
+pub mod page;
 pub mod xml;
 
-pub use docs::{variables_html, variables_markdown};
+pub use docs::variables_markdown;
 pub use xml::model_description;
 
 /// The text form of a causality, variability or initial, as FMI spells it.

@@ -19,12 +19,30 @@ pub struct Fmu {
     /// modelDescription.xml from the generation tool and date.
     pub xml: fn(&str, &str) -> Result<String, String>,
     pub markdown: fn() -> String,
-    pub html: fn(&str) -> String,
-    /// The model's own notes, shipped in documentation/.
-    pub notes: &'static str,
+    /// documentation/index.html, given the licence files' names.
+    pub html: fn(&Doc, &[String]) -> Result<String, String>,
+    pub doc: Doc,
 }
 
-fn entry<M: Model>(key: &'static str, package: &'static str, notes: &'static str) -> Fmu {
+/// A model's documentation sources, in its crate.
+pub struct Doc {
+    /// The model's own notes (its README), shipped as documentation/model.md.
+    pub notes: &'static str,
+    /// The page's sections beyond the notes (`<crate>/documentation/page.html`).
+    pub page: &'static str,
+    /// Files shipped under documentation/ as they are (figures, reference
+    /// result), by their path there.
+    pub attachments: &'static [(&'static str, &'static [u8])],
+}
+
+impl Fmu {
+    /// The model's notes, shipped in documentation/.
+    pub fn notes(&self) -> &'static str {
+        self.doc.notes
+    }
+}
+
+fn entry<M: Model>(key: &'static str, package: &'static str, doc: Doc) -> Fmu {
     let info: &'static ModelInfo<M> = M::info();
     Fmu {
         key,
@@ -35,9 +53,26 @@ fn entry<M: Model>(key: &'static str, package: &'static str, notes: &'static str
         n_variables: info.variables.len(),
         xml: |tool, date| crate::model_description(M::info(), tool, date),
         markdown: || crate::variables_markdown(M::info()),
-        html: |notes| crate::variables_html(M::info(), notes),
-        notes,
+        html: |doc, licences| {
+            let attachments: Vec<&str> = doc.attachments.iter().map(|(n, _)| *n).collect();
+            let links = crate::page::Links {
+                attachments: &attachments,
+                licences,
+            };
+            crate::page::page(M::info(), doc.notes, doc.page, &links)
+        },
+        doc,
     }
+}
+
+/// `(path under documentation/, bytes)` of a file in `<crate>/documentation/`.
+macro_rules! attach {
+    ($krate:literal, $path:literal) => {
+        (
+            $path,
+            include_bytes!(concat!("../../", $krate, "/documentation/", $path)) as &[u8],
+        )
+    };
 }
 
 /// Every FMU, plant first.
@@ -46,17 +81,45 @@ pub fn all() -> Vec<Fmu> {
         entry::<fmu_plant::Plant>(
             "plant",
             "hydraulic-servo",
-            include_str!("../../fmu-plant/README.md"),
+            Doc {
+                notes: include_str!("../../fmu-plant/README.md"),
+                page: include_str!("../../fmu-plant/documentation/page.html"),
+                attachments: &[
+                    attach!("fmu-plant", "figures/step.png"),
+                    attach!("fmu-plant", "figures/bode.png"),
+                    attach!("fmu-plant", "reference/HydraulicServo_in.csv"),
+                    attach!("fmu-plant", "reference/HydraulicServo_ref.csv"),
+                    attach!("fmu-plant", "reference/HydraulicServo_ref.opt"),
+                ],
+            },
         ),
         entry::<fmu_controller::Controller>(
             "controller",
             "integral-smc",
-            include_str!("../../fmu-controller/README.md"),
+            Doc {
+                notes: include_str!("../../fmu-controller/README.md"),
+                page: include_str!("../../fmu-controller/documentation/page.html"),
+                attachments: &[
+                    attach!("fmu-controller", "figures/scenario5.png"),
+                    attach!("fmu-controller", "figures/observer_1ms.png"),
+                    attach!("fmu-controller", "reference/IntegralSMC_in.csv"),
+                    attach!("fmu-controller", "reference/IntegralSMC_ref.csv"),
+                    attach!("fmu-controller", "reference/IntegralSMC_ref.opt"),
+                ],
+            },
         ),
         entry::<fmu_dahlquist::Dahlquist>(
             "dahlquist",
             "dahlquist",
-            include_str!("../../fmu-dahlquist/README.md"),
+            Doc {
+                notes: include_str!("../../fmu-dahlquist/README.md"),
+                page: include_str!("../../fmu-dahlquist/documentation/page.html"),
+                attachments: &[
+                    attach!("fmu-dahlquist", "figures/decay.png"),
+                    attach!("fmu-dahlquist", "reference/Dahlquist_ref.csv"),
+                    attach!("fmu-dahlquist", "reference/Dahlquist_ref.opt"),
+                ],
+            },
         ),
     ]
 }

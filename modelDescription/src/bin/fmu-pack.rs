@@ -39,7 +39,10 @@ fn files(
     let xml = (fmu.xml)(TOOL, generated).map_err(|e| format!("{}: {e}", fmu.key))?;
     let binary = std::fs::read(lib).map_err(|e| format!("{}: {e}", lib.display()))?;
     let crates = licenses::linked_crates(meta, fmu.package)?;
-    let licence_files = licenses::entries(fmu.model_identifier, &crates)
+    let licences = licenses::entries(fmu.model_identifier, &crates);
+    let names: Vec<String> = licences.iter().map(|(n, _)| n.clone()).collect();
+    let html = (fmu.html)(&fmu.doc, &names).map_err(|e| format!("{}: {e}", fmu.key))?;
+    let licence_files = licences
         .into_iter()
         .map(|(name, data)| (format!("documentation/licenses/{name}"), data, 0o644));
     let mut entries = vec![
@@ -49,11 +52,7 @@ fn files(
             binary,
             0o755,
         ),
-        (
-            "documentation/index.html".into(),
-            (fmu.html)(fmu.notes).into_bytes(),
-            0o644,
-        ),
+        ("documentation/index.html".into(), html.into_bytes(), 0o644),
         (
             "documentation/variables.md".into(),
             (fmu.markdown)().into_bytes(),
@@ -61,18 +60,27 @@ fn files(
         ),
         (
             "documentation/model.md".into(),
-            fmu.notes.as_bytes().to_vec(),
+            fmu.notes().as_bytes().to_vec(),
             0o644,
         ),
     ];
+    entries.extend(
+        fmu.doc
+            .attachments
+            .iter()
+            .map(|(name, data)| (format!("documentation/{name}"), data.to_vec(), 0o644)),
+    );
     entries.extend(licence_files);
     Ok(entries)
 }
 
 /// Whether a packed entry also goes to the generated copy kept in git: all
-/// but the binary and the licence texts (their list, licenses/README.md, does).
+/// but the binary, the attachments (kept in git in the model's crate) and
+/// the licence texts (their list, licenses/README.md, does).
 fn kept_in_git(name: &str) -> bool {
     !name.starts_with("binaries/")
+        && !name.starts_with("documentation/figures/")
+        && !name.starts_with("documentation/reference/")
         && (!name.starts_with("documentation/licenses/")
             || name == "documentation/licenses/README.md")
 }
