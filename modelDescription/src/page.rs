@@ -31,7 +31,7 @@ pub struct Links<'a> {
 const STYLE: &str = "\
 body{font:16px/1.5 system-ui,-apple-system,'Segoe UI',Roboto,'DejaVu Sans',sans-serif;\
 color:#1d2329;background:#fff;margin:0}\
-main{max-width:70rem;margin:0 auto;padding:1.5rem 2rem 4rem}\
+main{max-width:72rem;margin:0 auto;padding:1.5rem 2rem 4rem}\
 header{border-bottom:3px solid #2b5d8a;margin-bottom:1rem}\
 h1{font-size:2rem;margin:.2em 0}h2{border-bottom:1px solid #c8d1da;margin-top:2.2em;color:#173a5c}\
 h3{margin-top:1.6em;color:#173a5c}h4{margin-top:1.3em}\
@@ -41,7 +41,7 @@ nav ol{margin:.2rem 0;padding-left:1.4rem;columns:2}\
 table{border-collapse:collapse;margin:.6rem 0;font-size:.9rem}\
 td,th{border:1px solid #c8d1da;padding:3px 7px;vertical-align:top;text-align:left}\
 th{background:#eef2f6}tr:nth-child(even) td{background:#fafbfc}\
-.wide{overflow-x:auto}.vars td{overflow-wrap:anywhere}.vars td:first-child{white-space:nowrap;overflow-wrap:normal}.vars td:last-child{min-width:16em}\
+.wide{overflow-x:auto}.vars{font-size:.84rem}.vars td:nth-child(-n+9){white-space:nowrap}.vars td:last-child{min-width:14em}.vars td:last-child{min-width:16em}\
 code{font-family:'DejaVu Sans Mono',Menlo,Consolas,monospace;font-size:.88em;background:#f3f5f7;\
 padding:0 .2em;border-radius:3px}\
 pre{background:#f6f8fa;border:1px solid #dfe4ea;border-radius:5px;padding:.6rem .8rem;\
@@ -154,15 +154,15 @@ fn variable_row<M>(vr: u32, v: &Variable<M>, parameter: bool) -> String {
             String::new(),
         ),
         Kind::Enumeration { ty, .. } => (
-            format!("Enumeration {}", ty.name),
+            format!("Enumeration<br>{}", esc(ty.name)),
             String::new(),
             String::new(),
             ty.items
                 .iter()
                 .enumerate()
-                .map(|(i, (n, _))| format!("{}&nbsp;=&nbsp;{}", i + 1, esc(n)))
+                .map(|(i, (n, _))| format!("{} = {}", i + 1, esc(n)))
                 .collect::<Vec<_>>()
-                .join(", "),
+                .join("<br>"),
             String::new(),
         ),
     };
@@ -172,7 +172,7 @@ fn variable_row<M>(vr: u32, v: &Variable<M>, parameter: bool) -> String {
                 .parse::<usize>()
                 .ok()
                 .and_then(|i| ty.items.get(i.wrapping_sub(1)))
-                .map_or(String::new(), |(n, _)| format!(" ({})", esc(n)));
+                .map_or(String::new(), |(n, _)| format!("<br>({})", esc(n)));
             format!("{s}{name}")
         }
         (_, s) => esc(&s.unwrap_or_default()),
@@ -240,7 +240,7 @@ fn variables_section<M>(info: &ModelInfo<M>) -> String {
         let last = if parameter { "tunable" } else { "variability" };
         out.push_str(&format!(
             "<div class=\"wide\"><table class=\"vars\">\n<tr><th>name</th><th>vr</th><th>type</th>\
-             <th>unit</th><th>display unit</th><th>start</th><th>range</th>\
+             <th>unit</th><th>display</th><th>start</th><th>range</th>\
              <th>nominal</th><th>{last}</th><th>description</th></tr>\n"
         ));
         for (vr, v) in vars {
