@@ -177,7 +177,7 @@ def test_page_content(ident):
     with zipfile.ZipFile(PACKED[ident][1]) as z:
         html = z.read("documentation/index.html").decode()
         names = set(z.namelist())
-    for section in ("equations", "interfaces", "figures", "reference", "variables", "notes", "files"):
+    for section in ("model", "equations", "interfaces", "figures", "reference", "variables", "files"):
         assert f'<section id="{section}">' in html, section
     assert "<script" not in html.lower() and "http://" not in html and "https://" not in html
     assert '<math display="block">' in html
@@ -186,6 +186,7 @@ def test_page_content(ident):
         assert ("<em>Control of a hydraulic servo system using sliding mode with an integral and "
                 "realizable reference compensation</em>") in " ".join(html.split())
         assert "fmi2Warning" in html and "Recovering from the Error state" in html
+        assert '<section id="notes">' in html
     for src in re.findall(r'<img src="([^"]+)"', html):
         assert f"documentation/{src}" in names, src
     assert f"documentation/reference/{ident}_ref.csv" in names

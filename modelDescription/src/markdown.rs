@@ -31,6 +31,17 @@ fn is_table_row(line: &str) -> bool {
     line.starts_with('|')
 }
 
+/// A table starts with a row followed by its `|---|---|` separator line (a
+/// line that merely starts with `|`, like `|u| ≤ u_max`, is text).
+fn table_starts(lines: &[&str], i: usize) -> bool {
+    is_table_row(lines[i])
+        && lines.get(i + 1).is_some_and(|l| {
+            l.starts_with('|')
+                && l.contains('-')
+                && l.chars().all(|c| matches!(c, '|' | '-' | ':' | ' '))
+        })
+}
+
 /// Splits a table row into cells; a `|` inside a code span or escaped as
 /// `\|` is text.
 fn cells(line: &str) -> Vec<String> {
@@ -132,7 +143,7 @@ fn blocks(lines: &[&str], shift: usize, out: &mut String) {
                 out.push('\n');
             }
             out.push_str("</pre>\n");
-        } else if is_table_row(line) {
+        } else if table_starts(lines, i) {
             let start = i;
             while i < lines.len() && is_table_row(lines[i]) {
                 i += 1;
@@ -146,7 +157,7 @@ fn blocks(lines: &[&str], shift: usize, out: &mut String) {
             while i < lines.len()
                 && !lines[i].trim().is_empty()
                 && !lines[i].starts_with('#')
-                && !is_table_row(lines[i])
+                && !table_starts(lines, i)
                 && list_marker(lines[i]).is_none()
             {
                 i += 1;
@@ -240,6 +251,12 @@ mod tests {
         assert!(html.contains("<ul>\n<li>one\ntwo</li>\n<li>three</li>\n</ul>"));
         assert!(html.contains("<pre>code &lt;x&gt;\n</pre>"));
         assert!(html.contains("<tr><td><code>x|y</code></td><td>2</td></tr>"));
+    }
+
+    #[test]
+    fn a_line_starting_with_a_bar_is_text() {
+        let html = to_html("- it takes\n  |u| ≤ 1, and more\n", 0);
+        assert_eq!(html, "<ul>\n<li>it takes\n|u| ≤ 1, and more</li>\n</ul>\n");
     }
 
     #[test]

@@ -257,7 +257,8 @@ fn files_section(links: &Links) -> String {
         "<section id=\"files\">\n<h2 id=\"files-h\">Files and licences</h2>\n<ul>\n\
          <li><a href=\"../modelDescription.xml\">modelDescription.xml</a>: the model \
          description</li>\n\
-         <li><a href=\"model.md\">model.md</a>: the model notes above, as Markdown</li>\n\
+         <li><a href=\"model.md\">model.md</a>: the model's notes (its README), as \
+         Markdown</li>\n\
          <li><a href=\"variables.md\">variables.md</a>: the variables, as a Markdown \
          table</li>\n",
     );
@@ -313,12 +314,14 @@ pub fn page<M>(
     );
     body.push_str(&expand_math(fragment)?);
     body.push_str(&variables_section(info));
-    body.push_str(&format!(
+    if !notes.trim().is_empty() {
+        body.push_str(&format!(
         "<section id=\"notes\">\n<h2 id=\"notes-h\">Model notes</h2>\n\
          <p class=\"note\">The model's full notes (also in <a href=\"model.md\">model.md</a>).</p>\n{}\
          </section>\n",
         to_html(notes, 1)
     ));
+    }
     body.push_str(&files_section(links));
     Ok(format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n\
