@@ -3,12 +3,21 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import pathlib
 import re
 import tomllib
 from dataclasses import dataclass, field
 
 DEFAULT_FILE = pathlib.Path(__file__).with_name("scenarios.toml")
+# More communication steps than any run could take (a year at 1e-5 s is 3e12).
+MAX_STEPS = 1e13
+
+# The value types of a scenario's keys (the dataclass below), as the file
+# must give them.
+_NUMBERS = ("stop_time", "step", "y_ref", "d")
+_TEXTS = ("name", "title", "figure", "likely_reason", "compare")
+_TABLES = ("plant", "controller", "paper")
 
 
 @dataclass
@@ -53,7 +62,11 @@ class Scenario:
     @property
     def n_steps(self) -> int:
         """Number of communication steps; stop_time must be a multiple of step."""
-        n = round(self.stop_time / self.step)
+        ratio = self.stop_time / self.step
+        if not (math.isfinite(ratio) and 1 <= ratio <= MAX_STEPS):
+            raise ValueError(f"{self.name}: stop_time {self.stop_time} / step {self.step} is not a "
+                             f"step count from 1 to {MAX_STEPS:.0e}")
+        n = round(ratio)
         if abs(n * self.step - self.stop_time) > 1e-9 * self.stop_time:
             raise ValueError(f"{self.name}: stop_time {self.stop_time} is not a multiple of step {self.step}")
         return n
@@ -69,19 +82,50 @@ def _merge(defaults: dict, entry: dict) -> dict:
     return out
 
 
+def _check_types(values: dict) -> str:
+    """Why the merged keys of one scenario do not have the types of
+    `Scenario`, or "" if they do (numbers finite, step and stop_time > 0,
+    csv_every an integer >= 1)."""
+    for k, v in values.items():
+        if k in _NUMBERS and (isinstance(v, bool) or not isinstance(v, (int, float))
+                              or not math.isfinite(v)):
+            return f"{k} = {v!r} is not a finite number"
+        if k in _TEXTS and not isinstance(v, str):
+            return f"{k} = {v!r} is not a string"
+        if k in _TABLES and not isinstance(v, dict):
+            return f"{k} = {v!r} is not a table"
+        if k == "observer" and not isinstance(v, bool):
+            return f"observer = {v!r} is not true or false"
+        if k == "csv_every" and (isinstance(v, bool) or not isinstance(v, int) or v < 1):
+            return f"csv_every = {v!r} is not an integer >= 1"
+        if k in ("step", "stop_time") and v <= 0:
+            return f"{k} = {v!r} is not > 0"
+    return ""
+
+
 def load(path: str | pathlib.Path = DEFAULT_FILE) -> list[Scenario]:
-    """All scenarios of `path`, in file order, with defaults applied."""
+    """All scenarios of `path`, in file order, with defaults applied;
+    ValueError (or OSError) naming what is wrong with the file."""
     data = tomllib.loads(pathlib.Path(path).read_text())
     defaults = data.get("defaults", {})
+    entries = data.get("scenario", [])
+    if not isinstance(defaults, dict):
+        raise ValueError(f"{path}: [defaults] must be a table")
+    if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+        raise ValueError(f"{path}: scenarios must be tables [[scenario]]")
     keys = {f.name for f in dataclasses.fields(Scenario)} - {"overrides", "command"}
     scenarios = []
-    for entry in data.get("scenario", []):
-        unknown = sorted(set(_merge(defaults, entry)) - keys)
+    for entry in entries:
+        merged = _merge(defaults, entry)
+        unknown = sorted(set(merged) - keys)
         if unknown or "name" not in entry:
             raise ValueError(f"{path}: scenario {entry.get('name', '(no name)')!r}: "
                              + (f"unknown key(s) {unknown}; known: {sorted(keys)}" if unknown
                                 else "no name"))
-        scenarios.append(Scenario(**_merge(defaults, entry)))
+        why = _check_types(merged)
+        if why:
+            raise ValueError(f"{path}: scenario {entry['name']!r}: {why}")
+        scenarios.append(Scenario(**merged))
     names = [s.name for s in scenarios]
     if len(set(names)) != len(names):
         raise ValueError(f"{path}: duplicate scenario names in {names}")

@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 pub mod closed_loop;
+pub mod shadow;
 
 /// The value reference of the variable `name` in model `M`'s table.
 pub fn vr_of<M: fmi2_export::Model>(name: &str) -> Option<u32> {
@@ -38,6 +39,27 @@ macro_rules! fmi_functions {
                         .map_err(|e| format!("{}: {e}", stringify!($name)))?
                 ,)* })
             }
+        }
+
+        /// The FMI functions of the `export_fmu!` invocation in the calling
+        /// crate (in scope by their C names), as [`Fns`]: the fuzz targets
+        /// call the real C ABI in-process, without dlopen.
+        /// (`export_fmu!` defines them in the module `__fmi2_functions` of
+        /// the crate root.)
+        // `crate::` on purpose: the module is in the calling crate.
+        #[allow(clippy::crate_in_macro_def)]
+        #[macro_export]
+        macro_rules! in_process_fns {
+            () => {{
+                #[allow(clippy::missing_transmute_annotations)]
+                let fns = $crate::Fns { $($name:
+                    // SAFETY: `export_fmu!` defines each of these functions
+                    // with the FMI 2.0 signature the field's type spells
+                    // (status enums as C ints).
+                    unsafe { ::std::mem::transmute(crate::__fmi2_functions::$name as *const ()) }
+                ,)* };
+                fns
+            }};
         }
     };
 }
@@ -96,9 +118,9 @@ fmi_functions! {
         *mut fmi2Boolean, *mut fmi2Boolean) -> c_int;
 }
 
-/// A loaded FMU binary.
+/// A loaded FMU binary (or the FMI functions linked into this process).
 pub struct Library {
-    _lib: libloading::Library,
+    _lib: Option<libloading::Library>,
     pub fns: Fns,
     pub path: PathBuf,
 }
@@ -112,10 +134,22 @@ impl Library {
         // SAFETY: an FMI 2.0 binary of this project.
         let fns = unsafe { Fns::resolve(&lib)? };
         Ok(Arc::new(Library {
-            _lib: lib,
+            _lib: Some(lib),
             fns,
             path: path.to_path_buf(),
         }))
+    }
+}
+
+impl Library {
+    /// The FMI functions linked into this process ([`in_process_fns!`]),
+    /// named `name` in messages.
+    pub fn in_process(fns: Fns, name: &str) -> Arc<Library> {
+        Arc::new(Library {
+            _lib: None,
+            fns,
+            path: PathBuf::from(name),
+        })
     }
 }
 

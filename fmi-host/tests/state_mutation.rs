@@ -1,5 +1,5 @@
-//! Deserialization under mutation (in place of a cargo-fuzz target,
-//! which needs tools this workspace does not install): a fixed-seed
+//! Deserialization under mutation, with `cargo test` (the coverage-guided
+//! targets state-* of fuzz/ explore the same from scripts/fuzz.sh): a fixed-seed
 //! xorshift PRNG mutates good serialized states of each FMU (bit flips, byte
 //! overwrites with special values, truncation, insertion) and, in most cases,
 //! recomputes the checksum, so that the bytes get past the framing and reach

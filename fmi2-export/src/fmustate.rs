@@ -45,6 +45,18 @@ fn read_opt(r: &mut Reader) -> Result<Option<f64>, String> {
 /// time keeping and the stop time and tolerance fmi2SetupExperiment accepts.
 /// (A checksum only proves the bytes are intact, not that they make sense.)
 fn check_sim(s: &Sim) -> Result<(), String> {
+    // The steps are synchronous (never StepInProgress, so never
+    // StepCanceled) and a failed step is fmi2Error (never StepFailed): a
+    // state in one of those was not written by this layer.
+    if matches!(
+        s.state,
+        MachineState::StepInProgress | MachineState::StepFailed | MachineState::StepCanceled
+    ) {
+        return Err(format!(
+            "machine state {:?} is never entered by this FMU (its steps are synchronous)",
+            s.state
+        ));
+    }
     if !Func::GetFMUstate.allowed_in(s.state) {
         return Err(format!(
             "machine state {:?} cannot have been saved",

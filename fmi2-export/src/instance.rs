@@ -54,8 +54,13 @@ impl Sim {
 
     /// Moves time to `t_new` after a successful step of `h` from `self.time`.
     pub fn advance(&mut self, h: f64) {
-        if self.n_const > 0 && h.to_bits() == self.h_const.to_bits() {
-            self.n_const += 1;
+        // (n_const comes from a loaded FMU state too: at u64::MAX the run
+        // counts afresh from the current time.)
+        if self.n_const > 0
+            && h.to_bits() == self.h_const.to_bits()
+            && let Some(n) = self.n_const.checked_add(1)
+        {
+            self.n_const = n;
         } else {
             self.t_base = self.time;
             self.h_const = h;
@@ -293,6 +298,21 @@ mod tests {
         }
         // Plain accumulation would have drifted.
         assert_ne!(acc, s.time);
+    }
+
+    /// A loaded FMU state may hold any step count: at u64::MAX the next
+    /// step of the same size counts afresh from the current time instead of
+    /// overflowing (found by reading the code the fuzz targets state-*
+    /// reach, after state-plant overflowed the solver's counters).
+    #[test]
+    fn a_full_step_count_rebases() {
+        let mut s = Sim::new();
+        s.advance(1e-3);
+        s.n_const = u64::MAX;
+        s.time = 5.0;
+        s.advance(1e-3);
+        assert_eq!(s.n_const, 1);
+        assert_eq!(s.time, 5.0 + 1e-3);
     }
 
     #[test]

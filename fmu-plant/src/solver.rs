@@ -96,6 +96,7 @@ where
 
 /// Cumulative solver statistics.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+/// (Counts saturate: a loaded FMU state may hold any count.)
 pub struct Stats {
     /// Accepted internal steps.
     pub accepted: u64,
@@ -244,7 +245,7 @@ impl<const N: usize> Dopri5<N> {
         h = h.min(self.max_step);
         let x1 = x + k1 * h;
         let f1 = f(t + h, &x1);
-        self.stats.rhs += 1;
+        self.stats.rhs = self.stats.rhs.saturating_add(1);
         let mut der2 = 0.0;
         for i in 0..N {
             let sc = self.atol * self.nominal[i] + self.rtol * x[i].abs();
@@ -288,7 +289,7 @@ impl<const N: usize> Dopri5<N> {
         }
         if !self.k1_valid {
             self.k1 = f(t0, x);
-            self.stats.rhs += 1;
+            self.stats.rhs = self.stats.rhs.saturating_add(1);
             if !self.k1.iter().all(|v| v.is_finite()) {
                 return Err(Failure::BadStart { t: t0 });
             }
@@ -322,13 +323,13 @@ impl<const N: usize> Dopri5<N> {
             }
 
             let (xn, k7, e) = dp5_step(&mut f, t, x, &self.k1, h);
-            self.stats.rhs += 6;
+            self.stats.rhs = self.stats.rhs.saturating_add(6);
             let err = self.err_norm(x, &xn, &e);
 
             let finite = err.is_finite() && xn.iter().all(|v| v.is_finite());
             let ok_domain = finite && inside(&xn);
             if !ok_domain {
-                self.stats.rejected += 1;
+                self.stats.rejected = self.stats.rejected.saturating_add(1);
                 self.reject_last = true;
                 self.h = h * INVALID_SHRINK;
                 if self.h < h_min {
@@ -367,7 +368,7 @@ impl<const N: usize> Dopri5<N> {
                         self.facold = err.max(FACOLD_MIN);
                     }
                 }
-                self.stats.accepted += 1;
+                self.stats.accepted = self.stats.accepted.saturating_add(1);
                 self.reject_last = false;
                 *x = xn;
                 self.k1 = k7;
@@ -378,7 +379,7 @@ impl<const N: usize> Dopri5<N> {
             } else {
                 // Rejected: shrink, no growth on the next success.
                 let fac11 = err.powf(EXPO1);
-                self.stats.rejected += 1;
+                self.stats.rejected = self.stats.rejected.saturating_add(1);
                 self.reject_last = true;
                 self.h = h / (fac11 / SAFE).min(FACC1);
                 if self.h < h_min {
@@ -437,6 +438,26 @@ impl<const N: usize> Dopri5<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Found by the fuzz target state-plant: a loaded FMU state may hold
+    /// counts near u64::MAX, and the next step overflowed them (a panic in
+    /// a build with overflow checks, a wrap to 0 without). They saturate.
+    #[test]
+    fn statistics_saturate() {
+        let mut s = Dopri5::<1>::new(1e-6, 1e-9, 1e-3, SVector::from([1.0]));
+        s.stats = Stats {
+            accepted: u64::MAX,
+            rejected: u64::MAX,
+            rhs: u64::MAX - 3,
+        };
+        let mut x = SVector::from([1.0]);
+        // A stiff enough decay to be rejected at the first guess now and then.
+        s.integrate(|_, x| x * -50.0, |_| true, 0.0, 0.1, &mut x)
+            .unwrap();
+        assert!((x[0] - (-5.0f64).exp()).abs() < 1e-4, "{}", x[0]);
+        assert_eq!(s.stats.accepted, u64::MAX);
+        assert_eq!(s.stats.rhs, u64::MAX);
+    }
 
     /// The premise of the shortcut for clipped steps: for every err below
     /// ERR_KEEPS_GUESS and facold ≥ FACOLD_MIN, the computed fac is < 1, so

@@ -1,0 +1,58 @@
+//! Reproducers of the defects the coverage-guided fuzz targets (fuzz/,
+//! scripts/fuzz.sh) found, as tests on the shipped binaries. The fuzzers'
+//! own inputs are kept in fuzz/regressions/ and replayed on every fuzz run.
+
+mod common;
+use common::*;
+use fmi_host::{Instance, Library};
+use std::sync::Arc;
+
+fn fix_checksum(b: &mut [u8]) {
+    let sum = fmi2_export::export::fnv1a(fmi2_export::export::FNV_OFFSET, &b[20..]);
+    b[12..20].copy_from_slice(&sum.to_le_bytes());
+}
+
+/// A serialized state of an instance after its first step, with the machine
+/// state code set to `code` (the checksum made to match).
+fn state_with_code(lib: &Arc<Library>, guid: &str, code: u32) -> Vec<u8> {
+    let inst = Instance::new(lib, "saver", guid, false).unwrap();
+    inst.init(None, &[], &[]).unwrap();
+    assert!(inst.do_step(0.0, 1e-4) <= 1, "{}", inst.last_message());
+    let mut s = inst.get_state().unwrap();
+    let mut b = inst.serialize(s).unwrap();
+    inst.free_state(&mut s).unwrap();
+    // magic, version, checksum; the GUID (u64 length and bytes); the state.
+    let at = 20 + 8 + guid.len();
+    assert_eq!(&b[20..28], &(guid.len() as u64).to_le_bytes());
+    b[at..at + 4].copy_from_slice(&code.to_le_bytes());
+    fix_checksum(&mut b);
+    b
+}
+
+/// Found by state-plant and state-controller: a state saved in StepFailed
+/// (or StepInProgress, StepCanceled), states these synchronous FMUs never
+/// enter, was accepted, and left the instance in a state no call sequence
+/// of this FMU reaches. It is refused with fmi2Error and a message now.
+#[test]
+fn states_never_entered_are_refused() {
+    // MachineState codes: StepInProgress 3, StepFailed 4, StepCanceled 5;
+    // StepComplete (2) is the control.
+    for (lib, guid) in [
+        (plant_lib(), plant_guid()),
+        (controller_lib(), controller_guid()),
+    ] {
+        let inst = Instance::new(&lib, "reader", &guid, false).unwrap();
+        let good = state_with_code(&lib, &guid, 2);
+        let mut s = inst
+            .deserialize(&good)
+            .expect("the StepComplete state is accepted");
+        inst.free_state(&mut s).unwrap();
+        for code in [3, 4, 5] {
+            let bad = state_with_code(&lib, &guid, code);
+            let err = inst
+                .deserialize(&bad)
+                .expect_err("a state never entered is refused");
+            assert!(err.contains("is never entered by this FMU"), "{err}");
+        }
+    }
+}
