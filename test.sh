@@ -10,6 +10,7 @@ export PATH="$HOME/.cargo/bin:$PATH"
 echo "== cargo fmt / clippy"
 cargo fmt --all --check
 rustfmt --edition 2024 --check fmi2-export/src/c_api.rs
+(cd fuzz && cargo fmt --check)
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 # Every unsafe block says why it is sound, and holds one unsafe operation.
 cargo clippy --workspace --quiet -- -D clippy::undocumented_unsafe_blocks \
@@ -23,6 +24,9 @@ cargo test --workspace --quiet
 
 echo "== memcheck (valgrind)"
 bash scripts/memcheck.sh
+
+echo "== soak, quick (scripts/soak.sh --quick)"
+bash scripts/soak.sh --quick
 
 stale=$(git status --porcelain -- include modelDescription/generated README.md)
 if [ -n "$stale" ]; then

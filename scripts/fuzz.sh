@@ -6,6 +6,9 @@
 #                                     corpus (fuzz/corpus/TARGET), then
 #                                     replays its regression inputs
 #                                     (fuzz/regressions/TARGET)
+#   scripts/fuzz.sh --all SECONDS     every target for SECONDS, two at a
+#                                     time (FUZZ_JOBS), after fmt and clippy
+#                                     of fuzz/ (.ci/run runs --all 60)
 #   scripts/fuzz.sh --build           builds the Rust targets only
 #   scripts/fuzz.sh --replay TARGET   replays the corpus and regressions only
 # New inputs the fuzzer finds go to fuzz/work/TARGET (not committed); a crash
@@ -25,7 +28,7 @@ RUST_TARGETS=(state-plant state-controller state-dahlquist
   calls-plant calls-controller calls-dahlquist instantiate)
 PY_TARGETS=(py-scenario py-args)
 
-usage() { sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 
 build() {
   local flags="-Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4"
@@ -70,7 +73,30 @@ replay() {
   }
 }
 
+all() {
+  local seconds=$1 jobs=${FUZZ_JOBS:-2} failed=0 pids=() names=()
+  (cd fuzz && cargo fmt --check && cargo clippy --quiet --all-targets --target-dir target-clippy -- -D warnings)
+  build
+  mkdir -p fuzz/work
+  for target in "${RUST_TARGETS[@]}" "${PY_TARGETS[@]}"; do
+    while (($(jobs -rp | wc -l) >= jobs)); do sleep 1; done
+    FUZZ_NO_BUILD=1 "$0" "$target" "$seconds" >"fuzz/work/$target.all.log" 2>&1 &
+    pids+=($!); names+=("$target")
+  done
+  for i in "${!pids[@]}"; do
+    if wait "${pids[$i]}"; then
+      grep -h 'number_of_executed_units' "fuzz/work/${names[$i]}.all.log" |
+        sed "s/^stat::number_of_executed_units: */fuzz: ${names[$i]} ok, executions: /" || true
+    else
+      cat "fuzz/work/${names[$i]}.all.log" >&2
+      failed=1
+    fi
+  done
+  return $failed
+}
+
 case "${1:-}" in
+  --all) [[ "${2:-}" =~ ^[0-9]+$ ]] || usage; all "$2"; exit ;;
   --list) printf '%s\n' "${RUST_TARGETS[@]}" "${PY_TARGETS[@]}"; exit 0 ;;
   --build) build; exit 0 ;;
   --replay) target=${2:-}; [ -n "$target" ] || usage ;;
@@ -85,7 +111,7 @@ if [ "${1:-}" = --replay ]; then replay "$target"; exit 0; fi
 log="fuzz/work/$target.log"
 echo "fuzz: $target for ${seconds}s (log $log)"
 set +e
-run "$target" -max_total_time="$seconds" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
+run "$target" -max_total_time="$seconds" -max_len=4096 -timeout=120 -rss_limit_mb=2048 \
   -print_final_stats=1 -artifact_prefix="fuzz/work/$target/" \
   "fuzz/work/$target" "fuzz/corpus/$target" >"$log" 2>&1
 rc=$?

@@ -28,9 +28,10 @@ if ! cargo-zigbuild --version 2>/dev/null | grep -q "$CARGO_ZIGBUILD_VERSION"; t
 fi
 
 # Debian packages by the command they bring: objdump reads the binaries'
-# glibc versions, debootstrap builds the Debian 11 folder (root only).
+# glibc versions, debootstrap builds the Debian 11 folder (root only), g++
+# compiles libFuzzer for the fuzz targets (scripts/fuzz.sh).
 missing=()
-for tool in gcc:gcc valgrind:valgrind objdump:binutils debootstrap:debootstrap; do
+for tool in gcc:gcc g++:g++ valgrind:valgrind objdump:binutils debootstrap:debootstrap; do
   [ "${tool%%:*}" = debootstrap ] && [ "$(id -u)" != 0 ] && continue
   command -v "${tool%%:*}" >/dev/null || missing+=("${tool#*:}")
 done

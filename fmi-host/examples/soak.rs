@@ -14,7 +14,9 @@
 //!    the single-threaded run's.
 //!
 //! `--quick` runs 10^6 steps (sampled every 10^5), 100 instances and 4
-//! threads (10^6 steps each). Exit status 1 on any failed check.
+//! threads (10^6 steps each). Exit status 1 on any failed check. The
+//! environment variables SOAK_ONLY (endurance, scale or threads),
+//! SOAK_THREADS and SOAK_THREAD_STEPS select a part and size the threads.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -240,6 +242,19 @@ fn main() {
             thread_steps: 1_000_000,
         }
     };
+    let mut z = z;
+    if let Some(n) = std::env::var("SOAK_THREAD_STEPS")
+        .ok()
+        .and_then(|x| x.parse().ok())
+    {
+        z.thread_steps = n;
+    }
+    if let Some(n) = std::env::var("SOAK_THREADS")
+        .ok()
+        .and_then(|x| x.parse().ok())
+    {
+        z.threads = n;
+    }
     let only = std::env::var("SOAK_ONLY").unwrap_or_default();
     let mut failures = Vec::new();
     if only.is_empty() || only == "endurance" {

@@ -160,7 +160,12 @@ pub const SHIPPED_DIR: &str = "target/x86_64-unknown-linux-gnu/release";
 
 /// The shipped release binary of one of this workspace's FMUs, as built by
 /// `./build-fmu.sh` ([`SHIPPED_DIR`]`/lib<name>.so`, the file in its `.fmu`).
+/// The environment variable `FMI_HOST_BINARIES` names another directory
+/// (scripts/soak.sh --tsan points it at binaries built with ThreadSanitizer).
 pub fn workspace_binary(cargo_lib: &str) -> PathBuf {
+    if let Some(dir) = std::env::var_os("FMI_HOST_BINARIES") {
+        return PathBuf::from(dir).join(cargo_lib);
+    }
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     root.join(SHIPPED_DIR).join(cargo_lib)
 }
