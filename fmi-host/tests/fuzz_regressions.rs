@@ -56,3 +56,31 @@ fn states_never_entered_are_refused() {
         }
     }
 }
+
+/// Found by calls-plant: fmi2DoStep(t, h = 1e300) ran for hours (the
+/// solver's budget grew with the span). A step that needs more than 1e9
+/// internal steps of max_step is refused at once with fmi2Error now, and the
+/// instance keeps its state. The call runs on a thread with a deadline, so
+/// that a regression fails instead of hanging.
+#[test]
+fn an_absurd_step_is_refused_at_once() {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let lib = plant_lib();
+        let mut results = Vec::new();
+        for h in [1e300, 1e7] {
+            let inst = Instance::new(&lib, "huge", &plant_guid(), false).unwrap();
+            inst.init(None, &[], &[]).unwrap();
+            let st = inst.do_step(0.0, h);
+            results.push((h, st, inst.last_message()));
+        }
+        tx.send(results).unwrap();
+    });
+    let results = rx
+        .recv_timeout(std::time::Duration::from_secs(60))
+        .expect("fmi2DoStep with a huge h did not return within 60 s");
+    for (h, st, msg) in results {
+        assert_eq!(st, 3, "h = {h}: {msg}");
+        assert!(msg.contains("internal steps of max_step"), "h = {h}: {msg}");
+    }
+}

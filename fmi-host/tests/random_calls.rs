@@ -6,7 +6,7 @@
 //! garbage serialized states). Dangling non-null pointers are never passed.
 //!
 //! Next to the FMUs runs a shadow of the FMI 2.0 Co-Simulation state machine,
-//! written here from the standard's table (section 4.2.4), not taken from the
+//! written from the standard's table (section 4.2.4; `fmi_host::shadow`), not taken from the
 //! layer. After every call the test checks:
 //! - the status is one of fmi2OK..fmi2Pending, and never fmi2Fatal (a Fatal
 //!   means a panic reached the boundary);
@@ -1532,7 +1532,7 @@ fn random_call_sequences_controller() {
 //
 // The same oracle for Model Exchange instances of the example FMU
 // (der(x) = -k·x) and of the plant (P1, P2, v, y): a shadow of the Model
-// Exchange state machine, written here from the standard's table (section
+// Exchange state machine, written (in `fmi_host::shadow`) from the standard's table (section
 // 3.2.3), and of the model's values, driven by one function
 // ([`me_fuzz`]) for both; what differs per model is a [`MeModel`]. After
 // every call: never fmi2Fatal; a call the table forbids returns fmi2Error

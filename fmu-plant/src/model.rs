@@ -89,6 +89,9 @@ pub const MIN_MASTER_RTOL: f64 = 1e-13;
 
 const SAVE_MAGIC: u32 = 0x4853_5034; // "HSP4"
 
+/// The most internal steps one communication step may need (h/max_step).
+const MAX_INTERNAL_STEPS: f64 = 1e9;
+
 fn nominal_scale(p: &Params) -> State {
     State::new(p.Ps, p.Ps, 1.0, 1.0)
 }
@@ -732,6 +735,22 @@ impl Model for Plant {
         }
         if h == 0.0 {
             return Ok(());
+        }
+        // A step of h needs at least h/max_step internal steps: above
+        // MAX_INTERNAL_STEPS (the controller's limit too) the call would run
+        // for hours, so it is refused before any work.
+        let max_step = self.settings.max_step;
+        if !(h / max_step <= MAX_INTERNAL_STEPS) {
+            return Err(StepError {
+                t_good: t,
+                message: format!(
+                    "h = {} needs more than {MAX_INTERNAL_STEPS:e} internal steps of \
+                     max_step = {}; state kept at t = {}",
+                    exact(h, "s"),
+                    exact(max_step, "s"),
+                    exact(t, "s")
+                ),
+            });
         }
         let before = self.solver.stats;
         let p = &self.params;

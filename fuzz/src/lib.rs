@@ -398,6 +398,8 @@ pub struct Harness<M: Model> {
     /// The continuous states last read (Model Exchange).
     x: Vec<f64>,
     by_type: [Vec<u32>; 4],
+    /// The Real parameters that bound an internal step (`*_step`).
+    steps: Vec<u32>,
     categories: Vec<&'static str>,
     _m: std::marker::PhantomData<M>,
 }
@@ -445,6 +447,11 @@ impl<M: Model> Harness<M> {
                 BaseType::String,
             ]
             .map(Self::vrs_of),
+            steps: M::info()
+                .indexed()
+                .filter(|(_, v)| v.base_type() == BaseType::Real && v.name.ends_with("_step"))
+                .map(|(vr, _)| vr)
+                .collect(),
             categories: M::info().all_log_categories().map(|c| c.0).collect(),
             _m: std::marker::PhantomData,
         })
@@ -868,7 +875,28 @@ impl<M: Model> Harness<M> {
         }
     }
 
+    /// The step, unless the FMU would accept it and need more than 10^7
+    /// internal steps for it (h over a `*_step` parameter): such a call is
+    /// legitimate and runs for minutes by design, so the harness does not
+    /// ask for it. (Beyond 10^9 the FMUs refuse at once, which is fuzzed.)
     pub fn do_step(&mut self, t: f64, h: f64, flag: c_int) {
+        if self.st == St::Cs(S::StepComplete) && h.is_finite() && h > 0.0 && !self.steps.is_empty()
+        {
+            let vrs = self.steps.clone();
+            let mut out = vec![0.0; vrs.len()];
+            let st = self.check(Op::GetReal, |x| {
+                // SAFETY: arrays of the stated length.
+                unsafe { (x.f().fmi2GetReal)(x.c(), vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
+            });
+            if let Some(code) = st {
+                Self::finite(Op::GetReal, code, &out);
+                let least = out.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+                let n = h / least;
+                if n > 1e7 && n <= 1e9 {
+                    return;
+                }
+            }
+        }
         let ok = self.check(Op::DoStep, |x| {
             // SAFETY: a live instance.
             unsafe { (x.f().fmi2DoStep)(x.c(), t, h, flag) }
