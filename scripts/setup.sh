@@ -30,9 +30,10 @@ fi
 
 # Debian packages by the command they bring: objdump reads the binaries'
 # glibc versions, debootstrap builds the Debian 11 folder (root only),
-# chromium opens the FMUs' documentation pages (tests/test_doc_page.py).
+# chromium opens the FMUs' documentation pages (tests/test_doc_page.py), g++
+# compiles libFuzzer for the fuzz targets (scripts/fuzz.sh).
 missing=()
-for tool in gcc:gcc valgrind:valgrind objdump:binutils debootstrap:debootstrap chromium:chromium; do
+for tool in gcc:gcc g++:g++ valgrind:valgrind objdump:binutils debootstrap:debootstrap chromium:chromium; do
   [ "${tool%%:*}" = debootstrap ] && [ "$(id -u)" != 0 ] && continue
   command -v "${tool%%:*}" >/dev/null || missing+=("${tool#*:}")
 done

@@ -6,7 +6,7 @@
 //! garbage serialized states). Dangling non-null pointers are never passed.
 //!
 //! Next to the FMUs runs a shadow of the FMI 2.0 Co-Simulation state machine,
-//! written here from the standard's table (section 4.2.4), not taken from the
+//! written from the standard's table (section 4.2.4; `fmi_host::shadow`), not taken from the
 //! layer. After every call the test checks:
 //! - the status is one of fmi2OK..fmi2Pending, and never fmi2Fatal (a Fatal
 //!   means a panic reached the boundary);
@@ -33,6 +33,7 @@
 
 mod common;
 use common::*;
+use fmi_host::shadow::{ALL_F, F, ME_F, MeF, MeS, S};
 use fmi_host::{Instance, Library, Messages, callbacks};
 use fmi2_export::export::deserialize;
 use fmi2_export::export::time_tolerance;
@@ -94,160 +95,8 @@ impl Rng {
 
 // ---------------------------------------------------- the shadow machine
 
-/// The Co-Simulation states a synchronous FMU can be in. The names are the
-/// ones the layer prints.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum S {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    Terminated,
-    Error,
-}
-
-/// The Co-Simulation functions that take an instance. The list repeats the
-/// layer's `Func` on purpose: the shadow is the oracle that checks the
-/// layer's state machine, so it shares no code with it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum F {
-    SetDebugLogging,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-}
-
-const ALL_F: [F; 30] = [
-    F::SetDebugLogging,
-    F::SetupExperiment,
-    F::EnterInitializationMode,
-    F::ExitInitializationMode,
-    F::Terminate,
-    F::Reset,
-    F::GetReal,
-    F::GetInteger,
-    F::GetBoolean,
-    F::GetString,
-    F::SetReal,
-    F::SetInteger,
-    F::SetBoolean,
-    F::SetString,
-    F::GetFMUstate,
-    F::SetFMUstate,
-    F::FreeFMUstate,
-    F::SerializedFMUstateSize,
-    F::SerializeFMUstate,
-    F::DeSerializeFMUstate,
-    F::GetDirectionalDerivative,
-    F::SetRealInputDerivatives,
-    F::GetRealOutputDerivatives,
-    F::DoStep,
-    F::CancelStep,
-    F::GetStatus,
-    F::GetRealStatus,
-    F::GetIntegerStatus,
-    F::GetBooleanStatus,
-    F::GetStringStatus,
-];
-
-impl F {
-    fn c_name(self) -> String {
-        let n = match self {
-            F::SetDebugLogging => "SetDebugLogging",
-            F::SetupExperiment => "SetupExperiment",
-            F::EnterInitializationMode => "EnterInitializationMode",
-            F::ExitInitializationMode => "ExitInitializationMode",
-            F::Terminate => "Terminate",
-            F::Reset => "Reset",
-            F::GetReal => "GetReal",
-            F::GetInteger => "GetInteger",
-            F::GetBoolean => "GetBoolean",
-            F::GetString => "GetString",
-            F::SetReal => "SetReal",
-            F::SetInteger => "SetInteger",
-            F::SetBoolean => "SetBoolean",
-            F::SetString => "SetString",
-            F::GetFMUstate => "GetFMUstate",
-            F::SetFMUstate => "SetFMUstate",
-            F::FreeFMUstate => "FreeFMUstate",
-            F::SerializedFMUstateSize => "SerializedFMUstateSize",
-            F::SerializeFMUstate => "SerializeFMUstate",
-            F::DeSerializeFMUstate => "DeSerializeFMUstate",
-            F::GetDirectionalDerivative => "GetDirectionalDerivative",
-            F::SetRealInputDerivatives => "SetRealInputDerivatives",
-            F::GetRealOutputDerivatives => "GetRealOutputDerivatives",
-            F::DoStep => "DoStep",
-            F::CancelStep => "CancelStep",
-            F::GetStatus => "GetStatus",
-            F::GetRealStatus => "GetRealStatus",
-            F::GetIntegerStatus => "GetIntegerStatus",
-            F::GetBooleanStatus => "GetBooleanStatus",
-            F::GetStringStatus => "GetStringStatus",
-        };
-        format!("fmi2{n}")
-    }
-
-    /// FMI 2.0, section 4.2.4, the Co-Simulation table of which function may
-    /// be called in which state (for a slave whose steps never run
-    /// asynchronously, so StepInProgress, StepFailed and StepCanceled do
-    /// not occur).
-    fn allowed(self, s: S) -> bool {
-        use S::*;
-        let inspect = matches!(s, InitializationMode | StepComplete | Terminated | Error);
-        match self {
-            F::SetDebugLogging | F::Reset => true,
-            F::SetupExperiment | F::EnterInitializationMode => s == Instantiated,
-            F::ExitInitializationMode => s == InitializationMode,
-            F::Terminate | F::DoStep => s == StepComplete,
-            F::GetReal | F::GetInteger | F::GetBoolean | F::GetString => inspect,
-            F::SetReal | F::SetInteger | F::SetBoolean | F::SetString => {
-                matches!(s, Instantiated | InitializationMode | StepComplete)
-            }
-            F::GetFMUstate
-            | F::SetFMUstate
-            | F::FreeFMUstate
-            | F::SerializedFMUstateSize
-            | F::SerializeFMUstate
-            | F::DeSerializeFMUstate => true,
-            F::GetDirectionalDerivative => inspect,
-            F::SetRealInputDerivatives => {
-                matches!(s, Instantiated | InitializationMode | StepComplete)
-            }
-            F::GetRealOutputDerivatives => matches!(s, StepComplete | Terminated | Error),
-            F::CancelStep => false, // StepInProgress only
-            F::GetStatus
-            | F::GetRealStatus
-            | F::GetIntegerStatus
-            | F::GetBooleanStatus
-            | F::GetStringStatus => matches!(s, StepComplete | Terminated),
-        }
-    }
-}
+// The states, functions and call-order tables of the FMI 2.0 standard live in
+// fmi_host::shadow (shared with the fuzz targets in fuzz/).
 
 /// The shadow of one FMU state (fmi2FMUstate or serialized bytes).
 #[derive(Debug, Clone, Copy)]
@@ -1683,7 +1532,7 @@ fn random_call_sequences_controller() {
 //
 // The same oracle for Model Exchange instances of the example FMU
 // (der(x) = -k·x) and of the plant (P1, P2, v, y): a shadow of the Model
-// Exchange state machine, written here from the standard's table (section
+// Exchange state machine, written (in `fmi_host::shadow`) from the standard's table (section
 // 3.2.3), and of the model's values, driven by one function
 // ([`me_fuzz`]) for both; what differs per model is a [`MeModel`]. After
 // every call: never fmi2Fatal; a call the table forbids returns fmi2Error
@@ -1693,94 +1542,6 @@ fn random_call_sequences_controller() {
 // outside their states, the model's own rules) is an fmi2Error with its
 // message, after which the states and the readable values are unchanged;
 // and every answer that succeeds equals the shadow model bit for bit.
-
-/// The Model Exchange states, named as the layer prints them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum MeS {
-    Instantiated,
-    InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    Error,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum MeF {
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    SetReal,
-    GetReal,
-    SetTime,
-    SetContinuousStates,
-    GetContinuousStates,
-    GetDerivatives,
-    GetNominalsOfContinuousStates,
-    GetEventIndicators,
-    EnterEventMode,
-    NewDiscreteStates,
-    EnterContinuousTimeMode,
-    CompletedIntegratorStep,
-    GetDirectionalDerivative,
-    DoStep,
-    GetRealStatus,
-}
-
-const ME_F: [MeF; 20] = [
-    MeF::SetupExperiment,
-    MeF::EnterInitializationMode,
-    MeF::ExitInitializationMode,
-    MeF::Terminate,
-    MeF::Reset,
-    MeF::SetReal,
-    MeF::GetReal,
-    MeF::SetTime,
-    MeF::SetContinuousStates,
-    MeF::GetContinuousStates,
-    MeF::GetDerivatives,
-    MeF::GetNominalsOfContinuousStates,
-    MeF::GetEventIndicators,
-    MeF::EnterEventMode,
-    MeF::NewDiscreteStates,
-    MeF::EnterContinuousTimeMode,
-    MeF::CompletedIntegratorStep,
-    MeF::GetDirectionalDerivative,
-    MeF::DoStep,
-    MeF::GetRealStatus,
-];
-
-impl MeF {
-    fn c_name(self) -> String {
-        format!("fmi2{self:?}")
-    }
-
-    /// FMI 2.0, section 3.2.3; `None` for the Co-Simulation functions.
-    fn allowed(self, s: MeS) -> Option<bool> {
-        use MeS::*;
-        let after_init = s != Instantiated;
-        Some(match self {
-            MeF::SetupExperiment | MeF::EnterInitializationMode => s == Instantiated,
-            MeF::ExitInitializationMode => s == InitializationMode,
-            MeF::Terminate => matches!(s, EventMode | ContinuousTimeMode),
-            MeF::Reset | MeF::GetNominalsOfContinuousStates => true,
-            MeF::SetReal => s != Terminated && s != Error,
-            MeF::GetReal
-            | MeF::GetContinuousStates
-            | MeF::GetDerivatives
-            | MeF::GetEventIndicators
-            | MeF::GetDirectionalDerivative => after_init,
-            MeF::SetTime => matches!(s, EventMode | ContinuousTimeMode),
-            MeF::SetContinuousStates | MeF::EnterEventMode | MeF::CompletedIntegratorStep => {
-                s == ContinuousTimeMode
-            }
-            MeF::NewDiscreteStates | MeF::EnterContinuousTimeMode => s == EventMode,
-            MeF::DoStep | MeF::GetRealStatus => return None,
-        })
-    }
-}
 
 /// The shadow instance: state and the model's values.
 #[derive(Debug, Clone, Copy)]
