@@ -55,6 +55,20 @@ typedef enum {
     HydraulicServo_vr_der_P2_ = 47,
     HydraulicServo_vr_der_v_ = 48,
     HydraulicServo_vr_der_y_ = 49,
+    HydraulicServo_vr_spool = 50,
+    HydraulicServo_vr_spool_rate = 51,
+    HydraulicServo_vr_der_spool_ = 52,
+    HydraulicServo_vr_der_spool_rate_ = 53,
+    HydraulicServo_vr_valve_bandwidth = 54,
+    HydraulicServo_vr_valve_damping = 55,
+    HydraulicServo_vr_u_rated = 56,
+    HydraulicServo_vr_y_resolution = 57,
+    HydraulicServo_vr_y_noise = 58,
+    HydraulicServo_vr_P_noise = 59,
+    HydraulicServo_vr_noise_seed = 60,
+    HydraulicServo_vr_y_meas = 61,
+    HydraulicServo_vr_P1_meas = 62,
+    HydraulicServo_vr_P2_meas = 63,
 } HydraulicServo_ValueReference;
 
 /* IntegralSMC: value references (fmi2ValueReference). */

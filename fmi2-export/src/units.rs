@@ -147,3 +147,18 @@ pub const PA_PER_S: Unit = Unit {
     name: "Pa/s",
     base: Some([1, -1, -3, 0]),
 };
+/// A frequency (the servo valve's bandwidth).
+pub const HERTZ: Unit = Unit {
+    name: "Hz",
+    base: Some([0, 0, -1, 0]),
+};
+/// A current's rate (the spool's velocity, in current units).
+pub const A_PER_S: Unit = Unit {
+    name: "A/s",
+    base: Some([0, 0, -1, 1]),
+};
+/// A current's second derivative (the spool's acceleration).
+pub const A_PER_S2: Unit = Unit {
+    name: "A/s2",
+    base: Some([0, 0, -2, 1]),
+};

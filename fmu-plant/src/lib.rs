@@ -14,6 +14,7 @@ pub mod model;
 pub mod physics;
 pub mod solver;
 pub mod trim;
+pub mod valve;
 
 pub use model::{INFO, P_START_DEFAULT, Plant, SolverSettings};
 pub use physics::{Orifice, Params, State};

@@ -4,6 +4,7 @@
 use crate::physics::{D, F_LOAD, Jacobian, Orifice, P_ATM, P1, P2, Params, State, U, V, Y};
 use crate::solver::{Dopri5, Failure, Stats};
 use crate::trim::trim;
+use crate::valve::{self, SPOOL, SPOOL_RATE, Sensor, State6, Valve};
 use fmi2_export::decl::{derivative, input, output, parameter};
 use fmi2_export::fmt::{exact, exact_of, quantity as q, time as tm};
 use fmi2_export::units;
@@ -77,6 +78,18 @@ pub struct Plant {
     at_stop: bool,
     /// Model Exchange: the master's time (fmi2SetTime), for log messages.
     t: f64,
+    /// The servo valve's spool (static by default: the paper's valve).
+    valve: Valve,
+    /// The position and pressure sensors (exact by default).
+    sensor: Sensor,
+    /// The spool state `[x_v, w_v]` (constant with a static valve).
+    spool: [f64; 2],
+    /// The integrator of the extended state, used with a dynamic valve.
+    solver6: Dopri5<6>,
+    /// Index of the current sample of the sensors' noise: the communication
+    /// points since initialization (in Model Exchange, the completed
+    /// integrator steps).
+    sample: u64,
 }
 
 /// `init`: 1 = the given start values, 2 = the equilibrium at `y_start`.
@@ -87,10 +100,17 @@ pub const INIT_EQUILIBRIUM: i32 = 2;
 /// The tightest relative tolerance a master's tolerance can ask for.
 pub const MIN_MASTER_RTOL: f64 = 1e-13;
 
-const SAVE_MAGIC: u32 = 0x4853_5034; // "HSP4"
+const SAVE_MAGIC: u32 = 0x4853_5035; // "HSP5": with the spool and the noise counter
 
 fn nominal_scale(p: &Params) -> State {
     State::new(p.Ps, p.Ps, 1.0, 1.0)
+}
+
+/// The nominal values of the extended state: those of [`nominal_scale`],
+/// the rated current for the spool and `u_rated·ω_v` for its rate.
+fn nominal_scale6(p: &Params, v: &Valve) -> State6 {
+    let r = v.u_rated.abs();
+    State6::new(p.Ps, p.Ps, 1.0, 1.0, r, r * v.omega().max(1.0))
 }
 
 impl Plant {
@@ -113,6 +133,8 @@ impl Plant {
         p.orifice_code = Params::NOMINAL.orifice.code();
         p.x_start = State::new(P_START_DEFAULT, P_START_DEFAULT, 0.0, 0.0);
         p.settings = SolverSettings::DEFAULT;
+        p.valve = Valve::DEFAULT;
+        p.sensor = Sensor::EXACT;
         p.x = p.x_start;
         p.reset_solver();
         p.initialized = true;
@@ -123,6 +145,12 @@ impl Plant {
         let (rtol, atol) = self.effective_tolerances();
         let s = self.settings;
         self.solver = Dopri5::new(rtol, atol, s.max_step, nominal_scale(&self.params));
+        self.solver6 = Dopri5::new(
+            rtol,
+            atol,
+            s.max_step,
+            nominal_scale6(&self.params, &self.valve),
+        );
     }
 
     /// The tolerances `(rtol, atol)` the integrator uses: the parameters,
@@ -150,7 +178,84 @@ impl Plant {
     /// dropped).
     pub fn set_state(&mut self, x: State) {
         self.x = x;
+        self.invalidate();
+    }
+
+    /// Marks both integrators' stored derivatives stale.
+    fn invalidate(&mut self) {
         self.solver.invalidate();
+        self.solver6.invalidate();
+    }
+
+    /// The spool state `[x_v, w_v]` ([A], [A/s]).
+    pub fn spool(&self) -> [f64; 2] {
+        self.spool
+    }
+
+    /// Overwrites the spool state (see [`Plant::set_state`]).
+    pub fn set_spool(&mut self, spool: [f64; 2]) {
+        self.spool = spool;
+        self.invalidate();
+    }
+
+    /// The valve's spool parameters.
+    pub fn valve(&self) -> &Valve {
+        &self.valve
+    }
+
+    /// The sensors' parameters.
+    pub fn sensor(&self) -> &Sensor {
+        &self.sensor
+    }
+
+    /// Sets the spool (before initialization, as the FMI parameters).
+    pub fn set_valve(&mut self, valve: Valve) {
+        self.valve = valve;
+        self.invalidate();
+    }
+
+    /// Sets the sensors (as the FMI parameters).
+    pub fn set_sensor(&mut self, sensor: Sensor) {
+        self.sensor = sensor;
+    }
+
+    /// The noise sample index: communication points since initialization.
+    pub fn sample(&self) -> u64 {
+        self.sample
+    }
+
+    /// The opening that enters (2)–(3): `u` with a static valve, else the
+    /// spool's, clamped at the rated current.
+    pub fn opening(&self) -> f64 {
+        if self.valve.is_dynamic() {
+            self.valve.opening(self.spool[0])
+        } else {
+            self.u
+        }
+    }
+
+    /// The measured position at the current sample.
+    pub fn y_meas(&self) -> f64 {
+        self.sensor.y_meas(self.x[Y], self.sample)
+    }
+
+    /// The measured chamber pressures at the current sample.
+    pub fn p_meas(&self) -> (f64, f64) {
+        (
+            self.sensor.p_meas(self.x[P1], 1, self.sample),
+            self.sensor.p_meas(self.x[P2], 2, self.sample),
+        )
+    }
+
+    /// The extended state `[P1, P2, v, y, x_v, w_v]`.
+    pub fn state6(&self) -> State6 {
+        valve::join(&self.x, self.spool)
+    }
+
+    /// The extended right-hand side at the current state and inputs.
+    pub fn rhs6(&self) -> State6 {
+        self.valve
+            .rhs6(&self.params, &self.state6(), self.u, self.d, self.f_load)
     }
 
     /// The holding current of the still start [A]: the `u` that keeps the
@@ -190,40 +295,48 @@ impl Plant {
     fn set_u(&mut self, u: f64) {
         if u.to_bits() != self.u.to_bits() {
             self.u = u;
-            self.solver.invalidate();
+            self.invalidate();
         }
     }
     fn set_d(&mut self, d: f64) {
         if d.to_bits() != self.d.to_bits() {
             self.d = d;
-            self.solver.invalidate();
+            self.invalidate();
         }
     }
     fn set_f_load(&mut self, f: f64) {
         if f.to_bits() != self.f_load.to_bits() {
             self.f_load = f;
-            self.solver.invalidate();
+            self.invalidate();
         }
     }
 
     /// Cumulative solver statistics since initialization.
     pub fn stats(&self) -> Stats {
-        self.solver.stats
+        if self.valve.is_dynamic() {
+            self.solver6.stats
+        } else {
+            self.solver.stats
+        }
     }
 
     /// The solver's current step-size guess [s].
     pub fn step_guess(&self) -> f64 {
-        self.solver.step_guess()
+        if self.valve.is_dynamic() {
+            self.solver6.step_guess()
+        } else {
+            self.solver.step_guess()
+        }
     }
 
-    /// Flow into chamber 1 at the current state and input [m³/s].
+    /// Flow into chamber 1 at the current state and opening [m³/s].
     pub fn q1(&self) -> f64 {
-        self.params.q1(self.x[P1], self.u)
+        self.params.q1(self.x[P1], self.opening())
     }
 
-    /// Flow into chamber 2 at the current state and input [m³/s].
+    /// Flow into chamber 2 at the current state and opening [m³/s].
     pub fn q2(&self) -> f64 {
-        self.params.q2(self.x[P2], self.u)
+        self.params.q2(self.x[P2], self.opening())
     }
 
     /// `S1·P1 − S2·P2` [N].
@@ -395,6 +508,32 @@ impl Plant {
                 );
             }
         }
+        let v = &self.valve;
+        if !(v.bandwidth >= 0.0) {
+            return fail(
+                "valve_bandwidth",
+                v.bandwidth,
+                "valve_bandwidth >= 0 (0 = static valve)",
+            );
+        }
+        if v.is_dynamic() {
+            if !(v.damping > 0.0) {
+                return fail("valve_damping", v.damping, "valve_damping > 0");
+            }
+            if !(v.u_rated > 0.0) {
+                return fail("u_rated", v.u_rated, "u_rated > 0");
+            }
+        }
+        let sn = &self.sensor;
+        for (name, x) in [
+            ("y_resolution", sn.y_resolution),
+            ("y_noise", sn.y_noise),
+            ("P_noise", sn.P_noise),
+        ] {
+            if !(x >= 0.0) {
+                return fail(name, x, &format!("{name} >= 0"));
+            }
+        }
         if !(self.init_code == INIT_GIVEN || self.init_code == INIT_EQUILIBRIUM) {
             return Err(format!(
                 "parameter init = {} violates the rule init in {{1 (given), 2 (equilibrium)}}",
@@ -487,50 +626,78 @@ impl Plant {
         self.params.jacobian(&self.x, self.u, self.d, self.f_load)
     }
 
+    /// The extended Jacobian ([`Valve::jacobian6`]) at the current state
+    /// and inputs.
+    pub fn jacobian6(&self) -> valve::Jacobian6 {
+        self.valve
+            .jacobian6(&self.params, &self.state6(), self.u, self.d, self.f_load)
+    }
+
     /// The row of the variable `vr` (a derivative or a Real output) of the
-    /// Jacobian with respect to `[P1, P2, v, y, u, d, F_load]`.
-    fn jacobian_row(&self, j: &Jacobian, vr: u32) -> Result<[f64; 7], String> {
+    /// Jacobian with respect to `[P1, P2, v, y, x_v, w_v, u, d, F_load]`.
+    fn jacobian_row(&self, j: &valve::Jacobian6, vr: u32) -> Result<[f64; 9], String> {
         let row_of = |i: usize| {
-            let mut r = [0.0; 7];
+            let mut r = [0.0; 9];
             for (c, e) in r.iter_mut().enumerate() {
-                *e = if c < 4 {
+                *e = if c < 6 {
                     j.fx[(i, c)]
                 } else {
-                    j.fw[(i, c - 4)]
+                    j.fw[(i, c - 6)]
                 };
             }
             r
         };
         let unit = |c: usize| {
-            let mut r = [0.0; 7];
+            let mut r = [0.0; 9];
             r[c] = 1.0;
             r
         };
         let p = &self.params;
         let x = &self.x;
+        // The column of the opening: u with a static valve, else x_v.
+        let (op_col, op_gain) = if self.valve.is_dynamic() {
+            (SPOOL, self.valve.dopening(self.spool[0]))
+        } else {
+            (6 + U, 1.0)
+        };
         Ok(match vr {
             VR_DER_P1 => row_of(P1),
             VR_DER_P2 => row_of(P2),
             VR_DER_V => row_of(V),
             VR_DER_Y => row_of(Y),
+            VR_DER_SPOOL => row_of(SPOOL),
+            VR_DER_SPOOL_RATE => row_of(SPOOL_RATE),
             VR_Y => unit(Y),
             VR_V => unit(V),
             VR_P1 => unit(P1),
             VR_P2 => unit(P2),
+            VR_SPOOL => unit(SPOOL),
+            VR_SPOOL_RATE => unit(SPOOL_RATE),
             VR_Q1 => {
-                let (dp, du) = p.dq1(x[P1], self.u);
-                [dp, 0.0, 0.0, 0.0, du, 0.0, 0.0]
+                let (dp, du) = p.dq1(x[P1], self.opening());
+                let mut r = [0.0; 9];
+                r[P1] = dp;
+                r[op_col] = du * op_gain;
+                r
             }
             VR_Q2 => {
-                let (dp, du) = p.dq2(x[P2], self.u);
-                [0.0, dp, 0.0, 0.0, du, 0.0, 0.0]
+                let (dp, du) = p.dq2(x[P2], self.opening());
+                let mut r = [0.0; 9];
+                r[P2] = dp;
+                r[op_col] = du * op_gain;
+                r
             }
-            VR_F_HYD => [p.S1, -p.S2, 0.0, 0.0, 0.0, 0.0, 0.0],
+            VR_F_HYD => [p.S1, -p.S2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             VR_F_STOP => {
                 let (dy, dydot) = p.dstop_force(x[Y], x[V] + self.d);
-                [0.0, 0.0, dydot, dy, 0.0, dydot, 0.0]
+                [0.0, 0.0, dydot, dy, 0.0, 0.0, 0.0, dydot, 0.0]
             }
-            VR_N_STEPS | VR_N_RHS | VR_U_TRIM => [0.0; 7],
+            // The quantizer is a staircase: slope 0 between its steps.
+            VR_Y_MEAS if self.sensor.y_resolution > 0.0 => [0.0; 9],
+            VR_Y_MEAS => unit(Y),
+            VR_P1_MEAS => unit(P1),
+            VR_P2_MEAS => unit(P2),
+            VR_N_STEPS | VR_N_RHS | VR_U_TRIM => [0.0; 9],
             _ => return Err(format!("no partial derivatives of value reference {vr}")),
         })
     }
@@ -646,6 +813,20 @@ impl Model for Plant {
             u_trim: 0.0,
             at_stop: false,
             t: 0.0,
+            valve: Valve {
+                bandwidth: 0.0,
+                damping: 0.0,
+                u_rated: 0.0,
+            },
+            sensor: Sensor {
+                y_resolution: 0.0,
+                y_noise: 0.0,
+                P_noise: 0.0,
+                seed: 0,
+            },
+            spool: [0.0, 0.0],
+            solver6: Dopri5::new(0.0, 0.0, 0.0, State6::zeros()),
+            sample: 0,
         }
     }
 
@@ -681,6 +862,21 @@ impl Model for Plant {
                 );
             }
         }
+        // The spool starts at rest at the holding current (closed with
+        // init = given).
+        self.spool = [0.0, 0.0];
+        if self.valve.is_dynamic() {
+            if !(self.u_trim.abs() <= self.valve.u_rated) {
+                return Err(format!(
+                    "init = equilibrium: the holding current u_trim = {} is beyond the rated \
+                     current u_rated = {} of the spool",
+                    exact(self.u_trim, "A"),
+                    exact(self.valve.u_rated, "A")
+                ));
+            }
+            self.spool = [self.u_trim, 0.0];
+        }
+        self.sample = 0;
         self.reset_solver();
         self.initialized = true;
         self.cavitating = false;
@@ -733,32 +929,57 @@ impl Model for Plant {
         if h == 0.0 {
             return Ok(());
         }
-        let before = self.solver.stats;
+        let before = self.stats();
         let p = &self.params;
         let (u, d, fl) = (self.u, self.d, self.f_load);
-        let nan = State::repeat(f64::NAN);
         // Time of the latest right-hand-side call outside the stroke.
         let t_out = Cell::new(f64::NEG_INFINITY);
-        let res = self.solver.integrate(
-            |tt, x: &State| {
-                if p.in_stroke(x[Y]) {
-                    p.rhs(x, u, d, fl)
-                } else {
-                    t_out.set(tt);
-                    nan
-                }
-            },
-            |x: &State| p.in_stroke(x[Y]),
-            t,
-            t + h,
-            &mut self.x,
-        );
+        let res = if self.valve.is_dynamic() {
+            // The spool's states are integrated with the others.
+            let vl = self.valve;
+            let nan = State6::repeat(f64::NAN);
+            let mut x6 = valve::join(&self.x, self.spool);
+            let res = self.solver6.integrate(
+                |tt, x: &State6| {
+                    if p.in_stroke(x[Y]) {
+                        vl.rhs6(p, x, u, d, fl)
+                    } else {
+                        t_out.set(tt);
+                        nan
+                    }
+                },
+                |x: &State6| p.in_stroke(x[Y]),
+                t,
+                t + h,
+                &mut x6,
+            );
+            (self.x, self.spool) = valve::split(&x6);
+            res
+        } else {
+            let nan = State::repeat(f64::NAN);
+            self.solver.integrate(
+                |tt, x: &State| {
+                    if p.in_stroke(x[Y]) {
+                        p.rhs(x, u, d, fl)
+                    } else {
+                        t_out.set(tt);
+                        nan
+                    }
+                },
+                |x: &State| p.in_stroke(x[Y]),
+                t,
+                t + h,
+                &mut self.x,
+            )
+        };
         match res {
             Ok(()) => {
+                // The next communication point: a new sample of the noise.
+                self.sample += 1;
                 self.warn_below_zero(t + h, log);
                 self.log_stop(t + h, log);
                 if log.enabled("logEvents") {
-                    let s = self.solver.stats;
+                    let s = self.stats();
                     log.event(
                         "logEvents",
                         &format!(
@@ -772,7 +993,7 @@ impl Model for Plant {
                             s.accepted,
                             s.rejected,
                             s.rhs,
-                            tm(self.solver.step_guess())
+                            tm(self.step_guess())
                         ),
                     );
                 }
@@ -793,24 +1014,26 @@ impl Model for Plant {
     }
 
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
-        let x = State::from_column_slice(x);
+        let x6 = State6::from_column_slice(x);
+        let (x, spool) = valve::split(&x6);
         self.me_check(&x)?;
         self.set_state(x);
+        self.set_spool(spool);
         Ok(())
     }
 
-    /// Eqs. (1a)–(1d): the same [`Params::rhs`] the Co-Simulation
-    /// integrator steps.
+    /// Eqs. (1a)–(1d) and the spool: the same right-hand sides the
+    /// Co-Simulation integrator steps ([`Params::rhs`] with a static valve,
+    /// whose spool derivatives are 0; [`Valve::rhs6`] with a dynamic one).
     fn derivatives(&self, dx: &mut [f64]) -> Result<(), String> {
         self.me_check(&self.x)?;
-        let f = self.params.rhs(&self.x, self.u, self.d, self.f_load);
-        dx.copy_from_slice(f.as_slice());
+        dx.copy_from_slice(self.rhs6().as_slice());
         Ok(())
     }
 
     fn nominals(&self, nominal: &mut [f64]) {
-        // P1, P2, v, y
-        nominal.copy_from_slice(&[1e7, 1e7, 1.0, 0.1]);
+        // P1, P2, v, y, x_v, w_v
+        nominal.copy_from_slice(&[1e7, 1e7, 1.0, 0.1, 0.02, 10.0]);
     }
 
     /// No event indicators: the end stops' contact force is continuous in
@@ -818,6 +1041,7 @@ impl Model for Plant {
     /// Cavitation below 0 Pa and the contact changes are counted and logged
     /// here, as after a Co-Simulation step.
     fn completed_integrator_step(&mut self, log: &mut dyn Log) -> Result<bool, String> {
+        self.sample += 1;
         self.warn_below_zero(self.t, log);
         self.log_stop(self.t, log);
         Ok(false)
@@ -825,7 +1049,7 @@ impl Model for Plant {
 
     fn jacobian(&self, unknowns: &[u32], knowns: &[u32], jac: &mut [f64]) -> Result<(), String> {
         self.me_check(&self.x)?;
-        let j = Plant::jacobian(self);
+        let j = self.jacobian6();
         let cols = knowns
             .iter()
             .map(|&k| match k {
@@ -833,9 +1057,11 @@ impl Model for Plant {
                 VR_P2 => Ok(P2),
                 VR_V => Ok(V),
                 VR_Y => Ok(Y),
-                VR_U => Ok(4 + U),
-                VR_D => Ok(4 + D),
-                VR_F_LOAD => Ok(4 + F_LOAD),
+                VR_SPOOL => Ok(SPOOL),
+                VR_SPOOL_RATE => Ok(SPOOL_RATE),
+                VR_U => Ok(6 + U),
+                VR_D => Ok(6 + D),
+                VR_F_LOAD => Ok(6 + F_LOAD),
                 _ => Err(format!(
                     "no partial derivatives with respect to value reference {k}"
                 )),
@@ -863,6 +1089,9 @@ impl Model for Plant {
         w.bool(self.master_tol.is_some());
         w.f64(self.master_tol.unwrap_or(0.0));
         self.solver.save(w);
+        w.f64s(&self.spool);
+        w.u64(self.sample);
+        self.solver6.save(w);
     }
 
     fn load_state(&mut self, r: &mut Reader) -> Result<(), String> {
@@ -899,6 +1128,19 @@ impl Model for Plant {
         let max_step = self.settings.max_step;
         self.solver = Dopri5::new(rtol_eff, atol_eff, max_step, nominal_scale(&self.params));
         self.solver.load(r)?;
+        let spool: [f64; 2] = r.f64s()?;
+        self.sample = r.u64()?;
+        self.solver6 = Dopri5::new(
+            rtol_eff,
+            atol_eff,
+            max_step,
+            nominal_scale6(&self.params, &self.valve),
+        );
+        self.solver6.load(r)?;
+        if !spool.iter().all(|v| v.is_finite()) {
+            return Err("saved state: the spool state is non-finite".into());
+        }
+        self.spool = spool;
         if initialized {
             self.check().map_err(|e| format!("saved state: {e}"))?;
             if !self.x.iter().all(|v| v.is_finite())
@@ -953,6 +1195,20 @@ pub const VR_DER_P2: u32 = 47;
 pub const VR_DER_V: u32 = 48;
 /// See [`VR_U`].
 pub const VR_DER_Y: u32 = 49;
+/// See [`VR_U`].
+pub const VR_SPOOL: u32 = 50;
+/// See [`VR_U`].
+pub const VR_SPOOL_RATE: u32 = 51;
+/// See [`VR_U`].
+pub const VR_DER_SPOOL: u32 = 52;
+/// See [`VR_U`].
+pub const VR_DER_SPOOL_RATE: u32 = 53;
+/// See [`VR_U`].
+pub const VR_Y_MEAS: u32 = 61;
+/// See [`VR_U`].
+pub const VR_P1_MEAS: u32 = 62;
+/// See [`VR_U`].
+pub const VR_P2_MEAS: u32 = 63;
 
 /// What the chamber pressures' derivatives depend on at initialization
 /// (from the start values, as the state outputs), besides the chamber's own
@@ -961,6 +1217,7 @@ pub const VR_DER_Y: u32 = 49;
 /// chambers see v + d).
 const CHAMBER_INITIAL: &[&str] = &[
     "u",
+    "valve_bandwidth",
     "d",
     "B",
     "Ps",
@@ -1007,7 +1264,7 @@ const DER_V_INITIAL: &[&str] = &[
 ];
 
 fn rhs_of(p: &Plant, i: usize) -> f64 {
-    p.params.rhs(&p.x, p.u, p.d, p.f_load)[i]
+    p.rhs6()[i]
 }
 
 const UNITS: &[Unit] = &[
@@ -1030,6 +1287,9 @@ const UNITS: &[Unit] = &[
     units::N_S_PER_M2,
     units::PA_PER_S,
     units::M_PER_S2,
+    units::HERTZ,
+    units::A_PER_S,
+    units::A_PER_S2,
 ];
 
 /// The `init` enumeration.
@@ -1149,18 +1409,18 @@ static VARIABLES: &[Variable<Plant>] = &[
         .nominal(1e7).initial_depends_on(&["P2_start"]).real_out("Pa", |p| p.x[P2]),
     output("Q1", "Valve flow into chamber 1, eq. (2)")
         .depends_on(&["u"])
-        .initial_depends_on(&["u", "Ps", "Pr", "k", "alpha", "gamma", "P1_start", "orifice"])
+        .initial_depends_on(&["u", "Ps", "Pr", "k", "alpha", "gamma", "P1_start", "orifice", "valve_bandwidth"])
         .real_out("m3/s", Plant::q1),
     output("Q2", "Valve flow into chamber 2, eq. (3)")
         .depends_on(&["u"])
-        .initial_depends_on(&["u", "Ps", "Pr", "k", "alpha", "gamma", "P2_start", "orifice"])
+        .initial_depends_on(&["u", "Ps", "Pr", "k", "alpha", "gamma", "P2_start", "orifice", "valve_bandwidth"])
         .real_out("m3/s", Plant::q2),
     output("F_hyd", "Hydraulic force S1*P1 - S2*P2")
         .initial_depends_on(&["S1", "S2", "P1_start", "P2_start"]).real_out("N", Plant::f_hyd),
     output("n_steps", "Accepted internal integrator steps since initialization")
-        .discrete().initial_depends_on(&[]).integer_out(|p| count(p.solver.stats.accepted)),
+        .discrete().initial_depends_on(&[]).integer_out(|p| count(p.stats().accepted)),
     output("n_rhs", "Right-hand-side evaluations since initialization")
-        .discrete().initial_depends_on(&[]).integer_out(|p| count(p.solver.stats.rhs)),
+        .discrete().initial_depends_on(&[]).integer_out(|p| count(p.stats().rhs)),
     // Beyond the paper: end stops, cavitation and the still start (appended,
     // so the paper's variables keep their value references).
     parameter("end_stops", "End stops at y_min and y_max (Hunt-Crossley contact); false: the paper's open stroke, leaving it is an error")
@@ -1195,10 +1455,10 @@ static VARIABLES: &[Variable<Plant>] = &[
     // vector's order), appended so every other variable keeps its value
     // reference. d enters (1a)-(1c) beyond an end stop.
     derivative("der(P1)", "Eq. (1a): dP1/dt = E(P1)/(V0 + S1*y)*(Q1 - S1*v)", "P1")
-        .depends_on(&["P1", "v", "y", "u", "d"]).initial_depends_on(DER_P1_INITIAL)
+        .depends_on(&["P1", "v", "y", "u", "d", "spool"]).initial_depends_on(DER_P1_INITIAL)
         .real_out("Pa/s", |p| rhs_of(p, P1)),
     derivative("der(P2)", "Eq. (1b): dP2/dt = E(P2)/(V0 - S2*y)*(Q2 + S2*v)", "P2")
-        .depends_on(&["P2", "v", "y", "u", "d"]).initial_depends_on(DER_P2_INITIAL)
+        .depends_on(&["P2", "v", "y", "u", "d", "spool"]).initial_depends_on(DER_P2_INITIAL)
         .real_out("Pa/s", |p| rhs_of(p, P2)),
     derivative("der(v)", "Eq. (1c): dv/dt = (S1*P1 - S2*P2 - b*v - kl*y - F_load + F_stop)/(m + m0)", "v")
         .depends_on(&["P1", "P2", "v", "y", "d", "F_load"]).initial_depends_on(DER_V_INITIAL)
@@ -1206,6 +1466,51 @@ static VARIABLES: &[Variable<Plant>] = &[
     derivative("der(y)", "Eq. (1d): dy/dt = v + d", "y")
         .depends_on(&["v", "d"]).initial_depends_on(&["d", "v_start"])
         .real_out("m/s", |p| rhs_of(p, Y)),
+    // Beyond the paper: the servo valve's spool (two states, declared
+    // whatever valve_bandwidth is: with 0, the paper's static valve, their
+    // derivatives are 0 and the opening is u) and the sensors. Appended, so
+    // every other variable keeps its value reference. In Initialization
+    // Mode the spool is at rest and closed; it starts at u_trim at
+    // fmi2ExitInitializationMode.
+    output("spool", "Servo-valve spool position x_v, as the current that opens the valve as far \
+                     (a state; constant with valve_bandwidth = 0)")
+        .nominal(0.02).initial_depends_on(&[]).real_out("A", |p| p.spool[0]),
+    output("spool_rate", "Servo-valve spool velocity w_v = dx_v/dt (a state; constant with valve_bandwidth = 0)")
+        .nominal(10.0).initial_depends_on(&[]).real_out("A/s", |p| p.spool[1]),
+    derivative("der(spool)", "dx_v/dt = w_v (0 with valve_bandwidth = 0)", "spool")
+        .depends_on(&["spool_rate"]).initial_depends_on(&[])
+        .real_out("A/s", |p| p.rhs6()[SPOOL]),
+    derivative("der(spool_rate)", "dw_v/dt = w^2*(clamp(u, +-u_rated) - x_v) - 2*zeta*w*w_v, \
+                                   w = 2*pi*valve_bandwidth (0 with valve_bandwidth = 0)", "spool_rate")
+        .depends_on(&["spool", "spool_rate", "u"]).initial_depends_on(&["u", "valve_bandwidth", "u_rated"])
+        .real_out("A/s2", |p| p.rhs6()[SPOOL_RATE]),
+    parameter("valve_bandwidth", "Natural frequency of the servo-valve spool, a second-order lag from u to the \
+                                  opening of eqs. (2)-(3) (>= 0; 0 = the paper's static valve, opening = u)")
+        .min(0.0).real("Hz", Valve::DEFAULT.bandwidth, field!(valve.bandwidth)),
+    parameter("valve_damping", "Damping ratio of the spool (> 0; used with valve_bandwidth > 0)")
+        .min(0.0).real("1", Valve::DEFAULT.damping, field!(valve.damping)),
+    parameter("u_rated", "Rated current: the spool's travel, |opening| <= u_rated and the command clamped \
+                          to it (> 0; used with valve_bandwidth > 0)")
+        .min(0.0).real("A", Valve::DEFAULT.u_rated, field!(valve.u_rated)),
+    parameter("y_resolution", "Quantization step of y_meas, rounding to the nearest multiple (>= 0; 0 = exact)")
+        .min(0.0).real("m", 0.0, field!(sensor.y_resolution)),
+    parameter("y_noise", "Standard deviation of the white position noise of y_meas, one sample per \
+                          communication point (>= 0)")
+        .min(0.0).real("m", 0.0, field!(sensor.y_noise)),
+    parameter("P_noise", "Standard deviation of the white pressure noise of P1_meas and P2_meas, one sample \
+                          per communication point (>= 0)")
+        .min(0.0).real("Pa", 0.0, field!(sensor.P_noise)),
+    parameter("noise_seed", "Seed of the sensors' noise: the same seed gives the same samples")
+        .integer(Sensor::EXACT.seed, field!(sensor.seed)),
+    output("y_meas", "Measured rod position: y plus noise (y_noise), quantized to y_resolution")
+        .nominal(0.1).initial_depends_on(&["y_start", "y_resolution", "y_noise", "noise_seed"])
+        .real_out("m", Plant::y_meas),
+    output("P1_meas", "Measured chamber-1 pressure: P1 plus noise (P_noise)")
+        .nominal(1e7).initial_depends_on(&["P1_start", "P_noise", "noise_seed"])
+        .real_out("Pa", |p| p.p_meas().0),
+    output("P2_meas", "Measured chamber-2 pressure: P2 plus noise (P_noise)")
+        .nominal(1e7).initial_depends_on(&["P2_start", "P_noise", "noise_seed"])
+        .real_out("Pa", |p| p.p_meas().1),
 ];
 
 /// The model's identity and table.

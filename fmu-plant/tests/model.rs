@@ -117,6 +117,20 @@ fn table_is_consistent() {
             "der(P2)",
             "der(v)",
             "der(y)",
+            "spool",
+            "spool_rate",
+            "der(spool)",
+            "der(spool_rate)",
+            "valve_bandwidth",
+            "valve_damping",
+            "u_rated",
+            "y_resolution",
+            "y_noise",
+            "P_noise",
+            "noise_seed",
+            "y_meas",
+            "P1_meas",
+            "P2_meas",
         ]
     );
     // At initialization the states show their start values, whatever u is.
@@ -134,10 +148,12 @@ fn table_is_consistent() {
         // of eqs. (1a)-(1d) (d beyond an end stop).
         let deps: &[&str] = match v.name {
             "Q1" | "Q2" => &["u"],
-            "der(P1)" => &["P1", "v", "y", "u", "d"],
-            "der(P2)" => &["P2", "v", "y", "u", "d"],
+            "der(P1)" => &["P1", "v", "y", "u", "d", "spool"],
+            "der(P2)" => &["P2", "v", "y", "u", "d", "spool"],
             "der(v)" => &["P1", "P2", "v", "y", "d", "F_load"],
             "der(y)" => &["v", "d"],
+            "der(spool)" => &["spool_rate"],
+            "der(spool_rate)" => &["spool", "spool_rate", "u"],
             _ => &[],
         };
         assert_eq!(v.depends_on, deps, "{}", v.name);
@@ -700,10 +716,21 @@ fn jacobian_value_references_match_the_table() {
         ("der(P2)", VR_DER_P2),
         ("der(v)", VR_DER_V),
         ("der(y)", VR_DER_Y),
+        ("spool", VR_SPOOL),
+        ("spool_rate", VR_SPOOL_RATE),
+        ("der(spool)", VR_DER_SPOOL),
+        ("der(spool_rate)", VR_DER_SPOOL_RATE),
+        ("y_meas", VR_Y_MEAS),
+        ("P1_meas", VR_P1_MEAS),
+        ("P2_meas", VR_P2_MEAS),
     ] {
         assert_eq!(INFO.vr(name), Some(vr), "{name}");
     }
-    // The states, in the order of the derivative declarations: P1, P2, v, y.
+    // The states, in the order of the derivative declarations: P1, P2, v,
+    // y, then the spool's x_v and w_v.
     let states: Vec<u32> = INFO.state_vrs().collect();
-    assert_eq!(states, vec![VR_P1, VR_P2, VR_V, VR_Y]);
+    assert_eq!(
+        states,
+        vec![VR_P1, VR_P2, VR_V, VR_Y, VR_SPOOL, VR_SPOOL_RATE]
+    );
 }

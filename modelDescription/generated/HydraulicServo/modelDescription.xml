@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{83dcc00b-0b42-8eea-652b-d72d75cafd20}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicServo" guid="{02fd166b-eb98-c537-3e99-8dd3a28b9ec0}" description="Hydraulic servo plant (valve + single-rod cylinder + mass-spring load) of eqs. (1)-(3), integrated by an adaptive Dormand-Prince 5(4) inside each communication step" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="HydraulicServo" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="HydraulicServo" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -61,6 +61,15 @@
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="A/s">
+      <BaseUnit s="-1" A="1"/>
+    </Unit>
+    <Unit name="A/s2">
+      <BaseUnit s="-2" A="1"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -237,6 +246,48 @@
     <ScalarVariable name="der(y)" valueReference="49" description="Eq. (1d): dy/dt = v + d" causality="local" variability="continuous" initial="calculated">
       <Real unit="m/s" displayUnit="mm/s" derivative="25"/>
     </ScalarVariable>
+    <ScalarVariable name="spool" valueReference="50" description="Servo-valve spool position x_v, as the current that opens the valve as far (a state; constant with valve_bandwidth = 0)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="A" displayUnit="mA" nominal="0.02"/>
+    </ScalarVariable>
+    <ScalarVariable name="spool_rate" valueReference="51" description="Servo-valve spool velocity w_v = dx_v/dt (a state; constant with valve_bandwidth = 0)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="A/s" nominal="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(spool)" valueReference="52" description="dx_v/dt = w_v (0 with valve_bandwidth = 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="A/s" derivative="51"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(spool_rate)" valueReference="53" description="dw_v/dt = w^2*(clamp(u, +-u_rated) - x_v) - 2*zeta*w*w_v, w = 2*pi*valve_bandwidth (0 with valve_bandwidth = 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="A/s2" derivative="52"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve_bandwidth" valueReference="54" description="Natural frequency of the servo-valve spool, a second-order lag from u to the opening of eqs. (2)-(3) (&gt;= 0; 0 = the paper&apos;s static valve, opening = u)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve_damping" valueReference="55" description="Damping ratio of the spool (&gt; 0; used with valve_bandwidth &gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" start="0.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="u_rated" valueReference="56" description="Rated current: the spool&apos;s travel, |opening| &lt;= u_rated and the command clamped to it (&gt; 0; used with valve_bandwidth &gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="A" displayUnit="mA" min="0" start="0.02"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_resolution" valueReference="57" description="Quantization step of y_meas, rounding to the nearest multiple (&gt;= 0; 0 = exact)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_noise" valueReference="58" description="Standard deviation of the white position noise of y_meas, one sample per communication point (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_noise" valueReference="59" description="Standard deviation of the white pressure noise of P1_meas and P2_meas, one sample per communication point (&gt;= 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" displayUnit="bar" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="noise_seed" valueReference="60" description="Seed of the sensors&apos; noise: the same seed gives the same samples" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_meas" valueReference="61" description="Measured rod position: y plus noise (y_noise), quantized to y_resolution" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="mm" nominal="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P1_meas" valueReference="62" description="Measured chamber-1 pressure: P1 plus noise (P_noise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="P2_meas" valueReference="63" description="Measured chamber-2 pressure: P2 plus noise (P_noise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -252,30 +303,44 @@
       <Unknown index="44" dependencies=""/>
       <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
     </Outputs>
     <Derivatives>
-      <Unknown index="47" dependencies="1 2 25 26 27" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="48" dependencies="1 2 25 26 28" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="47" dependencies="1 2 25 26 27 51" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="48" dependencies="1 2 25 26 28 51" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="49" dependencies="2 3 25 26 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="50" dependencies="2 26" dependenciesKind="dependent dependent"/>
+      <Unknown index="53" dependencies="52" dependenciesKind="dependent"/>
+      <Unknown index="54" dependencies="1 51 52" dependenciesKind="dependent dependent dependent"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="25" dependencies="20" dependenciesKind="dependent"/>
       <Unknown index="26" dependencies="19" dependenciesKind="dependent"/>
       <Unknown index="27" dependencies="17" dependenciesKind="dependent"/>
       <Unknown index="28" dependencies="18" dependenciesKind="dependent"/>
-      <Unknown index="29" dependencies="1 5 6 14 15 16 17 24" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="30" dependencies="1 5 6 14 15 16 18 24" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="29" dependencies="1 5 6 14 15 16 17 24 55" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="30" dependencies="1 5 6 14 15 16 18 24 55" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="31" dependencies="8 9 17 18" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="32" dependencies=""/>
       <Unknown index="33" dependencies=""/>
       <Unknown index="44" dependencies=""/>
       <Unknown index="45" dependencies="2 19 20 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="46" dependencies=""/>
-      <Unknown index="47" dependencies="1 2 4 5 6 8 10 14 15 16 17 19 20 24 34 35 36 39 40 41 42" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="48" dependencies="1 2 4 5 6 9 10 14 15 16 18 19 20 24 34 35 36 39 40 41 42" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="47" dependencies="1 2 4 5 6 8 10 14 15 16 17 19 20 24 34 35 36 39 40 41 42 55" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="48" dependencies="1 2 4 5 6 9 10 14 15 16 18 19 20 24 34 35 36 39 40 41 42 55" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="49" dependencies="2 3 7 8 9 11 12 13 17 18 19 20 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="50" dependencies="2 19" dependenciesKind="dependent dependent"/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies="1 55 57" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="62" dependencies="20 58 59 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="63" dependencies="17 60 61" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="64" dependencies="18 60 61" dependenciesKind="dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
