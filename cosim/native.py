@@ -32,6 +32,7 @@ from .scenarios import Scenario
 PLANT_VRS = ["u", "d", "y", "v", "P1", "P2", "n_steps", "n_rhs"]  # cosim-loop's --plant-vrs
 CONTROLLER_VRS = ["y_ref", "y", "v", "P1", "P2", "u"]  # and --controller-vrs
 COLUMNS = ["y", "v", "P1", "P2", "u"]  # the record, one row per communication point
+MEAS_VRS = ["y_meas", "P1_meas", "P2_meas"]  # --plant-meas-vrs, with `measured`
 
 
 def binary() -> pathlib.Path:
@@ -113,6 +114,7 @@ def command(sc: Scenario, fmus=None) -> list[str]:
             "--plant-vrs", vrs(plant, PLANT_VRS), "--controller-vrs", vrs(ctrl, CONTROLLER_VRS),
             "--step", _fmt(sc.step), "--steps", str(sc.n_steps), "--y-ref", _fmt(sc.y_ref),
             "--d", _fmt(sc.d), "--stop", _fmt(sc.stop_time),
+            *(["--plant-meas-vrs", vrs(plant, MEAS_VRS)] if sc.measured else []),
             *_settings(plant, "plant", {**sc.plant, "d": sc.d}),
             *_settings(ctrl, "controller", {**sc.controller, "y_ref": sc.y_ref})]
 

@@ -2,7 +2,9 @@
 
 Master algorithm, at each communication point t_k = k*h (Gauss-Seidel):
 
-1. set the controller's inputs y_ref, y, v, P1, P2 from the plant's outputs at t_k;
+1. set the controller's inputs y_ref, y, v, P1, P2 from the plant's outputs at t_k
+   (with `measured = true`: y, P1, P2 from the plant's sensors y_meas, P1_meas,
+   P2_meas, and y_ref once before the loop, as it is constant);
 2. read u_k (the controller's output is direct feedthrough);
 3. set the plant's u = u_k (d and F_load are constant inputs set once);
 4. doStep both FMUs from t_k to t_k + h.
@@ -52,11 +54,17 @@ def fmus_in(dist) -> dict:
 
 # The shared buffer, one slot per recorded signal: the controller's inputs,
 # the plant's outputs (F_hyd is recorded as E), the controller's outputs.
-BUFFER = ["y_ref", "y", "v", "P1", "P2", "E", "u", "sigma", "y_hat", "v_hat", "E_hat"]
+BUFFER = ["y_ref", "y", "v", "P1", "P2", "E", "u", "sigma", "y_hat", "v_hat", "E_hat",
+          "y_meas", "v_meas", "P1_meas", "P2_meas"]
 SLOT = {"F_hyd": "E"}  # FMU variable -> its BUFFER slot, where the names differ
 CTRL_IN = ["y_ref", "y", "v", "P1", "P2"]
 PLANT_OUT = ["y", "v", "P1", "P2", "F_hyd"]
 CTRL_OUT = ["u", "sigma", "y_hat", "v_hat", "E_hat"]
+# With `measured`: the plant's sensor outputs (v_meas is the plant's v) and
+# the controller inputs they feed.
+PLANT_MEAS = ["y_meas", "v", "P1_meas", "P2_meas"]
+MEAS_SLOTS = ["y_meas", "v_meas", "P1_meas", "P2_meas"]
+CTRL_MEAS_IN = ["y", "v", "P1", "P2"]
 CSV_COLUMNS = ["t", "y", "v", "P1", "P2", "u", "sigma", "y_hat", "v_hat", "E_hat", "E"]
 
 # The data exchange of one communication step, in Gauss-Seidel order; Jacobi
@@ -137,13 +145,25 @@ def simulate(sc: Scenario, fmus=None, coupling="gauss_seidel", progress=_stderr_
         buf = (c_double * len(BUFFER))()
         c_in, p_out, c_out = view(buf, CTRL_IN), view(buf, PLANT_OUT), view(buf, CTRL_OUT)
         c_in_vr, p_out_vr, c_out_vr = ctrl.vrs(CTRL_IN), plant.vrs(PLANT_OUT), ctrl.vrs(CTRL_OUT)
+        n_in = len(CTRL_IN)
         row = np.ctypeslib.as_array(buf)
-        rec = np.empty((n + 1, len(BUFFER)))
+        rec = np.zeros((n + 1, len(BUFFER)))
         pc, cc = plant.slave.component, ctrl.slave.component
         p_get, p_step, c_step = plant.get_real, plant.do_step, ctrl.do_step
         n_out = len(PLANT_OUT)
+        if sc.measured:
+            # The controller reads the sensors; the record keeps the truth too.
+            c_in, c_in_vr, n_in = view(buf, MEAS_SLOTS), ctrl.vrs(CTRL_MEAS_IN), len(CTRL_MEAS_IN)
+            m_out, m_vr, get_real = view(buf, MEAS_SLOTS), plant.vrs(PLANT_MEAS), plant.get_real
+            buf[BUFFER.index("y_ref")] = sc.y_ref
+            s = ctrl.set_real(cc, ctrl.vrs(["y_ref"]), 1, view(buf, ["y_ref"]))
+            if s > 1:
+                raise ctrl.error("fmi2SetReal(y_ref)", s, 0.0)
+
+            def p_get(c, vr, k, out):
+                return get_real(c, vr, k, out) | get_real(c, m_vr, len(PLANT_MEAS), m_out)
         # EXCHANGE as calls (function, instance, value references, count, values) and their names.
-        calls = [(ctrl.set_real, cc, c_in_vr, len(CTRL_IN), c_in),
+        calls = [(ctrl.set_real, cc, c_in_vr, n_in, c_in),
                  (ctrl.get_real, cc, c_out_vr, len(CTRL_OUT), c_out),
                  (plant.set_real, pc, plant.vrs(["u"]), 1, view(buf, ["u"]))]
         who = [(ctrl, "fmi2SetReal(y_ref, y, v, P1, P2)"), (ctrl, "fmi2GetReal(u, ...)"),

@@ -24,6 +24,10 @@ class Scenario:
     y_ref: float = 0.2
     d: float = 0.0
     observer: bool = False
+    # Wire the plant's sensors (y_meas, P1_meas, P2_meas) to the controller's
+    # y, P1, P2 instead of the true y, P1, P2; v stays the plant's v (there is
+    # no velocity sensor; the observer ignores v anyway).
+    measured: bool = False
     plant: dict = field(default_factory=dict)
     controller: dict = field(default_factory=dict)
     paper: dict = field(default_factory=dict)

@@ -123,6 +123,10 @@ typedef enum {
     IntegralSMC_vr_k = 47,
     IntegralSMC_vr_observer_step = 48,
     IntegralSMC_vr_observer_horizon = 49,
+    IntegralSMC_vr_valve_bandwidth = 50,
+    IntegralSMC_vr_valve_damping = 51,
+    IntegralSMC_vr_valve_horizon = 52,
+    IntegralSMC_vr_y_filter = 53,
 } IntegralSMC_ValueReference;
 
 /* Dahlquist: value references (fmi2ValueReference). */

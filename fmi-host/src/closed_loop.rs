@@ -21,6 +21,10 @@ pub struct PlantVrs {
     pub v: u32,
     pub p1: u32,
     pub p2: u32,
+    /// The sensors `[y_meas, P1_meas, P2_meas]`: if given, the controller
+    /// reads them as its y, P1, P2 (v stays the plant's v); the record keeps
+    /// the true signals.
+    pub meas: Option<[u32; 3]>,
 }
 
 /// Value references the loop uses in the controller.
@@ -202,10 +206,12 @@ impl ClosedLoop {
             .check(st)
             .map_err(|e| format!("t = {t}: plant fmi2GetReal: {e}"))?;
         let [y, v, p1, p2] = x;
-        let st = self.controller.set_real(
-            &[cv.y_ref, cv.y, cv.v, cv.p1, cv.p2],
-            &[self.setup.y_ref, y, v, p1, p2],
-        );
+        let seen = self
+            .controller_inputs(x)
+            .map_err(|e| format!("t = {t}: {e}"))?;
+        let st = self
+            .controller
+            .set_real(&[cv.y_ref, cv.y, cv.v, cv.p1, cv.p2], &seen);
         self.controller
             .check(st)
             .map_err(|e| format!("t = {t}: controller fmi2SetReal: {e}"))?;
@@ -229,6 +235,24 @@ impl ClosedLoop {
             .map_err(|e| format!("t = {t}: controller fmi2DoStep: {e}"))?;
         self.k += 1;
         Ok(Sample { t, y, v, p1, p2, u })
+    }
+
+    /// What the controller receives as `[y_ref, y, v, P1, P2]` when the
+    /// plant's true `[y, v, P1, P2]` are `x`: those, or the sensors'.
+    pub fn controller_inputs(&self, x: [f64; 4]) -> Result<[f64; 5], String> {
+        let [y, v, p1, p2] = x;
+        let y_ref = self.setup.y_ref;
+        match self.setup.plant_vrs.meas {
+            None => Ok([y_ref, y, v, p1, p2]),
+            Some(vrs) => {
+                let mut m = [0.0; 3];
+                let st = self.plant.get_real(&vrs, &mut m);
+                self.plant
+                    .check(st)
+                    .map_err(|e| format!("plant fmi2GetReal(y_meas, P1_meas, P2_meas): {e}"))?;
+                Ok([y_ref, m[0], v, m[1], m[2]])
+            }
+        }
     }
 
     /// `n` steps, each sample added to `digest`.

@@ -151,6 +151,8 @@ pub struct Prediction {
     /// The hydraulic stiffness B·(S1²/V1 + S2²/V2) of (1a)–(1b) at y_k
     /// [N/m]: Ė with the valve closed is −stiffness·v.
     pub stiffness: f64,
+    /// The valve gains (G+, G−) of (2)–(3) in Ė [N/(s·A)].
+    pub gains: (f64, f64),
 }
 
 impl Prediction {
@@ -251,6 +253,118 @@ pub fn predict(cfg: &Config, hyd: &Hydraulics, h: f64, s: &Sample) -> Prediction
         d: dd,
         h,
         stiffness,
+        gains,
+    }
+}
+
+/// The nominal servo-valve spool the law may know: a second-order lag from
+/// the command u to the opening x_v that enters (2)–(3),
+/// `x_v'' = ω²·(u − x_v) − 2ζω·x_v'` (ω = 2π·bandwidth).
+///
+/// With it, the one-step model holds u over the horizon H but lets the
+/// opening follow the lag from the controller's own model of the spool
+/// `(x_v, w_v)` at t_k, driven by its past commands. Ė = G±·x_v − stiffness·v,
+/// so `H·u` in the prediction becomes `∫_0^H x_v dt = (H − I1)·u + I1·x_v +
+/// I2·w_v`, with I1, I2 the integrals of the lag's free responses:
+///
+/// ```text
+///   D·σ(t_k + H) = σ̃ + (G±/S1)·(I1·x_v + I2·w_v) + (H − I1)·(G±/S1)·u
+/// ```
+///
+/// (the free part with the gain of the opening's direction at t_k). The
+/// equation keeps its form, so [`solve`] applies unchanged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpoolModel {
+    /// ω = 2π·bandwidth [rad/s].
+    pub omega: f64,
+    /// Damping ratio ζ.
+    pub zeta: f64,
+}
+
+impl SpoolModel {
+    /// The transition matrix `exp(A·t)`, `A = [[0, 1], [−ω², −2ζω]]`, of
+    /// the state `(x_v − u, w_v)` over `t` (any ζ > 0).
+    pub fn transition(&self, t: f64) -> [[f64; 2]; 2] {
+        let (w, z) = (self.omega, self.zeta);
+        let mu = -z * w * t;
+        let q = w * w * t * t * (z * z - 1.0);
+        // exp(M) = e^mu·(c·I + s·(M − mu·I)) for the 2×2 M = A·t.
+        let (c, s) = if q > 0.0 {
+            let r = q.sqrt();
+            let (ep, em) = ((mu + r).exp(), (mu - r).exp());
+            (0.5 * (ep + em), 0.5 * (ep - em) / r)
+        } else if q < 0.0 {
+            let r = (-q).sqrt();
+            let e = mu.exp();
+            (e * r.cos(), e * r.sin() / r)
+        } else {
+            let e = mu.exp();
+            (e, e)
+        };
+        let zwt = z * w * t;
+        [[c + s * zwt, s * t], [-s * w * w * t, c - s * zwt]]
+    }
+
+    /// `(I1, I2)`: the integrals over `[0, t]` of the free responses of the
+    /// lag from `(1, 0)` and from `(0, 1)`, by integrating the lag's equation
+    /// once: `ω²·∫φ = −(φ'(t) − φ'(0) + 2ζω·(φ(t) − φ(0)))`.
+    pub fn integrals(&self, t: f64) -> (f64, f64) {
+        let m = self.transition(t);
+        let (w, z) = (self.omega, self.zeta);
+        let w2 = w * w;
+        (
+            -(m[1][0] + 2.0 * z * w * (m[0][0] - 1.0)) / w2,
+            -(m[1][1] - 1.0 + 2.0 * z * w * m[0][1]) / w2,
+        )
+    }
+
+    /// The spool `(x_v, w_v)` after `t` under the held command `u`.
+    pub fn advance(&self, spool: [f64; 2], u: f64, t: f64) -> [f64; 2] {
+        let m = self.transition(t);
+        let e = spool[0] - u;
+        [
+            u + m[0][0] * e + m[0][1] * spool[1],
+            m[1][0] * e + m[1][1] * spool[1],
+        ]
+    }
+
+    /// `∫_0^t x_v dt` under the held command `u`.
+    pub fn integral(&self, spool: [f64; 2], u: f64, t: f64) -> f64 {
+        let (i1, i2) = self.integrals(t);
+        (t - i1) * u + i1 * spool[0] + i2 * spool[1]
+    }
+
+    /// The prediction `p` (over its horizon `p.h`) with the opening
+    /// following the lag from `spool` instead of u at once.
+    pub fn prediction(&self, p: &Prediction, spool: [f64; 2], s1: f64) -> Prediction {
+        let (i1, i2) = self.integrals(p.h);
+        let g_free = if spool[0] >= 0.0 {
+            p.gains.0
+        } else {
+            p.gains.1
+        };
+        let free = g_free / s1 * (i1 * spool[0] + i2 * spool[1]);
+        let share = (p.h - i1) / p.h;
+        Prediction {
+            sigma_free: p.sigma_free + if free.is_finite() { free } else { 0.0 },
+            slope: (p.slope.0 * share, p.slope.1 * share),
+            ..*p
+        }
+    }
+
+    /// The one-step model's Ė over a step `h` under the command `u`, with
+    /// the opening's mean over the step: the known input of the observer.
+    pub fn e_model(&self, p: &Prediction, spool: [f64; 2], u: f64, h: f64) -> EModel {
+        let g = if u >= 0.0 { p.gains.0 } else { p.gains.1 };
+        let valve = g * self.integral(spool, u, h) / h;
+        EModel {
+            valve: if valve.is_finite() { valve } else { 0.0 },
+            stiffness: if p.stiffness.is_finite() {
+                p.stiffness
+            } else {
+                0.0
+            },
+        }
     }
 }
 

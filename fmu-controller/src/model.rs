@@ -10,7 +10,7 @@ use fmi2_export::{
 };
 
 use crate::gains::{Design, Gains};
-use crate::implicit::{self, Discretization, EModel, Hydraulics};
+use crate::implicit::{self, Discretization, EModel, Hydraulics, SpoolModel};
 use crate::laws::{AntiWindup, Config, Law, Operating, Switching};
 use crate::memo::{Memo, Tracked};
 use crate::observer::{ObserverParams, ObserverState, StepFactors, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
@@ -95,6 +95,16 @@ pub struct Params {
     pub observer_horizon: f64,
     /// The nominal hydraulics of the implicit law: B, Ps, Pr, V0, k.
     pub hydraulics: Hydraulics,
+    /// Nominal servo-valve spool bandwidth of the implicit law [Hz]; 0 = a
+    /// static valve (the paper's).
+    pub valve_bandwidth: f64,
+    /// Nominal damping ratio of the spool.
+    pub valve_damping: f64,
+    /// Shortest prediction horizon of the implicit law with a spool [s].
+    pub valve_horizon: f64,
+    /// Time constant of the first-order filter of y before the implicit
+    /// law's observer [s]; 0 = none.
+    pub y_filter: f64,
 }
 
 impl Params {
@@ -149,6 +159,14 @@ impl Params {
         self.hydraulics
     }
 
+    /// The implicit law's nominal spool, if `valve_bandwidth > 0`.
+    pub fn spool_model(&self) -> Option<SpoolModel> {
+        (self.valve_bandwidth > 0.0).then(|| SpoolModel {
+            omega: 2.0 * std::f64::consts::PI * self.valve_bandwidth,
+            zeta: self.valve_damping,
+        })
+    }
+
     /// Whether the law is computed by [`implicit`] (a sliding-mode law with
     /// discretization = implicit).
     pub fn is_implicit(&self) -> bool {
@@ -175,6 +193,11 @@ pub struct State {
     pub e_model_prev: EModel,
     /// Whether the explicit-discretization step warning was logged.
     pub warned_step: bool,
+    /// The implicit law's model of the spool `(x_v, w_v)` at t_k, driven by
+    /// its own commands (stays 0 without `valve_bandwidth`).
+    pub spool: [f64; 2],
+    /// The filtered y the implicit observer consumed last (`y_filter`).
+    pub y_filt: f64,
 }
 
 /// The paper's controller as an FMI 2.0 Co-Simulation model.
@@ -196,7 +219,7 @@ pub struct Controller {
     /// The law configuration of the parameters' last generation.
     config_memo: Memo<u64, Option<Config>>,
     /// The implicit observer brought up to the current sample of y.
-    observer_memo: Memo<ObserverKey, ObserverState>,
+    observer_memo: Memo<ObserverKey, (ObserverState, f64)>,
 }
 
 /// Everything [`Controller::current_observer`] depends on.
@@ -208,6 +231,7 @@ struct ObserverKey {
     y_prev: f64,
     h_prev: f64,
     e_model_prev: EModel,
+    y_filt: f64,
 }
 
 /// Everything [`Controller::implicit_solution`] depends on.
@@ -219,6 +243,7 @@ struct LawKey {
     v_hat: f64,
     delta: f64,
     h: f64,
+    spool: [f64; 2],
 }
 
 impl Default for Controller {
@@ -298,10 +323,15 @@ impl Controller {
     /// feedback = observer at least `observer_horizon`.
     fn horizon(&self) -> f64 {
         let period = self.sampling_period();
-        if self.params.feedback == Feedback::Observer as i32 {
+        let h = if self.params.feedback == Feedback::Observer as i32 {
             period.max(self.params.observer_horizon)
         } else {
             period
+        };
+        // With a spool, at least valve_horizon.
+        match self.params.spool_model() {
+            Some(_) => h.max(self.params.valve_horizon),
+            None => h,
         }
     }
 
@@ -332,12 +362,33 @@ impl Controller {
             v_hat: obs.v_hat,
             delta: obs.delta,
             h,
+            spool: self.state.spool,
         };
         self.law_memo.get_or(key, || {
             let cfg = self.config()?;
             let sample = self.implicit_sample(self.params.feedback()?, &obs);
-            Some(implicit::law(&cfg, &self.params.hydraulics(), h, &sample))
+            Some(self.predict_law(&cfg, h, &sample))
         })
+    }
+
+    /// [`implicit::law`], with the nominal spool if the law knows one.
+    fn predict_law(
+        &self,
+        cfg: &Config,
+        h: f64,
+        sample: &implicit::Sample,
+    ) -> (implicit::Step, implicit::Prediction) {
+        let p = self.predict(cfg, h, sample);
+        (implicit::solve(cfg, &p), p)
+    }
+
+    /// [`implicit::predict`], with the nominal spool if the law knows one.
+    fn predict(&self, cfg: &Config, h: f64, sample: &implicit::Sample) -> implicit::Prediction {
+        let p = implicit::predict(cfg, &self.params.hydraulics(), h, sample);
+        match self.params.spool_model() {
+            Some(sm) => sm.prediction(&p, self.state.spool, cfg.design.s1),
+            None => p,
+        }
     }
 
     /// The observer's estimates at the current communication point. With
@@ -346,9 +397,16 @@ impl Controller {
     /// between the two, the nominal model's Ė under the last command as its
     /// known input), so u_k uses estimates at t_k; otherwise it is the state.
     fn current_observer(&self) -> ObserverState {
+        self.current_observer_filter().0
+    }
+
+    /// [`Controller::current_observer`] and the filtered y it consumed last
+    /// (with `y_filter > 0`, the observer sees y through a first-order
+    /// low-pass: the filter, stepped exactly on the interpolated samples).
+    fn current_observer_filter(&self) -> (ObserverState, f64) {
         let s = &self.state;
         if !(s.have_prev && self.params.is_implicit()) {
-            return s.observer;
+            return (s.observer, s.y_filt);
         }
         let key = ObserverKey {
             params: self.params.generation(),
@@ -357,6 +415,7 @@ impl Controller {
             y_prev: s.y_prev,
             h_prev: s.h_prev,
             e_model_prev: s.e_model_prev,
+            y_filt: s.y_filt,
         };
         self.observer_memo.get_or(key, || {
             let op = self.params.observer();
@@ -367,8 +426,15 @@ impl Controller {
                 .get_or((dt, op.tau_z2, op.tau_z1), || op.factors(dt));
             let mut obs = s.observer;
             let y = self.inputs.y;
+            let tau = self.params.y_filter;
+            let gain = -(-dt / tau).exp_m1();
+            let mut y_f = s.y_filt;
             for i in 1..=n {
-                let y_obs = s.y_prev + (y - s.y_prev) * (i as f64 / n as f64);
+                let mut y_obs = s.y_prev + (y - s.y_prev) * (i as f64 / n as f64);
+                if tau > 0.0 {
+                    y_f += gain * (y_obs - y_f);
+                    y_obs = y_f;
+                }
                 obs.step_with(&op, y_obs, &f, &s.e_model_prev);
             }
             // The implicit law brings the loop exactly to rest, where the
@@ -376,7 +442,7 @@ impl Controller {
             // about 100 times a normal operation; they are below any physical
             // meaning (< 2.2e-308), so they are set to 0.
             obs.flush_subnormals();
-            obs
+            (obs, y_f)
         })
     }
 
@@ -510,6 +576,13 @@ impl Controller {
         positive(p.internal_step, "internal_step", "")?;
         positive(p.observer_step, "observer_step", "")?;
         non_negative(p.observer_horizon, "observer_horizon")?;
+        non_negative(p.valve_bandwidth, "valve_bandwidth")?;
+        if p.valve_bandwidth > 0.0 {
+            let with = " (with valve_bandwidth > 0)";
+            positive(p.valve_damping, "valve_damping", with)?;
+            non_negative(p.valve_horizon, "valve_horizon")?;
+        }
+        non_negative(p.y_filter, "y_filter")?;
         let hyd = &p.hydraulics;
         let nominal = " (nominal model of discretization = implicit)";
         positive(hyd.bulk, "B", nominal)?;
@@ -678,7 +751,13 @@ impl Controller {
     ) -> Result<(), String> {
         substeps(h, self.params.observer_step, "observer_step")?;
         self.warn_implicit_step(cfg, feedback, h, log);
-        let obs = self.current_observer();
+        let (obs, y_filt) = self.current_observer_filter();
+        // The filter starts at the first sample of y.
+        self.state.y_filt = if self.state.have_prev {
+            y_filt
+        } else {
+            self.inputs.y
+        };
         let (period, horizon) = (self.sampling_period(), self.horizon());
         let (step, pred) = self
             .implicit_solution(horizon)
@@ -691,7 +770,7 @@ impl Controller {
         let target = if horizon == h || horizon > period {
             pred
         } else {
-            implicit::predict(cfg, &hyd, h, &sample)
+            self.predict(cfg, h, &sample)
         };
         self.state.y_int = implicit::y_int_next(cfg, &target, h, &sample, step.u);
         // The observer's known input: Ė of the law's one-step model, from the
@@ -704,7 +783,15 @@ impl Controller {
             }
         };
         self.state.observer = obs;
-        self.state.e_model_prev = own.e_model(step.u, cfg.design.s1);
+        self.state.e_model_prev = match self.params.spool_model() {
+            None => own.e_model(step.u, cfg.design.s1),
+            Some(sm) => {
+                // The opening's mean over the step, and the spool at t_k + h.
+                let e = sm.e_model(&own, self.state.spool, step.u, h);
+                self.state.spool = sm.advance(self.state.spool, step.u, h);
+                e
+            }
+        };
         Ok(())
     }
 
@@ -772,12 +859,14 @@ impl Controller {
             h_prev: 0.0,
             e_model_prev: EModel::default(),
             warned_step: false,
+            spool: [0.0; 2],
+            y_filt: self.inputs.y,
         };
     }
 }
 
 /// Names of the saved states, in the order of [`Model::save_state`].
-const STATE_NAMES: [&str; 10] = [
+const STATE_NAMES: [&str; 13] = [
     "y_int",
     "y_hat",
     "v_hat",
@@ -788,6 +877,9 @@ const STATE_NAMES: [&str; 10] = [
     "h_prev",
     "valve_prev",
     "stiffness_prev",
+    "spool_hat",
+    "spool_rate_hat",
+    "y_filt",
 ];
 
 /// The communication steps where the implicit law is measured to settle
@@ -813,7 +905,7 @@ fn substeps(h: f64, step: f64, name: &str) -> Result<u64, String> {
     Ok((ratio.ceil() as u64).max(1))
 }
 
-const STATE_MAGIC: &[u8; 8] = b"ISMCst03";
+const STATE_MAGIC: &[u8; 8] = b"ISMCst04";
 
 impl Model for Controller {
     fn info() -> &'static ModelInfo<Self> {
@@ -868,6 +960,10 @@ impl Model for Controller {
                     v0: 0.0,
                     k: 0.0,
                 },
+                valve_bandwidth: 0.0,
+                valve_damping: 0.0,
+                valve_horizon: 0.0,
+                y_filter: 0.0,
             }),
             state: State {
                 y_int: 0.0,
@@ -877,6 +973,8 @@ impl Model for Controller {
                 h_prev: 0.0,
                 e_model_prev: EModel::default(),
                 warned_step: false,
+                spool: [0.0; 2],
+                y_filt: 0.0,
             },
             law_memo: Memo::default(),
             observer_memo: Memo::default(),
@@ -968,6 +1066,9 @@ impl Model for Controller {
             s.h_prev,
             m.valve,
             m.stiffness,
+            s.spool[0],
+            s.spool[1],
+            s.y_filt,
         ]);
         w.bool(s.have_prev);
         w.bool(s.warned_step);
@@ -977,7 +1078,7 @@ impl Model for Controller {
         if r.u64()? != u64::from_le_bytes(*STATE_MAGIC) {
             return Err("not an IntegralSMC state (bad magic)".to_string());
         }
-        let all: [f64; 10] = r.f64s()?;
+        let all: [f64; 13] = r.f64s()?;
         let have_prev = r.bool()?;
         let warned_step = r.bool()?;
         r.finish()?;
@@ -998,6 +1099,9 @@ impl Model for Controller {
             h_prev,
             valve,
             stiffness,
+            spool_hat,
+            spool_rate_hat,
+            y_filt,
         ] = all;
         // h_prev sets the sub-steps of the observer's next catch-up.
         if h_prev < 0.0 {
@@ -1024,6 +1128,8 @@ impl Model for Controller {
             h_prev,
             e_model_prev: EModel { valve, stiffness },
             warned_step,
+            spool: [spool_hat, spool_rate_hat],
+            y_filt,
         };
         Ok(())
     }
@@ -1056,6 +1162,7 @@ static UNITS: &[Unit] = &[
     units::A_PER_M_S,
     units::M3,
     units::FLOW_GAIN,
+    units::HERTZ,
 ];
 
 static LAW_TYPE: EnumType = EnumType {
@@ -1252,7 +1359,21 @@ static VARIABLES: &[Variable<Controller>] = &[
         .min(1e-9).real("s", 1e-5, field!(params.observer_step)),
     parameter("observer_horizon", "Shortest prediction horizon of the implicit law with feedback = observer: u_k puts sigma on the switching law at t_k + max(h, observer_horizon), so that steps shorter than the observer's own time scale do not pass its injection on to u.")
         .min(0.0).real("s", 1e-4, field!(params.observer_horizon)),
+    // Beyond the paper: the servo valve's spool in the implicit law's model
+    // (appended, so every other variable keeps its value reference).
+    parameter("valve_bandwidth", "Nominal bandwidth of the servo-valve spool, a second-order lag from u to the opening, in the implicit law's one-step model and its observer's known input (design; discretization = implicit; >= 0, 0 = a static valve, the paper's).")
+        .min(0.0).real("Hz", 0.0, field!(params.valve_bandwidth)),
+    parameter("valve_damping", "Nominal damping ratio of the spool (design; used with valve_bandwidth > 0; > 0).")
+        .min(0.0).real("1", 0.7, field!(params.valve_damping)),
+    parameter("valve_horizon", "Shortest prediction horizon of the implicit law with valve_bandwidth > 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool's lag over it.")
+        .min(0.0).real("s", VALVE_HORIZON, field!(params.valve_horizon)),
+
+    parameter("y_filter", "Time constant of a first-order low-pass filter of y before the observer of the implicit law (discretization = implicit; >= 0, 0 = none): it spreads a quantization step or a noise sample of y over y_filter, instead of differentiating it within one sample.")
+        .min(0.0).real("s", 0.0, field!(params.y_filter)),
 ];
+
+/// The default `valve_horizon` [s].
+pub const VALVE_HORIZON: f64 = 3e-3;
 
 /// The static table of `IntegralSMC`.
 pub static INFO: ModelInfo<Controller> = ModelInfo {
@@ -1303,6 +1424,9 @@ const U_INIT: &[&str] = fmi2_export::names!(
         "Pr",
         "V0",
         "k",
-        "observer_horizon"
+        "observer_horizon",
+        "valve_bandwidth",
+        "valve_damping",
+        "valve_horizon"
     ],
 );

@@ -6,10 +6,13 @@
 //! cosim-loop --plant LIB GUID --controller LIB GUID
 //!            --plant-vrs U,D,Y,V,P1,P2[,N_STEPS,N_RHS] --controller-vrs Y_REF,Y,V,P1,P2,U
 //!            --step H --steps N --y-ref Y_REF --d D [--stop T]
+//!            [--plant-meas-vrs Y_MEAS,P1_MEAS,P2_MEAS]
 //!            [--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]... [--bool plant|controller VR 0|1]...
 //! ```
 //!
 //! `--real`/`--int`/`--bool` set parameters in initialization mode, in the order given.
+//! With `--plant-meas-vrs` the controller reads the plant's sensors as its y,
+//! P1, P2; the record still holds the true signals.
 //! The coupling is the Python runner's Gauss–Seidel order; the record is the
 //! plant's y, v, P1, P2 and the controller's u at t_k = k·h for k = 0..=N.
 //!
@@ -30,7 +33,7 @@ use std::time::Instant;
 
 const USAGE: &str = "usage: cosim-loop --plant LIB GUID --controller LIB GUID \
 --plant-vrs U,D,Y,V,P1,P2[,N_STEPS,N_RHS] --controller-vrs Y_REF,Y,V,P1,P2,U \
---step H --steps N --y-ref Y_REF --d D [--stop T] \
+--step H --steps N --y-ref Y_REF --d D [--stop T] [--plant-meas-vrs Y_MEAS,P1_MEAS,P2_MEAS] \
 [--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]... [--bool plant|controller VR 0|1]...";
 
 /// The parsed command line.
@@ -40,6 +43,7 @@ struct Args {
     controller: Option<(String, String)>,
     plant_vrs: Vec<u32>,
     controller_vrs: Vec<u32>,
+    meas_vrs: Option<Vec<u32>>,
     step: Option<f64>,
     steps: Option<u64>,
     y_ref: Option<f64>,
@@ -81,6 +85,7 @@ fn parse(argv: &[String]) -> Result<Args, String> {
             "--controller" => a.controller = Some((next("LIB")?.into(), next("GUID")?.into())),
             "--plant-vrs" => a.plant_vrs = parse_vrs(flag, next("VRS")?)?,
             "--controller-vrs" => a.controller_vrs = parse_vrs(flag, next("VRS")?)?,
+            "--plant-meas-vrs" => a.meas_vrs = Some(parse_vrs(flag, next("VRS")?)?),
             "--step" => a.step = Some(parse_num(flag, next("H")?)?),
             "--steps" => a.steps = Some(parse_num(flag, next("N")?)?),
             "--y-ref" => a.y_ref = Some(parse_num(flag, next("Y_REF")?)?),
@@ -135,6 +140,11 @@ fn setup(a: Args) -> Result<(Setup, Option<[u32; 2]>, u64), String> {
     if cv.len() != 6 {
         return Err("--controller-vrs needs 6 value references".into());
     }
+    let meas = match a.meas_vrs.as_deref() {
+        None => None,
+        Some(&[y, p1, p2]) => Some([y, p1, p2]),
+        Some(_) => return Err("--plant-meas-vrs needs 3 value references".into()),
+    };
     let h = a.step.ok_or(missing("--step"))?;
     let n = a.steps.ok_or(missing("--steps"))?;
     let s = Setup {
@@ -147,6 +157,7 @@ fn setup(a: Args) -> Result<(Setup, Option<[u32; 2]>, u64), String> {
             v: pv[3],
             p1: pv[4],
             p2: pv[5],
+            meas,
         },
         controller_vrs: ControllerVrs {
             y_ref: cv[0],
@@ -215,7 +226,9 @@ fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
         lp.plant
             .check(lp.plant.get_real(&[pv.y, pv.v, pv.p1, pv.p2], &mut x))
             .map_err(|e| format!("t = {}: plant fmi2GetReal: {e}", lp.time()))?;
-        let inputs = [s.y_ref, x[0], x[1], x[2], x[3]];
+        let inputs = lp
+            .controller_inputs(x)
+            .map_err(|e| format!("t = {}: {e}", lp.time()))?;
         let mut u = [0.0];
         let st = lp
             .controller

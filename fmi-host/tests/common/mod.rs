@@ -65,6 +65,7 @@ pub fn plant_vrs() -> PlantVrs {
         v: v("v"),
         p1: v("P1"),
         p2: v("P2"),
+        meas: None,
     }
 }
 

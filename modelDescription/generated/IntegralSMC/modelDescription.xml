@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{0112472a-83fb-206b-c8e3-0f0599416e48}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{14e7223e-11c8-dd6b-9461-309060fb732c}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="IntegralSMC" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -73,6 +73,9 @@
       <BaseUnit m="3"/>
     </Unit>
     <Unit name="m3/(s.A.Pa0.5)"/>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="LawType" description="Control law.">
@@ -270,6 +273,18 @@
     <ScalarVariable name="observer_horizon" valueReference="49" description="Shortest prediction horizon of the implicit law with feedback = observer: u_k puts sigma on the switching law at t_k + max(h, observer_horizon), so that steps shorter than the observer&apos;s own time scale do not pass its injection on to u." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.0001"/>
     </ScalarVariable>
+    <ScalarVariable name="valve_bandwidth" valueReference="50" description="Nominal bandwidth of the servo-valve spool, a second-order lag from u to the opening, in the implicit law&apos;s one-step model and its observer&apos;s known input (design; discretization = implicit; &gt;= 0, 0 = a static valve, the paper&apos;s)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve_damping" valueReference="51" description="Nominal damping ratio of the spool (design; used with valve_bandwidth &gt; 0; &gt; 0)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" start="0.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve_horizon" valueReference="52" description="Shortest prediction horizon of the implicit law with valve_bandwidth &gt; 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool&apos;s lag over it." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.003"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_filter" valueReference="53" description="Time constant of a first-order low-pass filter of y before the observer of the implicit law (discretization = implicit; &gt;= 0, 0 = none): it spreads a quantization step or a noise sample of y over y_filter, instead of differentiating it within one sample." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -282,13 +297,13 @@
       <Unknown index="38" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48 50 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="33" dependencies="1 2 3 4 5 8 13 17 18 19 20 21 22 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="34" dependencies=""/>
       <Unknown index="35" dependencies="26" dependenciesKind="dependent"/>
       <Unknown index="36" dependencies="27" dependenciesKind="dependent"/>
       <Unknown index="37" dependencies="28" dependenciesKind="dependent"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48 50 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="39" dependencies="19 20" dependenciesKind="dependent dependent"/>
       <Unknown index="40" dependencies="13 17 18 19 21" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="41" dependencies="13 17 18 19 22" dependenciesKind="dependent dependent dependent dependent dependent"/>
