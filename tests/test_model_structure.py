@@ -111,6 +111,12 @@ PLANT_CONFIGS = [
     {"u": -0.01, "y_start": -0.051, "v_start": -0.01, "d": -0.05, INIT_ONLY: True},
     # Low pressures with cavitation: the bulk modulus depends on the air.
     {"u": 0.01, "cavitation": True, "P1_start": 1e6, "P2_start": 2e5},
+    # The servo valve's spool: the opening is the spool's, not u; beyond the
+    # rated current the command is clamped (u_rated shows).
+    {"u": 0.01, "valve_bandwidth": 100.0},
+    {"u": -0.03, "valve_bandwidth": 100.0},
+    # The sensors: noise (its seed shows) and the quantizer, off the origin.
+    {"u": 0.01, "y_start": 0.1, "y_noise": 1e-6, "P_noise": 5e4, "y_resolution": 1e-6, "noise_seed": 3},
 ]
 
 # Operating points away from saturation, so each gain shows: y_ref = 0.01 m
@@ -155,7 +161,12 @@ CONTROLLER_CONFIGS = [{**c, "discretization": d} for c in CONTROLLER_CONFIGS_ONE
     # horizon, observer_horizon, which `saturated` shows at the limit.
     {"law": 5, "discretization": 2, "feedback": 2, "y": 0.2, "y_ref": 0.2 + dy,
      "E_hat_start": 25000.0, "u_max": at_limit("u_max", "u", f)}
-    for dy in (1e-6, -1e-6) for f in EDGES
+    for dy in (1e-6, -1e-6) for f in EDGES] + [
+    # The implicit law with the nominal spool in its model: its command also
+    # depends on the spool's bandwidth, damping and the law's valve horizon.
+    {"law": 5, "discretization": 2, "feedback": fb, "y": 0.2, "y_ref": 0.2 + dy, "E_hat_start": 25000.0,
+     "valve_bandwidth": 100.0, "y_filter": 1e-3, "u_max": at_limit("u_max", "u", f)}
+    for fb in (1, 2) for dy in (1e-5, -1e-5) for f in EDGES
 ]
 
 

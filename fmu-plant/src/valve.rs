@@ -67,23 +67,32 @@ impl Valve {
         2.0 * std::f64::consts::PI * self.bandwidth
     }
 
+    /// The travel `u_rated`, read as 0 if negative (refused at
+    /// initialization; this keeps the clamps well defined before it).
+    #[inline]
+    fn travel(&self) -> f64 {
+        self.u_rated.max(0.0)
+    }
+
     /// The opening that enters (2)–(3) at spool position `x_v`.
     #[inline]
     pub fn opening(&self, x_v: f64) -> f64 {
-        x_v.max(-self.u_rated).min(self.u_rated)
+        let r = self.travel();
+        x_v.max(-r).min(r)
     }
 
     /// `d opening / d x_v` (1 on the travel, ends included; 0 beyond).
     #[inline]
     pub fn dopening(&self, x_v: f64) -> f64 {
-        if x_v.abs() <= self.u_rated { 1.0 } else { 0.0 }
+        if x_v.abs() <= self.travel() { 1.0 } else { 0.0 }
     }
 
     /// The spool's derivatives `(dx_v/dt, dw_v/dt)` under the command `u`.
     #[inline]
     pub fn rhs(&self, x_v: f64, w_v: f64, u: f64) -> (f64, f64) {
         let w = self.omega();
-        let cmd = u.max(-self.u_rated).min(self.u_rated);
+        let r = self.travel();
+        let cmd = u.max(-r).min(r);
         (w_v, w * w * (cmd - x_v) - 2.0 * self.damping * w * w_v)
     }
 
@@ -130,7 +139,7 @@ impl Valve {
             fx[(SPOOL, SPOOL_RATE)] = 1.0;
             fx[(SPOOL_RATE, SPOOL)] = -w * w;
             fx[(SPOOL_RATE, SPOOL_RATE)] = -2.0 * self.damping * w;
-            let dcmd = if u.abs() <= self.u_rated { 1.0 } else { 0.0 };
+            let dcmd = if u.abs() <= self.travel() { 1.0 } else { 0.0 };
             fw[(SPOOL_RATE, U)] = w * w * dcmd;
         }
         Jacobian6 { fx, fw }
