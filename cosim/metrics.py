@@ -6,7 +6,8 @@ Definitions:
 - overshoot: (max y - y_ref) / y_ref;
 - SSE: (y_ref - mean of y over the last 0.5 s) / y_ref;
 - velocity ripple: std of (v + d) over t >= 1 s (NaN for shorter runs);
-- P1/P2 ranges: min and max over the run;
+- P1/P2 ranges: min and max over the run; P range after 50 ms: min and max
+  of both pressures over t >= 50 ms (past the start's transient);
 - u std: standard deviation of the valve current u over the last second
   (chattering shows as about u_max);
 - y swing: max - min of y over the last 0.5 s (a loop that still
@@ -73,4 +74,14 @@ def compute(t, y, v, p1, p2, y_ref, d, u=None):
         "P1_max": float(np.max(p1)),
         "P2_min": float(np.min(p2)),
         "P2_max": float(np.max(p2)),
+        **pressure_range(t, p1, p2),
     }
+
+
+def pressure_range(t, p1, p2, t_from=0.05):
+    """{"P_min_50ms", "P_max_50ms"}: min and max of P1 and P2 over t >= t_from."""
+    sel = np.asarray(t) >= t_from - 1e-12
+    if not sel.any():
+        return {"P_min_50ms": float("nan"), "P_max_50ms": float("nan")}
+    both = np.r_[np.asarray(p1)[sel], np.asarray(p2)[sel]]
+    return {"P_min_50ms": float(both.min()), "P_max_50ms": float(both.max())}

@@ -42,7 +42,7 @@ from . import native, runner, scenarios
 from .fmu import CosimError
 from .scenarios import Scenario
 
-METRICS = ["Ts5", "overshoot", "SSE", "v_ripple", "P_min", "P_max"]
+METRICS = ["Ts5", "overshoot", "SSE", "v_ripple", "P_min", "P_max", "u_std", "P_min_50ms", "P_max_50ms"]
 # What a plant or controller input is connected to; such inputs cannot be varied.
 CONNECTED = {"plant": {"u"}, "controller": {"y", "v", "P1", "P2"}}
 BAR = 1e5
@@ -137,7 +137,8 @@ def run_sample(task: dict) -> dict:
             m = run.metrics
             row.update(Ts5=m["ts5"], overshoot=m["overshoot"], SSE=m["sse"], v_ripple=m["v_ripple"],
                        P_min=min(m["P1_min"], m["P2_min"]), P_max=max(m["P1_max"], m["P2_max"]),
-                       settled=m["settled"])
+                       settled=m["settled"], u_std=m["u_std"], P_min_50ms=m["P_min_50ms"],
+                       P_max_50ms=m["P_max_50ms"])
     except Exception as e:  # noqa: BLE001  (a status, by design)
         row["status"] = f"{type(e).__name__}: {e}"
     row["wall_s"] = time.perf_counter() - t0
@@ -347,6 +348,9 @@ SHOW = {  # metric -> (heading, scale, format)
     "v_ripple": ("v ripple [mm/s]", 1e3, "{:.2f}"),
     "P_min": ("P min [bar]", 1 / BAR, "{:.1f}"),
     "P_max": ("P max [bar]", 1 / BAR, "{:.1f}"),
+    "u_std": ("std(u), last 1 s [mA]", 1e3, "{:.3f}"),
+    "P_min_50ms": ("P min after 50 ms [bar]", 1 / BAR, "{:.1f}"),
+    "P_max_50ms": ("P max after 50 ms [bar]", 1 / BAR, "{:.1f}"),
 }
 
 

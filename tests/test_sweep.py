@@ -136,7 +136,7 @@ controller = {{ law = "ISMC_realizable", switching = "sign", lambda = 90.0 }}
 def test_sweep_outputs(local_sweep):
     rows = sweep.read_csv(local_sweep / "sweep.csv")
     assert list(rows[0]) == ["sample", "plant.kl", "Ts5", "overshoot", "SSE", "v_ripple", "P_min", "P_max",
-                             "status", "wall_s"]
+                             "u_std", "P_min_50ms", "P_max_50ms", "status", "wall_s"]
     assert len(rows) == 8 and all(r["status"] == "ok" for r in rows)
     summary = (local_sweep / "summary.md").read_text()
     for needle in ("| 5 % |", "| 50 % |", "| 95 % |", "## Worst sample", "## Failures: 0", "Latin hypercube"):
