@@ -180,13 +180,19 @@ def trim(m: MEModel, y: float) -> tuple[np.ndarray, float, int]:
                     f"left the scaled residual at {np.max(np.abs(r)):.3g}")
 
 
-def linear_model(m: MEModel, x0: np.ndarray, u0: float) -> dict:
-    """A, B, C, D at (x0 in STATES order, u = u0, d = F_load = 0) from the
-    FMU's directional derivatives."""
+def full_state(m: MEModel, x0) -> np.ndarray:
+    """The FMU's state vector from x0 in STATES order; any other state (the
+    servo valve's spool, constant with the static valve) at 0."""
     x = np.zeros(m.nx)
     for i, n in enumerate(STATES):
         x[m.states.index(n)] = x0[i]
-    m.derivatives(x, {"u": u0, "d": 0.0, "F_load": 0.0})
+    return x
+
+
+def linear_model(m: MEModel, x0: np.ndarray, u0: float) -> dict:
+    """A, B, C, D at (x0 in STATES order, u = u0, d = F_load = 0) from the
+    FMU's directional derivatives."""
+    m.derivatives(full_state(m, x0), {"u": u0, "d": 0.0, "F_load": 0.0})
     ders = [m.derivatives_of[n] for n in STATES]
     return {"A": m.jacobian(ders, STATES), "B": m.jacobian(ders, INPUTS),
             "C": m.jacobian(OUTPUTS, STATES), "D": m.jacobian(OUTPUTS, INPUTS)}
@@ -282,10 +288,13 @@ def run(path, y: float, params: dict, out_dir, given: dict | None = None) -> dic
         missing += [n for n in STATES if n not in m.derivatives_of]
         if missing:
             raise CosimError(f"{m.fmu.path.name} lacks {missing} (states {m.states})")
+        if "valve_bandwidth" in m.fmu.var and m.get("valve_bandwidth") != 0.0:
+            raise CosimError(f"valve_bandwidth = {m.get('valve_bandwidth')!r}: the linearization covers "
+                             "the static valve of eqs. (2)-(3) (valve_bandwidth = 0) only")
         x0, u0, iterations = trim(m, y)
         lin = linear_model(m, x0, u0)
         p = parameters_of(m)
-        f0 = m.derivatives([x0[STATES.index(n)] for n in m.states], {"u": u0, "d": 0.0, "F_load": 0.0})
+        f0 = m.derivatives(full_state(m, x0), {"u": u0, "d": 0.0, "F_load": 0.0})
     finally:
         m.close()
     eig = np.linalg.eigvals(lin["A"])

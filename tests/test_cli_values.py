@@ -218,7 +218,7 @@ def test_list_prints_scenarios_with_titles(tmp_path):
     assert out.returncode == 0, out.stderr
     line = next(ln for ln in out.stdout.splitlines() if ln.startswith("realizable_sign "))
     assert "Integral SMC + realizable reference, lambda = 90, sign" in line
-    assert len(out.stdout.splitlines()) == 1 + 12
+    assert len(out.stdout.splitlines()) == 1 + 16
     assert not (tmp_path / "results").exists()
 
 

@@ -78,15 +78,19 @@ def test_compute_ranges():
 PAPER_SEVEN = ["p", "pi", "pi_antiwindup", "ismc", "realizable_sign", "realizable_smooth", "observer"]
 SAMPLED = ["realizable_sign_1ms_implicit", "realizable_sign_1ms_explicit", "realizable_sign_05ms_implicit",
            "observer_1ms_implicit", "observer_05ms_implicit"]
+REALISTIC = ["realistic_1ms", "realistic_1ms_observer", "realistic_01ms", "realistic_01ms_observer"]
 
 
 def test_scenarios_file():
     scs = scenarios.load()
-    assert [s.name for s in scs] == PAPER_SEVEN + SAMPLED
+    assert [s.name for s in scs] == PAPER_SEVEN + SAMPLED + REALISTIC
     for s in scs:
         paper = s.name in PAPER_SEVEN
         assert (s.y_ref, s.d, s.stop_time) == (0.2, 0.1, 3.0)
-        assert s.step == 1e-5 if paper else s.step in (1e-3, 5e-4)
+        assert s.step == 1e-5 if paper else s.step in ((1e-3, 1e-4) if s.name in REALISTIC else (1e-3, 5e-4))
+        # Only the realistic scenarios have a valve that lags and wire the sensors.
+        assert s.measured == (s.name in REALISTIC)
+        assert (s.plant.get("valve_bandwidth", 0.0) == 100.0) == (s.name in REALISTIC)
         # The paper's runs use the law they were published with.
         assert s.controller["discretization"] == ("explicit" if paper else
                                                   "explicit" if s.name.endswith("_explicit") else "implicit")

@@ -65,7 +65,7 @@ def _fd_A(x0, u0, params=None):
         inputs = {"u": u0, "d": 0.0, "F_load": 0.0}
 
         def f(x):
-            xs = np.zeros(4)
+            xs = np.zeros(m.nx)  # the spool states (constant, static valve) at 0
             xs[order] = x
             return m.derivatives(xs, inputs)[order]
 

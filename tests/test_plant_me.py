@@ -23,6 +23,10 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 PLANT = ROOT / "dist" / "HydraulicServo.fmu"
 MD = read_model_description(str(PLANT)) if PLANT.is_file() else None
 STATES = ["P1", "P2", "v", "y"]
+# Model Exchange's state vector: the four of eqs. (1a)-(1d) and the servo
+# valve's spool (always declared; constant with valve_bandwidth = 0).
+ME_STATES = STATES + ["spool", "spool_rate"]
+NX = len(ME_STATES)
 INPUTS = ["u", "d", "F_load"]
 _N = [0]
 
@@ -62,13 +66,19 @@ def test_both_interfaces_are_declared_and_valid():
     assert MD.coSimulation.providesDirectionalDerivative
     assert MD.numberOfEventIndicators == 0
     ders = {d.variable.name: [k.name for k in d.dependencies] for d in MD.derivatives}
-    assert [d.variable.derivative.name for d in MD.derivatives] == STATES
-    assert sorted(ders["der(P1)"]) == sorted(["P1", "v", "y", "u", "d"])
-    assert sorted(ders["der(P2)"]) == sorted(["P2", "v", "y", "u", "d"])
+    assert [d.variable.derivative.name for d in MD.derivatives] == ME_STATES
+    assert sorted(ders["der(P1)"]) == sorted(["P1", "v", "y", "u", "d", "spool"])
+    assert sorted(ders["der(P2)"]) == sorted(["P2", "v", "y", "u", "d", "spool"])
     assert sorted(ders["der(v)"]) == sorted(["P1", "P2", "v", "y", "d", "F_load"])
     assert sorted(ders["der(y)"]) == sorted(["v", "d"])
-    # The derivatives come after every other variable.
-    assert [v.name for v in MD.modelVariables][-4:] == ["der(P1)", "der(P2)", "der(v)", "der(y)"]
+    assert sorted(ders["der(spool)"]) == ["spool_rate"]
+    assert sorted(ders["der(spool_rate)"]) == sorted(["spool", "spool_rate", "u"])
+    # The derivatives of eqs. (1a)-(1d) came after every other variable of
+    # the paper's table and keep their value references (46-49); the
+    # spool's, appended later, follow its states.
+    names = [v.name for v in MD.modelVariables]
+    assert names[46:50] == ["der(P1)", "der(P2)", "der(v)", "der(y)"]
+    assert names[50:54] == ["spool", "spool_rate", "der(spool)", "der(spool_rate)"]
 
 
 def test_fmutool_check_passes():
@@ -158,16 +168,18 @@ def test_leaving_the_open_stroke_is_refused_with_a_message(unzipped):
     fmu.setBoolean([vr("end_stops")], [False])
     fmu.exitInitializationMode()
     fmu.enterContinuousTimeMode()
-    x = (ctypes.c_double * 4)(1e7, 1e7, 0.0, 0.31)
+    x = (ctypes.c_double * NX)(1e7, 1e7, 0.0, 0.31, 0.0, 0.0)
     with pytest.raises(FMICallException):
-        fmu.setContinuousStates(x, 4)
+        fmu.setContinuousStates(x, NX)
     assert any("leaves the stroke" in m for m in messages(name)), messages(name)
     fmu.freeInstance()
 
 
 ROW_SCALE = {"der(P1)": 1e7, "der(P2)": 1e7, "der(v)": 1.0, "der(y)": 0.1, "Q1": 1e-4,
-             "Q2": 1e-4, "F_hyd": 1e4, "F_stop": 1e4, "y": 0.1, "v": 1.0, "P1": 1e7, "P2": 1e7}
-STEP_FLOOR = {"P1": 1e5, "P2": 1e5, "v": 0.1, "y": 0.01, "u": 1e-3, "d": 0.1, "F_load": 1e4}
+             "Q2": 1e-4, "F_hyd": 1e4, "F_stop": 1e4, "y": 0.1, "v": 1.0, "P1": 1e7, "P2": 1e7,
+             "der(spool)": 10.0, "der(spool_rate)": 1e4}
+STEP_FLOOR = {"P1": 1e5, "P2": 1e5, "v": 0.1, "y": 0.01, "u": 1e-3, "d": 0.1, "F_load": 1e4,
+              "spool": 1e-3, "spool_rate": 1.0}
 
 
 def check_columns(jac, fd, rows, what):
@@ -184,32 +196,37 @@ def random_point(rng):
          rng.uniform(-0.049, 0.269)]
     w = [rng.choice([-1, 1]) * rng.uniform(1e-4, 0.03), rng.uniform(-0.2, 0.2),
          rng.uniform(-5e3, 5e3)]
-    return x, w
+    # The spool (x_v inside its travel), drawn last: the points of eqs. (1)
+    # stay those of the tests before the spool existed.
+    spool = [rng.choice([-1, 1]) * rng.uniform(1e-4, 0.019), rng.uniform(-5.0, 5.0)]
+    return x + spool, w
 
 
-def test_model_exchange_directional_derivatives_match_central_differences(unzipped):
+@pytest.mark.parametrize("bandwidth", [0.0, 100.0], ids=["static_valve", "spool_100Hz"])
+def test_model_exchange_directional_derivatives_match_central_differences(unzipped, bandwidth):
     rng = random.Random(7)
     fmu, _ = instance(unzipped, FMU2Model)
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
+    fmu.setReal([vr("valve_bandwidth")], [bandwidth])
     fmu.exitInitializationMode()
     fmu.enterContinuousTimeMode()
     outputs = ["y", "v", "P1", "P2", "Q1", "Q2", "F_hyd", "F_stop"]
-    rows = ["der(P1)", "der(P2)", "der(v)", "der(y)"] + outputs
-    knowns = STATES + INPUTS
+    rows = [f"der({n})" for n in ME_STATES] + outputs
+    knowns = ME_STATES + INPUTS
     out_vrs = [vr(n) for n in outputs]
 
     def evaluate(z):
-        fmu.setContinuousStates((ctypes.c_double * 4)(*z[:4]), 4)
-        fmu.setReal([vr(n) for n in INPUTS], z[4:])
-        dx = (ctypes.c_double * 4)()
-        fmu.getDerivatives(dx, 4)
+        fmu.setContinuousStates((ctypes.c_double * NX)(*z[:NX]), NX)
+        fmu.setReal([vr(n) for n in INPUTS], z[NX:])
+        dx = (ctypes.c_double * NX)()
+        fmu.getDerivatives(dx, NX)
         return list(dx) + fmu.getReal(out_vrs)
 
     for _ in range(100):
         x, w = random_point(rng)
         z = x + w
-        fd = [[0.0] * 7 for _ in rows]
+        fd = [[0.0] * len(knowns) for _ in rows]
         for j, n in enumerate(knowns):
             h = 1e-6 * max(abs(z[j]), STEP_FLOOR[n])
             zp, zm = list(z), list(z)
@@ -219,12 +236,18 @@ def test_model_exchange_directional_derivatives_match_central_differences(unzipp
             for i in range(len(rows)):
                 fd[i][j] = (fp[i] - fm[i]) / (2 * h)
         evaluate(z)
-        jac = [[0.0] * 7 for _ in rows]
+        jac = [[0.0] * len(knowns) for _ in rows]
         for j, n in enumerate(knowns):
             col = fmu.getDirectionalDerivative([vr(r) for r in rows], [vr(n)], [1.0])
             for i, c in enumerate(col):
                 jac[i][j] = c
         check_columns(jac, fd, rows, ("ME", z))
+        if bandwidth == 0.0:
+            # A static valve: the spool's states change nothing, and are constant.
+            spool = [knowns.index("spool"), knowns.index("spool_rate")]
+            assert all(jac[i][j] == 0.0 for i in range(len(rows)) for j in spool)
+            assert all(jac[rows.index(r)][j] == 0.0 for r in ("der(spool)", "der(spool_rate)")
+                       for j in range(len(knowns)))
     fmu.terminate()
     fmu.freeInstance()
 

@@ -161,7 +161,7 @@ impl Params {
 
     /// The implicit law's nominal spool, if `valve_bandwidth > 0`.
     pub fn spool_model(&self) -> Option<SpoolModel> {
-        (self.valve_bandwidth > 0.0).then(|| SpoolModel {
+        (self.valve_bandwidth > 0.0).then_some(SpoolModel {
             omega: 2.0 * std::f64::consts::PI * self.valve_bandwidth,
             zeta: self.valve_damping,
         })

@@ -196,7 +196,7 @@ fn extended_jacobian_matches_central_differences() {
         }
         // With the valve on, the pressures see x_v, not u.
         assert_eq!(j.fw[(P1, 0)], 0.0);
-        assert!(j.fx[(P1, SPOOL)] > 0.0 || j.fx[(P1, SPOOL)] < 0.0);
+        assert!(j.fx[(P1, SPOOL)].abs() > 0.0);
         assert_eq!(j.fx[(SPOOL, SPOOL_RATE)], 1.0);
     }
     // A static valve: the 4-state Jacobian, spool rows and columns 0.
