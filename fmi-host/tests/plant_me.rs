@@ -2,6 +2,8 @@
 //! through its C ABI: fmi2GetDerivatives equals `fmu_plant::physics` bit
 //! for bit, fmi2GetDirectionalDerivative equals the analytic Jacobian, the
 //! nominals, and the stroke guard (an error with a message, the state kept).
+//! The state vector is P1, P2, v, y and the servo valve's spool (x_v, w_v),
+//! constant here: the valve is static by default.
 
 mod common;
 
@@ -36,11 +38,15 @@ fn continuous(bools: &[(u32, bool)]) -> Instance {
     inst
 }
 
+/// The number of continuous states: eqs. (1a)-(1d) and the spool.
+const NX: usize = 6;
+
 fn set_point(inst: &Instance, x: &State, w: [f64; 3]) -> i32 {
     let f = *inst.fns();
     assert_eq!(inst.set_real(&[vr("u"), vr("d"), vr("F_load")], &w), 0);
-    // SAFETY: a live instance; an array of 4.
-    unsafe { (f.fmi2SetContinuousStates)(inst.c, x.as_ptr(), 4) }
+    let x6 = [x[0], x[1], x[2], x[3], 0.0, 0.0];
+    // SAFETY: a live instance; an array of NX.
+    unsafe { (f.fmi2SetContinuousStates)(inst.c, x6.as_ptr(), NX) }
 }
 
 fn random_point(rng: &mut Rng) -> (State, [f64; 3]) {
@@ -79,16 +85,18 @@ fn derivatives_and_jacobian_equal_the_physics_module_bit_for_bit() {
         // Between and beyond the end stops (y in -0.1..0.3 m).
         let (x, w) = random_point(&mut rng);
         assert_eq!(set_point(&inst, &x, w), 0, "{}", inst.last_message());
-        let mut dx = [0.0; 4];
-        // SAFETY: a live instance; an array of 4.
+        let mut dx = [0.0; NX];
+        // SAFETY: a live instance; an array of NX.
         assert_eq!(
-            unsafe { (f.fmi2GetDerivatives)(inst.c, dx.as_mut_ptr(), 4) },
+            unsafe { (f.fmi2GetDerivatives)(inst.c, dx.as_mut_ptr(), NX) },
             0
         );
         let rhs = p.rhs(&x, w[0], w[1], w[2]);
         for i in 0..4 {
             assert_eq!(dx[i].to_bits(), rhs[i].to_bits(), "der {i} at {x:?}, {w:?}");
         }
+        // The static valve's spool does not move.
+        assert_eq!(dx[4..], [0.0, 0.0]);
         let j = p.jacobian(&x, w[0], w[1], w[2]);
         for (c, &k) in knowns.iter().enumerate() {
             let mut col = [0.0; 4];
@@ -115,13 +123,13 @@ fn derivatives_and_jacobian_equal_the_physics_module_bit_for_bit() {
             }
         }
     }
-    let mut nominal = [0.0; 4];
-    // SAFETY: a live instance; an array of 4.
+    let mut nominal = [0.0; NX];
+    // SAFETY: a live instance; an array of NX.
     assert_eq!(
-        unsafe { (f.fmi2GetNominalsOfContinuousStates)(inst.c, nominal.as_mut_ptr(), 4) },
+        unsafe { (f.fmi2GetNominalsOfContinuousStates)(inst.c, nominal.as_mut_ptr(), NX) },
         0
     );
-    assert_eq!(nominal, [1e7, 1e7, 1.0, 0.1]);
+    assert_eq!(nominal, [1e7, 1e7, 1.0, 0.1, 0.02, 10.0]);
 }
 
 #[test]
@@ -138,10 +146,10 @@ fn leaving_the_open_stroke_is_an_error_and_keeps_the_state() {
         "{}",
         inst.last_message()
     );
-    let mut x = [0.0; 4];
-    // SAFETY: a live instance; an array of 4.
-    unsafe { (f.fmi2GetContinuousStates)(inst.c, x.as_mut_ptr(), 4) };
-    assert_eq!(x, [1e7, 1e7, 0.0, 0.1]);
+    let mut x = [0.0; NX];
+    // SAFETY: a live instance; an array of NX.
+    unsafe { (f.fmi2GetContinuousStates)(inst.c, x.as_mut_ptr(), NX) };
+    assert_eq!(x, [1e7, 1e7, 0.0, 0.1, 0.0, 0.0]);
 }
 
 #[test]
@@ -151,9 +159,9 @@ fn non_finite_inputs_are_refused_by_get_derivatives() {
     // The layer may refuse the input itself; either way, never NaN with fmi2OK.
     let st = inst.set_real(&[vr("u")], &[f64::NAN]);
     if st == 0 {
-        let mut dx = [0.0; 4];
-        // SAFETY: a live instance; an array of 4.
-        let st = unsafe { (f.fmi2GetDerivatives)(inst.c, dx.as_mut_ptr(), 4) };
+        let mut dx = [0.0; NX];
+        // SAFETY: a live instance; an array of NX.
+        let st = unsafe { (f.fmi2GetDerivatives)(inst.c, dx.as_mut_ptr(), NX) };
         assert_eq!(st, 3);
         assert!(
             inst.last_message().contains("not finite"),

@@ -2443,8 +2443,9 @@ fn random_call_sequences_model_exchange_example() {
 /// states, the inputs and B (the one physical parameter the sequence sets
 /// before initialization); the other parameters keep their start values.
 struct PlantMe {
-    /// P1, P2, v, y (the state vector's order).
-    states: [u32; 4],
+    /// P1, P2, v, y, spool, spool_rate (the state vector's order; the
+    /// servo valve's spool is constant with the default static valve).
+    states: [u32; 6],
     ders: [u32; 4],
     /// u, d, F_load.
     inputs: [u32; 3],
@@ -2456,7 +2457,7 @@ struct PlantMe {
 #[derive(Debug, Clone, Copy)]
 struct PlantVals {
     x_start: [f64; 4],
-    x: [f64; 4],
+    x: [f64; 6],
     /// u, d, F_load.
     w: [f64; 3],
     b: f64,
@@ -2557,16 +2558,16 @@ impl MeModel for PlantMe {
     type Vals = PlantVals;
 
     fn nx(&self) -> usize {
-        4
+        6
     }
 
     fn fresh(&self) -> PlantVals {
         // The table's start values; before initialization the states
-        // follow the start values.
+        // follow the start values (the spool at rest, closed).
         let x = [P_START_DEFAULT, P_START_DEFAULT, 0.0, 0.0];
         PlantVals {
             x_start: x,
-            x,
+            x: [x[0], x[1], x[2], x[3], 0.0, 0.0],
             w: [0.0; 3],
             b: Params::NOMINAL.B,
         }
@@ -2670,7 +2671,7 @@ impl MeModel for PlantMe {
         if !(p.y_min..=p.y_max).contains(&xs[3]) {
             return Some("parameter y_start = …violates the rule y_min <= y_start <= y_max".into());
         }
-        next.x = xs;
+        next.x = [xs[0], xs[1], xs[2], xs[3], 0.0, 0.0];
         None
     }
 
@@ -2695,7 +2696,12 @@ impl MeModel for PlantMe {
     }
 
     fn random_states(&self, rng: &mut Rng, tame: bool) -> Vec<f64> {
-        (0..4).map(|i| Self::state_value(rng, tame, i)).collect()
+        let mut x: Vec<f64> = (0..4).map(|i| Self::state_value(rng, tame, i)).collect();
+        // The spool (constant with the static valve) at rest, drawn from
+        // nothing: the sequence of the paper's four states stays the one
+        // the refusal counts below were set with.
+        x.extend([0.0, 0.0]);
+        x
     }
 
     fn refuse_states(&self, x: &[f64]) -> Option<String> {
@@ -2720,15 +2726,18 @@ impl MeModel for PlantMe {
         if !plant_in_stroke(v.x[3]) {
             return Err("leaves the stroke".into());
         }
-        let x = State::from(v.x);
-        Ok(plant_params(inst)
+        let x = State::new(v.x[0], v.x[1], v.x[2], v.x[3]);
+        let mut f = plant_params(inst)
             .rhs(&x, v.w[0], v.w[1], v.w[2])
             .as_slice()
-            .to_vec())
+            .to_vec();
+        // The static valve's spool does not move.
+        f.extend([0.0, 0.0]);
+        Ok(f)
     }
 
     fn nominals(&self) -> Vec<f64> {
-        vec![1e7, 1e7, 1.0, 0.1]
+        vec![1e7, 1e7, 1.0, 0.1, 0.02, 10.0]
     }
 
     /// All four derivatives with respect to one state or input, from
@@ -2756,7 +2765,7 @@ impl MeModel for PlantMe {
         } else if !plant_in_stroke(v.x[3]) {
             Err("leaves the stroke".into())
         } else {
-            let x = State::from(v.x);
+            let x = State::new(v.x[0], v.x[1], v.x[2], v.x[3]);
             let j = plant_params(inst).jacobian(&x, v.w[0], v.w[1], v.w[2]);
             let du: Vec<f64> = (0..4)
                 .map(|i| {
@@ -2787,7 +2796,7 @@ impl MeModel for PlantMe {
 fn random_call_sequences_model_exchange_plant() {
     let vr = vr::<Plant>;
     let model = PlantMe {
-        states: ["P1", "P2", "v", "y"].map(vr),
+        states: ["P1", "P2", "v", "y", "spool", "spool_rate"].map(vr),
         ders: ["der(P1)", "der(P2)", "der(v)", "der(y)"].map(vr),
         inputs: PLANT_INPUTS.map(vr),
         starts: PLANT_STARTS.map(vr),

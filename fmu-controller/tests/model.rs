@@ -423,9 +423,9 @@ fn load_rejects_bad_buffers_and_keeps_the_state() {
             .unwrap_err()
             .contains("trailing")
     );
-    // The variables come first (5 inputs, 5 enums, 29 real parameters), then
+    // The variables come first (5 inputs, 5 enums, 33 real parameters), then
     // the model's magic and its states.
-    let magic_at = 5 * 8 + 5 * 4 + 29 * 8;
+    let magic_at = 5 * 8 + 5 * 4 + 33 * 8;
     let mut bad = snap.clone();
     bad[magic_at] ^= 1;
     assert!(
