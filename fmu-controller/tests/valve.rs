@@ -139,3 +139,26 @@ fn without_valve_bandwidth_the_valve_parameters_change_nothing() {
         }
     }
 }
+
+#[test]
+fn bad_valve_parameters_are_refused_by_name() {
+    for (name, v, with_valve) in [
+        ("valve_bandwidth", -1.0, false),
+        ("valve_bandwidth", f64::NAN, false),
+        ("y_filter", -1e-3, false),
+        ("valve_damping", 0.0, true),
+        ("valve_horizon", -1e-3, true),
+    ] {
+        let mut c = fresh::<Controller>();
+        if with_valve {
+            // Unused with a static valve.
+            set_real(&mut c, name, v);
+            c.clone().initialize(&mut NoLog).unwrap();
+            set_real(&mut c, "valve_bandwidth", 100.0);
+        } else {
+            set_real(&mut c, name, v);
+        }
+        let e = c.initialize(&mut NoLog).unwrap_err();
+        assert!(e.contains(name), "{name}: {e}");
+    }
+}
