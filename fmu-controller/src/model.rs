@@ -782,7 +782,10 @@ impl Controller {
                 sm.e_model(&own, spool, step.u, h)
             }
         };
-        let spool = self.params.spool_model().map_or(spool, |sm| sm.advance(spool, step.u, h));
+        let spool = self
+            .params
+            .spool_model()
+            .map_or(spool, |sm| sm.advance(spool, step.u, h));
         let s = &mut *self.state;
         s.y_int = y_int;
         s.observer = obs;
