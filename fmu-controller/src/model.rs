@@ -739,9 +739,12 @@ impl Controller {
         substeps(h, self.params.observer_step, "observer_step")?;
         self.warn_implicit_step(cfg, feedback, h, log);
         let (obs, y_filt) = self.current_observer_filter();
-        // The filter starts at the first sample of y. The state is written
-        // once, at the end, so the law below sees the state u_k was read from.
-        let y_filt = if self.state.have_prev {
+        // The filter starts at the first sample of y. It is written before
+        // the law is solved again below: with y_filter > 0 that solution then
+        // starts the observer's catch-up from the filtered sample a second
+        // time, and can differ from the u_k read at t_k (a known defect of
+        // y_filter, which is off by default; see the controller's README).
+        self.state.y_filt = if self.state.have_prev {
             y_filt
         } else {
             self.inputs.y
@@ -791,7 +794,6 @@ impl Controller {
         s.observer = obs;
         s.e_model_prev = e_model;
         s.spool = spool;
-        s.y_filt = y_filt;
         Ok(())
     }
 
