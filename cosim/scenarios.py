@@ -18,6 +18,8 @@ MAX_STEPS = 1e13
 _NUMBERS = ("stop_time", "step", "y_ref", "d")
 _TEXTS = ("name", "title", "figure", "likely_reason", "compare")
 _TABLES = ("plant", "controller", "paper")
+# A scenario's name is the stem of its result files.
+_NAME = re.compile(r"[\w+=-][\w.+=-]*")
 
 
 @dataclass
@@ -92,6 +94,9 @@ def _check_types(values: dict) -> str:
             return f"{k} = {v!r} is not a finite number"
         if k in _TEXTS and not isinstance(v, str):
             return f"{k} = {v!r} is not a string"
+        if k == "name" and not _NAME.fullmatch(v):
+            return (f"name = {v!r}: a name is a file name part of results (letters, digits, "
+                    f"_ . + = -, not starting with a dot)")
         if k in _TABLES and not isinstance(v, dict):
             return f"{k} = {v!r} is not a table"
         if k == "observer" and not isinstance(v, bool):

@@ -28,7 +28,7 @@ RUST_TARGETS=(state-plant state-controller state-dahlquist
   calls-plant calls-controller calls-dahlquist instantiate)
 PY_TARGETS=(py-scenario py-args)
 
-usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,/^set -euo/p' "$0" | sed -n 's/^# \{0,1\}//p' >&2; exit 2; }
 
 build() {
   local flags="-Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4"

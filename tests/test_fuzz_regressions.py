@@ -23,6 +23,10 @@ CASES = {
     "csv-every-zero": ('[[scenario]]\nname = "a"\ncsv_every = 0\n', "csv_every = 0 is not an integer >= 1"),
     "plant-not-a-table": ('[[scenario]]\nname = "a"\nplant = 5\n', "plant = 5 is not a table"),
     "negative-step": ('[[scenario]]\nname = "a"\nstep = -1e-5\n', "step = -1e-05 is not > 0"),
+    # Found by the fuzzer: an empty name ran, with result files named ".csv";
+    # a name is the stem of the result files, so "../x" wrote outside --out.
+    "empty-name": ('[[scenario]]\nname = ""\nstop_time = 0.01\n', "name = '': a name is a file name"),
+    "path-name": ('[[scenario]]\nname = "../x"\nstop_time = 0.01\n', "name = '../x': a name is"),
     # round() of an infinite step count was an OverflowError traceback.
     "steps-overflow": ('[[scenario]]\nname = "a"\nstop_time = 1e300\nstep = 1e-300\n',
                        "is not a step count from 1 to"),

@@ -43,7 +43,9 @@ def test(data: bytes):
         return
     for sc in chosen:
         check(sc)
-        assert sc.stem and sc.label is not None
+        # The stem names result files inside --out.
+        assert sc.stem and "/" not in sc.stem and not sc.stem.startswith("."), sc.stem
+        assert sc.label is not None
 
 
 if __name__ == "__main__":
