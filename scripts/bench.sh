@@ -96,7 +96,7 @@ DIRTY=$(git status --porcelain 2>/dev/null | grep -q . && echo " (with uncommitt
   echo "## No heap allocation after initialization"
   echo
   echo "\`cargo test --release -p fmu-bench --test noalloc_plant --test noalloc_controller\`: ${NOALLOC}."
-  echo "Each test binary compiles the C ABI (\`fmi2_export::export_fmu!\`) under a counting"
+  echo "Each test binary compiles the C ABI (\`fmi_layer::export_fmu!\`) under a counting"
   echo "\`#[global_allocator]\` and asserts zero allocations on the calling thread over 20 000+"
   echo "fmi2SetReal / fmi2DoStep / fmi2GetReal rounds after initialization (plant: h = 1e-5 s and"
   echo "1e-3 s; controller: scenario 5 and the observer law, each with both discretizations),"

@@ -77,7 +77,7 @@ def blob_of(c):
 
 
 def parse(blob):
-    """The serialized-state layout of fmi2-export/src/fmustate.rs."""
+    """The serialized-state layout of fmi-layer/src/fmustate.rs."""
     assert blob[:8] == b"RSFMI2ST"
     version, checksum = struct.unpack_from("<IQ", blob, 8)
     off = 20

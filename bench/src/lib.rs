@@ -11,7 +11,7 @@ pub mod harness;
 pub mod reference;
 
 use fmi_host::{Instance, Library};
-use fmi2_export::{Model, NoLog};
+use fmi_layer::{Model, NoLog};
 use fmu_controller::{Controller, Discretization, Feedback, Law, Switching};
 use fmu_plant::physics::{P1, P2, V, Y};
 use fmu_plant::{P_START_DEFAULT, Params, Plant, SolverSettings, State};
@@ -123,7 +123,7 @@ pub fn plant_fmi_with(
     stop: f64,
     extra: &[(u32, f64)],
 ) -> Result<Instance, String> {
-    let inst = Instance::new(lib, "plant", &fmi2_export::guid(&fmu_plant::INFO), false)?;
+    let inst = Instance::new(lib, "plant", &fmi_layer::guid(&fmu_plant::INFO), false)?;
     let mut reals = vec![
         (vr_plant("kl"), KL_TRUE),
         (vr_plant("d"), D),
@@ -152,7 +152,7 @@ pub fn controller_fmi_with(
     let inst = Instance::new(
         lib,
         "controller",
-        &fmi2_export::guid(&fmu_controller::INFO),
+        &fmi_layer::guid(&fmu_controller::INFO),
         false,
     )?;
     inst.init(

@@ -12,7 +12,7 @@
 //! `--fmpy` reads the fmpy timings written by `bench/fmpy_bench.py` for the
 //! closed-loop table; `--wp-csv` writes the work–precision data for the plot.
 
-use fmi2_export::{Model, NoLog};
+use fmi_layer::{Model, NoLog};
 use fmu_bench::harness::{Summary, ns_per_iter, sample};
 use fmu_bench::*;
 use fmu_controller::{Discretization, Feedback, Law, Switching};
@@ -127,7 +127,7 @@ fn me_section(o: &Opts, out: &mut String) -> Res {
     let n: u64 = if o.quick { 200_000 } else { 2_000_000 };
     let inst = me_instance::<Dahlquist>("libdahlquist.so")?;
     let f = *inst.fns();
-    let mut m = fmi2_export::fresh::<Dahlquist>();
+    let mut m = fmi_layer::fresh::<Dahlquist>();
     m.initialize(&mut NoLog)?;
     let xs: Vec<f64> = (0..1024).map(|i| 1.0 + i as f64 * 1e-3).collect();
     let x_of = |i: u64| xs[(i % 1024) as usize];
@@ -294,7 +294,7 @@ fn me_instance<M: Model>(lib_file: &str) -> Result<fmi_host::Instance, String> {
         None => fmi_host::workspace_binary(lib_file),
     };
     let lib = fmi_host::Library::load(&lib_path)?;
-    let guid = fmi2_export::guid(M::info());
+    let guid = fmi_layer::guid(M::info());
     let inst = fmi_host::Instance::new_me(&lib, "bench", &guid, false)?;
     inst.init(None, &[], &[])?;
     let f = *inst.fns();

@@ -7,11 +7,11 @@
 mod common;
 
 use common::{allocs, assert_counter_sees_allocations, callbacks};
-use fmi2_export::types::fmi2Status::fmi2OK;
+use fmi_layer::types::fmi2Status::fmi2OK;
 use fmu_controller::{Discretization, Feedback, Law, Switching};
 use std::ffi::CString;
 
-fmi2_export::export_fmu!(fmu_controller::Controller);
+fmi_layer::export_fmu!(fmu_controller::Controller);
 use __fmi2_functions::*;
 
 fn vr(name: &str) -> u32 {
@@ -23,7 +23,7 @@ fn vr(name: &str) -> u32 {
 fn run_without_allocation(law: Law, switching: Switching, feedback: Feedback, d: Discretization) {
     assert_counter_sees_allocations();
     let cb = callbacks();
-    let guid = CString::new(fmi2_export::guid(&fmu_controller::INFO)).unwrap();
+    let guid = CString::new(fmi_layer::guid(&fmu_controller::INFO)).unwrap();
     let before_instantiate = allocs();
     // SAFETY: valid strings and callbacks that outlive the instance.
     let c = unsafe {

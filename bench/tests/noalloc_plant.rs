@@ -7,10 +7,10 @@
 mod common;
 
 use common::{allocs, assert_counter_sees_allocations, callbacks};
-use fmi2_export::types::fmi2Status::fmi2OK;
+use fmi_layer::types::fmi2Status::fmi2OK;
 use std::ffi::CString;
 
-fmi2_export::export_fmu!(fmu_plant::Plant);
+fmi_layer::export_fmu!(fmu_plant::Plant);
 use __fmi2_functions::*;
 
 fn vr(name: &str) -> u32 {
@@ -21,7 +21,7 @@ fn vr(name: &str) -> u32 {
 fn set_step_get_do_not_allocate_after_initialization() {
     assert_counter_sees_allocations();
     let cb = callbacks();
-    let guid = CString::new(fmi2_export::guid(&fmu_plant::INFO)).unwrap();
+    let guid = CString::new(fmi_layer::guid(&fmu_plant::INFO)).unwrap();
     let before_instantiate = allocs();
     // SAFETY: valid strings and callbacks that outlive the instance.
     let c = unsafe {

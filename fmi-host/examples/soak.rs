@@ -24,7 +24,7 @@ mod common;
 use common::*;
 use fmi_host::closed_loop::{ClosedLoop, Digest};
 use fmi_host::{Instance, Library, workspace_binary};
-use fmi2_export::Model;
+use fmi_layer::Model;
 use fmu_dahlquist::Dahlquist;
 use std::sync::{Arc, Barrier};
 use std::time::Instant;
@@ -124,7 +124,7 @@ fn scale(z: &Sizes, failures: &mut Vec<String>) {
     let fmus: [(&str, Arc<Library>, String); 3] = [
         ("HydraulicServo", plant_lib(), plant_guid()),
         ("IntegralSMC", controller_lib(), controller_guid()),
-        ("Dahlquist", dahlquist, fmi2_export::guid(Dahlquist::info())),
+        ("Dahlquist", dahlquist, fmi_layer::guid(Dahlquist::info())),
     ];
     for (name, lib, guid) in &fmus {
         // Warm up (first-use allocations of the library and the logger).

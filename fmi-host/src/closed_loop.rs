@@ -9,7 +9,7 @@
 //! drift-free clock exactly.
 
 use crate::{Instance, Library};
-use fmi2_export::types::fmi2FMUstate;
+use fmi_layer::types::fmi2FMUstate;
 use std::sync::Arc;
 
 /// Value references the loop uses in the plant.
@@ -108,7 +108,7 @@ impl Digest {
     pub fn push(&mut self, s: &Sample) {
         self.last = s.bits();
         for b in self.last {
-            self.hash = fmi2_export::export::fnv1a(self.hash, &b.to_le_bytes());
+            self.hash = fmi_layer::export::fnv1a(self.hash, &b.to_le_bytes());
         }
         self.samples += 1;
     }

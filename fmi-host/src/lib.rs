@@ -8,7 +8,7 @@
 //! conventions, which are the platforms this project builds for.
 #![allow(non_snake_case)]
 
-use fmi2_export::types::*;
+use fmi_layer::types::*;
 use libc::{c_char, c_int, c_void, size_t};
 use std::ffi::{CStr, CString};
 use std::path::{Path, PathBuf};
@@ -18,7 +18,7 @@ pub mod closed_loop;
 pub mod shadow;
 
 /// The value reference of the variable `name` in model `M`'s table.
-pub fn vr_of<M: fmi2_export::Model>(name: &str) -> Option<u32> {
+pub fn vr_of<M: fmi_layer::Model>(name: &str) -> Option<u32> {
     M::info().vr(name)
 }
 

@@ -3,7 +3,7 @@
 //! cycles, and a refused parameter. Run under valgrind by scripts/memcheck.sh.
 
 use fmi_host::{Library, vr_of, workspace_binary};
-use fmi2_export::Model;
+use fmi_layer::Model;
 use fmu_dahlquist::Dahlquist;
 
 fn lib() -> std::sync::Arc<Library> {
@@ -16,7 +16,7 @@ fn vr(name: &str) -> u32 {
 }
 
 fn guid() -> String {
-    fmi2_export::guid(Dahlquist::info())
+    fmi_layer::guid(Dahlquist::info())
 }
 
 #[test]

@@ -8,7 +8,7 @@ use fmi_host::{Instance, Library};
 use std::sync::Arc;
 
 fn fix_checksum(b: &mut [u8]) {
-    let sum = fmi2_export::export::fnv1a(fmi2_export::export::FNV_OFFSET, &b[20..]);
+    let sum = fmi_layer::export::fnv1a(fmi_layer::export::FNV_OFFSET, &b[20..]);
     b[12..20].copy_from_slice(&sum.to_le_bytes());
 }
 

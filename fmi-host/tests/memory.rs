@@ -8,8 +8,8 @@
 mod common;
 use common::*;
 use fmi_host::{Instance, Library};
-use fmi2_export::Model;
-use fmi2_export::types::fmi2FMUstate;
+use fmi_layer::Model;
+use fmi_layer::types::fmi2FMUstate;
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 use std::ptr;
@@ -53,8 +53,8 @@ fn step(inst: &Instance, which: &str, k: usize) {
 fn outputs<M: Model>(inst: &Instance) -> Vec<f64> {
     let vrs: Vec<u32> = M::info()
         .indexed()
-        .filter(|(_, v)| v.causality == fmi2_export::Causality::Output)
-        .filter(|(_, v)| v.base_type() == fmi2_export::BaseType::Real)
+        .filter(|(_, v)| v.causality == fmi_layer::Causality::Output)
+        .filter(|(_, v)| v.base_type() == fmi_layer::BaseType::Real)
         .map(|(vr, _)| vr)
         .collect();
     let mut x = vec![0.0; vrs.len()];

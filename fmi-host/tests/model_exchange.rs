@@ -7,8 +7,8 @@
 //! Jacobian against -k·x. Run under valgrind by scripts/memcheck.sh.
 
 use fmi_host::{Instance, Library, vr_of, workspace_binary};
-use fmi2_export::Model;
-use fmi2_export::types::fmi2EventInfo;
+use fmi_layer::Model;
+use fmi_layer::types::fmi2EventInfo;
 use fmu_dahlquist::Dahlquist;
 use std::ptr::{null, null_mut};
 use std::sync::Arc;
@@ -23,7 +23,7 @@ fn vr(name: &str) -> u32 {
 }
 
 fn guid() -> String {
-    fmi2_export::guid(Dahlquist::info())
+    fmi_layer::guid(Dahlquist::info())
 }
 
 /// The Model Exchange states a test can put an instance in.

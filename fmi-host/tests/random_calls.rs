@@ -35,10 +35,10 @@ mod common;
 use common::*;
 use fmi_host::shadow::{ALL_F, F, ME_F, MeF, MeS, S};
 use fmi_host::{Instance, Library, Messages, callbacks};
-use fmi2_export::export::deserialize;
-use fmi2_export::export::time_tolerance;
-use fmi2_export::types::*;
-use fmi2_export::{BaseType, Kind, Model, Writer};
+use fmi_layer::export::deserialize;
+use fmi_layer::export::time_tolerance;
+use fmi_layer::types::*;
+use fmi_layer::{BaseType, Kind, Model, Writer};
 use fmu_controller::Controller;
 use fmu_plant::{Orifice, P_START_DEFAULT, Params, Plant, State};
 use libc::{c_char, c_int, size_t};
@@ -189,7 +189,7 @@ struct Data {
 }
 
 fn fnv(bytes: &[u8]) -> u64 {
-    fmi2_export::export::fnv1a(0xcbf2_9ce4_8422_2325, bytes)
+    fmi_layer::export::fnv1a(0xcbf2_9ce4_8422_2325, bytes)
 }
 
 impl<M: Model> Fuzz<M> {
@@ -295,7 +295,7 @@ impl<M: Model> Fuzz<M> {
         let snap = deserialize::<M>(&self.guid, &blob)
             .unwrap_or_else(|e| panic!("the FMU's own serialized state does not decode: {e}"));
         let mut w = Writer::default();
-        fmi2_export::save(&snap.model, &mut w);
+        fmi_layer::save(&snap.model, &mut w);
         let s = snap.sim;
         Data {
             model: w.buf,
@@ -427,7 +427,7 @@ impl<M: Model> Fuzz<M> {
         // own rules (Model::retune), which may refuse it.
         let tunes = vrs.iter().any(|&r| {
             info.variable(r)
-                .is_some_and(|v| v.causality == fmi2_export::Causality::Parameter)
+                .is_some_and(|v| v.causality == fmi_layer::Causality::Parameter)
         });
         if !during_init && tunes {
             return Expect::OkOr("the previous values are kept");
@@ -903,7 +903,7 @@ impl<M: Model> Fuzz<M> {
                             });
                             let input = info
                                 .variable(r)
-                                .is_some_and(|v| v.causality == fmi2_export::Causality::Input);
+                                .is_some_and(|v| v.causality == fmi_layer::Causality::Input);
                             if self.tame && input && self.rng.chance(0.05) {
                                 // Finite but far out: the next steps must fail
                                 // cleanly (or cope), never crash or hang.
@@ -1358,7 +1358,7 @@ impl<M: Model> Fuzz<M> {
         vrs.iter().any(|&r| {
             M::info()
                 .variable(r)
-                .is_some_and(|v| v.causality == fmi2_export::Causality::Parameter)
+                .is_some_and(|v| v.causality == fmi_layer::Causality::Parameter)
         })
     }
 
@@ -2184,7 +2184,7 @@ impl MeModel for DahlquistMe {
 fn random_call_sequences_model_exchange_example() {
     let lib = fmi_host::Library::load(&fmi_host::workspace_binary("libdahlquist.so"))
         .unwrap_or_else(|e| panic!("{e}: run ./build-fmu.sh first"));
-    let guid = fmi2_export::guid(<fmu_dahlquist::Dahlquist as Model>::info());
+    let guid = fmi_layer::guid(<fmu_dahlquist::Dahlquist as Model>::info());
     let vr = |n: &str| vr::<fmu_dahlquist::Dahlquist>(n);
     let model = DahlquistMe {
         k: vr("k"),

@@ -15,9 +15,9 @@
 mod common;
 use common::*;
 use fmi_host::{Instance, Library};
-use fmi2_export::Model;
-use fmi2_export::export::deserialize;
-use fmi2_export::types::fmi2FMUstate;
+use fmi_layer::Model;
+use fmi_layer::export::deserialize;
+use fmi_layer::types::fmi2FMUstate;
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 use std::sync::Arc;
@@ -42,7 +42,7 @@ impl Rng {
 
 fn fix_checksum(b: &mut [u8]) {
     if b.len() >= 20 {
-        let sum = fmi2_export::export::fnv1a(0xcbf2_9ce4_8422_2325, &b[20..]);
+        let sum = fmi_layer::export::fnv1a(0xcbf2_9ce4_8422_2325, &b[20..]);
         b[12..20].copy_from_slice(&sum.to_le_bytes());
     }
 }
@@ -140,8 +140,8 @@ fn data<M: Model>(inst: &Instance, guid: &str) -> (Vec<u8>, [u64; 3]) {
     let blob = inst.serialize(s).unwrap();
     inst.free_state(&mut s).unwrap();
     let snap = deserialize::<M>(guid, &blob).unwrap();
-    let mut w = fmi2_export::Writer::default();
-    fmi2_export::save(&snap.model, &mut w);
+    let mut w = fmi_layer::Writer::default();
+    fmi_layer::save(&snap.model, &mut w);
     let t = [
         snap.sim.time,
         snap.sim.start_time,
@@ -156,7 +156,7 @@ fn exercise<M: Model>(lib: &Arc<Library>, guid: &str, seed: u64) -> (usize, usiz
     let inst = Instance::new(lib, "victim", guid, false).unwrap();
     let reals: Vec<u32> = M::info()
         .indexed()
-        .filter(|(_, v)| v.base_type() == fmi2_export::BaseType::Real)
+        .filter(|(_, v)| v.base_type() == fmi_layer::BaseType::Real)
         .map(|(vr, _)| vr)
         .collect();
     let (mut accepted, mut refused) = (0, 0);

@@ -57,7 +57,7 @@ fn drive_out(u: f64) -> Result<String, String> {
                     return Err(format!("u = {u}: y = {y} outside the stroke"));
                 }
                 // The message gives the kept y exactly (and readably).
-                let y_text = format!("y = {}", fmi2_export::fmt::exact(y, "m"));
+                let y_text = format!("y = {}", fmi_layer::fmt::exact(y, "m"));
                 if !(msg.contains(" t = ") && msg.contains(&y_text)) {
                     return Err(format!("u = {u}: the message lacks t or {y_text}: {msg}"));
                 }
@@ -66,13 +66,13 @@ fn drive_out(u: f64) -> Result<String, String> {
                 let mut s = p.get_state()?;
                 let blob = p.serialize(s)?;
                 p.free_state(&mut s)?;
-                let snap = fmi2_export::export::deserialize::<Plant>(&plant_guid(), &blob)?;
+                let snap = fmi_layer::export::deserialize::<Plant>(&plant_guid(), &blob)?;
                 let t_good = snap.sim.time;
                 if !(t <= t_good
                     && t_good < t + h
                     && msg.contains(&format!(
                         "last good point t = {}",
-                        fmi2_export::fmt::exact(t_good, "s")
+                        fmi_layer::fmt::exact(t_good, "s")
                     )))
                 {
                     return Err(format!(

@@ -6,7 +6,7 @@
 //! In-process use (benchmarks, native closed loops):
 //!
 //! ```
-//! use fmi2_export::{Model, NoLog};
+//! use fmi_layer::{Model, NoLog};
 //! use fmu_controller::{Controller, Feedback, Switching};
 //!
 //! let mut c = Controller::new(); // the table's start values

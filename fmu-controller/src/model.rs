@@ -1,10 +1,10 @@
 //! `Controller`: the FMI model `IntegralSMC` and its variable table.
 
-use fmi2_export::decl::{calculated_parameter, input, output, parameter};
-use fmi2_export::fmt::{exact, exact_of, time as tm};
-use fmi2_export::table::fmt_real as num;
-use fmi2_export::units;
-use fmi2_export::{
+use fmi_layer::decl::{calculated_parameter, input, output, parameter};
+use fmi_layer::fmt::{exact, exact_of, time as tm};
+use fmi_layer::table::fmt_real as num;
+use fmi_layer::units;
+use fmi_layer::{
     Access, DefaultExperiment, EnumType, Log, Model, ModelInfo, Reader, StepError, Unit, Variable,
     Writer, field,
 };
@@ -250,7 +250,7 @@ impl Default for Controller {
 impl Controller {
     /// A controller with the table's start values (not yet initialised).
     pub fn new() -> Controller {
-        fmi2_export::fresh::<Controller>()
+        fmi_layer::fresh::<Controller>()
     }
 
     /// Sets all five inputs for the current communication point.
@@ -1414,7 +1414,7 @@ pub static INFO: ModelInfo<Controller> = ModelInfo {
 /// The knowns sigma (6) depends on at initialization (y_int = 0 there):
 /// the inputs, the design plant and lambda (C1..C4), and, with feedback =
 /// observer, the observer's starts v_hat(0) and Delta(0) instead of v, P1, P2.
-const SIGMA_INIT: &[&str] = fmi2_export::names!(
+const SIGMA_INIT: &[&str] = fmi_layer::names!(
     ALL_INPUTS,
     &["feedback", "lambda", "m", "m0", "S1", "S2", "b", "kl"],
     &["v_hat_start", "E_hat_start"],
@@ -1424,7 +1424,7 @@ const SIGMA_INIT: &[&str] = fmi2_export::names!(
 /// and gains, the limit, and the discretization with the nominal hydraulics
 /// and the observer's horizon the implicit law uses (ki multiplies y_int = 0
 /// at initialization).
-const U_INIT: &[&str] = fmi2_export::names!(
+const U_INIT: &[&str] = fmi_layer::names!(
     SIGMA_INIT,
     &["law", "switching", "k0", "A", "phi", "u_max"],
     &[

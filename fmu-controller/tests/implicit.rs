@@ -2,7 +2,7 @@
 //! independent explicit Euler step of the nominal plant (1)–(3) (design kl,
 //! d = 0, no leakage) written out here, and σ of (6) evaluated by hand.
 
-use fmi2_export::{Model, NoLog};
+use fmi_layer::{Model, NoLog};
 use fmu_controller::implicit::{self, Hydraulics, Sample};
 use fmu_controller::laws::Config;
 use fmu_controller::{Controller, Discretization, Law, Switching};

@@ -3,7 +3,7 @@
 mod common;
 
 use common::controller;
-use fmi2_export::{Model, NoLog};
+use fmi_layer::{Model, NoLog};
 use fmu_controller::laws::{AntiWindup, saturate};
 use fmu_controller::{Controller, Feedback, Law, Switching};
 

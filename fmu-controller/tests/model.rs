@@ -1,13 +1,13 @@
 //! The FMI model: table, refusals, feedthrough, observer independence, FMU state.
 
-use fmi2_export::{Causality, Kind, Model, NoLog, Reader, Writer};
+use fmi_layer::{Causality, Kind, Model, NoLog, Reader, Writer};
 use fmu_controller::laws::AntiWindup;
 use fmu_controller::{Controller, Discretization, Feedback, INFO, Law, Switching};
 
 /// A fresh controller with the explicit discretization, the law these tests
 /// check (the implicit law has its own tests in `implicit.rs`).
 fn fresh() -> Controller {
-    let mut c = fmi2_export::fresh::<Controller>();
+    let mut c = fmi_layer::fresh::<Controller>();
     c.set_discretization(Discretization::Explicit);
     c
 }
@@ -364,7 +364,7 @@ fn with_full_state_feedback_the_same_change_matters() {
 
 fn saved(c: &Controller) -> Vec<u8> {
     let mut w = Writer::default();
-    fmi2_export::save(c, &mut w);
+    fmi_layer::save(c, &mut w);
     w.buf
 }
 
@@ -385,7 +385,7 @@ fn save_load_round_trip_continues_bit_identically() {
         b.set_law(Law::P);
         b.params.lambda = 15.0;
         b.params.u_max = 1.0;
-        fmi2_export::load(&mut b, &mut Reader::new(&snap)).unwrap();
+        fmi_layer::load(&mut b, &mut Reader::new(&snap)).unwrap();
         assert_eq!(saved(&b), snap);
         for k in 500..1500 {
             drive(&mut a, k, 0.4);
@@ -396,7 +396,7 @@ fn save_load_round_trip_continues_bit_identically() {
             assert_eq!(state_bits(&a), state_bits(&b));
         }
         // Restoring the earlier snapshot rewinds.
-        fmi2_export::load(&mut a, &mut Reader::new(&snap)).unwrap();
+        fmi_layer::load(&mut a, &mut Reader::new(&snap)).unwrap();
         assert_eq!(saved(&a), snap);
     }
 }
@@ -411,7 +411,7 @@ fn load_rejects_bad_buffers_and_keeps_the_state() {
     let before = target.clone();
     for n in 0..snap.len() {
         assert!(
-            fmi2_export::load(&mut target, &mut Reader::new(&snap[..n])).is_err(),
+            fmi_layer::load(&mut target, &mut Reader::new(&snap[..n])).is_err(),
             "prefix {n}"
         );
         assert_eq!(target, before);
@@ -419,7 +419,7 @@ fn load_rejects_bad_buffers_and_keeps_the_state() {
     let mut long = snap.clone();
     long.push(0);
     assert!(
-        fmi2_export::load(&mut target, &mut Reader::new(&long))
+        fmi_layer::load(&mut target, &mut Reader::new(&long))
             .unwrap_err()
             .contains("trailing")
     );
@@ -429,7 +429,7 @@ fn load_rejects_bad_buffers_and_keeps_the_state() {
     let mut bad = snap.clone();
     bad[magic_at] ^= 1;
     assert!(
-        fmi2_export::load(&mut target, &mut Reader::new(&bad))
+        fmi_layer::load(&mut target, &mut Reader::new(&bad))
             .unwrap_err()
             .contains("magic")
     );
@@ -437,12 +437,12 @@ fn load_rejects_bad_buffers_and_keeps_the_state() {
     let mut nan = snap.clone();
     let at = magic_at + 8;
     nan[at..at + 8].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
-    let e = fmi2_export::load(&mut target, &mut Reader::new(&nan)).unwrap_err();
+    let e = fmi_layer::load(&mut target, &mut Reader::new(&nan)).unwrap_err();
     assert!(e.contains("y_int"), "{e}");
     // The last byte is a boolean: 2 is not one.
     let mut b = snap.clone();
     *b.last_mut().unwrap() = 2;
-    assert!(fmi2_export::load(&mut target, &mut Reader::new(&b)).is_err());
+    assert!(fmi_layer::load(&mut target, &mut Reader::new(&b)).is_err());
     assert_eq!(target, before);
 }
 

@@ -9,7 +9,7 @@
 //! (1c) gives E = (m+m0)·ÿ + b·v + (kl + δkl)·y. The paper predicts
 //! z2 → v + d (33) and Δ → E + b·d − δkl·y (36).
 
-use fmi2_export::{Model, NoLog};
+use fmi_layer::{Model, NoLog};
 use fmu_controller::{Controller, Discretization, Feedback};
 
 const MASS: f64 = 70.0;

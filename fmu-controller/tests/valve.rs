@@ -4,7 +4,7 @@
 //! against the quadrature of the opening over the horizon; and the
 //! controller without `valve_bandwidth` unchanged.
 
-use fmi2_export::{Kind, Model, NoLog, fresh};
+use fmi_layer::{Kind, Model, NoLog, fresh};
 use fmu_controller::Controller;
 use fmu_controller::implicit::{Prediction, SpoolModel};
 

@@ -6,8 +6,8 @@
 // `!(x >= 0.0)` is deliberate: it is also true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use fmi2_export::decl::{derivative, output, parameter};
-use fmi2_export::{
+use fmi_layer::decl::{derivative, output, parameter};
+use fmi_layer::{
     Access, DefaultExperiment, Log, Model, ModelInfo, Reader, StepError, Variable, Writer, field,
     units,
 };

@@ -1,7 +1,7 @@
 //! The Dahlquist model without FFI: against the analytic solution, its
 //! parameter rule, and its state round trip.
 
-use fmi2_export::{Model, NoLog, Reader, Writer, fresh};
+use fmi_layer::{Model, NoLog, Reader, Writer, fresh};
 use fmu_dahlquist::{Dahlquist, INFO};
 
 #[test]
@@ -78,9 +78,9 @@ fn save_and_load_continue_identically() {
     a.initialize(&mut NoLog).unwrap();
     a.do_step(0.0, 0.1, &mut NoLog).unwrap();
     let mut w = Writer::default();
-    fmi2_export::save(&a, &mut w);
+    fmi_layer::save(&a, &mut w);
     let mut b = fresh::<Dahlquist>();
-    fmi2_export::load(&mut b, &mut Reader::new(&w.buf)).unwrap();
+    fmi_layer::load(&mut b, &mut Reader::new(&w.buf)).unwrap();
     assert_eq!(a, b);
     a.do_step(0.1, 0.1, &mut NoLog).unwrap();
     b.do_step(0.1, 0.1, &mut NoLog).unwrap();
@@ -88,7 +88,7 @@ fn save_and_load_continue_identically() {
     // Truncations fail and leave the target as it was.
     let before = b.clone();
     for n in 0..w.buf.len() {
-        assert!(fmi2_export::load(&mut b, &mut Reader::new(&w.buf[..n])).is_err());
+        assert!(fmi_layer::load(&mut b, &mut Reader::new(&w.buf[..n])).is_err());
     }
     assert_eq!(b, before);
 }

@@ -1,14 +1,14 @@
-//! The FMI model: [`Plant`] implements [`fmi2_export::Model`] over the
+//! The FMI model: [`Plant`] implements [`fmi_layer::Model`] over the
 //! physics of [`crate::physics`] and the integrator of [`crate::solver`].
 
 use crate::physics::{D, F_LOAD, Jacobian, Orifice, P_ATM, P1, P2, Params, State, U, V, Y};
 use crate::solver::{Dopri5, Failure, Stats};
 use crate::trim::trim;
 use crate::valve::{self, SPOOL, SPOOL_RATE, Sensor, State6, Valve};
-use fmi2_export::decl::{derivative, input, output, parameter};
-use fmi2_export::fmt::{exact, exact_of, quantity as q, time as tm};
-use fmi2_export::units;
-use fmi2_export::{
+use fmi_layer::decl::{derivative, input, output, parameter};
+use fmi_layer::fmt::{exact, exact_of, quantity as q, time as tm};
+use fmi_layer::units;
+use fmi_layer::{
     Access, DefaultExperiment, EnumType, Log, Model, ModelInfo, NoLog, Reader, StepError, Unit,
     Variable, Writer, field,
 };
@@ -1257,9 +1257,9 @@ const CHAMBER_INITIAL: &[&str] = &[
     "P_dissolve",
 ];
 /// See [`CHAMBER_INITIAL`].
-const DER_P1_INITIAL: &[&str] = fmi2_export::names!(&["S1", "P1_start"], CHAMBER_INITIAL);
+const DER_P1_INITIAL: &[&str] = fmi_layer::names!(&["S1", "P1_start"], CHAMBER_INITIAL);
 /// See [`CHAMBER_INITIAL`].
-const DER_P2_INITIAL: &[&str] = fmi2_export::names!(&["S2", "P2_start"], CHAMBER_INITIAL);
+const DER_P2_INITIAL: &[&str] = fmi_layer::names!(&["S2", "P2_start"], CHAMBER_INITIAL);
 /// What der(v) depends on at initialization: eq. (1c) and, beyond a stop,
 /// the contact force.
 const DER_V_INITIAL: &[&str] = &[

@@ -8,7 +8,7 @@
 //! and FSAL derivative across calls; [`Dopri5::save`]/[`Dopri5::load`] carry
 //! all of it, so restore-and-continue is bit-identical.
 
-use fmi2_export::{Reader, Writer};
+use fmi_layer::{Reader, Writer};
 use nalgebra::SVector;
 
 // Butcher tableau of DOPRI5(4).

@@ -6,7 +6,7 @@
 //! about a trim point).
 
 use crate::physics::{Params, State};
-use fmi2_export::fmt::{exact, quantity as q};
+use fmi_layer::fmt::{exact, quantity as q};
 use nalgebra::{SMatrix, SVector};
 
 /// Central-difference Jacobian `∂f/∂x` at `x`, with step `dx[j]` in

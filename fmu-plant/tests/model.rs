@@ -3,11 +3,11 @@
 
 mod common;
 
-use fmi2_export::{Kind, Log, Model, NoLog, Reader, Writer, fresh};
+use fmi_layer::{Kind, Log, Model, NoLog, Reader, Writer, fresh};
 use fmu_plant::physics::{P1, P2, V, Y};
 use fmu_plant::{INFO, P_START_DEFAULT, Plant, Stats};
 
-fn var(name: &str) -> &'static fmi2_export::Variable<Plant> {
+fn var(name: &str) -> &'static fmi_layer::Variable<Plant> {
     INFO.by_name(name)
         .unwrap_or_else(|| panic!("no variable {name}"))
 }
@@ -268,7 +268,7 @@ fn initialize_rejects_each_bad_parameter() {
         assert!(e.contains(name), "{name}: {e}");
         assert!(e.contains(rule), "{name}: {e}");
         assert!(
-            e.contains(&format!("{name} = {}", fmi2_export::table::fmt_real(value)))
+            e.contains(&format!("{name} = {}", fmi_layer::table::fmt_real(value)))
                 || !value.is_finite(),
             "{e}"
         );
@@ -472,12 +472,12 @@ fn save_load_continues_bit_identically() {
     a.initialize(&mut NoLog).unwrap();
     drive(&mut a, 0, 300);
     let mut w = Writer::default();
-    fmi2_export::save(&a, &mut w);
+    fmi_layer::save(&a, &mut w);
     let cont_a = drive(&mut a, 300, 300);
 
     let mut b = fresh::<Plant>();
     let mut r = Reader::new(&w.buf);
-    fmi2_export::load(&mut b, &mut r).unwrap();
+    fmi_layer::load(&mut b, &mut r).unwrap();
     r.finish().unwrap();
     assert_eq!(get_enum(&b, "orifice"), 2);
     assert_eq!(get_real(&b, "F_load"), 500.0);
@@ -488,7 +488,7 @@ fn save_load_continues_bit_identically() {
     let before = bits(&b);
     for n in 0..w.buf.len() {
         assert!(
-            fmi2_export::load(&mut b, &mut Reader::new(&w.buf[..n])).is_err(),
+            fmi_layer::load(&mut b, &mut Reader::new(&w.buf[..n])).is_err(),
             "prefix {n}"
         );
     }
@@ -500,17 +500,17 @@ fn save_load_continues_bit_identically() {
     let tag_at = orifice_at + 4;
     let mut bad = w.buf.clone();
     bad[orifice_at..orifice_at + 4].copy_from_slice(&7i32.to_le_bytes());
-    let e = fmi2_export::load(&mut b, &mut Reader::new(&bad)).unwrap_err();
+    let e = fmi_layer::load(&mut b, &mut Reader::new(&bad)).unwrap_err();
     assert!(e.contains("orifice"), "{e}");
     // A corrupted parameter (B, after the 3 inputs) fails the initialization rules.
     let mut bad = w.buf.clone();
     bad[24..32].copy_from_slice(&(-1.0f64).to_bits().to_le_bytes());
-    let e = fmi2_export::load(&mut b, &mut Reader::new(&bad)).unwrap_err();
+    let e = fmi_layer::load(&mut b, &mut Reader::new(&bad)).unwrap_err();
     assert!(e.contains("B"), "{e}");
     // A wrong tag fails.
     let mut bad = w.buf.clone();
     bad[tag_at] ^= 0xff;
-    assert!(fmi2_export::load(&mut b, &mut Reader::new(&bad)).is_err());
+    assert!(fmi_layer::load(&mut b, &mut Reader::new(&bad)).is_err());
 }
 
 struct Capture {

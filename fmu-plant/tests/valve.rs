@@ -5,7 +5,7 @@
 //! finite differences, and the noise is deterministic and continues across a
 //! saved state.
 
-use fmi2_export::{Kind, Model, NoLog, Reader, Writer, fresh};
+use fmi_layer::{Kind, Model, NoLog, Reader, Writer, fresh};
 use fmu_plant::physics::{P1, P2, Y};
 use fmu_plant::valve::{self, SPOOL, SPOOL_RATE, Sensor, State6, Valve};
 use fmu_plant::{Dopri5, INFO, Params, Plant, SolverSettings, State};
@@ -326,12 +326,12 @@ fn same_seed_same_bits_and_a_restored_state_continues_the_sequence() {
     // Save after 200 points, continue; load into a fresh instance and
     // continue there: the same states and the same noise samples.
     let mut w = Writer::default();
-    fmi2_export::save(&a, &mut w);
+    fmi_layer::save(&a, &mut w);
     assert_eq!(a.sample(), 200);
     let cont_a = measure(&mut a, 200, 300);
     let mut r = Reader::new(&w.buf);
     let mut g = fresh::<Plant>();
-    fmi2_export::load(&mut g, &mut r).unwrap();
+    fmi_layer::load(&mut g, &mut r).unwrap();
     r.finish().unwrap();
     assert_eq!(g.sample(), 200);
     assert_eq!(cont_a, measure(&mut g, 200, 300));

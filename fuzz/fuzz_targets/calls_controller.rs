@@ -2,7 +2,7 @@
 //! model, checked against the shadow state machine (see fmu_fuzz::calls).
 #![no_main]
 
-fmi2_export::export_fmu!(fmu_controller::Controller);
+fmi_layer::export_fmu!(fmu_controller::Controller);
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     fmu_fuzz::calls::<fmu_controller::Controller>(&fmi_host::in_process_fns!(), data);

@@ -2,7 +2,7 @@
 //! and every getter, on the C ABI of this model (see fmu_fuzz::state).
 #![no_main]
 
-fmi2_export::export_fmu!(fmu_dahlquist::Dahlquist);
+fmi_layer::export_fmu!(fmu_dahlquist::Dahlquist);
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     fmu_fuzz::state::<fmu_dahlquist::Dahlquist>(&fmi_host::in_process_fns!(), data);

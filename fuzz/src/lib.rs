@@ -24,9 +24,9 @@
 
 use fmi_host::shadow::{F, MeF, MeS, S};
 use fmi_host::{Fns, Instance, Library};
-use fmi2_export::export::{FNV_OFFSET, deserialize, fnv1a};
-use fmi2_export::types::*;
-use fmi2_export::{BaseType, Model};
+use fmi_layer::export::{FNV_OFFSET, deserialize, fnv1a};
+use fmi_layer::types::*;
+use fmi_layer::{BaseType, Model};
 use libc::{c_char, c_int, size_t};
 use std::ffi::{CStr, CString};
 use std::ptr;
@@ -413,7 +413,7 @@ impl<M: Model> Harness<M> {
     /// offers no Model Exchange.
     pub fn new(fns: &Fns, me: bool) -> Option<Self> {
         let lib = fns_lib(fns);
-        let guid = fmi2_export::guid(M::info());
+        let guid = fmi_layer::guid(M::info());
         let inst = if me {
             Instance::new_me(&lib, "fuzz", &guid, false)
         } else {
@@ -1490,7 +1490,7 @@ pub fn calls<M: Model>(fns: &Fns, data: &[u8]) {
 pub fn instantiate<M: Model>(fns: &Fns, data: &[u8]) {
     let mut inp = In::new(data);
     let flags = inp.u8();
-    let guid = fmi2_export::guid(M::info());
+    let guid = fmi_layer::guid(M::info());
     let mut string = |own: Option<&str>| -> Option<CString> {
         let b = inp.u8();
         if b == 0xff {

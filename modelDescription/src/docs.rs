@@ -2,7 +2,7 @@
 //! the same variable table (the HTML page is [`crate::page`]).
 
 use crate::lower_camel;
-use fmi2_export::table::{Kind, ModelInfo, fmt_real};
+use fmi_layer::table::{Kind, ModelInfo, fmt_real};
 
 /// One row per variable: name, vr, causality, variability, type, unit,
 /// start, range, description.

@@ -2,7 +2,7 @@
 //! for C users (one enum per model, as Reference-FMUs' `config.h` has),
 //! generated from the same variable tables.
 
-use fmi2_export::ModelInfo;
+use fmi_layer::ModelInfo;
 
 /// The C identifier for a variable name (non-alphanumerics become `_`).
 fn c_ident(name: &str) -> String {

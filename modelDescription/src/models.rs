@@ -2,7 +2,7 @@
 //! needs to know about each. `build-fmu.sh`, `scripts/memcheck.sh` and
 //! the README tables read it (`fmu-pack list`); nothing else names them.
 
-use fmi2_export::{Model, ModelInfo};
+use fmi_layer::{Model, ModelInfo};
 
 /// What the packager and the docs need of one FMU, independent of its type.
 pub struct Fmu {

@@ -17,8 +17,8 @@
 use crate::lower_camel;
 use crate::markdown::{esc, to_html};
 use crate::math::to_mathml;
-use fmi2_export::table::{Causality, Kind, ModelInfo, Variability, Variable, fmt_real};
-use fmi2_export::units::display_unit;
+use fmi_layer::table::{Causality, Kind, ModelInfo, Variability, Variable, fmt_real};
+use fmi_layer::units::display_unit;
 
 /// What the page links to besides itself: files under `documentation/`.
 pub struct Links<'a> {

@@ -1,9 +1,9 @@
 //! The FMI 2.0 `modelDescription.xml` writer.
 
 use crate::lower_camel;
-use fmi2_export::table::{Causality, Initial, Kind, ModelInfo, fmt_real};
-use fmi2_export::units::display_unit;
-use fmi2_export::{Model, guid};
+use fmi_layer::table::{Causality, Initial, Kind, ModelInfo, fmt_real};
+use fmi_layer::units::display_unit;
+use fmi_layer::{Model, guid};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 

@@ -4,7 +4,7 @@
 //! FMI logger.
 #![allow(dead_code)]
 
-use fmi2_export::types::{fmi2CallbackFunctions, fmi2String};
+use fmi_layer::types::{fmi2CallbackFunctions, fmi2String};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::ffi::{c_char, c_int, c_void};

@@ -5,7 +5,7 @@
 
 use fmi_host::closed_loop::{ControllerVrs, PlantVrs, Setup, Side};
 use fmi_host::{Library, vr_of, workspace_binary};
-use fmi2_export::{Kind, Model};
+use fmi_layer::{Kind, Model};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 use std::sync::{Arc, OnceLock};
@@ -28,11 +28,11 @@ pub fn controller_lib() -> Arc<Library> {
 }
 
 pub fn plant_guid() -> String {
-    fmi2_export::guid(<Plant as Model>::info())
+    fmi_layer::guid(<Plant as Model>::info())
 }
 
 pub fn controller_guid() -> String {
-    fmi2_export::guid(<Controller as Model>::info())
+    fmi_layer::guid(<Controller as Model>::info())
 }
 
 /// The value reference of `name` in model `M`; panics if there is none.

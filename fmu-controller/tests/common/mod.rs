@@ -3,7 +3,7 @@
 //! master does (set inputs at t_k, read u_k, step both).
 #![allow(dead_code)]
 
-use fmi2_export::{Model, NoLog};
+use fmi_layer::{Model, NoLog};
 use fmu_controller::{Controller, Discretization};
 
 pub const B: f64 = 2.2e9;
@@ -147,7 +147,7 @@ pub fn sse(s: &[Sample], y_ref: f64) -> f64 {
 /// A controller with start values and the explicit discretization (the
 /// law these tests check), `setup` applied, then initialised.
 pub fn controller(setup: impl FnOnce(&mut Controller)) -> Controller {
-    let mut c = fmi2_export::fresh::<Controller>();
+    let mut c = fmi_layer::fresh::<Controller>();
     c.set_discretization(Discretization::Explicit);
     setup(&mut c);
     c.initialize(&mut NoLog).expect("initialize");

@@ -1,3 +1,3 @@
 //! `Dahlquist.fmu`'s binary.
 
-fmi2_export::export_fmu!(fmu_dahlquist::Dahlquist);
+fmi_layer::export_fmu!(fmu_dahlquist::Dahlquist);

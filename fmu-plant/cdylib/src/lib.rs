@@ -1,4 +1,4 @@
 //! `HydraulicServo.fmu`'s binary: the FMI 2.0 Co-Simulation C ABI of
-//! `fmi2-export`, instantiated for [`fmu_plant::Plant`].
+//! `fmi-layer`, instantiated for [`fmu_plant::Plant`].
 
-fmi2_export::export_fmu!(fmu_plant::Plant);
+fmi_layer::export_fmu!(fmu_plant::Plant);

@@ -17,12 +17,12 @@ fn main() {
     );
     let body = body
         .iter()
-        .map(|l| l.replace("fmi2_export::", "$crate::"))
+        .map(|l| l.replace("fmi_layer::", "$crate::"))
         .collect::<Vec<_>>()
         .join("\n");
     let out = format!(
         "/// Exports the FMI 2.0 Co-Simulation C ABI for one model type:\n\
-         /// `fmi2_export::export_fmu!(my_crate::MyModel);` in the crate root of a\n\
+         /// `fmi_layer::export_fmu!(my_crate::MyModel);` in the crate root of a\n\
          /// cdylib. The functions are generated from `src/c_api.rs`.\n\
          #[macro_export]\n\
          macro_rules! export_fmu {{\n\

@@ -2,10 +2,10 @@
 //! x' = k·u, with an input that makes the step panic and one that fails it.
 #![allow(non_snake_case)]
 
-use fmi2_export::decl::{input, output, parameter};
-use fmi2_export::types::fmi2Status::*;
-use fmi2_export::types::*;
-use fmi2_export::{
+use fmi_layer::decl::{input, output, parameter};
+use fmi_layer::types::fmi2Status::*;
+use fmi_layer::types::*;
+use fmi_layer::{
     DefaultExperiment, EnumType, Log, Model, ModelInfo, Reader, StepError, Unit, Variable, Writer,
     field,
 };
@@ -122,7 +122,7 @@ impl Model for Tiny {
     }
 }
 
-fmi2_export::export_fmu!(crate::Tiny);
+fmi_layer::export_fmu!(crate::Tiny);
 use __fmi2_functions::*;
 
 // ------------------------------------------------------------- harness
@@ -177,7 +177,7 @@ fn logged(needle: &str) -> bool {
 static SERIAL: Mutex<()> = Mutex::new(());
 
 fn new_instance(cb: &fmi2CallbackFunctions) -> fmi2Component {
-    let guid = CString::new(fmi2_export::guid(&INFO)).unwrap();
+    let guid = CString::new(fmi_layer::guid(&INFO)).unwrap();
     unsafe {
         fmi2Instantiate(
             c"tiny".as_ptr(),
@@ -217,15 +217,15 @@ fn set(c: fmi2Component, vr: u32, x: f64) -> fmi2Status {
 #[test]
 fn table_is_consistent_and_guid_is_stable() {
     INFO.check().unwrap();
-    assert_eq!(fmi2_export::guid(&INFO), fmi2_export::guid(&INFO));
-    assert_eq!(fmi2_export::guid(&INFO).len(), 38);
+    assert_eq!(fmi_layer::guid(&INFO), fmi_layer::guid(&INFO));
+    assert_eq!(fmi_layer::guid(&INFO).len(), 38);
 }
 
 #[test]
 fn instantiate_refusals() {
     let _g = SERIAL.lock().unwrap();
     let cb = callbacks();
-    let guid = CString::new(fmi2_export::guid(&INFO)).unwrap();
+    let guid = CString::new(fmi_layer::guid(&INFO)).unwrap();
     unsafe {
         let bad = fmi2Instantiate(
             c"t".as_ptr(),

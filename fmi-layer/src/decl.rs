@@ -4,8 +4,8 @@
 //! table's type).
 //!
 //! ```
-//! use fmi2_export::decl::{input, output, parameter};
-//! use fmi2_export::{Access, Variable, field};
+//! use fmi_layer::decl::{input, output, parameter};
+//! use fmi_layer::{Access, Variable, field};
 //! struct M { k: f64, u: f64, x: f64, n: i32 }
 //! static VARIABLES: &[Variable<M>] = &[
 //!     parameter("k", "Gain (>= 0)").min(0.0).tunable().real("1/s", 2.0, field!(k)),
@@ -318,7 +318,7 @@ impl Decl {
 ///
 /// ```
 /// const INPUTS: &[&str] = &["u", "d"];
-/// const KNOWNS: &[&str] = fmi2_export::names!(INPUTS, &["k", "x_start"]);
+/// const KNOWNS: &[&str] = fmi_layer::names!(INPUTS, &["k", "x_start"]);
 /// assert_eq!(KNOWNS, ["u", "d", "k", "x_start"]);
 /// ```
 #[macro_export]

@@ -1,17 +1,17 @@
 // The FMI 2.0 C ABI (Co-Simulation and Model Exchange), written out literally so that cbindgen
-// sees every symbol. It is not a module of fmi2-export: build.rs turns it
+// sees every symbol. It is not a module of fmi-layer: build.rs turns it
 // into the `export_fmu!(Model)` macro (with `type FmuModel = Model;` and
-// `fmi2_export::` read as `$crate::`), and every body forwards to the
-// generic implementation in `fmi2_export::api`. The boundary there
+// `fmi_layer::` read as `$crate::`), and every body forwards to the
+// generic implementation in `fmi_layer::api`. The boundary there
 // (`with_instance`) checks pointers and call order and catches panics.
 //
 // Safety: every function is called by an FMI master, which must pass the
 // pointers and lengths the FMI 2.0 standard describes; NULL pointers are
 // detected and answered with fmi2Error (or NULL from fmi2Instantiate).
 
-use fmi2_export::export::{Func, api, me, size_t};
+use fmi_layer::export::{Func, api, me, size_t};
 #[allow(unused_imports)]
-use fmi2_export::types::*;
+use fmi_layer::types::*;
 
 /// Returns "default".
 #[unsafe(no_mangle)]
