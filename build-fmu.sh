@@ -36,7 +36,7 @@ cargo build --release --quiet -p model-description --bin fmu-pack
 packages=()
 while read -r package _; do packages+=(-p "$package"); done < <(target/release/fmu-pack list)
 cargo zigbuild --release --quiet --target "$TRIPLE.$GLIBC_BASELINE" "${packages[@]}"
-cbindgen --quiet --config cbindgen.toml --lang c fmi-layer/src/c_api.rs \
+cbindgen --quiet --config cbindgen.toml --lang c fmi-layer/src/fmi2/c_api.rs \
   -o include/hydraulic_servo_fmu.h
 target/release/fmu-pack "$BINARIES" dist modelDescription/generated README.md \
   include/fmu_value_references.h

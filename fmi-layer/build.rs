@@ -1,11 +1,11 @@
-//! Turns `src/c_api.rs`, the literal C ABI that cbindgen reads, into the
+//! Turns `src/fmi2/c_api.rs`, the literal C ABI that cbindgen reads, into the
 //! `export_fmu!` macro (`$OUT_DIR/export_fmu.rs`), so that a model crate
 //! exports its FMU with one line and the signatures exist once.
 use std::{env, fs, path::Path};
 
 fn main() {
-    println!("cargo::rerun-if-changed=src/c_api.rs");
-    let src = fs::read_to_string("src/c_api.rs").expect("read src/c_api.rs");
+    println!("cargo::rerun-if-changed=src/fmi2/c_api.rs");
+    let src = fs::read_to_string("src/fmi2/c_api.rs").expect("read src/fmi2/c_api.rs");
     // The template's own comment header stays out of the macro.
     let body: Vec<&str> = src
         .lines()
@@ -13,7 +13,7 @@ fn main() {
         .collect();
     assert!(
         body.iter().all(|l| !l.contains('$')),
-        "src/c_api.rs: no '$' outside the header comment"
+        "src/fmi2/c_api.rs: no '$' outside the header comment"
     );
     let body = body
         .iter()
@@ -23,7 +23,7 @@ fn main() {
     let out = format!(
         "/// Exports the FMI 2.0 Co-Simulation C ABI for one model type:\n\
          /// `fmi_layer::export_fmu!(my_crate::MyModel);` in the crate root of a\n\
-         /// cdylib. The functions are generated from `src/c_api.rs`.\n\
+         /// cdylib. The functions are generated from `src/fmi2/c_api.rs`.\n\
          #[macro_export]\n\
          macro_rules! export_fmu {{\n\
          ($model:ty) => {{\n\

@@ -7,7 +7,7 @@
 mod common;
 
 use common::{allocs, assert_counter_sees_allocations, callbacks};
-use fmi_layer::types::fmi2Status::fmi2OK;
+use fmi_layer::types::fmi2OK;
 use fmu_controller::{Discretization, Feedback, Law, Switching};
 use std::ffi::CString;
 

@@ -7,7 +7,7 @@
 mod common;
 
 use common::{allocs, assert_counter_sees_allocations, callbacks};
-use fmi_layer::types::fmi2Status::fmi2OK;
+use fmi_layer::types::fmi2OK;
 use std::ffi::CString;
 
 fmi_layer::export_fmu!(fmu_plant::Plant);

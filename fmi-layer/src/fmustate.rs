@@ -7,23 +7,22 @@
 use crate::bytes::{Reader, Writer};
 use crate::guid::{FNV_OFFSET, fnv1a};
 use crate::instance::{Sim, Snapshot};
-use crate::machine::{Func, MachineState};
+use crate::machine::MachineState;
 use crate::model::Model;
-use crate::types::fmi2Status;
+use crate::types::Status;
 
 pub const MAGIC: &[u8; 8] = b"RSFMI2ST";
 pub const FORMAT_VERSION: u32 = 1;
 const HEADER: usize = 8 + 4 + 8;
 
-fn status_from(x: u32) -> Option<fmi2Status> {
-    use fmi2Status::*;
+fn status_from(x: u32) -> Option<Status> {
     [
-        fmi2OK,
-        fmi2Warning,
-        fmi2Discard,
-        fmi2Error,
-        fmi2Fatal,
-        fmi2Pending,
+        Status::OK,
+        Status::Warning,
+        Status::Discard,
+        Status::Error,
+        Status::Fatal,
+        Status::Pending,
     ]
     .get(x as usize)
     .copied()
@@ -41,12 +40,12 @@ fn read_opt(r: &mut Reader) -> Result<Option<f64>, String> {
 }
 
 /// The layer's bookkeeping of a state must be one this layer can have
-/// written: saved in a state where fmi2GetFMUstate is allowed, with finite
-/// time keeping and the stop time and tolerance fmi2SetupExperiment accepts.
+/// written: saved in a state where an FMU state can be got, with finite
+/// time keeping and the stop time and tolerance the master may give.
 /// (A checksum only proves the bytes are intact, not that they make sense.)
 fn check_sim(s: &Sim) -> Result<(), String> {
     // The steps are synchronous (never StepInProgress, so never
-    // StepCanceled) and a failed step is fmi2Error (never StepFailed): a
+    // StepCanceled) and a failed step is an Error (never StepFailed): a
     // state in one of those was not written by this layer.
     if matches!(
         s.state,
@@ -57,7 +56,9 @@ fn check_sim(s: &Sim) -> Result<(), String> {
             s.state
         ));
     }
-    if !Func::GetFMUstate.allowed_in(s.state) {
+    // An FMU state can be saved in every state but Fatal (FMI 2.0 allows
+    // fmi2GetFMUstate in all the others, FMI 3.0 in all).
+    if s.state == MachineState::Fatal {
         return Err(format!(
             "machine state {:?} cannot have been saved",
             s.state

@@ -2,9 +2,9 @@
 //! and state checks, panic capture, worst-status bookkeeping and logging.
 
 use crate::logging::LogCtx;
-use crate::machine::{Func, Interface, MachineState};
+use crate::machine::{Call, Interface, MachineState, Version};
 use crate::model::{Model, fresh};
-use crate::types::fmi2Status;
+use crate::types::Status;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 const INSTANCE_MAGIC: u64 = 0x4853_464d_5553_5256;
@@ -24,7 +24,7 @@ pub struct Sim {
     pub n_const: u64,
     pub last_successful_time: f64,
     /// The worst status the instance has returned.
-    pub worst: fmi2Status,
+    pub worst: Status,
 }
 
 impl Sim {
@@ -39,7 +39,7 @@ impl Sim {
             h_const: 0.0,
             n_const: 0,
             last_successful_time: 0.0,
-            worst: fmi2Status::fmi2OK,
+            worst: Status::OK,
         }
     }
 
@@ -88,20 +88,20 @@ pub struct Snapshot<M> {
 /// A failed call: the status to return and the message to log.
 #[derive(Debug)]
 pub struct Fail {
-    pub status: fmi2Status,
+    pub status: Status,
     pub message: String,
 }
 
-/// An fmi2Error with a message.
+/// An Status::Error with a message.
 pub fn error(message: impl Into<String>) -> Fail {
     Fail {
-        status: fmi2Status::fmi2Error,
+        status: Status::Error,
         message: message.into(),
     }
 }
 
 /// What a body returns: a status, or a failure to log.
-pub type Outcome = Result<fmi2Status, Fail>;
+pub type Outcome = Result<Status, Fail>;
 
 /// The tag at the start of every live instance of model `M`: the constant
 /// mixed with the address of the model's static table, so it differs between
@@ -174,21 +174,28 @@ impl<M: Model> Instance<M> {
         self.log.set_all(self.logging_at_start);
     }
 
-    /// Logs a failure of `func`, records the status and moves to the Error
-    /// or Fatal state as the standard requires. A message that leaves the
-    /// instance in the Error state says how to get out of it.
-    pub fn fail(&mut self, func: Func, status: fmi2Status, message: &str) -> fmi2Status {
+    /// Logs a failure of `func`, records the status and moves to the state
+    /// the standard requires: Fatal after a fatal error; after an error, the
+    /// Error state in FMI 2.0 and Terminated in FMI 3.0 (its section 2.3.1).
+    /// A message that leaves the instance there says how to get out of it.
+    pub fn fail<F: Call>(&mut self, func: F, status: Status, message: &str) -> Status {
         self.sim.worst = self.sim.worst.max(status);
+        let after_error = match F::VERSION {
+            Version::Fmi2 => MachineState::Error,
+            Version::Fmi3 => MachineState::Terminated,
+        };
+        let mut text = format!("{}: {message}", func.name());
         match status {
-            fmi2Status::fmi2Fatal => self.sim.state = MachineState::Fatal,
-            fmi2Status::fmi2Error if self.sim.state != MachineState::Fatal => {
-                self.sim.state = MachineState::Error
+            Status::Fatal => self.sim.state = MachineState::Fatal,
+            Status::Error if self.sim.state != MachineState::Fatal => {
+                self.sim.state = after_error;
+                text = format!(
+                    "{}; {}",
+                    text.trim_end_matches('.'),
+                    error_state_recovery(F::VERSION)
+                );
             }
             _ => {}
-        }
-        let mut text = format!("{}: {message}", func.name());
-        if self.sim.state == MachineState::Error {
-            text = format!("{}; {ERROR_STATE_RECOVERY}", text.trim_end_matches('.'));
         }
         self.log
             .send(status, LogCtx::status_category(status), &text);
@@ -214,9 +221,20 @@ pub fn handle<M>(b: &Snapshot<M>) -> *mut libc::c_void {
     (b as *const Snapshot<M>).cast_mut().cast()
 }
 
-/// Appended to every message that leaves an instance in the Error state.
-pub const ERROR_STATE_RECOVERY: &str = "the instance is now in the Error state: \
-    fmi2SetFMUstate (to a state saved earlier) or fmi2Reset recovers it.";
+/// Appended to every message that leaves an instance in the state after
+/// an error.
+pub fn error_state_recovery(version: Version) -> &'static str {
+    match version {
+        Version::Fmi2 => {
+            "the instance is now in the Error state: \
+             fmi2SetFMUstate (to a state saved earlier) or fmi2Reset recovers it."
+        }
+        Version::Fmi3 => {
+            "the instance is now in the Terminated state: \
+             fmi3SetFMUState (to a state saved earlier) or fmi3Reset recovers it."
+        }
+    }
+}
 
 /// Text of a caught panic.
 pub fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
@@ -233,14 +251,14 @@ pub fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 /// component that is not one of ours (`None` from [`Instance::from_ptr`],
 /// the one place a component pointer is converted), checks the state
 /// machine, runs `body` under `catch_unwind`, logs failures and keeps the
-/// worst status. A panic becomes fmi2Fatal.
-pub fn with_instance<M: Model>(
+/// worst status. A panic becomes Fatal.
+pub fn with_instance<M: Model, F: Call>(
     inst: Option<&mut Instance<M>>,
-    func: Func,
+    func: F,
     body: impl FnOnce(&mut Instance<M>) -> Outcome,
-) -> fmi2Status {
+) -> Status {
     let Some(inst) = inst else {
-        return fmi2Status::fmi2Error;
+        return Status::Error;
     };
     let own = func.interface();
     if own != Interface::Both && own != inst.interface {
@@ -248,23 +266,19 @@ pub fn with_instance<M: Model>(
             "a {own:?} function; this instance was instantiated as {:?}",
             inst.interface
         );
-        return inst.fail(func, fmi2Status::fmi2Error, &msg);
+        return inst.fail(func, Status::Error, &msg);
     }
     if !func.allowed_in(inst.sim.state) {
         let msg = format!(
-            "not allowed in state {:?} (FMI 2.0 section {})",
-            inst.sim.state,
-            if inst.interface == Interface::ModelExchange {
-                "3.2.3"
-            } else {
-                "4.2.4"
-            }
+            "not allowed in state {} ({})",
+            inst.sim.state.name(F::VERSION),
+            F::rules(inst.interface)
         );
-        return inst.fail(func, fmi2Status::fmi2Error, &msg);
+        return inst.fail(func, Status::Error, &msg);
     }
     inst.log.degraded = false;
     if inst.log.tracing() {
-        inst.log.send(fmi2Status::fmi2OK, "logAll", func.name());
+        inst.log.send(Status::OK, "logAll", func.name());
     }
     let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
     match result {
@@ -276,7 +290,7 @@ pub fn with_instance<M: Model>(
         Ok(Err(f)) => inst.fail(func, f.status, &f.message),
         Err(p) => {
             let msg = format!("panic caught at the FMI boundary: {}", panic_text(&*p));
-            inst.fail(func, fmi2Status::fmi2Fatal, &msg)
+            inst.fail(func, Status::Fatal, &msg)
         }
     }
 }

@@ -1,29 +1,38 @@
-//! A generic FMI 2.0 export layer: Co-Simulation, and Model Exchange for
-//! models that opt in.
+//! A generic FMI export layer: FMI 2.0 and FMI 3.0, Co-Simulation, and
+//! Model Exchange for models that opt in, from one variable table.
 //!
 //! A model implements [`Model`] and provides a static [`ModelInfo`] table; the
-//! layer provides everything the standard requires: the C ABI (one line in
-//! the FMU's cdylib crate, [`export_fmu!`]), the call-sequence state
-//! machine, value-reference dispatch, logging, time keeping and FMU state.
-//! It knows nothing about hydraulics.
+//! layer provides everything the standards require: the C ABI of both
+//! versions (one line in the FMU's cdylib crate, [`export_fmu!`]), the
+//! call-sequence state machines, value-reference dispatch, logging, time
+//! keeping and FMU state. It knows nothing about hydraulics.
+//!
+//! The version-neutral core is the table ([`table`], [`decl`]), the
+//! [`Model`] trait, the instance and its boundary, the FMU-state format,
+//! logging and the number formatter ([`fmt`]). The two fronts, [`fmi2`] and
+//! [`fmi3`], hold each standard's C types, its call-sequence table and the
+//! bodies of its functions.
 
-// The public API: the model trait, the table and its declarations, the FMI
-// C types, the units, and `export_fmu!`.
+// The public API: the model trait, the table and its declarations, the
+// status, the units, the fronts' C types, and `export_fmu!`.
 pub mod decl;
 pub mod fmt;
+pub mod status;
 pub mod table;
-pub mod types;
 pub mod units;
 
+pub mod fmi2;
+
+/// The FMI 2.0 C types (`fmi_layer::fmi2::types`), by their old path.
+pub use fmi2::types;
+
 // Internals.
-pub(crate) mod api;
 pub(crate) mod bytes;
 pub(crate) mod fmustate;
 pub(crate) mod guid;
 pub(crate) mod instance;
 pub(crate) mod logging;
 pub(crate) mod machine;
-pub(crate) mod me;
 pub(crate) mod model;
 pub(crate) mod uri;
 
@@ -34,15 +43,15 @@ pub use bytes::{Reader, Writer};
 #[doc(hidden)]
 pub mod export {
     pub mod api {
-        pub use crate::api::*;
+        pub use crate::fmi2::api::*;
     }
     pub mod me {
-        pub use crate::me::*;
+        pub use crate::fmi2::me::*;
     }
-    pub use crate::api::time_tolerance;
+    pub use crate::fmi2::api::time_tolerance;
+    pub use crate::fmi2::machine::Func;
     pub use crate::fmustate::deserialize;
     pub use crate::guid::{FNV_OFFSET, fnv1a};
-    pub use crate::machine::Func;
     pub use libc::size_t;
 }
 
@@ -50,6 +59,7 @@ include!(concat!(env!("OUT_DIR"), "/export_fmu.rs"));
 pub use decl::Access;
 pub use guid::guid;
 pub use model::{DiscreteUpdate, Log, Model, NoLog, StepError, fresh, load, save};
+pub use status::Status;
 pub use table::{
     BaseType, Causality, DefaultExperiment, EnumType, Initial, Kind, ModelInfo, Unit, Variability,
     Variable,

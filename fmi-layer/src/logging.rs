@@ -5,13 +5,13 @@
 //!
 //! The status policy for warnings lives here ([`LogCtx::call_status`]): a
 //! condition that does not stop the computation ([`Log::warning`]) is logged
-//! with status fmi2Warning under `logStatusWarning`, and the call still
-//! returns fmi2OK, because strict masters (OMSimulator, fmusim) abort a run
-//! on any fmi2Warning returned from fmi2DoStep. Only a result that is really
-//! degraded ([`Log::degraded`]) makes the call return fmi2Warning.
+//! with status Status::Warning under `logStatusWarning`, and the call still
+//! returns Status::OK, because strict masters (OMSimulator, fmusim) abort a run
+//! on any Status::Warning returned from fmi2DoStep. Only a result that is really
+//! degraded ([`Log::degraded`]) makes the call return Status::Warning.
 
 use crate::model::Log;
-use crate::types::{fmi2CallbackFunctions, fmi2Status};
+use crate::types::{Status, fmi2CallbackFunctions};
 use std::ffi::CString;
 
 /// The logger, the instance name and the enabled categories.
@@ -87,8 +87,8 @@ impl LogCtx {
     }
 
     /// Sends one message. Status ≥ warning is never filtered.
-    pub fn send(&self, status: fmi2Status, category: &str, message: &str) {
-        if status == fmi2Status::fmi2OK && !self.category_on(category) {
+    pub fn send(&self, status: Status, category: &str, message: &str) {
+        if status == Status::OK && !self.category_on(category) {
             return;
         }
         let Some(logger) = self.callbacks.logger else {
@@ -116,25 +116,25 @@ impl LogCtx {
         self.category_on("logAll")
     }
 
-    /// The status a call returns, given what its body returned: fmi2Warning
+    /// The status a call returns, given what its body returned: Status::Warning
     /// at least if the result was degraded during the call; an informational
     /// warning does not change it.
-    pub fn call_status(&self, status: fmi2Status) -> fmi2Status {
+    pub fn call_status(&self, status: Status) -> Status {
         if self.degraded {
-            status.max(fmi2Status::fmi2Warning)
+            status.max(Status::Warning)
         } else {
             status
         }
     }
 
     /// The category for a status.
-    pub fn status_category(status: fmi2Status) -> &'static str {
+    pub fn status_category(status: Status) -> &'static str {
         match status {
-            fmi2Status::fmi2OK | fmi2Status::fmi2Pending => "logEvents",
-            fmi2Status::fmi2Warning => "logStatusWarning",
-            fmi2Status::fmi2Discard => "logStatusDiscard",
-            fmi2Status::fmi2Error => "logStatusError",
-            fmi2Status::fmi2Fatal => "logStatusFatal",
+            Status::OK | Status::Pending => "logEvents",
+            Status::Warning => "logStatusWarning",
+            Status::Discard => "logStatusDiscard",
+            Status::Error => "logStatusError",
+            Status::Fatal => "logStatusFatal",
         }
     }
 }
@@ -144,13 +144,13 @@ impl Log for LogCtx {
         self.category_on(category)
     }
     fn event(&mut self, category: &str, message: &str) {
-        self.send(fmi2Status::fmi2OK, category, message);
+        self.send(Status::OK, category, message);
     }
     fn warning(&mut self, message: &str) {
-        self.send(fmi2Status::fmi2Warning, "logStatusWarning", message);
+        self.send(Status::Warning, "logStatusWarning", message);
     }
     fn degraded(&mut self, message: &str) {
         self.degraded = true;
-        self.send(fmi2Status::fmi2Warning, "logStatusWarning", message);
+        self.send(Status::Warning, "logStatusWarning", message);
     }
 }

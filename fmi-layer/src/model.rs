@@ -7,13 +7,13 @@ use crate::table::{Kind, ModelInfo};
 pub trait Log {
     /// Whether messages of `category` would reach the master (to skip formatting).
     fn enabled(&self, category: &str) -> bool;
-    /// An informational message (status fmi2OK) in `category`.
+    /// An informational message (status OK) in `category`.
     fn event(&mut self, category: &str, message: &str);
     /// A condition that does not stop the computation: logged with status
-    /// fmi2Warning (category `logStatusWarning`); the call returns fmi2OK.
+    /// Warning (category `logStatusWarning`); the call returns OK.
     fn warning(&mut self, message: &str);
     /// A result that is degraded: logged like [`Log::warning`], and the call
-    /// returns fmi2Warning. No model of this workspace has such a case today.
+    /// returns Warning. No model of this workspace has such a case today.
     fn degraded(&mut self, message: &str) {
         self.warning(message);
     }

@@ -235,12 +235,12 @@ pub const STANDARD_LOG_CATEGORIES: &[(&str, &str)] = &[
     ),
     (
         "logStatusWarning",
-        "Warnings: conditions that do not stop the computation (the call returns fmi2OK) \
-         and degraded results (the call returns fmi2Warning).",
+        "Warnings: conditions that do not stop the computation (the call returns OK) \
+         and degraded results (the call returns Warning).",
     ),
-    ("logStatusDiscard", "Calls that returned fmi2Discard."),
-    ("logStatusError", "Calls that returned fmi2Error."),
-    ("logStatusFatal", "Calls that returned fmi2Fatal."),
+    ("logStatusDiscard", "Calls that returned Discard."),
+    ("logStatusError", "Calls that returned Error."),
+    ("logStatusFatal", "Calls that returned Fatal."),
     ("logAll", "Everything, including every FMI call."),
 ];
 

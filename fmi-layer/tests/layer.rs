@@ -3,7 +3,6 @@
 #![allow(non_snake_case)]
 
 use fmi_layer::decl::{input, output, parameter};
-use fmi_layer::types::fmi2Status::*;
 use fmi_layer::types::*;
 use fmi_layer::{
     DefaultExperiment, EnumType, Log, Model, ModelInfo, Reader, StepError, Unit, Variable, Writer,

@@ -3,6 +3,7 @@
 //! and are converted with `TryFrom`, so an out-of-range value is an error, not UB.
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 
+pub use crate::status::Status;
 use libc::{c_char, c_int, c_uint, c_void, size_t};
 
 pub type fmi2Component = *mut c_void;
@@ -23,29 +24,24 @@ pub type fmi2StatusKind = c_int;
 pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;
 
-/// `fmi2Status`. Ordered by severity, so `max` gives the worse of two.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum fmi2Status {
-    fmi2OK = 0,
-    fmi2Warning = 1,
-    fmi2Discard = 2,
-    fmi2Error = 3,
-    fmi2Fatal = 4,
-    fmi2Pending = 5,
-}
+/// `fmi2Status`: the layer's [`Status`], whose codes are FMI 2.0's.
+pub type fmi2Status = Status;
+pub const fmi2OK: fmi2Status = Status::OK;
+pub const fmi2Warning: fmi2Status = Status::Warning;
+pub const fmi2Discard: fmi2Status = Status::Discard;
+pub const fmi2Error: fmi2Status = Status::Error;
+pub const fmi2Fatal: fmi2Status = Status::Fatal;
+pub const fmi2Pending: fmi2Status = Status::Pending;
 
-impl fmi2Status {
-    /// The name the standard gives the status, for log messages.
-    pub fn name(self) -> &'static str {
-        match self {
-            fmi2Status::fmi2OK => "fmi2OK",
-            fmi2Status::fmi2Warning => "fmi2Warning",
-            fmi2Status::fmi2Discard => "fmi2Discard",
-            fmi2Status::fmi2Error => "fmi2Error",
-            fmi2Status::fmi2Fatal => "fmi2Fatal",
-            fmi2Status::fmi2Pending => "fmi2Pending",
-        }
+/// The name FMI 2.0 gives a status, for log messages.
+pub fn status_name(s: Status) -> &'static str {
+    match s {
+        Status::OK => "fmi2OK",
+        Status::Warning => "fmi2Warning",
+        Status::Discard => "fmi2Discard",
+        Status::Error => "fmi2Error",
+        Status::Fatal => "fmi2Fatal",
+        Status::Pending => "fmi2Pending",
     }
 }
 
@@ -143,14 +139,5 @@ mod tests {
             Ok(Fmi2StatusKind::LastSuccessfulTime)
         );
         assert_eq!(Fmi2StatusKind::try_from(4), Err(4));
-    }
-
-    #[test]
-    fn status_order_is_severity() {
-        assert!(fmi2Status::fmi2Error > fmi2Status::fmi2Warning);
-        assert_eq!(
-            fmi2Status::fmi2OK.max(fmi2Status::fmi2Discard),
-            fmi2Status::fmi2Discard
-        );
     }
 }

@@ -8,15 +8,13 @@
 //! As in `api.rs`: the master passes pointers valid for the lengths it
 //! states; NULL is answered with fmi2Error.
 
-use crate::api::{in_slice, out_slice};
+use crate::fmi2::api::{in_slice, out_slice};
+use crate::fmi2::machine::{Func, Interface, MachineState};
+use crate::fmi2::types::*;
 use crate::instance::{Fail, Instance, error, with_instance};
-use crate::machine::{Func, Interface, MachineState};
 use crate::model::Model;
 use crate::table::{BaseType, Causality, ModelInfo};
-use crate::types::*;
 use libc::size_t;
-
-use fmi2Status::*;
 
 fn boolean(b: bool) -> fmi2Boolean {
     if b { fmi2True } else { fmi2False }
@@ -65,7 +63,7 @@ fn derivative_name<M: Model>(i: usize) -> String {
 pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::SetTime, |inst| {
+    with_instance::<M, _>(inst, Func::SetTime, |inst| {
         if !time.is_finite() {
             return Err(error(format!(
                 "time = {time} is not finite; the time stays {}",
@@ -89,7 +87,7 @@ pub unsafe fn set_continuous_states<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::SetContinuousStates, |inst| {
+    with_instance::<M, _>(inst, Func::SetContinuousStates, |inst| {
         check_len(nx, M::info().n_states(), "nx")?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let x = unsafe { in_slice(x, nx, "x") }?;
@@ -115,7 +113,7 @@ unsafe fn get_vector<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, func, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         check_len(n, expected(), "the vector length")?;
         // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
         let out = unsafe { out_slice(out, n, "the output vector") }?;
@@ -229,7 +227,7 @@ pub unsafe fn get_event_indicators<M: Model>(
 pub unsafe fn enter_event_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::EnterEventMode, |inst| {
+    with_instance::<M, _>(inst, Func::EnterEventMode, |inst| {
         inst.sim.state = MachineState::EventMode;
         Ok(fmi2OK)
     })
@@ -245,7 +243,7 @@ pub unsafe fn new_discrete_states<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::NewDiscreteStates, |inst| {
+    with_instance::<M, _>(inst, Func::NewDiscreteStates, |inst| {
         // SAFETY: a non-NULL fmi2EventInfo* from the master is writable (FMI 2.0).
         let out = unsafe { event_info.as_mut() }.ok_or_else(|| error("fmi2EventInfo is NULL"))?;
         let mut model = inst.model.clone();
@@ -277,7 +275,7 @@ pub unsafe fn new_discrete_states<M: Model>(
 pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::EnterContinuousTimeMode, |inst| {
+    with_instance::<M, _>(inst, Func::EnterContinuousTimeMode, |inst| {
         inst.sim.state = MachineState::ContinuousTimeMode;
         Ok(fmi2OK)
     })
@@ -295,7 +293,7 @@ pub unsafe fn completed_integrator_step<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::CompletedIntegratorStep, |inst| {
+    with_instance::<M, _>(inst, Func::CompletedIntegratorStep, |inst| {
         // SAFETY: a non-NULL fmi2Boolean* from the master is writable (FMI 2.0).
         let event =
             unsafe { enter_event_mode.as_mut() }.ok_or_else(|| error("enterEventMode is NULL"))?;
@@ -374,7 +372,7 @@ pub unsafe fn get_directional_derivative<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::GetDirectionalDerivative, |inst| {
+    with_instance::<M, _>(inst, Func::GetDirectionalDerivative, |inst| {
         if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
             return Err(error(
                 "directional derivatives are not provided (providesDirectionalDerivative=\"false\")",

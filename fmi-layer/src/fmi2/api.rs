@@ -14,22 +14,20 @@
 //! FMI entry point's unsafe steps visible where they are taken, one per
 //! block, instead of hiding them in a macro.
 
+use crate::fmi2::machine::{Func, Interface, MachineState};
+use crate::fmi2::types::*;
 use crate::fmt::{exact, time as tm};
 use crate::fmustate;
 use crate::guid::guid;
 use crate::instance::{Fail, Instance, Outcome, Snapshot, error, handle, with_instance};
 use crate::logging::LogCtx;
-use crate::machine::{Func, Interface, MachineState};
 use crate::model::{Log, Model};
 use crate::table::{BaseType, Kind, ModelInfo, Variable};
-use crate::types::*;
 use crate::uri::file_uri_to_path;
 use libc::{c_int, size_t};
 use std::ffi::{CStr, CString};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
-
-use fmi2Status::*;
 
 /// A master-supplied input array of `n` elements (NULL allowed when n = 0).
 pub(crate) unsafe fn in_slice<'a, T>(p: *const T, n: size_t, what: &str) -> Result<&'a [T], Fail> {
@@ -351,7 +349,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::SetDebugLogging, |inst| {
+    with_instance::<M, _>(inst, Func::SetDebugLogging, |inst| {
         let on = logging_on != fmi2False;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let names = unsafe { in_slice(categories, n, "categories") }?;
@@ -392,7 +390,7 @@ pub unsafe fn setup_experiment<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::SetupExperiment, |inst| {
+    with_instance::<M, _>(inst, Func::SetupExperiment, |inst| {
         if !start_time.is_finite() {
             return Err(error(format!(
                 "startTime = {} is not finite",
@@ -435,7 +433,7 @@ pub unsafe fn setup_experiment<M: Model>(
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::EnterInitializationMode, |inst| {
+    with_instance::<M, _>(inst, Func::EnterInitializationMode, |inst| {
         inst.sim.state = MachineState::InitializationMode;
         Ok(fmi2OK)
     })
@@ -449,7 +447,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::ExitInitializationMode, |inst| {
+    with_instance::<M, _>(inst, Func::ExitInitializationMode, |inst| {
         for v in M::info().variables {
             if v.settable_during_init() {
                 check_range(v, &inst.model)?;
@@ -479,7 +477,7 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::Terminate, |inst| {
+    with_instance::<M, _>(inst, Func::Terminate, |inst| {
         inst.sim.state = MachineState::Terminated;
         Ok(fmi2OK)
     })
@@ -492,7 +490,7 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::Reset, |inst| {
+    with_instance::<M, _>(inst, Func::Reset, |inst| {
         inst.reset();
         Ok(fmi2OK)
     })
@@ -512,7 +510,7 @@ unsafe fn get_all<M: Model, T>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, func, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
@@ -601,7 +599,7 @@ pub unsafe fn get_string<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::GetString, |_| {
+    with_instance::<M, _>(inst, Func::GetString, |_| {
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
@@ -696,7 +694,7 @@ pub unsafe fn set_real<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::SetReal, |inst| {
+    with_instance::<M, _>(inst, Func::SetReal, |inst| {
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
@@ -739,7 +737,7 @@ pub unsafe fn set_integer<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::SetInteger, |inst| {
+    with_instance::<M, _>(inst, Func::SetInteger, |inst| {
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
@@ -783,7 +781,7 @@ pub unsafe fn set_boolean<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::SetBoolean, |inst| {
+    with_instance::<M, _>(inst, Func::SetBoolean, |inst| {
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
@@ -815,7 +813,7 @@ pub unsafe fn set_string<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::SetString, |_| {
+    with_instance::<M, _>(inst, Func::SetString, |_| {
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
@@ -847,7 +845,7 @@ pub unsafe fn do_step<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::DoStep, |inst| {
+    with_instance::<M, _>(inst, Func::DoStep, |inst| {
         let (t, h) = (current_communication_point, communication_step_size);
         if !(h.is_finite() && h > 0.0) {
             return Err(error(format!(
@@ -902,7 +900,7 @@ pub unsafe fn do_step<M: Model>(
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::CancelStep, |_| {
+    with_instance::<M, _>(inst, Func::CancelStep, |_| {
         Err(error("this FMU never runs a step asynchronously"))
     })
 }
@@ -920,7 +918,7 @@ pub unsafe fn get_status<M: Model, T>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, func, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         let k = Fmi2StatusKind::try_from(kind)
             .map_err(|x| error(format!("status kind {x} is not an fmi2StatusKind")))?;
         // SAFETY: a non-NULL value pointer from the master is writable (FMI 2.0).
@@ -960,7 +958,7 @@ pub fn boolean_status<M: Model>(_: &Instance<M>, k: Fmi2StatusKind) -> Option<fm
 pub unsafe fn not_offered<M: Model>(c: fmi2Component, func: Func, why: &str) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, func, |_| Err(error(why.to_string())))
+    with_instance::<M, _>(inst, func, |_| Err(error(why.to_string())))
 }
 
 // -------------------------------------------------------------- FMU state
@@ -1012,7 +1010,7 @@ fn live<M: Model>(inst: &Instance<M>, p: fmi2FMUstate, what: &str) -> Result<usi
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::GetFMUstate, |inst| {
+    with_instance::<M, _>(inst, Func::GetFMUstate, |inst| {
         // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
         let Some(slot) = (unsafe { state.as_mut() }) else {
             return Err(error("FMUstate is NULL"));
@@ -1032,7 +1030,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::SetFMUstate, |inst| {
+    with_instance::<M, _>(inst, Func::SetFMUstate, |inst| {
         let i = live(inst, state, "; the state is kept")?;
         let snap = &inst.states[i];
         fits(snap, inst.interface, "the state is kept")?;
@@ -1049,7 +1047,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::FreeFMUstate, |inst| {
+    with_instance::<M, _>(inst, Func::FreeFMUstate, |inst| {
         // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
         let Some(slot) = (unsafe { state.as_mut() }) else {
             return Err(error("FMUstate is NULL"));
@@ -1079,7 +1077,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::SerializedFMUstateSize, |inst| {
+    with_instance::<M, _>(inst, Func::SerializedFMUstateSize, |inst| {
         let i = live(inst, state, "")?;
         // SAFETY: a non-NULL size_t* from the master is writable (FMI 2.0).
         let out = unsafe { size.as_mut() }.ok_or_else(|| error("size is NULL"))?;
@@ -1100,7 +1098,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::SerializeFMUstate, |inst| {
+    with_instance::<M, _>(inst, Func::SerializeFMUstate, |inst| {
         let i = live(inst, state, "")?;
         let data = fmustate::serialize(&inst.guid, &inst.states[i]);
         if size != data.len() {
@@ -1129,7 +1127,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M>(inst, Func::DeSerializeFMUstate, |inst| {
+    with_instance::<M, _>(inst, Func::DeSerializeFMUstate, |inst| {
         // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
         let Some(slot) = (unsafe { state.as_mut() }) else {
             return Err(error("FMUstate is NULL"));
