@@ -5,7 +5,8 @@
 #      symbol versions, so that they load on glibc 2.17 and newer. These are
 #      the shipped binaries: target/x86_64-unknown-linux-gnu/release/lib*.so
 #      (the directory of the triple; the host tools stay in target/release/),
-#   2. the C header with cbindgen (include/hydraulic_servo_fmu.h, committed),
+#   2. the C headers with cbindgen (include/hydraulic_servo_fmu.h for FMI 2.0,
+#      include/hydraulic_servo_fmu3.h for FMI 3.0, committed),
 #      and the value-reference constants (include/fmu_value_references.h),
 #   3. modelDescription.xml and documentation/ from the variable tables, and
 #      the zip archives with fixed entry order and timestamps (fmu-pack);
@@ -38,6 +39,8 @@ while read -r package _; do packages+=(-p "$package"); done < <(target/release/f
 cargo zigbuild --release --quiet --target "$TRIPLE.$GLIBC_BASELINE" "${packages[@]}"
 cbindgen --quiet --config cbindgen.toml --lang c fmi-layer/src/fmi2/c_api.rs \
   -o include/hydraulic_servo_fmu.h
+cbindgen --quiet --config cbindgen3.toml --lang c fmi-layer/src/fmi3/c_api.rs \
+  -o include/hydraulic_servo_fmu3.h
 target/release/fmu-pack "$BINARIES" dist modelDescription/generated README.md \
   include/fmu_value_references.h
 cargo build --release --quiet -p fmi-host --bin cosim-loop

@@ -9,7 +9,7 @@ export PATH="$HOME/.cargo/bin:$PATH"
 
 echo "== cargo fmt / clippy"
 cargo fmt --all --check
-rustfmt --edition 2024 --check fmi-layer/src/fmi2/c_api.rs
+rustfmt --edition 2024 --check fmi-layer/src/fmi2/c_api.rs fmi-layer/src/fmi3/c_api.rs
 (cd fuzz && cargo fmt --check)
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 # Every unsafe block says why it is sound, and holds one unsafe operation.

@@ -1,40 +1,54 @@
-//! Turns `src/fmi2/c_api.rs`, the literal C ABI that cbindgen reads, into the
-//! `export_fmu!` macro (`$OUT_DIR/export_fmu.rs`), so that a model crate
-//! exports its FMU with one line and the signatures exist once.
+//! Turns the literal C ABIs that cbindgen reads, `src/fmi2/c_api.rs` and
+//! `src/fmi3/c_api.rs`, into the `export_fmu!` macro
+//! (`$OUT_DIR/export_fmu.rs`), so that a model crate exports both versions
+//! of its FMU with one line and the signatures exist once.
 use std::{env, fs, path::Path};
 
-fn main() {
-    println!("cargo::rerun-if-changed=src/fmi2/c_api.rs");
-    let src = fs::read_to_string("src/fmi2/c_api.rs").expect("read src/fmi2/c_api.rs");
-    // The template's own comment header stays out of the macro.
+/// The body of one template: without its comment header, with
+/// `fmi_layer::` read as `$crate::`.
+fn template(path: &str) -> String {
+    println!("cargo::rerun-if-changed={path}");
+    let src = fs::read_to_string(path).unwrap_or_else(|e| panic!("read {path}: {e}"));
     let body: Vec<&str> = src
         .lines()
         .skip_while(|l| l.starts_with("//") || l.is_empty())
         .collect();
     assert!(
         body.iter().all(|l| !l.contains('$')),
-        "src/fmi2/c_api.rs: no '$' outside the header comment"
+        "{path}: no '$' outside the header comment"
     );
-    let body = body
-        .iter()
+    body.iter()
         .map(|l| l.replace("fmi_layer::", "$crate::"))
         .collect::<Vec<_>>()
-        .join("\n");
+        .join("\n")
+}
+
+fn main() {
+    let fmi2 = template("src/fmi2/c_api.rs");
+    let fmi3 = template("src/fmi3/c_api.rs");
     let out = format!(
-        "/// Exports the FMI 2.0 Co-Simulation C ABI for one model type:\n\
+        "/// Exports the FMI 2.0 and FMI 3.0 C ABIs for one model type:\n\
          /// `fmi_layer::export_fmu!(my_crate::MyModel);` in the crate root of a\n\
-         /// cdylib. The functions are generated from `src/fmi2/c_api.rs`.\n\
+         /// cdylib. The functions are generated from `src/fmi2/c_api.rs` and\n\
+         /// `src/fmi3/c_api.rs`.\n\
          #[macro_export]\n\
          macro_rules! export_fmu {{\n\
          ($model:ty) => {{\n\
          #[doc(hidden)]\n\
-         pub type __Fmi2ExportModel = $model;\n\
+         pub type __FmiLayerModel = $model;\n\
          /// The FMI 2.0 C functions of this FMU.\n\
          #[doc(hidden)]\n\
          #[allow(non_snake_case, clippy::missing_safety_doc)]\n\
          pub mod __fmi2_functions {{\n\
-         type FmuModel = super::__Fmi2ExportModel;\n\
-         {body}\n\
+         type FmuModel = super::__FmiLayerModel;\n\
+         {fmi2}\n\
+         }}\n\
+         /// The FMI 3.0 C functions of this FMU.\n\
+         #[doc(hidden)]\n\
+         #[allow(non_snake_case, clippy::missing_safety_doc)]\n\
+         pub mod __fmi3_functions {{\n\
+         type FmuModel = super::__FmiLayerModel;\n\
+         {fmi3}\n\
          }}\n\
          }};\n\
          }}\n"

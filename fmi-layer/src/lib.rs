@@ -22,6 +22,7 @@ pub mod table;
 pub mod units;
 
 pub mod fmi2;
+pub mod fmi3;
 
 /// The FMI 2.0 C types (`fmi_layer::fmi2::types`), by their old path.
 pub use fmi2::types;
@@ -51,8 +52,22 @@ pub mod export {
     pub use crate::fmi2::api::time_tolerance;
     pub use crate::fmi2::machine::Func;
     pub use crate::fmustate::deserialize;
+    /// What the FMI 3.0 half of `export_fmu!` calls.
+    pub mod fmi3 {
+        pub mod api {
+            pub use crate::fmi2::api::*;
+        }
+        pub mod me {
+            pub use crate::fmi2::me::*;
+        }
+        pub mod api3 {
+            pub use crate::fmi3::api::*;
+        }
+        pub use crate::fmi3::api::Type;
+        pub use crate::fmi3::machine::Func;
+    }
     pub use crate::guid::{FNV_OFFSET, fnv1a};
-    pub use libc::size_t;
+    pub use libc::{c_int, size_t};
 }
 
 include!(concat!(env!("OUT_DIR"), "/export_fmu.rs"));

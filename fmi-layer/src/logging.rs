@@ -1,22 +1,35 @@
-//! Messages to the master's logger. Text is formatted in Rust and passed as
-//! `"%s"` plus the text, so a `%` in a message cannot crash the master.
+//! Messages to the master's logger, FMI 2.0's or FMI 3.0's ([`Logger`]).
+//! Text is formatted in Rust; FMI 2.0's variadic logger gets it as `"%s"`
+//! plus the text, so a `%` in a message cannot crash the master.
 //! Warnings, discards, errors and fatals always reach the logger; other
 //! categories only when debug logging enables them.
 //!
 //! The status policy for warnings lives here ([`LogCtx::call_status`]): a
 //! condition that does not stop the computation ([`Log::warning`]) is logged
-//! with status Status::Warning under `logStatusWarning`, and the call still
-//! returns Status::OK, because strict masters (OMSimulator, fmusim) abort a run
-//! on any Status::Warning returned from fmi2DoStep. Only a result that is really
-//! degraded ([`Log::degraded`]) makes the call return Status::Warning.
+//! with status Warning under `logStatusWarning`, and the call still
+//! returns OK, because strict masters (OMSimulator, fmusim) abort a run
+//! on any Warning returned from a step. Only a result that is really
+//! degraded ([`Log::degraded`]) makes the call return Warning.
 
+use crate::fmi2::types::fmi2CallbackFunctions;
+use crate::fmi3::types::{fmi3InstanceEnvironment, fmi3LogMessageCallback};
 use crate::model::Log;
-use crate::types::{Status, fmi2CallbackFunctions};
+use crate::status::Status;
 use std::ffi::CString;
+
+/// The master's logger, as the front that instantiated the FMU received it.
+#[derive(Clone, Copy)]
+pub enum Logger {
+    Fmi2(fmi2CallbackFunctions),
+    Fmi3 {
+        log_message: fmi3LogMessageCallback,
+        environment: fmi3InstanceEnvironment,
+    },
+}
 
 /// The logger, the instance name and the enabled categories.
 pub struct LogCtx {
-    pub callbacks: fmi2CallbackFunctions,
+    pub logger: Logger,
     pub instance_name: CString,
     /// Category names, in declaration order (standard ones first).
     pub categories: Vec<&'static str>,
@@ -40,13 +53,13 @@ fn cstring(s: &str) -> CString {
 impl LogCtx {
     /// A context with every category on or off.
     pub fn new(
-        callbacks: fmi2CallbackFunctions,
+        logger: Logger,
         instance_name: CString,
         categories: Vec<&'static str>,
         on: bool,
     ) -> LogCtx {
         LogCtx {
-            callbacks,
+            logger,
             instance_name,
             enabled: vec![on; categories.len()],
             any_on: on && !categories.is_empty(),
@@ -91,22 +104,42 @@ impl LogCtx {
         if status == Status::OK && !self.category_on(category) {
             return;
         }
-        let Some(logger) = self.callbacks.logger else {
-            return;
-        };
         let cat = cstring(category);
         let msg = cstring(message);
-        // SAFETY: the logger is the master's variadic callback; we pass exactly
-        // one vararg, a NUL-terminated string, matching the "%s" format.
-        unsafe {
-            logger(
-                self.callbacks.componentEnvironment,
-                self.instance_name.as_ptr(),
-                status as libc::c_int,
-                cat.as_ptr(),
-                c"%s".as_ptr(),
-                msg.as_ptr(),
-            );
+        match self.logger {
+            Logger::Fmi2(cb) => {
+                let Some(logger) = cb.logger else {
+                    return;
+                };
+                // SAFETY: the logger is the master's variadic callback; we pass
+                // exactly one vararg, a NUL-terminated string, matching "%s".
+                unsafe {
+                    logger(
+                        cb.componentEnvironment,
+                        self.instance_name.as_ptr(),
+                        status as libc::c_int,
+                        cat.as_ptr(),
+                        c"%s".as_ptr(),
+                        msg.as_ptr(),
+                    );
+                }
+            }
+            Logger::Fmi3 {
+                log_message: Some(log),
+                environment,
+            } => {
+                // SAFETY: the master's fmi3LogMessageCallback, with its own
+                // environment pointer and two NUL-terminated strings.
+                unsafe {
+                    log(
+                        environment,
+                        status as libc::c_int,
+                        cat.as_ptr(),
+                        msg.as_ptr(),
+                    )
+                }
+            }
+            Logger::Fmi3 { .. } => {}
         }
     }
 

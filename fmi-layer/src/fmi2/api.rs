@@ -20,7 +20,8 @@ use crate::fmt::{exact, time as tm};
 use crate::fmustate;
 use crate::guid::guid;
 use crate::instance::{Fail, Instance, Outcome, Snapshot, error, handle, with_instance};
-use crate::logging::LogCtx;
+use crate::logging::{LogCtx, Logger};
+use crate::machine::Call;
 use crate::model::{Log, Model};
 use crate::table::{BaseType, Kind, ModelInfo, Variable};
 use crate::uri::file_uri_to_path;
@@ -58,7 +59,7 @@ pub(crate) unsafe fn out_slice<'a, T>(
 }
 
 /// A master-supplied C string.
-unsafe fn c_str<'a>(p: fmi2String, what: &str) -> Result<&'a str, Fail> {
+pub(crate) unsafe fn c_str<'a>(p: fmi2String, what: &str) -> Result<&'a str, Fail> {
     if p.is_null() {
         return Err(error(format!("{what} is NULL")));
     }
@@ -69,13 +70,16 @@ unsafe fn c_str<'a>(p: fmi2String, what: &str) -> Result<&'a str, Fail> {
 }
 
 /// The value reference of a table variable (for error messages).
-fn vr_of<M: Model>(v: &Variable<M>) -> u32 {
+pub(crate) fn vr_of<M: Model>(v: &Variable<M>) -> u32 {
     M::info().vr(v.name).unwrap_or(u32::MAX)
 }
 
 /// The variable with value reference `vr` and base type `ty`.
 #[inline]
-fn lookup<M: Model>(vr: fmi2ValueReference, ty: BaseType) -> Result<&'static Variable<M>, Fail> {
+pub(crate) fn lookup<M: Model>(
+    vr: fmi2ValueReference,
+    ty: BaseType,
+) -> Result<&'static Variable<M>, Fail> {
     let info: &'static ModelInfo<M> = M::info();
     match info.variable(vr) {
         Some(v) if v.base_type() == ty => Ok(v),
@@ -101,7 +105,7 @@ fn lookup_error<M>(vr: fmi2ValueReference, ty: BaseType, found: Option<&Variable
 
 /// Whether `v` may be set in `state`; the error says why not.
 #[inline]
-fn check_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Result<(), Fail> {
+pub(crate) fn check_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Result<(), Fail> {
     let ok = match state {
         MachineState::Instantiated | MachineState::InitializationMode => v.settable_during_init(),
         // FMI 2.0 section 3.2.3: between events only continuous inputs.
@@ -149,7 +153,7 @@ fn range_error(name: &str, x: String, bound: String, which: &str) -> Fail {
 }
 
 /// The table's min/max rules for one variable's current value.
-fn check_range<M>(v: &Variable<M>, m: &M) -> Result<(), Fail> {
+pub(crate) fn check_range<M>(v: &Variable<M>, m: &M) -> Result<(), Fail> {
     match &v.kind {
         Kind::Real {
             get,
@@ -245,7 +249,7 @@ pub unsafe fn instantiate<M: Model>(
         };
         let categories: Vec<&'static str> = info.all_log_categories().map(|(n, _)| n).collect();
         let mut log = LogCtx::new(
-            cb,
+            Logger::Fmi2(cb),
             CString::new(name.clone()).unwrap_or_default(),
             categories,
             logging_on != fmi2False,
@@ -313,15 +317,15 @@ pub unsafe fn instantiate<M: Model>(
 ///
 /// # Safety
 /// `c` must be NULL or a live instance of this FMU.
-pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+pub unsafe fn free_instance<M: Model, F: Call>(func: F, c: fmi2Component) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: per the contract above.
         let Some(inst) = (unsafe { Instance::<M>::from_ptr(c) }) else {
             return;
         };
-        if !Func::FreeInstance.allowed_in(inst.sim.state) {
+        if !func.allowed_in(inst.sim.state) {
             inst.fail(
-                Func::FreeInstance,
+                func,
                 fmi2Error,
                 &format!("not allowed in state {:?}", inst.sim.state),
             );
@@ -341,7 +345,8 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn set_debug_logging<M: Model>(
+pub unsafe fn set_debug_logging<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     logging_on: fmi2Boolean,
     n: size_t,
@@ -349,7 +354,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::SetDebugLogging, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         let on = logging_on != fmi2False;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let names = unsafe { in_slice(categories, n, "categories") }?;
@@ -391,39 +396,50 @@ pub unsafe fn setup_experiment<M: Model>(
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
     with_instance::<M, _>(inst, Func::SetupExperiment, |inst| {
-        if !start_time.is_finite() {
-            return Err(error(format!(
-                "startTime = {} is not finite",
-                exact(start_time, "s")
-            )));
-        }
-        let stop = (stop_time_defined != fmi2False).then_some(stop_time);
-        if let Some(s) = stop
-            && !(s.is_finite() && s >= start_time)
-        {
-            return Err(error(format!(
-                "stopTime = {} must be finite and >= startTime = {}",
-                exact(s, "s"),
-                exact(start_time, "s")
-            )));
-        }
         let tol = (tolerance_defined != fmi2False).then_some(tolerance);
-        if let Some(t) = tol
-            && !(t.is_finite() && t > 0.0)
-        {
-            return Err(error(format!(
-                "tolerance = {} must be finite and > 0",
-                exact(t, "1")
-            )));
-        }
-        inst.model.set_master_tolerance(tol);
-        let sim = &mut inst.sim;
-        sim.start_time = start_time;
-        sim.stop_time = stop;
-        sim.tolerance = tol;
-        sim.set_time(start_time);
-        Ok(fmi2OK)
+        let stop = (stop_time_defined != fmi2False).then_some(stop_time);
+        experiment(inst, tol, start_time, stop)
     })
+}
+
+/// The experiment's tolerance, start and stop time, checked and kept, for
+/// both fronts (fmi2SetupExperiment, fmi3EnterInitializationMode).
+pub(crate) fn experiment<M: Model>(
+    inst: &mut Instance<M>,
+    tol: Option<f64>,
+    start_time: f64,
+    stop: Option<f64>,
+) -> Outcome {
+    if !start_time.is_finite() {
+        return Err(error(format!(
+            "startTime = {} is not finite",
+            exact(start_time, "s")
+        )));
+    }
+    if let Some(s) = stop
+        && !(s.is_finite() && s >= start_time)
+    {
+        return Err(error(format!(
+            "stopTime = {} must be finite and >= startTime = {}",
+            exact(s, "s"),
+            exact(start_time, "s")
+        )));
+    }
+    if let Some(t) = tol
+        && !(t.is_finite() && t > 0.0)
+    {
+        return Err(error(format!(
+            "tolerance = {} must be finite and > 0",
+            exact(t, "1")
+        )));
+    }
+    inst.model.set_master_tolerance(tol);
+    let sim = &mut inst.sim;
+    sim.start_time = start_time;
+    sim.stop_time = stop;
+    sim.tolerance = tol;
+    sim.set_time(start_time);
+    Ok(fmi2OK)
 }
 
 /// fmi2EnterInitializationMode.
@@ -444,10 +460,10 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+pub unsafe fn exit_initialization_mode<M: Model, F: Call>(func: F, c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::ExitInitializationMode, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         for v in M::info().variables {
             if v.settable_during_init() {
                 check_range(v, &inst.model)?;
@@ -474,10 +490,10 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
+pub unsafe fn terminate<M: Model, F: Call>(func: F, c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::Terminate, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         inst.sim.state = MachineState::Terminated;
         Ok(fmi2OK)
     })
@@ -487,10 +503,10 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
+pub unsafe fn reset<M: Model, F: Call>(func: F, c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::Reset, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         inst.reset();
         Ok(fmi2OK)
     })
@@ -499,9 +515,9 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 // ------------------------------------------------------------ get and set
 
 /// Shared shape of the getters: each element through the table's getter.
-unsafe fn get_all<M: Model, T>(
+pub(crate) unsafe fn get_all<M: Model, F: Call, T>(
     c: fmi2Component,
-    func: Func,
+    func: F,
     ty: BaseType,
     vr: *const fmi2ValueReference,
     nvr: size_t,
@@ -526,7 +542,8 @@ unsafe fn get_all<M: Model, T>(
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn get_real<M: Model>(
+pub unsafe fn get_real<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: size_t,
@@ -548,14 +565,15 @@ pub unsafe fn get_real<M: Model>(
         _ => Err(error(format!("{} is not a Real", v.name))),
     };
     // SAFETY: the caller's contract is get_all's (module documentation).
-    unsafe { get_all(c, Func::GetReal, BaseType::Real, vr, nvr, value, read) }
+    unsafe { get_all(c, func, BaseType::Real, vr, nvr, value, read) }
 }
 
 /// fmi2GetInteger (Integers and Enumerations).
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn get_integer<M: Model>(
+pub unsafe fn get_integer<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: size_t,
@@ -566,7 +584,7 @@ pub unsafe fn get_integer<M: Model>(
         _ => Err(error(format!("{} is not an Integer", v.name))),
     };
     // SAFETY: the caller's contract is get_all's (module documentation).
-    unsafe { get_all(c, Func::GetInteger, BaseType::Integer, vr, nvr, value, read) }
+    unsafe { get_all(c, func, BaseType::Integer, vr, nvr, value, read) }
 }
 
 /// fmi2GetBoolean.
@@ -591,7 +609,8 @@ pub unsafe fn get_boolean<M: Model>(
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn get_string<M: Model>(
+pub unsafe fn get_string<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: size_t,
@@ -599,7 +618,7 @@ pub unsafe fn get_string<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::GetString, |_| {
+    with_instance::<M, _>(inst, func, |_| {
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
@@ -625,11 +644,11 @@ const SET_CACHE: usize = 16;
 
 /// Shared shape of the setters: check every element first, then apply all,
 /// so a refused call changes nothing.
-fn set_all<M: Model, T: Copy>(
+pub(crate) fn set_all<M: Model, T: Copy>(
     inst: &mut Instance<M>,
     vrs: &[fmi2ValueReference],
     values: &[T],
-    ty: BaseType,
+    find: impl Fn(fmi2ValueReference) -> Result<&'static Variable<M>, Fail>,
     check: impl Fn(&'static Variable<M>, T) -> Result<(), Fail>,
     apply: impl Fn(&'static Variable<M>, &mut M, T),
 ) -> Outcome {
@@ -638,7 +657,7 @@ fn set_all<M: Model, T: Copy>(
     let mut found: [Option<&'static Variable<M>>; SET_CACHE] = [None; SET_CACHE];
     let (mut ranged, mut tunable) = (false, false);
     for (i, (&r, &x)) in vrs.iter().zip(values).enumerate() {
-        let v = lookup::<M>(r, ty)?;
+        let v = find(r)?;
         check_settable(v, r, state)?;
         check(v, x)?;
         ranged |= has_range(v);
@@ -649,7 +668,7 @@ fn set_all<M: Model, T: Copy>(
     }
     let var = |i: usize, r: fmi2ValueReference| match found.get(i) {
         Some(Some(v)) => Ok(*v),
-        _ => lookup::<M>(r, ty),
+        _ => find(r),
     };
     let after_init = !matches!(
         state,
@@ -686,7 +705,8 @@ fn set_all<M: Model, T: Copy>(
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn set_real<M: Model>(
+pub unsafe fn set_real<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: size_t,
@@ -694,7 +714,7 @@ pub unsafe fn set_real<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::SetReal, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
@@ -703,7 +723,7 @@ pub unsafe fn set_real<M: Model>(
             inst,
             vrs,
             values,
-            BaseType::Real,
+            |r| lookup::<M>(r, BaseType::Real),
             |v, x: f64| {
                 if x.is_finite() {
                     Ok(())
@@ -729,7 +749,8 @@ pub unsafe fn set_real<M: Model>(
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn set_integer<M: Model>(
+pub unsafe fn set_integer<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: size_t,
@@ -737,7 +758,7 @@ pub unsafe fn set_integer<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::SetInteger, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
@@ -746,7 +767,7 @@ pub unsafe fn set_integer<M: Model>(
             inst,
             vrs,
             values,
-            BaseType::Integer,
+            |r| lookup::<M>(r, BaseType::Integer),
             |v, x: i32| match v.kind {
                 Kind::Enumeration { ty, .. } if x < 1 || x as usize > ty.items.len() => {
                     Err(error(format!(
@@ -790,7 +811,7 @@ pub unsafe fn set_boolean<M: Model>(
             inst,
             vrs,
             values,
-            BaseType::Boolean,
+            |r| lookup::<M>(r, BaseType::Boolean),
             |_, _: fmi2Boolean| Ok(()),
             |v, m, x| {
                 if let Kind::Boolean { set: Some(f), .. } = v.kind {
@@ -805,7 +826,8 @@ pub unsafe fn set_boolean<M: Model>(
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn set_string<M: Model>(
+pub unsafe fn set_string<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: size_t,
@@ -813,7 +835,7 @@ pub unsafe fn set_string<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::SetString, |_| {
+    with_instance::<M, _>(inst, func, |_| {
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
@@ -846,51 +868,56 @@ pub unsafe fn do_step<M: Model>(
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
     with_instance::<M, _>(inst, Func::DoStep, |inst| {
-        let (t, h) = (current_communication_point, communication_step_size);
-        if !(h.is_finite() && h > 0.0) {
-            return Err(error(format!(
-                "communicationStepSize = {} must be finite and > 0; the state is kept",
-                exact(h, "s")
-            )));
-        }
-        let now = inst.sim.time;
-        if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
-            return Err(error(format!(
-                "currentCommunicationPoint = {} but the FMU is at t = {} \
-                 (tolerance {}); the state is kept",
-                exact(t, "s"),
-                exact(now, "s"),
-                tm(time_tolerance(now))
-            )));
-        }
-        if let Some(stop) = inst.sim.stop_time
-            && now + h > stop + time_tolerance(stop)
-        {
-            return Err(error(format!(
-                "a step of {} from t = {} passes the stop time {}; the state is kept",
-                exact(h, "s"),
-                exact(now, "s"),
-                exact(stop, "s")
-            )));
-        }
-        match inst.model.do_step(now, h, &mut inst.log) {
-            Ok(()) => {
-                inst.sim.advance(h);
-                Ok(fmi2OK)
-            }
-            Err(e) => {
-                inst.sim.set_time(e.t_good);
-                Err(error(format!(
-                    "step from t = {} with h = {} failed: {}; \
-                     the FMU stays at its last good point t = {}",
-                    tm(now),
-                    tm(h),
-                    e.message,
-                    exact(e.t_good, "s")
-                )))
-            }
-        }
+        step(inst, current_communication_point, communication_step_size)
     })
+}
+
+/// One communication step of `h` from `t`, for both fronts: the checks of
+/// the arguments, the model's step, and the clock.
+pub(crate) fn step<M: Model>(inst: &mut Instance<M>, t: f64, h: f64) -> Outcome {
+    if !(h.is_finite() && h > 0.0) {
+        return Err(error(format!(
+            "communicationStepSize = {} must be finite and > 0; the state is kept",
+            exact(h, "s")
+        )));
+    }
+    let now = inst.sim.time;
+    if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
+        return Err(error(format!(
+            "currentCommunicationPoint = {} but the FMU is at t = {} \
+             (tolerance {}); the state is kept",
+            exact(t, "s"),
+            exact(now, "s"),
+            tm(time_tolerance(now))
+        )));
+    }
+    if let Some(stop) = inst.sim.stop_time
+        && now + h > stop + time_tolerance(stop)
+    {
+        return Err(error(format!(
+            "a step of {} from t = {} passes the stop time {}; the state is kept",
+            exact(h, "s"),
+            exact(now, "s"),
+            exact(stop, "s")
+        )));
+    }
+    match inst.model.do_step(now, h, &mut inst.log) {
+        Ok(()) => {
+            inst.sim.advance(h);
+            Ok(fmi2OK)
+        }
+        Err(e) => {
+            inst.sim.set_time(e.t_good);
+            Err(error(format!(
+                "step from t = {} with h = {} failed: {}; \
+                 the FMU stays at its last good point t = {}",
+                tm(now),
+                tm(h),
+                e.message,
+                exact(e.t_good, "s")
+            )))
+        }
+    }
 }
 
 /// fmi2CancelStep: steps never run asynchronously, so there is nothing to cancel.
@@ -955,7 +982,7 @@ pub fn boolean_status<M: Model>(_: &Instance<M>, k: Fmi2StatusKind) -> Option<fm
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn not_offered<M: Model>(c: fmi2Component, func: Func, why: &str) -> fmi2Status {
+pub unsafe fn not_offered<M: Model, F: Call>(c: fmi2Component, func: F, why: &str) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
     with_instance::<M, _>(inst, func, |_| Err(error(why.to_string())))
@@ -964,7 +991,11 @@ pub unsafe fn not_offered<M: Model>(c: fmi2Component, func: Func, why: &str) -> 
 // -------------------------------------------------------------- FMU state
 
 /// Stores `snap` in `*slot`: reused if it is one of ours, allocated if NULL.
-fn store<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate, snap: Snapshot<M>) -> Outcome {
+pub(crate) fn store<M: Model>(
+    inst: &mut Instance<M>,
+    slot: &mut fmi2FMUstate,
+    snap: Snapshot<M>,
+) -> Outcome {
     if slot.is_null() {
         let b = Box::new(snap);
         *slot = handle(&b);
@@ -982,7 +1013,7 @@ fn store<M: Model>(inst: &mut Instance<M>, slot: &mut fmi2FMUstate, snap: Snapsh
 /// A state saved by an instance of the other interface (a Co-Simulation
 /// step state in a Model Exchange instance, or the reverse) is refused;
 /// `kept` says what the refusal leaves as it was.
-fn fits<M>(snap: &Snapshot<M>, interface: Interface, kept: &str) -> Result<(), Fail> {
+pub(crate) fn fits<M>(snap: &Snapshot<M>, interface: Interface, kept: &str) -> Result<(), Fail> {
     if snap.sim.state.belongs_to(interface) {
         Ok(())
     } else {
@@ -995,7 +1026,11 @@ fn fits<M>(snap: &Snapshot<M>, interface: Interface, kept: &str) -> Result<(), F
 }
 
 /// The live state of this instance with handle `p`.
-fn live<M: Model>(inst: &Instance<M>, p: fmi2FMUstate, what: &str) -> Result<usize, Fail> {
+pub(crate) fn live<M: Model>(
+    inst: &Instance<M>,
+    p: fmi2FMUstate,
+    what: &str,
+) -> Result<usize, Fail> {
     inst.state_index(p).ok_or_else(|| {
         error(format!(
             "FMUstate is NULL or not a live state of this instance{what}"
@@ -1007,10 +1042,14 @@ fn live<M: Model>(inst: &Instance<M>, p: fmi2FMUstate, what: &str) -> Result<usi
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn get_fmu_state<M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::GetFMUstate, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
         let Some(slot) = (unsafe { state.as_mut() }) else {
             return Err(error("FMUstate is NULL"));
@@ -1027,10 +1066,14 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+pub unsafe fn set_fmu_state<M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::SetFMUstate, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         let i = live(inst, state, "; the state is kept")?;
         let snap = &inst.states[i];
         fits(snap, inst.interface, "the state is kept")?;
@@ -1044,10 +1087,14 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn free_fmu_state<M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::FreeFMUstate, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
         let Some(slot) = (unsafe { state.as_mut() }) else {
             return Err(error("FMUstate is NULL"));
@@ -1070,14 +1117,15 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
+pub unsafe fn serialized_fmu_state_size<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut size_t,
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::SerializedFMUstateSize, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         let i = live(inst, state, "")?;
         // SAFETY: a non-NULL size_t* from the master is writable (FMI 2.0).
         let out = unsafe { size.as_mut() }.ok_or_else(|| error("size is NULL"))?;
@@ -1090,7 +1138,8 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn serialize_fmu_state<M: Model>(
+pub unsafe fn serialize_fmu_state<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     state: fmi2FMUstate,
     bytes: *mut fmi2Byte,
@@ -1098,7 +1147,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::SerializeFMUstate, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         let i = live(inst, state, "")?;
         let data = fmustate::serialize(&inst.guid, &inst.states[i]);
         if size != data.len() {
@@ -1119,7 +1168,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn deserialize_fmu_state<M: Model>(
+pub unsafe fn deserialize_fmu_state<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     bytes: *const fmi2Byte,
     size: size_t,
@@ -1127,7 +1177,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::DeSerializeFMUstate, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
         let Some(slot) = (unsafe { state.as_mut() }) else {
             return Err(error("FMUstate is NULL"));

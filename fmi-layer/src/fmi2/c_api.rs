@@ -35,7 +35,15 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     categories: *const fmi2String,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::set_debug_logging::<FmuModel>(c, loggingOn, nCategories, categories) }
+    unsafe {
+        api::set_debug_logging::<FmuModel, _>(
+            Func::SetDebugLogging,
+            c,
+            loggingOn,
+            nCategories,
+            categories,
+        )
+    }
 }
 
 /// # Safety
@@ -69,7 +77,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::free_instance::<FmuModel>(c) }
+    unsafe { api::free_instance::<FmuModel, _>(Func::FreeInstance, c) }
 }
 
 /// # Safety
@@ -109,7 +117,7 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::exit_initialization_mode::<FmuModel>(c) }
+    unsafe { api::exit_initialization_mode::<FmuModel, _>(Func::ExitInitializationMode, c) }
 }
 
 /// # Safety
@@ -117,7 +125,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::terminate::<FmuModel>(c) }
+    unsafe { api::terminate::<FmuModel, _>(Func::Terminate, c) }
 }
 
 /// # Safety
@@ -125,7 +133,7 @@ pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::reset::<FmuModel>(c) }
+    unsafe { api::reset::<FmuModel, _>(Func::Reset, c) }
 }
 
 /// # Safety
@@ -138,7 +146,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::get_real::<FmuModel>(c, vr, nvr, value) }
+    unsafe { api::get_real::<FmuModel, _>(Func::GetReal, c, vr, nvr, value) }
 }
 
 /// # Safety
@@ -151,7 +159,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::get_integer::<FmuModel>(c, vr, nvr, value) }
+    unsafe { api::get_integer::<FmuModel, _>(Func::GetInteger, c, vr, nvr, value) }
 }
 
 /// # Safety
@@ -177,7 +185,7 @@ pub unsafe extern "C" fn fmi2GetString(
     value: *mut fmi2String,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::get_string::<FmuModel>(c, vr, nvr, value) }
+    unsafe { api::get_string::<FmuModel, _>(Func::GetString, c, vr, nvr, value) }
 }
 
 /// # Safety
@@ -190,7 +198,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::set_real::<FmuModel>(c, vr, nvr, value) }
+    unsafe { api::set_real::<FmuModel, _>(Func::SetReal, c, vr, nvr, value) }
 }
 
 /// # Safety
@@ -203,7 +211,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::set_integer::<FmuModel>(c, vr, nvr, value) }
+    unsafe { api::set_integer::<FmuModel, _>(Func::SetInteger, c, vr, nvr, value) }
 }
 
 /// # Safety
@@ -229,7 +237,7 @@ pub unsafe extern "C" fn fmi2SetString(
     value: *const fmi2String,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::set_string::<FmuModel>(c, vr, nvr, value) }
+    unsafe { api::set_string::<FmuModel, _>(Func::SetString, c, vr, nvr, value) }
 }
 
 /// # Safety
@@ -240,7 +248,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::get_fmu_state::<FmuModel>(c, FMUstate) }
+    unsafe { api::get_fmu_state::<FmuModel, _>(Func::GetFMUstate, c, FMUstate) }
 }
 
 /// # Safety
@@ -248,7 +256,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::set_fmu_state::<FmuModel>(c, FMUstate) }
+    unsafe { api::set_fmu_state::<FmuModel, _>(Func::SetFMUstate, c, FMUstate) }
 }
 
 /// # Safety
@@ -259,7 +267,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::free_fmu_state::<FmuModel>(c, FMUstate) }
+    unsafe { api::free_fmu_state::<FmuModel, _>(Func::FreeFMUstate, c, FMUstate) }
 }
 
 /// # Safety
@@ -271,7 +279,14 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut size_t,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::serialized_fmu_state_size::<FmuModel>(c, FMUstate, size) }
+    unsafe {
+        api::serialized_fmu_state_size::<FmuModel, _>(
+            Func::SerializedFMUstateSize,
+            c,
+            FMUstate,
+            size,
+        )
+    }
 }
 
 /// # Safety
@@ -284,7 +299,15 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: size_t,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::serialize_fmu_state::<FmuModel>(c, FMUstate, serializedState, size) }
+    unsafe {
+        api::serialize_fmu_state::<FmuModel, _>(
+            Func::SerializeFMUstate,
+            c,
+            FMUstate,
+            serializedState,
+            size,
+        )
+    }
 }
 
 /// # Safety
@@ -297,7 +320,15 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { api::deserialize_fmu_state::<FmuModel>(c, serializedState, size, FMUstate) }
+    unsafe {
+        api::deserialize_fmu_state::<FmuModel, _>(
+            Func::DeSerializeFMUstate,
+            c,
+            serializedState,
+            size,
+            FMUstate,
+        )
+    }
 }
 
 /// fmi2Error with a message unless the model provides directional
@@ -343,7 +374,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        api::not_offered::<FmuModel>(
+        api::not_offered::<FmuModel, _>(
             c,
             Func::SetRealInputDerivatives,
             "input derivatives are not used (canInterpolateInputs=\"false\"); inputs are held constant over a step",
@@ -365,7 +396,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        api::not_offered::<FmuModel>(
+        api::not_offered::<FmuModel, _>(
             c,
             Func::GetRealOutputDerivatives,
             "output derivatives are not provided (maxOutputDerivativeOrder=\"0\")",
@@ -478,7 +509,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { me::set_time::<FmuModel>(c, time) }
+    unsafe { me::set_time::<FmuModel, _>(Func::SetTime, c, time) }
 }
 
 /// # Safety
@@ -490,7 +521,7 @@ pub unsafe extern "C" fn fmi2SetContinuousStates(
     nx: size_t,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { me::set_continuous_states::<FmuModel>(c, x, nx) }
+    unsafe { me::set_continuous_states::<FmuModel, _>(Func::SetContinuousStates, c, x, nx) }
 }
 
 /// # Safety
@@ -498,7 +529,7 @@ pub unsafe extern "C" fn fmi2SetContinuousStates(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { me::enter_event_mode::<FmuModel>(c) }
+    unsafe { me::enter_event_mode::<FmuModel, _>(Func::EnterEventMode, c) }
 }
 
 /// # Safety
@@ -517,7 +548,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { me::enter_continuous_time_mode::<FmuModel>(c) }
+    unsafe { me::enter_continuous_time_mode::<FmuModel, _>(Func::EnterContinuousTimeMode, c) }
 }
 
 /// # Safety
@@ -549,7 +580,7 @@ pub unsafe extern "C" fn fmi2GetDerivatives(
     nx: size_t,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { me::get_derivatives::<FmuModel>(c, derivatives, nx) }
+    unsafe { me::get_derivatives::<FmuModel, _>(Func::GetDerivatives, c, derivatives, nx) }
 }
 
 /// # Safety
@@ -561,7 +592,9 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(
     ni: size_t,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { me::get_event_indicators::<FmuModel>(c, eventIndicators, ni) }
+    unsafe {
+        me::get_event_indicators::<FmuModel, _>(Func::GetEventIndicators, c, eventIndicators, ni)
+    }
 }
 
 /// # Safety
@@ -573,7 +606,7 @@ pub unsafe extern "C" fn fmi2GetContinuousStates(
     nx: size_t,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { me::get_continuous_states::<FmuModel>(c, x, nx) }
+    unsafe { me::get_continuous_states::<FmuModel, _>(Func::GetContinuousStates, c, x, nx) }
 }
 
 /// # Safety
@@ -585,5 +618,7 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     nx: size_t,
 ) -> fmi2Status {
     // SAFETY: the master passes what this function's contract (above) asks.
-    unsafe { me::get_nominals::<FmuModel>(c, x_nominal, nx) }
+    unsafe {
+        me::get_nominals::<FmuModel, _>(Func::GetNominalsOfContinuousStates, c, x_nominal, nx)
+    }
 }

@@ -12,6 +12,7 @@ use crate::fmi2::api::{in_slice, out_slice};
 use crate::fmi2::machine::{Func, Interface, MachineState};
 use crate::fmi2::types::*;
 use crate::instance::{Fail, Instance, error, with_instance};
+use crate::machine::Call;
 use crate::model::Model;
 use crate::table::{BaseType, Causality, ModelInfo};
 use libc::size_t;
@@ -21,7 +22,7 @@ fn boolean(b: bool) -> fmi2Boolean {
 }
 
 /// The master's vector length must be the model's.
-fn check_len(n: size_t, expected: usize, what: &str) -> Result<(), Fail> {
+pub(crate) fn check_len(n: size_t, expected: usize, what: &str) -> Result<(), Fail> {
     if n == expected {
         Ok(())
     } else {
@@ -32,7 +33,7 @@ fn check_len(n: size_t, expected: usize, what: &str) -> Result<(), Fail> {
 }
 
 /// The first non-finite element of `x`, named by `name(i)`, is an error.
-fn check_finite(x: &[f64], what: impl Fn(usize) -> String) -> Result<(), Fail> {
+pub(crate) fn check_finite(x: &[f64], what: impl Fn(usize) -> String) -> Result<(), Fail> {
     match x.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) => Err(error(format!("{} = {} is not finite", what(i), x[i]))),
@@ -40,7 +41,7 @@ fn check_finite(x: &[f64], what: impl Fn(usize) -> String) -> Result<(), Fail> {
 }
 
 /// The name of continuous state `i`.
-fn state_name<M: Model>(i: usize) -> String {
+pub(crate) fn state_name<M: Model>(i: usize) -> String {
     let info: &ModelInfo<M> = M::info();
     info.state_vrs()
         .nth(i)
@@ -49,7 +50,7 @@ fn state_name<M: Model>(i: usize) -> String {
 }
 
 /// The name of derivative `i`.
-fn derivative_name<M: Model>(i: usize) -> String {
+pub(crate) fn derivative_name<M: Model>(i: usize) -> String {
     M::info()
         .derivatives()
         .nth(i)
@@ -60,10 +61,10 @@ fn derivative_name<M: Model>(i: usize) -> String {
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+pub unsafe fn set_time<M: Model, F: Call>(func: F, c: fmi2Component, time: fmi2Real) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::SetTime, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         if !time.is_finite() {
             return Err(error(format!(
                 "time = {time} is not finite; the time stays {}",
@@ -80,14 +81,15 @@ pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn set_continuous_states<M: Model>(
+pub unsafe fn set_continuous_states<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     x: *const fmi2Real,
     nx: size_t,
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::SetContinuousStates, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         check_len(nx, M::info().n_states(), "nx")?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let x = unsafe { in_slice(x, nx, "x") }?;
@@ -102,9 +104,9 @@ pub unsafe fn set_continuous_states<M: Model>(
 
 /// Shared shape of the vector getters: length check, the model's answer,
 /// and never a non-finite value with fmi2OK.
-unsafe fn get_vector<M: Model>(
+unsafe fn get_vector<M: Model, F: Call>(
     c: fmi2Component,
-    func: Func,
+    func: F,
     out: *mut fmi2Real,
     n: size_t,
     expected: fn() -> usize,
@@ -132,7 +134,8 @@ unsafe fn get_vector<M: Model>(
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn get_continuous_states<M: Model>(
+pub unsafe fn get_continuous_states<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     x: *mut fmi2Real,
     nx: size_t,
@@ -143,24 +146,15 @@ pub unsafe fn get_continuous_states<M: Model>(
         Ok(())
     };
     // SAFETY: the caller's contract is get_vector's (module documentation).
-    unsafe {
-        get_vector(
-            c,
-            Func::GetContinuousStates,
-            x,
-            nx,
-            n,
-            state_name::<M>,
-            read,
-        )
-    }
+    unsafe { get_vector(c, func, x, nx, n, state_name::<M>, read) }
 }
 
 /// fmi2GetDerivatives.
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn get_derivatives<M: Model>(
+pub unsafe fn get_derivatives<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     dx: *mut fmi2Real,
     nx: size_t,
@@ -168,24 +162,15 @@ pub unsafe fn get_derivatives<M: Model>(
     let n = || M::info().n_states();
     let read = |m: &M, dx: &mut [f64]| m.derivatives(dx);
     // SAFETY: the caller's contract is get_vector's (module documentation).
-    unsafe {
-        get_vector(
-            c,
-            Func::GetDerivatives,
-            dx,
-            nx,
-            n,
-            derivative_name::<M>,
-            read,
-        )
-    }
+    unsafe { get_vector(c, func, dx, nx, n, derivative_name::<M>, read) }
 }
 
 /// fmi2GetNominalsOfContinuousStates.
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn get_nominals<M: Model>(
+pub unsafe fn get_nominals<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     nominals: *mut fmi2Real,
     nx: size_t,
@@ -196,7 +181,6 @@ pub unsafe fn get_nominals<M: Model>(
         Ok(())
     };
     let name = |i| format!("the nominal of {}", state_name::<M>(i));
-    let func = Func::GetNominalsOfContinuousStates;
     // SAFETY: the caller's contract is get_vector's (module documentation).
     unsafe { get_vector(c, func, nominals, nx, n, name, read) }
 }
@@ -205,7 +189,8 @@ pub unsafe fn get_nominals<M: Model>(
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn get_event_indicators<M: Model>(
+pub unsafe fn get_event_indicators<M: Model, F: Call>(
+    func: F,
     c: fmi2Component,
     z: *mut fmi2Real,
     ni: size_t,
@@ -217,17 +202,17 @@ pub unsafe fn get_event_indicators<M: Model>(
     };
     let name = |i| format!("event indicator {i}");
     // SAFETY: the caller's contract is get_vector's (module documentation).
-    unsafe { get_vector(c, Func::GetEventIndicators, z, ni, n, name, read) }
+    unsafe { get_vector(c, func, z, ni, n, name, read) }
 }
 
 /// fmi2EnterEventMode.
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn enter_event_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+pub unsafe fn enter_event_mode<M: Model, F: Call>(func: F, c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::EnterEventMode, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         inst.sim.state = MachineState::EventMode;
         Ok(fmi2OK)
     })
@@ -272,10 +257,13 @@ pub unsafe fn new_discrete_states<M: Model>(
 ///
 /// # Safety
 /// See the module documentation.
-pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+pub unsafe fn enter_continuous_time_mode<M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::EnterContinuousTimeMode, |inst| {
+    with_instance::<M, _>(inst, func, |inst| {
         inst.sim.state = MachineState::ContinuousTimeMode;
         Ok(fmi2OK)
     })
@@ -312,7 +300,11 @@ pub unsafe fn completed_integrator_step<M: Model>(
 }
 
 /// Whether `vr` may be an unknown of a directional derivative.
-fn valid_unknown<M: Model>(vr: u32, interface: Interface) -> Result<(), Fail> {
+pub(crate) fn valid_unknown<M: Model>(
+    vr: u32,
+    interface: Interface,
+    what: &str,
+) -> Result<(), Fail> {
     let info = M::info();
     let v = info
         .variable(vr)
@@ -324,7 +316,7 @@ fn valid_unknown<M: Model>(vr: u32, interface: Interface) -> Result<(), Fail> {
         return Ok(());
     }
     Err(error(format!(
-        "vUnknown_ref {vr} ({}) is not {}",
+        "{what} {vr} ({}) is not {}",
         v.name,
         match interface {
             Interface::ModelExchange => "a Real output or a state derivative",
@@ -334,7 +326,7 @@ fn valid_unknown<M: Model>(vr: u32, interface: Interface) -> Result<(), Fail> {
 }
 
 /// Whether `vr` may be a known of a directional derivative.
-fn valid_known<M: Model>(vr: u32, interface: Interface) -> Result<(), Fail> {
+pub(crate) fn valid_known<M: Model>(vr: u32, interface: Interface, what: &str) -> Result<(), Fail> {
     let info = M::info();
     let v = info
         .variable(vr)
@@ -346,7 +338,7 @@ fn valid_known<M: Model>(vr: u32, interface: Interface) -> Result<(), Fail> {
         return Ok(());
     }
     Err(error(format!(
-        "vKnown_ref {vr} ({}) is not {}",
+        "{what} {vr} ({}) is not {}",
         v.name,
         match interface {
             Interface::ModelExchange => "a Real input or a continuous state",
@@ -387,10 +379,10 @@ pub unsafe fn get_directional_derivative<M: Model>(
         // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
         let out = unsafe { out_slice(dv_unknown, n_unknown, "dvUnknown") }?;
         for &vr in unknowns {
-            valid_unknown::<M>(vr, inst.interface)?;
+            valid_unknown::<M>(vr, inst.interface, "vUnknown_ref")?;
         }
         for &vr in knowns {
-            valid_known::<M>(vr, inst.interface)?;
+            valid_known::<M>(vr, inst.interface, "vKnown_ref")?;
         }
         check_finite(seed, |j| format!("dvKnown[{j}]"))?;
         let mut jac = vec![0.0; unknowns.len() * knowns.len()];
