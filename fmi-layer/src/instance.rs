@@ -122,6 +122,8 @@ pub struct Instance<M: Model> {
     pub logging_at_start: bool,
     pub guid: String,
     /// The fmuType of fmi2Instantiate: CoSimulation or ModelExchange.
+    /// The FMI version of the front that instantiated it.
+    pub version: Version,
     pub interface: Interface,
     pub sim: Sim,
     pub model: M,
@@ -139,6 +141,7 @@ impl<M: Model> Instance<M> {
             log,
             logging_at_start: logging_on,
             guid,
+            version: Version::Fmi2,
             interface,
             sim: Sim::new(),
             model: fresh::<M>(),

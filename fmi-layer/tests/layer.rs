@@ -2,124 +2,12 @@
 //! x' = k·u, with an input that makes the step panic and one that fails it.
 #![allow(non_snake_case)]
 
-use fmi_layer::decl::{input, output, parameter};
 use fmi_layer::types::*;
-use fmi_layer::{
-    DefaultExperiment, EnumType, Log, Model, ModelInfo, Reader, StepError, Unit, Variable, Writer,
-    field,
-};
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::sync::Mutex;
 
-#[derive(Clone)]
-pub struct Tiny {
-    k: f64,
-    u: f64,
-    x: f64,
-    mode: i32,
-    flag: bool,
-}
-
-static MODE: EnumType = EnumType {
-    name: "Mode",
-    description: "What a step does",
-    items: &[
-        ("normal", "integrate"),
-        ("panic", "panic"),
-        ("fail", "fail at half step"),
-        ("warn", "integrate, with an informational warning"),
-        ("degraded", "integrate, with a degraded result"),
-    ],
-};
-
-static VARS: &[Variable<Tiny>] = &[
-    parameter("k", "gain")
-        .min(0.0)
-        .max(10.0)
-        .real("1/s", 2.0, field!(k)),
-    input("u", "input").real("1", 0.0, field!(u)),
-    output("x", "state")
-        .initial_depends_on(&[])
-        .real_out("1", |m| m.x),
-    parameter("mode", "step behaviour").enumeration(&MODE, 1, field!(mode)),
-    parameter("flag", "a boolean parameter").boolean(false, field!(flag)),
-];
-
-static INFO: ModelInfo<Tiny> = ModelInfo {
-    model_name: "Tiny",
-    model_identifier: "Tiny",
-    description: "test model",
-    version: "1",
-    variables: VARS,
-    units: &[
-        Unit {
-            name: "1",
-            base: Some([0, 0, 0, 0]),
-        },
-        Unit {
-            name: "1/s",
-            base: Some([0, 0, -1, 0]),
-        },
-    ],
-    enums: &[&MODE],
-    log_categories: &[],
-    default_experiment: DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 1.0,
-        tolerance: 1e-6,
-        step_size: 0.1,
-    },
-};
-
-impl Model for Tiny {
-    fn info() -> &'static ModelInfo<Self> {
-        &INFO
-    }
-    fn blank() -> Self {
-        Tiny {
-            k: 0.0,
-            u: 0.0,
-            x: 0.0,
-            mode: 1,
-            flag: false,
-        }
-    }
-    fn initialize(&mut self, _: &mut dyn Log) -> Result<(), String> {
-        if self.flag && self.k == 0.0 {
-            return Err("k = 0 is not allowed with flag = true".into());
-        }
-        self.x = 0.0;
-        Ok(())
-    }
-    fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), StepError> {
-        match self.mode {
-            4 => log.warning(&format!("informational warning at t = {t}")),
-            5 => log.degraded(&format!("degraded result at t = {t}")),
-            _ => {}
-        }
-        match self.mode {
-            2 => panic!("deliberate panic at t = {t}"),
-            3 => {
-                self.x += self.k * self.u * h / 2.0;
-                Err(StepError {
-                    t_good: t + h / 2.0,
-                    message: "deliberate failure".into(),
-                })
-            }
-            _ => {
-                self.x += self.k * self.u * h;
-                Ok(())
-            }
-        }
-    }
-    fn save_state(&self, w: &mut Writer) {
-        w.f64(self.x);
-    }
-    fn load_state(&mut self, r: &mut Reader) -> Result<(), String> {
-        self.x = r.f64()?;
-        Ok(())
-    }
-}
+mod common;
+pub use common::{INFO, Tiny};
 
 fmi_layer::export_fmu!(crate::Tiny);
 use __fmi2_functions::*;

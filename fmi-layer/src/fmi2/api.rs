@@ -21,7 +21,7 @@ use crate::fmustate;
 use crate::guid::guid;
 use crate::instance::{Fail, Instance, Outcome, Snapshot, error, handle, with_instance};
 use crate::logging::{LogCtx, Logger};
-use crate::machine::Call;
+use crate::machine::{Call, Version};
 use crate::model::{Log, Model};
 use crate::table::{BaseType, Kind, ModelInfo, Variable};
 use crate::uri::file_uri_to_path;
@@ -105,7 +105,12 @@ fn lookup_error<M>(vr: fmi2ValueReference, ty: BaseType, found: Option<&Variable
 
 /// Whether `v` may be set in `state`; the error says why not.
 #[inline]
-pub(crate) fn check_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Result<(), Fail> {
+pub(crate) fn check_settable<M>(
+    v: &Variable<M>,
+    vr: u32,
+    state: MachineState,
+    version: Version,
+) -> Result<(), Fail> {
     let ok = match state {
         MachineState::Instantiated | MachineState::InitializationMode => v.settable_during_init(),
         // FMI 2.0 section 3.2.3: between events only continuous inputs.
@@ -118,14 +123,14 @@ pub(crate) fn check_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -
     if ok {
         Ok(())
     } else {
-        Err(not_settable(v, vr, state))
+        Err(not_settable(v, vr, state, version))
     }
 }
 
 /// Why [`check_settable`] refused `v` in `state`.
 #[cold]
 #[inline(never)]
-fn not_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Fail {
+fn not_settable<M>(v: &Variable<M>, vr: u32, state: MachineState, version: Version) -> Fail {
     let why = match v.causality {
         crate::Causality::Output => "an output".to_string(),
         crate::Causality::CalculatedParameter => "a calculated parameter".to_string(),
@@ -143,8 +148,9 @@ fn not_settable<M>(v: &Variable<M>, vr: u32, state: MachineState) -> Fail {
         _ => format!("{:?}", v.causality).to_lowercase(),
     };
     error(format!(
-        "{} (vr {vr}) is {why}; it cannot be set in state {state:?}",
-        v.name
+        "{} (vr {vr}) is {why}; it cannot be set in state {}",
+        v.name,
+        state.name(version)
     ))
 }
 
@@ -327,12 +333,12 @@ pub unsafe fn free_instance<M: Model, F: Call>(func: F, c: fmi2Component) {
             inst.fail(
                 func,
                 fmi2Error,
-                &format!("not allowed in state {:?}", inst.sim.state),
+                &format!("not allowed in state {}", inst.sim.state.name(F::VERSION)),
             );
             return;
         }
         if inst.log.tracing() {
-            inst.log.send(fmi2OK, "logAll", "fmi2FreeInstance");
+            inst.log.send(fmi2OK, "logAll", func.name());
         }
         inst.invalidate();
         // SAFETY: came from Box::into_raw in instantiate; freed once, since
@@ -658,7 +664,7 @@ pub(crate) fn set_all<M: Model, T: Copy>(
     let (mut ranged, mut tunable) = (false, false);
     for (i, (&r, &x)) in vrs.iter().zip(values).enumerate() {
         let v = find(r)?;
-        check_settable(v, r, state)?;
+        check_settable(v, r, state, inst.version)?;
         check(v, x)?;
         ranged |= has_range(v);
         tunable |= v.causality == crate::Causality::Parameter;

@@ -87,9 +87,6 @@ pub unsafe fn instantiate<M: Model>(
         if name.trim().is_empty() {
             return refuse("instanceName is NULL or empty".into());
         }
-        if interface == Interface::ModelExchange && !M::MODEL_EXCHANGE {
-            return refuse("this FMU supports Co-Simulation only".into());
-        }
         let expected = guid(info);
         // SAFETY: NULL is handled by c_str.
         match unsafe { c_str(a.token, "instantiationToken") } {
@@ -101,13 +98,17 @@ pub unsafe fn instantiate<M: Model>(
             }
             Err(f) => return refuse(f.message),
         }
+        if interface == Interface::ModelExchange && !M::MODEL_EXCHANGE {
+            return refuse("this FMU supports Co-Simulation only".into());
+        }
         if let Some(why) = refusal {
             return refuse(why);
         }
         if let Err(e) = info.check() {
             return refuse(format!("internal variable table error: {e}"));
         }
-        let inst = Instance::<M>::new(log, on, expected, interface);
+        let mut inst = Instance::<M>::new(log, on, expected, interface);
+        inst.version = crate::machine::Version::Fmi3;
         if inst.log.tracing() {
             inst.log.send(fmi3OK, "logAll", function);
         }
