@@ -127,8 +127,8 @@ functions! {
     GetEventIndicators "fmi3GetEventIndicators" ModelExchange VECTORS;
     GetContinuousStates "fmi3GetContinuousStates" ModelExchange VECTORS;
     GetNominalsOfContinuousStates "fmi3GetNominalsOfContinuousStates" ModelExchange VECTORS;
-    GetNumberOfEventIndicators "fmi3GetNumberOfEventIndicators" ModelExchange ANY;
-    GetNumberOfContinuousStates "fmi3GetNumberOfContinuousStates" ModelExchange ANY;
+    GetNumberOfEventIndicators "fmi3GetNumberOfEventIndicators" ModelExchange INST | VECTORS;
+    GetNumberOfContinuousStates "fmi3GetNumberOfContinuousStates" ModelExchange INST | VECTORS;
     EnterStepMode "fmi3EnterStepMode" CoSimulation EVENT;
     GetOutputDerivatives "fmi3GetOutputDerivatives" CoSimulation DONE | TERM;
     DoStep "fmi3DoStep" CoSimulation DONE;
