@@ -129,7 +129,8 @@ functions! {
     GetNominalsOfContinuousStates "fmi3GetNominalsOfContinuousStates" ModelExchange VECTORS;
     GetNumberOfEventIndicators "fmi3GetNumberOfEventIndicators" ModelExchange INST | VECTORS;
     GetNumberOfContinuousStates "fmi3GetNumberOfContinuousStates" ModelExchange INST | VECTORS;
-    EnterStepMode "fmi3EnterStepMode" CoSimulation EVENT;
+    // From Event Mode, which a Co-Simulation instance never enters here.
+    EnterStepMode "fmi3EnterStepMode" CoSimulation 0;
     GetOutputDerivatives "fmi3GetOutputDerivatives" CoSimulation DONE | TERM;
     DoStep "fmi3DoStep" CoSimulation DONE;
     ActivateModelPartition "fmi3ActivateModelPartition" Both 0;
