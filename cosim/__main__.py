@@ -48,6 +48,9 @@ def _parser(prog: str) -> argparse.ArgumentParser:
                      help="set a plant or controller variable on top of the scenario, or the master's "
                      "step or stop_time (repeatable)")
     run.add_argument("--step", metavar="H", help="communication step h [s] (the same as --set step=H)")
+    run.add_argument("--fmi", type=int, choices=(2, 3), default=2,
+                     help="FMI version of the FMUs to run: 2 (dist/*.fmu, the default) or 3 "
+                          "(dist/fmi3/*.fmu); the same model code and tables, the same numbers")
     sw = sub.add_parser("sweep", help="robustness sweep of one scenario on Dask; write sweep.csv/png, summary.md")
     sw.add_argument("scenario", metavar="SCENARIO", help="scenario name in the scenario file")
     sw.add_argument("--vary", action="append", required=True, metavar="COMPONENT.NAME=LO:HI",
@@ -94,7 +97,8 @@ def main(argv=None, prog="python -m cosim") -> int:
         return sweep.main(args, t_start)
     if args.cmd == "run" and args.list:
         return _list(args.file)
-    missing = _missing(fmus_in(args.dist), ("plant", "controller"))
+    fmi = getattr(args, "fmi", 2)
+    missing = _missing(fmus_in(args.dist, fmi), ("plant", "controller"))
     if missing:
         print(missing, file=sys.stderr)
         return 2
@@ -110,7 +114,7 @@ def main(argv=None, prog="python -m cosim") -> int:
     except (ValueError, OSError, TypeError) as e:
         print(f"cosim: {e}", file=sys.stderr)
         return 2
-    fmus = fmus_in(args.dist)
+    fmus = fmus_in(args.dist, fmi)
     if args.cmd == "ssp":
         print(f"wrote {ssp.build(chosen[0], args.out, fmus)}")
         return 0

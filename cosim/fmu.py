@@ -1,9 +1,11 @@
 """The one FMU wrapper of the co-simulation runner, the tests and the benchmarks.
 
-`FMU` is an fmpy `FMU2Slave` with its model description, its variables by
-name, typed `set`/`get` by name (Enumerations by item name, through
-`enum_value`, which honours the declared item values), initialization, and
-the log messages of this instance.
+`FMU` is an fmpy `FMU2Slave` (or, for an FMI 3.0 FMU, an `FMU3Slave`) with
+its model description, its variables by name, typed `set`/`get` by name
+(Enumerations by item name, through `enum_value`, which honours the declared
+item values), initialization, and the log messages of this instance. The
+FMI version is the model description's: the same calls serve both, and
+`set_real`, `get_real` and `do_step` take FMI 2.0's C arguments for both.
 
 fmpy's native logger proxy (it formats the variadic arguments C passes)
 forwards to one Python logger per process: the one registered last. So this
@@ -23,6 +25,7 @@ from ctypes import byref, c_uint
 
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi3 import FMU3Model, FMU3Slave
 from fmpy.fmi2 import (
     FMU2Model,
     FMU2Slave,
@@ -118,12 +121,14 @@ class FMU:
         if not self.path.is_file():
             raise CosimError(f"{self.role}: {self.path} is missing; run ./build-fmu.sh")
         self.md = read_model_description(str(self.path))
+        self.fmi3 = self.md.fmiVersion.startswith("3")
         self.var = {v.name: v for v in self.md.modelVariables}
         self.vr = {name: v.valueReference for name, v in self.var.items()}
         self.name = f"{name}-{next(_SERIAL)}" if unique else name
         forget(self.name)  # an earlier instance's messages under the same name
-        kinds = {"CoSimulation": (FMU2Slave, self.md.coSimulation),
-                 "ModelExchange": (FMU2Model, self.md.modelExchange)}
+        slave, model = (FMU3Slave, FMU3Model) if self.fmi3 else (FMU2Slave, FMU2Model)
+        kinds = {"CoSimulation": (slave, self.md.coSimulation),
+                 "ModelExchange": (model, self.md.modelExchange)}
         if interface not in kinds:
             raise ValueError(f"interface {interface!r} is not one of {', '.join(kinds)}")
         cls, kind = kinds[interface]
@@ -183,6 +188,8 @@ class FMU:
     # -- life cycle ---------------------------------------------------------
 
     def instantiate(self, logging_on: bool = False) -> FMU:
+        if self.fmi3:
+            return self._instantiate3(logging_on)
         self.call("instantiate", self.slave.instantiate, callbacks=callbacks(), loggingOn=logging_on)
         self.instantiated = True
         dll = self.slave.dll
@@ -190,10 +197,41 @@ class FMU:
         self.do_step = getattr(dll, "fmi2DoStep", None)  # absent from a Model-Exchange-only binary
         return self
 
+    def _instantiate3(self, logging_on: bool) -> FMU:
+        """FMI 3.0: this instance's own logger (FMI 3.0's is not variadic, so
+        no proxy is needed), and FMI 2.0-shaped `set_real`, `get_real` and
+        `do_step` over fmi3SetFloat64, fmi3GetFloat64 and fmi3DoStep."""
+        name = self.name
+
+        def log(env, status, category, message):
+            MESSAGES.append((name, status, _text(category), _text(message)))
+
+        self.call("instantiate", self.slave.instantiate, loggingOn=logging_on, logMessage=log)
+        self.instantiated = True
+        dll = self.slave.dll
+        set64, get64 = dll.fmi3SetFloat64, dll.fmi3GetFloat64
+        self.set_real = lambda c, vr, n, x: set64(c, vr, n, x, n)
+        self.get_real = lambda c, vr, n, x: get64(c, vr, n, x, n)
+        step = getattr(dll, "fmi3DoStep", None)
+        if step is not None:
+            # The outputs (no event, no termination, no early return: the FMU
+            # offers none of them; a failed step shows in the status).
+            e, s, r = (ctypes.pointer(ctypes.c_bool()) for _ in range(3))
+            last = ctypes.pointer(ctypes.c_double())
+            self.do_step = lambda c, t, h, keep: step(c, t, h, bool(keep), e, s, r, last)
+        else:
+            self.do_step = None
+        return self
+
     def init(self, params: dict | None = None, start: float = 0.0, stop: float | None = None) -> FMU:
-        """setupExperiment, enterInitializationMode, `params` by name, exitInitializationMode."""
-        self.call("setupExperiment", self.slave.setupExperiment, startTime=start, stopTime=stop)
-        self.call("enterInitializationMode", self.slave.enterInitializationMode)
+        """setupExperiment, enterInitializationMode, `params` by name, exitInitializationMode
+        (FMI 3.0: enterInitializationMode with the experiment)."""
+        if self.fmi3:
+            self.call("enterInitializationMode", self.slave.enterInitializationMode,
+                      startTime=start, stopTime=stop)
+        else:
+            self.call("setupExperiment", self.slave.setupExperiment, startTime=start, stopTime=stop)
+            self.call("enterInitializationMode", self.slave.enterInitializationMode)
         for name, value in (params or {}).items():
             self.set(name, value)
         self.call("exitInitializationMode", self.slave.exitInitializationMode)
@@ -232,28 +270,43 @@ class FMU:
         """Sets a variable by name; Enumerations by item name or number."""
         v = self.variable(name)
         vr = [v.valueReference]
-        if v.type == "Real":
-            self.call(f"setReal({name})", self.slave.setReal, vr, [float(value)])
-        elif v.type in ("Integer", "Enumeration"):
+        kind = self._kind(v)
+        if kind == "real":
+            self._call("setReal", "setFloat64", name, vr, [float(value)])
+        elif kind in ("integer", "enumeration"):
             if isinstance(value, str):
                 value = enum_value(v, value)
-            self.call(f"setInteger({name})", self.slave.setInteger, vr, [int(value)])
-        elif v.type == "Boolean":
+            self._call("setInteger", "setInt64" if kind == "enumeration" else "setInt32", name, vr,
+                       [int(value)])
+        elif kind == "boolean":
             if isinstance(value, str):  # "false" is not bool("false")
                 if value.strip().lower() not in ("true", "false", "1", "0"):
                     raise ValueError(f"{name} is Boolean: {value!r} is not true, false, 1 or 0")
                 value = value.strip().lower() in ("true", "1")
-            self.call(f"setBoolean({name})", self.slave.setBoolean, vr, [bool(value)])
+            self._call("setBoolean", "setBoolean", name, vr, [bool(value)])
         else:
-            self.call(f"setString({name})", self.slave.setString, vr, [str(value)])
+            self._call("setString", "setString", name, vr, [str(value)])
 
     def get(self, name: str):
         v = self.variable(name)
         vr = [v.valueReference]
-        if v.type == "Real":
-            return self.call(f"getReal({name})", self.slave.getReal, vr)[0]
-        if v.type in ("Integer", "Enumeration"):
-            return self.call(f"getInteger({name})", self.slave.getInteger, vr)[0]
-        if v.type == "Boolean":
-            return self.call(f"getBoolean({name})", self.slave.getBoolean, vr)[0]
-        return self.call(f"getString({name})", self.slave.getString, vr)[0]
+        kind = self._kind(v)
+        if kind == "real":
+            return self._call("getReal", "getFloat64", name, vr)[0]
+        if kind in ("integer", "enumeration"):
+            fn3 = "getInt64" if kind == "enumeration" else "getInt32"
+            return int(self._call("getInteger", fn3, name, vr)[0])
+        if kind == "boolean":
+            return self._call("getBoolean", "getBoolean", name, vr)[0]
+        return self._call("getString", "getString", name, vr)[0]
+
+    @staticmethod
+    def _kind(v) -> str:
+        """A variable's kind, by FMI 2.0's or FMI 3.0's type name."""
+        return {"Real": "real", "Float64": "real", "Integer": "integer", "Int32": "integer",
+                "Enumeration": "enumeration", "Boolean": "boolean"}.get(v.type, "string")
+
+    def _call(self, fmi2: str, fmi3: str, name: str, *args):
+        """fmpy's method `fmi2` or `fmi3`, by this FMU's version, on `args`."""
+        fn = fmi3 if self.fmi3 else fmi2
+        return self.call(f"{fn}({name})", getattr(self.slave, fn), *args)

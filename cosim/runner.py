@@ -30,7 +30,7 @@ import os
 import pathlib
 import sys
 import time
-from ctypes import c_double, c_int
+from ctypes import c_double
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -45,12 +45,16 @@ FMUS = {"plant": ROOT / "dist" / "HydraulicServo.fmu", "controller": ROOT / "dis
 DIST_ENV = "HYDRAULIC_SERVO_DIST"
 
 
-def fmus_in(dist) -> dict:
-    """role -> FMU path: in `dist`, else in $HYDRAULIC_SERVO_DIST, else the repository's dist/."""
+def fmus_in(dist, fmi: int = 2) -> dict:
+    """role -> FMU path: in `dist`, else in $HYDRAULIC_SERVO_DIST, else the repository's dist/;
+    with `fmi` = 3, the FMI 3.0 FMUs, in its subdirectory fmi3/."""
     dist = dist or os.environ.get(DIST_ENV)
-    if not dist:
-        return dict(FMUS)
-    return {k: pathlib.Path(dist).expanduser().resolve() / p.name for k, p in FMUS.items()}
+    base = pathlib.Path(dist).expanduser().resolve() if dist else ROOT / "dist"
+    if fmi == 3:
+        base = base / "fmi3"
+    elif fmi != 2:
+        raise ValueError(f"--fmi {fmi}: the FMUs are FMI 2.0 (2) and FMI 3.0 (3)")
+    return {k: base / p.name for k, p in FMUS.items()}
 
 # The shared buffer, one slot per recorded signal: the controller's inputs,
 # the plant's outputs (F_hyd is recorded as E), the controller's outputs.
@@ -219,9 +223,7 @@ def simulate(sc: Scenario, fmus=None, coupling="gauss_seidel", progress=_stderr_
         rec[n] = row
         wall = time.perf_counter() - wall0
         # The plant's solver statistics (cumulative since initialization).
-        stats = (c_int * 2)()
-        if plant.slave.dll.fmi2GetInteger(pc, plant.vrs(["n_steps", "n_rhs"]), 2, stats) > 1:
-            raise plant.error("fmi2GetInteger(n_steps, n_rhs)", None, n * h)
+        stats = (plant.get("n_steps"), plant.get("n_rhs"))
         cavitation = plant.get("n_cavitation_events") if "n_cavitation_events" in plant.var else None
         warnings = [(slave.role, *m) for slave in (plant, ctrl) for m in slave.warnings()]
     except CosimError as e:
