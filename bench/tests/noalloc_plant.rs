@@ -1,4 +1,5 @@
-//! No heap allocation in fmi2SetReal, fmi2DoStep, fmi2GetReal and fmi2GetInteger of the
+//! No heap allocation in fmi2SetReal, fmi2DoStep, fmi2GetReal, fmi2GetInteger and
+//! fmi2GetDirectionalDerivative of the
 //! plant after initialization. The C ABI is compiled into this test
 //! binary, under its counting global allocator, by the same
 //! `export_fmu!` line as the HydraulicServo cdylib.
@@ -56,6 +57,7 @@ fn set_step_get_do_not_allocate_after_initialization() {
     let outputs = ["y", "v", "P1", "P2", "Q1", "Q2", "F_hyd"].map(vr);
     let counters = ["n_steps", "n_rhs"].map(vr);
     let mut y = [0.0; 7];
+    let mut dy = [0.0; 7];
     let mut n_steps = [0; 2];
     let mut t_now = 0.0f64;
     // `steps` communication steps of `h`, time computed as the FMU does.
@@ -73,6 +75,23 @@ fn set_step_get_do_not_allocate_after_initialization() {
                     assert_eq!(fmi2SetReal(c, inputs.as_ptr(), 3, x.as_ptr()) as i32, ok);
                 }
                 assert_eq!(fmi2DoStep(c, t, h, 1) as i32, ok);
+                if k % 50 == 0 {
+                    // A column of the outputs' Jacobian by the inputs.
+                    let seed = [1.0];
+                    let col = &inputs[k / 50 % 3..][..1];
+                    assert_eq!(
+                        fmi2GetDirectionalDerivative(
+                            c,
+                            outputs.as_ptr(),
+                            7,
+                            col.as_ptr(),
+                            1,
+                            seed.as_ptr(),
+                            dy.as_mut_ptr()
+                        ) as i32,
+                        ok
+                    );
+                }
                 assert_eq!(
                     fmi2GetReal(c, outputs.as_ptr(), 7, y.as_mut_ptr()) as i32,
                     ok
@@ -95,7 +114,8 @@ fn set_step_get_do_not_allocate_after_initialization() {
     let n = allocs() - a0;
     assert_eq!(
         n, 0,
-        "{n} heap allocations in 20500 x (SetReal, DoStep, GetReal, GetInteger) after initialization"
+        "{n} heap allocations in 20500 x (SetReal, DoStep, GetReal, GetInteger) and 410 x \
+         GetDirectionalDerivative after initialization"
     );
     assert!(n_steps[0] > 20_500, "n_steps = {}", n_steps[0]);
     // SAFETY: a live instance, freed once.

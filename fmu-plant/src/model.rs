@@ -1069,27 +1069,29 @@ impl Model for Plant {
     fn jacobian(&self, unknowns: &[u32], knowns: &[u32], jac: &mut [f64]) -> Result<(), String> {
         self.me_check(&self.x)?;
         let j = self.jacobian6();
-        let cols = knowns
-            .iter()
-            .map(|&k| match k {
-                VR_P1 => Ok(P1),
-                VR_P2 => Ok(P2),
-                VR_V => Ok(V),
-                VR_Y => Ok(Y),
-                VR_SPOOL => Ok(SPOOL),
-                VR_SPOOL_RATE => Ok(SPOOL_RATE),
-                VR_U => Ok(6 + U),
-                VR_D => Ok(6 + D),
-                VR_F_LOAD => Ok(6 + F_LOAD),
-                _ => Err(format!(
-                    "no partial derivatives with respect to value reference {k}"
-                )),
-            })
-            .collect::<Result<Vec<usize>, String>>()?;
+        // The column of each known in [P1, P2, v, y, x_v, w_v, u, d, F_load]
+        // (no allocation: the layer calls this between steps).
+        let col = |k: u32| match k {
+            VR_P1 => Ok(P1),
+            VR_P2 => Ok(P2),
+            VR_V => Ok(V),
+            VR_Y => Ok(Y),
+            VR_SPOOL => Ok(SPOOL),
+            VR_SPOOL_RATE => Ok(SPOOL_RATE),
+            VR_U => Ok(6 + U),
+            VR_D => Ok(6 + D),
+            VR_F_LOAD => Ok(6 + F_LOAD),
+            _ => Err(format!(
+                "no partial derivatives with respect to value reference {k}"
+            )),
+        };
+        for &k in knowns {
+            col(k)?;
+        }
         for (row, &u) in jac.chunks_mut(knowns.len().max(1)).zip(unknowns) {
             let r = self.jacobian_row(&j, u)?;
-            for (e, &c) in row.iter_mut().zip(&cols) {
-                *e = r[c];
+            for (e, &k) in row.iter_mut().zip(knowns) {
+                *e = r[col(k)?];
             }
         }
         Ok(())

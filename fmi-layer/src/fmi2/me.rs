@@ -385,17 +385,48 @@ pub unsafe fn get_directional_derivative<M: Model>(
             valid_known::<M>(vr, inst.interface, "vKnown_ref")?;
         }
         check_finite(seed, |j| format!("dvKnown[{j}]"))?;
-        let mut jac = vec![0.0; unknowns.len() * knowns.len()];
-        inst.model
-            .jacobian(unknowns, knowns, &mut jac)
-            .map_err(error)?;
-        let mut result = vec![0.0; unknowns.len()];
-        for (i, r) in result.iter_mut().enumerate() {
-            let row = &jac[i * knowns.len()..(i + 1) * knowns.len()];
-            *r = row.iter().zip(seed).map(|(a, b)| a * b).sum();
-        }
-        check_finite(&result, |i| format!("dvUnknown[{i}]"))?;
-        out.copy_from_slice(&result);
+        jacobian_times(&inst.model, unknowns, knowns, seed, out, false)
+            .map_err(|f| error(f.message.replace("result", "dvUnknown")))?;
         Ok(fmi2OK)
     })
+}
+
+/// How many Jacobian entries (unknowns × knowns) are computed on the stack;
+/// larger requests (more than any model here asks) go to the heap.
+const JACOBIAN_ON_STACK: usize = 512;
+
+/// `out = J · seed` (or, `adjoint`, `out = Jᵀ · seed`), with `J` the model's
+/// Jacobian of `unknowns` by `knowns`; a non-finite result element is an
+/// error. Shared by both fronts; no heap allocation for the tables here.
+pub(crate) fn jacobian_times<M: Model>(
+    model: &M,
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+    out: &mut [f64],
+    adjoint: bool,
+) -> Result<(), Fail> {
+    let n = unknowns.len() * knowns.len();
+    let mut stack = [0.0; JACOBIAN_ON_STACK];
+    let mut heap = Vec::new();
+    let jac: &mut [f64] = if n <= JACOBIAN_ON_STACK {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, 0.0);
+        &mut heap
+    };
+    model.jacobian(unknowns, knowns, jac).map_err(error)?;
+    let nk = knowns.len();
+    for (o, r) in out.iter_mut().enumerate() {
+        *r = if adjoint {
+            (0..unknowns.len()).map(|i| jac[i * nk + o] * seed[i]).sum()
+        } else {
+            jac[o * nk..(o + 1) * nk]
+                .iter()
+                .zip(seed)
+                .map(|(a, b)| a * b)
+                .sum()
+        };
+    }
+    check_finite(out, |i| format!("result[{i}]"))
 }

@@ -16,7 +16,7 @@ pub use super::machine::Interface;
 use super::machine::{Func, MachineState};
 use super::types::*;
 use crate::fmi2::api::{c_str, experiment, in_slice, out_slice, set_all, step};
-use crate::fmi2::me::{check_finite, valid_known, valid_unknown};
+use crate::fmi2::me::{check_finite, jacobian_times, valid_known, valid_unknown};
 use crate::guid::guid;
 use crate::instance::{Fail, Instance, error, with_instance};
 use crate::logging::{LogCtx, Logger};
@@ -612,25 +612,8 @@ pub unsafe fn derivative<M: Model>(
             valid_known::<M>(vr, inst.interface, "knowns:")?;
         }
         check_finite(seed, |j| format!("seed[{j}]"))?;
-        let mut jac = vec![0.0; unknowns.len() * knowns.len()];
-        inst.model
-            .jacobian(unknowns, knowns, &mut jac)
-            .map_err(error)?;
-        let nk = knowns.len();
-        let mut result = vec![0.0; out.len()];
-        for (o, r) in result.iter_mut().enumerate() {
-            *r = if adjoint {
-                (0..unknowns.len()).map(|i| jac[i * nk + o] * seed[i]).sum()
-            } else {
-                jac[o * nk..(o + 1) * nk]
-                    .iter()
-                    .zip(seed)
-                    .map(|(a, b)| a * b)
-                    .sum()
-            };
-        }
-        check_finite(&result, |i| format!("sensitivity[{i}]"))?;
-        out.copy_from_slice(&result);
+        jacobian_times(&inst.model, unknowns, knowns, seed, out, adjoint)
+            .map_err(|f| error(f.message.replace("result", "sensitivity")))?;
         Ok(fmi3OK)
     })
 }
