@@ -1,7 +1,8 @@
-//! Generates `modelDescription.xml` (with quick-xml) and the variables
+//! Generates `modelDescription.xml` for FMI 2.0 and FMI 3.0 (with quick-xml) and the variables
 //! documentation from a model's static variable table, the same table the
 //! runtime dispatches on. Nobody edits the XML by hand.
 
+pub mod capabilities;
 pub mod date;
 pub mod docs;
 pub mod header;
@@ -11,6 +12,8 @@ pub mod math;
 pub mod models;
 pub mod page;
 pub mod xml;
+pub mod xml3;
+mod xml_common;
 
 pub use docs::variables_markdown;
 pub use xml::model_description;

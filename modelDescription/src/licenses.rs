@@ -13,7 +13,8 @@ use std::process::Command;
 pub const LICENSE: &str = env!("CARGO_PKG_LICENSE");
 /// The project's copyright line, as in LICENSE-MIT.
 pub const COPYRIGHT: &str = "Copyright (c) 2026 The hydraulic-servo-fmu authors";
-/// The platform the FMU binaries are built for (`binaries/linux64`).
+/// The platform the FMU binaries are built for (`binaries/linux64`, FMI 3.0's
+/// `binaries/x86_64-linux`).
 const PLATFORM: &str = "x86_64-unknown-linux-gnu";
 
 const PROJECT_MIT: &str = include_str!("../../LICENSE-MIT");
@@ -218,8 +219,8 @@ pub fn linked_crates(meta: &Value, package: &str) -> Result<Vec<Crate>, String> 
 }
 
 /// The `documentation/licenses/` entries (path below it, bytes) for an FMU
-/// whose binary is `model_identifier`.
-pub fn entries(model_identifier: &str, crates: &[Crate]) -> Vec<(String, Vec<u8>)> {
+/// whose binary is `binary` (its path in the archive).
+pub fn entries(model_identifier: &str, binary: &str, crates: &[Crate]) -> Vec<(String, Vec<u8>)> {
     let mut out = vec![
         ("LICENSE-MIT".to_string(), PROJECT_MIT.as_bytes().to_vec()),
         (
@@ -228,7 +229,7 @@ pub fn entries(model_identifier: &str, crates: &[Crate]) -> Vec<(String, Vec<u8>
         ),
         (
             "README.md".to_string(),
-            index(model_identifier, crates).into_bytes(),
+            index(model_identifier, binary, crates).into_bytes(),
         ),
     ];
     for c in crates {
@@ -239,13 +240,28 @@ pub fn entries(model_identifier: &str, crates: &[Crate]) -> Vec<(String, Vec<u8>
     out
 }
 
+/// The licence entry point FMI 3.0 asks for in `documentation/licenses/`
+/// (section 2.5: `license.{txt|html|spdx}`), as (file name, text): the
+/// project's licence, and where the list of the linked crates is.
+pub fn entry_point(model_identifier: &str, binary: &str) -> (String, Vec<u8>) {
+    let text = format!(
+        "Licences of {model_identifier}.fmu\n\n\
+         {COPYRIGHT}. This FMU is licensed under {LICENSE} (LICENSE-MIT, LICENSE-APACHE \
+         in this directory), at your option.\n\n\
+         Its binary {binary} statically links the Rust standard library and the crates \
+         listed, with their licences, in README.md in this directory; each crate's licence \
+         files are in the directory named after the crate.\n"
+    );
+    ("license.txt".into(), text.into_bytes())
+}
+
 /// The list of licences, generated from the crates' metadata.
-pub fn index(model_identifier: &str, crates: &[Crate]) -> String {
+pub fn index(model_identifier: &str, binary: &str, crates: &[Crate]) -> String {
     let mut s = format!(
         "# Licences of {model_identifier}.fmu\n\n\
          {COPYRIGHT}. This FMU is licensed under {LICENSE} \
          (`LICENSE-MIT`, `LICENSE-APACHE`), at your option.\n\n\
-         Its binary `binaries/linux64/{model_identifier}.so` statically links the Rust \
+         Its binary `{binary}` statically links the Rust \
          standard library (MIT OR Apache-2.0) and the crates below. This list is generated \
          by the packager from `cargo metadata` (the normal dependencies of the FMU's cdylib); \
          each crate's licence files, as published in it, are in the directory named after the \

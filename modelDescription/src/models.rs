@@ -16,8 +16,10 @@ pub struct Fmu {
     pub vr_enum: fn() -> String,
     /// How many variables the table declares.
     pub n_variables: usize,
-    /// modelDescription.xml from the generation tool and date.
+    /// modelDescription.xml (FMI 2.0) from the generation tool and date.
     pub xml: fn(&str, &str) -> Result<String, String>,
+    /// The FMI 3.0 modelDescription.xml, likewise.
+    pub xml3: fn(&str, &str) -> Result<String, String>,
     pub markdown: fn() -> String,
     /// documentation/index.html, given the licence files' names.
     pub html: fn(&Doc, &[String]) -> Result<String, String>,
@@ -52,6 +54,7 @@ fn entry<M: Model>(key: &'static str, package: &'static str, doc: Doc) -> Fmu {
         vr_enum: || crate::header::value_reference_enum(M::info()),
         n_variables: info.variables.len(),
         xml: |tool, date| crate::model_description(M::info(), tool, date),
+        xml3: |tool, date| crate::xml3::model_description(M::info(), tool, date),
         markdown: || crate::variables_markdown(M::info()),
         html: |doc, licences| {
             let attachments: Vec<&str> = doc.attachments.iter().map(|(n, _)| *n).collect();

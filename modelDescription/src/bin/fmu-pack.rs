@@ -5,8 +5,11 @@
 //! For each model it generates modelDescription.xml and the documentation
 //! from the variable table, writes a copy under `<generated-dir>/<id>/` (kept
 //! in git, so a change to the table shows in review), and zips
-//! `<dist-dir>/<id>.fmu` with entries in a fixed order and fixed timestamps,
-//! so two builds give the same bytes. Its `generationDateAndTime` is
+//! `<dist-dir>/<id>.fmu` (FMI 2.0, `binaries/linux64/`) and
+//! `<dist-dir>/fmi3/<id>.fmu` (FMI 3.0, `binaries/x86_64-linux/`, the same
+//! binary and documentation; its XML is kept as `modelDescription-fmi3.xml`)
+//! with entries in a fixed order and fixed timestamps, so two builds give
+//! the same bytes. Its `generationDateAndTime` is
 //! `SOURCE_DATE_EPOCH`, else the commit date of `HEAD`, else 1980-01-01
 //! (`model_description::date`); the copy kept in git carries the fixed
 //! 1980-01-01, so it changes only when the table does. `documentation/licenses/` holds the
@@ -30,16 +33,56 @@ fn fail(msg: String) -> ! {
     std::process::exit(1)
 }
 
+/// What differs between a model's FMI 2.0 and FMI 3.0 archive.
+struct Version {
+    /// The archive's directory below the dist directory.
+    dir: &'static str,
+    /// The binary's directory in the archive: the platform, as the version names it.
+    binaries: &'static str,
+    xml: fn(&Fmu) -> fn(&str, &str) -> Result<String, String>,
+    /// The name of the XML's copy kept in git, in `<generated-dir>/<id>/`.
+    kept_xml: &'static str,
+    /// Whether the rest of the generated copy is written (FMI 3.0's
+    /// documentation is FMI 2.0's but for the binary's path in the licence list).
+    kept_docs: bool,
+    /// Whether `documentation/licenses/` starts with the entry point
+    /// `license.txt` (FMI 3.0, section 2.5).
+    licence_entry_point: bool,
+}
+
+const VERSIONS: [Version; 2] = [
+    Version {
+        dir: "",
+        binaries: "binaries/linux64",
+        xml: |f| f.xml,
+        kept_xml: "modelDescription.xml",
+        kept_docs: true,
+        licence_entry_point: false,
+    },
+    Version {
+        dir: "fmi3",
+        binaries: "binaries/x86_64-linux",
+        xml: |f| f.xml3,
+        kept_xml: "modelDescription-fmi3.xml",
+        kept_docs: false,
+        licence_entry_point: true,
+    },
+];
+
+/// The archive's entries, in order: (name, bytes, Unix mode).
 fn files(
     fmu: &Fmu,
-    lib: &Path,
-    meta: &serde_json::Value,
+    version: &Version,
+    binary: &[u8],
+    crates: &[licenses::Crate],
     generated: &str,
 ) -> Result<Vec<(String, Vec<u8>, u32)>, String> {
-    let xml = (fmu.xml)(TOOL, generated).map_err(|e| format!("{}: {e}", fmu.key))?;
-    let binary = std::fs::read(lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-    let crates = licenses::linked_crates(meta, fmu.package)?;
-    let licences = licenses::entries(fmu.model_identifier, &crates);
+    let xml = (version.xml)(fmu)(TOOL, generated).map_err(|e| format!("{}: {e}", fmu.key))?;
+    let so = format!("{}/{}.so", version.binaries, fmu.model_identifier);
+    let mut licences = licenses::entries(fmu.model_identifier, &so, crates);
+    if version.licence_entry_point {
+        licences.insert(0, licenses::entry_point(fmu.model_identifier, &so));
+    }
     let names: Vec<String> = licences.iter().map(|(n, _)| n.clone()).collect();
     let html = (fmu.html)(&fmu.doc, &names).map_err(|e| format!("{}: {e}", fmu.key))?;
     let licence_files = licences
@@ -47,11 +90,7 @@ fn files(
         .map(|(name, data)| (format!("documentation/licenses/{name}"), data, 0o644));
     let mut entries = vec![
         ("modelDescription.xml".into(), xml.into_bytes(), 0o644),
-        (
-            format!("binaries/linux64/{}.so", fmu.model_identifier),
-            binary,
-            0o755,
-        ),
+        (so, binary.to_vec(), 0o755),
         ("documentation/index.html".into(), html.into_bytes(), 0o644),
         (
             "documentation/variables.md".into(),
@@ -74,15 +113,18 @@ fn files(
     Ok(entries)
 }
 
-/// Whether a packed entry also goes to the generated copy kept in git: all
-/// but the binary, the attachments (kept in git in the model's crate) and
-/// the licence texts (their list, licenses/README.md, does).
-fn kept_in_git(name: &str) -> bool {
-    !name.starts_with("binaries/")
-        && !name.starts_with("documentation/figures/")
-        && !name.starts_with("documentation/reference/")
-        && (!name.starts_with("documentation/licenses/")
-            || name == "documentation/licenses/README.md")
+/// Whether a packed entry also goes to the generated copy kept in git: the
+/// XML, and if the version keeps its documentation, all but the binary, the
+/// attachments (kept in git in the model's crate) and the licence texts
+/// (their list, licenses/README.md, is kept).
+fn kept_in_git(version: &Version, name: &str) -> bool {
+    name == "modelDescription.xml"
+        || (version.kept_docs
+            && !name.starts_with("binaries/")
+            && !name.starts_with("documentation/figures/")
+            && !name.starts_with("documentation/reference/")
+            && (!name.starts_with("documentation/licenses/")
+                || name == "documentation/licenses/README.md"))
 }
 
 fn zip_to(path: &Path, entries: &[(String, Vec<u8>, u32)]) -> Result<(), String> {
@@ -135,31 +177,52 @@ fn main() {
                 lib.display()
             ));
         }
-        let entries = files(&fmu, &lib, &meta, &generated_at).unwrap_or_else(|e| fail(e));
-        let out = dist.join(format!("{}.fmu", fmu.model_identifier));
-        zip_to(&out, &entries).unwrap_or_else(|e| fail(e));
-        let dir = generated.join(fmu.model_identifier);
-        std::fs::create_dir_all(&dir).unwrap_or_else(|e| fail(e.to_string()));
-        for (name, data, _) in entries.iter().filter(|(n, ..)| kept_in_git(n)) {
-            let p = dir.join(name.trim_start_matches("documentation/"));
-            let fixed_date;
-            let data = if name == "modelDescription.xml" {
-                fixed_date = (fmu.xml)(TOOL, date::FALLBACK).unwrap_or_else(|e| fail(e));
-                fixed_date.as_bytes()
-            } else {
-                data.as_slice()
-            };
-            if let Some(parent) = p.parent() {
-                std::fs::create_dir_all(parent).unwrap_or_else(|e| fail(e.to_string()));
-            }
-            std::fs::write(&p, data).unwrap_or_else(|e| fail(format!("{}: {e}", p.display())));
+        let binary =
+            std::fs::read(&lib).unwrap_or_else(|e| fail(format!("{}: {e}", lib.display())));
+        let crates = licenses::linked_crates(&meta, fmu.package).unwrap_or_else(|e| fail(e));
+        for version in &VERSIONS {
+            let entries =
+                files(&fmu, version, &binary, &crates, &generated_at).unwrap_or_else(|e| fail(e));
+            let out_dir = dist.join(version.dir);
+            std::fs::create_dir_all(&out_dir)
+                .unwrap_or_else(|e| fail(format!("{}: {e}", out_dir.display())));
+            let out = out_dir.join(format!("{}.fmu", fmu.model_identifier));
+            zip_to(&out, &entries).unwrap_or_else(|e| fail(e));
+            keep(generated, &fmu, version, &entries).unwrap_or_else(|e| fail(e));
+            println!("fmu-pack: wrote {}", out.display());
         }
-        println!("fmu-pack: wrote {}", out.display());
         if let Some(readme) = readme {
             splice_readme(readme, fmu.model_identifier, &(fmu.markdown)())
                 .unwrap_or_else(|e| fail(e));
         }
     }
+}
+
+/// Writes the version's generated copy under `<generated>/<id>/`, the XML
+/// with the fixed date [`date::FALLBACK`].
+fn keep(
+    generated: &Path,
+    fmu: &Fmu,
+    version: &Version,
+    entries: &[(String, Vec<u8>, u32)],
+) -> Result<(), String> {
+    let dir = generated.join(fmu.model_identifier);
+    for (name, data, _) in entries.iter().filter(|(n, ..)| kept_in_git(version, n)) {
+        let (p, data) = if name == "modelDescription.xml" {
+            let xml = (version.xml)(fmu)(TOOL, date::FALLBACK)?;
+            (dir.join(version.kept_xml), xml.into_bytes())
+        } else {
+            (
+                dir.join(name.trim_start_matches("documentation/")),
+                data.clone(),
+            )
+        };
+        if let Some(parent) = p.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
+        }
+        std::fs::write(&p, data).map_err(|e| format!("{}: {e}", p.display()))?;
+    }
+    Ok(())
 }
 
 /// Replaces the text between the README's markers for `id`.

@@ -1,0 +1,38 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="Dahlquist" instantiationToken="{08a84178-5419-9933-248c-d932e7909170}" description="Dahlquist&apos;s test equation der(x) = -k*x (Co-Simulation: stepped by its exact solution; Model Exchange)" version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured">
+  <ModelExchange modelIdentifier="Dahlquist" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" needsCompletedIntegratorStep="true" providesEvaluateDiscreteStates="false" providesDirectionalDerivatives="true" providesAdjointDerivatives="true"/>
+  <CoSimulation modelIdentifier="Dahlquist" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false" providesDirectionalDerivatives="true" providesAdjointDerivatives="true"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Events: initialization, solver statistics, state save/restore."/>
+    <Category name="logStatusWarning" description="Warnings: conditions that do not stop the computation (the call returns fmi3OK) and degraded results (the call returns fmi3Warning)."/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi3Discard."/>
+    <Category name="logStatusError" description="Calls that returned fmi3Error."/>
+    <Category name="logStatusFatal" description="Calls that returned fmi3Fatal."/>
+    <Category name="logAll" description="Everything, including every FMI call."/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="5" tolerance="1e-6" stepSize="0.1"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="2147483647" causality="independent" variability="continuous" description="Simulation time"/>
+    <Float64 name="k" valueReference="0" description="Decay rate (&gt;= 0)" causality="parameter" variability="tunable" initial="exact" unit="1/s" min="0" start="1"/>
+    <Float64 name="x_start" valueReference="1" description="Initial value of x" causality="parameter" variability="fixed" initial="exact" unit="1" start="1"/>
+    <Float64 name="x" valueReference="2" description="The state x = x_start*exp(-k*t)" causality="output" variability="continuous" initial="calculated" unit="1"/>
+    <Int32 name="steps" valueReference="3" description="Communication steps since initialization" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="der(x)" valueReference="4" description="The state derivative der(x) = -k*x" causality="local" variability="continuous" initial="calculated" unit="1/s" derivative="2"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="2" dependencies=""/>
+    <Output valueReference="3" dependencies=""/>
+    <ContinuousStateDerivative valueReference="4" dependencies="2" dependenciesKind="dependent"/>
+    <InitialUnknown valueReference="2" dependencies="1" dependenciesKind="dependent"/>
+    <InitialUnknown valueReference="3" dependencies=""/>
+    <InitialUnknown valueReference="4" dependencies="0 1" dependenciesKind="dependent dependent"/>
+  </ModelStructure>
+</fmiModelDescription>
