@@ -11,12 +11,12 @@ pub mod markdown;
 pub mod math;
 pub mod models;
 pub mod page;
-pub mod xml;
+mod xml;
 pub mod xml3;
 mod xml_common;
 
 pub use docs::variables_markdown;
-pub use xml::model_description;
+pub use xml_common::{Fmi, model_description};
 
 /// The text form of a causality, variability or initial, as FMI spells it.
 pub fn lower_camel(debug: impl std::fmt::Debug) -> String {

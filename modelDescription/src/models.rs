@@ -2,6 +2,7 @@
 //! needs to know about each. `build-fmu.sh`, `scripts/memcheck.sh` and
 //! the README tables read it (`fmu-pack list`); nothing else names them.
 
+use crate::Fmi;
 use fmi_layer::{Model, ModelInfo};
 
 /// What the packager and the docs need of one FMU, independent of its type.
@@ -53,8 +54,8 @@ fn entry<M: Model>(key: &'static str, package: &'static str, doc: Doc) -> Fmu {
         cargo_lib: format!("lib{}.so", package.replace('-', "_")),
         vr_enum: || crate::header::value_reference_enum(M::info()),
         n_variables: info.variables.len(),
-        xml: |tool, date| crate::model_description(M::info(), tool, date),
-        xml3: |tool, date| crate::xml3::model_description(M::info(), tool, date),
+        xml: |tool, date| crate::model_description(Fmi::V2, M::info(), tool, date),
+        xml3: |tool, date| crate::model_description(Fmi::V3, M::info(), tool, date),
         markdown: || crate::variables_markdown(M::info()),
         html: |doc, licences| {
             let attachments: Vec<&str> = doc.attachments.iter().map(|(n, _)| *n).collect();

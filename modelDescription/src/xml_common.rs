@@ -1,9 +1,9 @@
-//! What the FMI 2.0 (`xml.rs`) and FMI 3.0 (`xml3.rs`) writers share: the
-//! quick-xml helpers, the root's common attributes, the interface elements,
-//! the sections both versions spell alike (units, log categories, default
-//! experiment), a variable's attributes, and ModelStructure's unknowns with
-//! their dependencies as value references (FMI 2.0 writes them as indices).
+//! The model description writer both FMI versions share: the document,
+//! with each version's own names picked by [`Fmi`], and its ModelStructure.
+//! Only `<ModelVariables>` differs in form, and is each version's:
+//! [`crate::xml`] (FMI 2.0) and [`crate::xml3`] (FMI 3.0).
 
+use crate::capabilities as cap;
 use crate::lower_camel;
 use fmi_layer::Model;
 use fmi_layer::table::{Causality, EnumType, Initial, Kind, ModelInfo, Variable, fmt_real};
@@ -14,15 +14,98 @@ use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 pub(crate) type W = Writer<Vec<u8>>;
 pub(crate) type Attrs = Vec<(&'static str, String)>;
 
+/// The FMI version a model description is written for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fmi {
+    V2,
+    V3,
+}
+
+impl Fmi {
+    /// FMI 2.0's value or FMI 3.0's.
+    pub(crate) fn pick<T>(self, v2: T, v3: T) -> T {
+        match self {
+            Fmi::V2 => v2,
+            Fmi::V3 => v3,
+        }
+    }
+
+    /// How the version refers to the variable `vr` in `derivative` and
+    /// ModelStructure: FMI 2.0 by index (its 1-based position, vr + 1), FMI
+    /// 3.0 by value reference.
+    pub(crate) fn reference(self, vr: u32) -> u32 {
+        self.pick(vr + 1, vr)
+    }
+}
+
+/// The complete modelDescription.xml of a model for `fmi`, byte-identical
+/// for the same table, tool and `generationDateAndTime` (see [`crate::date`]).
+pub fn model_description<M: Model>(
+    fmi: Fmi,
+    info: &ModelInfo<M>,
+    generation_tool: &str,
+    date: &str,
+) -> Result<String, String> {
+    info.check()?;
+    write(fmi, info, generation_tool, date).map_err(|e| e.to_string())
+}
+
+fn write<M: Model>(
+    fmi: Fmi,
+    info: &ModelInfo<M>,
+    tool: &str,
+    date: &str,
+) -> std::io::Result<String> {
+    let mut w = writer()?;
+    let identity = fmi.pick("guid", "instantiationToken");
+    let mut root = root(info, fmi.pick("2.0", "3.0"), identity, tool, date);
+    if fmi == Fmi::V2 {
+        root.push(("numberOfEventIndicators", s(M::N_EVENT_INDICATORS)));
+    }
+    start(&mut w, "fmiModelDescription", &root, false)?;
+    // The capability flags, in this order, then the directional ones.
+    let (me, cs, directional): (&[_], &[_], _) = match fmi {
+        Fmi::V2 => (
+            &[cap::FMI2_MODEL_EXCHANGE],
+            &[cap::FMI2_CO_SIMULATION],
+            cap::FMI2_DIRECTIONAL,
+        ),
+        Fmi::V3 => (
+            &[cap::FMI3_COMMON, cap::FMI3_MODEL_EXCHANGE],
+            &[cap::FMI3_COMMON, cap::FMI3_CO_SIMULATION],
+            cap::FMI3_DIRECTIONAL,
+        ),
+    };
+    if M::MODEL_EXCHANGE {
+        interface(&mut w, "ModelExchange", info, me, directional)?;
+    }
+    interface(&mut w, "CoSimulation", info, cs, directional)?;
+    unit_definitions(&mut w, info)?;
+    let (outer, inner) = fmi.pick(
+        ("SimpleType", Some("Enumeration")),
+        ("EnumerationType", None),
+    );
+    type_definitions(&mut w, info, outer, inner)?;
+    log_categories(&mut w, info, fmi.pick("fmi2", "fmi3"))?;
+    default_experiment(&mut w, info)?;
+    match fmi {
+        Fmi::V2 => crate::xml::model_variables(&mut w, info)?,
+        Fmi::V3 => crate::xml3::model_variables(&mut w, info)?,
+    }
+    model_structure(&mut w, fmi, info)?;
+    end(&mut w, "fmiModelDescription")?;
+    finish(w)
+}
+
 /// A writer indenting by two spaces, with the XML declaration written.
-pub(crate) fn writer() -> std::io::Result<W> {
+fn writer() -> std::io::Result<W> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     Ok(w)
 }
 
 /// The document's text, ending with a newline.
-pub(crate) fn finish(w: W) -> std::io::Result<String> {
+fn finish(w: W) -> std::io::Result<String> {
     let mut out = String::from_utf8(w.into_inner()).map_err(std::io::Error::other)?;
     out.push('\n');
     Ok(out)
@@ -65,7 +148,7 @@ fn license() -> String {
 /// The root element's attributes, in order, with the version's identity
 /// attribute (`guid` in FMI 2.0, `instantiationToken` in FMI 3.0, both the
 /// table's GUID) third.
-pub(crate) fn root<M: Model>(
+fn root<M: Model>(
     info: &ModelInfo<M>,
     fmi_version: &str,
     identity: &'static str,
@@ -89,11 +172,11 @@ pub(crate) fn root<M: Model>(
 /// An empty `<ModelExchange>` or `<CoSimulation>`: the model identifier,
 /// the flag lists in order, then each of `directional` set to
 /// `Model::PROVIDES_DIRECTIONAL_DERIVATIVE`.
-pub(crate) fn interface<M: Model>(
+fn interface<M: Model>(
     w: &mut W,
     element: &str,
     info: &ModelInfo<M>,
-    flags: &[&[(&'static str, &str)]],
+    flags: &[&[(&'static str, &'static str)]],
     directional: &[&'static str],
 ) -> std::io::Result<()> {
     let mut a = vec![("modelIdentifier", s(info.model_identifier))];
@@ -108,7 +191,7 @@ pub(crate) fn interface<M: Model>(
 
 /// `<UnitDefinitions>`: each unit with its `<BaseUnit>` exponents (where
 /// they are integers) and its `<DisplayUnit>`, the same in both versions.
-pub(crate) fn unit_definitions<M>(w: &mut W, info: &ModelInfo<M>) -> std::io::Result<()> {
+fn unit_definitions<M>(w: &mut W, info: &ModelInfo<M>) -> std::io::Result<()> {
     start(w, "UnitDefinitions", &[], false)?;
     for u in info.units {
         let Some(b) = u.base else {
@@ -141,7 +224,7 @@ pub(crate) fn unit_definitions<M>(w: &mut W, info: &ModelInfo<M>) -> std::io::Re
 /// `<outer name description>`, its items numbered 1, 2, … inside `inner`
 /// if given (FMI 2.0: `SimpleType` / `Enumeration`; FMI 3.0:
 /// `EnumerationType`, no inner element).
-pub(crate) fn type_definitions<M>(
+fn type_definitions<M>(
     w: &mut W,
     info: &ModelInfo<M>,
     outer: &str,
@@ -180,11 +263,7 @@ fn items(w: &mut W, e: &EnumType) -> std::io::Result<()> {
 
 /// `<LogCategories>`, the standard ones then the model's; `fmi2` in a
 /// description (a status name) is written as `status_prefix`.
-pub(crate) fn log_categories<M>(
-    w: &mut W,
-    info: &ModelInfo<M>,
-    status_prefix: &str,
-) -> std::io::Result<()> {
+fn log_categories<M>(w: &mut W, info: &ModelInfo<M>, status_prefix: &str) -> std::io::Result<()> {
     start(w, "LogCategories", &[], false)?;
     for (name, desc) in info.all_log_categories() {
         let a = [
@@ -196,7 +275,7 @@ pub(crate) fn log_categories<M>(
     end(w, "LogCategories")
 }
 
-pub(crate) fn default_experiment<M>(w: &mut W, info: &ModelInfo<M>) -> std::io::Result<()> {
+fn default_experiment<M>(w: &mut W, info: &ModelInfo<M>) -> std::io::Result<()> {
     let d = info.default_experiment;
     let a = [
         ("startTime", fmt_real(d.start_time)),
@@ -221,21 +300,13 @@ pub(crate) fn variable_attrs<M>(vr: u32, v: &Variable<M>) -> Attrs {
     a
 }
 
-/// The element names of the types whose names differ between the versions
-/// (`Boolean` and `Enumeration` do not).
-pub(crate) struct TypeNames {
-    pub real: &'static str,
-    pub integer: &'static str,
-}
-
 /// The type's element name and attributes: unit, displayUnit, min, max,
 /// nominal (or declaredType), then start, then for a state derivative
-/// `derivative` = `reference(vr of the state)`.
+/// `derivative` (the state's index or value reference).
 pub(crate) fn type_attrs<M>(
+    fmi: Fmi,
     info: &ModelInfo<M>,
     v: &Variable<M>,
-    names: &TypeNames,
-    reference: fn(u32) -> u32,
 ) -> (&'static str, Attrs) {
     let mut a = Vec::new();
     if let Some(r) = v.kind.real_attrs() {
@@ -246,11 +317,11 @@ pub(crate) fn type_attrs<M>(
         a.extend(r.nominal.map(|x| ("nominal", fmt_real(x))));
     }
     let element = match &v.kind {
-        Kind::Real { .. } => names.real,
+        Kind::Real { .. } => fmi.pick("Real", "Float64"),
         Kind::Integer { min, max, .. } => {
             a.extend(min.map(|x| ("min", s(x))));
             a.extend(max.map(|x| ("max", s(x))));
-            names.integer
+            fmi.pick("Integer", "Int32")
         }
         Kind::Boolean { .. } => "Boolean",
         Kind::Enumeration { ty, .. } => {
@@ -259,16 +330,18 @@ pub(crate) fn type_attrs<M>(
         }
     };
     a.extend(v.start_text().map(|t| ("start", t)));
-    let state = v.derivative_of.map(|x| info.vr(x).map(reference));
+    let state = v
+        .derivative_of
+        .map(|x| info.vr(x).map(|vr| fmi.reference(vr)));
     a.extend(state.map(|r| ("derivative", r.map(s).unwrap_or_default())));
     (element, a)
 }
 
 /// One unknown of ModelStructure: its value reference and those of the
 /// knowns it depends on, ascending (`None`: not declared).
-pub(crate) struct Unknown {
-    pub vr: u32,
-    pub deps: Option<Vec<u32>>,
+struct Unknown {
+    vr: u32,
+    deps: Option<Vec<u32>>,
 }
 
 fn unknown<M>(info: &ModelInfo<M>, vr: u32, names: Option<&[&str]>) -> Unknown {
@@ -281,7 +354,7 @@ fn unknown<M>(info: &ModelInfo<M>, vr: u32, names: Option<&[&str]>) -> Unknown {
 }
 
 /// The outputs, in table order, with their dependencies (`depends_on`).
-pub(crate) fn outputs<M>(info: &ModelInfo<M>) -> Vec<Unknown> {
+fn outputs<M>(info: &ModelInfo<M>) -> Vec<Unknown> {
     info.indexed()
         .filter(|(_, v)| v.causality == Causality::Output)
         .map(|(vr, v)| unknown(info, vr, Some(v.depends_on)))
@@ -289,7 +362,7 @@ pub(crate) fn outputs<M>(info: &ModelInfo<M>) -> Vec<Unknown> {
 }
 
 /// The state derivatives (Model Exchange), in state order.
-pub(crate) fn derivatives<M>(info: &ModelInfo<M>) -> Vec<Unknown> {
+fn derivatives<M>(info: &ModelInfo<M>) -> Vec<Unknown> {
     info.derivatives()
         .map(|(vr, v)| unknown(info, vr, Some(v.depends_on)))
         .collect()
@@ -298,7 +371,7 @@ pub(crate) fn derivatives<M>(info: &ModelInfo<M>) -> Vec<Unknown> {
 /// The InitialUnknowns, in table order: outputs, calculated parameters and
 /// state derivatives with `initial` approx or calculated, and states with
 /// such an `initial` (the rule is the same in FMI 2.0 and FMI 3.0).
-pub(crate) fn initial_unknowns<M>(info: &ModelInfo<M>) -> Vec<Unknown> {
+fn initial_unknowns<M>(info: &ModelInfo<M>) -> Vec<Unknown> {
     info.indexed()
         .filter(|(vr, v)| {
             v.is_initial_unknown()
@@ -309,24 +382,55 @@ pub(crate) fn initial_unknowns<M>(info: &ModelInfo<M>) -> Vec<Unknown> {
         .collect()
 }
 
-/// An empty `<element key=reference(vr) dependencies dependenciesKind>`:
+/// An empty `<element index|valueReference dependencies dependenciesKind>`:
 /// `dependencies=""` where none (a master reads a missing attribute as
 /// "depends on every known"), no attribute where undeclared (refused by
 /// `ModelInfo::check`), each kind "dependent".
-pub(crate) fn write_unknown(
-    w: &mut W,
-    element: &str,
-    key: &'static str,
-    u: &Unknown,
-    reference: fn(u32) -> u32,
-) -> std::io::Result<()> {
-    let mut a = vec![(key, s(reference(u.vr)))];
+fn write_unknown(w: &mut W, fmi: Fmi, element: &str, u: &Unknown) -> std::io::Result<()> {
+    let key = fmi.pick("index", "valueReference");
+    let mut a = vec![(key, s(fmi.reference(u.vr)))];
     if let Some(deps) = &u.deps {
-        let refs: Vec<String> = deps.iter().map(|d| s(reference(*d))).collect();
+        let refs: Vec<String> = deps.iter().map(|d| s(fmi.reference(*d))).collect();
         a.push(("dependencies", refs.join(" ")));
         if !deps.is_empty() {
             a.push(("dependenciesKind", vec!["dependent"; deps.len()].join(" ")));
         }
     }
     start(w, element, &a, true)
+}
+
+/// `<ModelStructure>`: FMI 2.0 groups `<Unknown index>` in `<Outputs>`,
+/// `<Derivatives>`, `<InitialUnknowns>` (each only if not empty); FMI 3.0
+/// lists `<Output>`, `<ContinuousStateDerivative>`, `<InitialUnknown>`
+/// elements, in this order. Neither has event indicators.
+fn model_structure<M>(w: &mut W, fmi: Fmi, info: &ModelInfo<M>) -> std::io::Result<()> {
+    start(w, "ModelStructure", &[], false)?;
+    let lists = [
+        (("Outputs", "Output"), outputs(info)),
+        (
+            ("Derivatives", "ContinuousStateDerivative"),
+            derivatives(info),
+        ),
+        (
+            ("InitialUnknowns", "InitialUnknown"),
+            initial_unknowns(info),
+        ),
+    ];
+    for ((group, element), unknowns) in lists.iter().filter(|(_, u)| !u.is_empty()) {
+        match fmi {
+            Fmi::V2 => {
+                start(w, group, &[], false)?;
+                for u in unknowns {
+                    write_unknown(w, fmi, "Unknown", u)?;
+                }
+                end(w, group)?;
+            }
+            Fmi::V3 => {
+                for u in unknowns {
+                    write_unknown(w, fmi, element, u)?;
+                }
+            }
+        }
+    }
+    end(w, "ModelStructure")
 }
