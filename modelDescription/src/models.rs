@@ -17,10 +17,8 @@ pub struct Fmu {
     pub vr_enum: fn() -> String,
     /// How many variables the table declares.
     pub n_variables: usize,
-    /// modelDescription.xml (FMI 2.0) from the generation tool and date.
-    pub xml: fn(&str, &str) -> Result<String, String>,
-    /// The FMI 3.0 modelDescription.xml, likewise.
-    pub xml3: fn(&str, &str) -> Result<String, String>,
+    /// modelDescription.xml for an FMI version, from the generation tool and date.
+    pub xml: fn(Fmi, &str, &str) -> Result<String, String>,
     pub markdown: fn() -> String,
     /// documentation/index.html, given the licence files' names.
     pub html: fn(&Doc, &[String]) -> Result<String, String>,
@@ -54,8 +52,7 @@ fn entry<M: Model>(key: &'static str, package: &'static str, doc: Doc) -> Fmu {
         cargo_lib: format!("lib{}.so", package.replace('-', "_")),
         vr_enum: || crate::header::value_reference_enum(M::info()),
         n_variables: info.variables.len(),
-        xml: |tool, date| crate::model_description(Fmi::V2, M::info(), tool, date),
-        xml3: |tool, date| crate::model_description(Fmi::V3, M::info(), tool, date),
+        xml: |fmi, tool, date| crate::model_description(fmi, M::info(), tool, date),
         markdown: || crate::variables_markdown(M::info()),
         html: |doc, licences| {
             let attachments: Vec<&str> = doc.attachments.iter().map(|(n, _)| *n).collect();

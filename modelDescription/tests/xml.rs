@@ -1,6 +1,7 @@
 //! The generated modelDescription.xml of both FMUs: well-formed, complete,
 //! reproducible, and consistent with the table the runtime dispatches on.
 
+use model_description::Fmi;
 use model_description::date::FALLBACK;
 use model_description::models::all;
 use quick_xml::Reader;
@@ -43,8 +44,8 @@ fn attr<'a>(attrs: &'a [(String, String)], key: &str) -> Option<&'a str> {
 #[test]
 fn reproducible_and_well_formed() {
     for fmu in all() {
-        let a = (fmu.xml)("tool", FALLBACK).unwrap();
-        let b = (fmu.xml)("tool", FALLBACK).unwrap();
+        let a = (fmu.xml)(Fmi::V2, "tool", FALLBACK).unwrap();
+        let b = (fmu.xml)(Fmi::V2, "tool", FALLBACK).unwrap();
         assert_eq!(a, b, "{}: not byte-identical", fmu.key);
         assert!(!elements(&a).is_empty());
     }
@@ -54,7 +55,7 @@ fn reproducible_and_well_formed() {
 fn required_attributes_and_sections() {
     let mut guids = Vec::new();
     for fmu in all() {
-        let xml = (fmu.xml)("tool", FALLBACK).unwrap();
+        let xml = (fmu.xml)(Fmi::V2, "tool", FALLBACK).unwrap();
         let els = elements(&xml);
         let root = &els[0];
         assert_eq!(root.0, "fmiModelDescription");
@@ -130,7 +131,7 @@ fn required_attributes_and_sections() {
 fn value_reference_constants_match_the_xml() {
     let mut enums = Vec::new();
     for fmu in all() {
-        let xml = (fmu.xml)("test", FALLBACK).unwrap();
+        let xml = (fmu.xml)(Fmi::V2, "test", FALLBACK).unwrap();
         let text = (fmu.vr_enum)();
         let els = elements(&xml);
         let mut n = 0;

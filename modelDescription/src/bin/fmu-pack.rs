@@ -20,7 +20,7 @@
 //! writes the value-reference constants of every model there.
 
 use model_description::models::{Fmu, all};
-use model_description::{date, licenses};
+use model_description::{Fmi, date, licenses};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
@@ -39,7 +39,7 @@ struct Version {
     dir: &'static str,
     /// The binary's directory in the archive: the platform, as the version names it.
     binaries: &'static str,
-    xml: fn(&Fmu) -> fn(&str, &str) -> Result<String, String>,
+    fmi: Fmi,
     /// The name of the XML's copy kept in git, in `<generated-dir>/<id>/`.
     kept_xml: &'static str,
     /// Whether the rest of the generated copy is written (FMI 3.0's
@@ -54,7 +54,7 @@ const VERSIONS: [Version; 2] = [
     Version {
         dir: "",
         binaries: "binaries/linux64",
-        xml: |f| f.xml,
+        fmi: Fmi::V2,
         kept_xml: "modelDescription.xml",
         kept_docs: true,
         licence_entry_point: false,
@@ -62,7 +62,7 @@ const VERSIONS: [Version; 2] = [
     Version {
         dir: "fmi3",
         binaries: "binaries/x86_64-linux",
-        xml: |f| f.xml3,
+        fmi: Fmi::V3,
         kept_xml: "modelDescription-fmi3.xml",
         kept_docs: false,
         licence_entry_point: true,
@@ -77,7 +77,7 @@ fn files(
     crates: &[licenses::Crate],
     generated: &str,
 ) -> Result<Vec<(String, Vec<u8>, u32)>, String> {
-    let xml = (version.xml)(fmu)(TOOL, generated).map_err(|e| format!("{}: {e}", fmu.key))?;
+    let xml = (fmu.xml)(version.fmi, TOOL, generated).map_err(|e| format!("{}: {e}", fmu.key))?;
     let so = format!("{}/{}.so", version.binaries, fmu.model_identifier);
     let mut licences = licenses::entries(fmu.model_identifier, &so, crates);
     if version.licence_entry_point {
@@ -209,7 +209,7 @@ fn keep(
     let dir = generated.join(fmu.model_identifier);
     for (name, data, _) in entries.iter().filter(|(n, ..)| kept_in_git(version, n)) {
         let (p, data) = if name == "modelDescription.xml" {
-            let xml = (version.xml)(fmu)(TOOL, date::FALLBACK)?;
+            let xml = (fmu.xml)(version.fmi, TOOL, date::FALLBACK)?;
             (dir.join(version.kept_xml), xml.into_bytes())
         } else {
             (
