@@ -4,42 +4,9 @@
 use model_description::Fmi;
 use model_description::date::FALLBACK;
 use model_description::models::all;
-use quick_xml::Reader;
-use quick_xml::events::Event;
+mod common;
 
-/// (element name, attributes) of every element, in document order.
-fn elements(xml: &str) -> Vec<(String, Vec<(String, String)>)> {
-    let mut r = Reader::from_str(xml);
-    let mut out = Vec::new();
-    loop {
-        match r.read_event().expect("well-formed XML") {
-            Event::Start(e) | Event::Empty(e) => {
-                let name = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
-                let attrs = e
-                    .attributes()
-                    .map(|a| {
-                        let a = a.unwrap();
-                        (
-                            String::from_utf8(a.key.as_ref().to_vec()).unwrap(),
-                            a.unescape_value().unwrap().into_owned(),
-                        )
-                    })
-                    .collect();
-                out.push((name, attrs));
-            }
-            Event::Eof => break,
-            _ => {}
-        }
-    }
-    out
-}
-
-fn attr<'a>(attrs: &'a [(String, String)], key: &str) -> Option<&'a str> {
-    attrs
-        .iter()
-        .find(|(k, _)| k == key)
-        .map(|(_, v)| v.as_str())
-}
+use common::{attr, elements};
 
 #[test]
 fn reproducible_and_well_formed() {
