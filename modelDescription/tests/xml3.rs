@@ -97,29 +97,19 @@ fn reproducible_root_and_instantiation_token() {
 
 #[test]
 fn interface_flags() {
-    // FMI 3.0 section 2.4.2 names; the values are what the layer implements.
-    let common = [
-        ("needsExecutionTool", "false"),
-        ("canBeInstantiatedOnlyOncePerProcess", "false"),
-        ("canGetAndSetFMUState", "true"),
-        ("canSerializeFMUState", "true"),
-    ];
-    let me = [
-        ("needsCompletedIntegratorStep", "true"),
-        ("providesEvaluateDiscreteStates", "false"),
-    ];
-    let cs = [
-        ("canHandleVariableCommunicationStepSize", "true"),
-        ("maxOutputDerivativeOrder", "0"),
-        ("providesIntermediateUpdate", "false"),
-        ("mightReturnEarlyFromDoStep", "false"),
-        ("canReturnEarlyAfterIntermediateUpdate", "false"),
-        ("hasEventMode", "false"),
-        ("providesEvaluateDiscreteStates", "false"),
-    ];
+    // The attributes of fmi3InterfaceType and its two extensions (FMI 3.0
+    // schema); the values are what the layer implements.
+    let common = "needsExecutionTool=false canBeInstantiatedOnlyOncePerProcess=false \
+                  canGetAndSetFMUState=true canSerializeFMUState=true";
+    let me = "needsCompletedIntegratorStep=true providesEvaluateDiscreteStates=false";
+    let cs = "canHandleVariableCommunicationStepSize=true maxOutputDerivativeOrder=0 \
+              providesIntermediateUpdate=false mightReturnEarlyFromDoStep=false \
+              canReturnEarlyAfterIntermediateUpdate=false hasEventMode=false \
+              providesEvaluateDiscreteStates=false";
+    let pairs = |text: &'static str| text.split_whitespace().map(|p| p.split_once('=').unwrap());
     for fmu in all() {
         let (e2, e3) = both(&fmu);
-        for (element, own) in [("ModelExchange", &me[..]), ("CoSimulation", &cs[..])] {
+        for (element, own) in [("ModelExchange", me), ("CoSimulation", cs)] {
             let i2 = find(&e2, element);
             let Some(i3) = find(&e3, element) else {
                 assert!(i2.is_none(), "{}: no FMI 3.0 {element}", fmu.key);
@@ -127,13 +117,17 @@ fn interface_flags() {
             };
             let directional = get(i2.unwrap(), "providesDirectionalDerivative").unwrap();
             let mut expected = vec![("modelIdentifier", fmu.model_identifier)];
-            expected.extend(common.iter().chain(own).copied());
-            expected.push(("providesDirectionalDerivatives", directional));
-            expected.push(("providesAdjointDerivatives", directional));
-            let expected: Vec<(String, String)> = expected
+            expected.extend(pairs(common).chain(pairs(own)));
+            let mut expected: Vec<(String, String)> = expected
                 .iter()
                 .map(|(k, v)| (k.to_string(), v.to_string()))
                 .collect();
+            for k in [
+                "providesDirectionalDerivatives",
+                "providesAdjointDerivatives",
+            ] {
+                expected.push((k.into(), directional.into()));
+            }
             assert_eq!(
                 sorted(i3.1.clone()),
                 sorted(expected),
@@ -257,12 +251,6 @@ fn time_is_the_one_independent_variable() {
 
 #[test]
 fn every_variable_with_its_fmi2_value_reference_and_type() {
-    let types = [
-        ("Real", "Float64"),
-        ("Integer", "Int32"),
-        ("Boolean", "Boolean"),
-        ("Enumeration", "Enumeration"),
-    ];
     for fmu in all() {
         let (e2, e3) = both(&fmu);
         let v2 = fmi2_variables(&e2);
@@ -275,7 +263,11 @@ fn every_variable_with_its_fmi2_value_reference_and_type() {
             // type for FMI 2.0's; `derivative` the state's value reference
             // for FMI 2.0's index; every other attribute the same.
             let ty2 = attr(a2, "type").unwrap();
-            let ty3 = types.iter().find(|(t, _)| *t == ty2).unwrap().1;
+            let ty3 = match ty2 {
+                "Real" => "Float64",
+                "Integer" => "Int32",
+                other => other, // Boolean, Enumeration
+            };
             let mut expected: Vec<(String, String)> = a2
                 .iter()
                 .filter(|(k, _)| k != "type" && k != "derivative")
