@@ -36,6 +36,8 @@ def _model_list():
 
 # Every FMU the build packs: model identifier -> (cdylib package, dist/<id>.fmu).
 PACKED = {ident: (package, DIST / f"{ident}.fmu") for package, _, ident in _model_list()}
+# And its FMI 3.0 archive, dist/fmi3/<id>.fmu.
+PACKED3 = {ident: DIST / "fmi3" / f"{ident}.fmu" for _, _, ident in _model_list()}
 # And its shipped binary, the file in binaries/linux64/ of that .fmu.
 SHIPPED = {ident: BINARIES / lib for _, lib, ident in _model_list()}
 
@@ -43,6 +45,7 @@ SHIPPED = {ident: BINARIES / lib for _, lib, ident in _model_list()}
 def pytest_configure(config):
     missing = [str(p) for p in FMUS.values() if not p.is_file()]
     missing += [str(p) for _, p in PACKED.values() if not p.is_file()]
+    missing += [str(p) for p in PACKED3.values() if not p.is_file()]
     if missing:
         raise pytest.UsageError(f"missing {missing}: run ./build-fmu.sh first")
 

@@ -1,5 +1,6 @@
 """The .fmu archives: layout, fixed entry order and timestamps, and a
-rebuild from the same binaries gives the same bytes."""
+rebuild from the same binaries gives the same bytes (the FMI 3.0 archives'
+layout: test_fmi3_xml.py)."""
 
 import pathlib
 import re
@@ -8,7 +9,7 @@ import zipfile
 
 import pytest
 
-from conftest import BINARIES, PACKED, ROOT
+from conftest import BINARIES, PACKED, PACKED3, ROOT
 
 EXPECTED = [
     "modelDescription.xml",
@@ -61,6 +62,8 @@ def test_repacking_gives_identical_bytes(tmp_path):
     assert out.returncode == 0, out.stderr
     for _, path in PACKED.values():
         assert (tmp_path / "dist" / path.name).read_bytes() == path.read_bytes(), path.name
+    for path in PACKED3.values():
+        assert (tmp_path / "dist" / "fmi3" / path.name).read_bytes() == path.read_bytes(), path.name
 
 
 def test_packer_fails_loudly_on_a_missing_binary(tmp_path):
