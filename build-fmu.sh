@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
-# Builds dist/<ModelIdentifier>.fmu for every model of the model list
-# (modelDescription/src/models.rs, printed by `fmu-pack list`):
+# Builds, for every model of the model list (modelDescription/src/models.rs,
+# printed by `fmu-pack list`), dist/<ModelIdentifier>.fmu (FMI 2.0,
+# binaries/linux64/) and dist/fmi3/<ModelIdentifier>.fmu (FMI 3.0,
+# binaries/x86_64-linux/), both with the same binary and documentation:
 #   1. the release cdylibs, linked by zig (cargo-zigbuild) against glibc 2.17
 #      symbol versions, so that they load on glibc 2.17 and newer. These are
 #      the shipped binaries: target/x86_64-unknown-linux-gnu/release/lib*.so
 #      (the directory of the triple; the host tools stay in target/release/),
 #   2. the C header with cbindgen (include/hydraulic_servo_fmu.h, committed),
 #      and the value-reference constants (include/fmu_value_references.h),
-#   3. modelDescription.xml and documentation/ from the variable tables, and
-#      the zip archives with fixed entry order and timestamps (fmu-pack);
+#   3. both versions' modelDescription.xml and documentation/ from the
+#      variable tables (copies kept in modelDescription/generated/<id>/, the
+#      FMI 3.0 XML as modelDescription-fmi3.xml), and the zip archives with
+#      fixed entry order and timestamps (fmu-pack);
 #   4. target/release/cosim-loop, the native master `python -m cosim sweep` runs
 #      (a separate cargo call, so it cannot change the FMUs' feature set).
 set -euo pipefail

@@ -3,7 +3,7 @@
 #ifndef FMU_VALUE_REFERENCES_H
 #define FMU_VALUE_REFERENCES_H
 
-/* HydraulicServo: value references (fmi2ValueReference). */
+/* HydraulicServo: value references (fmi2ValueReference, fmi3ValueReference). */
 typedef enum {
     HydraulicServo_vr_u = 0,
     HydraulicServo_vr_d = 1,
@@ -71,7 +71,7 @@ typedef enum {
     HydraulicServo_vr_P2_meas = 63,
 } HydraulicServo_ValueReference;
 
-/* IntegralSMC: value references (fmi2ValueReference). */
+/* IntegralSMC: value references (fmi2ValueReference, fmi3ValueReference). */
 typedef enum {
     IntegralSMC_vr_y_ref = 0,
     IntegralSMC_vr_y = 1,
@@ -129,7 +129,7 @@ typedef enum {
     IntegralSMC_vr_y_filter = 53,
 } IntegralSMC_ValueReference;
 
-/* Dahlquist: value references (fmi2ValueReference). */
+/* Dahlquist: value references (fmi2ValueReference, fmi3ValueReference). */
 typedef enum {
     Dahlquist_vr_k = 0,
     Dahlquist_vr_x_start = 1,

@@ -14,7 +14,9 @@ fn c_ident(name: &str) -> String {
 /// One model's enum: `<id>_vr_<name> = <vr>`.
 pub fn value_reference_enum<M>(info: &ModelInfo<M>) -> String {
     let id = info.model_identifier;
-    let mut s = format!("/* {id}: value references (fmi2ValueReference). */\ntypedef enum {{\n");
+    let mut s = format!(
+        "/* {id}: value references (fmi2ValueReference, fmi3ValueReference). */\ntypedef enum {{\n"
+    );
     for (vr, v) in info.indexed() {
         s.push_str(&format!("    {id}_vr_{} = {vr},\n", c_ident(v.name)));
     }
