@@ -11,6 +11,7 @@ pub mod markdown;
 pub mod math;
 pub mod models;
 pub mod page;
+mod structure;
 mod xml;
 pub mod xml3;
 mod xml_common;
