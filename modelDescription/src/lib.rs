@@ -1,7 +1,8 @@
-//! Generates `modelDescription.xml` (with quick-xml) and the variables
+//! Generates `modelDescription.xml` for FMI 2.0 and FMI 3.0 (with quick-xml) and the variables
 //! documentation from a model's static variable table, the same table the
 //! runtime dispatches on. Nobody edits the XML by hand.
 
+pub mod capabilities;
 pub mod date;
 pub mod docs;
 pub mod header;
@@ -10,10 +11,13 @@ pub mod markdown;
 pub mod math;
 pub mod models;
 pub mod page;
-pub mod xml;
+mod structure;
+mod xml;
+pub mod xml3;
+mod xml_common;
 
 pub use docs::variables_markdown;
-pub use xml::model_description;
+pub use xml_common::{Fmi, model_description};
 
 /// The text form of a causality, variability or initial, as FMI spells it.
 pub fn lower_camel(debug: impl std::fmt::Debug) -> String {
