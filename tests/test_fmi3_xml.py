@@ -26,7 +26,6 @@ FMI3_FUNCTIONS = re.findall(
     r"^#define (fmi3\w+)\s+fmi3FullName\(",
     (pathlib.Path(fmpy.__file__).parent / "c-code" / "fmi3Functions.h").read_text(),
     re.M)
-NO_FMI3_API = "the layer's fmi3* C functions are not in the binary yet"
 
 
 def _xml(path):
@@ -155,14 +154,12 @@ def test_archive_layout(ident):
     assert xml.replace(f'generationDateAndTime="{date}"', fixed, 1) == kept.read_text()
 
 
-@pytest.mark.xfail(strict=True, reason=NO_FMI3_API)
 @pytest.mark.parametrize("ident", IDS)
 def test_binary_exports_every_fmi3_function(ident):
     lib = ctypes.CDLL(str(SHIPPED[ident]))
     assert [f for f in FMI3_FUNCTIONS if not hasattr(lib, f)] == []
 
 
-@pytest.mark.xfail(strict=True, raises=AttributeError, reason=NO_FMI3_API)
 def test_fmi3_example_runs_as_its_fmi2_version():
     """Through fmpy's FMI 3.0 master, Co-Simulation: the same results as FMI 2.0's."""
     kw = {"stop_time": 1.0, "output_interval": 0.1, "output": ["x"]}

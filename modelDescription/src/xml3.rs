@@ -8,10 +8,10 @@ use crate::xml_common::{Fmi, W, end, s, start, type_attrs, variable_attrs};
 use fmi_layer::table::ModelInfo;
 
 /// The value reference of `time`, the `causality="independent"` variable
-/// FMI 3.0 requires exactly one of (i32::MAX, above every table position).
-/// It exists in FMI 3.0 only: the layer answers `fmi3GetFloat64` on it with
-/// the current time and refuses every Set on it.
-pub const TIME_VR: u32 = i32::MAX as u32;
+/// FMI 3.0 requires exactly one of: the layer's (i32::MAX, above every table
+/// position), which answers `fmi3GetFloat64` on it with the current time and
+/// refuses every Set on it. It exists in FMI 3.0 only.
+pub use fmi_layer::fmi3::TIME_VR;
 
 /// `time` first, then one typed element per table variable, its type's
 /// attributes after its own.
