@@ -84,10 +84,10 @@
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events: initialization, solver statistics, state save/restore."/>
-    <Category name="logStatusWarning" description="Warnings: conditions that do not stop the computation (the call returns fmi3OK) and degraded results (the call returns fmi3Warning)."/>
-    <Category name="logStatusDiscard" description="Calls that returned fmi3Discard."/>
-    <Category name="logStatusError" description="Calls that returned fmi3Error."/>
-    <Category name="logStatusFatal" description="Calls that returned fmi3Fatal."/>
+    <Category name="logStatusWarning" description="Warnings: conditions that do not stop the computation (the call returns OK) and degraded results (the call returns Warning)."/>
+    <Category name="logStatusDiscard" description="Calls that returned Discard."/>
+    <Category name="logStatusError" description="Calls that returned Error."/>
+    <Category name="logStatusFatal" description="Calls that returned Fatal."/>
     <Category name="logAll" description="Everything, including every FMI call."/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="3" tolerance="1e-8" stepSize="0.0001"/>
