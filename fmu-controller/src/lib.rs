@@ -29,6 +29,7 @@ pub mod laws;
 mod memo;
 pub mod model;
 pub mod observer;
+pub mod yfilter;
 
 pub use gains::{Design, Gains};
 pub use implicit::{Discretization, Hydraulics};

@@ -14,6 +14,7 @@ use crate::implicit::{self, Discretization, EModel, Hydraulics, SpoolModel};
 use crate::laws::{AntiWindup, Config, Law, Operating, Switching};
 use crate::memo::{Memo, Tracked};
 use crate::observer::{ObserverParams, ObserverState, StepFactors, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
+use crate::yfilter;
 
 /// Which (v, E) the sliding surface uses; the numbers are the FMI items.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -333,6 +334,14 @@ impl Controller {
     /// The implicit law's samples at the current inputs and state.
     fn implicit_sample(&self, fb: Feedback, obs: &ObserverState) -> implicit::Sample {
         let (v, e) = self.feedback_signals(fb, obs);
+        // With y_filter, the observer's estimates lag by the filter: the law
+        // takes v at t_k from them (yfilter.rs).
+        let tau = self.params.y_filter;
+        let v = if fb == Feedback::Observer && tau > 0.0 {
+            yfilter::velocity(obs, &self.params.observer(), tau)
+        } else {
+            v
+        };
         implicit::Sample {
             y_ref: self.inputs.y_ref,
             y: self.inputs.y,
@@ -415,7 +424,7 @@ impl Controller {
             let mut obs = s.observer;
             let y = self.inputs.y;
             let tau = self.params.y_filter;
-            let gain = -(-dt / tau).exp_m1();
+            let gain = yfilter::gain(tau, dt);
             let mut y_f = s.y_filt;
             for i in 1..=n {
                 let mut y_obs = s.y_prev + (y - s.y_prev) * (i as f64 / n as f64);
@@ -738,17 +747,12 @@ impl Controller {
     ) -> Result<(), String> {
         substeps(h, self.params.observer_step, "observer_step")?;
         self.warn_implicit_step(cfg, feedback, h, log);
+        // Everything below comes from the state and inputs u_k was read from,
+        // and the state is written only at the end: the law is solved once
+        // per communication point (the memo's solution), and the u that
+        // y_int, the spool model and the observer's known input take over the
+        // step is the u read at t_k.
         let (obs, y_filt) = self.current_observer_filter();
-        // The filter starts at the first sample of y. It is written before
-        // the law is solved again below: with y_filter > 0 that solution then
-        // starts the observer's catch-up from the filtered sample a second
-        // time, and can differ from the u_k read at t_k (a known defect of
-        // y_filter, which is off by default; see the controller's README).
-        self.state.y_filt = if self.state.have_prev {
-            y_filt
-        } else {
-            self.inputs.y
-        };
         let (period, horizon) = (self.sampling_period(), self.horizon());
         let (step, pred) = self
             .implicit_solution(horizon)
@@ -789,11 +793,14 @@ impl Controller {
             .params
             .spool_model()
             .map_or(spool, |sm| sm.advance(spool, step.u, h));
+        let y_first = self.inputs.y;
         let s = &mut *self.state;
         s.y_int = y_int;
         s.observer = obs;
         s.e_model_prev = e_model;
         s.spool = spool;
+        // The filter starts at the first sample of y.
+        s.y_filt = if s.have_prev { y_filt } else { y_first };
         Ok(())
     }
 
