@@ -124,3 +124,39 @@ def test_valve_parameters_out_of_range_are_refused_by_name(make):
         errors = [m for s, cat, m in c.messages if s >= 3]
         assert status >= 3, (name, status)
         assert any(name in m for m in errors), errors
+
+
+def test_with_y_filter_a_restored_state_repeats_the_loop_bit_for_bit(make):
+    # realistic_01ms_observer's controller (y_filter = 1 ms) in the loop with
+    # its plant; both FMU states taken at 0.4 s, in the settling, and the
+    # next 0.1 s run twice (restored in place, and the controller's state
+    # serialized into a new instance): the same u and states to the last bit.
+    (sc,) = scenarios.select(scenarios.load(), ["realistic_01ms_observer"])
+    h = sc.step
+    plant, ctrl = make("plant"), make("controller")
+    plant.init({**sc.plant, "d": sc.d}, stop=sc.stop_time)
+    ctrl.init({**sc.controller, "y_ref": sc.y_ref}, stop=sc.stop_time)
+
+    def loop(c, k0, k1):
+        us = []
+        for k in range(k0, k1):
+            for name, meas in (("y", "y_meas"), ("v", "v"), ("P1", "P1_meas"), ("P2", "P2_meas")):
+                c.set(name, plant.get(meas))
+            us.append(c.get("u"))
+            plant.set("u", us[-1])
+            plant.slave.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+            c.slave.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+        return us + [c.get(n) for n in ("y_int", "y_hat", "v_hat", "E_hat")]
+
+    k0, k1 = 4000, 5000
+    loop(ctrl, 0, k0)
+    p_state, c_state = plant.slave.getFMUState(), ctrl.slave.getFMUState()
+    first = loop(ctrl, k0, k1)
+    plant.slave.setFMUState(p_state)
+    ctrl.slave.setFMUState(c_state)
+    assert loop(ctrl, k0, k1) == first
+    other = make("controller")
+    other.init({**sc.controller, "y_ref": sc.y_ref}, stop=sc.stop_time)
+    other.slave.setFMUState(other.slave.deserializeFMUState(ctrl.slave.serializeFMUState(c_state)))
+    plant.slave.setFMUState(p_state)
+    assert loop(other, k0, k1) == first
