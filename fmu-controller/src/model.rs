@@ -335,9 +335,10 @@ impl Controller {
     fn implicit_sample(&self, fb: Feedback, obs: &ObserverState) -> implicit::Sample {
         let (v, e) = self.feedback_signals(fb, obs);
         // With y_filter, the observer's estimates lag by the filter: the law
-        // takes v at t_k from them (yfilter.rs).
+        // takes v at t_k from them (yfilter.rs), once the observer has seen
+        // a sample (before, they are its start values, which do not lag).
         let tau = self.params.y_filter;
-        let v = if fb == Feedback::Observer && tau > 0.0 {
+        let v = if fb == Feedback::Observer && tau > 0.0 && self.state.have_prev {
             yfilter::velocity(obs, &self.params.observer(), tau)
         } else {
             v
