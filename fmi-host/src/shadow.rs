@@ -123,6 +123,28 @@ impl F {
         format!("fmi2{n}")
     }
 
+    /// The functions only Co-Simulation has (FMI 2.0, section 4.2).
+    pub fn cs_only(self) -> bool {
+        matches!(
+            self,
+            F::SetRealInputDerivatives
+                | F::GetRealOutputDerivatives
+                | F::DoStep
+                | F::CancelStep
+                | F::GetStatus
+                | F::GetRealStatus
+                | F::GetIntegerStatus
+                | F::GetBooleanStatus
+                | F::GetStringStatus
+        )
+    }
+
+    /// The Model Exchange function of the same name, if the Model Exchange
+    /// shadow has one.
+    pub fn me(self) -> Option<MeF> {
+        ME_F.into_iter().find(|m| m.cs() == Some(self))
+    }
+
     /// FMI 2.0, section 4.2.4, the Co-Simulation table of which function may
     /// be called in which state (for a slave whose steps never run
     /// asynchronously, so StepInProgress, StepFailed and StepCanceled do
@@ -223,6 +245,24 @@ impl MeF {
         format!("fmi2{self:?}")
     }
 
+    /// The Co-Simulation function of the same name; `None` for the
+    /// functions only Model Exchange has (FMI 2.0, section 3.2).
+    pub const fn cs(self) -> Option<F> {
+        Some(match self {
+            MeF::SetupExperiment => F::SetupExperiment,
+            MeF::EnterInitializationMode => F::EnterInitializationMode,
+            MeF::ExitInitializationMode => F::ExitInitializationMode,
+            MeF::Terminate => F::Terminate,
+            MeF::Reset => F::Reset,
+            MeF::SetReal => F::SetReal,
+            MeF::GetReal => F::GetReal,
+            MeF::GetDirectionalDerivative => F::GetDirectionalDerivative,
+            MeF::DoStep => F::DoStep,
+            MeF::GetRealStatus => F::GetRealStatus,
+            _ => return None,
+        })
+    }
+
     /// FMI 2.0, section 3.2.3; `None` for the Co-Simulation functions.
     pub fn allowed(self, s: MeS) -> Option<bool> {
         use MeS::*;
@@ -245,5 +285,70 @@ impl MeF {
             MeF::NewDiscreteStates | MeF::EnterContinuousTimeMode => s == EventMode,
             MeF::DoStep | MeF::GetRealStatus => return None,
         })
+    }
+}
+
+/// An FMI 2.0 function that takes an instance, of either interface: a
+/// Co-Simulation function (those common to both included), or one only
+/// Model Exchange has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Call {
+    Cs(F),
+    Me(MeF),
+}
+
+/// Every [`Call`]: [`ALL_F`], then the functions of [`ME_F`] only Model
+/// Exchange has, in that order (the fuzz targets' call programs index it).
+pub const CALLS: [Call; 40] = {
+    let mut out = [Call::Cs(F::Reset); 40];
+    let mut n = 0;
+    while n < ALL_F.len() {
+        out[n] = Call::Cs(ALL_F[n]);
+        n += 1;
+    }
+    let mut i = 0;
+    while i < ME_F.len() {
+        if ME_F[i].cs().is_none() {
+            out[n] = Call::Me(ME_F[i]);
+            n += 1;
+        }
+        i += 1;
+    }
+    assert!(n == out.len(), "CALLS has room for every function");
+    out
+};
+
+impl Call {
+    pub fn c_name(self) -> String {
+        match self {
+            Call::Cs(f) => f.c_name(),
+            Call::Me(m) => m.c_name(),
+        }
+    }
+
+    /// The Co-Simulation function; `None` for one only Model Exchange has.
+    pub fn cs(self) -> Option<F> {
+        match self {
+            Call::Cs(f) => Some(f),
+            Call::Me(_) => None,
+        }
+    }
+
+    /// The Model Exchange function; `None` where the Model Exchange shadow
+    /// has none (the functions only Co-Simulation has, and the getters,
+    /// setters and FMU-state functions it does not model).
+    pub fn me(self) -> Option<MeF> {
+        match self {
+            Call::Cs(f) => f.me(),
+            Call::Me(m) => Some(m),
+        }
+    }
+
+    pub fn cs_only(self) -> bool {
+        self.cs().is_some_and(F::cs_only)
+    }
+
+    pub fn me_only(self) -> bool {
+        matches!(self, Call::Me(_))
     }
 }

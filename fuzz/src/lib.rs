@@ -22,7 +22,7 @@
 //! it saves, serializes and reads back.
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
-use fmi_host::shadow::{F, MeF, MeS, S};
+use fmi_host::shadow::{CALLS, Call, F, MeF, MeS, S};
 use fmi_host::{Fns, Instance, Library};
 use fmi_layer::export::{FNV_OFFSET, deserialize, fnv1a};
 use fmi_layer::types::*;
@@ -166,203 +166,19 @@ impl St {
     }
 }
 
-/// The FMI functions that take an instance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Op {
-    SetDebugLogging,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-    SetTime,
-    SetContinuousStates,
-    GetContinuousStates,
-    GetDerivatives,
-    GetNominalsOfContinuousStates,
-    GetEventIndicators,
-    EnterEventMode,
-    NewDiscreteStates,
-    EnterContinuousTimeMode,
-    CompletedIntegratorStep,
+/// The status getters, the only functions that may return fmi2Discard.
+fn is_status_query(op: Call) -> bool {
+    matches!(
+        op,
+        Call::Cs(
+            F::GetStatus
+                | F::GetRealStatus
+                | F::GetIntegerStatus
+                | F::GetBooleanStatus
+                | F::GetStringStatus
+        )
+    )
 }
-
-impl Op {
-    fn c_name(self) -> String {
-        format!("fmi2{self:?}")
-    }
-
-    /// The Co-Simulation-only functions (FMI 2.0, section 4.2) and the
-    /// Model-Exchange-only ones (section 3.2).
-    fn cs_only(self) -> bool {
-        use Op::*;
-        matches!(
-            self,
-            SetRealInputDerivatives
-                | GetRealOutputDerivatives
-                | DoStep
-                | CancelStep
-                | GetStatus
-                | GetRealStatus
-                | GetIntegerStatus
-                | GetBooleanStatus
-                | GetStringStatus
-        )
-    }
-    fn me_only(self) -> bool {
-        use Op::*;
-        matches!(
-            self,
-            SetTime
-                | SetContinuousStates
-                | GetContinuousStates
-                | GetDerivatives
-                | GetNominalsOfContinuousStates
-                | GetEventIndicators
-                | EnterEventMode
-                | NewDiscreteStates
-                | EnterContinuousTimeMode
-                | CompletedIntegratorStep
-        )
-    }
-
-    fn cs(self) -> Option<F> {
-        Some(match self {
-            Op::SetDebugLogging => F::SetDebugLogging,
-            Op::SetupExperiment => F::SetupExperiment,
-            Op::EnterInitializationMode => F::EnterInitializationMode,
-            Op::ExitInitializationMode => F::ExitInitializationMode,
-            Op::Terminate => F::Terminate,
-            Op::Reset => F::Reset,
-            Op::GetReal => F::GetReal,
-            Op::GetInteger => F::GetInteger,
-            Op::GetBoolean => F::GetBoolean,
-            Op::GetString => F::GetString,
-            Op::SetReal => F::SetReal,
-            Op::SetInteger => F::SetInteger,
-            Op::SetBoolean => F::SetBoolean,
-            Op::SetString => F::SetString,
-            Op::GetFMUstate => F::GetFMUstate,
-            Op::SetFMUstate => F::SetFMUstate,
-            Op::FreeFMUstate => F::FreeFMUstate,
-            Op::SerializedFMUstateSize => F::SerializedFMUstateSize,
-            Op::SerializeFMUstate => F::SerializeFMUstate,
-            Op::DeSerializeFMUstate => F::DeSerializeFMUstate,
-            Op::GetDirectionalDerivative => F::GetDirectionalDerivative,
-            Op::SetRealInputDerivatives => F::SetRealInputDerivatives,
-            Op::GetRealOutputDerivatives => F::GetRealOutputDerivatives,
-            Op::DoStep => F::DoStep,
-            Op::CancelStep => F::CancelStep,
-            Op::GetStatus => F::GetStatus,
-            Op::GetRealStatus => F::GetRealStatus,
-            Op::GetIntegerStatus => F::GetIntegerStatus,
-            Op::GetBooleanStatus => F::GetBooleanStatus,
-            Op::GetStringStatus => F::GetStringStatus,
-            _ => return None,
-        })
-    }
-
-    fn me(self) -> Option<MeF> {
-        Some(match self {
-            Op::SetupExperiment => MeF::SetupExperiment,
-            Op::EnterInitializationMode => MeF::EnterInitializationMode,
-            Op::ExitInitializationMode => MeF::ExitInitializationMode,
-            Op::Terminate => MeF::Terminate,
-            Op::Reset => MeF::Reset,
-            Op::SetReal => MeF::SetReal,
-            Op::GetReal => MeF::GetReal,
-            Op::SetTime => MeF::SetTime,
-            Op::SetContinuousStates => MeF::SetContinuousStates,
-            Op::GetContinuousStates => MeF::GetContinuousStates,
-            Op::GetDerivatives => MeF::GetDerivatives,
-            Op::GetNominalsOfContinuousStates => MeF::GetNominalsOfContinuousStates,
-            Op::GetEventIndicators => MeF::GetEventIndicators,
-            Op::EnterEventMode => MeF::EnterEventMode,
-            Op::NewDiscreteStates => MeF::NewDiscreteStates,
-            Op::EnterContinuousTimeMode => MeF::EnterContinuousTimeMode,
-            Op::CompletedIntegratorStep => MeF::CompletedIntegratorStep,
-            Op::GetDirectionalDerivative => MeF::GetDirectionalDerivative,
-            Op::DoStep => MeF::DoStep,
-            Op::GetRealStatus => MeF::GetRealStatus,
-            _ => return None,
-        })
-    }
-
-    fn status_query(self) -> bool {
-        use Op::*;
-        matches!(
-            self,
-            GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus
-        )
-    }
-}
-
-const OPS: [Op; 40] = [
-    Op::SetDebugLogging,
-    Op::SetupExperiment,
-    Op::EnterInitializationMode,
-    Op::ExitInitializationMode,
-    Op::Terminate,
-    Op::Reset,
-    Op::GetReal,
-    Op::GetInteger,
-    Op::GetBoolean,
-    Op::GetString,
-    Op::SetReal,
-    Op::SetInteger,
-    Op::SetBoolean,
-    Op::SetString,
-    Op::GetFMUstate,
-    Op::SetFMUstate,
-    Op::FreeFMUstate,
-    Op::SerializedFMUstateSize,
-    Op::SerializeFMUstate,
-    Op::DeSerializeFMUstate,
-    Op::GetDirectionalDerivative,
-    Op::SetRealInputDerivatives,
-    Op::GetRealOutputDerivatives,
-    Op::DoStep,
-    Op::CancelStep,
-    Op::GetStatus,
-    Op::GetRealStatus,
-    Op::GetIntegerStatus,
-    Op::GetBooleanStatus,
-    Op::GetStringStatus,
-    Op::SetTime,
-    Op::SetContinuousStates,
-    Op::GetContinuousStates,
-    Op::GetDerivatives,
-    Op::GetNominalsOfContinuousStates,
-    Op::GetEventIndicators,
-    Op::EnterEventMode,
-    Op::NewDiscreteStates,
-    Op::EnterContinuousTimeMode,
-    Op::CompletedIntegratorStep,
-];
 
 /// What the shadow says of a call.
 #[derive(Debug)]
@@ -487,7 +303,7 @@ impl<M: Model> Harness<M> {
         self.inst.c
     }
 
-    fn rule(&self, op: Op) -> Rule {
+    fn rule(&self, op: Call) -> Rule {
         let name = op.c_name();
         match self.st {
             St::Cs(s) => {
@@ -528,7 +344,7 @@ impl<M: Model> Harness<M> {
     /// Runs one call through the oracle. `call` performs it; the result is
     /// whether it succeeded (fmi2OK or fmi2Warning, or a status query's
     /// fmi2Discard), after which the caller applies its transition.
-    fn check(&mut self, op: Op, call: impl FnOnce(&Self) -> c_int) -> Option<c_int> {
+    fn check(&mut self, op: Call, call: impl FnOnce(&Self) -> c_int) -> Option<c_int> {
         let rule = self.rule(op);
         if let Ok(mut m) = self.inst.messages.lock() {
             m.clear();
@@ -575,7 +391,7 @@ impl<M: Model> Harness<M> {
                     return None;
                 }
                 assert!(
-                    status != 2 || op.status_query(),
+                    status != 2 || is_status_query(op),
                     "{name} in {:?} returned fmi2Discard: {:?}",
                     self.st,
                     log()
@@ -585,11 +401,12 @@ impl<M: Model> Harness<M> {
         }
     }
 
-    fn finite(op: Op, status: c_int, xs: &[f64]) {
+    fn finite(op: Call, status: c_int, xs: &[f64]) {
         if status == 0 {
             assert!(
                 xs.iter().all(|x| x.is_finite()),
-                "fmi2{op:?} returned fmi2OK and a non-finite value: {xs:?}"
+                "{} returned fmi2OK and a non-finite value: {xs:?}",
+                op.c_name()
             );
         }
     }
@@ -632,7 +449,7 @@ impl<M: Model> Harness<M> {
     // ------------------------------------------------- the calls themselves
 
     pub fn setup(&mut self, tol_def: c_int, tol: f64, start: f64, stop_def: c_int, stop: f64) {
-        let ok = self.check(Op::SetupExperiment, |h| {
+        let ok = self.check(Call::Cs(F::SetupExperiment), |h| {
             // SAFETY: a live instance.
             unsafe { (h.f().fmi2SetupExperiment)(h.c(), tol_def, tol, start, stop_def, stop) }
         });
@@ -641,16 +458,16 @@ impl<M: Model> Harness<M> {
         }
     }
 
-    fn simple(&mut self, op: Op) -> bool {
+    fn simple(&mut self, op: Call) -> bool {
         let f = self.f();
         let fun = match op {
-            Op::EnterInitializationMode => f.fmi2EnterInitializationMode,
-            Op::ExitInitializationMode => f.fmi2ExitInitializationMode,
-            Op::Terminate => f.fmi2Terminate,
-            Op::Reset => f.fmi2Reset,
-            Op::CancelStep => f.fmi2CancelStep,
-            Op::EnterEventMode => f.fmi2EnterEventMode,
-            Op::EnterContinuousTimeMode => f.fmi2EnterContinuousTimeMode,
+            Call::Cs(F::EnterInitializationMode) => f.fmi2EnterInitializationMode,
+            Call::Cs(F::ExitInitializationMode) => f.fmi2ExitInitializationMode,
+            Call::Cs(F::Terminate) => f.fmi2Terminate,
+            Call::Cs(F::Reset) => f.fmi2Reset,
+            Call::Cs(F::CancelStep) => f.fmi2CancelStep,
+            Call::Me(MeF::EnterEventMode) => f.fmi2EnterEventMode,
+            Call::Me(MeF::EnterContinuousTimeMode) => f.fmi2EnterContinuousTimeMode,
             _ => unreachable!("{op:?} takes arguments"),
         };
         // SAFETY: a live instance.
@@ -658,19 +475,19 @@ impl<M: Model> Harness<M> {
         if ok {
             let me = self.me;
             let next = match op {
-                Op::EnterInitializationMode => Some("InitializationMode"),
-                Op::ExitInitializationMode if me => Some("EventMode"),
-                Op::ExitInitializationMode => Some("StepComplete"),
-                Op::Terminate => Some("Terminated"),
-                Op::Reset => Some("Instantiated"),
-                Op::EnterEventMode => Some("EventMode"),
-                Op::EnterContinuousTimeMode => Some("ContinuousTimeMode"),
+                Call::Cs(F::EnterInitializationMode) => Some("InitializationMode"),
+                Call::Cs(F::ExitInitializationMode) if me => Some("EventMode"),
+                Call::Cs(F::ExitInitializationMode) => Some("StepComplete"),
+                Call::Cs(F::Terminate) => Some("Terminated"),
+                Call::Cs(F::Reset) => Some("Instantiated"),
+                Call::Me(MeF::EnterEventMode) => Some("EventMode"),
+                Call::Me(MeF::EnterContinuousTimeMode) => Some("ContinuousTimeMode"),
                 _ => None,
             };
             if let Some(n) = next {
                 self.st = St::named(me, n).expect("a state of this interface");
             }
-            if op == Op::Reset {
+            if op == Call::Cs(F::Reset) {
                 self.t = 0.0;
             }
         }
@@ -684,18 +501,18 @@ impl<M: Model> Harness<M> {
         } else {
             out.as_mut_ptr()
         };
-        let st = self.check(Op::GetReal, |h| {
+        let st = self.check(Call::Cs(F::GetReal), |h| {
             // SAFETY: arrays of the stated length (or NULL).
             unsafe { (h.f().fmi2GetReal)(h.c(), vrs.as_ptr(), vrs.len(), p) }
         });
         if let Some(st) = st {
-            Self::finite(Op::GetReal, st, &out);
+            Self::finite(Call::Cs(F::GetReal), st, &out);
         }
     }
 
-    fn get_ints(&mut self, op: Op, vrs: &[u32]) {
+    fn get_ints(&mut self, op: Call, vrs: &[u32]) {
         let mut out = vec![0 as c_int; vrs.len()];
-        let f = if op == Op::GetInteger {
+        let f = if op == Call::Cs(F::GetInteger) {
             self.f().fmi2GetInteger
         } else {
             self.f().fmi2GetBoolean
@@ -708,7 +525,7 @@ impl<M: Model> Harness<M> {
 
     fn get_strings(&mut self, vrs: &[u32]) {
         let mut out: Vec<fmi2String> = vec![ptr::null(); vrs.len()];
-        let st = self.check(Op::GetString, |h| {
+        let st = self.check(Call::Cs(F::GetString), |h| {
             // SAFETY: arrays of the stated length.
             unsafe { (h.f().fmi2GetString)(h.c(), vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
         });
@@ -722,14 +539,14 @@ impl<M: Model> Harness<M> {
     }
 
     fn set_real(&mut self, vrs: &[u32], xs: &[f64]) {
-        self.check(Op::SetReal, |h| {
+        self.check(Call::Cs(F::SetReal), |h| {
             // SAFETY: arrays of the stated length.
             unsafe { (h.f().fmi2SetReal)(h.c(), vrs.as_ptr(), vrs.len(), xs.as_ptr()) }
         });
     }
 
-    fn set_ints(&mut self, op: Op, vrs: &[u32], xs: &[c_int]) {
-        let f = if op == Op::SetInteger {
+    fn set_ints(&mut self, op: Call, vrs: &[u32], xs: &[c_int]) {
+        let f = if op == Call::Cs(F::SetInteger) {
             self.f().fmi2SetInteger
         } else {
             self.f().fmi2SetBoolean
@@ -745,7 +562,7 @@ impl<M: Model> Harness<M> {
             .iter()
             .map(|x| x.as_ref().map_or(ptr::null(), |s| s.as_ptr()))
             .collect();
-        self.check(Op::SetString, |h| {
+        self.check(Call::Cs(F::SetString), |h| {
             // SAFETY: arrays of the stated length; strings NUL-terminated or NULL.
             unsafe { (h.f().fmi2SetString)(h.c(), vrs.as_ptr(), vrs.len(), ps.as_ptr()) }
         });
@@ -753,7 +570,7 @@ impl<M: Model> Harness<M> {
 
     pub fn get_state(&mut self, slot: Option<usize>) {
         let mut s = slot.map_or(ptr::null_mut(), |i| self.saved[i].s);
-        let ok = self.check(Op::GetFMUstate, |h| {
+        let ok = self.check(Call::Cs(F::GetFMUstate), |h| {
             // SAFETY: a live instance and a valid out pointer.
             unsafe { (h.f().fmi2GetFMUstate)(h.c(), &mut s) }
         });
@@ -776,7 +593,7 @@ impl<M: Model> Harness<M> {
 
     pub fn set_state(&mut self, slot: Option<usize>) {
         let s = slot.map_or(ptr::null_mut(), |i| self.saved[i].s);
-        let ok = self.check(Op::SetFMUstate, |h| {
+        let ok = self.check(Call::Cs(F::SetFMUstate), |h| {
             // SAFETY: a live instance; `s` is NULL or one of its live states.
             unsafe { (h.f().fmi2SetFMUstate)(h.c(), s) }
         });
@@ -792,7 +609,7 @@ impl<M: Model> Harness<M> {
 
     fn free_state(&mut self, i: usize) {
         let mut s = self.saved[i].s;
-        let ok = self.check(Op::FreeFMUstate, |h| {
+        let ok = self.check(Call::Cs(F::FreeFMUstate), |h| {
             // SAFETY: a live instance and one of its live states.
             unsafe { (h.f().fmi2FreeFMUstate)(h.c(), &mut s) }
         });
@@ -805,7 +622,7 @@ impl<M: Model> Harness<M> {
     fn serialize(&mut self, i: usize, short: bool) {
         let s = self.saved[i].s;
         let mut n: size_t = 0;
-        let ok = self.check(Op::SerializedFMUstateSize, |h| {
+        let ok = self.check(Call::Cs(F::SerializedFMUstateSize), |h| {
             // SAFETY: a live instance, one of its states, a valid out pointer.
             unsafe { (h.f().fmi2SerializedFMUstateSize)(h.c(), s, &mut n) }
         });
@@ -814,7 +631,7 @@ impl<M: Model> Harness<M> {
         }
         let size = if short { n.saturating_sub(1) } else { n };
         let mut buf = vec![0u8; size];
-        let ok = self.check(Op::SerializeFMUstate, |h| {
+        let ok = self.check(Call::Cs(F::SerializeFMUstate), |h| {
             // SAFETY: a live instance and a buffer of `size` bytes.
             unsafe {
                 (h.f().fmi2SerializeFMUstate)(h.c(), s, buf.as_mut_ptr() as *mut c_char, size)
@@ -835,7 +652,7 @@ impl<M: Model> Harness<M> {
     /// fmi2DeSerializeFMUstate; on success the new state's slot.
     pub fn deserialize(&mut self, bytes: &[u8]) -> Option<usize> {
         let mut s: fmi2FMUstate = ptr::null_mut();
-        let ok = self.check(Op::DeSerializeFMUstate, |h| {
+        let ok = self.check(Call::Cs(F::DeSerializeFMUstate), |h| {
             // SAFETY: a live instance, a buffer of the stated length, a valid out pointer.
             unsafe {
                 (h.f().fmi2DeSerializeFMUstate)(
@@ -884,12 +701,12 @@ impl<M: Model> Harness<M> {
         {
             let vrs = self.steps.clone();
             let mut out = vec![0.0; vrs.len()];
-            let st = self.check(Op::GetReal, |x| {
+            let st = self.check(Call::Cs(F::GetReal), |x| {
                 // SAFETY: arrays of the stated length.
                 unsafe { (x.f().fmi2GetReal)(x.c(), vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
             });
             if let Some(code) = st {
-                Self::finite(Op::GetReal, code, &out);
+                Self::finite(Call::Cs(F::GetReal), code, &out);
                 let least = out.iter().fold(f64::INFINITY, |a, &b| a.min(b));
                 let n = h / least;
                 if n > 1e7 && n <= 1e9 {
@@ -897,7 +714,7 @@ impl<M: Model> Harness<M> {
                 }
             }
         }
-        let ok = self.check(Op::DoStep, |x| {
+        let ok = self.check(Call::Cs(F::DoStep), |x| {
             // SAFETY: a live instance.
             unsafe { (x.f().fmi2DoStep)(x.c(), t, h, flag) }
         });
@@ -906,10 +723,10 @@ impl<M: Model> Harness<M> {
         }
     }
 
-    fn status(&mut self, op: Op, kind: c_int) {
+    fn status(&mut self, op: Call, kind: c_int) {
         let f = self.f();
         match op {
-            Op::GetRealStatus => {
+            Call::Cs(F::GetRealStatus) => {
                 let mut x = 0.0;
                 // SAFETY: a valid out pointer.
                 let st = self.check(op, |h| unsafe {
@@ -919,7 +736,7 @@ impl<M: Model> Harness<M> {
                     Self::finite(op, st, &[x]);
                 }
             }
-            Op::GetStringStatus => {
+            Call::Cs(F::GetStringStatus) => {
                 let mut x: fmi2String = ptr::null();
                 // SAFETY: a valid out pointer.
                 let st = self.check(op, |h| unsafe {
@@ -933,8 +750,8 @@ impl<M: Model> Harness<M> {
             }
             _ => {
                 let fun = match op {
-                    Op::GetStatus => f.fmi2GetStatus,
-                    Op::GetIntegerStatus => f.fmi2GetIntegerStatus,
+                    Call::Cs(F::GetStatus) => f.fmi2GetStatus,
+                    Call::Cs(F::GetIntegerStatus) => f.fmi2GetIntegerStatus,
                     _ => f.fmi2GetBooleanStatus,
                 };
                 let mut x: c_int = 0;
@@ -946,7 +763,7 @@ impl<M: Model> Harness<M> {
 
     fn directional(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64]) {
         let mut out = vec![0.0; unknowns.len()];
-        let st = self.check(Op::GetDirectionalDerivative, |h| {
+        let st = self.check(Call::Cs(F::GetDirectionalDerivative), |h| {
             // SAFETY: arrays of the stated lengths.
             unsafe {
                 (h.f().fmi2GetDirectionalDerivative)(
@@ -961,12 +778,12 @@ impl<M: Model> Harness<M> {
             }
         });
         if let Some(st) = st {
-            Self::finite(Op::GetDirectionalDerivative, st, &out);
+            Self::finite(Call::Cs(F::GetDirectionalDerivative), st, &out);
         }
     }
 
     fn input_derivatives(&mut self, vrs: &[u32], orders: &[c_int], xs: &[f64]) {
-        self.check(Op::SetRealInputDerivatives, |h| {
+        self.check(Call::Cs(F::SetRealInputDerivatives), |h| {
             // SAFETY: arrays of the stated length.
             unsafe {
                 (h.f().fmi2SetRealInputDerivatives)(
@@ -982,7 +799,7 @@ impl<M: Model> Harness<M> {
 
     fn output_derivatives(&mut self, vrs: &[u32], orders: &[c_int]) {
         let mut out = vec![0.0; vrs.len()];
-        let st = self.check(Op::GetRealOutputDerivatives, |h| {
+        let st = self.check(Call::Cs(F::GetRealOutputDerivatives), |h| {
             // SAFETY: arrays of the stated length.
             unsafe {
                 (h.f().fmi2GetRealOutputDerivatives)(
@@ -995,7 +812,7 @@ impl<M: Model> Harness<M> {
             }
         });
         if let Some(st) = st {
-            Self::finite(Op::GetRealOutputDerivatives, st, &out);
+            Self::finite(Call::Cs(F::GetRealOutputDerivatives), st, &out);
         }
     }
 
@@ -1005,14 +822,14 @@ impl<M: Model> Harness<M> {
             .map(|x| x.as_ref().map_or(ptr::null(), |s| s.as_ptr()))
             .collect();
         let p = if null { ptr::null() } else { ps.as_ptr() };
-        self.check(Op::SetDebugLogging, |h| {
+        self.check(Call::Cs(F::SetDebugLogging), |h| {
             // SAFETY: `ps.len()` strings (NUL-terminated or NULL), or NULL.
             unsafe { (h.f().fmi2SetDebugLogging)(h.c(), on, ps.len(), p) }
         });
     }
 
     pub fn set_time(&mut self, t: f64) {
-        let ok = self.check(Op::SetTime, |h| {
+        let ok = self.check(Call::Me(MeF::SetTime), |h| {
             // SAFETY: a live instance.
             unsafe { (h.f().fmi2SetTime)(h.c(), t) }
         });
@@ -1021,12 +838,12 @@ impl<M: Model> Harness<M> {
         }
     }
 
-    fn me_vector(&mut self, op: Op, n: usize) {
+    fn me_vector(&mut self, op: Call, n: usize) {
         let f = self.f();
         let fun = match op {
-            Op::GetContinuousStates => f.fmi2GetContinuousStates,
-            Op::GetDerivatives => f.fmi2GetDerivatives,
-            Op::GetNominalsOfContinuousStates => f.fmi2GetNominalsOfContinuousStates,
+            Call::Me(MeF::GetContinuousStates) => f.fmi2GetContinuousStates,
+            Call::Me(MeF::GetDerivatives) => f.fmi2GetDerivatives,
+            Call::Me(MeF::GetNominalsOfContinuousStates) => f.fmi2GetNominalsOfContinuousStates,
             _ => f.fmi2GetEventIndicators,
         };
         let mut out = vec![0.0; n];
@@ -1034,14 +851,14 @@ impl<M: Model> Harness<M> {
         let st = self.check(op, |h| unsafe { fun(h.c(), out.as_mut_ptr(), n) });
         if let Some(st) = st {
             Self::finite(op, st, &out);
-            if op == Op::GetContinuousStates {
+            if op == Call::Me(MeF::GetContinuousStates) {
                 self.x = out;
             }
         }
     }
 
     fn set_states(&mut self, x: &[f64]) {
-        self.check(Op::SetContinuousStates, |h| {
+        self.check(Call::Me(MeF::SetContinuousStates), |h| {
             // SAFETY: an array of `x.len()` values.
             unsafe { (h.f().fmi2SetContinuousStates)(h.c(), x.as_ptr(), x.len()) }
         });
@@ -1057,12 +874,12 @@ impl<M: Model> Harness<M> {
             nextEventTime: 0.0,
         };
         let p: *mut fmi2EventInfo = if null { ptr::null_mut() } else { &mut e };
-        let st = self.check(Op::NewDiscreteStates, |h| {
+        let st = self.check(Call::Me(MeF::NewDiscreteStates), |h| {
             // SAFETY: a valid out pointer or NULL.
             unsafe { (h.f().fmi2NewDiscreteStates)(h.c(), p) }
         });
         if st == Some(0) && e.nextEventTimeDefined != 0 && !null {
-            Self::finite(Op::NewDiscreteStates, 0, &[e.nextEventTime]);
+            Self::finite(Call::Me(MeF::NewDiscreteStates), 0, &[e.nextEventTime]);
         }
     }
 
@@ -1073,7 +890,7 @@ impl<M: Model> Harness<M> {
         } else {
             (&mut a, &mut b)
         };
-        self.check(Op::CompletedIntegratorStep, |h| {
+        self.check(Call::Me(MeF::CompletedIntegratorStep), |h| {
             // SAFETY: valid out pointers or NULL.
             unsafe { (h.f().fmi2CompletedIntegratorStep)(h.c(), flag, pa, pb) }
         });
@@ -1083,27 +900,27 @@ impl<M: Model> Harness<M> {
     pub fn read_all(&mut self) {
         let [reals, ints, bools, strings] = self.by_type.clone();
         self.get_real(&reals, false);
-        self.get_ints(Op::GetInteger, &ints);
-        self.get_ints(Op::GetBoolean, &bools);
+        self.get_ints(Call::Cs(F::GetInteger), &ints);
+        self.get_ints(Call::Cs(F::GetBoolean), &bools);
         self.get_strings(&strings);
         if self.me {
             let nx = M::info().n_states();
             for op in [
-                Op::GetContinuousStates,
-                Op::GetDerivatives,
-                Op::GetNominalsOfContinuousStates,
+                Call::Me(MeF::GetContinuousStates),
+                Call::Me(MeF::GetDerivatives),
+                Call::Me(MeF::GetNominalsOfContinuousStates),
             ] {
                 self.me_vector(op, nx);
             }
-            self.me_vector(Op::GetEventIndicators, M::N_EVENT_INDICATORS);
+            self.me_vector(Call::Me(MeF::GetEventIndicators), M::N_EVENT_INDICATORS);
         } else {
             for kind in 0..4 {
                 for op in [
-                    Op::GetStatus,
-                    Op::GetRealStatus,
-                    Op::GetIntegerStatus,
-                    Op::GetBooleanStatus,
-                    Op::GetStringStatus,
+                    Call::Cs(F::GetStatus),
+                    Call::Cs(F::GetRealStatus),
+                    Call::Cs(F::GetIntegerStatus),
+                    Call::Cs(F::GetBooleanStatus),
+                    Call::Cs(F::GetStringStatus),
                 ] {
                     self.status(op, kind);
                 }
@@ -1117,26 +934,26 @@ impl<M: Model> Harness<M> {
         match self.st {
             St::Cs(S::Instantiated) | St::Me(MeS::Instantiated) => {
                 self.setup(0, 0.0, 0.0, 0, 0.0);
-                self.simple(Op::EnterInitializationMode);
+                self.simple(Call::Cs(F::EnterInitializationMode));
             }
             St::Cs(S::InitializationMode) | St::Me(MeS::InitializationMode) => {
-                self.simple(Op::ExitInitializationMode);
+                self.simple(Call::Cs(F::ExitInitializationMode));
             }
             St::Cs(S::StepComplete) => self.do_step(self.t, h, 1),
             St::Me(MeS::EventMode) => {
                 self.new_discrete(false);
-                self.simple(Op::EnterContinuousTimeMode);
+                self.simple(Call::Me(MeF::EnterContinuousTimeMode));
             }
             St::Me(MeS::ContinuousTimeMode) => {
                 let nx = M::info().n_states();
-                self.me_vector(Op::GetContinuousStates, nx);
+                self.me_vector(Call::Me(MeF::GetContinuousStates), nx);
                 self.set_time(self.t + h);
                 let x = self.x.clone();
                 self.set_states(&x);
                 self.completed(1, false);
             }
             St::Cs(S::Terminated | S::Error) | St::Me(MeS::Terminated | MeS::Error) => {
-                self.simple(Op::Reset);
+                self.simple(Call::Cs(F::Reset));
             }
         }
     }
@@ -1144,14 +961,14 @@ impl<M: Model> Harness<M> {
     /// Decodes and performs one call of the program.
     pub fn step(&mut self, inp: &mut In) {
         let code = inp.u8() as usize;
-        if code % 41 == 40 {
+        if code % (CALLS.len() + 1) == CALLS.len() {
             let h = STEPS[inp.u8() as usize % STEPS.len()];
             self.advance(h);
             return;
         }
-        let op = OPS[code % 41];
+        let op = CALLS[code % (CALLS.len() + 1)];
         match op {
-            Op::SetDebugLogging => {
+            Call::Cs(F::SetDebugLogging) => {
                 let on = inp.int();
                 let n = inp.count().min(8);
                 let null = inp.u8() == 0xff;
@@ -1172,27 +989,28 @@ impl<M: Model> Harness<M> {
                     .collect();
                 self.debug_logging(on, &cats, null);
             }
-            Op::SetupExperiment => {
+            Call::Cs(F::SetupExperiment) => {
                 let (td, tol, start, sd, stop) =
                     (inp.int(), inp.f64(), inp.f64(), inp.int(), inp.f64());
                 self.setup(td, tol, start, sd, stop);
             }
-            Op::EnterInitializationMode
-            | Op::ExitInitializationMode
-            | Op::Terminate
-            | Op::Reset
-            | Op::CancelStep
-            | Op::EnterEventMode
-            | Op::EnterContinuousTimeMode => {
+            Call::Cs(
+                F::EnterInitializationMode
+                | F::ExitInitializationMode
+                | F::Terminate
+                | F::Reset
+                | F::CancelStep,
+            )
+            | Call::Me(MeF::EnterEventMode | MeF::EnterContinuousTimeMode) => {
                 self.simple(op);
             }
-            Op::GetReal => {
+            Call::Cs(F::GetReal) => {
                 let vrs = self.vrs(inp, BaseType::Real);
                 let null = inp.u8() == 0xff;
                 self.get_real(&vrs, null);
             }
-            Op::GetInteger | Op::GetBoolean => {
-                let ty = if op == Op::GetInteger {
+            Call::Cs(F::GetInteger | F::GetBoolean) => {
+                let ty = if op == Call::Cs(F::GetInteger) {
                     BaseType::Integer
                 } else {
                     BaseType::Boolean
@@ -1200,17 +1018,17 @@ impl<M: Model> Harness<M> {
                 let vrs = self.vrs(inp, ty);
                 self.get_ints(op, &vrs);
             }
-            Op::GetString => {
+            Call::Cs(F::GetString) => {
                 let vrs = self.vrs(inp, BaseType::String);
                 self.get_strings(&vrs);
             }
-            Op::SetReal => {
+            Call::Cs(F::SetReal) => {
                 let vrs = self.vrs(inp, BaseType::Real);
                 let xs: Vec<f64> = vrs.iter().map(|_| inp.f64()).collect();
                 self.set_real(&vrs, &xs);
             }
-            Op::SetInteger | Op::SetBoolean => {
-                let ty = if op == Op::SetInteger {
+            Call::Cs(F::SetInteger | F::SetBoolean) => {
+                let ty = if op == Call::Cs(F::SetInteger) {
                     BaseType::Integer
                 } else {
                     BaseType::Boolean
@@ -1219,7 +1037,7 @@ impl<M: Model> Harness<M> {
                 let xs: Vec<c_int> = vrs.iter().map(|_| inp.int()).collect();
                 self.set_ints(op, &vrs, &xs);
             }
-            Op::SetString => {
+            Call::Cs(F::SetString) => {
                 let vrs = self.vrs(inp, BaseType::String);
                 let xs: Vec<Option<CString>> = vrs
                     .iter()
@@ -1233,7 +1051,7 @@ impl<M: Model> Harness<M> {
                     .collect();
                 self.set_strings(&vrs, &xs);
             }
-            Op::GetFMUstate => {
+            Call::Cs(F::GetFMUstate) => {
                 let b = inp.u8() as usize;
                 let slot = if self.saved.is_empty() || (b % 2 == 0 && self.saved.len() < 8) {
                     None
@@ -1242,25 +1060,25 @@ impl<M: Model> Harness<M> {
                 };
                 self.get_state(slot);
             }
-            Op::SetFMUstate => {
+            Call::Cs(F::SetFMUstate) => {
                 let b = inp.u8() as usize;
                 let slot =
                     (!self.saved.is_empty() && b != 0xff).then(|| b % self.saved.len().max(1));
                 self.set_state(slot);
             }
-            Op::FreeFMUstate => {
+            Call::Cs(F::FreeFMUstate) => {
                 let b = inp.u8() as usize;
                 if !self.saved.is_empty() {
                     self.free_state(b % self.saved.len());
                 }
             }
-            Op::SerializedFMUstateSize | Op::SerializeFMUstate => {
+            Call::Cs(F::SerializedFMUstateSize | F::SerializeFMUstate) => {
                 let b = inp.u8() as usize;
                 if !self.saved.is_empty() {
                     self.serialize(b % self.saved.len(), b >= 0xf0);
                 }
             }
-            Op::DeSerializeFMUstate => {
+            Call::Cs(F::DeSerializeFMUstate) => {
                 let b = inp.u8();
                 let bytes = if b < 0x80 && !self.blobs.is_empty() {
                     let mut x = self.blobs[b as usize % self.blobs.len()].0.clone();
@@ -1285,24 +1103,24 @@ impl<M: Model> Harness<M> {
                 };
                 self.deserialize(&bytes);
             }
-            Op::GetDirectionalDerivative => {
+            Call::Cs(F::GetDirectionalDerivative) => {
                 let unknowns = self.vrs(inp, BaseType::Real);
                 let knowns = self.vrs(inp, BaseType::Real);
                 let seed: Vec<f64> = knowns.iter().map(|_| inp.f64()).collect();
                 self.directional(&unknowns, &knowns, &seed);
             }
-            Op::SetRealInputDerivatives => {
+            Call::Cs(F::SetRealInputDerivatives) => {
                 let vrs = self.vrs(inp, BaseType::Real);
                 let orders: Vec<c_int> = vrs.iter().map(|_| inp.int()).collect();
                 let xs: Vec<f64> = vrs.iter().map(|_| inp.f64()).collect();
                 self.input_derivatives(&vrs, &orders, &xs);
             }
-            Op::GetRealOutputDerivatives => {
+            Call::Cs(F::GetRealOutputDerivatives) => {
                 let vrs = self.vrs(inp, BaseType::Real);
                 let orders: Vec<c_int> = vrs.iter().map(|_| inp.int()).collect();
                 self.output_derivatives(&vrs, &orders);
             }
-            Op::DoStep => {
+            Call::Cs(F::DoStep) => {
                 let b = inp.u8();
                 let (t, h) = if b < 0xc0 {
                     (self.t, STEPS[b as usize % STEPS.len()])
@@ -1314,15 +1132,17 @@ impl<M: Model> Harness<M> {
                 let flag = inp.int();
                 self.do_step(t, h, flag);
             }
-            Op::GetStatus
-            | Op::GetRealStatus
-            | Op::GetIntegerStatus
-            | Op::GetBooleanStatus
-            | Op::GetStringStatus => {
+            Call::Cs(
+                F::GetStatus
+                | F::GetRealStatus
+                | F::GetIntegerStatus
+                | F::GetBooleanStatus
+                | F::GetStringStatus,
+            ) => {
                 let kind = inp.int();
                 self.status(op, kind);
             }
-            Op::SetTime => {
+            Call::Me(MeF::SetTime) => {
                 let b = inp.u8();
                 let t = if b < 0xc0 {
                     self.t + STEPS[b as usize % STEPS.len()]
@@ -1331,7 +1151,7 @@ impl<M: Model> Harness<M> {
                 };
                 self.set_time(t);
             }
-            Op::SetContinuousStates => {
+            Call::Me(MeF::SetContinuousStates) => {
                 let b = inp.u8();
                 let x: Vec<f64> = if b < 0x80 {
                     let scale = 1.0 + (b as f64 - 64.0) * 1e-3;
@@ -1342,13 +1162,15 @@ impl<M: Model> Harness<M> {
                 };
                 self.set_states(&x);
             }
-            Op::GetContinuousStates
-            | Op::GetDerivatives
-            | Op::GetNominalsOfContinuousStates
-            | Op::GetEventIndicators => {
+            Call::Me(
+                MeF::GetContinuousStates
+                | MeF::GetDerivatives
+                | MeF::GetNominalsOfContinuousStates
+                | MeF::GetEventIndicators,
+            ) => {
                 let b = inp.u8();
                 let n = if b < 0xc0 {
-                    if op == Op::GetEventIndicators {
+                    if op == Call::Me(MeF::GetEventIndicators) {
                         M::N_EVENT_INDICATORS
                     } else {
                         M::info().n_states()
@@ -1358,15 +1180,17 @@ impl<M: Model> Harness<M> {
                 };
                 self.me_vector(op, n);
             }
-            Op::NewDiscreteStates => {
+            Call::Me(MeF::NewDiscreteStates) => {
                 let null = inp.u8() == 0xff;
                 self.new_discrete(null);
             }
-            Op::CompletedIntegratorStep => {
+            Call::Me(MeF::CompletedIntegratorStep) => {
                 let flag = inp.int();
                 let null = inp.u8() == 0xff;
                 self.completed(flag, null);
             }
+            // CALLS names a function both interfaces have by its `F`.
+            Call::Me(m) => unreachable!("{m:?} is not in CALLS"),
         }
     }
 }
