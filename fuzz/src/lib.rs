@@ -229,7 +229,7 @@ impl<M: Model> Harness<M> {
     /// offers no Model Exchange.
     pub fn new(fns: &Fns, me: bool) -> Option<Self> {
         let lib = fns_lib(fns);
-        let guid = fmi_layer::guid(M::info());
+        let guid = guid_of::<M>().to_string();
         let inst = if me {
             Instance::new_me(&lib, "fuzz", &guid, false)
         } else {
@@ -351,6 +351,14 @@ impl<M: Model> Harness<M> {
         }
         let status = call(self);
         let name = op.c_name();
+        // Whether a message logged by the call satisfies `want` (without
+        // copying the messages, as `log` does for a failure's text).
+        let logged = |want: &dyn Fn(c_int, &str, &str) -> bool| {
+            self.inst
+                .messages
+                .lock()
+                .is_ok_and(|m| m.iter().any(|(s, cat, text)| want(*s, cat, text)))
+        };
         let log = || {
             self.inst
                 .messages
@@ -368,9 +376,7 @@ impl<M: Model> Harness<M> {
             Rule::Refused(want) => {
                 assert_eq!(status, 3, "{name} in {:?}: expected {want}", self.st);
                 assert!(
-                    log()
-                        .iter()
-                        .any(|(s, _, text)| *s == 3 && text.contains(&want)),
+                    logged(&|s, _, text| s == 3 && text.contains(&want)),
                     "{name}: expected the message {want:?}, got {:?}",
                     log()
                 );
@@ -381,7 +387,7 @@ impl<M: Model> Harness<M> {
                 if status == 3 {
                     let prefix = format!("{name}: ");
                     assert!(
-                        log().iter().any(|(s, cat, text)| *s == 3
+                        logged(&|s, cat, text| s == 3
                             && cat == "logStatusError"
                             && text.starts_with(&prefix)),
                         "{name} returned fmi2Error without its reason: {:?}",
@@ -1305,6 +1311,26 @@ pub fn calls<M: Model>(fns: &Fns, data: &[u8]) {
     });
 }
 
+/// The GUID of `M`, computed once per thread and model (it hashes the whole
+/// variable table, which cost the instantiate target a good part of its
+/// time when computed for every input).
+fn guid_of<M: Model>() -> &'static str {
+    thread_local! {
+        static GUIDS: std::cell::RefCell<Vec<(std::any::TypeId, &'static str)>> =
+            const { std::cell::RefCell::new(Vec::new()) };
+    }
+    let id = std::any::TypeId::of::<M>();
+    GUIDS.with(|g| {
+        let mut g = g.borrow_mut();
+        if let Some(&(_, s)) = g.iter().find(|(t, _)| *t == id) {
+            return s;
+        }
+        let s: &'static str = Box::leak(fmi_layer::guid(M::info()).into_boxed_str());
+        g.push((id, s));
+        s
+    })
+}
+
 /// Target 3: fmi2Instantiate with the bytes as instance name, GUID and
 /// resourceLocation (each of any bytes and length, or NULL), fmuType,
 /// visible and loggingOn of any value, and the callbacks with or without a
@@ -1314,7 +1340,7 @@ pub fn calls<M: Model>(fns: &Fns, data: &[u8]) {
 pub fn instantiate<M: Model>(fns: &Fns, data: &[u8]) {
     let mut inp = In::new(data);
     let flags = inp.u8();
-    let guid = fmi_layer::guid(M::info());
+    let guid = guid_of::<M>();
     let mut string = |own: Option<&str>| -> Option<CString> {
         let b = inp.u8();
         if b == 0xff {
@@ -1330,7 +1356,7 @@ pub fn instantiate<M: Model>(fns: &Fns, data: &[u8]) {
         CString::new(bytes).ok()
     };
     let name = string(None);
-    let g = string(Some(&guid));
+    let g = string(Some(guid));
     let res = string(Some("file:///tmp/resources"));
     let fmu_type = match flags % 4 {
         0 => 0,
