@@ -2,7 +2,9 @@
 # Coverage-guided fuzzing of the FMUs' C ABI (libFuzzer, fuzz/) and of the
 # runner's readers of outside input (atheris, fuzz/python/).
 #   scripts/fuzz.sh --list            the target names
-#   scripts/fuzz.sh TARGET SECONDS    runs TARGET for SECONDS from its seed
+#   scripts/fuzz.sh TARGET SECONDS [RUNS]
+#                                     runs TARGET for SECONDS (or RUNS
+#                                     executions, if sooner) from its seed
 #                                     corpus (fuzz/corpus/TARGET), then
 #                                     replays its regression inputs
 #                                     (fuzz/regressions/TARGET)
@@ -56,7 +58,7 @@ run() {
   if is_py "$target"; then
     .venv/bin/python "fuzz/python/${target//-/_}.py" "$@"
   else
-    ASAN_OPTIONS=detect_leaks=0 "$BIN/$target" "$@"
+    ASAN_OPTIONS=detect_leaks=1 "$BIN/$target" "$@"
   fi
 }
 
@@ -101,7 +103,8 @@ case "${1:-}" in
   --build) build; exit 0 ;;
   --replay) target=${2:-}; [ -n "$target" ] || usage ;;
   -h|--help|"") usage ;;
-  *) target=$1; seconds=${2:-}; [[ "$seconds" =~ ^[0-9]+$ ]] || usage ;;
+  *) target=$1; seconds=${2:-}; runs=${3:--1}
+     [[ "$seconds" =~ ^[0-9]+$ && "$runs" =~ ^-?[0-9]+$ ]] || usage ;;
 esac
 is_py "$target" || is_rust "$target" || { echo "fuzz: no target $target (--list)" >&2; exit 2; }
 is_rust "$target" && [ "${FUZZ_NO_BUILD:-0}" != 1 ] && build
@@ -109,14 +112,14 @@ mkdir -p "fuzz/work/$target" "fuzz/corpus/$target"
 if [ "${1:-}" = --replay ]; then replay "$target"; exit 0; fi
 
 log="fuzz/work/$target.log"
-echo "fuzz: $target for ${seconds}s (log $log)"
+echo "fuzz: $target for ${seconds}s$( ((runs < 0)) || echo " or $runs executions") (log $log)"
 set +e
-run "$target" -max_total_time="$seconds" -max_len=4096 -timeout=120 -rss_limit_mb=2048 \
+run "$target" -max_total_time="$seconds" -runs="$runs" -max_len=4096 -timeout=120 -rss_limit_mb=2048 \
   -print_final_stats=1 -artifact_prefix="fuzz/work/$target/" \
   "fuzz/work/$target" "fuzz/corpus/$target" >"$log" 2>&1
 rc=$?
 set -e
-grep -E '^(#[0-9]+ +(INITED|DONE)|stat::number_of_executed_units|stat::peak_rss)' "$log" >&2 || true
+grep -E '^(#[0-9]+[[:space:]]+(INITED|DONE)|stat::number_of_executed_units|stat::peak_rss)' "$log" >&2 || true
 if [ $rc != 0 ]; then
   tail -n 40 "$log" >&2
   echo "fuzz: $target FAILED (exit $rc); the input is in fuzz/work/$target/" >&2

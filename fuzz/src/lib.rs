@@ -229,7 +229,7 @@ impl<M: Model> Harness<M> {
     /// offers no Model Exchange.
     pub fn new(fns: &Fns, me: bool) -> Option<Self> {
         let lib = fns_lib(fns);
-        let guid = guid_of::<M>().to_string();
+        let guid = guid_of::<M>();
         let inst = if me {
             Instance::new_me(&lib, "fuzz", &guid, false)
         } else {
@@ -1311,24 +1311,21 @@ pub fn calls<M: Model>(fns: &Fns, data: &[u8]) {
     });
 }
 
-/// The GUID of `M`, computed once per thread and model (it hashes the whole
-/// variable table, which cost the instantiate target a good part of its
-/// time when computed for every input).
-fn guid_of<M: Model>() -> &'static str {
-    thread_local! {
-        static GUIDS: std::cell::RefCell<Vec<(std::any::TypeId, &'static str)>> =
-            const { std::cell::RefCell::new(Vec::new()) };
-    }
+/// The GUID of `M`, computed once per model (it hashes the whole variable
+/// table, which cost the instantiate target a good part of its time when
+/// computed for every input). Kept in a static, so that LeakSanitizer sees
+/// it as reachable.
+fn guid_of<M: Model>() -> String {
+    static GUIDS: std::sync::Mutex<Vec<(std::any::TypeId, String)>> =
+        std::sync::Mutex::new(Vec::new());
     let id = std::any::TypeId::of::<M>();
-    GUIDS.with(|g| {
-        let mut g = g.borrow_mut();
-        if let Some(&(_, s)) = g.iter().find(|(t, _)| *t == id) {
-            return s;
-        }
-        let s: &'static str = Box::leak(fmi_layer::guid(M::info()).into_boxed_str());
-        g.push((id, s));
-        s
-    })
+    let mut g = GUIDS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, s)) = g.iter().find(|(t, _)| *t == id) {
+        return s.clone();
+    }
+    let s = fmi_layer::guid(M::info());
+    g.push((id, s.clone()));
+    s
 }
 
 /// Target 3: fmi2Instantiate with the bytes as instance name, GUID and
@@ -1356,7 +1353,7 @@ pub fn instantiate<M: Model>(fns: &Fns, data: &[u8]) {
         CString::new(bytes).ok()
     };
     let name = string(None);
-    let g = string(Some(guid));
+    let g = string(Some(&guid));
     let res = string(Some("file:///tmp/resources"));
     let fmu_type = match flags % 4 {
         0 => 0,
