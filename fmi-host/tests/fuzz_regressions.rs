@@ -84,3 +84,39 @@ fn an_absurd_step_is_refused_at_once() {
         assert!(msg.contains("internal steps of max_step"), "h = {h}: {msg}");
     }
 }
+
+/// Found while measuring the long campaign: the state seeds of state-plant
+/// and state-controller carried an old GUID and payload, so every one was
+/// refused at its header and the targets reached little beyond the reader.
+/// The serialized states in fuzz/corpus/state-*/raw-* (`fuzz/make_seeds.py`
+/// writes them, behind one mode byte) must be accepted by the shipped
+/// binaries.
+#[test]
+fn the_state_seeds_are_current() {
+    let corpus = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/corpus");
+    for (lib, guid, target) in [
+        (plant_lib(), plant_guid(), "state-plant"),
+        (controller_lib(), controller_guid(), "state-controller"),
+    ] {
+        let mut seen = 0;
+        for entry in std::fs::read_dir(corpus.join(target)).unwrap() {
+            let path = entry.unwrap().path();
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            let inst = if name.starts_with("raw-cs-") {
+                Instance::new(&lib, "seed", &guid, false)
+            } else if name.starts_with("raw-me-") {
+                Instance::new_me(&lib, "seed", &guid, false)
+            } else {
+                continue;
+            };
+            let inst = inst.unwrap();
+            let bytes = std::fs::read(&path).unwrap();
+            let mut s = inst.deserialize(&bytes[1..]).unwrap_or_else(|e| {
+                panic!("{target}/{name} is refused (run fuzz/make_seeds.py): {e}")
+            });
+            inst.free_state(&mut s).unwrap();
+            seen += 1;
+        }
+        assert!(seen >= 5, "{target}: {seen} raw-* seeds");
+    }
+}
