@@ -19,9 +19,9 @@
 #
 # The Rust targets are built with the stable compiler: libFuzzer's
 # instrumentation is plain LLVM passes (-Cpasses=sancov-module), and
-# AddressSanitizer (-Zsanitizer=address) is enabled through RUSTC_BOOTSTRAP=1,
-# which lets stable rustc accept that one unstable flag (FUZZ_ASAN=0 turns it
-# off).
+# AddressSanitizer (-Zsanitizer=address, with its leak check) is enabled
+# through RUSTC_BOOTSTRAP=1, which lets stable rustc accept that one
+# unstable flag (FUZZ_ASAN=0 turns it off).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="$HOME/.cargo/bin:$PATH"
