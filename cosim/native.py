@@ -3,10 +3,13 @@
 
 Same FMU binaries (extracted from the same `.fmu` files), same parameters,
 same coupling (Gauss-Seidel, as `cosim.runner.simulate`), the same record of
-y, v, P1, P2, u at every communication point and the same metrics function
-(`cosim.metrics.compute`): a scenario gives bit-identical metrics either way.
-One process per run; a failed run (an FMU error,
-the rod leaving the stroke) comes back as a status, not an exception.
+y, v, P1, P2, u at every communication point. `cosim-loop` computes the
+metrics of `cosim.metrics` as it runs, so by default only they come back over
+the pipe; with `record=True` the record comes too, and the metrics are then
+`cosim.metrics.compute` of it (bit-identical to the fmpy runner's), with
+cosim-loop's own in `native_metrics` (equal to 1e-12:
+`tests/test_native_metrics.py`). One process per run; a failed run (an FMU
+error, the rod leaving the stroke) comes back as a status, not an exception.
 """
 
 from __future__ import annotations
@@ -101,8 +104,8 @@ def _settings(f: FmuFile, side: str, values: dict) -> list[str]:
     return args
 
 
-def command(sc: Scenario, fmus=None) -> list[str]:
-    """The `cosim-loop` command line of scenario `sc`."""
+def command(sc: Scenario, fmus=None, record=False) -> list[str]:
+    """The `cosim-loop` command line of scenario `sc` (with `--record` if `record`)."""
     fmus = {**FMUS, **(fmus or {})}
     plant, ctrl = fmu_file(fmus["plant"]), fmu_file(fmus["controller"])
 
@@ -115,31 +118,42 @@ def command(sc: Scenario, fmus=None) -> list[str]:
             "--step", _fmt(sc.step), "--steps", str(sc.n_steps), "--y-ref", _fmt(sc.y_ref),
             "--d", _fmt(sc.d), "--stop", _fmt(sc.stop_time),
             *(["--plant-meas-vrs", vrs(plant, MEAS_VRS)] if sc.measured else []),
+            *(["--record"] if record else []),
             *_settings(plant, "plant", {**sc.plant, "d": sc.d}),
             *_settings(ctrl, "controller", {**sc.controller, "y_ref": sc.y_ref})]
 
 
 @dataclass
 class NativeRun:
-    """One run: `status` is "ok" or the error; on success the record and metrics."""
+    """One run: `status` is "ok" or the error; on success the metrics (and
+    the record, if asked for)."""
 
     scenario: Scenario
     status: str
     t: np.ndarray | None = None
-    data: dict = field(default_factory=dict, repr=False)  # COLUMNS name -> array
+    data: dict = field(default_factory=dict, repr=False)  # COLUMNS name -> array, with record=True
     metrics: dict = field(default_factory=dict)
+    native_metrics: dict = field(default_factory=dict)  # cosim-loop's, as it ran
     wall: float = 0.0  # process start to metrics, [s]
     loop_s: float = 0.0  # the native loop alone, [s]
     # The FMUs' messages of status Warning or worse: (side, status, category, message).
     warnings: list = field(default_factory=list)
 
 
-def simulate(sc: Scenario, fmus=None) -> NativeRun:
-    """Runs `sc` through `cosim-loop`; never raises for a failed run."""
+def _native_metrics(head: dict) -> dict:
+    """cosim-loop's metrics in the types of `cosim.metrics.compute` (null is NaN)."""
+    m = {k: float("nan") if v is None else float(v) for k, v in head["metrics"].items()}
+    m["settled"] = bool(m["settled"])
+    return m
+
+
+def simulate(sc: Scenario, fmus=None, record=False) -> NativeRun:
+    """Runs `sc` through `cosim-loop`; never raises for a failed run. With
+    `record`, also the record, and the metrics computed from it in Python."""
     wall0 = time.perf_counter()
     run = NativeRun(sc, "ok")
     try:
-        cmd = command(sc, fmus)
+        cmd = command(sc, fmus, record)
         if not pathlib.Path(cmd[0]).is_file():
             raise CosimError(f"{cmd[0]} is missing; run ./build-fmu.sh")
         proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, check=False)
@@ -155,6 +169,14 @@ def simulate(sc: Scenario, fmus=None) -> NativeRun:
             run.status = head["status"]
             return run
         n, h = sc.n_steps, sc.step
+        if head["samples"] != n + 1:
+            raise CosimError(f"cosim-loop returned {head['samples']} samples, not {n + 1}")
+        run.native_metrics = _native_metrics(head)
+        stats = {"plant_steps_per_s": head["plant_steps"] / (n * h),
+                 "plant_rhs_per_s": head["plant_rhs"] / (n * h)}
+        if not record:
+            run.metrics = {**run.native_metrics, **stats}
+            return run
         rec = np.frombuffer(body, dtype="<f8")
         if head["samples"] != n + 1 or rec.size != (n + 1) * len(COLUMNS):
             raise CosimError(f"cosim-loop returned {rec.size} values for {n + 1} samples")
@@ -168,8 +190,7 @@ def simulate(sc: Scenario, fmus=None) -> NativeRun:
         run.data = {c: rec[:, i] for i, c in enumerate(COLUMNS)}
         d = run.data
         run.metrics = metrics.compute(run.t, d["y"], d["v"], d["P1"], d["P2"], sc.y_ref, sc.d, d["u"])
-        run.metrics["plant_steps_per_s"] = head["plant_steps"] / (n * h)
-        run.metrics["plant_rhs_per_s"] = head["plant_rhs"] / (n * h)
+        run.metrics.update(stats)
     except Exception as e:  # noqa: BLE001  (a status, by design)
         run.status = str(e) if isinstance(e, CosimError) else f"{type(e).__name__}: {e}"
     finally:

@@ -151,7 +151,7 @@ def controller_scenario5():
     """Scenario 5 (ISMC_realizable, sign, λ = 90, explicit, h = 10 µs) in the
     native master, plant FMU and controller FMU."""
     sc = scenario("realizable_sign")
-    run = native.simulate(sc)
+    run = native.simulate(sc, record=True)
     if run.status != "ok":
         raise SystemExit(f"scenario 5: {run.status}")
     t, d = run.t, run.data

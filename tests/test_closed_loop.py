@@ -196,7 +196,7 @@ def test_native_loop_equals_fmpy_runner(runs, name):
     from cosim import native
 
     ref = runs[name]
-    got = native.simulate(ref.scenario)
+    got = native.simulate(ref.scenario, record=True)
     assert got.status == "ok", got.status
     for col in native.COLUMNS:
         assert np.array_equal(got.data[col], ref[col]), f"{col} differs"

@@ -41,7 +41,7 @@ GRID = [(h, s, f) for h in STEPS for s in SWITCHINGS for f in FEEDBACKS]
 @pytest.fixture(scope="module")
 def grid():
     with ThreadPoolExecutor(max_workers=os.cpu_count()) as pool:
-        runs = list(pool.map(lambda c: native.simulate(case(*c)), GRID))
+        runs = list(pool.map(lambda c: native.simulate(case(*c), record=True), GRID))
     return dict(zip(GRID, runs))
 
 

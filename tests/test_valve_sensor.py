@@ -66,7 +66,7 @@ def test_without_the_valve_model_the_law_chatters(runs):
 
 def test_native_master_wires_the_sensors_the_same_way(runs):
     (sc,) = scenarios.select(scenarios.load(), ["realistic_1ms"])
-    nat = native.simulate(sc)
+    nat = native.simulate(sc, record=True)
     assert nat.status == "ok", nat.status
     r = runs["realistic_1ms"]
     for c in ("y", "v", "P1", "P2", "u"):

@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 pub mod closed_loop;
+pub mod metrics;
 pub mod shadow;
 
 /// The value reference of the variable `name` in model `M`'s table.

@@ -6,7 +6,7 @@
 //! cosim-loop --plant LIB GUID --controller LIB GUID
 //!            --plant-vrs U,D,Y,V,P1,P2[,N_STEPS,N_RHS] --controller-vrs Y_REF,Y,V,P1,P2,U
 //!            --step H --steps N --y-ref Y_REF --d D [--stop T]
-//!            [--plant-meas-vrs Y_MEAS,P1_MEAS,P2_MEAS]
+//!            [--plant-meas-vrs Y_MEAS,P1_MEAS,P2_MEAS] [--record]
 //!            [--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]... [--bool plant|controller VR 0|1]...
 //! ```
 //!
@@ -15,17 +15,23 @@
 //! P1, P2; the record still holds the true signals.
 //! The coupling is the Python runner's Gauss–Seidel order; the record is the
 //! plant's y, v, P1, P2 and the controller's u at t_k = k·h for k = 0..=N.
+//! The step-response metrics of `cosim/metrics.py` are computed from it as
+//! the loop runs ([`fmi_host::metrics`]); the record itself is only kept and
+//! sent with `--record`.
 //!
 //! Output on stdout: one line of JSON (`status` "ok" or the error message,
-//! `samples`, `columns`, the plant's solver statistics, the timings and
-//! `warnings`, the FMUs' log messages of status Warning or worse as
+//! `samples`, `columns`, the plant's solver statistics, the timings,
+//! `metrics` (named as `cosim.metrics.compute` names them; null if not
+//! finite) and `warnings`, the FMUs' log messages of status Warning or worse as
 //! `[side, status, category, message]`, at most `MAX_WARNINGS` a side), then,
-//! if the run succeeded, `samples` rows of the columns as little-endian f64.
+//! with `--record` and if the run succeeded, `samples` rows of the columns as
+//! little-endian f64.
 //! A failed run (an FMU error, the rod leaving the stroke) is a JSON status
 //! with exit code 0; wrong arguments exit with code 2 and a message on stderr.
 
 use fmi_host::Library;
 use fmi_host::closed_loop::{ClosedLoop, ControllerVrs, PlantVrs, Setup, Side};
+use fmi_host::metrics::{Accumulator, Metrics};
 use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
@@ -33,7 +39,7 @@ use std::time::Instant;
 
 const USAGE: &str = "usage: cosim-loop --plant LIB GUID --controller LIB GUID \
 --plant-vrs U,D,Y,V,P1,P2[,N_STEPS,N_RHS] --controller-vrs Y_REF,Y,V,P1,P2,U \
---step H --steps N --y-ref Y_REF --d D [--stop T] [--plant-meas-vrs Y_MEAS,P1_MEAS,P2_MEAS] \
+--step H --steps N --y-ref Y_REF --d D [--stop T] [--plant-meas-vrs Y_MEAS,P1_MEAS,P2_MEAS] [--record] \
 [--real plant|controller VR VALUE]... [--int plant|controller VR VALUE]... [--bool plant|controller VR 0|1]...";
 
 /// The parsed command line.
@@ -49,6 +55,7 @@ struct Args {
     y_ref: Option<f64>,
     d: Option<f64>,
     stop: Option<f64>,
+    record: bool,
     reals: [Vec<(u32, f64)>; 2],
     ints: [Vec<(u32, i32)>; 2],
     bools: [Vec<(u32, bool)>; 2],
@@ -91,6 +98,7 @@ fn parse(argv: &[String]) -> Result<Args, String> {
             "--y-ref" => a.y_ref = Some(parse_num(flag, next("Y_REF")?)?),
             "--d" => a.d = Some(parse_num(flag, next("D")?)?),
             "--stop" => a.stop = Some(parse_num(flag, next("T")?)?),
+            "--record" => a.record = true,
             "--real" => {
                 let i = side_index(next("plant|controller")?)?;
                 let vr = parse_num(flag, next("VR")?)?;
@@ -117,8 +125,17 @@ fn parse(argv: &[String]) -> Result<Args, String> {
     Ok(a)
 }
 
-/// The run the arguments describe, and the plant's statistics VRs (if given).
-fn setup(a: Args) -> Result<(Setup, Option<[u32; 2]>, u64), String> {
+/// What to run: the setup, the plant's statistics VRs (if given), the
+/// number of steps and whether to send the record.
+struct Run {
+    setup: Setup,
+    stats_vrs: Option<[u32; 2]>,
+    n: u64,
+    record: bool,
+}
+
+/// The run the arguments describe.
+fn setup(a: Args) -> Result<Run, String> {
     let missing = |what: &str| format!("missing {what}");
     let load = |(lib, guid): (String, String), reals, ints, bools| -> Result<Side, String> {
         Ok(Side {
@@ -173,7 +190,12 @@ fn setup(a: Args) -> Result<(Setup, Option<[u32; 2]>, u64), String> {
         stop_time: a.stop,
     };
     let stats = (pv.len() == 8).then(|| [pv[6], pv[7]]);
-    Ok((s, stats, n))
+    Ok(Run {
+        setup: s,
+        stats_vrs: stats,
+        n,
+        record: a.record,
+    })
 }
 
 /// Values per record row: y, v, P1, P2, u.
@@ -187,19 +209,55 @@ struct Outcome {
     status: String,
     /// (side, status, category, message) of status Warning or worse.
     warnings: Vec<(&'static str, i32, String, String)>,
+    /// The record (with `--record`), `COLUMNS` values per sample.
     record: Vec<f64>,
+    samples: u64,
+    metrics: Option<Metrics>,
     stats: [f64; 2],
     init_s: f64,
     loop_s: f64,
 }
 
-/// Runs `n` steps, recording y, v, P1, P2 and u at every communication point.
-fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
+/// The samples of a run: the metrics as it goes, and the record if kept.
+struct Sink {
+    metrics: Accumulator,
+    record: Option<Vec<f64>>,
+    h: f64,
+    samples: u64,
+}
+
+impl Sink {
+    /// The sample at t_k (k = the samples so far); refuses a non-finite one.
+    fn push(&mut self, x: [f64; COLUMNS]) -> Result<(), String> {
+        if !x.iter().all(|v| v.is_finite()) {
+            let names = ["y", "v", "P1", "P2", "u"];
+            let bad: Vec<&str> = (0..COLUMNS)
+                .filter(|&i| !x[i].is_finite())
+                .map(|i| names[i])
+                .collect();
+            let t = self.samples as f64 * self.h;
+            return Err(format!("non-finite {bad:?} at t = {t} s"));
+        }
+        let [y, v, p1, p2, u] = x;
+        self.metrics.push(y, v, p1, p2, u);
+        if let Some(rec) = &mut self.record {
+            rec.extend_from_slice(&x);
+        }
+        self.samples += 1;
+        Ok(())
+    }
+}
+
+/// Runs `n` steps, taking y, v, P1, P2 and u at every communication point.
+fn run(r: &Run) -> Outcome {
+    let (s, n) = (&r.setup, r.n);
     let t0 = Instant::now();
     let mut out = Outcome {
         status: "ok".into(),
         warnings: Vec::new(),
         record: Vec::new(),
+        samples: 0,
+        metrics: None,
         stats: [f64::NAN; 2],
         init_s: 0.0,
         loop_s: 0.0,
@@ -213,11 +271,18 @@ fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
     };
     out.init_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let mut rec = Vec::with_capacity(COLUMNS * (n as usize + 1));
+    let mut sink = Sink {
+        metrics: Accumulator::new(s.h, n, s.y_ref, s.d),
+        record: r
+            .record
+            .then(|| Vec::with_capacity(COLUMNS * (n as usize + 1))),
+        h: s.h,
+        samples: 0,
+    };
     let result = (|| -> Result<(), String> {
         for _ in 0..n {
             let x = lp.step()?;
-            rec.extend_from_slice(&[x.y, x.v, x.p1, x.p2, x.u]);
+            sink.push([x.y, x.v, x.p1, x.p2, x.u])?;
         }
         // The point t_N: the plant's outputs, and the controller's exchange
         // (as the Python runner does for its last record row).
@@ -237,9 +302,8 @@ fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
         lp.controller
             .check(st)
             .map_err(|e| format!("t = {}: controller final exchange: {e}", lp.time()))?;
-        rec.extend_from_slice(&x);
-        rec.push(u[0]);
-        if let Some(vrs) = stats_vrs {
+        sink.push([x[0], x[1], x[2], x[3], u[0]])?;
+        if let Some(vrs) = r.stats_vrs {
             let mut counts = [0; 2];
             let st = lp.plant.get_integer(&vrs, &mut counts);
             lp.plant
@@ -261,7 +325,11 @@ fn run(s: &Setup, stats_vrs: Option<[u32; 2]>, n: u64) -> Outcome {
         }
     }
     match result {
-        Ok(()) => out.record = rec,
+        Ok(()) => {
+            out.samples = sink.samples;
+            out.metrics = Some(sink.metrics.finish());
+            out.record = sink.record.unwrap_or_default();
+        }
         Err(e) => out.status = e,
     }
     out
@@ -297,15 +365,21 @@ fn json_num(x: f64) -> String {
 
 fn main() -> ExitCode {
     let argv: Vec<String> = std::env::args().skip(1).collect();
-    let (s, stats_vrs, n) = match parse(&argv).and_then(setup) {
+    let r = match parse(&argv).and_then(setup) {
         Ok(x) => x,
         Err(e) => {
             eprintln!("cosim-loop: {e}\n{USAGE}");
             return ExitCode::from(2);
         }
     };
-    let out = run(&s, stats_vrs, n);
-    let samples = out.record.len() / COLUMNS;
+    let out = run(&r);
+    let samples = out.samples;
+    let metrics: Vec<String> = out
+        .metrics
+        .iter()
+        .flat_map(Metrics::named)
+        .map(|(k, v)| format!("{}: {}", json_str(k), json_num(v)))
+        .collect();
     let warnings: Vec<String> = out
         .warnings
         .iter()
@@ -320,12 +394,13 @@ fn main() -> ExitCode {
         .collect();
     let header = format!(
         "{{\"status\": {}, \"samples\": {samples}, \"columns\": [\"y\", \"v\", \"P1\", \"P2\", \"u\"], \
-         \"plant_steps\": {}, \"plant_rhs\": {}, \"init_s\": {}, \"loop_s\": {}, \"warnings\": [{}]}}\n",
+         \"plant_steps\": {}, \"plant_rhs\": {}, \"init_s\": {}, \"loop_s\": {}, \"metrics\": {{{}}}, \"warnings\": [{}]}}\n",
         json_str(&out.status),
         json_num(out.stats[0]),
         json_num(out.stats[1]),
         json_num(out.init_s),
         json_num(out.loop_s),
+        metrics.join(", "),
         warnings.join(", "),
     );
     let mut bytes = Vec::with_capacity(header.len() + 8 * out.record.len());
