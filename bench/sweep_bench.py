@@ -13,6 +13,11 @@ the workers (`wall_s`: the `cosim-loop` process, its 300 000 steps, the
 metrics). As a baseline it also times one `cosim.native.simulate` of scenario
 5 alone, sequentially. The load average is recorded before and after: other
 processes on the same cores slow every figure down.
+
+Two ratios against that baseline's native loop (its own clocks, wall and CPU,
+as `cosim-loop` reports them): the sweep's CPU per sample (every process of
+the sweep, start-up included, divided by the samples; target <= 1.2) and its
+wall per sample end to end (target <= 0.6 on 2 cores).
 """
 
 from __future__ import annotations
@@ -43,16 +48,20 @@ def loadavg() -> str:
         return "n/a"
 
 
-def one_sweep(n: int) -> tuple[float, float, int]:
-    """(wall end to end, median worker wall_s, failures) of one sweep of n samples."""
+def one_sweep(n: int) -> tuple[float, float, int, float]:
+    """(wall end to end, median worker wall_s, failures, CPU of all its processes) of one sweep of n samples."""
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [sys.executable, "-m", "cosim", "sweep", SCENARIO, "--vary", "plant.kl=120000:180000",
                "--samples", str(n), "--quiet", "--out", tmp]
+        c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         subprocess.run(cmd, cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
         wall = time.perf_counter() - t0
+        c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
         rows = sweep.read_csv(pathlib.Path(tmp) / "sweep.csv")
-    return wall, statistics.median(float(r["wall_s"]) for r in rows), sum(r["status"] != "ok" for r in rows)
+    cpu = c1.ru_utime - c0.ru_utime + c1.ru_stime - c0.ru_stime
+    return (wall, statistics.median(float(r["wall_s"]) for r in rows), sum(r["status"] != "ok" for r in rows),
+            cpu)
 
 
 def main() -> int:
@@ -81,22 +90,32 @@ def main() -> int:
         "",
         f"Baseline, one sample alone (`cosim.native.simulate`, scenario 5, 300 000 steps, 3 runs): "
         f"{statistics.median(r.wall for r in base):.3f} s median "
-        f"(native loop {statistics.median(r.loop_s for r in base):.3f} s); CPU time "
+        f"(native loop {statistics.median(r.loop_s for r in base):.3f} s wall, "
+        f"{statistics.median(r.loop_cpu_s for r in base):.3f} s CPU); CPU time "
         f"{statistics.median(cpu_child):.3f} s in `cosim-loop` + {statistics.median(cpu_self):.3f} s in Python.",
         "",
         f"Sweep of `{SCENARIO}` over `plant.kl`, LocalCluster, end to end as a fresh process, "
         f"{args.runs} runs each: median [min–max].",
         "",
-        "| samples | wall [s] | per sample [s] | worker wall_s per sample (median) [s] | failed | load after |",
-        "|---|---|---|---|---|---|",
+        "| samples | wall [s] | per sample [s] | worker wall_s per sample (median) [s] | CPU per sample [s] "
+        "| CPU per sample / native loop CPU (target <= 1.2) | wall per sample / native loop wall (target <= 0.6) "
+        "| failed | load after |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
+    loop_wall = statistics.median(r.loop_s for r in base)
+    loop_cpu = statistics.median(r.loop_cpu_s for r in base)
     for n in args.samples:
         res = [one_sweep(n) for _ in range(args.runs)]
         walls = [r[0] for r in res]
         med = statistics.median(walls)
+        cpus = [r[3] / n for r in res]
+        cpu = statistics.median(cpus)
         lines.append(f"| {n} | {med:.2f} [{min(walls):.2f}–{max(walls):.2f}] | {med / n:.3f} "
                      f"[{min(walls) / n:.3f}–{max(walls) / n:.3f}] | "
-                     f"{statistics.median(r[1] for r in res):.3f} | {max(r[2] for r in res)} | {loadavg()} |")
+                     f"{statistics.median(r[1] for r in res):.3f} | {cpu:.3f} [{min(cpus):.3f}–{max(cpus):.3f}] | "
+                     f"{cpu / loop_cpu:.2f} [{min(cpus) / loop_cpu:.2f}–{max(cpus) / loop_cpu:.2f}] | "
+                     f"{med / n / loop_wall:.2f} [{min(walls) / n / loop_wall:.2f}–{max(walls) / n / loop_wall:.2f}] | "
+                     f"{max(r[2] for r in res)} | {loadavg()} |")
     text = "\n".join(lines) + "\n"
     if args.out:
         pathlib.Path(args.out).write_text(text)

@@ -136,6 +136,7 @@ class NativeRun:
     native_metrics: dict = field(default_factory=dict)  # cosim-loop's, as it ran
     wall: float = 0.0  # process start to metrics, [s]
     loop_s: float = 0.0  # the native loop alone, [s]
+    loop_cpu_s: float = 0.0  # its CPU time, [s]
     # The FMUs' messages of status Warning or worse: (side, status, category, message).
     warnings: list = field(default_factory=list)
 
@@ -164,6 +165,7 @@ def simulate(sc: Scenario, fmus=None, record=False) -> NativeRun:
         line, _, body = proc.stdout.partition(b"\n")
         head = json.loads(line)
         run.loop_s = head["loop_s"] or 0.0
+        run.loop_cpu_s = head.get("loop_cpu_s") or 0.0
         run.warnings = [tuple(w) for w in head.get("warnings", [])]
         if head["status"] != "ok":
             run.status = head["status"]

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Runs every benchmark (sections 1-7: the RHS, doStep, the closed loop, work-precision, the controller at sampled
-# rates, Model Exchange of the example and the plant; fmpy ME vs CS) and writes results/bench.md (with the machine and the date),
+# Runs every benchmark (sections 1-8: the RHS, doStep, the closed loop, work-precision, the controller at sampled
+# rates, Model Exchange of the example and the plant; fmpy ME vs CS; doStep against a hand-written C RK4;
+# instruction counts under callgrind) and writes results/bench.md (with the machine and the date),
 # results/work_precision.{csv,png}, results/bench_fmpy.json, results/bench_fmpy_me.md and
 # results/bench_sweep.md (sweep throughput).
 #
@@ -23,6 +24,10 @@ if [[ "${1:-}" == "--quick" ]]; then
   SWEEP_RUNS=1
 fi
 PY=.venv/bin/python
+# Wall figures on one core (taskset -c 0), so the alternating runs of a ratio
+# share it; instruction counts (section 8) need valgrind.
+PIN=()
+command -v taskset >/dev/null && PIN=(taskset -c 0)
 [[ -x "$PY" ]] || { echo "bench.sh: $PY is missing: run scripts/setup.sh" >&2; exit 1; }
 mkdir -p results
 
@@ -62,8 +67,15 @@ echo "bench.sh: fmpy runner, scenario 5 ($FMPY_RUNS runs)" >&2
 echo "bench.sh: fmpy, the plant's open-loop second as Model Exchange and Co-Simulation" >&2
 "$PY" bench/fmpy_me_bench.py --runs "$FMPY_RUNS" --out results/bench_fmpy_me.md >/dev/null
 echo "bench.sh: fmu-bench (RHS, doStep, closed loop, work-precision)" >&2
-BODY=$(target/release/fmu-bench $QUICK --fmpy results/bench_fmpy.json \
-  --wp-csv results/work_precision.csv rhs dostep closed wp sampled me me-plant)
+BODY=$("${PIN[@]}" target/release/fmu-bench $QUICK --fmpy results/bench_fmpy.json \
+  --wp-csv results/work_precision.csv --rk4-csv results/rk4_sub.csv \
+  rhs dostep closed wp sampled me me-plant rk4)
+if command -v valgrind >/dev/null; then
+  echo "bench.sh: instruction counts (valgrind --tool=callgrind)" >&2
+  COUNTS=$(scripts/bench-counts.sh results/rk4_sub.csv)
+else
+  COUNTS="## 8. Instruction counts: not measured (valgrind is missing)"
+fi
 "$PY" bench/work_precision.py results/work_precision.csv results/work_precision.png >&2
 echo "bench.sh: sweep throughput (python -m cosim sweep, 40 samples)" >&2
 "$PY" bench/sweep_bench.py --samples 40 --runs "$SWEEP_RUNS" --out results/bench_sweep.md >/dev/null
@@ -88,6 +100,8 @@ DIRTY=$(git status --porcelain 2>/dev/null | grep -q . && echo " (with uncommitt
   echo "- Figures: median [min–max] over repeated runs; each section says what one run is."
   echo
   echo "${BODY}"
+  echo
+  echo "${COUNTS}"
   echo
   cat results/bench_fmpy_me.md
   echo

@@ -3,14 +3,20 @@
 //!
 //! ```text
 //! fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] [SECTION...]
-//! SECTION: rhs | dostep | closed | wp | me   (default: all five)
+//! SECTION: rhs | dostep | closed | wp | me | rk4   (default: all)
 //!          prof-dostep | prof-closed     (one untimed run each, for a profiler)
+//!          count fmi|inproc|c H N [SUB]  (N open-loop steps of H through the C ABI, in
+//!                                         process, or of the C RK4 with SUB sub-steps:
+//!                                         one untimed run, for callgrind)
+//!          count closed-fmi|closed-inproc H N [explicit|implicit]   (scenario 5, the same)
 //!          fingerprint                   (bit patterns of results through the C ABI,
 //!                                         to diff two builds of the FMUs)
 //! ```
 //!
 //! `--fmpy` reads the fmpy timings written by `bench/fmpy_bench.py` for the
-//! closed-loop table; `--wp-csv` writes the work–precision data for the plot.
+//! closed-loop table; `--wp-csv` writes the work–precision data for the plot;
+//! `--rk4-csv` the C RK4's sub-steps of equal accuracy (for `scripts/bench.sh`'s
+//! instruction counts).
 
 use fmi_layer::{Model, NoLog};
 use fmu_bench::harness::{Summary, ns_per_iter, sample};
@@ -37,6 +43,7 @@ struct Opts {
     quick: bool,
     fmpy: Option<String>,
     wp_csv: Option<String>,
+    rk4_csv: Option<String>,
     sections: Vec<String>,
 }
 
@@ -45,6 +52,7 @@ fn parse_args() -> Opts {
         quick: false,
         fmpy: None,
         wp_csv: None,
+        rk4_csv: None,
         sections: Vec::new(),
     };
     let mut args = std::env::args().skip(1);
@@ -53,8 +61,17 @@ fn parse_args() -> Opts {
             "--quick" => o.quick = true,
             "--fmpy" => o.fmpy = args.next(),
             "--wp-csv" => o.wp_csv = args.next(),
-            "rhs" | "dostep" | "closed" | "wp" | "sampled" | "me" | "me-plant" | "prof-dostep"
-            | "prof-closed" | "fingerprint" => o.sections.push(a),
+            "--rk4-csv" => o.rk4_csv = args.next(),
+            "rhs" | "dostep" | "closed" | "wp" | "sampled" | "me" | "me-plant" | "rk4"
+            | "prof-dostep" | "prof-closed" | "fingerprint" => o.sections.push(a),
+            "count" => {
+                let rest: Vec<String> = args.by_ref().collect();
+                if let Err(e) = count(&rest) {
+                    eprintln!("fmu-bench: count: {e}");
+                    std::process::exit(2);
+                }
+                std::process::exit(0);
+            }
             "-h" | "--help" => {
                 eprintln!(
                     "usage: fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] \
@@ -69,9 +86,11 @@ fn parse_args() -> Opts {
         }
     }
     if o.sections.is_empty() {
-        o.sections = ["rhs", "dostep", "closed", "wp", "sampled", "me", "me-plant"]
-            .map(String::from)
-            .to_vec();
+        o.sections = [
+            "rhs", "dostep", "closed", "wp", "sampled", "me", "me-plant", "rk4",
+        ]
+        .map(String::from)
+        .to_vec();
     }
     o
 }
@@ -89,6 +108,7 @@ fn main() {
             "sampled" => sampled_section(&o, &mut out),
             "me" => me_section(&o, &mut out),
             "me-plant" => me_plant_section(&o, &mut out),
+            "rk4" => rk4_section(&o, &mut out),
             "prof-dostep" => prof_dostep(),
             "prof-closed" => prof_closed(),
             "fingerprint" => fingerprint(&mut out),
@@ -1144,6 +1164,148 @@ fn wp_section(o: &Opts, out: &mut String) -> Res {
     if let Some(path) = &o.wp_csv {
         std::fs::write(path, csv).map_err(|e| format!("{path}: {e}"))?;
     }
+    Ok(())
+}
+
+// --------------------------------------- 7. doStep against a C RK4 plant
+
+/// The C RK4's sub-steps per communication step of equal accuracy: those
+/// whose error in y at 1 s is closest to the FMU's (in ratio; 1 to 64).
+fn equal_accuracy_sub(h: f64, x_ref: &[f64; 4], err_fmu: f64) -> (usize, f64) {
+    let n = (1.0 / h).round() as usize;
+    let mut best = (1, f64::INFINITY, f64::INFINITY);
+    for sub in 1..=64 {
+        let e = (c_rk4::open_loop_c(h, n, sub).x[3] - x_ref[3]).abs();
+        let off = (e.max(1e-300) / err_fmu).ln().abs();
+        if off < best.2 {
+            best = (sub, e, off);
+        }
+        if e < err_fmu / 10.0 {
+            break; // errors only fall from here on (to round-off)
+        }
+    }
+    (best.0, best.1)
+}
+
+fn rk4_section(o: &Opts, out: &mut String) -> Res {
+    let runs = if o.quick { 3 } else { 11 };
+    let bin = Binaries::load()?;
+    writeln!(
+        out,
+        "## 7. Plant doStep through the C ABI against a hand-written C RK4\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "The open-loop case of section 2 (u = 0.02·sin(2π·5·t_k) held over each \
+         communication step, d = 0.1 m/s, kl = 150000 N/m, 0 → 1 s). The FMU at its \
+         defaults (rtol = atol = 1e-8) through the C ABI, per step fmi2SetReal(u), \
+         fmi2DoStep, fmi2GetReal(y); the C plant (`bench/c/rk4_plant.c`, eqs. (1)–(3) \
+         written from the paper, gcc -O2 -fno-math-errno) with a classical RK4 of \
+         h/sub, sub chosen as whose error in y at 1 s is closest to the FMU's \
+         (in ratio). Errors against the same C RK4 at 1e-7 s. Wall: runs alternate \
+         FMU / C, 100 000 communication steps each; ratio per pair, median [min–max] \
+         of {runs} (+1 warm-up). Instructions per communication step: \
+         `results/bench.md`'s callgrind rows (`scripts/bench.sh`).\n"
+    )
+    .unwrap();
+    table_head(
+        out,
+        &[
+            "h [s]",
+            "FMU error y [m] / P1 (rel.)",
+            "C RK4 sub-steps",
+            "C RK4 error y [m] / P1 (rel.)",
+            "FMU ns / step",
+            "C ns / step",
+            "ratio FMU / C",
+        ],
+    );
+    let mut csv = String::from("h,sub,err_y_fmu,err_y_c\n");
+    for h in [1e-5f64, 1e-4, 1e-3] {
+        let n = (1.0 / h).round() as usize;
+        let x_ref = c_rk4::reference(h);
+        let fmu = open_loop_fmi(&bin.plant, h, n)?;
+        let e_fmu = (fmu.x[3] - x_ref[3]).abs();
+        let (sub, e_c) = equal_accuracy_sub(h, &x_ref, e_fmu);
+        writeln!(csv, "{h:e},{sub},{e_fmu:e},{e_c:e}").unwrap();
+        let p1_c = c_rk4::open_loop_c(h, n, sub).x[0];
+        let rel = |a: f64| (a - x_ref[0]).abs() / x_ref[0];
+        let reps = (100_000 / n).max(1);
+        let (mut f_ns, mut c_ns, mut ratio) = (vec![], vec![], vec![]);
+        for r in 0..=runs {
+            let (mut fa, mut ca) = (0.0, 0.0);
+            for _ in 0..reps {
+                fa += open_loop_fmi(&bin.plant, h, n)?.secs;
+                ca += c_rk4::open_loop_c(h, n, sub).secs;
+            }
+            if r == 0 {
+                continue;
+            }
+            let m = (n * reps) as f64;
+            f_ns.push(fa * 1e9 / m);
+            c_ns.push(ca * 1e9 / m);
+            ratio.push(fa / ca);
+        }
+        let ratio = Summary::of(&ratio);
+        writeln!(
+            out,
+            "| {h:e} | {e_fmu:.2e} / {:.2e} | {sub} | {e_c:.2e} / {:.2e} | {} | {} | {} |",
+            rel(fmu.x[0]),
+            rel(p1_c),
+            Summary::of(&f_ns).show(0),
+            Summary::of(&c_ns).show(0),
+            ratio.show(3)
+        )
+        .unwrap();
+        target(
+            &format!("plant doStep (C ABI) / C RK4 of equal accuracy, h = {h:e} s"),
+            "≤ 1.0×",
+            ratio.show(3),
+            ratio.median <= 1.0,
+        );
+    }
+    writeln!(out).unwrap();
+    if let Some(path) = &o.rk4_csv {
+        std::fs::write(path, csv).map_err(|e| format!("{path}: {e}"))?;
+    }
+    Ok(())
+}
+
+/// The discretization named by `count`'s fourth argument (default explicit).
+fn disc(args: &[String]) -> Result<Discretization, String> {
+    match args.get(3).map(String::as_str) {
+        None | Some("explicit") => Ok(Discretization::Explicit),
+        Some("implicit") => Ok(Discretization::Implicit),
+        Some(x) => Err(format!("unknown discretization {x:?}")),
+    }
+}
+
+/// `count fmi|inproc H N`, `count c H N SUB`, `count closed-fmi|closed-inproc
+/// H N [explicit|implicit]`: one untimed run of N communication steps of the
+/// open-loop case or of scenario 5 (for instruction counts under callgrind).
+fn count(args: &[String]) -> Res {
+    let num = |i: usize| -> Result<f64, String> {
+        args.get(i)
+            .ok_or("usage: count fmi|inproc|c H N [SUB]")?
+            .parse::<f64>()
+            .map_err(|e| e.to_string())
+    };
+    let (h, n) = (num(1)?, num(2)? as usize);
+    let x = match args.first().map(String::as_str) {
+        Some("fmi") => open_loop_fmi(&Binaries::load()?.plant, h, n)?.x,
+        Some("inproc") => open_loop_inproc(h, n)?.x,
+        Some("closed-fmi") => closed_loop_fmi_with(&Binaries::load()?, h, n, disc(args)?)?.last
+            [1..5]
+            .try_into()
+            .unwrap(),
+        Some("closed-inproc") => closed_loop_inproc_rec_with(h, n, disc(args)?)?.0.last[1..5]
+            .try_into()
+            .unwrap(),
+        Some("c") => c_rk4::open_loop_c(h, n, num(3)? as usize).x,
+        _ => return Err("usage: count fmi|inproc|c H N [SUB]".into()),
+    };
+    eprintln!("count: final state {x:?}");
     Ok(())
 }
 

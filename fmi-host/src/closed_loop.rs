@@ -3,7 +3,9 @@
 //! communication point `t_k = k·h` the master reads the plant's outputs
 //! y, v, P1, P2, sets them (and y_ref) as the controller's inputs, reads the
 //! controller's direct-feedthrough output u, sets the plant's inputs u and d,
-//! and steps both FMUs from t_k to t_k + h.
+//! and steps both FMUs from t_k to t_k + h. The constant sources y_ref and d
+//! are set once, after initialization (an FMU input keeps its value until it
+//! is set again, and it is part of a saved FMU state), not at every step.
 //!
 //! Time is `k·h`, computed, never accumulated, so it matches the FMUs' own
 //! drift-free clock exactly.
@@ -175,6 +177,16 @@ impl ClosedLoop {
                 &s.controller.bools,
             )
             .map_err(|e| format!("controller: {e}"))?;
+        let st = self
+            .controller
+            .set_real(&[s.controller_vrs.y_ref], &[s.y_ref]);
+        self.controller
+            .check(st)
+            .map_err(|e| format!("controller fmi2SetReal(y_ref): {e}"))?;
+        let st = self.plant.set_real(&[s.plant_vrs.d], &[s.d]);
+        self.plant
+            .check(st)
+            .map_err(|e| format!("plant fmi2SetReal(d): {e}"))?;
         self.k = 0;
         Ok(())
     }
@@ -206,12 +218,10 @@ impl ClosedLoop {
             .check(st)
             .map_err(|e| format!("t = {t}: plant fmi2GetReal: {e}"))?;
         let [y, v, p1, p2] = x;
-        let seen = self
+        let [_, seen @ ..] = self
             .controller_inputs(x)
             .map_err(|e| format!("t = {t}: {e}"))?;
-        let st = self
-            .controller
-            .set_real(&[cv.y_ref, cv.y, cv.v, cv.p1, cv.p2], &seen);
+        let st = self.controller.set_real(&[cv.y, cv.v, cv.p1, cv.p2], &seen);
         self.controller
             .check(st)
             .map_err(|e| format!("t = {t}: controller fmi2SetReal: {e}"))?;
@@ -221,7 +231,7 @@ impl ClosedLoop {
             .check(st)
             .map_err(|e| format!("t = {t}: controller fmi2GetReal: {e}"))?;
         let u = u[0];
-        let st = self.plant.set_real(&[pv.u, pv.d], &[u, self.setup.d]);
+        let st = self.plant.set_real(&[pv.u], &[u]);
         self.plant
             .check(st)
             .map_err(|e| format!("t = {t}: plant fmi2SetReal: {e}"))?;

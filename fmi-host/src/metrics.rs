@@ -142,6 +142,20 @@ impl Metrics {
     }
 }
 
+/// The first k in 0..=n with `k·h >= threshold` (n + 1 if none), exactly
+/// as the comparison on every sample would find it.
+fn first_at(h: f64, n: u64, threshold: f64) -> u64 {
+    let guess = (threshold / h).max(0.0).min(n as f64 + 1.0) as u64;
+    let mut k = guess.saturating_sub(2);
+    while k <= n && (k as f64 * h) < threshold {
+        k += 1;
+    }
+    while k > 0 && ((k - 1) as f64 * h) >= threshold {
+        k -= 1;
+    }
+    k
+}
+
 /// The metrics of a run of `n` steps of `h` (samples k = 0..=n), fed one
 /// sample at a time with [`Accumulator::push`].
 #[derive(Debug, Clone)]
@@ -150,12 +164,12 @@ pub struct Accumulator {
     n: u64,
     y_ref: f64,
     d: f64,
-    /// Thresholds on t of the windows (`t >= threshold`), as the Python
-    /// expressions compute them.
-    t_last_half: f64,
-    t_last_second: f64,
-    t_ripple: f64,
-    t_50ms: f64,
+    /// The first sample of each window: the first k whose `t_k = k·h`
+    /// passes the Python expression's `t >= threshold`.
+    k_last_half: u64,
+    k_last_second: u64,
+    k_ripple: u64,
+    k_50ms: u64,
     /// The last sample index outside the 5 % band.
     last_outside: Option<u64>,
     y: Range,
@@ -179,10 +193,10 @@ impl Accumulator {
             n,
             y_ref,
             d,
-            t_last_half: t_end - 0.5 - 1e-12,
-            t_last_second: t_end - 1.0 - 1e-12,
-            t_ripple: 1.0 - 1e-12,
-            t_50ms: 0.05 - 1e-12,
+            k_last_half: first_at(h, n, t_end - 0.5 - 1e-12),
+            k_last_second: first_at(h, n, t_end - 1.0 - 1e-12),
+            k_ripple: first_at(h, n, 1.0 - 1e-12),
+            k_50ms: first_at(h, n, 0.05 - 1e-12),
             last_outside: None,
             y: Range::default(),
             y_tail: Range::default(),
@@ -200,24 +214,23 @@ impl Accumulator {
     pub fn push(&mut self, y: f64, v: f64, p1: f64, p2: f64, u: f64) {
         let k = self.samples;
         self.samples += 1;
-        let t = k as f64 * self.h;
         if (y - self.y_ref).abs() > 0.05 * self.y_ref.abs() {
             self.last_outside = Some(k);
         }
         self.y.push(y);
-        if t >= self.t_last_half {
+        if k >= self.k_last_half {
             self.y_tail.push(y);
             self.y_tail_mean.push(y);
         }
-        if t >= self.t_ripple {
+        if k >= self.k_ripple {
             self.ripple.push(v + self.d);
         }
-        if t >= self.t_last_second {
+        if k >= self.k_last_second {
             self.u_tail.push(u);
         }
         self.p1.push(p1);
         self.p2.push(p2);
-        if t >= self.t_50ms {
+        if k >= self.k_50ms {
             self.p_50ms.push(p1);
             self.p_50ms.push(p2);
         }
@@ -290,6 +303,29 @@ mod tests {
             (0.0, 12.0, -1.2, 0.0)
         );
         assert_eq!((m.p_min_50ms, m.p_max_50ms), (-1.2, 12.0));
+    }
+
+    /// The window starts equal the first sample passing the comparison.
+    #[test]
+    fn window_starts() {
+        for (h, n) in [
+            (1e-5, 300_000u64),
+            (1e-3, 3000),
+            (2e-3, 1500),
+            (0.3, 7),
+            (1e-4, 4),
+        ] {
+            for thr in [
+                -1.0,
+                0.05 - 1e-12,
+                1.0 - 1e-12,
+                n as f64 * h - 0.5 - 1e-12,
+                1e9,
+            ] {
+                let want = (0..=n).find(|&k| k as f64 * h >= thr).unwrap_or(n + 1);
+                assert_eq!(first_at(h, n, thr), want, "h {h}, n {n}, threshold {thr}");
+            }
+        }
     }
 
     /// A run that ends outside the band: Ts5 is the last sample's time.

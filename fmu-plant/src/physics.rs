@@ -47,7 +47,7 @@ impl Orifice {
     }
 
     /// The orifice's root of a pressure drop `dp` [Pa] → [Pa^1/2].
-    #[inline]
+    #[inline(always)]
     pub fn root(self, dp: f64) -> f64 {
         match self {
             Orifice::Paper => dp.max(0.0).sqrt(),
@@ -143,13 +143,13 @@ impl Params {
     };
 
     /// Chamber volumes `(V0 + S1·y, V0 − S2·y)` [m³].
-    #[inline]
+    #[inline(always)]
     pub fn volumes(&self, y: f64) -> (f64, f64) {
         (self.V0 + self.S1 * y, self.V0 - self.S2 * y)
     }
 
     /// Whether both chamber volumes are positive at `y` (inside the stroke).
-    #[inline]
+    #[inline(always)]
     pub fn in_stroke(&self, y: f64) -> bool {
         let (v1, v2) = self.volumes(y);
         v1 > 0.0 && v2 > 0.0
@@ -161,13 +161,13 @@ impl Params {
     }
 
     /// Leakage term `α(Ps + Pr − 2P)/(1 + γ|u|)` shared by (2) and (3).
-    #[inline]
+    #[inline(always)]
     fn leakage(&self, p: f64, u: f64) -> f64 {
         self.alpha * (self.Ps + self.Pr - 2.0 * p) / (1.0 + self.gamma * u.abs())
     }
 
     /// Flow into chamber 1 [m³/s], eq. (2).
-    #[inline]
+    #[inline(always)]
     pub fn q1(&self, p1: f64, u: f64) -> f64 {
         let o = self.orifice;
         // (2): u ≥ 0 meters supply → chamber 1; u < 0 meters chamber 1 → return.
@@ -180,7 +180,7 @@ impl Params {
     }
 
     /// Flow into chamber 2 [m³/s], eq. (3).
-    #[inline]
+    #[inline(always)]
     pub fn q2(&self, p2: f64, u: f64) -> f64 {
         let o = self.orifice;
         // (3): u ≥ 0 meters chamber 2 → return; u < 0 meters supply → chamber 2.
@@ -199,7 +199,7 @@ impl Params {
     }
 
     /// Whether `y` is beyond an end stop (always false without end stops).
-    #[inline]
+    #[inline(always)]
     pub fn in_contact(&self, y: f64) -> bool {
         self.end_stops && (y < self.y_min || y > self.y_max)
     }
@@ -209,7 +209,7 @@ impl Params {
     /// `F = k_stop·δ + d_stop·δ·dδ/dt` for a penetration `δ > 0`, never
     /// pulling (clamped at 0). Exactly 0 between the stops and without end
     /// stops.
-    #[inline]
+    #[inline(always)]
     pub fn stop_force(&self, y: f64, ydot: f64) -> f64 {
         if !self.end_stops {
             0.0
@@ -240,7 +240,7 @@ impl Params {
     /// liquid with air dissolution. `E = B` exactly at and above
     /// `P_dissolve`; as `p → 0`, `E → n·p → 0`, so a chamber pressure cannot
     /// reach 0. `E = 0` for `p ≤ 0`.
-    #[inline]
+    #[inline(always)]
     pub fn bulk_modulus(&self, p: f64) -> f64 {
         if !self.cavitation || p >= self.P_dissolve {
             return self.B;
@@ -267,7 +267,7 @@ impl Params {
     /// becomes [`Params::bulk_modulus`] of each chamber's pressure. Outside
     /// the stroke the result is meaningless (a chamber volume is ≤ 0);
     /// callers check [`Params::in_stroke`].
-    #[inline]
+    #[inline(always)]
     pub fn rhs(&self, x: &State, u: f64, d: f64, f_load: f64) -> State {
         let (p1, p2, y) = (x[P1], x[P2], x[Y]);
         let (v1, v2) = self.volumes(y);
@@ -290,7 +290,7 @@ impl Params {
     /// and the perturbation `d` must not keep compressing a chamber whose
     /// volume no longer changes (with `v`, P1 and P2 would drift without
     /// bound at a stop whenever `d ≠ 0`).
-    #[inline]
+    #[inline(always)]
     pub fn balance(&self, x: &State, u: f64, d: f64, f_load: f64) -> (f64, f64, f64) {
         let (p1, p2, v, y) = (x[P1], x[P2], x[V], x[Y]);
         let contact = self.in_contact(y);

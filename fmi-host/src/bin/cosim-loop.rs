@@ -20,7 +20,8 @@
 //! sent with `--record`.
 //!
 //! Output on stdout: one line of JSON (`status` "ok" or the error message,
-//! `samples`, `columns`, the plant's solver statistics, the timings,
+//! `samples`, `columns`, the plant's solver statistics, the timings (the
+//! loop's wall and CPU time),
 //! `metrics` (named as `cosim.metrics.compute` names them; null if not
 //! finite) and `warnings`, the FMUs' log messages of status Warning or worse as
 //! `[side, status, category, message]`, at most `MAX_WARNINGS` a side), then,
@@ -216,6 +217,19 @@ struct Outcome {
     stats: [f64; 2],
     init_s: f64,
     loop_s: f64,
+    /// CPU time of the loop (this thread) [s].
+    loop_cpu_s: f64,
+}
+
+/// CPU time of the calling thread [s].
+fn thread_cpu_s() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: a valid clock id and a valid out pointer.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
 }
 
 /// The samples of a run: the metrics as it goes, and the record if kept.
@@ -261,6 +275,7 @@ fn run(r: &Run) -> Outcome {
         stats: [f64::NAN; 2],
         init_s: 0.0,
         loop_s: 0.0,
+        loop_cpu_s: 0.0,
     };
     let mut lp = match ClosedLoop::new(s, "cosim-loop") {
         Ok(lp) => lp,
@@ -271,6 +286,7 @@ fn run(r: &Run) -> Outcome {
     };
     out.init_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
+    let cpu1 = thread_cpu_s();
     let mut sink = Sink {
         metrics: Accumulator::new(s.h, n, s.y_ref, s.d),
         record: r
@@ -314,6 +330,7 @@ fn run(r: &Run) -> Outcome {
         Ok(())
     })();
     out.loop_s = t1.elapsed().as_secs_f64();
+    out.loop_cpu_s = thread_cpu_s() - cpu1;
     for (side, inst) in [("plant", &lp.plant), ("controller", &lp.controller)] {
         if let Ok(m) = inst.messages.lock() {
             out.warnings.extend(
@@ -394,12 +411,13 @@ fn main() -> ExitCode {
         .collect();
     let header = format!(
         "{{\"status\": {}, \"samples\": {samples}, \"columns\": [\"y\", \"v\", \"P1\", \"P2\", \"u\"], \
-         \"plant_steps\": {}, \"plant_rhs\": {}, \"init_s\": {}, \"loop_s\": {}, \"metrics\": {{{}}}, \"warnings\": [{}]}}\n",
+         \"plant_steps\": {}, \"plant_rhs\": {}, \"init_s\": {}, \"loop_s\": {}, \"loop_cpu_s\": {}, \"metrics\": {{{}}}, \"warnings\": [{}]}}\n",
         json_str(&out.status),
         json_num(out.stats[0]),
         json_num(out.stats[1]),
         json_num(out.init_s),
         json_num(out.loop_s),
+        json_num(out.loop_cpu_s),
         metrics.join(", "),
         warnings.join(", "),
     );
