@@ -14,10 +14,14 @@ metrics). As a baseline it also times one `cosim.native.simulate` of scenario
 5 alone, sequentially. The load average is recorded before and after: other
 processes on the same cores slow every figure down.
 
-Two ratios against that baseline's native loop (its own clocks, wall and CPU,
-as `cosim-loop` reports them): the sweep's CPU per sample (every process of
-the sweep, start-up included, divided by the samples; target <= 1.2) and its
-wall per sample end to end (target <= 0.6 on 2 cores).
+Then one sweep of the same samples in this process (`cosim.sweep.run`), for
+two ratios per sample against the native loop's own clocks (as `cosim-loop`
+reports them): the sweep's CPU per sample (its `cosim-loop` process, wait4,
+plus the worker thread's, against the loop's CPU in that sample; target
+<= 1.2) and its wall per sample, first submission to last result divided by
+the samples, against the baseline's loop wall alone (target <= 0.6 on 2
+cores). The end-to-end table divides every process's CPU, start-up included,
+by the samples.
 """
 
 from __future__ import annotations
@@ -64,6 +68,20 @@ def one_sweep(n: int) -> tuple[float, float, int, float]:
             cpu)
 
 
+def in_process_sweep(sc, n: int, loop_wall: float) -> list[str]:
+    """The per-sample ratios of one sweep of n samples run in this process."""
+    sw = sweep.run(sc, [sweep.parse_vary("plant.kl=120000:180000", False)], samples=n, progress=False)
+    ok = [r for r in sw.rows if r["status"] == "ok"]
+    cpu = [r["cpu_s"] / r["loop_cpu_s"] for r in ok]
+    return [
+        f"Per sample, one sweep of {n} samples in this process (`cosim.sweep.run`, LocalCluster, "
+        f"load after {loadavg()}): CPU (its cosim-loop process and worker thread) / the native loop's CPU "
+        f"in that sample {statistics.median(cpu):.3f} [{min(cpu):.3f}–{max(cpu):.3f}] (target <= 1.2); "
+        f"wall per sample (first submission to last result, {sw.run_wall:.2f} s / {n}) / the native loop "
+        f"of one sample alone ({loop_wall:.3f} s) {sw.run_wall / n / loop_wall:.3f} (target <= 0.6 on 2 cores).",
+    ]
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--samples", type=int, nargs="+", default=[40])
@@ -104,6 +122,7 @@ def main() -> int:
     ]
     loop_wall = statistics.median(r.loop_s for r in base)
     loop_cpu = statistics.median(r.loop_cpu_s for r in base)
+    per_sample = in_process_sweep(sc, args.samples[0], loop_wall)
     for n in args.samples:
         res = [one_sweep(n) for _ in range(args.runs)]
         walls = [r[0] for r in res]
@@ -116,7 +135,7 @@ def main() -> int:
                      f"{cpu / loop_cpu:.2f} [{min(cpus) / loop_cpu:.2f}–{max(cpus) / loop_cpu:.2f}] | "
                      f"{med / n / loop_wall:.2f} [{min(walls) / n / loop_wall:.2f}–{max(walls) / n / loop_wall:.2f}] | "
                      f"{max(r[2] for r in res)} | {loadavg()} |")
-    text = "\n".join(lines) + "\n"
+    text = "\n".join(lines + ["", *per_sample]) + "\n"
     if args.out:
         pathlib.Path(args.out).write_text(text)
     print(text, end="")

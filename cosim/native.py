@@ -137,8 +137,21 @@ class NativeRun:
     wall: float = 0.0  # process start to metrics, [s]
     loop_s: float = 0.0  # the native loop alone, [s]
     loop_cpu_s: float = 0.0  # its CPU time, [s]
+    child_cpu_s: float = 0.0  # CPU time of the whole cosim-loop process, [s]
     # The FMUs' messages of status Warning or worse: (side, status, category, message).
     warnings: list = field(default_factory=list)
+
+
+def _run(cmd: list[str]) -> tuple[int, bytes, bytes, float]:
+    """(exit code, stdout, stderr, CPU time [s]) of the process `cmd`: its own
+    CPU time from wait4, exact even when other threads run processes too."""
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    with proc:
+        stdout = proc.stdout.read()  # cosim-loop writes stderr only on wrong arguments: a few lines
+        stderr = proc.stderr.read()
+        _, status, ru = os.wait4(proc.pid, 0)
+        proc.returncode = os.waitstatus_to_exitcode(status)
+    return proc.returncode, stdout, stderr, ru.ru_utime + ru.ru_stime
 
 
 def _native_metrics(head: dict) -> dict:
@@ -157,12 +170,11 @@ def simulate(sc: Scenario, fmus=None, record=False) -> NativeRun:
         cmd = command(sc, fmus, record)
         if not pathlib.Path(cmd[0]).is_file():
             raise CosimError(f"{cmd[0]} is missing; run ./build-fmu.sh")
-        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, check=False)
-        if proc.returncode != 0:
-            how = (f"killed by signal {-proc.returncode}" if proc.returncode < 0
-                   else f"exit code {proc.returncode}")
-            raise CosimError(f"cosim-loop failed ({how}): {proc.stderr.decode(errors='replace').strip()}")
-        line, _, body = proc.stdout.partition(b"\n")
+        code, stdout, stderr, run.child_cpu_s = _run(cmd)
+        if code != 0:
+            how = f"killed by signal {-code}" if code < 0 else f"exit code {code}"
+            raise CosimError(f"cosim-loop failed ({how}): {stderr.decode(errors='replace').strip()}")
+        line, _, body = stdout.partition(b"\n")
         head = json.loads(line)
         run.loop_s = head["loop_s"] or 0.0
         run.loop_cpu_s = head.get("loop_cpu_s") or 0.0

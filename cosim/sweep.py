@@ -121,8 +121,9 @@ def draw(axes: list[Axis], samples: int | None, seed: int, grid: bool) -> list[d
 
 def run_sample(task: dict) -> dict:
     """One sample, in a Dask worker: the row of sweep.csv. Never raises."""
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.thread_time()
     row = {"sample": task["sample"], **task["values"]}
+    run = None
     try:
         fmus = task["fmus"]
         for comp, sha in task["sha256"].items():
@@ -142,6 +143,9 @@ def run_sample(task: dict) -> dict:
     except Exception as e:  # noqa: BLE001  (a status, by design)
         row["status"] = f"{type(e).__name__}: {e}"
     row["wall_s"] = time.perf_counter() - t0
+    # CPU of this sample: its cosim-loop process and this worker thread (not in sweep.csv).
+    row["cpu_s"] = (run.child_cpu_s if run else 0.0) + time.thread_time() - cpu0
+    row["loop_cpu_s"] = run.loop_cpu_s if run else float("nan")
     row["worker"] = os.getpid()
     return row
 

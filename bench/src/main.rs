@@ -1202,7 +1202,7 @@ fn rk4_section(o: &Opts, out: &mut String) -> Res {
          defaults (rtol = atol = 1e-8) through the C ABI, per step fmi2SetReal(u), \
          fmi2DoStep, fmi2GetReal(y); the C plant (`bench/c/rk4_plant.c`, eqs. (1)–(3) \
          written from the paper, gcc -O2 -fno-math-errno) with a classical RK4 of \
-         h/sub, sub chosen as whose error in y at 1 s is closest to the FMU's \
+         h/sub, sub chosen as the count whose error in y at 1 s is closest to the FMU's \
          (in ratio). Errors against the same C RK4 at 1e-7 s. Wall: runs alternate \
          FMU / C, 100 000 communication steps each; ratio per pair, median [min–max] \
          of {runs} (+1 warm-up). Instructions per communication step: \
