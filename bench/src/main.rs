@@ -2,7 +2,7 @@
 //! (the body of `results/bench.md`; `scripts/bench.sh` adds the machine).
 //!
 //! ```text
-//! fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] [SECTION...]
+//! fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] [--rk4-csv FILE.csv] [SECTION...]
 //! SECTION: rhs | dostep | closed | wp | me | rk4   (default: all)
 //!          prof-dostep | prof-closed     (one untimed run each, for a profiler)
 //!          count fmi|inproc|c H N [SUB]  (N open-loop steps of H through the C ABI, in
@@ -75,7 +75,8 @@ fn parse_args() -> Opts {
             "-h" | "--help" => {
                 eprintln!(
                     "usage: fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] \
-                     [rhs|dostep|closed|wp|me|me-plant]..."
+                     [--rk4-csv FILE.csv] [rhs|dostep|closed|wp|sampled|me|me-plant|rk4]...\n       \
+                     fmu-bench count fmi|inproc|c|closed-fmi|closed-inproc H N [SUB|DISC]"
                 );
                 std::process::exit(0);
             }
