@@ -225,8 +225,10 @@ fn me_plant_section(o: &Opts, out: &mut String) -> Res {
     let (u, d, fl) = (0.01, 0.05, 100.0);
     inst.check(inst.set_real(&[vr("u")?, vr("d")?, vr("F_load")?], &[u, d, fl]))?;
     let x = State::new(2e7, 1e7, 0.05, 0.1);
-    // SAFETY: a live instance; an array of 4.
-    inst.check(unsafe { (f.fmi2SetContinuousStates)(inst.c, x.as_ptr(), 4) })?;
+    // The six Model Exchange states: P1, P2, v, y and the (static) spool's two.
+    let x6 = [x[0], x[1], x[2], x[3], 0.0, 0.0];
+    // SAFETY: a live instance; an array of 6.
+    inst.check(unsafe { (f.fmi2SetContinuousStates)(inst.c, x6.as_ptr(), 6) })?;
     let p = Params::NOMINAL;
     let ders = [vr("der(P1)")?, vr("der(P2)")?, vr("der(v)")?, vr("der(y)")?];
     let knowns = [
@@ -246,10 +248,10 @@ fn me_plant_section(o: &Opts, out: &mut String) -> Res {
         })
     });
     let get = sample(2, runs, || {
-        let mut dx = [0.0; 4];
+        let mut dx = [0.0; 6];
         ns_per_iter(n, |_| {
-            // SAFETY: a live instance in ContinuousTimeMode, four elements.
-            let st = unsafe { (f.fmi2GetDerivatives)(black_box(inst.c), dx.as_mut_ptr(), 4) };
+            // SAFETY: a live instance in ContinuousTimeMode, six elements.
+            let st = unsafe { (f.fmi2GetDerivatives)(black_box(inst.c), dx.as_mut_ptr(), 6) };
             black_box((st, dx));
         })
     });
