@@ -1,4 +1,5 @@
-//! A small native FMI 2.0 master (Co-Simulation, and Model Exchange calls): loads an FMU binary with
+//! A small native FMI 2.0 master (Co-Simulation, and Model Exchange calls;
+//! the FMI 3.0 functions in [`fmi3`]): loads an FMU binary with
 //! dlopen and calls its C ABI exactly as a C master would. Tests use it to
 //! abuse the ABI; benchmarks use it to time `fmi2DoStep` without Python.
 //!
@@ -15,7 +16,9 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 pub mod closed_loop;
+pub mod fmi3;
 pub mod shadow;
+pub mod shadow3;
 
 /// The value reference of the variable `name` in model `M`'s table.
 pub fn vr_of<M: fmi_layer::Model>(name: &str) -> Option<u32> {
