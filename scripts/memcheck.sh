@@ -14,10 +14,14 @@
 #   model_exchange  the example FMU as Model Exchange: every function in
 #                   every state, refusals, derivatives, FMU states;
 #   plant_me        the plant as Model Exchange: derivatives and Jacobian
-#                   at 200 random points, the stroke guard, non-finite input.
-# All at their full size (about a minute in total on 2 cores).
+#                   at 200 random points, the stroke guard, non-finite input;
+#   random_calls3   the FMI 3.0 randomized call sequences of every binary
+#                   (Co-Simulation, and Model Exchange for the plant and the
+#                   example FMU), 10,000 calls each here (100,000 in cargo test);
+#   bad_input3      the FMI 3.0 bad-input cases of the plant.
+# All at their full size except random_calls3 (a few minutes in total on 2 cores).
 #
-# Usage: scripts/memcheck.sh [test names, default: all six]
+# Usage: scripts/memcheck.sh [test names, default: all eight]
 # Needs: valgrind (Debian package `valgrind`), and ./build-fmu.sh run first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,7 +38,7 @@ while read -r _ lib _; do
 done < <(target/release/fmu-pack list)
 
 tests=("$@")
-[ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation example_fmu model_exchange plant_me)
+[ ${#tests[@]} -gt 0 ] || tests=(memory random_calls state_mutation example_fmu model_exchange plant_me random_calls3 bad_input3)
 for t in "${tests[@]}"; do
   bin=$(cargo test -p fmi-host --test "$t" --no-run --message-format=json 2>/dev/null |
     python3 -c 'import json, sys
@@ -46,7 +50,7 @@ for line in sys.stdin:
   echo "== valgrind: fmi-host test $t"
   # One test thread, so the harness's own threads do not blur the report;
   # the random-call watchdog allows for valgrind's slowdown.
-  FMI_HOST_WATCHDOG_S=900 valgrind --leak-check=full --show-leak-kinds=definite,indirect,possible \
+  FMI_HOST_WATCHDOG_S=900 FMI_HOST_CALLS3=10000 valgrind --leak-check=full --show-leak-kinds=definite,indirect,possible \
     --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=1 \
     --quiet --suppressions=scripts/memcheck.supp \
     "$bin" --test-threads=1

@@ -37,8 +37,14 @@ use std::ffi::CString;
 use std::ptr;
 use std::sync::{Arc, OnceLock};
 
-/// Random calls per model and interface.
-const CALLS: u64 = 100_000;
+/// Random calls per model and interface: 100,000, or FMI_HOST_CALLS3
+/// (scripts/memcheck.sh runs fewer under valgrind).
+fn calls() -> u64 {
+    std::env::var("FMI_HOST_CALLS3")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100_000)
+}
 const TIME_VR: u32 = fmi_layer::fmi3::TIME_VR;
 
 fn lib3(file: &str) -> Arc<Library3> {
@@ -313,7 +319,8 @@ impl<M: Model> Fuzz<M> {
     }
 
     fn run(&mut self) {
-        while self.stats.calls < CALLS {
+        let calls = calls();
+        while self.stats.calls < calls {
             if self.slots.is_empty() {
                 self.instantiate();
                 continue;

@@ -27,7 +27,9 @@ static LOG: Mutex<Vec<(usize, i32, String)>> = Mutex::new(Vec::new());
 
 unsafe extern "C" fn log_message(env: *mut c_void, status: c_int, _: fmi3String, msg: fmi3String) {
     // SAFETY: the layer passes a NUL-terminated message.
-    let text = unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned();
+    let text = unsafe { CStr::from_ptr(msg) }
+        .to_string_lossy()
+        .into_owned();
     LOG.lock().unwrap().push((env as usize, status, text));
 }
 
@@ -102,7 +104,11 @@ fn step(c: fmi3Instance, t: f64, h: f64) -> (fmi3Status, f64) {
     // SAFETY: writable outputs.
     let st = unsafe { fmi3DoStep(c, t, h, 0, &mut e, &mut s, &mut r, &mut last) };
     if st == fmi3OK {
-        assert_eq!((e, s, r), (0, 0, 0), "no event, no termination, no early return");
+        assert_eq!(
+            (e, s, r),
+            (0, 0, 0),
+            "no event, no termination, no early return"
+        );
     }
     (st, last)
 }
@@ -182,7 +188,10 @@ fn typed_access_follows_the_fmi3_types() {
     // nValues must match; the time cannot be set.
     let mut xs = [0.0; 2];
     // SAFETY: two writable values, one reference.
-    assert_eq!(unsafe { fmi3GetFloat64(c, &K, 1, xs.as_mut_ptr(), 2) }, fmi3Error);
+    assert_eq!(
+        unsafe { fmi3GetFloat64(c, &K, 1, xs.as_mut_ptr(), 2) },
+        fmi3Error
+    );
     assert!(last_error(3).contains("nValues = 2"));
     let c = stepping(3);
     assert_eq!(set_f64(c, TIME, 1.0), fmi3Error);
@@ -219,7 +228,11 @@ fn setters_check_before_they_apply() {
         assert_eq!(fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 0, 0.0), fmi3OK);
         assert_eq!(fmi3ExitInitializationMode(c), fmi3Error);
     }
-    assert!(last_error(4).contains("above its maximum"), "{}", last_error(4));
+    assert!(
+        last_error(4).contains("above its maximum"),
+        "{}",
+        last_error(4)
+    );
 }
 
 #[test]
@@ -348,12 +361,18 @@ fn serialized_states_round_trip_between_the_versions() {
     }
     let mut bytes = vec![0u8; n];
     // SAFETY: n writable bytes.
-    assert_eq!(unsafe { fmi3SerializeFMUState(c, s, bytes.as_mut_ptr(), n) }, fmi3OK);
+    assert_eq!(
+        unsafe { fmi3SerializeFMUState(c, s, bytes.as_mut_ptr(), n) },
+        fmi3OK
+    );
     let d = stepping(7);
     let mut t: fmi3FMUState = ptr::null_mut();
     // SAFETY: n readable bytes, writable slot.
     unsafe {
-        assert_eq!(fmi3DeserializeFMUState(d, bytes.as_ptr(), n, &mut t), fmi3OK);
+        assert_eq!(
+            fmi3DeserializeFMUState(d, bytes.as_ptr(), n, &mut t),
+            fmi3OK
+        );
         assert_eq!(fmi3SetFMUState(d, t), fmi3OK);
     }
     assert_eq!(get_f64(d, X).to_bits(), get_f64(c, X).to_bits());

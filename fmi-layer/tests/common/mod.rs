@@ -118,4 +118,3 @@ impl Model for Tiny {
         Ok(())
     }
 }
-
