@@ -840,7 +840,12 @@ impl<M: Model> Fuzz<M> {
                 SerializedFMUStateSize | SerializeFMUState => {
                     let Some(&(p, saved)) = self.slots[i].states.first() else {
                         let mut n = 0;
-                        let st = (fns.fmi3SerializedFMUStateSize)(c, ptr::null_mut(), &mut n);
+                        let mut b = [0u8; 8];
+                        let st = if f == SerializeFMUState {
+                            (fns.fmi3SerializeFMUState)(c, ptr::null_mut(), b.as_mut_ptr(), 8)
+                        } else {
+                            (fns.fmi3SerializedFMUStateSize)(c, ptr::null_mut(), &mut n)
+                        };
                         return (
                             st,
                             Expect::Error(vec!["FMUstate", "FMUState"]),

@@ -383,3 +383,24 @@ fn serialized_states_round_trip_between_the_versions() {
     assert_eq!(st, fmi3Error);
     let _: *const c_char = ptr::null();
 }
+
+/// `nValues` must equal `nValueReferences` also for the types the model
+/// has no variable of: with no references, a mismatch was not noticed.
+#[test]
+fn n_values_is_checked_for_types_without_variables() {
+    let c = stepping(41);
+    let x = [0u64; 2];
+    // SAFETY: no references; values readable for the stated length.
+    unsafe {
+        assert_eq!(fmi3SetUInt64(c, ptr::null(), 0, x.as_ptr(), 1), fmi3Error);
+        assert!(last_error(41).contains("nValues = 1"), "{}", last_error(41));
+        assert_eq!(fmi3Reset(c), fmi3OK);
+        assert_eq!(
+            fmi3SetFloat32(c, ptr::null(), 0, x.as_ptr().cast(), 2),
+            fmi3Error
+        );
+        assert_eq!(fmi3Reset(c), fmi3OK);
+        assert_eq!(fmi3SetFloat32(c, ptr::null(), 0, ptr::null(), 0), fmi3OK);
+        fmi3FreeInstance(c);
+    }
+}

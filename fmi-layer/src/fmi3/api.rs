@@ -472,7 +472,8 @@ pub fn any<M, T>(_: &'static Variable<M>, _: T) -> Result<(), Fail> {
 }
 
 /// fmi3GetBinary and fmi3GetClock, and the setters of types the table has
-/// none of: the arrays are checked, and every value reference refused.
+/// none of: `nValues` (where the function has it) and the arrays are
+/// checked, and every value reference refused.
 ///
 /// # Safety
 /// `c` must be NULL or a live instance; the arrays as the master states.
@@ -483,10 +484,14 @@ pub unsafe fn none<M: Model>(
     vr: *const fmi3ValueReference,
     nvr: size_t,
     values_null: bool,
+    n_values: Option<size_t>,
 ) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
     with_instance::<M, _>(inst, func, |_| {
+        if let Some(n) = n_values {
+            check_n_values(n, nvr)?;
+        }
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 3.0).
         let vrs = unsafe { in_slice(vr, nvr, "valueReferences") }?;
         if values_null && nvr > 0 {

@@ -554,7 +554,7 @@ pub unsafe extern "C" fn fmi3GetBinary(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        let _ = (valueSizes, nValues);
+        let _ = valueSizes;
         api3::none::<FmuModel>(
             instance,
             Func::GetBinary,
@@ -562,6 +562,7 @@ pub unsafe extern "C" fn fmi3GetBinary(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            Some(nValues),
         )
     }
 }
@@ -586,6 +587,7 @@ pub unsafe extern "C" fn fmi3GetClock(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            None,
         )
     }
 }
@@ -604,7 +606,6 @@ pub unsafe extern "C" fn fmi3SetFloat32(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        let _ = nValues;
         api3::none::<FmuModel>(
             instance,
             Func::SetFloat32,
@@ -612,6 +613,7 @@ pub unsafe extern "C" fn fmi3SetFloat32(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            Some(nValues),
         )
     }
 }
@@ -658,7 +660,6 @@ pub unsafe extern "C" fn fmi3SetInt8(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        let _ = nValues;
         api3::none::<FmuModel>(
             instance,
             Func::SetInt8,
@@ -666,6 +667,7 @@ pub unsafe extern "C" fn fmi3SetInt8(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            Some(nValues),
         )
     }
 }
@@ -684,7 +686,6 @@ pub unsafe extern "C" fn fmi3SetUInt8(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        let _ = nValues;
         api3::none::<FmuModel>(
             instance,
             Func::SetUInt8,
@@ -692,6 +693,7 @@ pub unsafe extern "C" fn fmi3SetUInt8(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            Some(nValues),
         )
     }
 }
@@ -710,7 +712,6 @@ pub unsafe extern "C" fn fmi3SetInt16(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        let _ = nValues;
         api3::none::<FmuModel>(
             instance,
             Func::SetInt16,
@@ -718,6 +719,7 @@ pub unsafe extern "C" fn fmi3SetInt16(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            Some(nValues),
         )
     }
 }
@@ -736,7 +738,6 @@ pub unsafe extern "C" fn fmi3SetUInt16(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        let _ = nValues;
         api3::none::<FmuModel>(
             instance,
             Func::SetUInt16,
@@ -744,6 +745,7 @@ pub unsafe extern "C" fn fmi3SetUInt16(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            Some(nValues),
         )
     }
 }
@@ -790,7 +792,6 @@ pub unsafe extern "C" fn fmi3SetUInt32(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        let _ = nValues;
         api3::none::<FmuModel>(
             instance,
             Func::SetUInt32,
@@ -798,6 +799,7 @@ pub unsafe extern "C" fn fmi3SetUInt32(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            Some(nValues),
         )
     }
 }
@@ -844,7 +846,6 @@ pub unsafe extern "C" fn fmi3SetUInt64(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        let _ = nValues;
         api3::none::<FmuModel>(
             instance,
             Func::SetUInt64,
@@ -852,6 +853,7 @@ pub unsafe extern "C" fn fmi3SetUInt64(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            Some(nValues),
         )
     }
 }
@@ -898,7 +900,6 @@ pub unsafe extern "C" fn fmi3SetString(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        let _ = nValues;
         api3::none::<FmuModel>(
             instance,
             Func::SetString,
@@ -906,6 +907,7 @@ pub unsafe extern "C" fn fmi3SetString(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            Some(nValues),
         )
     }
 }
@@ -925,7 +927,7 @@ pub unsafe extern "C" fn fmi3SetBinary(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        let _ = (valueSizes, nValues);
+        let _ = valueSizes;
         api3::none::<FmuModel>(
             instance,
             Func::SetBinary,
@@ -933,6 +935,7 @@ pub unsafe extern "C" fn fmi3SetBinary(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            Some(nValues),
         )
     }
 }
@@ -957,6 +960,7 @@ pub unsafe extern "C" fn fmi3SetClock(
             valueReferences,
             nValueReferences,
             values.is_null(),
+            None,
         )
     }
 }
