@@ -148,7 +148,7 @@ fn wrong_value_references_and_types_are_refused_by_name() {
     let i = stepping();
     let n = Plant::info().variables.len() as u32;
     let mut x = [0.0];
-    assert_eq!(i.get_f64(&[n], &mut x) as i32, ERROR);
+    assert_eq!(i.get_f64(&[n], &mut x), ERROR);
     assert!(
         i.last_message()
             .contains(&format!("unknown value reference {n}"))

@@ -119,6 +119,10 @@ fn type_of<M>(k: &Kind<M>) -> T3 {
     }
 }
 
+/// Whether element i's value is refused for its variable: (kind, needle).
+type BadValue<'a, M> =
+    dyn Fn(usize, &fmi_layer::Variable<M>) -> Option<(&'static str, &'static str)> + 'a;
+
 /// The expectation of a call that the state allows.
 #[derive(Debug, Clone)]
 enum Expect {
@@ -450,7 +454,7 @@ impl<M: Model> Fuzz<M> {
         n_values: usize,
         nulls: bool,
         s: S3,
-        bad_value: &dyn Fn(usize, &fmi_layer::Variable<M>) -> Option<(&'static str, &'static str)>,
+        bad_value: &BadValue<'_, M>,
         in_range: &dyn Fn(usize, &fmi_layer::Variable<M>) -> bool,
     ) -> (Expect, Vec<&'static str>) {
         let info = M::info();
@@ -955,7 +959,8 @@ impl<M: Model> Fuzz<M> {
                         n.push("communicationStepSize");
                         k.push("non-finite");
                     }
-                    if s == S3::StepMode && !((t - t_now).abs() <= time_tolerance(t_now)) {
+                    let on_time = (t - t_now).abs() <= time_tolerance(t_now);
+                    if s == S3::StepMode && !on_time {
                         n.push("currentCommunicationPoint");
                         k.push("time");
                     }
@@ -1042,7 +1047,7 @@ impl<M: Model> Fuzz<M> {
                     let mut ndl = vec![];
                     let mut k = vec![];
                     if n != nx {
-                        ndl.push("nContinuousStates");
+                        ndl.push("but this model has");
                         k.push("length");
                     }
                     if null_p && n > 0 {
@@ -1096,7 +1101,7 @@ impl<M: Model> Fuzz<M> {
                     let mut ndl = vec![];
                     let mut k = vec![];
                     if n != want {
-                        ndl.push("n");
+                        ndl.push("but this model has");
                         k.push("length");
                     }
                     if null_p && n > 0 {
@@ -1172,7 +1177,10 @@ impl<M: Model> Fuzz<M> {
                             "{f:?} gave {out:?} with OK"
                         );
                     }
-                    let e = if mismatch {
+                    let e = if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+                        // providesDirectionalDerivatives="false" (and adjoint).
+                        Expect::Error(vec!["not provided"])
+                    } else if mismatch {
                         Expect::Error(vec!["nSeed"])
                     } else {
                         Expect::OkOr(vec![])
