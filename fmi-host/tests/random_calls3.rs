@@ -146,8 +146,9 @@ struct Data {
 struct Slot {
     inst: Instance3,
     s: S3,
-    /// Whether a parameter was set since initialization began: only then
-    /// may fmi3ExitInitializationMode refuse.
+    /// Whether a parameter may differ from its start value (set since the
+    /// last reset, or restored): only then may fmi3ExitInitializationMode
+    /// refuse.
     touched: bool,
     /// This instance's live FMU states and the machine state each holds.
     states: Vec<(State, S3)>,
@@ -653,7 +654,9 @@ impl<M: Model> Fuzz<M> {
         match f {
             F3::DoStep => self.stats.steps_ok += 1,
             F3::ExitInitializationMode => self.stats.inits_ok += 1,
-            F3::EnterInitializationMode | F3::Reset => self.slots[i].touched = false,
+            F3::Reset => self.slots[i].touched = false,
+            // A restored state may hold parameters set before it was saved.
+            F3::SetFMUState | F3::DeserializeFMUState => self.slots[i].touched = true,
             _ => {}
         }
     }
@@ -829,7 +832,7 @@ impl<M: Model> Fuzz<M> {
                         return ok((fns.fmi3FreeFMUState)(c, &mut p));
                     }
                     let j = self.rng.below(self.slots[i].states.len());
-                    let (mut p, _) = self.slots[i].states.swap_remove(j);
+                    let (mut p, saved) = self.slots[i].states.swap_remove(j);
                     let st = (fns.fmi3FreeFMUState)(c, &mut p);
                     assert!(
                         p.is_null() || st == ERROR,
@@ -837,7 +840,7 @@ impl<M: Model> Fuzz<M> {
                     );
                     if st == ERROR {
                         // Not freed (the instance was NULL or foreign): keep it.
-                        self.slots[i].states.push((p, s));
+                        self.slots[i].states.push((p, saved));
                     }
                     ok(st)
                 }
@@ -1524,7 +1527,18 @@ fn fuzz<M: Model>(label: &str, lib: Arc<Library3>, iface: If3, witness: Instance
             "foreign instance",
         ],
     };
+    // Only a model with a settable variable of the type can refuse its values.
+    let settable = |t: T3| {
+        M::info().variables.iter().any(|v| {
+            type_of(&v.kind) == t && matches!(v.causality, Causality::Parameter | Causality::Input)
+        })
+    };
     for &k in floors {
+        if (k == "bool byte" && !settable(T3::Boolean))
+            || (k == "enumeration" && !settable(T3::Int64))
+        {
+            continue;
+        }
         let n = st.refusals.get(k).copied().unwrap_or(0);
         assert!(
             n >= 20,
