@@ -1477,18 +1477,20 @@ fn fuzz<M: Model>(label: &str, lib: Arc<Library3>, iface: If3, witness: Instance
         st.by_status.iter().sum::<u64>() + st.refusals["instantiation"],
         st.calls
     );
+    // The floors are for 100,000 calls, scaled down for a shorter run.
+    let floor = |n: f64| (n * calls() as f64 / 100_000.0).ceil() as u64;
     assert!(
-        st.steps_ok > 300 || iface == If3::ModelExchange,
+        st.steps_ok > floor(300.0) || iface == If3::ModelExchange,
         "{label}: {} good steps",
         st.steps_ok
     );
     assert!(
-        st.inits_ok > 100,
+        st.inits_ok > floor(100.0),
         "{label}: {} initializations",
         st.inits_ok
     );
     assert!(
-        st.in_terminated > 1000,
+        st.in_terminated > floor(1000.0),
         "{label}: {} calls in Terminated",
         st.in_terminated
     );
@@ -1541,7 +1543,7 @@ fn fuzz<M: Model>(label: &str, lib: Arc<Library3>, iface: If3, witness: Instance
         }
         let n = st.refusals.get(k).copied().unwrap_or(0);
         assert!(
-            n >= 20,
+            n >= floor(20.0),
             "{label}: only {n} refusals of kind '{k}'; {:?}",
             st.refusals
         );
