@@ -244,7 +244,9 @@ fn open_unit(bits: u64) -> f64 {
 /// from `(seed, channel, k)`.
 pub fn normal(seed: i32, k: u64, channel: u64) -> f64 {
     let stream = mix(((seed as u32 as u64) << 2) | (channel & 3));
-    let u1 = open_unit(mix(stream ^ mix(2 * k)));
-    let u2 = open_unit(mix(stream ^ mix(2 * k + 1)));
+    // Wrapping: a restored state may carry any sample index (the same bits
+    // below 2^63).
+    let u1 = open_unit(mix(stream ^ mix(k.wrapping_mul(2))));
+    let u2 = open_unit(mix(stream ^ mix(k.wrapping_mul(2).wrapping_add(1))));
     (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
 }

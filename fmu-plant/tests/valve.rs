@@ -387,3 +387,18 @@ fn the_still_start_puts_the_spool_at_the_holding_current() {
     }
     assert!((p.state()[Y] - y0).abs() < 1e-9, "{}", p.state()[Y] - y0);
 }
+
+/// Found by the state-plant fuzz target: a restored state may carry any
+/// sample index, and 2·k overflowed from k = 2^63 on. The noise is now
+/// defined for every index (below 2^63 the same bits as before, which
+/// `same_seed_same_bits_and_a_restored_state_continues_the_sequence` and
+/// the realistic scenarios' reference results hold).
+#[test]
+fn noise_is_defined_for_every_sample_index() {
+    use fmu_plant::valve::normal;
+    for k in [1u64 << 63, (1 << 63) + 1, u64::MAX - 1, u64::MAX] {
+        for channel in 0..3 {
+            assert!(normal(7, k, channel).is_finite(), "k = {k}");
+        }
+    }
+}
