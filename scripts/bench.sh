@@ -66,10 +66,10 @@ echo "bench.sh: fmpy runner, scenario 5 ($FMPY_RUNS runs)" >&2
 
 echo "bench.sh: fmpy, the plant's open-loop second as Model Exchange and Co-Simulation" >&2
 "$PY" bench/fmpy_me_bench.py --runs "$FMPY_RUNS" --out results/bench_fmpy_me.md >/dev/null
-echo "bench.sh: fmu-bench (RHS, doStep, closed loop, work-precision)" >&2
+echo "bench.sh: fmu-bench (RHS, doStep, closed loop, work-precision, FMI 3.0 against FMI 2.0)" >&2
 BODY=$("${PIN[@]}" target/release/fmu-bench $QUICK --fmpy results/bench_fmpy.json \
   --wp-csv results/work_precision.csv --rk4-csv results/rk4_sub.csv \
-  rhs dostep closed wp sampled me me-plant rk4)
+  rhs dostep closed wp sampled me me-plant fmi3 rk4)
 if command -v valgrind >/dev/null; then
   echo "bench.sh: instruction counts (valgrind --tool=callgrind)" >&2
   COUNTS=$(scripts/bench-counts.sh results/rk4_sub.csv)

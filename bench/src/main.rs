@@ -63,7 +63,7 @@ fn parse_args() -> Opts {
             "--wp-csv" => o.wp_csv = args.next(),
             "--rk4-csv" => o.rk4_csv = args.next(),
             "rhs" | "dostep" | "closed" | "wp" | "sampled" | "me" | "me-plant" | "rk4"
-            | "prof-dostep" | "prof-closed" | "fingerprint" => o.sections.push(a),
+            | "prof-dostep" | "prof-closed" | "fingerprint" | "fmi3" => o.sections.push(a),
             "count" => {
                 let rest: Vec<String> = args.by_ref().collect();
                 if let Err(e) = count(&rest) {
@@ -75,7 +75,7 @@ fn parse_args() -> Opts {
             "-h" | "--help" => {
                 eprintln!(
                     "usage: fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] \
-                     [--rk4-csv FILE.csv] [rhs|dostep|closed|wp|sampled|me|me-plant|rk4]...\n       \
+                     [--rk4-csv FILE.csv] [rhs|dostep|closed|wp|sampled|me|me-plant|fmi3|rk4]...\n       \
                      fmu-bench count fmi|inproc|c|closed-fmi|closed-inproc H N [SUB|DISC]"
                 );
                 std::process::exit(0);
@@ -88,7 +88,7 @@ fn parse_args() -> Opts {
     }
     if o.sections.is_empty() {
         o.sections = [
-            "rhs", "dostep", "closed", "wp", "sampled", "me", "me-plant", "rk4",
+            "rhs", "dostep", "closed", "wp", "sampled", "me", "me-plant", "fmi3", "rk4",
         ]
         .map(String::from)
         .to_vec();
@@ -109,6 +109,7 @@ fn main() {
             "sampled" => sampled_section(&o, &mut out),
             "me" => me_section(&o, &mut out),
             "me-plant" => me_plant_section(&o, &mut out),
+            "fmi3" => fmi3_section(&o, &mut out),
             "rk4" => rk4_section(&o, &mut out),
             "prof-dostep" => prof_dostep(),
             "prof-closed" => prof_closed(),
@@ -347,6 +348,191 @@ fn me_table(out: &mut String, model: &str, rows: [(&str, Summary); 4]) {
         format!("{over:.1} ns"),
         over <= 50.0,
     );
+}
+
+// ---------------------------------------------------- FMI 3.0 against FMI 2.0
+
+/// The FMI 3.0 front against the FMI 2.0 front of the same binaries, in
+/// one run with the variants alternating run by run: the example FMU's
+/// Model Exchange calls against its bare RHS, and the plant's per-call
+/// Co-Simulation overhead (one input set, one output read, one step).
+fn fmi3_section(o: &Opts, out: &mut String) -> Res {
+    use fmi_host::fmi3::{Instance3, Library3};
+    use fmu_dahlquist::Dahlquist;
+    let runs = if o.quick { 5 } else { 21 };
+    let n: u64 = if o.quick { 200_000 } else { 2_000_000 };
+    let lib_path = |f: &str| match std::env::var_os("FMU_BENCH_LIB_DIR") {
+        Some(d) => std::path::PathBuf::from(d).join(f),
+        None => fmi_host::workspace_binary(f),
+    };
+    // Model Exchange, Dahlquist.
+    let me2 = me_instance::<Dahlquist>("libdahlquist.so")?;
+    let f2 = *me2.fns();
+    let lib3 = Library3::load(&lib_path("libdahlquist.so"))?;
+    let me3 =
+        Instance3::model_exchange(&lib3, "bench3", &fmi_layer::guid(Dahlquist::info()), false)?;
+    me3.init(None, &[])?;
+    let f3 = *me3.fns();
+    // SAFETY: a live instance in Event Mode.
+    me3.check(unsafe { (f3.fmi3EnterContinuousTimeMode)(me3.c) })?;
+    let mut m = fmi_layer::fresh::<Dahlquist>();
+    m.initialize(&mut NoLog)?;
+    let xs: Vec<f64> = (0..1024).map(|i| 1.0 + i as f64 * 1e-3).collect();
+    let x_of = |i: u64| xs[(i % 1024) as usize];
+    // Co-Simulation, the plant.
+    let plant = fmu_plant::Plant::info();
+    let guid = fmi_layer::guid(plant);
+    let cs_lib2 = fmi_host::Library::load(&lib_path("libhydraulic_servo.so"))?;
+    let cs2 = fmi_host::Instance::new(&cs_lib2, "bench2", &guid, false)?;
+    cs2.init(None, &[], &[])?;
+    let g2 = *cs2.fns();
+    let cs_lib3 = Library3::load(&lib_path("libhydraulic_servo.so"))?;
+    let cs3 = Instance3::co_simulation(&cs_lib3, "bench3", &guid, false)?;
+    cs3.init(None, &[])?;
+    let g3 = *cs3.fns();
+    let vr_u = plant.vr("u").ok_or("no u")?;
+    let vr_y = plant.vr("y").ok_or("no y")?;
+    let n_step: u64 = if o.quick { 20_000 } else { 100_000 };
+    let h = 1e-5;
+    let (mut t2, mut t3) = (0.0f64, 0.0f64);
+
+    const ROWS: usize = 11;
+    let mut v: Vec<Vec<f64>> = vec![Vec::new(); ROWS];
+    for r in 0..runs + 2 {
+        let mut dx = 0.0;
+        let mut y = 0.0;
+        let (mut e, mut st, mut er, mut last) = (0u8, 0u8, 0u8, 0.0f64);
+        let sample = [
+            ns_per_iter(n, |_| {
+                black_box(black_box(&m).rhs());
+            }),
+            ns_per_iter(n, |_| {
+                // SAFETY: a live instance in ContinuousTimeMode, one element.
+                let s = unsafe { (f2.fmi2GetDerivatives)(black_box(me2.c), &mut dx, 1) };
+                black_box((s, dx));
+            }),
+            ns_per_iter(n, |_| {
+                // SAFETY: a live instance in Continuous-Time Mode, one element.
+                let s =
+                    unsafe { (f3.fmi3GetContinuousStateDerivatives)(black_box(me3.c), &mut dx, 1) };
+                black_box((s, dx));
+            }),
+            ns_per_iter(n, |i| {
+                let x = x_of(i);
+                // SAFETY: as above.
+                let s1 = unsafe { (f2.fmi2SetContinuousStates)(black_box(me2.c), &x, 1) };
+                // SAFETY: as above.
+                let s2 = unsafe { (f2.fmi2GetDerivatives)(black_box(me2.c), &mut dx, 1) };
+                black_box((s1, s2, dx));
+            }),
+            ns_per_iter(n, |i| {
+                let x = x_of(i);
+                // SAFETY: as above.
+                let s1 = unsafe { (f3.fmi3SetContinuousStates)(black_box(me3.c), &x, 1) };
+                // SAFETY: as above.
+                let s2 =
+                    unsafe { (f3.fmi3GetContinuousStateDerivatives)(black_box(me3.c), &mut dx, 1) };
+                black_box((s1, s2, dx));
+            }),
+            ns_per_iter(n, |i| {
+                let u = 1e-4 * (i % 7) as f64;
+                // SAFETY: a live instance in Step Mode, one value.
+                black_box(unsafe { (g2.fmi2SetReal)(black_box(cs2.c), &vr_u, 1, &u) });
+            }),
+            ns_per_iter(n, |i| {
+                let u = 1e-4 * (i % 7) as f64;
+                // SAFETY: as above.
+                black_box(unsafe { (g3.fmi3SetFloat64)(black_box(cs3.c), &vr_u, 1, &u, 1) });
+            }),
+            ns_per_iter(n, |_| {
+                // SAFETY: as above.
+                black_box(unsafe { (g2.fmi2GetReal)(black_box(cs2.c), &vr_y, 1, &mut y) });
+            }),
+            ns_per_iter(n, |_| {
+                // SAFETY: as above.
+                black_box(unsafe { (g3.fmi3GetFloat64)(black_box(cs3.c), &vr_y, 1, &mut y, 1) });
+            }),
+            ns_per_iter(n_step, |_| {
+                // SAFETY: as above; t is the FMU's time.
+                let s = unsafe { (g2.fmi2DoStep)(black_box(cs2.c), t2, h, 1) };
+                t2 += h;
+                black_box(s);
+            }),
+            ns_per_iter(n_step, |_| {
+                // SAFETY: as above, with writable outputs.
+                let s = unsafe {
+                    (g3.fmi3DoStep)(
+                        black_box(cs3.c),
+                        t3,
+                        h,
+                        1,
+                        &mut e,
+                        &mut st,
+                        &mut er,
+                        &mut last,
+                    )
+                };
+                t3 += h;
+                black_box(s);
+            }),
+        ];
+        if r >= 2 {
+            for (k, x) in sample.iter().enumerate() {
+                v[k].push(*x);
+            }
+        }
+    }
+    let s: Vec<Summary> = v.iter().map(|x| Summary::of(x)).collect();
+    writeln!(out, "## 6b. The FMI 3.0 front against the FMI 2.0 front\n").unwrap();
+    writeln!(
+        out,
+        "The same binaries through both fronts, in one run, the variants alternating run \
+         by run: {n} calls (steps: {n_step} of h = 1e-5 s) per variant and run; ns per call, \
+         median [min–max] of {runs} runs. Model Exchange: the example FMU (Dahlquist) in \
+         Continuous-Time Mode, against its bare RHS in process; Co-Simulation: the plant \
+         in Step Mode, one value per call.\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "| call | FMI 2.0 | FMI 3.0 | 3.0 / 2.0 |\n|---|---|---|---|"
+    )
+    .unwrap();
+    let pairs = [
+        ("get derivatives (Dahlquist)", 1, 2),
+        ("set states + get derivatives (Dahlquist)", 3, 4),
+        ("set one input (plant)", 5, 6),
+        ("get one output (plant)", 7, 8),
+        ("one step of 1e-5 s (plant)", 9, 10),
+    ];
+    writeln!(out, "| bare RHS `Dahlquist::rhs` | {} | | |", s[0].show(1)).unwrap();
+    for (what, a, b) in pairs {
+        writeln!(
+            out,
+            "| {what} | {} | {} | {:.2} |",
+            s[a].show(1),
+            s[b].show(1),
+            s[b].median / s[a].median
+        )
+        .unwrap();
+    }
+    let over3 = s[2].median - s[0].median;
+    writeln!(
+        out,
+        "\nOverhead of fmi3GetContinuousStateDerivatives over the bare RHS \
+         (difference of the medians): {over3:.1} ns.\n"
+    )
+    .unwrap();
+    for (what, a, b) in pairs {
+        let ratio = s[b].median / s[a].median;
+        target(
+            &format!("FMI 3.0 / FMI 2.0, {what}"),
+            "≤ 1.0 (wall noise: ≤ 1.05)",
+            format!("{ratio:.2}"),
+            ratio <= 1.05,
+        );
+    }
+    Ok(())
 }
 
 // ------------------------------------------------------------------ 1. RHS

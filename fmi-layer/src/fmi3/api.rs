@@ -391,14 +391,25 @@ pub unsafe fn set<M: Model, T: Copy>(
         let vrs = unsafe { in_slice(vr, nvr, "valueReferences") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 3.0).
         let values = unsafe { in_slice(value, nvr, "values") }?;
-        if vrs.contains(&TIME_VR) {
-            return Err(error(format!(
-                "value reference {TIME_VR} is time, the independent variable: \
-                 it cannot be set (FMI 3.0 section 2.4.7)"
-            )));
-        }
-        set_all(inst, vrs, values, |r| lookup::<M>(r, ty), check, apply)
+        let find = |r: u32| {
+            if r == TIME_VR {
+                Err(time_not_settable())
+            } else {
+                lookup::<M>(r, ty)
+            }
+        };
+        set_all(inst, vrs, values, find, check, apply)
     })
+}
+
+/// Why `time` cannot be set.
+#[cold]
+#[inline(never)]
+fn time_not_settable() -> Fail {
+    error(format!(
+        "value reference {TIME_VR} is time, the independent variable: \
+         it cannot be set (FMI 3.0 section 2.4.7)"
+    ))
 }
 
 /// The check of a Float64 value: finite.
