@@ -16,7 +16,10 @@ def version(text):
 
 
 def metadata():
-    out = subprocess.run(["cargo", "metadata", "--format-version", "1", "--locked", "--offline"],
+    # Not --offline: metadata reads the manifests of every locked crate, also
+    # those of other platforms that no build here downloads (a fresh machine
+    # has none of them yet); --locked keeps it to the lockfile.
+    out = subprocess.run(["cargo", "metadata", "--format-version", "1", "--locked"],
                          cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     return json.loads(out.stdout)
