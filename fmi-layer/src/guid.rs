@@ -1,7 +1,38 @@
 //! The GUID: a deterministic hash of the model's identity and variable table,
 //! so the XML and the binary agree and two different FMUs never share one.
 
+use std::any::TypeId;
+use std::sync::Mutex;
+
+use crate::model::Model;
 use crate::table::{Kind, ModelInfo};
+
+/// What instantiation needs of a model's table, computed once per process:
+/// its GUID, and the result of the table's consistency check.
+pub(crate) struct Identity {
+    pub guid: &'static str,
+    pub check: Result<(), String>,
+}
+
+/// The [`Identity`] of `M`. The first instantiation of each model type
+/// hashes and checks its table; later ones (a master creating thousands of
+/// instances) only look it up.
+pub(crate) fn identity<M: Model>() -> &'static Identity {
+    static CACHE: Mutex<Vec<(TypeId, &'static Identity)>> = Mutex::new(Vec::new());
+    let id = TypeId::of::<M>();
+    // A panic elsewhere cannot leave the list half-written: push is its only write.
+    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(&(_, found)) = cache.iter().find(|(t, _)| *t == id) {
+        return found;
+    }
+    let info = M::info();
+    let made: &'static Identity = Box::leak(Box::new(Identity {
+        guid: Box::leak(guid(info).into_boxed_str()),
+        check: info.check(),
+    }));
+    cache.push((id, made));
+    made
+}
 
 /// 64-bit FNV-1a, continued from `h`.
 pub fn fnv1a(mut h: u64, data: &[u8]) -> u64 {

@@ -120,10 +120,11 @@ pub struct Instance<M: Model> {
     pub log: LogCtx,
     /// loggingOn as given to fmi2Instantiate, restored by fmi2Reset.
     pub logging_at_start: bool,
-    pub guid: String,
-    /// The fmuType of fmi2Instantiate: CoSimulation or ModelExchange.
+    /// The model's GUID (FMI 3.0: its instantiation token).
+    pub guid: &'static str,
     /// The FMI version of the front that instantiated it.
     pub version: Version,
+    /// The interface it was instantiated for: CoSimulation or ModelExchange.
     pub interface: Interface,
     pub sim: Sim,
     pub model: M,
@@ -135,7 +136,7 @@ pub struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
-    pub fn new(log: LogCtx, logging_on: bool, guid: String, interface: Interface) -> Self {
+    pub fn new(log: LogCtx, logging_on: bool, guid: &'static str, interface: Interface) -> Self {
         Instance {
             magic: magic::<M>(),
             log,

@@ -18,7 +18,7 @@ use crate::fmi2::machine::{Func, Interface, MachineState};
 use crate::fmi2::types::*;
 use crate::fmt::{exact, time as tm};
 use crate::fmustate;
-use crate::guid::guid;
+use crate::guid::identity;
 use crate::instance::{Fail, Instance, Outcome, Snapshot, error, handle, with_instance};
 use crate::logging::{LogCtx, Logger};
 use crate::machine::{Call, Version};
@@ -282,7 +282,8 @@ pub unsafe fn instantiate<M: Model>(
             }
             Err(x) => return refuse(&log, format!("fmuType {x} is not an fmi2Type")),
         };
-        let expected = guid(info);
+        let id = identity::<M>();
+        let expected = id.guid;
         // SAFETY: NULL is handled by c_str.
         match unsafe { c_str(fmu_guid, "fmuGUID") } {
             Ok(g) if g == expected => {}
@@ -294,7 +295,7 @@ pub unsafe fn instantiate<M: Model>(
             }
             Err(f) => return refuse(&log, f.message),
         }
-        if let Err(e) = info.check() {
+        if let Err(e) = &id.check {
             return refuse(&log, format!("internal variable table error: {e}"));
         }
         // The location is checked (a master passing a bad one is told so),
@@ -1135,7 +1136,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model, F: Call>(
         let i = live(inst, state, "")?;
         // SAFETY: a non-NULL size_t* from the master is writable (FMI 2.0).
         let out = unsafe { size.as_mut() }.ok_or_else(|| error("size is NULL"))?;
-        *out = fmustate::serialize(&inst.guid, &inst.states[i]).len();
+        *out = fmustate::serialize(inst.guid, &inst.states[i]).len();
         Ok(fmi2OK)
     })
 }
@@ -1155,7 +1156,7 @@ pub unsafe fn serialize_fmu_state<M: Model, F: Call>(
     let inst = unsafe { Instance::<M>::from_ptr(c) };
     with_instance::<M, _>(inst, func, |inst| {
         let i = live(inst, state, "")?;
-        let data = fmustate::serialize(&inst.guid, &inst.states[i]);
+        let data = fmustate::serialize(inst.guid, &inst.states[i]);
         if size != data.len() {
             return Err(error(format!(
                 "size = {size}, but the serialized state has {} bytes",
@@ -1190,7 +1191,7 @@ pub unsafe fn deserialize_fmu_state<M: Model, F: Call>(
         };
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let data = unsafe { in_slice(bytes as *const u8, size, "serializedState") }?;
-        let snap = fmustate::deserialize::<M>(&inst.guid, data)
+        let snap = fmustate::deserialize::<M>(inst.guid, data)
             .map_err(|e| error(format!("{e}; the instance keeps its own state")))?;
         fits(&snap, inst.interface, "the instance keeps its own state")?;
         store(inst, slot, snap)

@@ -17,7 +17,7 @@ use super::machine::{Func, MachineState};
 use super::types::*;
 use crate::fmi2::api::{c_str, experiment, in_slice, out_slice, set_all, step};
 use crate::fmi2::me::{check_finite, jacobian_times, valid_known, valid_unknown};
-use crate::guid::guid;
+use crate::guid::identity;
 use crate::instance::{Fail, Instance, error, with_instance};
 use crate::logging::{LogCtx, Logger};
 use crate::model::Model;
@@ -87,7 +87,8 @@ pub unsafe fn instantiate<M: Model>(
         if name.trim().is_empty() {
             return refuse("instanceName is NULL or empty".into());
         }
-        let expected = guid(info);
+        let id = identity::<M>();
+        let expected = id.guid;
         // SAFETY: NULL is handled by c_str.
         match unsafe { c_str(a.token, "instantiationToken") } {
             Ok(g) if g == expected => {}
@@ -104,7 +105,7 @@ pub unsafe fn instantiate<M: Model>(
         if let Some(why) = refusal {
             return refuse(why);
         }
-        if let Err(e) = info.check() {
+        if let Err(e) = &id.check {
             return refuse(format!("internal variable table error: {e}"));
         }
         let mut inst = Instance::<M>::new(log, on, expected, interface);
