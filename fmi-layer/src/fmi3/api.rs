@@ -317,12 +317,15 @@ pub unsafe fn get<M: Model, T>(
 
 /// A Float64 variable's value, or the time; never a non-finite value.
 pub fn read_float64<M: Model>(vr: u32, inst: &Instance<M>) -> Result<f64, Fail> {
-    if vr == TIME_VR {
-        return Ok(inst.sim.time);
-    }
-    let v = lookup::<M>(vr, Type::Float64)?;
+    // One match on the table's entry: time lies outside the table's
+    // positions, so it is looked for only where no variable is.
+    let v = match M::info().variable(vr) {
+        Some(v) => v,
+        None if vr == TIME_VR => return Ok(inst.sim.time),
+        None => return Err(lookup_error::<M>(vr, Type::Float64, None)),
+    };
     let Kind::Real { get, .. } = v.kind else {
-        return Err(error(format!("{} is not a Float64", v.name)));
+        return Err(lookup_error(vr, Type::Float64, Some(v)));
     };
     let x = get(&inst.model);
     if x.is_finite() {
@@ -392,12 +395,10 @@ pub unsafe fn set<M: Model, T: Copy>(
         let vrs = unsafe { in_slice(vr, nvr, "valueReferences") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 3.0).
         let values = unsafe { in_slice(value, nvr, "values") }?;
+        // Time lies outside the table's positions: lookup refuses it, and
+        // only then is the reason replaced by the one for time.
         let find = |r: u32| {
-            if r == TIME_VR {
-                Err(time_not_settable())
-            } else {
-                lookup::<M>(r, ty)
-            }
+            lookup::<M>(r, ty).map_err(|e| if r == TIME_VR { time_not_settable() } else { e })
         };
         set_all(inst, vrs, values, find, check, apply)
     })
@@ -549,21 +550,41 @@ pub unsafe fn do_step<M: Model>(
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
     with_instance::<M, _>(inst, Func::DoStep, |inst| {
-        // SAFETY: a non-NULL output pointer from the master is writable (FMI 3.0).
-        let event = unsafe { output(event_handling_needed, "eventHandlingNeeded") }?;
-        // SAFETY: as above.
-        let stop = unsafe { output(terminate_simulation, "terminateSimulation") }?;
-        // SAFETY: as above.
-        let early = unsafe { output(early_return, "earlyReturn") }?;
-        // SAFETY: as above.
-        let last = unsafe { output(last_successful_time, "lastSuccessfulTime") }?;
+        // One test for the four pointers; the message names the first NULL.
+        if event_handling_needed.is_null()
+            | terminate_simulation.is_null()
+            | early_return.is_null()
+            | last_successful_time.is_null()
+        {
+            return Err(null_step_output([
+                (event_handling_needed.is_null(), "eventHandlingNeeded"),
+                (terminate_simulation.is_null(), "terminateSimulation"),
+                (early_return.is_null(), "earlyReturn"),
+                (last_successful_time.is_null(), "lastSuccessfulTime"),
+            ]));
+        }
         let result = step(inst, current_communication_point, communication_step_size);
-        *event = fmi3False;
-        *stop = fmi3False;
-        *early = fmi3False;
-        *last = inst.sim.last_successful_time;
+        // SAFETY: non-NULL output pointers from the master are writable (FMI 3.0).
+        unsafe { *event_handling_needed = fmi3False };
+        // SAFETY: as above.
+        unsafe { *terminate_simulation = fmi3False };
+        // SAFETY: as above.
+        unsafe { *early_return = fmi3False };
+        // SAFETY: as above.
+        unsafe { *last_successful_time = inst.sim.last_successful_time };
         result
     })
+}
+
+/// Why fmi3DoStep refused its output pointers: the first that is NULL.
+#[cold]
+#[inline(never)]
+fn null_step_output(outputs: [(bool, &str); 4]) -> Fail {
+    let what = outputs
+        .iter()
+        .find(|(null, _)| *null)
+        .map_or("an output", |(_, w)| w);
+    error(format!("{what} is NULL; the state is kept"))
 }
 
 // ------------------------------------------------ directional derivatives
