@@ -59,3 +59,36 @@ for disc in explicit implicit; do
   echo "| $disc | $l | $f | $i | $("$PY" -c "print(f'{$l / $i:.3f}')") | $("$PY" -c "print(f'{$f / $i:.3f}')") |"
 done
 echo
+echo "### The FMI 3.0 front against the FMI 2.0 front, instructions per call"
+echo
+echo "One run of \`fmu-bench --quick fmi3\` (section 6b) under callgrind: each function's"
+echo "inclusive instructions over its number of calls (callgrind's call counts)."
+echo
+CG=$(mktemp)
+valgrind --tool=callgrind --callgrind-out-file="$CG" $BENCH --quick fmi3 >/dev/null 2>&1
+callgrind_annotate --inclusive=yes --tree=caller "$CG" | "$PY" -c '
+import re, sys
+pairs = [("get derivatives (Dahlquist)", "fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives"),
+         ("set states (Dahlquist)", "fmi2SetContinuousStates", "fmi3SetContinuousStates"),
+         ("set one input (plant)", "fmi2SetReal", "fmi3SetFloat64"),
+         ("get one output (plant)", "fmi2GetReal", "fmi3GetFloat64"),
+         ("one step of 1e-5 s (plant)", "fmi2DoStep", "fmi3DoStep")]
+cost, calls, pending = {}, {}, 0
+for line in sys.stdin:
+    m = re.match(r"\s*([\d,]+) .*<.*\(([\d,]+)x\)", line)
+    if m:
+        pending += int(m.group(2).replace(",", ""))
+        continue
+    m = re.match(r"\s*([\d,]+) .*\*\s+\S*?:(fmi[23]\w+) \[", line)
+    if m:
+        cost[m.group(2)] = int(m.group(1).replace(",", ""))
+        calls[m.group(2)] = pending
+    if not line.strip():
+        pending = 0
+print("| call | FMI 2.0 | FMI 3.0 | 3.0 / 2.0 |\n|---|---|---|---|")
+for what, a, b in pairs:
+    pa, pb = cost[a] / calls[a], cost[b] / calls[b]
+    print(f"| {what} | {pa:.1f} | {pb:.1f} | {pb / pa:.3f} |")
+'
+rm -f "$CG"
+echo
