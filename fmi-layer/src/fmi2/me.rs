@@ -16,6 +16,7 @@ use crate::machine::Call;
 use crate::model::Model;
 use crate::table::{BaseType, Causality, ModelInfo};
 use libc::size_t;
+use std::mem::MaybeUninit;
 
 fn boolean(b: bool) -> fmi2Boolean {
     if b { fmi2True } else { fmi2False }
@@ -407,10 +408,17 @@ pub(crate) fn jacobian_times<M: Model>(
     adjoint: bool,
 ) -> Result<(), Fail> {
     let n = unknowns.len() * knowns.len();
-    let mut stack = [0.0; JACOBIAN_ON_STACK];
+    // Only the n elements used are zeroed: zeroing all 4 KiB cost more than
+    // the plant's whole Jacobian.
+    let mut stack = [MaybeUninit::<f64>::uninit(); JACOBIAN_ON_STACK];
     let mut heap = Vec::new();
     let jac: &mut [f64] = if n <= JACOBIAN_ON_STACK {
-        &mut stack[..n]
+        let used = &mut stack[..n];
+        for e in used.iter_mut() {
+            e.write(0.0);
+        }
+        // SAFETY: every element of `used` was just initialized.
+        unsafe { &mut *(used as *mut [MaybeUninit<f64>] as *mut [f64]) }
     } else {
         heap.resize(n, 0.0);
         &mut heap
