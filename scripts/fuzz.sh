@@ -27,7 +27,8 @@ cd "$(dirname "$0")/.."
 export PATH="$HOME/.cargo/bin:$PATH"
 
 RUST_TARGETS=(state-plant state-controller state-dahlquist
-  calls-plant calls-controller calls-dahlquist instantiate)
+  calls-plant calls-controller calls-dahlquist instantiate
+  calls3-plant calls3-controller calls3-dahlquist instantiate3)
 PY_TARGETS=(py-scenario py-args)
 
 usage() { sed -n '2,/^set -euo/p' "$0" | sed -n 's/^# \{0,1\}//p' >&2; exit 2; }

@@ -9,7 +9,10 @@
 //! - [`calls`]: the bytes are a program of FMI calls (Co-Simulation or Model
 //!   Exchange) with arbitrary value references, lengths, values, times and
 //!   step sizes;
-//! - [`instantiate`]: the bytes are fmi2Instantiate's strings and flags.
+//! - [`instantiate`]: the bytes are fmi2Instantiate's strings and flags;
+//! - [`fmi3`]: the same for the FMI 3.0 functions (`calls3`, `instantiate3`),
+//!   which share the byte reader [`In`] and the checks of the log and of
+//!   finiteness below.
 //!
 //! Every call goes through [`Harness::check`], the oracle: no fmi2Fatal (a
 //! panic anywhere is a crash: the panic hook of libfuzzer-sys aborts before
@@ -22,8 +25,10 @@
 //! it saves, serializes and reads back.
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
+pub mod fmi3;
+
 use fmi_host::shadow::{CALLS, Call, F, MeF, MeS, S};
-use fmi_host::{Fns, Instance, Library};
+use fmi_host::{Fns, Instance, Library, Messages};
 use fmi_layer::export::{FNV_OFFSET, deserialize, fnv1a};
 use fmi_layer::types::*;
 use fmi_layer::{BaseType, Model};
@@ -41,7 +46,7 @@ pub struct In<'a> {
 }
 
 /// Reals a decoder picks by a small tag: the boundary cases.
-const SPECIAL: [f64; 16] = [
+pub const SPECIAL: [f64; 16] = [
     0.0,
     -0.0,
     1.0,
@@ -61,7 +66,7 @@ const SPECIAL: [f64; 16] = [
 ];
 
 /// Step sizes of the "tame" steps, which move the simulation along.
-const STEPS: [f64; 8] = [1e-5, 1e-4, 1e-3, 2e-3, 1e-2, 0.1, 2e-5, 5e-4];
+pub const STEPS: [f64; 8] = [1e-5, 1e-4, 1e-3, 2e-3, 1e-2, 0.1, 2e-5, 5e-4];
 
 impl<'a> In<'a> {
     pub fn new(d: &'a [u8]) -> Self {
@@ -75,7 +80,7 @@ impl<'a> In<'a> {
         self.i += 1;
         x
     }
-    fn take(&mut self, n: usize) -> &'a [u8] {
+    pub fn take(&mut self, n: usize) -> &'a [u8] {
         let a = self.i.min(self.d.len());
         let b = (a + n).min(self.d.len());
         self.i = a + n;
@@ -122,12 +127,100 @@ impl<'a> In<'a> {
         let n = self.u8() as usize % 48;
         self.take(n).iter().copied().filter(|&b| b != 0).collect()
     }
+    /// The categories of a SetDebugLogging call (at most 8; each the
+    /// FMU's own, any text, or NULL), and whether the array is NULL.
+    pub fn categories(&mut self, all: &[&str]) -> (Vec<Option<CString>>, bool) {
+        let n = self.count().min(8);
+        let null = self.u8() == 0xff;
+        let cats = (0..n)
+            .map(|_| {
+                let b = self.u8();
+                if b == 0xff {
+                    return None;
+                }
+                let text = if b < 0xc0 && !all.is_empty() {
+                    all[b as usize % all.len()].as_bytes().to_vec()
+                } else {
+                    self.text()
+                };
+                CString::new(text).ok()
+            })
+            .collect();
+        (cats, null)
+    }
+    /// A C string of an instantiation: NULL, `own` (the right value, if
+    /// given), or any bytes (no NUL) of any length up to 511.
+    pub fn c_string(&mut self, own: Option<&str>) -> Option<CString> {
+        let b = self.u8();
+        if b == 0xff {
+            return None;
+        }
+        let bytes = match own {
+            Some(g) if b < 0x80 => g.as_bytes().to_vec(),
+            _ => {
+                let n = self.u8() as usize * 2 + (b as usize % 2);
+                self.take(n).iter().copied().filter(|&c| c != 0).collect()
+            }
+        };
+        CString::new(bytes).ok()
+    }
 }
 
 fn pad<const N: usize>(b: &[u8]) -> [u8; N] {
     let mut out = [0u8; N];
     out[..b.len()].copy_from_slice(b);
     out
+}
+
+// ------------------------------------------------ the shared oracle parts
+
+/// Whether a message logged since the last clear satisfies `want`
+/// (status, category, text), without copying the messages.
+pub fn logged(m: &Messages, want: impl Fn(c_int, &str, &str) -> bool) -> bool {
+    m.lock()
+        .is_ok_and(|m| m.iter().any(|(s, cat, text)| want(*s, cat, text)))
+}
+
+/// A copy of the messages, for a failure's text.
+pub fn log_of(m: &Messages) -> Vec<(c_int, String, String)> {
+    m.lock().map(|m| m.clone()).unwrap_or_default()
+}
+
+/// Whether an Error's reason was logged: status Error, category
+/// logStatusError, the text starting with the function's name.
+pub fn reason_logged(m: &Messages, name: &str) -> bool {
+    let prefix = format!("{name}: ");
+    logged(m, |s, cat, text| {
+        s == 3 && cat == "logStatusError" && text.starts_with(&prefix)
+    })
+}
+
+/// Every Real (Float64) a call returned with OK (status 0) is finite.
+pub fn finite(name: &str, status: c_int, xs: &[f64]) {
+    if status == 0 {
+        assert!(
+            xs.iter().all(|x| x.is_finite()),
+            "{name} returned OK and a non-finite value: {xs:?}"
+        );
+    }
+}
+
+/// Whether a step of `h` over the least `*_step` parameter `least` needs
+/// more than 10^7 internal steps but not more than 10^9: legitimate, and
+/// minutes long by design, so the harnesses do not ask for it. (Beyond
+/// 10^9 the FMUs refuse at once, which is fuzzed.)
+pub fn too_long(h: f64, least: f64) -> bool {
+    let n = h / least;
+    n > 1e7 && n <= 1e9
+}
+
+/// The Real parameters of `M` that bound an internal step (`*_step`).
+fn step_params<M: Model>() -> Vec<u32> {
+    M::info()
+        .indexed()
+        .filter(|(_, v)| v.base_type() == BaseType::Real && v.name.ends_with("_step"))
+        .map(|(vr, _)| vr)
+        .collect()
 }
 
 // ---------------------------------------------------------- the shadow
@@ -263,11 +356,7 @@ impl<M: Model> Harness<M> {
                 BaseType::String,
             ]
             .map(Self::vrs_of),
-            steps: M::info()
-                .indexed()
-                .filter(|(_, v)| v.base_type() == BaseType::Real && v.name.ends_with("_step"))
-                .map(|(vr, _)| vr)
-                .collect(),
+            steps: step_params::<M>(),
             categories: M::info().all_log_categories().map(|c| c.0).collect(),
             _m: std::marker::PhantomData,
         })
@@ -351,47 +440,30 @@ impl<M: Model> Harness<M> {
         }
         let status = call(self);
         let name = op.c_name();
-        // Whether a message logged by the call satisfies `want` (without
-        // copying the messages, as `log` does for a failure's text).
-        let logged = |want: &dyn Fn(c_int, &str, &str) -> bool| {
-            self.inst
-                .messages
-                .lock()
-                .is_ok_and(|m| m.iter().any(|(s, cat, text)| want(*s, cat, text)))
-        };
-        let log = || {
-            self.inst
-                .messages
-                .lock()
-                .map(|m| m.clone())
-                .unwrap_or_default()
-        };
+        let m = &*self.inst.messages;
         assert!(
             (0..=3).contains(&status),
             "{name} in {:?} returned {status} (fmi2Fatal or fmi2Pending or no status): {:?}",
             self.st,
-            log()
+            log_of(m)
         );
         match rule {
             Rule::Refused(want) => {
                 assert_eq!(status, 3, "{name} in {:?}: expected {want}", self.st);
                 assert!(
-                    logged(&|s, _, text| s == 3 && text.contains(&want)),
+                    logged(m, |s, _, text| s == 3 && text.contains(&want)),
                     "{name}: expected the message {want:?}, got {:?}",
-                    log()
+                    log_of(m)
                 );
                 self.st = self.error_state();
                 None
             }
             Rule::Allowed | Rule::Unknown => {
                 if status == 3 {
-                    let prefix = format!("{name}: ");
                     assert!(
-                        logged(&|s, cat, text| s == 3
-                            && cat == "logStatusError"
-                            && text.starts_with(&prefix)),
+                        reason_logged(m, &name),
                         "{name} returned fmi2Error without its reason: {:?}",
-                        log()
+                        log_of(m)
                     );
                     self.st = self.error_state();
                     return None;
@@ -400,7 +472,7 @@ impl<M: Model> Harness<M> {
                     status != 2 || is_status_query(op),
                     "{name} in {:?} returned fmi2Discard: {:?}",
                     self.st,
-                    log()
+                    log_of(m)
                 );
                 Some(status)
             }
@@ -408,13 +480,7 @@ impl<M: Model> Harness<M> {
     }
 
     fn finite(op: Call, status: c_int, xs: &[f64]) {
-        if status == 0 {
-            assert!(
-                xs.iter().all(|x| x.is_finite()),
-                "{} returned fmi2OK and a non-finite value: {xs:?}",
-                op.c_name()
-            );
-        }
+        finite(&op.c_name(), status, xs);
     }
 
     fn vrs_of(ty: BaseType) -> Vec<u32> {
@@ -698,10 +764,7 @@ impl<M: Model> Harness<M> {
         }
     }
 
-    /// The step, unless the FMU would accept it and need more than 10^7
-    /// internal steps for it (h over a `*_step` parameter): such a call is
-    /// legitimate and runs for minutes by design, so the harness does not
-    /// ask for it. (Beyond 10^9 the FMUs refuse at once, which is fuzzed.)
+    /// The step, unless the FMU would accept it and it is [`too_long`].
     pub fn do_step(&mut self, t: f64, h: f64, flag: c_int) {
         if self.st == St::Cs(S::StepComplete) && h.is_finite() && h > 0.0 && !self.steps.is_empty()
         {
@@ -714,8 +777,7 @@ impl<M: Model> Harness<M> {
             if let Some(code) = st {
                 Self::finite(Call::Cs(F::GetReal), code, &out);
                 let least = out.iter().fold(f64::INFINITY, |a, &b| a.min(b));
-                let n = h / least;
-                if n > 1e7 && n <= 1e9 {
+                if too_long(h, least) {
                     return;
                 }
             }
@@ -976,23 +1038,7 @@ impl<M: Model> Harness<M> {
         match op {
             Call::Cs(F::SetDebugLogging) => {
                 let on = inp.int();
-                let n = inp.count().min(8);
-                let null = inp.u8() == 0xff;
-                let cats: Vec<Option<CString>> = (0..n)
-                    .map(|_| {
-                        let b = inp.u8();
-                        if b == 0xff {
-                            return None;
-                        }
-                        let all = &self.categories;
-                        let text = if b < 0xc0 && !all.is_empty() {
-                            all[b as usize % all.len()].as_bytes().to_vec()
-                        } else {
-                            inp.text()
-                        };
-                        CString::new(text).ok()
-                    })
-                    .collect();
+                let (cats, null) = inp.categories(&self.categories);
                 self.debug_logging(on, &cats, null);
             }
             Call::Cs(F::SetupExperiment) => {
@@ -1238,36 +1284,45 @@ pub fn state_bytes<M: Model>(guid: &str, mode: u8, body: &[u8]) -> Vec<u8> {
 
 // ------------------------------------------------------------ the targets
 
-/// This thread's harnesses: (model, Model Exchange, the `Harness<M>`).
+/// This thread's harnesses: (harness type, Model Exchange, the harness).
 type Kept = Vec<(std::any::TypeId, bool, Box<dyn std::any::Any>)>;
 
 thread_local! {
     static HARNESSES: std::cell::RefCell<Kept> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// Runs `body` on this thread's instance of `M` for the interface (made on
-/// first use, renewed on every later one); `None` if `M` has no such
-/// interface.
-fn with_harness<M: Model>(fns: &Fns, me: bool, body: impl FnOnce(&mut Harness<M>)) {
-    let id = std::any::TypeId::of::<M>();
+/// Runs `body` on this thread's harness of type `H` for the interface
+/// (`make` on first use, `renew` on every later one); nothing if `make`
+/// gives `None` (the FMU has no such interface).
+pub(crate) fn with_kept<H: 'static>(
+    me: bool,
+    make: impl FnOnce() -> Option<H>,
+    renew: impl FnOnce(&mut H),
+    body: impl FnOnce(&mut H),
+) {
+    let id = std::any::TypeId::of::<H>();
     let cached = HARNESSES.with(|c| {
         let mut c = c.borrow_mut();
         let i = c.iter().position(|(t, m, _)| *t == id && *m == me)?;
         Some(c.swap_remove(i).2)
     });
-    let mut h: Box<Harness<M>> = match cached {
+    let mut h: Box<H> = match cached {
         Some(b) => {
-            let mut h = b.downcast::<Harness<M>>().expect("keyed by type");
-            h.renew();
+            let mut h = b.downcast::<H>().expect("keyed by type");
+            renew(&mut h);
             h
         }
-        None => match Harness::<M>::new(fns, me) {
+        None => match make() {
             Some(h) => Box::new(h),
             None => return,
         },
     };
     body(&mut h);
     HARNESSES.with(|c| c.borrow_mut().push((id, me, h)));
+}
+
+fn with_harness<M: Model>(fns: &Fns, me: bool, body: impl FnOnce(&mut Harness<M>)) {
+    with_kept(me, || Harness::<M>::new(fns, me), Harness::renew, body);
 }
 
 /// Target 1: fmi2DeSerializeFMUstate of the bytes (see [`state_bytes`];
@@ -1315,7 +1370,7 @@ pub fn calls<M: Model>(fns: &Fns, data: &[u8]) {
 /// table, which cost the instantiate target a good part of its time when
 /// computed for every input). Kept in a static, so that LeakSanitizer sees
 /// it as reachable.
-fn guid_of<M: Model>() -> String {
+pub(crate) fn guid_of<M: Model>() -> String {
     static GUIDS: std::sync::Mutex<Vec<(std::any::TypeId, String)>> =
         std::sync::Mutex::new(Vec::new());
     let id = std::any::TypeId::of::<M>();
@@ -1338,23 +1393,9 @@ pub fn instantiate<M: Model>(fns: &Fns, data: &[u8]) {
     let mut inp = In::new(data);
     let flags = inp.u8();
     let guid = guid_of::<M>();
-    let mut string = |own: Option<&str>| -> Option<CString> {
-        let b = inp.u8();
-        if b == 0xff {
-            return None;
-        }
-        let bytes = match own {
-            Some(g) if b < 0x80 => g.as_bytes().to_vec(),
-            _ => {
-                let n = inp.u8() as usize * 2 + (b as usize % 2);
-                inp.take(n).iter().copied().filter(|&c| c != 0).collect()
-            }
-        };
-        CString::new(bytes).ok()
-    };
-    let name = string(None);
-    let g = string(Some(&guid));
-    let res = string(Some("file:///tmp/resources"));
+    let name = inp.c_string(None);
+    let g = inp.c_string(Some(&guid));
+    let res = inp.c_string(Some("file:///tmp/resources"));
     let fmu_type = match flags % 4 {
         0 => 0,
         1 | 2 => 1,
