@@ -4,6 +4,7 @@
 
 mod common;
 use common::*;
+use fmi_host::fmi3::{Instance3, Library3};
 use fmi_host::{Instance, Library};
 use std::sync::Arc;
 
@@ -118,5 +119,58 @@ fn the_state_seeds_are_current() {
             seen += 1;
         }
         assert!(seen >= 5, "{target}: {seen} raw-* seeds");
+    }
+}
+
+fn lib3(file: &str) -> Arc<Library3> {
+    Library3::load(&fmi_host::workspace_binary(file))
+        .unwrap_or_else(|e| panic!("{e}: run ./build-fmu.sh"))
+}
+
+/// Found by calls3-plant: fmi3DeserializeFMUState accepted a serialized
+/// state whose machine state is Error, FMI 2.0's error state, which an FMI
+/// 3.0 instance never enters (an fmi3Error leads to Terminated). Restored
+/// with fmi3SetFMUState, it left the instance where every function was
+/// refused, fmi3Reset and fmi3FreeInstance too (so the instance could be
+/// neither recovered nor freed). It is refused now, and the instance
+/// recovers by fmi3Reset; Terminated (the control) is accepted, and an
+/// FMI 2.0 instance still takes the Error state, one of its own.
+#[test]
+fn fmi3_refuses_a_state_saved_in_fmi2_error() {
+    for (file, lib, guid) in [
+        ("libhydraulic_servo.so", plant_lib(), plant_guid()),
+        ("libintegral_smc.so", controller_lib(), controller_guid()),
+    ] {
+        let lib3 = lib3(file);
+        let inst = Instance3::co_simulation(&lib3, "reader", &guid, false).unwrap();
+        inst.init(None, &[]).unwrap();
+        assert!(inst.do_step(0.0, 1e-4).0 <= 1, "{}", inst.last_message());
+        let mut b = inst.snapshot().unwrap();
+        // magic, version, checksum; the GUID (u64 length and bytes); the state.
+        let at = 20 + 8 + guid.len();
+        // MachineState codes: Terminated 6, Error 7.
+        b[at..at + 4].copy_from_slice(&6u32.to_le_bytes());
+        fix_checksum(&mut b);
+        let mut s = inst
+            .deserialize(&b)
+            .expect("a Terminated state is accepted");
+        assert_eq!(inst.free_state(&mut s), 0);
+        b[at..at + 4].copy_from_slice(&7u32.to_le_bytes());
+        fix_checksum(&mut b);
+        let err = inst.deserialize(&b).expect_err("an Error state is refused");
+        assert!(err.contains("FMI 2.0's Error state"), "{err}");
+        // SAFETY: a live instance.
+        assert_eq!(
+            unsafe { (inst.fns().fmi3Reset)(inst.c) },
+            0,
+            "{}",
+            inst.last_message()
+        );
+
+        let inst2 = Instance::new(&lib, "reader2", &guid, false).unwrap();
+        let mut s = inst2
+            .deserialize(&state_with_code(&lib, &guid, 7))
+            .expect("an FMI 2.0 instance takes its own Error state");
+        inst2.free_state(&mut s).unwrap();
     }
 }

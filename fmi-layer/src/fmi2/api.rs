@@ -1017,18 +1017,32 @@ pub(crate) fn store<M: Model>(
 }
 
 /// A state saved by an instance of the other interface (a Co-Simulation
-/// step state in a Model Exchange instance, or the reverse) is refused;
-/// `kept` says what the refusal leaves as it was.
-pub(crate) fn fits<M>(snap: &Snapshot<M>, interface: Interface, kept: &str) -> Result<(), Fail> {
-    if snap.sim.state.belongs_to(interface) {
-        Ok(())
-    } else {
-        Err(error(format!(
+/// step state in a Model Exchange instance, or the reverse) is refused, and
+/// so is a state in FMI 2.0's Error state for an FMI 3.0 instance (`version`
+/// of the instance); `kept` says what the refusal leaves as it was.
+pub(crate) fn fits<M>(
+    snap: &Snapshot<M>,
+    interface: Interface,
+    version: Version,
+    kept: &str,
+) -> Result<(), Fail> {
+    if !snap.sim.state.belongs_to(interface) {
+        return Err(error(format!(
             "the state was saved in {:?}, a state of another interface than this \
              {interface:?} instance; {kept}",
             snap.sim.state
-        )))
+        )));
     }
+    // FMI 2.0's Error state is not one of FMI 3.0's (an fmi3Error leads to
+    // Terminated): an FMI 3.0 instance restored into it would be left where
+    // no function, not even fmi3Reset or fmi3FreeInstance, is allowed.
+    if version == Version::Fmi3 && snap.sim.state == MachineState::Error {
+        return Err(error(format!(
+            "the state was saved in FMI 2.0's Error state, which an FMI 3.0 \
+             instance never enters; {kept}"
+        )));
+    }
+    Ok(())
 }
 
 /// The live state of this instance with handle `p`.
@@ -1082,7 +1096,7 @@ pub unsafe fn set_fmu_state<M: Model, F: Call>(
     with_instance::<M, _>(inst, func, |inst| {
         let i = live(inst, state, "; the state is kept")?;
         let snap = &inst.states[i];
-        fits(snap, inst.interface, "the state is kept")?;
+        fits(snap, inst.interface, inst.version, "the state is kept")?;
         inst.sim = snap.sim;
         inst.model = snap.model.clone();
         Ok(fmi2OK)
@@ -1192,7 +1206,12 @@ pub unsafe fn deserialize_fmu_state<M: Model, F: Call>(
         let data = unsafe { in_slice(bytes as *const u8, size, "serializedState") }?;
         let snap = fmustate::deserialize::<M>(&inst.guid, data)
             .map_err(|e| error(format!("{e}; the instance keeps its own state")))?;
-        fits(&snap, inst.interface, "the instance keeps its own state")?;
+        fits(
+            &snap,
+            inst.interface,
+            inst.version,
+            "the instance keeps its own state",
+        )?;
         store(inst, slot, snap)
     })
 }
