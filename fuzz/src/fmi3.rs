@@ -1132,34 +1132,16 @@ impl<M: Model> Harness3<M> {
                 });
             }
             DoStep => {
-                let b = inp.u8();
-                let (t, h) = if b < 0xc0 {
-                    (self.t, STEPS[b as usize % STEPS.len()])
-                } else if b < 0xe0 {
-                    (self.t, inp.f64())
-                } else {
-                    (inp.f64(), inp.f64())
-                };
+                let (b, t, h) = inp.step_from(self.t);
                 let no_prior = flag(inp);
                 self.do_step(t, h, no_prior, b & 0x3f == 0x3f);
             }
             SetTime => {
-                let b = inp.u8();
-                let t = if b < 0xc0 {
-                    self.t + STEPS[b as usize % STEPS.len()]
-                } else {
-                    inp.f64()
-                };
+                let t = inp.time_after(self.t);
                 self.set_time(t);
             }
             SetContinuousStates => {
-                let b = inp.u8();
-                let x: Vec<f64> = if b < 0x80 {
-                    let scale = 1.0 + (b as f64 - 64.0) * 1e-3;
-                    self.x.iter().map(|x| x * scale).collect()
-                } else {
-                    (0..inp.count()).map(|_| inp.f64()).collect()
-                };
+                let (b, x) = inp.states_near(&self.x);
                 self.set_states(&x, b == 0xff);
             }
             GetContinuousStates

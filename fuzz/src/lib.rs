@@ -127,6 +127,41 @@ impl<'a> In<'a> {
         let n = self.u8() as usize % 48;
         self.take(n).iter().copied().filter(|&b| b != 0).collect()
     }
+    /// The communication point and step size of a DoStep from the FMU's
+    /// time `t`: mostly `t` and a tame step, else any; and the tag byte.
+    pub fn step_from(&mut self, t: f64) -> (u8, f64, f64) {
+        let b = self.u8();
+        let (t, h) = if b < 0xc0 {
+            (t, STEPS[b as usize % STEPS.len()])
+        } else if b < 0xe0 {
+            (t, self.f64())
+        } else {
+            (self.f64(), self.f64())
+        };
+        (b, t, h)
+    }
+    /// A time for SetTime: mostly a tame step after `t`, else any.
+    pub fn time_after(&mut self, t: f64) -> f64 {
+        let b = self.u8();
+        if b < 0xc0 {
+            t + STEPS[b as usize % STEPS.len()]
+        } else {
+            self.f64()
+        }
+    }
+    /// Continuous states for SetContinuousStates: mostly `x` scaled a
+    /// little, else any number of any values; and the tag byte.
+    pub fn states_near(&mut self, x: &[f64]) -> (u8, Vec<f64>) {
+        let b = self.u8();
+        let x = if b < 0x80 {
+            let scale = 1.0 + (b as f64 - 64.0) * 1e-3;
+            x.iter().map(|x| x * scale).collect()
+        } else {
+            let n = self.count();
+            (0..n).map(|_| self.f64()).collect()
+        };
+        (b, x)
+    }
     /// The categories of a SetDebugLogging call (at most 8; each the
     /// FMU's own, any text, or NULL), and whether the array is NULL.
     pub fn categories(&mut self, all: &[&str]) -> (Vec<Option<CString>>, bool) {
@@ -1173,14 +1208,7 @@ impl<M: Model> Harness<M> {
                 self.output_derivatives(&vrs, &orders);
             }
             Call::Cs(F::DoStep) => {
-                let b = inp.u8();
-                let (t, h) = if b < 0xc0 {
-                    (self.t, STEPS[b as usize % STEPS.len()])
-                } else if b < 0xe0 {
-                    (self.t, inp.f64())
-                } else {
-                    (inp.f64(), inp.f64())
-                };
+                let (_, t, h) = inp.step_from(self.t);
                 let flag = inp.int();
                 self.do_step(t, h, flag);
             }
@@ -1195,23 +1223,11 @@ impl<M: Model> Harness<M> {
                 self.status(op, kind);
             }
             Call::Me(MeF::SetTime) => {
-                let b = inp.u8();
-                let t = if b < 0xc0 {
-                    self.t + STEPS[b as usize % STEPS.len()]
-                } else {
-                    inp.f64()
-                };
+                let t = inp.time_after(self.t);
                 self.set_time(t);
             }
             Call::Me(MeF::SetContinuousStates) => {
-                let b = inp.u8();
-                let x: Vec<f64> = if b < 0x80 {
-                    let scale = 1.0 + (b as f64 - 64.0) * 1e-3;
-                    self.x.iter().map(|x| x * scale).collect()
-                } else {
-                    let n = inp.count();
-                    (0..n).map(|_| inp.f64()).collect()
-                };
+                let (_, x) = inp.states_near(&self.x);
                 self.set_states(&x);
             }
             Call::Me(
