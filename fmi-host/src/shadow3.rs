@@ -420,3 +420,24 @@ mod tests {
         assert_eq!(F3::Reset.rule(If3::CoSimulation, s), Rule::Allowed);
     }
 }
+
+/// The FMI 3.0 type of a table variable, as the modelDescription declares it
+/// (an Enumeration is read and written as Int64).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum T3 {
+    Float64,
+    Int32,
+    Int64,
+    Boolean,
+}
+
+/// The [`T3`] of a variable of kind `k`.
+pub fn type_of<M>(k: &fmi_layer::Kind<M>) -> T3 {
+    use fmi_layer::Kind;
+    match k {
+        Kind::Real { .. } => T3::Float64,
+        Kind::Integer { .. } => T3::Int32,
+        Kind::Enumeration { .. } => T3::Int64,
+        Kind::Boolean { .. } => T3::Boolean,
+    }
+}

@@ -24,7 +24,7 @@
 //! Floors on each kind of refusal make sure the run reached them.
 
 use fmi_host::fmi3::{ERROR, FATAL, Instance3, Library3, State, log_message};
-use fmi_host::shadow3::{ALL_F3, F3, If3, Rule, S3, declined};
+use fmi_host::shadow3::{ALL_F3, F3, If3, Rule, S3, T3, declined, type_of};
 use fmi_host::{Messages, workspace_binary};
 use fmi_layer::export::{deserialize, time_tolerance};
 use fmi_layer::{Causality, Kind, Model, Variability, Writer};
@@ -98,24 +98,6 @@ impl Rng {
             7 => -normal,
             _ => normal * (0.5 + (self.next() % 1000) as f64 / 1000.0),
         }
-    }
-}
-
-/// The FMI 3.0 type of a table variable, as the modelDescription declares it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum T3 {
-    Float64,
-    Int32,
-    Int64,
-    Boolean,
-}
-
-fn type_of<M>(k: &Kind<M>) -> T3 {
-    match k {
-        Kind::Real { .. } => T3::Float64,
-        Kind::Integer { .. } => T3::Int32,
-        Kind::Enumeration { .. } => T3::Int64,
-        Kind::Boolean { .. } => T3::Boolean,
     }
 }
 

@@ -25,10 +25,10 @@
 
 use crate::{In, STEPS, finite, guid_of, log_of, logged, reason_logged, state_bytes};
 use fmi_host::fmi3::{Fns3, Inst, Instance3, Library3, State, log_message};
-use fmi_host::shadow3::{ALL_F3, F3, If3, Rule, S3, declined};
+use fmi_host::shadow3::{ALL_F3, F3, If3, Rule, S3, T3, declined, type_of};
+use fmi_layer::Model;
 use fmi_layer::export::{FNV_OFFSET, deserialize, fnv1a, time_tolerance};
 use fmi_layer::fmi3::TIME_VR;
-use fmi_layer::{Kind, Model};
 use libc::{c_char, c_int, c_void, size_t};
 use std::ffi::{CStr, CString};
 use std::ptr;
@@ -38,24 +38,6 @@ use std::ptr;
 fn trace() -> bool {
     static T: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *T.get_or_init(|| std::env::var_os("FUZZ_TRACE").is_some())
-}
-
-/// The FMI 3.0 types of the table's variables.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum T3 {
-    Float64,
-    Int32,
-    Int64,
-    Boolean,
-}
-
-fn type_of<M>(k: &Kind<M>) -> T3 {
-    match k {
-        Kind::Real { .. } => T3::Float64,
-        Kind::Integer { .. } => T3::Int32,
-        Kind::Enumeration { .. } => T3::Int64,
-        Kind::Boolean { .. } => T3::Boolean,
-    }
 }
 
 type Getter<T> = unsafe extern "C" fn(Inst, *const u32, size_t, *mut T, size_t) -> c_int;
