@@ -7,30 +7,63 @@ use std::sync::Mutex;
 use crate::model::Model;
 use crate::table::{Kind, ModelInfo};
 
-/// What instantiation needs of a model's table, computed once per process:
-/// its GUID, and the result of the table's consistency check.
-pub(crate) struct Identity {
-    pub guid: &'static str,
-    pub check: Result<(), String>,
+/// The length of a GUID as [`guid`] writes it: `{8-4-4-4-12}`.
+const GUID_LEN: usize = 38;
+
+/// A GUID as [`guid`] writes it, held by value: an instance keeps one
+/// without a heap allocation, and a process-wide cache of them owns no
+/// memory that an unloaded library would leave behind.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub struct Guid([u8; GUID_LEN]);
+
+impl Guid {
+    fn of(text: &str) -> Guid {
+        let mut b = [0; GUID_LEN];
+        b.copy_from_slice(text.as_bytes());
+        Guid(b)
+    }
+
+    /// The GUID as text.
+    pub fn as_str(&self) -> &str {
+        std::str::from_utf8(&self.0).unwrap_or_default()
+    }
 }
 
-/// The [`Identity`] of `M`. The first instantiation of each model type
-/// hashes and checks its table; later ones (a master creating thousands of
-/// instances) only look it up.
-pub(crate) fn identity<M: Model>() -> &'static Identity {
-    static CACHE: Mutex<Vec<(TypeId, &'static Identity)>> = Mutex::new(Vec::new());
-    let id = TypeId::of::<M>();
-    // A panic elsewhere cannot leave the list half-written: push is its only write.
+impl std::fmt::Display for Guid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// What instantiation needs of a model's table: its GUID, and whether the
+/// table passes its consistency check.
+#[derive(Clone, Copy)]
+pub(crate) struct Identity {
+    pub guid: Guid,
+    pub table_ok: bool,
+}
+
+/// The [`Identity`] of `M`, computed at the first instantiation of each
+/// model type in a process and looked up after it (a master creating
+/// thousands of instances). The cache is a fixed array in a static, so it
+/// allocates nothing; a process with more model types than it has slots
+/// computes the rest each time.
+pub(crate) fn identity<M: Model>() -> Identity {
+    static CACHE: Mutex<[Option<(TypeId, Identity)>; 8]> = Mutex::new([None; 8]);
+    let ty = TypeId::of::<M>();
+    // Every write is one whole slot, so a poisoned lock holds no torn entry.
     let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(&(_, found)) = cache.iter().find(|(t, _)| *t == id) {
-        return found;
+    if let Some((_, found)) = cache.iter().flatten().find(|(t, _)| *t == ty) {
+        return *found;
     }
     let info = M::info();
-    let made: &'static Identity = Box::leak(Box::new(Identity {
-        guid: Box::leak(guid(info).into_boxed_str()),
-        check: info.check(),
-    }));
-    cache.push((id, made));
+    let made = Identity {
+        guid: Guid::of(&guid(info)),
+        table_ok: info.check().is_ok(),
+    };
+    if let Some(slot) = cache.iter_mut().find(|s| s.is_none()) {
+        *slot = Some((ty, made));
+    }
     made
 }
 
@@ -100,6 +133,20 @@ pub fn guid<M>(info: &ModelInfo<M>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_guid_has_the_length_the_cache_holds() {
+        let text = format!(
+            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+            u64::MAX >> 32,
+            0xffff,
+            0xffff,
+            0xffff,
+            0xffff_ffff_ffffu64
+        );
+        assert_eq!(text.len(), GUID_LEN);
+        assert_eq!(Guid::of(&text).as_str(), text);
+    }
 
     #[test]
     fn fnv_known_values() {

@@ -1,6 +1,7 @@
 //! One FMU instance, and the boundary that wraps every exported body: null
 //! and state checks, panic capture, worst-status bookkeeping and logging.
 
+use crate::guid::Guid;
 use crate::logging::LogCtx;
 use crate::machine::{Call, Interface, MachineState, Version};
 use crate::model::{Model, fresh};
@@ -121,7 +122,7 @@ pub struct Instance<M: Model> {
     /// loggingOn as given to fmi2Instantiate, restored by fmi2Reset.
     pub logging_at_start: bool,
     /// The model's GUID (FMI 3.0: its instantiation token).
-    pub guid: &'static str,
+    pub guid: Guid,
     /// The FMI version of the front that instantiated it.
     pub version: Version,
     /// The interface it was instantiated for: CoSimulation or ModelExchange.
@@ -136,7 +137,7 @@ pub struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
-    pub fn new(log: LogCtx, logging_on: bool, guid: &'static str, interface: Interface) -> Self {
+    pub fn new(log: LogCtx, logging_on: bool, guid: Guid, interface: Interface) -> Self {
         Instance {
             magic: magic::<M>(),
             log,

@@ -286,7 +286,7 @@ pub unsafe fn instantiate<M: Model>(
         let expected = id.guid;
         // SAFETY: NULL is handled by c_str.
         match unsafe { c_str(fmu_guid, "fmuGUID") } {
-            Ok(g) if g == expected => {}
+            Ok(g) if g == expected.as_str() => {}
             Ok(g) => {
                 return refuse(
                     &log,
@@ -295,7 +295,9 @@ pub unsafe fn instantiate<M: Model>(
             }
             Err(f) => return refuse(&log, f.message),
         }
-        if let Err(e) = &id.check {
+        if !id.table_ok {
+            // The reason, computed again only here.
+            let e = info.check().err().unwrap_or_default();
             return refuse(&log, format!("internal variable table error: {e}"));
         }
         // The location is checked (a master passing a bad one is told so),
@@ -1150,7 +1152,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model, F: Call>(
         let i = live(inst, state, "")?;
         // SAFETY: a non-NULL size_t* from the master is writable (FMI 2.0).
         let out = unsafe { size.as_mut() }.ok_or_else(|| error("size is NULL"))?;
-        *out = fmustate::serialize(inst.guid, &inst.states[i]).len();
+        *out = fmustate::serialize(inst.guid.as_str(), &inst.states[i]).len();
         Ok(fmi2OK)
     })
 }
@@ -1170,7 +1172,7 @@ pub unsafe fn serialize_fmu_state<M: Model, F: Call>(
     let inst = unsafe { Instance::<M>::from_ptr(c) };
     with_instance::<M, _>(inst, func, |inst| {
         let i = live(inst, state, "")?;
-        let data = fmustate::serialize(inst.guid, &inst.states[i]);
+        let data = fmustate::serialize(inst.guid.as_str(), &inst.states[i]);
         if size != data.len() {
             return Err(error(format!(
                 "size = {size}, but the serialized state has {} bytes",
@@ -1205,7 +1207,7 @@ pub unsafe fn deserialize_fmu_state<M: Model, F: Call>(
         };
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let data = unsafe { in_slice(bytes as *const u8, size, "serializedState") }?;
-        let snap = fmustate::deserialize::<M>(inst.guid, data)
+        let snap = fmustate::deserialize::<M>(inst.guid.as_str(), data)
             .map_err(|e| error(format!("{e}; the instance keeps its own state")))?;
         fits(
             &snap,

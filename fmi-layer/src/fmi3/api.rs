@@ -91,7 +91,7 @@ pub unsafe fn instantiate<M: Model>(
         let expected = id.guid;
         // SAFETY: NULL is handled by c_str.
         match unsafe { c_str(a.token, "instantiationToken") } {
-            Ok(g) if g == expected => {}
+            Ok(g) if g == expected.as_str() => {}
             Ok(g) => {
                 return refuse(format!(
                     "instantiationToken mismatch: the master passed '{g}', this binary is '{expected}'"
@@ -105,7 +105,9 @@ pub unsafe fn instantiate<M: Model>(
         if let Some(why) = refusal {
             return refuse(why);
         }
-        if let Err(e) = &id.check {
+        if !id.table_ok {
+            // The reason, computed again only here.
+            let e = info.check().err().unwrap_or_default();
             return refuse(format!("internal variable table error: {e}"));
         }
         let mut inst = Instance::<M>::new(log, on, expected, interface);
