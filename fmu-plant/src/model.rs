@@ -994,7 +994,7 @@ impl Model for Plant {
         match res {
             Ok(()) => {
                 // The next communication point: a new sample of the noise.
-                self.sample += 1;
+                self.sample = self.sample.wrapping_add(1);
                 self.warn_below_zero(t + h, log);
                 self.log_stop(t + h, log);
                 if log.enabled("logEvents") {
@@ -1060,7 +1060,7 @@ impl Model for Plant {
     /// Cavitation below 0 Pa and the contact changes are counted and logged
     /// here, as after a Co-Simulation step.
     fn completed_integrator_step(&mut self, log: &mut dyn Log) -> Result<bool, String> {
-        self.sample += 1;
+        self.sample = self.sample.wrapping_add(1);
         self.warn_below_zero(self.t, log);
         self.log_stop(self.t, log);
         Ok(false)
@@ -1554,3 +1554,26 @@ pub static INFO: ModelInfo<Plant> = ModelInfo {
         step_size: 1e-4,
     },
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi_layer::{NoLog, fresh};
+
+    /// A restored FMU state may hold any noise sample index: at u64::MAX the
+    /// next communication point (a Co-Simulation step, or a completed
+    /// integrator step in Model Exchange) wraps to 0, as the noise's index
+    /// does by definition, instead of overflowing (found by state-plant).
+    #[test]
+    fn the_sample_index_wraps_at_the_next_communication_point() {
+        let mut plant = fresh::<Plant>();
+        plant.initialize(&mut NoLog).unwrap();
+        plant.sample = u64::MAX;
+        plant.do_step(0.0, 1e-4, &mut NoLog).unwrap();
+        assert_eq!(plant.sample, 0);
+        assert!(plant.y_meas().is_finite());
+        plant.sample = u64::MAX;
+        plant.completed_integrator_step(&mut NoLog).unwrap();
+        assert_eq!(plant.sample, 0);
+    }
+}
