@@ -270,6 +270,18 @@ pub unsafe fn enter_continuous_time_mode<M: Model, F: Call>(
     })
 }
 
+/// The model's side of a completed integrator step, shared by both fronts:
+/// whether the model asks for Event Mode; the current time becomes the last
+/// successful one.
+pub(crate) fn integrator_step_done<M: Model>(inst: &mut Instance<M>) -> Result<bool, Fail> {
+    let wants_event = inst
+        .model
+        .completed_integrator_step(&mut inst.log)
+        .map_err(error)?;
+    inst.sim.last_successful_time = inst.sim.time;
+    Ok(wants_event)
+}
+
 /// fmi2CompletedIntegratorStep.
 ///
 /// # Safety
@@ -289,11 +301,7 @@ pub unsafe fn completed_integrator_step<M: Model>(
         // SAFETY: a non-NULL fmi2Boolean* from the master is writable (FMI 2.0).
         let stop = unsafe { terminate_simulation.as_mut() }
             .ok_or_else(|| error("terminateSimulation is NULL"))?;
-        let wants_event = inst
-            .model
-            .completed_integrator_step(&mut inst.log)
-            .map_err(error)?;
-        inst.sim.last_successful_time = inst.sim.time;
+        let wants_event = integrator_step_done(inst)?;
         *event = boolean(wants_event);
         *stop = fmi2False;
         Ok(fmi2OK)

@@ -16,7 +16,9 @@ pub use super::machine::Interface;
 use super::machine::{Func, MachineState};
 use super::types::*;
 use crate::fmi2::api::{c_str, experiment, in_slice, out_slice, set_all, step};
-use crate::fmi2::me::{check_finite, jacobian_times, valid_known, valid_unknown};
+use crate::fmi2::me::{
+    check_finite, integrator_step_done, jacobian_times, valid_known, valid_unknown,
+};
 use crate::guid::identity;
 use crate::instance::{Fail, Instance, error, with_instance};
 use crate::logging::{LogCtx, Logger};
@@ -746,11 +748,7 @@ pub unsafe fn completed_integrator_step<M: Model>(
         // SAFETY: a non-NULL fmi3Boolean* from the master is writable (FMI 3.0).
         let stop = unsafe { terminate_simulation.as_mut() }
             .ok_or_else(|| error("terminateSimulation is NULL"))?;
-        let wants_event = inst
-            .model
-            .completed_integrator_step(&mut inst.log)
-            .map_err(error)?;
-        inst.sim.last_successful_time = inst.sim.time;
+        let wants_event = integrator_step_done(inst)?;
         *event = boolean(wants_event);
         *stop = fmi3False;
         Ok(fmi3OK)
