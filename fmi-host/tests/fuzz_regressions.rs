@@ -174,3 +174,47 @@ fn fmi3_refuses_a_state_saved_in_fmi2_error() {
         inst2.free_state(&mut s).unwrap();
     }
 }
+
+/// Found by calls3-dahlquist: at t = 1.8e308 (a start time of the master's
+/// choosing) a step of 1.8e308 was taken, and the clock and
+/// lastSuccessfulTime became +inf with fmi3OK. A step whose end is beyond
+/// the largest f64 is refused now, in both versions, and the time stays.
+#[test]
+fn a_step_past_the_largest_time_is_refused() {
+    use fmu_dahlquist::Dahlquist;
+    let guid = fmi_layer::guid(<Dahlquist as fmi_layer::Model>::info());
+    let t = f64::MAX;
+    let lib3 = lib3("libdahlquist.so");
+    let inst = Instance3::co_simulation(&lib3, "edge", &guid, false).unwrap();
+    let f = inst.fns();
+    // SAFETY: a live instance.
+    assert_eq!(
+        unsafe { (f.fmi3EnterInitializationMode)(inst.c, 0, 0.0, t, 0, 0.0) },
+        0
+    );
+    // SAFETY: a live instance.
+    assert_eq!(unsafe { (f.fmi3ExitInitializationMode)(inst.c) }, 0);
+    let (st, last) = inst.do_step(t, t);
+    assert_eq!(st, 3, "lastSuccessfulTime {last}");
+    assert!(
+        inst.last_message().contains("beyond the largest time"),
+        "{}",
+        inst.last_message()
+    );
+
+    let lib = Arc::new(Library::load(&fmi_host::workspace_binary("libdahlquist.so")).unwrap());
+    let inst2 = Instance::new(&lib, "edge2", &guid, false).unwrap();
+    let f = inst2.fns();
+    // SAFETY: a live instance.
+    unsafe {
+        assert_eq!((f.fmi2SetupExperiment)(inst2.c, 0, 0.0, t, 0, 0.0), 0);
+        assert_eq!((f.fmi2EnterInitializationMode)(inst2.c), 0);
+        assert_eq!((f.fmi2ExitInitializationMode)(inst2.c), 0);
+    }
+    assert_eq!(inst2.do_step(t, t), 3);
+    assert!(
+        inst2.last_message().contains("beyond the largest time"),
+        "{}",
+        inst2.last_message()
+    );
+}

@@ -67,7 +67,16 @@ impl Sim {
             self.h_const = h;
             self.n_const = 1;
         }
-        self.time = self.t_base + self.n_const as f64 * self.h_const;
+        let t = self.t_base + self.n_const as f64 * self.h_const;
+        // The caller checked time + h is finite; t may still round past the
+        // largest f64 there, so the run counts afresh.
+        self.time = if t.is_finite() {
+            t
+        } else {
+            self.t_base = self.time;
+            self.n_const = 1;
+            self.time + h
+        };
         self.last_successful_time = self.time;
     }
 }
@@ -332,6 +341,19 @@ mod tests {
         s.advance(1e-3);
         assert_eq!(s.n_const, 1);
         assert_eq!(s.time, 5.0 + 1e-3);
+    }
+
+    /// Each end time is finite, but t_base + n·h of the run overflows: the
+    /// clock counts afresh from the current time instead of becoming +inf.
+    #[test]
+    fn a_run_whose_product_overflows_rebases() {
+        let mut s = Sim::new();
+        s.time = -0.5 * f64::MAX;
+        s.advance(0.6 * f64::MAX);
+        let t1 = s.time;
+        s.advance(0.6 * f64::MAX);
+        assert_eq!(s.time, t1 + 0.6 * f64::MAX);
+        assert_eq!(s.last_successful_time, s.time);
     }
 
     #[test]

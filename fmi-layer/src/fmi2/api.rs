@@ -900,6 +900,14 @@ pub(crate) fn step<M: Model>(inst: &mut Instance<M>, t: f64, h: f64) -> Outcome 
             tm(time_tolerance(now))
         )));
     }
+    if !(now + h).is_finite() {
+        return Err(error(format!(
+            "a step of {} from t = {} ends beyond the largest time a Real holds; \
+             the state is kept",
+            exact(h, "s"),
+            exact(now, "s")
+        )));
+    }
     if let Some(stop) = inst.sim.stop_time
         && now + h > stop + time_tolerance(stop)
     {
