@@ -296,6 +296,8 @@ pub fn with_instance<M: Model, F: Call>(
     }
     let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
     match result {
+        // The hot path: OK with nothing degraded leaves the worst status as it is.
+        Ok(Ok(Status::OK)) if !inst.log.degraded => Status::OK,
         Ok(Ok(status)) => {
             let status = inst.log.call_status(status);
             inst.sim.worst = inst.sim.worst.max(status);

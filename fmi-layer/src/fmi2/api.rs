@@ -27,6 +27,7 @@ use crate::table::{BaseType, Kind, ModelInfo, Variable};
 use crate::uri::file_uri_to_path;
 use libc::{c_int, size_t};
 use std::ffi::{CStr, CString};
+use std::mem::MaybeUninit;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 
@@ -36,7 +37,7 @@ pub(crate) unsafe fn in_slice<'a, T>(p: *const T, n: size_t, what: &str) -> Resu
         return Ok(&[]);
     }
     if p.is_null() {
-        return Err(error(format!("{what} is NULL but its length is {n}")));
+        return Err(null_array(what, n));
     }
     // SAFETY: non-null, and the master promises n valid elements.
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
@@ -52,10 +53,18 @@ pub(crate) unsafe fn out_slice<'a, T>(
         return Ok(&mut []);
     }
     if p.is_null() {
-        return Err(error(format!("{what} is NULL but its length is {n}")));
+        return Err(null_array(what, n));
     }
     // SAFETY: non-null, and the master promises n writable elements.
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+/// A NULL array of non-zero length (out of line: the getters' and setters'
+/// hot path only branches to it).
+#[cold]
+#[inline(never)]
+fn null_array(what: &str, n: size_t) -> Fail {
+    error(format!("{what} is NULL but its length is {n}"))
 }
 
 /// A master-supplied C string.
@@ -662,8 +671,10 @@ pub(crate) fn set_all<M: Model, T: Copy>(
     apply: impl Fn(&'static Variable<M>, &mut M, T),
 ) -> Outcome {
     let state = inst.sim.state;
-    // The first SET_CACHE variables are looked up once, for both passes.
-    let mut found: [Option<&'static Variable<M>>; SET_CACHE] = [None; SET_CACHE];
+    // The first SET_CACHE variables are looked up once, for both passes. The
+    // first pass writes them before the second reads any, so the array is
+    // left uninitialized (not zeroed on every call).
+    let mut found = [MaybeUninit::<&'static Variable<M>>::uninit(); SET_CACHE];
     let (mut ranged, mut tunable) = (false, false);
     for (i, (&r, &x)) in vrs.iter().zip(values).enumerate() {
         let v = find(r)?;
@@ -672,12 +683,14 @@ pub(crate) fn set_all<M: Model, T: Copy>(
         ranged |= has_range(v);
         tunable |= v.causality == crate::Causality::Parameter;
         if let Some(slot) = found.get_mut(i) {
-            *slot = Some(v);
+            slot.write(v);
         }
     }
     let var = |i: usize, r: fmi2ValueReference| match found.get(i) {
-        Some(Some(v)) => Ok(*v),
-        _ => find(r),
+        // SAFETY: the first pass above went through every i of the call
+        // without an error, and wrote found[i] for each i < SET_CACHE.
+        Some(v) => Ok(unsafe { v.assume_init_read() }),
+        None => find(r),
     };
     let after_init = !matches!(
         state,

@@ -27,10 +27,15 @@ pub(crate) fn check_len(n: size_t, expected: usize, what: &str) -> Result<(), Fa
     if n == expected {
         Ok(())
     } else {
-        Err(error(format!(
-            "{what} = {n}, but this model has {expected}"
-        )))
+        Err(wrong_len(n, expected, what))
     }
+}
+
+/// Why [`check_len`] refused `n` (out of line, as the other error texts).
+#[cold]
+#[inline(never)]
+fn wrong_len(n: size_t, expected: usize, what: &str) -> Fail {
+    error(format!("{what} = {n}, but this model has {expected}"))
 }
 
 /// The first non-finite element of `x`, named by `name(i)`, is an error.
