@@ -5,7 +5,7 @@ use std::any::TypeId;
 use std::sync::Mutex;
 
 use crate::model::Model;
-use crate::table::{Kind, ModelInfo};
+use crate::table::{Kind, ModelInfo, StateVrs};
 
 /// The length of a GUID as [`guid`] writes it: `{8-4-4-4-12}`.
 const GUID_LEN: usize = 38;
@@ -41,6 +41,7 @@ impl std::fmt::Display for Guid {
 pub(crate) struct Identity {
     pub guid: Guid,
     pub table_ok: bool,
+    pub states: StateVrs,
 }
 
 /// The [`Identity`] of `M`, computed at the first instantiation of each
@@ -60,6 +61,7 @@ pub(crate) fn identity<M: Model>() -> Identity {
     let made = Identity {
         guid: Guid::of(&guid(info)),
         table_ok: info.check().is_ok(),
+        states: info.state_set(),
     };
     if let Some(slot) = cache.iter_mut().find(|s| s.is_none()) {
         *slot = Some((ty, made));

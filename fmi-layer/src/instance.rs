@@ -1,10 +1,11 @@
 //! One FMU instance, and the boundary that wraps every exported body: null
 //! and state checks, panic capture, worst-status bookkeeping and logging.
 
-use crate::guid::Guid;
+use crate::guid::{Guid, Identity};
 use crate::logging::LogCtx;
 use crate::machine::{Call, Interface, MachineState, Version};
 use crate::model::{Model, fresh};
+use crate::table::StateVrs;
 use crate::types::Status;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -132,6 +133,8 @@ pub struct Instance<M: Model> {
     pub logging_at_start: bool,
     /// The model's GUID (FMI 3.0: its instantiation token).
     pub guid: Guid,
+    /// The value references of the model's continuous states.
+    pub state_vrs: StateVrs,
     /// The FMI version of the front that instantiated it.
     pub version: Version,
     /// The interface it was instantiated for: CoSimulation or ModelExchange.
@@ -146,12 +149,13 @@ pub struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
-    pub fn new(log: LogCtx, logging_on: bool, guid: Guid, interface: Interface) -> Self {
+    pub(crate) fn new(log: LogCtx, logging_on: bool, id: Identity, interface: Interface) -> Self {
         Instance {
             magic: magic::<M>(),
             log,
             logging_at_start: logging_on,
-            guid,
+            guid: id.guid,
+            state_vrs: id.states,
             version: Version::Fmi2,
             interface,
             sim: Sim::new(),

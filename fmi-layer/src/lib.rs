@@ -17,6 +17,7 @@
 // status, the units, the fronts' C types, and `export_fmu!`.
 pub mod decl;
 pub mod fmt;
+pub mod memo;
 pub mod status;
 pub mod table;
 pub mod units;

@@ -267,6 +267,26 @@ impl<M> ModelInfo<M> {
         self.state_vrs().any(|s| s == vr)
     }
 
+    /// The continuous states' value references, kept by value for
+    /// [`StateVrs::contains`] (this searches the table by name).
+    pub fn state_set(&self) -> StateVrs {
+        let mut set = StateVrs {
+            vrs: [0; STATE_VRS_MAX],
+            n: 0,
+            complete: true,
+        };
+        for vr in self.state_vrs() {
+            match set.vrs.get_mut(set.n) {
+                Some(slot) => {
+                    *slot = vr;
+                    set.n += 1;
+                }
+                None => set.complete = false,
+            }
+        }
+        set
+    }
+
     /// The variable with value reference `vr`, if it exists.
     pub fn variable(&self, vr: u32) -> Option<&Variable<M>> {
         self.variables.get(vr as usize)
@@ -486,4 +506,29 @@ fn check_combination<M>(v: &Variable<M>) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+/// How many state value references [`StateVrs`] holds by value.
+const STATE_VRS_MAX: usize = 16;
+
+/// A model's continuous states as a short list of value references
+/// ([`ModelInfo::state_set`]), so that asking whether a value reference is a
+/// state costs a few comparisons, not a search of the table by name. A model
+/// with more states than it holds falls back to [`ModelInfo::is_state`].
+#[derive(Clone, Copy, Debug)]
+pub struct StateVrs {
+    vrs: [u32; STATE_VRS_MAX],
+    n: usize,
+    complete: bool,
+}
+
+impl StateVrs {
+    /// Whether `vr` is a continuous state of `info`'s model.
+    pub fn contains<M>(&self, info: &ModelInfo<M>, vr: u32) -> bool {
+        if self.complete {
+            self.vrs[..self.n].contains(&vr)
+        } else {
+            info.is_state(vr)
+        }
+    }
 }

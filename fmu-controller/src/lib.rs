@@ -26,14 +26,13 @@
 pub mod gains;
 pub mod implicit;
 pub mod laws;
-mod memo;
 pub mod model;
 pub mod observer;
 pub mod yfilter;
 
+pub use fmi_layer::memo::Tracked;
 pub use gains::{Design, Gains};
 pub use implicit::{Discretization, Hydraulics};
 pub use laws::{AntiWindup, Law, Switching};
-pub use memo::Tracked;
 pub use model::{Controller, Feedback, INFO, Inputs, Params, State};
 pub use observer::{ObserverParams, ObserverState};

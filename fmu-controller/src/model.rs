@@ -12,9 +12,9 @@ use fmi_layer::{
 use crate::gains::{Design, Gains};
 use crate::implicit::{self, Discretization, EModel, Hydraulics, SpoolModel};
 use crate::laws::{AntiWindup, Config, Law, Operating, Switching};
-use crate::memo::{Memo, Tracked};
 use crate::observer::{ObserverParams, ObserverState, StepFactors, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
 use crate::yfilter;
+use fmi_layer::memo::{Memo, Tracked};
 
 /// Which (v, E) the sliding surface uses; the numbers are the FMI items.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -7,6 +7,7 @@ use crate::trim::trim;
 use crate::valve::{self, SPOOL, SPOOL_RATE, Sensor, State6, Valve};
 use fmi_layer::decl::{derivative, input, output, parameter};
 use fmi_layer::fmt::{exact, exact_of, quantity as q, time as tm};
+use fmi_layer::memo::{MemoRef, Tracked};
 use fmi_layer::units;
 use fmi_layer::{
     Access, DefaultExperiment, EnumType, Log, Model, ModelInfo, NoLog, Reader, StepError, Unit,
@@ -50,7 +51,8 @@ pub const P_START_DEFAULT: f64 = (300e5 + 1e5) / 2.0;
 /// The hydraulic servo plant as an FMI 2.0 Co-Simulation model.
 #[derive(Debug, Clone)]
 pub struct Plant {
-    params: Params,
+    /// Tracked, so that the Jacobian's cache keys on its generation.
+    params: Tracked<Params>,
     /// The raw `orifice` enumeration value (validated in `initialize`).
     orifice_code: i32,
     /// Initial state `[P1, P2, v, y]`.
@@ -90,7 +92,16 @@ pub struct Plant {
     /// points since initialization (in Model Exchange, the completed
     /// integrator steps).
     sample: u64,
+    /// The extended Jacobian at the last point it was asked for: a master
+    /// reads a full Jacobian with one fmi2GetDirectionalDerivative per
+    /// seed, all at one point.
+    jacobian_memo: MemoRef<JacobianKey, valve::Jacobian6>,
 }
+
+/// What [`Plant::jacobian6`] depends on: the parameters' generation, and the
+/// bits of the valve's parameters, the state `[P1, P2, v, y]`, the spool
+/// `[x_v, w_v]` and the inputs `u, d, F_load`.
+type JacobianKey = (u64, [u64; 12]);
 
 /// `init`: 1 = the given start values, 2 = the equilibrium at `y_start`.
 pub const INIT_GIVEN: i32 = 1;
@@ -121,7 +132,7 @@ impl Plant {
     /// validated and initialized, ready to step (the in-process API: no FMI).
     pub fn new(params: Params, x0: State, settings: SolverSettings) -> Result<Plant, String> {
         let mut p = Plant::blank();
-        p.params = params;
+        *p.params = params;
         p.orifice_code = params.orifice.code();
         p.x_start = x0;
         p.settings = settings;
@@ -132,7 +143,7 @@ impl Plant {
     /// The nominal plant at the default initial state.
     pub fn nominal() -> Plant {
         let mut p = Plant::blank();
-        p.params = Params::NOMINAL;
+        *p.params = Params::NOMINAL;
         p.orifice_code = Params::NOMINAL.orifice.code();
         p.x_start = State::new(P_START_DEFAULT, P_START_DEFAULT, 0.0, 0.0);
         p.settings = SolverSettings::DEFAULT;
@@ -605,22 +616,35 @@ impl Plant {
     /// Model Exchange: the inputs must be finite and the rod inside the open
     /// stroke (both chamber volumes positive), as in Co-Simulation.
     fn me_check(&self, x: &State) -> Result<(), String> {
+        if self.u.is_finite()
+            && self.d.is_finite()
+            && self.f_load.is_finite()
+            && self.params.in_stroke(x[Y])
+        {
+            Ok(())
+        } else {
+            Err(self.me_check_error(x))
+        }
+    }
+
+    /// Why [`Plant::me_check`] refused (out of line: the Model Exchange
+    /// calls only branch to it).
+    #[cold]
+    #[inline(never)]
+    fn me_check_error(&self, x: &State) -> String {
         for (name, v) in [("u", self.u), ("d", self.d), ("F_load", self.f_load)] {
             if !v.is_finite() {
-                return Err(format!("input {name} = {v} is not finite"));
+                return format!("input {name} = {v} is not finite");
             }
         }
         let p = &self.params;
-        if !p.in_stroke(x[Y]) {
-            let (lo, hi) = p.stroke();
-            let (v1, v2) = p.volumes(x[Y]);
-            return Err(format!(
-                "the rod leaves the stroke at t = {:e} s (y = {:e} m, chamber volumes {v1:e}, \
-                 {v2:e} m3): violates -V0/S1 < y < V0/S2 ({lo:e} < y < {hi:e} m)",
-                self.t, x[Y]
-            ));
-        }
-        Ok(())
+        let (lo, hi) = p.stroke();
+        let (v1, v2) = p.volumes(x[Y]);
+        format!(
+            "the rod leaves the stroke at t = {:e} s (y = {:e} m, chamber volumes {v1:e}, \
+             {v2:e} m3): violates -V0/S1 < y < V0/S2 ({lo:e} < y < {hi:e} m)",
+            self.t, x[Y]
+        )
     }
 
     /// The analytic Jacobian of eqs. (1a)–(1d) at the current state and
@@ -638,6 +662,65 @@ impl Plant {
 
     /// The row of the variable `vr` (a derivative or a Real output) of the
     /// Jacobian with respect to `[P1, P2, v, y, x_v, w_v, u, d, F_load]`.
+    /// The entries of `unknowns` by `knowns` of the extended Jacobian `j`,
+    /// row-major into `jac` ([`fmi_layer::Model::jacobian`]).
+    fn jacobian_of(
+        &self,
+        j: &valve::Jacobian6,
+        unknowns: &[u32],
+        knowns: &[u32],
+        jac: &mut [f64],
+    ) -> Result<(), String> {
+        // The column of each known in [P1, P2, v, y, x_v, w_v, u, d, F_load]
+        // (no allocation: the layer calls this between steps).
+        let col = |k: u32| match k {
+            VR_P1 => Ok(P1),
+            VR_P2 => Ok(P2),
+            VR_V => Ok(V),
+            VR_Y => Ok(Y),
+            VR_SPOOL => Ok(SPOOL),
+            VR_SPOOL_RATE => Ok(SPOOL_RATE),
+            VR_U => Ok(6 + U),
+            VR_D => Ok(6 + D),
+            VR_F_LOAD => Ok(6 + F_LOAD),
+            _ => Err(format!(
+                "no partial derivatives with respect to value reference {k}"
+            )),
+        };
+        for &k in knowns {
+            col(k)?;
+        }
+        for (row, &u) in jac.chunks_mut(knowns.len().max(1)).zip(unknowns) {
+            // A state derivative's row is read from `j` in place; the
+            // outputs' rows are built by jacobian_row.
+            let der = match u {
+                VR_DER_P1 => Some(P1),
+                VR_DER_P2 => Some(P2),
+                VR_DER_V => Some(V),
+                VR_DER_Y => Some(Y),
+                VR_DER_SPOOL => Some(SPOOL),
+                VR_DER_SPOOL_RATE => Some(SPOOL_RATE),
+                _ => None,
+            };
+            if let Some(i) = der {
+                for (e, &k) in row.iter_mut().zip(knowns) {
+                    let c = col(k)?;
+                    *e = if c < 6 {
+                        j.fx[(i, c)]
+                    } else {
+                        j.fw[(i, c - 6)]
+                    };
+                }
+            } else {
+                let r = self.jacobian_row(j, u)?;
+                for (e, &k) in row.iter_mut().zip(knowns) {
+                    *e = r[col(k)?];
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn jacobian_row(&self, j: &valve::Jacobian6, vr: u32) -> Result<[f64; 9], String> {
         let row_of = |i: usize| {
             let mut r = [0.0; 9];
@@ -795,7 +878,7 @@ impl Model for Plant {
             P_dissolve: 0.0,
         };
         Plant {
-            params,
+            params: Tracked::new(params),
             orifice_code: 0,
             x_start: State::zeros(),
             settings: SolverSettings {
@@ -830,6 +913,7 @@ impl Model for Plant {
             spool: [0.0, 0.0],
             solver6: Dopri5::new(0.0, 0.0, 0.0, State6::zeros()),
             sample: 0,
+            jacobian_memo: MemoRef::default(),
         }
     }
 
@@ -1068,33 +1152,31 @@ impl Model for Plant {
 
     fn jacobian(&self, unknowns: &[u32], knowns: &[u32], jac: &mut [f64]) -> Result<(), String> {
         self.me_check(&self.x)?;
-        let j = self.jacobian6();
-        // The column of each known in [P1, P2, v, y, x_v, w_v, u, d, F_load]
-        // (no allocation: the layer calls this between steps).
-        let col = |k: u32| match k {
-            VR_P1 => Ok(P1),
-            VR_P2 => Ok(P2),
-            VR_V => Ok(V),
-            VR_Y => Ok(Y),
-            VR_SPOOL => Ok(SPOOL),
-            VR_SPOOL_RATE => Ok(SPOOL_RATE),
-            VR_U => Ok(6 + U),
-            VR_D => Ok(6 + D),
-            VR_F_LOAD => Ok(6 + F_LOAD),
-            _ => Err(format!(
-                "no partial derivatives with respect to value reference {k}"
-            )),
-        };
-        for &k in knowns {
-            col(k)?;
-        }
-        for (row, &u) in jac.chunks_mut(knowns.len().max(1)).zip(unknowns) {
-            let r = self.jacobian_row(&j, u)?;
-            for (e, &k) in row.iter_mut().zip(knowns) {
-                *e = r[col(k)?];
-            }
-        }
-        Ok(())
+        let v = &self.valve;
+        let (x, w) = (&self.x, &self.spool);
+        let key = (
+            self.params.generation(),
+            [
+                v.bandwidth,
+                v.damping,
+                v.u_rated,
+                x[P1],
+                x[P2],
+                x[V],
+                x[Y],
+                w[0],
+                w[1],
+                self.u,
+                self.d,
+                self.f_load,
+            ]
+            .map(f64::to_bits),
+        );
+        self.jacobian_memo.with(
+            key,
+            || self.jacobian6(),
+            |j| self.jacobian_of(j, unknowns, knowns, jac),
+        )
     }
 
     /// Parameters, inputs and `x_start` are variables, saved by the layer;

@@ -734,3 +734,49 @@ fn jacobian_value_references_match_the_table() {
         vec![VR_P1, VR_P2, VR_V, VR_Y, VR_SPOOL, VR_SPOOL_RATE]
     );
 }
+
+/// The extended Jacobian is cached per point (a master reads a full one
+/// with one directional derivative per seed). After any change of what it
+/// depends on (a parameter, the valve, an input, the state) the answer is
+/// that of the new point: bit for bit that of a plant given the change
+/// before its first Jacobian, so a stale cache entry cannot pass.
+#[test]
+fn the_cached_jacobian_follows_every_change_of_its_point() {
+    use fmu_plant::model::*;
+    let unknowns = [VR_DER_P1, VR_DER_P2, VR_DER_V, VR_DER_Y, VR_Q1];
+    let knowns = [VR_P1, VR_P2, VR_V, VR_Y, VR_U, VR_D, VR_F_LOAD];
+    let jac = |m: &Plant| {
+        let mut j = [0.0; 35];
+        Model::jacobian(m, &unknowns, &knowns, &mut j).unwrap();
+        j.map(f64::to_bits)
+    };
+    let start = || {
+        let mut m = initialized();
+        set_real(&mut m, "u", 0.004);
+        set_real(&mut m, "d", 0.02);
+        m
+    };
+    type Change = fn(&mut Plant);
+    // (d and F_load enter eqs. (1)-(3) additively: not in the Jacobian.)
+    let changes: [(&str, Change); 5] = [
+        ("kl", |m| set_real(m, "kl", 2.0 * get_real(m, "kl"))),
+        ("B", |m| set_real(m, "B", 0.5 * get_real(m, "B"))),
+        ("valve_bandwidth", |m| set_real(m, "valve_bandwidth", 80.0)),
+        ("u", |m| set_real(m, "u", -0.007)),
+        ("state", |m| {
+            m.set_continuous_states(&[1.5e7, 0.9e7, 0.01, 0.05, 0.0, 0.0])
+                .unwrap()
+        }),
+    ];
+    for (what, change) in changes {
+        let mut cached = start();
+        let before = jac(&cached);
+        assert_eq!(jac(&cached), before, "{what}: a repeat is the same");
+        change(&mut cached);
+        let mut reference = start();
+        change(&mut reference);
+        let after = jac(&cached);
+        assert_eq!(after, jac(&reference), "{what}: the new point's Jacobian");
+        assert_ne!(after, before, "{what}: the Jacobian depends on it");
+    }
+}

@@ -322,7 +322,7 @@ pub unsafe fn instantiate<M: Model>(
                 ));
             }
         }
-        let inst = Instance::<M>::new(log, logging_on != fmi2False, expected, interface);
+        let inst = Instance::<M>::new(log, logging_on != fmi2False, id, interface);
         if inst.log.tracing() {
             inst.log.send(fmi2OK, "logAll", "fmi2Instantiate");
         }

@@ -14,7 +14,7 @@ use crate::fmi2::types::*;
 use crate::instance::{Fail, Instance, error, with_instance};
 use crate::machine::Call;
 use crate::model::Model;
-use crate::table::{BaseType, Causality, ModelInfo};
+use crate::table::{BaseType, Causality, ModelInfo, StateVrs};
 use libc::size_t;
 use std::mem::MaybeUninit;
 
@@ -340,14 +340,19 @@ pub(crate) fn valid_unknown<M: Model>(
 }
 
 /// Whether `vr` may be a known of a directional derivative.
-pub(crate) fn valid_known<M: Model>(vr: u32, interface: Interface, what: &str) -> Result<(), Fail> {
+pub(crate) fn valid_known<M: Model>(
+    vr: u32,
+    interface: Interface,
+    states: &StateVrs,
+    what: &str,
+) -> Result<(), Fail> {
     let info = M::info();
     let v = info
         .variable(vr)
         .ok_or_else(|| error(format!("unknown value reference {vr}")))?;
     let ok = v.base_type() == BaseType::Real
         && (v.causality == Causality::Input
-            || (interface == Interface::ModelExchange && info.is_state(vr)));
+            || (interface == Interface::ModelExchange && states.contains(info, vr)));
     if ok {
         return Ok(());
     }
@@ -396,7 +401,7 @@ pub unsafe fn get_directional_derivative<M: Model>(
             valid_unknown::<M>(vr, inst.interface, "vUnknown_ref")?;
         }
         for &vr in knowns {
-            valid_known::<M>(vr, inst.interface, "vKnown_ref")?;
+            valid_known::<M>(vr, inst.interface, &inst.state_vrs, "vKnown_ref")?;
         }
         check_finite(seed, |j| format!("dvKnown[{j}]"))?;
         jacobian_times(&inst.model, unknowns, knowns, seed, out, false)
@@ -406,8 +411,9 @@ pub unsafe fn get_directional_derivative<M: Model>(
 }
 
 /// How many Jacobian entries (unknowns × knowns) are computed on the stack;
-/// larger requests (more than any model here asks) go to the heap.
-const JACOBIAN_ON_STACK: usize = 512;
+/// larger requests (more than any model here asks: the plant's largest is
+/// 6 × 9) go to the heap. Kept under 4 KiB, so the frame needs no stack probe.
+const JACOBIAN_ON_STACK: usize = 128;
 
 /// `out = J · seed` (or, `adjoint`, `out = Jᵀ · seed`), with `J` the model's
 /// Jacobian of `unknowns` by `knowns`; a non-finite result element is an

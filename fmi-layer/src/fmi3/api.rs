@@ -112,7 +112,7 @@ pub unsafe fn instantiate<M: Model>(
             let e = info.check().err().unwrap_or_default();
             return refuse(format!("internal variable table error: {e}"));
         }
-        let mut inst = Instance::<M>::new(log, on, expected, interface);
+        let mut inst = Instance::<M>::new(log, on, id, interface);
         inst.version = crate::machine::Version::Fmi3;
         if inst.log.tracing() {
             inst.log.send(fmi3OK, "logAll", function);
@@ -651,7 +651,7 @@ pub unsafe fn derivative<M: Model>(
             valid_unknown::<M>(vr, inst.interface, "unknowns:")?;
         }
         for &vr in knowns {
-            valid_known::<M>(vr, inst.interface, "knowns:")?;
+            valid_known::<M>(vr, inst.interface, &inst.state_vrs, "knowns:")?;
         }
         check_finite(seed, |j| format!("seed[{j}]"))?;
         jacobian_times(&inst.model, unknowns, knowns, seed, out, adjoint)

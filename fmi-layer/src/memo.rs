@@ -1,11 +1,12 @@
-//! A one-entry cache of a pure function the controller evaluates several
-//! times per communication step. It holds a result with every argument it was
-//! computed from and answers only when all of them compare equal again, so a
-//! hit returns the same bits as a new evaluation (a NaN argument never hits).
-//! It is not part of the controller's value: not saved in FMU states, and
-//! ignored by `==`. [`Tracked`] stands for a large argument by one number.
+//! A one-entry cache of a pure function a model evaluates several times per
+//! communication step or per round of FMI calls. It holds a result with every
+//! argument it was computed from and answers only when all of them compare
+//! equal again, so a hit returns the same bits as a new evaluation (a NaN
+//! argument never hits). It is not part of the model's value: not saved in
+//! FMU states, and ignored by `==`. [`Tracked`] stands for a large argument
+//! by one number.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::ops::{Deref, DerefMut};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -88,6 +89,32 @@ impl<K: Copy, V: Copy> PartialEq for Memo<K, V> {
     }
 }
 
+/// [`Memo`] for a result too large to copy out on every hit: it is lent to
+/// the caller in place.
+#[derive(Debug, Clone)]
+pub struct MemoRef<K, V>(RefCell<Option<(K, V)>>);
+
+impl<K, V> Default for MemoRef<K, V> {
+    fn default() -> Self {
+        MemoRef(RefCell::new(None))
+    }
+}
+
+impl<K: PartialEq, V> MemoRef<K, V> {
+    /// `then(&f())`, or `then` of the cached value if `key` equals the last
+    /// call's.
+    pub fn with<R>(&self, key: K, f: impl FnOnce() -> V, then: impl FnOnce(&V) -> R) -> R {
+        let mut slot = self.0.borrow_mut();
+        match &*slot {
+            Some((k, v)) if *k == key => then(v),
+            _ => {
+                let (_, v) = slot.insert((key, f()));
+                then(v)
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -127,5 +154,21 @@ mod tests {
         );
         // Contents decide equality.
         assert_eq!(t, copy);
+    }
+
+    #[test]
+    fn a_lent_result_is_computed_once_per_key() {
+        let m: MemoRef<u64, [f64; 64]> = MemoRef::default();
+        let calls = Cell::new(0);
+        let f = |x: u64| {
+            calls.set(calls.get() + 1);
+            [x as f64; 64]
+        };
+        assert_eq!(m.with(1, || f(1), |v| v[63]), 1.0);
+        assert_eq!(m.with(1, || f(1), |v| v[0]), 1.0);
+        assert_eq!(calls.get(), 1);
+        assert_eq!(m.with(2, || f(2), |v| v[5]), 2.0);
+        assert_eq!(m.with(1, || f(1), |v| v[5]), 1.0);
+        assert_eq!(calls.get(), 3);
     }
 }
