@@ -272,17 +272,12 @@ impl<M> ModelInfo<M> {
     pub fn state_set(&self) -> StateVrs {
         let mut set = StateVrs {
             vrs: [0; STATE_VRS_MAX],
-            n: 0,
-            complete: true,
+            kept: 0,
+            n: self.n_states(),
         };
-        for vr in self.state_vrs() {
-            match set.vrs.get_mut(set.n) {
-                Some(slot) => {
-                    *slot = vr;
-                    set.n += 1;
-                }
-                None => set.complete = false,
-            }
+        for (slot, vr) in set.vrs.iter_mut().zip(self.state_vrs()) {
+            *slot = vr;
+            set.kept += 1;
         }
         set
     }
@@ -511,22 +506,28 @@ fn check_combination<M>(v: &Variable<M>) -> Result<(), String> {
 /// How many state value references [`StateVrs`] holds by value.
 const STATE_VRS_MAX: usize = 16;
 
-/// A model's continuous states as a short list of value references
-/// ([`ModelInfo::state_set`]), so that asking whether a value reference is a
-/// state costs a few comparisons, not a search of the table by name. A model
-/// with more states than it holds falls back to [`ModelInfo::is_state`].
+/// A model's continuous states as a short list of value references and
+/// their number ([`ModelInfo::state_set`]), so that asking whether a value
+/// reference is a state, or how many states there are, costs a few
+/// instructions, not a search of the table. A model with more states than it
+/// holds falls back to [`ModelInfo::is_state`].
 #[derive(Clone, Copy, Debug)]
 pub struct StateVrs {
     vrs: [u32; STATE_VRS_MAX],
+    kept: usize,
     n: usize,
-    complete: bool,
 }
 
 impl StateVrs {
+    /// How many continuous states the model has ([`ModelInfo::n_states`]).
+    pub fn count(&self) -> usize {
+        self.n
+    }
+
     /// Whether `vr` is a continuous state of `info`'s model.
     pub fn contains<M>(&self, info: &ModelInfo<M>, vr: u32) -> bool {
-        if self.complete {
-            self.vrs[..self.n].contains(&vr)
+        if self.kept == self.n {
+            self.vrs[..self.kept].contains(&vr)
         } else {
             info.is_state(vr)
         }

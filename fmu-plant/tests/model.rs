@@ -733,6 +733,12 @@ fn jacobian_value_references_match_the_table() {
         states,
         vec![VR_P1, VR_P2, VR_V, VR_Y, VR_SPOOL, VR_SPOOL_RATE]
     );
+    // The set the FMI layer keeps per instance says the same.
+    let set = INFO.state_set();
+    assert_eq!(set.count(), 6);
+    for vr in 0..INFO.variables.len() as u32 {
+        assert_eq!(set.contains(&INFO, vr), states.contains(&vr), "vr {vr}");
+    }
 }
 
 /// The extended Jacobian is cached per point (a master reads a full one

@@ -96,7 +96,7 @@ pub unsafe fn set_continuous_states<M: Model, F: Call>(
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
     with_instance::<M, _>(inst, func, |inst| {
-        check_len(nx, M::info().n_states(), "nx")?;
+        check_len(nx, inst.state_vrs.count(), "nx")?;
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let x = unsafe { in_slice(x, nx, "x") }?;
         check_finite(x, |i| state_name::<M>(i))
@@ -115,14 +115,14 @@ unsafe fn get_vector<M: Model, F: Call>(
     func: F,
     out: *mut fmi2Real,
     n: size_t,
-    expected: fn() -> usize,
+    expected: impl FnOnce(&Instance<M>) -> usize,
     name: fn(usize) -> String,
     read: impl FnOnce(&M, &mut [f64]) -> Result<(), String>,
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
     with_instance::<M, _>(inst, func, |inst| {
-        check_len(n, expected(), "the vector length")?;
+        check_len(n, expected(inst), "the vector length")?;
         // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
         let out = unsafe { out_slice(out, n, "the output vector") }?;
         read(&inst.model, out).map_err(error)?;
@@ -146,7 +146,7 @@ pub unsafe fn get_continuous_states<M: Model, F: Call>(
     x: *mut fmi2Real,
     nx: size_t,
 ) -> fmi2Status {
-    let n = || M::info().n_states();
+    let n = |inst: &Instance<M>| inst.state_vrs.count();
     let read = |m: &M, x: &mut [f64]| {
         m.continuous_states(x);
         Ok(())
@@ -165,7 +165,7 @@ pub unsafe fn get_derivatives<M: Model, F: Call>(
     dx: *mut fmi2Real,
     nx: size_t,
 ) -> fmi2Status {
-    let n = || M::info().n_states();
+    let n = |inst: &Instance<M>| inst.state_vrs.count();
     let read = |m: &M, dx: &mut [f64]| m.derivatives(dx);
     // SAFETY: the caller's contract is get_vector's (module documentation).
     unsafe { get_vector(c, func, dx, nx, n, derivative_name::<M>, read) }
@@ -181,7 +181,7 @@ pub unsafe fn get_nominals<M: Model, F: Call>(
     nominals: *mut fmi2Real,
     nx: size_t,
 ) -> fmi2Status {
-    let n = || M::info().n_states();
+    let n = |inst: &Instance<M>| inst.state_vrs.count();
     let read = |m: &M, x: &mut [f64]| {
         m.nominals(x);
         Ok(())
@@ -201,7 +201,7 @@ pub unsafe fn get_event_indicators<M: Model, F: Call>(
     z: *mut fmi2Real,
     ni: size_t,
 ) -> fmi2Status {
-    let n = || M::N_EVENT_INDICATORS;
+    let n = |_: &Instance<M>| M::N_EVENT_INDICATORS;
     let read = |m: &M, z: &mut [f64]| {
         m.event_indicators(z);
         Ok(())

@@ -669,12 +669,12 @@ pub unsafe fn derivative<M: Model>(
 pub unsafe fn get_number<M: Model>(c: fmi3Instance, func: Func, n: *mut size_t) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, func, |_| {
+    with_instance::<M, _>(inst, func, |inst| {
         // SAFETY: a non-NULL size_t* from the master is writable (FMI 3.0).
         let out = unsafe { n.as_mut() }.ok_or_else(|| error("the output pointer is NULL"))?;
         *out = match func {
             Func::GetNumberOfEventIndicators => M::N_EVENT_INDICATORS,
-            _ => M::info().n_states(),
+            _ => inst.state_vrs.count(),
         };
         Ok(fmi3OK)
     })
