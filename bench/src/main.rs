@@ -281,6 +281,41 @@ fn me_plant_section(o: &Opts, out: &mut String) -> Res {
             }
         })
     });
+    // A master that reads the Jacobian at a new point each time (a Newton
+    // iteration): the states set, then the seven calls, of which the first
+    // computes the plant's Jacobian and the other six read it from its cache.
+    let xb = State::new(2.02e7, 1e7, 0.05, 0.1);
+    let x6b = [xb[0], xb[1], xb[2], xb[3], 0.0, 0.0];
+    let bare_new = sample(2, runs, || {
+        ns_per_iter(m, |i| {
+            let xs = if i % 2 == 0 { &x } else { &xb };
+            black_box(black_box(&p).jacobian(black_box(xs), u, d, fl));
+        })
+    });
+    let jac_new = sample(2, runs, || {
+        let mut col = [0.0; 4];
+        ns_per_iter(m, |i| {
+            let xs = if i % 2 == 0 { &x6 } else { &x6b };
+            // SAFETY: a live instance in ContinuousTimeMode, six elements.
+            let st = unsafe { (f.fmi2SetContinuousStates)(black_box(inst.c), xs.as_ptr(), 6) };
+            black_box(st);
+            for k in &knowns {
+                // SAFETY: a live instance; arrays of the stated lengths.
+                let st = unsafe {
+                    (f.fmi2GetDirectionalDerivative)(
+                        black_box(inst.c),
+                        ders.as_ptr(),
+                        4,
+                        k,
+                        1,
+                        &1.0,
+                        col.as_mut_ptr(),
+                    )
+                };
+                black_box((st, col));
+            }
+        })
+    });
     writeln!(
         out,
         "## 6. Model Exchange calls of the plant (HydraulicServo) through the C ABI\n"
@@ -306,6 +341,17 @@ fn me_plant_section(o: &Opts, out: &mut String) -> Res {
             ("full Jacobian: 7 x `fmi2GetDirectionalDerivative`", jac),
         ],
     );
+    writeln!(
+        out,
+        "At a new point each time (two points alternating; the plant computes its Jacobian \
+         at the first of the seven calls and keeps it for the other six):\n\n\
+         | call | ns per Jacobian |\n|---|---|\n\
+         | bare Jacobian `Params::jacobian` (4 x 7) | {} |\n\
+         | `fmi2SetContinuousStates` + 7 x `fmi2GetDirectionalDerivative` | {} |\n",
+        bare_new.show(1),
+        jac_new.show(1)
+    )
+    .unwrap();
     Ok(())
 }
 
