@@ -218,3 +218,38 @@ fn a_step_past_the_largest_time_is_refused() {
         inst2.last_message()
     );
 }
+
+/// Found by calls3-dahlquist: a serialized state whose time was not the end
+/// of its clock's run of equal steps (t_base + n·h, as the layer counts
+/// them) was accepted, and the next step of the same size jumped to the
+/// run's next point: fmi3DoStep(0.0014372, 0.001) answered
+/// lastSuccessfulTime 0.00201. Such a state is refused now; the state as
+/// written (the control) is accepted.
+#[test]
+fn a_state_whose_clock_does_not_add_up_is_refused() {
+    for (lib, guid) in [
+        (plant_lib(), plant_guid()),
+        (controller_lib(), controller_guid()),
+    ] {
+        let inst = Instance::new(&lib, "reader", &guid, false).unwrap();
+        let mut b = state_with_code(&lib, &guid, 2);
+        let mut s = inst
+            .deserialize(&b)
+            .expect("the state as written is accepted");
+        inst.free_state(&mut s).unwrap();
+        // After the GUID: the machine state (4 bytes), startTime (8),
+        // stopTime and tolerance (a flag byte and 8 each), then the time.
+        let at = 20 + 8 + guid.len() + 4 + 8 + 9 + 9;
+        assert_eq!(
+            b[at..at + 8],
+            1e-4f64.to_le_bytes(),
+            "the time after one step"
+        );
+        b[at..at + 8].copy_from_slice(&4.3e-4f64.to_le_bytes());
+        fix_checksum(&mut b);
+        let err = inst
+            .deserialize(&b)
+            .expect_err("a time off its run is refused");
+        assert!(err.contains("do not add up"), "{err}");
+    }
+}

@@ -77,6 +77,17 @@ fn check_sim(s: &Sim) -> Result<(), String> {
     if s.h_const < 0.0 {
         return Err(format!("h_const = {} is negative", s.h_const));
     }
+    // A run of equal steps is counted as t_base + n·h_const (Sim::advance):
+    // a time that is not that point was not written by this layer, and the
+    // next step of the same size would jump to the run's next point.
+    let run_end = s.t_base + s.n_const as f64 * s.h_const;
+    if s.n_const > 0 && run_end != s.time {
+        return Err(format!(
+            "time = {} but its run of steps ends at t_base + n_const·h_const = {} + {}·{} = {}: \
+             they do not add up",
+            s.time, s.t_base, s.n_const, s.h_const, run_end
+        ));
+    }
     if let Some(stop) = s.stop_time
         && !(stop.is_finite() && stop >= s.start_time)
     {
