@@ -671,6 +671,22 @@ pub(crate) fn set_all<M: Model, T: Copy>(
     apply: impl Fn(&'static Variable<M>, &mut M, T),
 ) -> Outcome {
     let state = inst.sim.state;
+    let after_init = !matches!(
+        state,
+        MachineState::Instantiated | MachineState::InitializationMode
+    );
+    // One value, the most frequent call of a master (an input per step):
+    // once it is checked nothing else can be refused, so it is applied at
+    // once, unless a range or a tunable parameter asks for the trial copy.
+    if let (&[r], &[x]) = (vrs, values) {
+        let v = find(r)?;
+        check_settable(v, r, state, inst.version)?;
+        check(v, x)?;
+        if !(after_init && (has_range(v) || v.causality == crate::Causality::Parameter)) {
+            apply(v, &mut inst.model, x);
+            return Ok(fmi2OK);
+        }
+    }
     // The first SET_CACHE variables are looked up once, for both passes. The
     // first pass writes them before the second reads any, so the array is
     // left uninitialized (not zeroed on every call).
@@ -692,10 +708,6 @@ pub(crate) fn set_all<M: Model, T: Copy>(
         Some(v) => Ok(unsafe { v.assume_init_read() }),
         None => find(r),
     };
-    let after_init = !matches!(
-        state,
-        MachineState::Instantiated | MachineState::InitializationMode
-    );
     if after_init && (ranged || tunable) {
         // Between steps the table's ranges, and for tunable parameters the
         // model's own rules (Model::retune), apply at once: apply to a trial
