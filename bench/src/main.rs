@@ -261,26 +261,26 @@ fn me_plant_section(o: &Opts, out: &mut String) -> Res {
             black_box(black_box(&p).jacobian(black_box(&x), u, d, fl));
         })
     });
-    let jac = sample(2, runs, || {
+    // One full Jacobian: a call per state and input, four derivatives each.
+    let full_jacobian = || {
         let mut col = [0.0; 4];
-        ns_per_iter(m, |_| {
-            for k in &knowns {
-                // SAFETY: a live instance; arrays of the stated lengths.
-                let st = unsafe {
-                    (f.fmi2GetDirectionalDerivative)(
-                        black_box(inst.c),
-                        ders.as_ptr(),
-                        4,
-                        k,
-                        1,
-                        &1.0,
-                        col.as_mut_ptr(),
-                    )
-                };
-                black_box((st, col));
-            }
-        })
-    });
+        for k in &knowns {
+            // SAFETY: a live instance; arrays of the stated lengths.
+            let st = unsafe {
+                (f.fmi2GetDirectionalDerivative)(
+                    black_box(inst.c),
+                    ders.as_ptr(),
+                    4,
+                    k,
+                    1,
+                    &1.0,
+                    col.as_mut_ptr(),
+                )
+            };
+            black_box((st, col));
+        }
+    };
+    let jac = sample(2, runs, || ns_per_iter(m, |_| full_jacobian()));
     // A master that reads the Jacobian at a new point each time (a Newton
     // iteration): the states set, then the seven calls, of which the first
     // computes the plant's Jacobian and the other six read it from its cache.
@@ -293,27 +293,12 @@ fn me_plant_section(o: &Opts, out: &mut String) -> Res {
         })
     });
     let jac_new = sample(2, runs, || {
-        let mut col = [0.0; 4];
         ns_per_iter(m, |i| {
             let xs = if i % 2 == 0 { &x6 } else { &x6b };
             // SAFETY: a live instance in ContinuousTimeMode, six elements.
             let st = unsafe { (f.fmi2SetContinuousStates)(black_box(inst.c), xs.as_ptr(), 6) };
             black_box(st);
-            for k in &knowns {
-                // SAFETY: a live instance; arrays of the stated lengths.
-                let st = unsafe {
-                    (f.fmi2GetDirectionalDerivative)(
-                        black_box(inst.c),
-                        ders.as_ptr(),
-                        4,
-                        k,
-                        1,
-                        &1.0,
-                        col.as_mut_ptr(),
-                    )
-                };
-                black_box((st, col));
-            }
+            full_jacobian();
         })
     });
     writeln!(
