@@ -717,7 +717,7 @@ impl<M: Model> Harness3<M> {
                 "fmi3DoStep: no event, termination or early return"
             );
             assert!(
-                (last - (t + h)).abs() <= time_tolerance(t + h),
+                (last - (t + h)).abs() <= step_end_slack(t, h),
                 "fmi3DoStep({t}, {h}): lastSuccessfulTime {last}"
             );
             self.t = last;
@@ -1332,4 +1332,14 @@ pub fn instantiate3<M: Model>(fns: &Fns3, data: &[u8]) {
         }
         (f.fmi3FreeInstance)(c);
     }
+}
+
+/// How far fmi3DoStep's lastSuccessfulTime may lie from `t + h`. The layer
+/// accepts a communication point `t` within `time_tolerance` of its own
+/// time and steps from its own time (its clock does not drift to the
+/// master's), so the end differs from `t + h` by that offset, at most the
+/// tolerance at its own time (which is within a factor 1 + 1e-9 of the
+/// tolerance at `t`), and by the rounding of two sums.
+fn step_end_slack(t: f64, h: f64) -> f64 {
+    time_tolerance(t) * (1.0 + 1e-9) + 4.0 * f64::EPSILON * (t + h).abs().max(1.0)
 }
