@@ -660,8 +660,6 @@ impl Plant {
             .jacobian6(&self.params, &self.state6(), self.u, self.d, self.f_load)
     }
 
-    /// The row of the variable `vr` (a derivative or a Real output) of the
-    /// Jacobian with respect to `[P1, P2, v, y, x_v, w_v, u, d, F_load]`.
     /// The entries of `unknowns` by `knowns` of the extended Jacobian `j`,
     /// row-major into `jac` ([`fmi_layer::Model::jacobian`]).
     fn jacobian_of(
@@ -692,7 +690,7 @@ impl Plant {
         }
         for (row, &u) in jac.chunks_mut(knowns.len().max(1)).zip(unknowns) {
             // A state derivative's row is read from `j` in place; the
-            // outputs' rows are built by jacobian_row.
+            // outputs' rows are built by output_row.
             let der = match u {
                 VR_DER_P1 => Some(P1),
                 VR_DER_P2 => Some(P2),
@@ -712,7 +710,7 @@ impl Plant {
                     };
                 }
             } else {
-                let r = self.jacobian_row(j, u)?;
+                let r = self.output_row(u)?;
                 for (e, &k) in row.iter_mut().zip(knowns) {
                     *e = r[col(k)?];
                 }
@@ -721,18 +719,10 @@ impl Plant {
         Ok(())
     }
 
-    fn jacobian_row(&self, j: &valve::Jacobian6, vr: u32) -> Result<[f64; 9], String> {
-        let row_of = |i: usize| {
-            let mut r = [0.0; 9];
-            for (c, e) in r.iter_mut().enumerate() {
-                *e = if c < 6 {
-                    j.fx[(i, c)]
-                } else {
-                    j.fw[(i, c - 6)]
-                };
-            }
-            r
-        };
+    /// The row of the Real output `vr` of the Jacobian with respect to
+    /// `[P1, P2, v, y, x_v, w_v, u, d, F_load]` (the state derivatives' rows
+    /// are those of the extended Jacobian, read in [`Plant::jacobian_of`]).
+    fn output_row(&self, vr: u32) -> Result<[f64; 9], String> {
         let unit = |c: usize| {
             let mut r = [0.0; 9];
             r[c] = 1.0;
@@ -747,12 +737,6 @@ impl Plant {
             (6 + U, 1.0)
         };
         Ok(match vr {
-            VR_DER_P1 => row_of(P1),
-            VR_DER_P2 => row_of(P2),
-            VR_DER_V => row_of(V),
-            VR_DER_Y => row_of(Y),
-            VR_DER_SPOOL => row_of(SPOOL),
-            VR_DER_SPOOL_RATE => row_of(SPOOL_RATE),
             VR_Y => unit(Y),
             VR_V => unit(V),
             VR_P1 => unit(P1),
