@@ -22,6 +22,13 @@ echo "== build the FMUs"
 echo "== cargo test (the C-ABI tests load the shipped target/x86_64-unknown-linux-gnu/release/*.so)"
 cargo test --workspace --quiet
 
+echo "== the oldest Rust: build and cargo test with Debian 13's rustc 1.85.1 (scripts/msrv.sh)"
+if [ "$(id -u)" = 0 ]; then
+  bash scripts/msrv.sh
+else
+  echo "test.sh: not root: scripts/msrv.sh skipped (it needs the Debian 13 folder)" >&2
+fi
+
 echo "== memcheck (valgrind)"
 bash scripts/memcheck.sh
 

@@ -4,7 +4,8 @@
 # among them, as `ziglang`), the cosim package in .venv (editable, with its
 # `hydraulic-servo` command), Debian tools (chromium among them), and, as
 # root, the Debian 11 folder in which tests/test_old_glibc.py loads the FMUs
-# (scripts/debian11.sh).
+# (scripts/debian11.sh), and the Debian 13 folder with Rust 1.85.1 and the
+# aarch64 and Windows cross toolchains, qemu-user and wine (scripts/debian13.sh).
 # Idempotent: it skips what is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -65,6 +66,8 @@ fi
 # only; as another user that test says it is skipped, and why.
 if [ "$(id -u)" = 0 ]; then
   bash scripts/debian11.sh >/dev/null
+  bash scripts/debian13.sh >/dev/null
 else
   echo "setup: not root: no Debian 11 folder, tests/test_old_glibc.py will skip its load test" >&2
+  echo "setup: not root: no Debian 13 folder: no aarch64 or Windows binaries, no build with Rust 1.85" >&2
 fi

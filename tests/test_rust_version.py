@@ -1,8 +1,8 @@
 """The declared oldest Rust (Cargo.toml's workspace rust-version) holds
 where cargo metadata can tell: every workspace member inherits it, the
 resolver is the Rust-version-aware one, and no locked crate declares a
-newer rust-version. (The workspace's own code is checked against it by
-clippy's incompatible_msrv lint in test.sh.)"""
+newer rust-version. (The workspace's own code is built and tested with
+that very compiler, Debian 13's rustc 1.85.1, by scripts/msrv.sh in test.sh.)"""
 
 import json
 import subprocess

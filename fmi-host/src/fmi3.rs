@@ -193,9 +193,7 @@ pub unsafe extern "C" fn log_message(
         }
     };
     // SAFETY: per the contract, env is NULL or a live &Messages.
-    if let Some(m) = unsafe { (env as *const Messages).as_ref() }
-        && let Ok(mut m) = m.lock()
-    {
+    if let Some(Ok(mut m)) = unsafe { (env as *const Messages).as_ref() }.map(|m| m.lock()) {
         m.push((status, s(category), s(message)));
     }
 }

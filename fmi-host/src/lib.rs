@@ -195,9 +195,7 @@ unsafe extern "C" fn logger6(
     };
     // SAFETY: env is the &Messages we put in componentEnvironment, which the
     // Instance keeps alive for as long as the FMU instance exists.
-    if let Some(m) = unsafe { (env as *const Messages).as_ref() }
-        && let Ok(mut m) = m.lock()
-    {
+    if let Some(Ok(mut m)) = unsafe { (env as *const Messages).as_ref() }.map(|m| m.lock()) {
         m.push((status, s(category), s(text)));
     }
 }

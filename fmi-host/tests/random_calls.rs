@@ -1127,10 +1127,7 @@ impl<M: Model> Fuzz<M> {
                     } else {
                         Expect::Ok
                     };
-                    if st == 0
-                        && f.allowed(s)
-                        && let Some(t) = target
-                    {
+                    if let Some(t) = target.filter(|_| st == 0 && f.allowed(s)) {
                         if self.blobs.len() >= 16 {
                             let k = self.rng.below(self.blobs.len());
                             self.blobs.swap_remove(k);
@@ -1341,8 +1338,9 @@ impl<M: Model> Fuzz<M> {
             Expect::Error("communicationStepSize")
         } else if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
             Expect::Error("currentCommunicationPoint")
-        } else if let Some(stop) = sh.stop
-            && now + h > stop + time_tolerance(stop)
+        } else if sh
+            .stop
+            .is_some_and(|stop| now + h > stop + time_tolerance(stop))
         {
             Expect::Error("passes the stop time")
         } else {

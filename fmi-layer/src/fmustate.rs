@@ -88,14 +88,13 @@ fn check_sim(s: &Sim) -> Result<(), String> {
             s.time, s.t_base, s.n_const, s.h_const, run_end
         ));
     }
-    if let Some(stop) = s.stop_time
-        && !(stop.is_finite() && stop >= s.start_time)
+    if let Some(stop) = s
+        .stop_time
+        .filter(|&stop| !(stop.is_finite() && stop >= s.start_time))
     {
         return Err(format!("stopTime = {stop} is not finite and >= startTime"));
     }
-    if let Some(tol) = s.tolerance
-        && !(tol.is_finite() && tol > 0.0)
-    {
+    if let Some(tol) = s.tolerance.filter(|&tol| !(tol.is_finite() && tol > 0.0)) {
         return Err(format!("tolerance = {tol} is not finite and > 0"));
     }
     Ok(())

@@ -58,10 +58,10 @@ impl Sim {
     pub fn advance(&mut self, h: f64) {
         // (n_const comes from a loaded FMU state too: at u64::MAX the run
         // counts afresh from the current time.)
-        if self.n_const > 0
-            && h.to_bits() == self.h_const.to_bits()
-            && let Some(n) = self.n_const.checked_add(1)
-        {
+        let next = (self.n_const > 0 && h.to_bits() == self.h_const.to_bits())
+            .then(|| self.n_const.checked_add(1))
+            .flatten();
+        if let Some(n) = next {
             self.n_const = n;
         } else {
             self.t_base = self.time;

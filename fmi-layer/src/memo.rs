@@ -72,9 +72,7 @@ impl<K: Copy, V: Copy> Default for Memo<K, V> {
 impl<K: Copy + PartialEq, V: Copy> Memo<K, V> {
     /// `f()`, or the cached value if `key` equals the last call's.
     pub fn get_or(&self, key: K, f: impl FnOnce() -> V) -> V {
-        if let Some((k, v)) = self.0.get()
-            && k == key
-        {
+        if let Some((_, v)) = self.0.get().filter(|&(k, _)| k == key) {
             return v;
         }
         let v = f();

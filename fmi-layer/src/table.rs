@@ -361,9 +361,7 @@ impl<M> ModelInfo<M> {
                     if !self.units.iter().any(|u| u.name == *unit) {
                         return Err(format!("{}: unit '{unit}' not declared", v.name));
                     }
-                    if let Some(s) = start
-                        && !s.is_finite()
-                    {
+                    if start.is_some_and(|s| !s.is_finite()) {
                         return Err(format!("{}: non-finite start", v.name));
                     }
                 }
@@ -374,9 +372,7 @@ impl<M> ModelInfo<M> {
                             v.name, ty.name
                         ));
                     }
-                    if let Some(s) = start
-                        && (*s < 1 || *s as usize > ty.items.len())
-                    {
+                    if let Some(s) = start.filter(|&s| s < 1 || s as usize > ty.items.len()) {
                         return Err(format!("{}: start {s} out of the enumeration", v.name));
                     }
                 }

@@ -94,9 +94,7 @@ fn activated_optional(pkg: &Value, node: &Value) -> BTreeSet<String> {
             let item = item.as_str().unwrap_or("");
             if let Some(dep) = item.strip_prefix("dep:") {
                 on.insert(dep.into());
-            } else if let Some((dep, _)) = item.split_once('/')
-                && !dep.ends_with('?')
-            {
+            } else if let Some((dep, _)) = item.split_once('/').filter(|(d, _)| !d.ends_with('?')) {
                 on.insert(dep.into());
             }
         }
@@ -138,8 +136,9 @@ fn licence_files(pkg: &Value) -> Result<Vec<(String, Vec<u8>)>, String> {
             names.insert(name);
         }
     }
-    if let Some(f) = pkg["license_file"].as_str()
-        && let Some(name) = Path::new(f).file_name()
+    if let Some(name) = pkg["license_file"]
+        .as_str()
+        .and_then(|f| Path::new(f).file_name())
     {
         names.insert(name.to_string_lossy().into_owned());
     }

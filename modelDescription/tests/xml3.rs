@@ -280,9 +280,7 @@ fn every_variable_with_its_fmi2_value_reference_and_type() {
                 expected.push(("derivative".into(), vr.into()));
             }
             assert_eq!(sorted(a3.clone()), sorted(expected), "{}: {name}", fmu.key);
-            if ty3 == "Boolean"
-                && let Some(start) = attr(a3, "start")
-            {
+            if let Some(start) = attr(a3, "start").filter(|_| ty3 == "Boolean") {
                 assert!(start == "true" || start == "false", "{name}: {start}");
             }
         }

@@ -179,24 +179,18 @@ pub(crate) fn check_range<M>(v: &Variable<M>, m: &M) -> Result<(), Fail> {
         } => {
             let x = get(m);
             let both = |b: f64| (exact(x, unit), exact(b, unit));
-            if let Some(lo) = *min
-                && x < lo
-            {
+            if let Some(lo) = (*min).filter(|&lo| x < lo) {
                 let (x, lo) = both(lo);
                 return Err(range_error(v.name, x, lo, "below its minimum"));
             }
-            if let Some(hi) = *max
-                && x > hi
-            {
+            if let Some(hi) = (*max).filter(|&hi| x > hi) {
                 let (x, hi) = both(hi);
                 return Err(range_error(v.name, x, hi, "above its maximum"));
             }
         }
         Kind::Integer { get, min, max, .. } => {
             let x = get(m);
-            if let Some(lo) = *min
-                && x < lo
-            {
+            if let Some(lo) = (*min).filter(|&lo| x < lo) {
                 return Err(range_error(
                     v.name,
                     x.to_string(),
@@ -204,9 +198,7 @@ pub(crate) fn check_range<M>(v: &Variable<M>, m: &M) -> Result<(), Fail> {
                     "below its minimum",
                 ));
             }
-            if let Some(hi) = *max
-                && x > hi
-            {
+            if let Some(hi) = (*max).filter(|&hi| x > hi) {
                 return Err(range_error(
                     v.name,
                     x.to_string(),
@@ -434,18 +426,14 @@ pub(crate) fn experiment<M: Model>(
             exact(start_time, "s")
         )));
     }
-    if let Some(s) = stop
-        && !(s.is_finite() && s >= start_time)
-    {
+    if let Some(s) = stop.filter(|&s| !(s.is_finite() && s >= start_time)) {
         return Err(error(format!(
             "stopTime = {} must be finite and >= startTime = {}",
             exact(s, "s"),
             exact(start_time, "s")
         )));
     }
-    if let Some(t) = tol
-        && !(t.is_finite() && t > 0.0)
-    {
+    if let Some(t) = tol.filter(|&t| !(t.is_finite() && t > 0.0)) {
         return Err(error(format!(
             "tolerance = {} must be finite and > 0",
             exact(t, "1")
@@ -933,8 +921,10 @@ pub(crate) fn step<M: Model>(inst: &mut Instance<M>, t: f64, h: f64) -> Outcome 
             exact(now, "s")
         )));
     }
-    if let Some(stop) = inst.sim.stop_time
-        && now + h > stop + time_tolerance(stop)
+    if let Some(stop) = inst
+        .sim
+        .stop_time
+        .filter(|&stop| now + h > stop + time_tolerance(stop))
     {
         return Err(error(format!(
             "a step of {} from t = {} passes the stop time {}; the state is kept",

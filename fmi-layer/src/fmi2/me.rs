@@ -241,9 +241,7 @@ pub unsafe fn new_discrete_states<M: Model>(
         let u = model
             .update_discrete_states(inst.sim.time, &mut inst.log)
             .map_err(|e| error(format!("{e}; the model is kept")))?;
-        if let Some(t) = u.next_event_time
-            && !t.is_finite()
-        {
+        if let Some(t) = u.next_event_time.filter(|&t| !t.is_finite()) {
             return Err(error(format!("next event time {t} is not finite")));
         }
         inst.model = model;
