@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
 # Builds, for every model of the model list (modelDescription/src/models.rs,
 # printed by `fmu-pack list`), dist/<ModelIdentifier>.fmu (FMI 2.0,
-# binaries/linux64/) and dist/fmi3/<ModelIdentifier>.fmu (FMI 3.0,
-# binaries/x86_64-linux/), both with the same binary and documentation:
+# binaries/linux64/ and win64/), dist/aarch64-linux/<ModelIdentifier>.fmu
+# (FMI 2.0, the aarch64 binary in binaries/linux64/) and
+# dist/fmi3/<ModelIdentifier>.fmu (FMI 3.0, binaries/x86_64-linux/,
+# aarch64-linux/ and x86_64-windows/), all with the same documentation:
 #   1. the release cdylibs, linked by zig (cargo-zigbuild) against glibc 2.17
 #      symbol versions, so that they load on glibc 2.17 and newer. These are
 #      the shipped binaries: target/x86_64-unknown-linux-gnu/release/lib*.so
 #      (the directory of the triple; the host tools stay in target/release/),
+#      and, as root, those of aarch64 Linux and x86-64 Windows, built with
+#      Rust 1.85.1 in the Debian 13 folder (scripts/cross.sh) into
+#      target/<triple>/release/; not root, only the x86-64 Linux ones are
+#      built and packed (HYDRAULIC_SERVO_CROSS=0 skips the others as root),
 #   2. the C headers with cbindgen (include/hydraulic_servo_fmu.h for FMI 2.0,
 #      include/hydraulic_servo_fmu3.h for FMI 3.0, committed),
 #      and the value-reference constants (include/fmu_value_references.h),
@@ -41,10 +47,22 @@ cargo build --release --quiet -p model-description --bin fmu-pack
 packages=()
 while read -r package _; do packages+=(-p "$package"); done < <(target/release/fmu-pack list)
 cargo zigbuild --release --quiet --target "$TRIPLE.$GLIBC_BASELINE" "${packages[@]}"
+printf '%s\n' "target: $TRIPLE" "compiler: $(rustc -V)" \
+  "linker: zig $(.venv/bin/python -m ziglang version) cc (cargo-zigbuild), glibc $GLIBC_BASELINE symbol versions" \
+  >"$BINARIES/fmu-build.txt"
+also=()
+if [ "$(id -u)" = 0 ] && [ "${HYDRAULIC_SERVO_CROSS:-1}" != 0 ]; then
+  bash scripts/cross.sh
+  for t in aarch64-unknown-linux-gnu x86_64-pc-windows-gnu; do
+    also+=(--also "$t=target/$t/release")
+  done
+else
+  echo "build-fmu.sh: only the x86-64 Linux binaries (the others need root: scripts/cross.sh)" >&2
+fi
 cbindgen --quiet --config cbindgen.toml --lang c fmi-layer/src/fmi2/c_api.rs \
   -o include/hydraulic_servo_fmu.h
 cbindgen --quiet --config cbindgen3.toml --lang c fmi-layer/src/fmi3/c_api.rs \
   -o include/hydraulic_servo_fmu3.h
-target/release/fmu-pack "$BINARIES" dist modelDescription/generated README.md \
+target/release/fmu-pack "${also[@]}" "$BINARIES" dist modelDescription/generated README.md \
   include/fmu_value_references.h
 cargo build --release --quiet -p fmi-host --bin cosim-loop

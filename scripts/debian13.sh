@@ -83,7 +83,7 @@ if ! [ "$(cat "$dir/.base-done" 2>/dev/null)" = "$base" ]; then
 fi
 
 # rustc 1.85.1 is trixie's; its arm64 std comes with libstd-rust-dev:arm64.
-packages="ca-certificates rustc cargo rust-src libstd-rust-dev:arm64 gcc-aarch64-linux-gnu
+packages="ca-certificates gcc libc6-dev rustc cargo rust-src libstd-rust-dev:arm64 gcc-aarch64-linux-gnu
   libc6-dev-arm64-cross gcc-mingw-w64-x86-64 qemu-user wine wine64"
 if ! [ "$(cat "$dir/.packages-done" 2>/dev/null)" = "$packages" ]; then
   say "installing $(echo $packages)"

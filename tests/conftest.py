@@ -2,6 +2,7 @@
 project's one wrapper) whose log messages tests can check by their text."""
 
 import math
+import os
 import pathlib
 import shutil
 import subprocess
@@ -42,10 +43,41 @@ PACKED3 = {ident: DIST / "fmi3" / f"{ident}.fmu" for _, _, ident in _model_list(
 SHIPPED = {ident: BINARIES / lib for _, lib, ident in _model_list()}
 
 
+class Platform:
+    """A platform of the binaries (model_description::platforms): its Rust
+    target, the file of a model's binary, and its folders in the archives."""
+
+    def __init__(self, triple, prefix, ext, fmi2, fmi2_dir, fmi3):
+        self.triple, self.prefix, self.ext = triple, prefix, ext
+        self.fmi2, self.fmi2_dir, self.fmi3 = fmi2, fmi2_dir, fmi3
+        self.dir = ROOT / "target" / triple / "release"
+
+    def binary(self, ident):
+        """The built binary of model `ident`."""
+        lib = next(lib for _, lib, i in _model_list() if i == ident)
+        return self.dir / (self.prefix + lib.removeprefix("lib").removesuffix(".so") + self.ext)
+
+
+X86_64_LINUX = Platform("x86_64-unknown-linux-gnu", "lib", ".so", "linux64", "", "x86_64-linux")
+AARCH64_LINUX = Platform("aarch64-unknown-linux-gnu", "lib", ".so", "linux64", "aarch64-linux",
+                         "aarch64-linux")
+X86_64_WINDOWS = Platform("x86_64-pc-windows-gnu", "", ".dll", "win64", "", "x86_64-windows")
+# What ./build-fmu.sh builds here: the other platforms too as root
+# (scripts/cross.sh, in the Debian 13 folder), unless HYDRAULIC_SERVO_CROSS=0.
+CROSS = os.geteuid() == 0 and os.environ.get("HYDRAULIC_SERVO_CROSS", "1") != "0"
+PLATFORMS = [X86_64_LINUX] + ([AARCH64_LINUX, X86_64_WINDOWS] if CROSS else [])
+# fmu-pack's options for them, as build-fmu.sh passes them.
+PACK_ALSO = [a for p in PLATFORMS[1:] for a in ("--also", f"{p.triple}={p.dir}")]
+# The aarch64 FMI 2.0 archives, dist/aarch64-linux/<id>.fmu.
+PACKED_AARCH64 = {ident: DIST / "aarch64-linux" / f"{ident}.fmu" for _, _, ident in _model_list()}
+
+
 def pytest_configure(config):
     missing = [str(p) for p in FMUS.values() if not p.is_file()]
     missing += [str(p) for _, p in PACKED.values() if not p.is_file()]
     missing += [str(p) for p in PACKED3.values() if not p.is_file()]
+    if CROSS:
+        missing += [str(p) for p in PACKED_AARCH64.values() if not p.is_file()]
     if missing:
         raise pytest.UsageError(f"missing {missing}: run ./build-fmu.sh first")
 

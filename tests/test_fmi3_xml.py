@@ -14,7 +14,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import PACKED, PACKED3, ROOT, SHIPPED
+from conftest import PACKED, PACKED3, PLATFORMS, ROOT, SHIPPED
 
 IDS = sorted(PACKED3)
 # The value reference of `time`, FMI 3.0's one independent variable.
@@ -126,23 +126,25 @@ def test_variables_and_model_structure_as_fmi2(ident):
 
 @pytest.mark.parametrize("ident", IDS)
 def test_archive_layout(ident):
-    fmi2_so = f"binaries/linux64/{ident}.so"
     so = f"binaries/{PLATFORM}/{ident}.so"
+    binaries = [f"binaries/{p.fmi3}/{ident}{p.ext}" for p in PLATFORMS]
     entry, readme = "documentation/licenses/license.txt", "documentation/licenses/README.md"
     with zipfile.ZipFile(PACKED[ident][1]) as z2, zipfile.ZipFile(PACKED3[ident]) as z3:
-        # FMI 2.0's entries, the binary under FMI 3.0's platform tuple, and the
-        # licences' entry point FMI 3.0 asks for first in licenses/.
-        expected = [so if n == fmi2_so else n for n in z2.namelist()]
+        # FMI 2.0's entries, every platform's binary under FMI 3.0's platform
+        # tuple, and the licences' entry point FMI 3.0 asks for first in licenses/.
+        rest = [n for n in z2.namelist() if not n.startswith("binaries/")]
+        expected = rest[:1] + binaries + rest[1:]
         expected.insert(expected.index("documentation/licenses/LICENSE-MIT"), entry)
         assert z3.namelist() == expected
-        assert z3.read(so) == z2.read(fmi2_so) == SHIPPED[ident].read_bytes()
-        assert z3.getinfo(so).external_attr >> 16 & 0o777 == 0o755
+        assert z3.read(so) == SHIPPED[ident].read_bytes()
+        for p, name in zip(PLATFORMS, binaries):
+            assert z3.read(name) == p.binary(ident).read_bytes(), name
+            assert z3.getinfo(name).external_attr >> 16 & 0o777 == 0o755
         for name in expected:
-            if name.startswith("documentation/") and name not in (entry, readme):
+            if name.startswith("documentation/") and name not in (entry, "documentation/binaries.md"):
                 assert z3.read(name) == z2.read(name), name
-        assert z3.read(readme).decode() == z2.read(readme).decode().replace(fmi2_so, so)
         text = z3.read(entry).decode()
-        assert so in text and "README.md" in text and "MIT OR Apache-2.0" in text
+        assert "binaries/" in text and "README.md" in text and "MIT OR Apache-2.0" in text
         infos = z3.infolist()
         assert {i.date_time for i in infos} == {(1980, 1, 1, 0, 0, 0)}
         assert {i.compress_type for i in infos} == {zipfile.ZIP_DEFLATED}

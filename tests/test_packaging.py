@@ -9,14 +9,15 @@ import zipfile
 
 import pytest
 
-from conftest import BINARIES, PACKED, PACKED3, ROOT
+from conftest import BINARIES, CROSS, PACK_ALSO, PACKED, PACKED3, PACKED_AARCH64, PLATFORMS, ROOT
 
 EXPECTED = [
     "modelDescription.xml",
-    "binaries/linux64/{id}.so",
+    *[f"binaries/{p.fmi2}/{{id}}{p.ext}" for p in PLATFORMS if p.fmi2_dir == ""],
     "documentation/index.html",
     "documentation/variables.md",
     "documentation/model.md",
+    "documentation/binaries.md",
 ]
 # After the figures and the reference result of documentation/:
 LICENCES = [
@@ -57,13 +58,16 @@ def test_layout_order_and_timestamps(ident):
 
 def test_repacking_gives_identical_bytes(tmp_path):
     cmd = ["cargo", "run", "--release", "--quiet", "-p", "model-description", "--bin", "fmu-pack",
-           "--", str(BINARIES), str(tmp_path / "dist"), str(tmp_path / "gen")]
+           "--", *PACK_ALSO, str(BINARIES), str(tmp_path / "dist"), str(tmp_path / "gen")]
     out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     for _, path in PACKED.values():
         assert (tmp_path / "dist" / path.name).read_bytes() == path.read_bytes(), path.name
     for path in PACKED3.values():
         assert (tmp_path / "dist" / "fmi3" / path.name).read_bytes() == path.read_bytes(), path.name
+    for path in PACKED_AARCH64.values() if CROSS else []:
+        again = tmp_path / "dist" / "aarch64-linux" / path.name
+        assert again.read_bytes() == path.read_bytes(), path.name
 
 
 def test_packer_fails_loudly_on_a_missing_binary(tmp_path):

@@ -11,6 +11,7 @@ pub mod markdown;
 pub mod math;
 pub mod models;
 pub mod page;
+pub mod platforms;
 mod structure;
 mod xml;
 pub mod xml3;

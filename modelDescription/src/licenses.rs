@@ -13,9 +13,6 @@ use std::process::Command;
 pub const LICENSE: &str = env!("CARGO_PKG_LICENSE");
 /// The project's copyright line, as in LICENSE-MIT.
 pub const COPYRIGHT: &str = "Copyright (c) 2026 The hydraulic-servo-fmu authors";
-/// The platform the FMU binaries are built for (`binaries/linux64`, FMI 3.0's
-/// `binaries/x86_64-linux`).
-const PLATFORM: &str = "x86_64-unknown-linux-gnu";
 
 const PROJECT_MIT: &str = include_str!("../../LICENSE-MIT");
 const PROJECT_APACHE: &str = include_str!("../../LICENSE-APACHE");
@@ -29,10 +26,32 @@ pub struct Crate {
     pub repository: String,
     /// (file name, text) of the licence files in the crate's source.
     pub files: Vec<(String, Vec<u8>)>,
+    /// The platforms (FMI 3.0 names) whose binary links it, if not all.
+    pub only_on: Vec<String>,
 }
 
-/// The workspace's `cargo metadata`, restricted to the FMUs' platform.
-pub fn metadata() -> Result<Value, String> {
+/// The crates of every platform's binary: (platform, its crates) in, one
+/// list out, each crate once, marked with its platforms where not all link it.
+pub fn union(per_platform: Vec<(&str, Vec<Crate>)>) -> Vec<Crate> {
+    let n = per_platform.len();
+    let mut all: BTreeMap<(String, String), (Crate, Vec<String>)> = BTreeMap::new();
+    for (platform, crates) in per_platform {
+        for c in crates {
+            let key = (c.name.clone(), c.version.clone());
+            all.entry(key).or_insert_with(|| (c, Vec::new())).1.push(platform.into());
+        }
+    }
+    all.into_values()
+        .map(|(mut c, on)| {
+            c.only_on = if on.len() < n { on } else { Vec::new() };
+            c
+        })
+        .collect()
+}
+
+/// The workspace's `cargo metadata`, restricted to one platform of the
+/// FMUs' binaries (a target triple).
+pub fn metadata(platform: &str) -> Result<Value, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let manifest = concat!(env!("CARGO_MANIFEST_DIR"), "/../Cargo.toml");
     let out = Command::new(cargo)
@@ -41,7 +60,7 @@ pub fn metadata() -> Result<Value, String> {
             "--format-version",
             "1",
             "--filter-platform",
-            PLATFORM,
+            platform,
         ])
         .args(["--manifest-path", manifest])
         .output()
@@ -211,6 +230,7 @@ pub fn linked_crates(meta: &Value, package: &str) -> Result<Vec<Crate>, String> 
             license: str_of(p, "license").into(),
             repository: str_of(p, "repository").into(),
             files: licence_files(p)?,
+            only_on: Vec::new(),
         });
     }
     out.sort_by(|a, b| (&a.name, &a.version).cmp(&(&b.name, &b.version)));
@@ -218,8 +238,8 @@ pub fn linked_crates(meta: &Value, package: &str) -> Result<Vec<Crate>, String> 
 }
 
 /// The `documentation/licenses/` entries (path below it, bytes) for an FMU
-/// whose binary is `binary` (its path in the archive).
-pub fn entries(model_identifier: &str, binary: &str, crates: &[Crate]) -> Vec<(String, Vec<u8>)> {
+/// whose binaries link `crates` (those of every platform).
+pub fn entries(model_identifier: &str, crates: &[Crate]) -> Vec<(String, Vec<u8>)> {
     let mut out = vec![
         ("LICENSE-MIT".to_string(), PROJECT_MIT.as_bytes().to_vec()),
         (
@@ -228,7 +248,7 @@ pub fn entries(model_identifier: &str, binary: &str, crates: &[Crate]) -> Vec<(S
         ),
         (
             "README.md".to_string(),
-            index(model_identifier, binary, crates).into_bytes(),
+            index(model_identifier, crates).into_bytes(),
         ),
     ];
     for c in crates {
@@ -242,12 +262,12 @@ pub fn entries(model_identifier: &str, binary: &str, crates: &[Crate]) -> Vec<(S
 /// The licence entry point FMI 3.0 asks for in `documentation/licenses/`
 /// (section 2.5: `license.{txt|html|spdx}`), as (file name, text): the
 /// project's licence, and where the list of the linked crates is.
-pub fn entry_point(model_identifier: &str, binary: &str) -> (String, Vec<u8>) {
+pub fn entry_point(model_identifier: &str) -> (String, Vec<u8>) {
     let text = format!(
         "Licences of {model_identifier}.fmu\n\n\
          {COPYRIGHT}. This FMU is licensed under {LICENSE} (LICENSE-MIT, LICENSE-APACHE \
          in this directory), at your option.\n\n\
-         Its binary {binary} statically links the Rust standard library and the crates \
+         Its binaries, in binaries/, statically link the Rust standard library and the crates \
          listed, with their licences, in README.md in this directory; each crate's licence \
          files are in the directory named after the crate.\n"
     );
@@ -255,14 +275,15 @@ pub fn entry_point(model_identifier: &str, binary: &str) -> (String, Vec<u8>) {
 }
 
 /// The list of licences, generated from the crates' metadata.
-pub fn index(model_identifier: &str, binary: &str, crates: &[Crate]) -> String {
+pub fn index(model_identifier: &str, crates: &[Crate]) -> String {
     let mut s = format!(
         "# Licences of {model_identifier}.fmu\n\n\
          {COPYRIGHT}. This FMU is licensed under {LICENSE} \
          (`LICENSE-MIT`, `LICENSE-APACHE`), at your option.\n\n\
-         Its binary `{binary}` statically links the Rust \
+         Its binaries, in `binaries/`, statically link the Rust \
          standard library (MIT OR Apache-2.0) and the crates below. This list is generated \
-         by the packager from `cargo metadata` (the normal dependencies of the FMU's cdylib); \
+         by the packager from `cargo metadata` (the normal dependencies of the FMU's cdylib, \
+         on every platform it is built for; a crate marked with platforms is linked on those only); \
          each crate's licence files, as published in it, are in the directory named after the \
          crate.\n\n\
          | crate | version | licence | source | files |\n|---|---|---|---|---|\n"
@@ -278,9 +299,14 @@ pub fn index(model_identifier: &str, binary: &str, crates: &[Crate]) -> String {
         } else {
             files.join(", ")
         };
+        let name = if c.only_on.is_empty() {
+            c.name.clone()
+        } else {
+            format!("{} (on {} only)", c.name, c.only_on.join(", "))
+        };
         s.push_str(&format!(
             "| {} | {} | {} | {} | {} |\n",
-            c.name, c.version, c.license, c.repository, files
+            name, c.version, c.license, c.repository, files
         ));
     }
     s

@@ -269,8 +269,8 @@ fn files_section(links: &Links) -> String {
     out.push_str(&format!(
         "<p>{} is licensed under {} at your option: \
          <a href=\"licenses/LICENSE-MIT\">LICENSE-MIT</a>, \
-         <a href=\"licenses/LICENSE-APACHE\">LICENSE-APACHE</a>. Its binary statically \
-         links the Rust standard library and the crates listed in \
+         <a href=\"licenses/LICENSE-APACHE\">LICENSE-APACHE</a>. Its binaries statically \
+         link the Rust standard library and the crates listed in \
          <a href=\"licenses/README.md\">licenses/README.md</a>; their licence files:</p>\n<ul>\n",
         esc(&crate::licenses::COPYRIGHT.replace("Copyright (c) 2026 ", "© 2026 ")),
         crate::licenses::LICENSE

@@ -222,6 +222,7 @@ struct Outcome {
 }
 
 /// CPU time of the calling thread [s].
+#[cfg(unix)]
 fn thread_cpu_s() -> f64 {
     let mut ts = libc::timespec {
         tv_sec: 0,
@@ -230,6 +231,35 @@ fn thread_cpu_s() -> f64 {
     // SAFETY: a valid clock id and a valid out pointer.
     unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
     ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+/// CPU time of the calling thread [s]: its kernel and user time, from
+/// kernel32's GetThreadTimes (in units of 100 ns).
+#[cfg(windows)]
+fn thread_cpu_s() -> f64 {
+    #[repr(C)]
+    #[derive(Default)]
+    struct FileTime {
+        low: u32,
+        high: u32,
+    }
+    unsafe extern "system" {
+        fn GetCurrentThread() -> *mut std::ffi::c_void;
+        fn GetThreadTimes(
+            thread: *mut std::ffi::c_void,
+            creation: *mut FileTime,
+            exit: *mut FileTime,
+            kernel: *mut FileTime,
+            user: *mut FileTime,
+        ) -> i32;
+    }
+    let [mut c, mut e, mut k, mut u] = Default::default();
+    // SAFETY: takes no arguments; returns a pseudo-handle that needs no closing.
+    let thread = unsafe { GetCurrentThread() };
+    // SAFETY: that handle and four valid out pointers.
+    let ok = unsafe { GetThreadTimes(thread, &mut c, &mut e, &mut k, &mut u) };
+    let s = |t: &FileTime| ((t.high as u64) << 32 | t.low as u64) as f64 * 1e-7;
+    if ok != 0 { s(&k) + s(&u) } else { f64::NAN }
 }
 
 /// The samples of a run: the metrics as it goes, and the record if kept.
