@@ -38,7 +38,10 @@ pub fn union(per_platform: Vec<(&str, Vec<Crate>)>) -> Vec<Crate> {
     for (platform, crates) in per_platform {
         for c in crates {
             let key = (c.name.clone(), c.version.clone());
-            all.entry(key).or_insert_with(|| (c, Vec::new())).1.push(platform.into());
+            all.entry(key)
+                .or_insert_with(|| (c, Vec::new()))
+                .1
+                .push(platform.into());
         }
     }
     all.into_values()

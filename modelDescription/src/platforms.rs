@@ -87,6 +87,9 @@ mod tests {
     fn windows_has_no_lib_prefix() {
         let w = Platform::of("x86_64-pc-windows-gnu").unwrap();
         assert_eq!(w.cargo_file("libhydraulic_servo.so"), "hydraulic_servo.dll");
-        assert_eq!(X86_64_LINUX.cargo_file("libdahlquist.so"), "libdahlquist.so");
+        assert_eq!(
+            X86_64_LINUX.cargo_file("libdahlquist.so"),
+            "libdahlquist.so"
+        );
     }
 }

@@ -89,7 +89,10 @@ struct Archive<'a> {
 fn archives(built: &[Built]) -> Vec<Archive<'_>> {
     let mut out = Vec::new();
     for p in &platforms::ALL {
-        if !out.iter().any(|a: &Archive| a.dir == p.fmi2_dir && a.version.fmi == Fmi::V2) {
+        if !out
+            .iter()
+            .any(|a: &Archive| a.dir == p.fmi2_dir && a.version.fmi == Fmi::V2)
+        {
             out.push(Archive {
                 dir: p.fmi2_dir,
                 version: &V2,
@@ -226,7 +229,11 @@ fn main() {
         };
         let platform = platforms::Platform::of(triple)
             .filter(|p| **p != platforms::X86_64_LINUX)
-            .unwrap_or_else(|| fail(format!("--also: {triple} is not one of the other platforms")));
+            .unwrap_or_else(|| {
+                fail(format!(
+                    "--also: {triple} is not one of the other platforms"
+                ))
+            });
         others.push((platform, PathBuf::from(dir)));
         args.drain(..2);
     }
@@ -262,7 +269,12 @@ fn main() {
     // so that the documentation does not depend on the build machine.
     let metas: Vec<(&str, serde_json::Value)> = platforms::ALL
         .iter()
-        .map(|p| (p.fmi3, licenses::metadata(p.triple).unwrap_or_else(|e| fail(e))))
+        .map(|p| {
+            (
+                p.fmi3,
+                licenses::metadata(p.triple).unwrap_or_else(|e| fail(e)),
+            )
+        })
         .collect();
     let generated_at = date::generation_date().unwrap_or_else(|e| fail(e));
     for fmu in all() {
@@ -298,12 +310,14 @@ fn main() {
                 if out.is_file() {
                     std::fs::remove_file(&out)
                         .unwrap_or_else(|e| fail(format!("{}: {e}", out.display())));
-                    println!("fmu-pack: removed {} (its platform is not built)", out.display());
+                    println!(
+                        "fmu-pack: removed {} (its platform is not built)",
+                        out.display()
+                    );
                 }
                 continue;
             }
-            let entries =
-                files(&fmu, &archive, &crates, &generated_at).unwrap_or_else(|e| fail(e));
+            let entries = files(&fmu, &archive, &crates, &generated_at).unwrap_or_else(|e| fail(e));
             std::fs::create_dir_all(&out_dir)
                 .unwrap_or_else(|e| fail(format!("{}: {e}", out_dir.display())));
             zip_to(&out, &entries).unwrap_or_else(|e| fail(e));
