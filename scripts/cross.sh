@@ -22,6 +22,9 @@ say() { echo "cross.sh: $*" >&2; }
 triples=("$@")
 ((${#triples[@]})) || triples=(aarch64-unknown-linux-gnu x86_64-pc-windows-gnu)
 dir=$(bash scripts/debian13.sh)
+# One checkout at a time uses the folder's /build/src (another waits here).
+exec 9>"$dir/.build.lock"
+flock 9
 
 # zig and cargo-zigbuild, as the host pins them (requirements.txt, setup.sh).
 zig=$(.venv/bin/python -c 'import ziglang, os; print(os.path.dirname(ziglang.__file__))')

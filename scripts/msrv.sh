@@ -8,7 +8,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 want=$(sed -n 's/^rust-version = "\(.*\)"/\1/p' Cargo.toml)
-bash scripts/debian13.sh >/dev/null
+dir=$(bash scripts/debian13.sh)
+# One checkout at a time uses the folder's /build/src (another waits here).
+exec 9>"$dir/.build.lock"
+flock 9
 bash scripts/debian13.sh sync
 bash scripts/debian13.sh run "
   cd src

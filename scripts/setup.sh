@@ -5,7 +5,9 @@
 # `hydraulic-servo` command), Debian tools (chromium among them), and, as
 # root, the Debian 11 folder in which tests/test_old_glibc.py loads the FMUs
 # (scripts/debian11.sh), and the Debian 13 folder with Rust 1.85.1 and the
-# aarch64 and Windows cross toolchains, qemu-user and wine (scripts/debian13.sh).
+# aarch64 and Windows cross toolchains, qemu-user and wine (scripts/debian13.sh),
+# and an arm64 Debian 13 folder with its python3 and fmpy, run by qemu-user
+# through binfmt_misc (scripts/debian13-arm64.sh).
 # Idempotent: it skips what is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -67,6 +69,7 @@ fi
 if [ "$(id -u)" = 0 ]; then
   bash scripts/debian11.sh >/dev/null
   bash scripts/debian13.sh >/dev/null
+  bash scripts/debian13-arm64.sh >/dev/null
 else
   echo "setup: not root: no Debian 11 folder, tests/test_old_glibc.py will skip its load test" >&2
   echo "setup: not root: no Debian 13 folder: no aarch64 or Windows binaries, no build with Rust 1.85" >&2

@@ -10,6 +10,10 @@ as built and run on their platforms, emulated in the Debian 13 folder
   the platform, with the binaries as packed in dist/fmi3/: the record must
   equal, bit for bit, that of the x86-64 Linux binaries through the host's
   cosim-loop;
+- the aarch64 FMI 2.0 FMUs (dist/aarch64-linux/) through fmpy, in an arm64
+  Debian 13 folder with its own python3 (scripts/debian13-arm64.sh):
+  scenario 5 over 0.1 s gives the x86-64 FMUs' record through the host's
+  fmpy bit for bit;
 - the C-ABI probes of tests/platforms/probe.c (wrong arguments, wrong call
   order, non-finite inputs, a short run), compiled for each platform: the
   same transcript everywhere.
@@ -22,12 +26,15 @@ import re
 import shlex
 import shutil
 import subprocess
+import sys
 import tempfile
 import zipfile
 
+import numpy as np
 import pytest
 
-from conftest import AARCH64_LINUX, CROSS, PACKED, PACKED3, PLATFORMS, ROOT, X86_64_LINUX, X86_64_WINDOWS
+from conftest import (AARCH64_LINUX, CROSS, PACKED, PACKED3, PACKED_AARCH64, PLATFORMS, ROOT,
+                      X86_64_LINUX, X86_64_WINDOWS)
 from cosim import native, scenarios
 
 pytestmark = pytest.mark.skipif(not CROSS, reason="the other platforms are built as root only "
@@ -156,6 +163,46 @@ def test_the_closed_loop_gives_the_x86_64_linux_record_bit_for_bit(platform, nam
     assert rec2 == rec, "the record differs from x86-64 Linux's"
     for key in ("plant_steps", "plant_rhs", "metrics"):
         assert head2[key] == head[key], key
+
+
+DRIVER = ROOT / "tests" / "debian11" / "closed_loop.py"
+
+
+def test_the_aarch64_fmi2_fmus_give_the_hosts_record_through_fmpy_on_arm64(tmp_path):
+    from test_old_glibc import record, scenario_setup
+
+    out = subprocess.run(["bash", str(ROOT / "scripts" / "debian13-arm64.sh")],
+                         capture_output=True, text=True, timeout=3000)
+    assert out.returncode == 0, out.stderr
+    root = out.stdout.strip().splitlines()[-1]
+    here = pathlib.Path(tempfile.mkdtemp(prefix="hydraulic-servo-", dir=pathlib.Path(root) / "tmp"))
+    try:
+        there = "/tmp/" + here.name
+        for path in (PACKED_AARCH64["HydraulicServo"], PACKED_AARCH64["IntegralSMC"], DRIVER):
+            shutil.copy(path, here)
+        (here / "setup.json").write_text(json.dumps(scenario_setup(
+            f"{there}/HydraulicServo.fmu", f"{there}/IntegralSMC.fmu")))
+        chroot = shutil.which("chroot") or "/usr/sbin/chroot"
+        arm = subprocess.run([chroot, root, "/opt/venv/bin/python", f"{there}/{DRIVER.name}",
+                              f"{there}/setup.json"], capture_output=True, text=True,
+                             env={"PATH": "/usr/bin:/bin", "LANG": "C.UTF-8", "HOME": "/root"},
+                             timeout=900)
+        assert arm.returncode == 0, f"the closed loop failed on arm64:\n{arm.stderr}"
+    finally:
+        shutil.rmtree(here, ignore_errors=True)
+    (tmp_path / "setup.json").write_text(json.dumps(scenario_setup(
+        str(PACKED["HydraulicServo"][1]), str(PACKED["IntegralSMC"][1]))))
+    host = subprocess.run([sys.executable, str(DRIVER), str(tmp_path / "setup.json")],
+                          capture_output=True, text=True, timeout=600)
+    assert host.returncode == 0, host.stderr
+    arm_info, arm_rec = record(arm.stdout)
+    host_info, host_rec = record(host.stdout)
+    assert arm_info["machine"] == "aarch64" and host_info["machine"] == "x86_64"
+    assert arm_info["fmpy"] == "0.3.32", arm_info
+    assert arm_rec.shape == host_rec.shape and np.isfinite(host_rec).all()
+    assert 0.0 < host_rec[-1, 0] < 0.2  # y(0.1 s) on its way to y_ref
+    assert arm_rec.tobytes() == host_rec.tobytes(), (
+        f"max |diff| per column {np.abs(arm_rec - host_rec).max(axis=0)}")
 
 
 PROBE = ROOT / "tests" / "platforms" / "probe.c"

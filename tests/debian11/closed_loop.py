@@ -1,6 +1,7 @@
 """The closed loop of the two FMUs with fmpy's FMU2Slave alone (numpy and the
 standard library otherwise), so that the same file runs under the host's
-Python and under the Debian 11 folder's python3 (tests/test_old_glibc.py).
+Python, under the Debian 11 folder's python3 (tests/test_old_glibc.py) and
+under the arm64 Debian 13 folder's (tests/test_platforms.py).
 
     python closed_loop.py SETUP.json
 
@@ -12,8 +13,8 @@ initialization mode, in that order. The coupling is the
 runner's Gauss-Seidel order: the controller gets y_k, then gives u_k to the
 plant, then both step.
 
-Prints one line of JSON: the C library (`glibc 2.31`), the Python and fmpy
-versions, and the record (y, v, P1, P2, u at t_k = k*h, k = 0..N) as the
+Prints one line of JSON: the C library (`glibc 2.31`), the machine
+(`x86_64`, `aarch64`), the Python and fmpy versions, and the record (y, v, P1, P2, u at t_k = k*h, k = 0..N) as the
 base64 of its little-endian float64 bytes.
 """
 
@@ -80,6 +81,7 @@ def main():
             fmu.freeInstance()
     print(json.dumps({
         "glibc": os.confstr("CS_GNU_LIBC_VERSION"),
+        "machine": platform.machine(),
         "python": platform.python_version(),
         "fmpy": fmpy.__version__,
         "record": base64.b64encode(rec.astype("<f8").tobytes()).decode(),

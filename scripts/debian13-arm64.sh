@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Builds, once, an arm64 Debian 13 "trixie" root folder with its own python3
+# and fmpy in a venv, where tests/test_platforms.py runs the aarch64 FMUs
+# through fmpy, every arm64 program in it emulated by qemu-user. Prints the
+# folder's path on success.
+#
+#   folder   $HYDRAULIC_SERVO_DEBIAN13_ARM64, default
+#            /var/cache/hydraulic-servo/debian13-arm64
+#   qemu     the static qemu-aarch64 of the Debian 13 folder
+#            (scripts/debian13.sh), registered with the kernel's binfmt_misc
+#            as hydraulic-servo-aarch64, with the F flag (the kernel keeps the
+#            interpreter open, so it serves inside chroots too); registered
+#            anew after a reboot
+#   base     debootstrap --arch=arm64 --variant=minbase --include=python3-venv
+#            trixie, its second stage emulated
+#   Python   /opt/venv: the pinned wheels of tests/aarch64/requirements.txt
+#
+# Idempotent. Needs root. Several minutes the first time (emulated dpkg).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+dir=${HYDRAULIC_SERVO_DEBIAN13_ARM64:-/var/cache/hydraulic-servo/debian13-arm64}
+reqs=tests/aarch64/requirements.txt
+say() { echo "debian13-arm64.sh: $*" >&2; }
+[ "$(id -u)" = 0 ] || { say "needs root (binfmt_misc, debootstrap, chroot)"; exit 1; }
+
+d13=$(bash scripts/debian13.sh)
+qemu=$d13/usr/bin/qemu-aarch64
+binfmt=/proc/sys/fs/binfmt_misc
+if ! [ -e "$binfmt/register" ]; then
+  mount -t binfmt_misc binfmt_misc "$binfmt" || { say "cannot mount binfmt_misc"; exit 1; }
+fi
+if ! [ -e "$binfmt/hydraulic-servo-aarch64" ]; then
+  say "registering $qemu for aarch64 ELF programs (binfmt_misc)"
+  magic='\x7fELF\x02\x01\x01\x00\x00\x00\x00\x00\x00\x00\x00\x00\x02\x00\xb7\x00'
+  mask='\xff\xff\xff\xff\xff\xff\xff\x00\xff\xff\xff\xff\xff\xff\xff\xff\xfe\xff\xff\xff'
+  echo ":hydraulic-servo-aarch64:M::$magic:$mask:$qemu:F" >"$binfmt/register"
+fi
+
+base="debootstrap --arch=arm64 --variant=minbase --include=python3-venv trixie"
+if ! [ "$(cat "$dir/.base-done" 2>/dev/null)" = "$base" ]; then
+  mirror=$(apt-get indextargets --format '$(REPO_URI) $(LABEL)' |
+    awk '$2 == "Debian" { print $1; exit }')
+  [ -n "$mirror" ] || { say "no Debian mirror in this machine's apt sources"; exit 1; }
+  say "$base from $mirror (several minutes)"
+  for m in "$dir.partial/proc" "$dir.partial/sys"; do mountpoint -q "$m" && umount "$m"; done
+  rm -rf "$dir.partial"
+  mkdir -p "$(dirname "$dir")"
+  $base "$dir.partial" "$mirror" >"$(dirname "$dir")/debootstrap13-arm64.log" 2>&1 ||
+    { say "debootstrap failed; see $(dirname "$dir")/debootstrap13-arm64.log"; exit 1; }
+  for m in "$dir.partial/proc" "$dir.partial/sys"; do mountpoint -q "$m" && umount "$m"; done
+  rm -rf "$dir"
+  mv "$dir.partial" "$dir"
+  echo "$base" >"$dir/.base-done"
+fi
+
+if ! cmp -s "$reqs" "$dir/opt/requirements.installed"; then
+  say "installing $reqs into $dir/opt/venv"
+  cp /etc/resolv.conf "$dir/etc/resolv.conf"
+  cp "${PIP_CERT:-/etc/ssl/certs/ca-certificates.crt}" "$dir/opt/host-ca.crt"
+  cp "$reqs" "$dir/opt/requirements.txt"
+  rm -rf "$dir/opt/venv"
+  env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LANG=C.UTF-8 \
+    ${PIP_INDEX_URL:+PIP_INDEX_URL=$PIP_INDEX_URL} \
+    ${https_proxy:+https_proxy=$https_proxy} ${HTTPS_PROXY:+HTTPS_PROXY=$HTTPS_PROXY} \
+    chroot "$dir" /bin/sh -ec '
+      python3 -m venv /opt/venv
+      /opt/venv/bin/pip install --quiet --disable-pip-version-check --no-cache-dir \
+        --cert /opt/host-ca.crt --only-binary=:all: --no-deps -r /opt/requirements.txt
+      /opt/venv/bin/python -c "import fmpy, numpy"'
+  cp "$reqs" "$dir/opt/requirements.installed"
+fi
+echo "$dir"
