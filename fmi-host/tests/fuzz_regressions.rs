@@ -86,6 +86,67 @@ fn an_absurd_step_is_refused_at_once() {
     }
 }
 
+/// Found by state-controller, which slowed to tens of executions per second:
+/// a restored state's h_prev asked the implicit law's observer for up to
+/// 10^9 sub-steps of catch-up at the first read after fmi2SetFMUstate
+/// (minutes of work in one call). A state asking for more than 10^5 (the
+/// controller's bound on the sub-steps of one call) is refused at
+/// fmi2DeSerializeFMUstate with fmi2Error and a message naming h_prev, the
+/// instance keeping its state; the largest accepted one is read at once.
+#[test]
+fn a_state_asking_for_a_long_catch_up_is_refused() {
+    let lib = controller_lib();
+    let guid = controller_guid();
+    let inst = Instance::new(&lib, "saver", &guid, false).unwrap();
+    inst.init(None, &[], &[]).unwrap();
+    assert!(inst.do_step(0.0, 1e-4) <= 1, "{}", inst.last_message());
+    let mut s = inst.get_state().unwrap();
+    let good = inst.serialize(s).unwrap();
+    inst.free_state(&mut s).unwrap();
+    // h_prev is the 8th of the 13 reals that, with two booleans, end the
+    // model's payload, the last thing in the serialized state.
+    let at = good.len() - 2 - 6 * 8;
+    assert_eq!(
+        f64::from_le_bytes(good[at..at + 8].try_into().unwrap()),
+        1e-4
+    );
+    let with = move |h: f64| {
+        let mut b = good.clone();
+        b[at..at + 8].copy_from_slice(&h.to_le_bytes());
+        fix_checksum(&mut b);
+        b
+    };
+    let vr_u = vr::<fmu_controller::Controller>("u");
+    // observer_step = 1e-5 s: 1 s is the largest catch-up, 1.001 s too long.
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let reader = Instance::new(&lib, "reader", &guid, false).unwrap();
+        let mut s = reader
+            .deserialize(&with(1.0))
+            .expect("1e5 sub-steps are accepted");
+        reader.set_state(s).unwrap();
+        reader.free_state(&mut s).unwrap();
+        let mut u = [f64::NAN];
+        let read = reader.get_real(&[vr_u], &mut u);
+        let refused = [1.001, 1e4].map(|h| reader.deserialize(&with(h)).map(|_| ()).unwrap_err());
+        // A refusal is an fmi2Error, so the instance is in the Error
+        // state now, where outputs can still be read: the same u, from the
+        // state kept.
+        let mut again = [f64::NAN];
+        let reread = reader.get_real(&[vr_u], &mut again);
+        tx.send((read, u[0], refused, reread, again[0])).unwrap();
+    });
+    let (read, u, refused, reread, again) = rx
+        .recv_timeout(std::time::Duration::from_secs(60))
+        .expect("the first read after a restored state did not return within 60 s");
+    assert_eq!(read, 0);
+    assert!(u.is_finite() && u.abs() <= 0.02, "u = {u}");
+    for e in refused {
+        assert!(e.contains("h_prev") && e.contains("more than 1e5"), "{e}");
+    }
+    assert_eq!((reread, again.to_bits()), (0, u.to_bits()));
+}
+
 /// Found while measuring the long campaign: the state seeds of state-plant
 /// and state-controller carried an old GUID and payload, so every one was
 /// refused at its header and the targets reached little beyond the reader.

@@ -222,6 +222,27 @@ pub struct Controller {
     config_memo: Memo<u64, Option<Config>>,
     /// The implicit observer brought up to the current sample of y.
     observer_memo: Memo<ObserverKey, (ObserverState, f64)>,
+    /// The sub-steps run so far (see [`Controller::substeps_run`]).
+    work: Work,
+}
+
+/// A count of the sub-steps an instance has run (the observer's catch-up
+/// and the explicit law's internal steps): the work of its calls, which
+/// [`MAX_SUBSTEPS`] bounds per call. Like a [`Memo`], not part of the
+/// model's value: not saved in FMU states, and ignored by `==`.
+#[derive(Debug, Clone, Default)]
+struct Work(std::cell::Cell<u64>);
+
+impl Work {
+    fn add(&self, n: u64) {
+        self.0.set(self.0.get().saturating_add(n));
+    }
+}
+
+impl PartialEq for Work {
+    fn eq(&self, _: &Work) -> bool {
+        true
+    }
 }
 
 /// Everything [`Controller::current_observer`] depends on: the parameters,
@@ -417,7 +438,11 @@ impl Controller {
         };
         self.observer_memo.get_or(key, || {
             let op = self.params.observer();
+            // h_prev is a step do_step accepted, or one a restored state
+            // holds, which load_state checks by the same rule: at most
+            // MAX_SUBSTEPS sub-steps (the fallback is never taken).
             let n = substeps(s.h_prev, self.params.observer_step, "observer_step").unwrap_or(1);
+            self.work.add(n);
             let dt = s.h_prev / n as f64;
             let f = self
                 .factors_memo
@@ -460,6 +485,15 @@ impl Controller {
             (Some(cfg), Some(op)) => cfg.saturated(&op),
             _ => false,
         }
+    }
+
+    /// The sub-steps this instance has run since it was made: the
+    /// observer's catch-up (implicit law) and the internal steps (explicit
+    /// laws, P, PI). Every call adds at most [`MAX_SUBSTEPS`]; the count
+    /// is the work of the calls, for tests and benchmarks (not saved in
+    /// FMU states).
+    pub fn substeps_run(&self) -> u64 {
+        self.work.0.get()
     }
 
     /// The controller's state.
@@ -715,6 +749,7 @@ impl Controller {
         log: &mut dyn Log,
     ) -> Result<(), String> {
         let n = substeps(h, self.params.internal_step, "internal_step")?;
+        self.work.add(n);
         let dt = h / n as f64;
         let op = self.params.observer();
         let factors = self
@@ -899,8 +934,15 @@ const IMPLICIT_STEPS: (f64, f64) = (2e-6, 2e-3);
 /// The largest step where the explicit law settles with the observer [s].
 const EXPLICIT_OBSERVER_STEP: f64 = 1e-5;
 
-/// The largest number of internal steps in one communication step.
-const MAX_SUBSTEPS: f64 = 1e9;
+/// The largest number of sub-steps one FMI call runs: the internal steps
+/// of one communication step (`internal_step`, explicit laws, P, PI), or
+/// the observer's catch-up over the last step (`observer_step`, implicit
+/// law), which the first read of an output at a communication point, or
+/// the step itself, runs. `fmi2DoStep` refuses a step that needs more, and
+/// a restored FMU state whose `h_prev` would need more for its catch-up is
+/// refused when it is set (deserialized), so no call runs more than this
+/// (about 2 ms of the observer's sub-steps on the build machines).
+pub const MAX_SUBSTEPS: f64 = 1e5;
 
 /// ceil(h/step) sub-steps (at least 1), or why h needs too many.
 #[inline]
@@ -997,6 +1039,7 @@ impl Model for Controller {
             observer_memo: Memo::default(),
             factors_memo: Memo::default(),
             config_memo: Memo::default(),
+            work: Work::default(),
         }
     }
 
@@ -1069,6 +1112,15 @@ impl Model for Controller {
 
     /// Inputs and parameters are variables, saved by the layer; this is
     /// the rest: the integral and observer states.
+    ///
+    /// Format `ISMCst04`: the magic, the 13 reals of [`STATE_NAMES`] and
+    /// two booleans. What [`Model::load_state`] accepts: every real finite,
+    /// `h_prev >= 0`, and, with the implicit law, `h_prev` within
+    /// [`MAX_SUBSTEPS`] steps of `observer_step` (the catch-up the first
+    /// read runs); a state beyond is refused, not clipped, so the instance
+    /// keeps the state it had. Every state this FMU writes meets the rule
+    /// (`fmi2DoStep` refuses a longer step), so the layout and the magic
+    /// are those of the states written before the rule.
     fn save_state(&self, w: &mut Writer) {
         w.u64(u64::from_le_bytes(*STATE_MAGIC));
         let s = &self.state;
@@ -1121,16 +1173,23 @@ impl Model for Controller {
             spool_rate_hat,
             y_filt,
         ] = all;
-        // h_prev sets the sub-steps of the observer's next catch-up.
+        // h_prev sets the sub-steps of the observer's next catch-up, which
+        // the implicit law runs at the first read after the state is set:
+        // a state asking for more than MAX_SUBSTEPS of them is refused (a
+        // state this FMU wrote never does: do_step refuses such a step).
         if h_prev < 0.0 {
             return Err(format!(
                 "state holds a negative h_prev = {}",
                 exact(h_prev, "s")
             ));
         }
-        if h_prev > 0.0 && self.params.observer_step > 0.0 {
-            substeps(h_prev, self.params.observer_step, "observer_step")
-                .map_err(|e| format!("state holds h_prev = {}: {e}", exact(h_prev, "s")))?;
+        if h_prev > 0.0 && self.params.is_implicit() {
+            substeps(h_prev, self.params.observer_step, "observer_step").map_err(|e| {
+                format!(
+                    "state holds h_prev = {}, the observer's catch-up at the next read: {e}",
+                    exact(h_prev, "s")
+                )
+            })?;
         }
         self.state = Tracked::new(State {
             y_int,

@@ -462,3 +462,131 @@ fn internal_substeps_are_bounded_by_internal_step() {
     let e5 = (run(1e-5) - fine).abs();
     assert!(e5 > 5.0 * e6 && e5 < 15.0 * e6, "{e5} {e6}");
 }
+
+/// The serialized state with `h_prev` replaced by `h`: h_prev is the 8th of
+/// the 13 reals that, with two booleans, end the model's payload.
+fn with_h_prev(snap: &[u8], h: f64) -> Vec<u8> {
+    let at = snap.len() - 2 - 6 * 8;
+    let mut b = snap.to_vec();
+    b[at..at + 8].copy_from_slice(&h.to_le_bytes());
+    b
+}
+
+/// An implicit-law controller with the observer after one step of 0.1 ms.
+fn implicit_observer_after_one_step() -> Controller {
+    let mut c = fmi_layer::fresh::<Controller>();
+    c.set_feedback(Feedback::Observer);
+    c.initialize(&mut NoLog).unwrap();
+    c.set_inputs(0.2, 0.0, 0.0, 15.05e6, 15.05e6);
+    assert!(c.output_u().is_finite());
+    c.do_step(0.0, 1e-4, &mut NoLog).unwrap();
+    c
+}
+
+#[test]
+fn a_restored_state_asks_for_at_most_max_substeps_at_its_first_read() {
+    use fmu_controller::model::MAX_SUBSTEPS;
+    let c = implicit_observer_after_one_step();
+    let snap = saved(&c);
+    assert_eq!(with_h_prev(&snap, c.state().h_prev), snap, "h_prev's place");
+    let step = c.params.observer_step;
+    let bound = MAX_SUBSTEPS as u64;
+    // The largest catch-up a state may ask for: h_prev = MAX_SUBSTEPS
+    // observer steps, found as the float where acceptance ends.
+    let (mut lo, mut hi) = (MAX_SUBSTEPS * step, 2.0 * MAX_SUBSTEPS * step);
+    let accepts = |h: f64| {
+        let mut r = fmi_layer::fresh::<Controller>();
+        fmi_layer::load(&mut r, &mut Reader::new(&with_h_prev(&snap, h))).is_ok()
+    };
+    assert!(accepts(lo) && !accepts(hi));
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid == lo || mid == hi {
+            break;
+        }
+        if accepts(mid) { lo = mid } else { hi = mid }
+    }
+    assert_eq!(
+        f64::from_bits(lo.to_bits() + 1),
+        hi,
+        "the edge of acceptance is one float"
+    );
+    let mut r = fmi_layer::fresh::<Controller>();
+    fmi_layer::load(&mut r, &mut Reader::new(&with_h_prev(&snap, lo))).unwrap();
+    let before = r.substeps_run();
+    r.set_inputs(0.2, 1e-3, 0.0, 15.05e6, 15.05e6);
+    assert!(r.output_u().is_finite() && r.y_hat().is_finite());
+    let first_read = r.substeps_run() - before;
+    // Exactly the bound: the catch-up really runs ceil(h_prev/observer_step)
+    // sub-steps, no more, and no read or step after it repeats them.
+    assert_eq!(first_read, bound, "the first read's sub-steps");
+    let after_read = r.substeps_run();
+    let _ = (r.sigma(), r.v_hat(), r.e_hat(), r.is_saturated());
+    r.do_step(1e-4, 1e-4, &mut NoLog).unwrap();
+    assert_eq!(r.substeps_run(), after_read, "the step reuses the catch-up");
+    r.set_inputs(0.2, 1.1e-3, 0.0, 15.05e6, 15.05e6);
+    let _ = r.output_u();
+    assert_eq!(r.substeps_run() - after_read, 10, "then 1e-4 s of 1e-5 s");
+
+    // Past the bound: refused with a message naming h_prev and the rule,
+    // the target keeping its state; the bound of before (10^9) too.
+    let mut target = fmi_layer::fresh::<Controller>();
+    let keep = target.clone();
+    for h in [hi, 1.0001 * MAX_SUBSTEPS * step, 1e9 * step] {
+        let e = fmi_layer::load(&mut target, &mut Reader::new(&with_h_prev(&snap, h))).unwrap_err();
+        assert!(e.contains("h_prev") && e.contains("observer_step"), "{e}");
+        assert!(e.contains("more than 1e5"), "{e}");
+        assert_eq!(target, keep);
+    }
+    // The explicit law never catches up: its states keep any h_prev.
+    let mut x = fresh();
+    x.set_feedback(Feedback::Observer);
+    x.initialize(&mut NoLog).unwrap();
+    x.do_step(0.0, 1e-5, &mut NoLog).unwrap();
+    let xs = saved(&x);
+    let mut y = fresh();
+    fmi_layer::load(&mut y, &mut Reader::new(&with_h_prev(&xs, 1e9 * step))).unwrap();
+}
+
+#[test]
+fn no_step_runs_more_than_max_substeps() {
+    use fmu_controller::model::MAX_SUBSTEPS;
+    let bound = MAX_SUBSTEPS as u64;
+    // Implicit law: the step is refused before it could leave a longer
+    // catch-up for the next read.
+    let mut c = implicit_observer_after_one_step();
+    let step = c.params.observer_step;
+    let keep = c.clone();
+    let e = c
+        .do_step(1e-4, 1.0001 * MAX_SUBSTEPS * step, &mut NoLog)
+        .unwrap_err();
+    assert!(
+        e.message
+            .contains("more than 1e5 internal steps of observer_step"),
+        "{}",
+        e.message
+    );
+    assert_eq!(c, keep);
+    c.do_step(1e-4, MAX_SUBSTEPS * step, &mut NoLog).unwrap();
+    let before = c.substeps_run();
+    let _ = c.output_u();
+    assert_eq!(c.substeps_run() - before, bound);
+    // Explicit law and P: the internal steps of one communication step.
+    for law in [Law::IsmcRealizable, Law::P] {
+        let mut c = fresh();
+        c.set_law(law);
+        c.initialize(&mut NoLog).unwrap();
+        let step = c.params.internal_step;
+        let e = c
+            .do_step(0.0, 1.0001 * MAX_SUBSTEPS * step, &mut NoLog)
+            .unwrap_err();
+        assert!(
+            e.message.contains("internal steps of internal_step"),
+            "{}",
+            e.message
+        );
+        let before = c.substeps_run();
+        c.do_step(0.0, MAX_SUBSTEPS * step, &mut NoLog).unwrap();
+        assert_eq!(c.substeps_run() - before, bound);
+    }
+}

@@ -243,7 +243,8 @@ pub fn finite(name: &str, status: c_int, xs: &[f64]) {
 /// Whether a step of `h` over the least `*_step` parameter `least` needs
 /// more than 10^7 internal steps but not more than 10^9: legitimate, and
 /// minutes long by design, so the harnesses do not ask for it. (Beyond
-/// 10^9 the FMUs refuse at once, which is fuzzed.)
+/// 10^9 the plant and beyond 10^5 the controller refuse at once, which
+/// is fuzzed.)
 pub fn too_long(h: f64, least: f64) -> bool {
     let n = h / least;
     n > 1e7 && n <= 1e9
