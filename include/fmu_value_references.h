@@ -127,6 +127,8 @@ typedef enum {
     IntegralSMC_vr_valve_damping = 51,
     IntegralSMC_vr_valve_horizon = 52,
     IntegralSMC_vr_y_filter = 53,
+    IntegralSMC_vr_y_resolution = 54,
+    IntegralSMC_vr_y_noise = 55,
 } IntegralSMC_ValueReference;
 
 /* Dahlquist: value references (fmi2ValueReference, fmi3ValueReference). */

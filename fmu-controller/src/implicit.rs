@@ -517,3 +517,61 @@ pub fn explicit_step_limit(cfg: &Config, hyd: &Hydraulics) -> f64 {
     let lambda_sq = (cfg.gains.c3 * d.s1 + d.kl) / (3.0 * d.mass());
     3.0 * lambda_sq * d.mass() * CHATTER_BAND / (nominal_gain(cfg, hyd) * d.s1 * cfg.u_max)
 }
+
+/// The chamber pressures of the nominal model as the observer's estimate of
+/// P1, P2 (feedback = observer, where they are not measured). Of (1a)–(1b),
+///
+/// ```text
+///   V1·Ṗ1/B = Q1 − S1·v,   V2·Ṗ2/B = S2·v − Q2                           (1a), (1b)
+/// ```
+///
+/// the force E = S1·P1 − S2·P2 is the observer's Δ, and the combination
+/// that eliminates the velocity,
+///
+/// ```text
+///   S2·V1·Ṗ1 + S1·V2·Ṗ2 = B·(S2·Q1 − S1·Q2)
+///   Q1 = k·x·√(Ps − P1), Q2 = k·x·√(P2 − Pr)   for x ≥ 0                 (2)
+///   Q1 = k·x·√(P1 − Pr), Q2 = k·x·√(Ps − P2)   for x < 0                 (3)
+/// ```
+///
+/// is integrated with the opening x of the law's own commands: it needs
+/// neither v (which the observer only knows as v + d) nor the unknown d. Its
+/// rest is the steady flow balance the law otherwise assumes for the
+/// direction of each command, S2²·(Ps − P1) = S1²·(P2 − Pr) for x > 0 and
+/// S2²·(P1 − Pr) = S1²·(Ps − P2) for x < 0, and it settles there (the
+/// orifices make it stable while the valve is open), but it keeps the
+/// pressures the chambers have while the command changes direction instead
+/// of jumping between the two balances with the sign of the next command.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChamberModel {
+    pub design: crate::gains::Design,
+    pub hyd: Hydraulics,
+}
+
+impl ChamberModel {
+    /// The pressures after a step `dt` at position `y` with the opening `x`
+    /// [A], on the force `e` at its end: the two linear equations
+    /// S1·P1 − S2·P2 = e and S2·V1·P1 + S1·V2·P2 = (its value before) +
+    /// dt·B·(S2·Q1 − S1·Q2), solved, kept within [Pr, Ps].
+    pub fn advance(&self, p: [f64; 2], y: f64, x: f64, e: f64, dt: f64) -> [f64; 2] {
+        let (d, h) = (&self.design, &self.hyd);
+        let (v1, v2) = (h.v0 + d.s1 * y, h.v0 - d.s2 * y);
+        if !(v1 > 0.0 && v2 > 0.0) {
+            return p; // outside the stroke: no model
+        }
+        let (q1, q2) = if x >= 0.0 {
+            (h.k * x * root(h.ps - p[0]), h.k * x * root(p[1] - h.pr))
+        } else {
+            (h.k * x * root(p[0] - h.pr), h.k * x * root(h.ps - p[1]))
+        };
+        let c = d.s2 * v1 * p[0] + d.s1 * v2 * p[1] + dt * h.bulk * (d.s2 * q1 - d.s1 * q2);
+        // [S1, −S2; S2·V1, S1·V2]·(P1, P2) = (e, c).
+        let det = d.s1 * d.s1 * v2 + d.s2 * d.s2 * v1;
+        let p1 = (e * d.s1 * v2 + d.s2 * c) / det;
+        let p2 = (d.s1 * c - d.s2 * v1 * e) / det;
+        if !(p1.is_finite() && p2.is_finite()) {
+            return p;
+        }
+        [p1.clamp(h.pr, h.ps), p2.clamp(h.pr, h.ps)]
+    }
+}

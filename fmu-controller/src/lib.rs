@@ -28,6 +28,7 @@ pub mod implicit;
 pub mod laws;
 pub mod model;
 pub mod observer;
+pub mod sensor;
 pub mod yfilter;
 
 pub use fmi_layer::memo::Tracked;

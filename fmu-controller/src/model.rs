@@ -13,6 +13,7 @@ use crate::gains::{Design, Gains};
 use crate::implicit::{self, Discretization, EModel, Hydraulics, SpoolModel};
 use crate::laws::{AntiWindup, Config, Law, Operating, Switching};
 use crate::observer::{ObserverParams, ObserverState, StepFactors, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
+use crate::sensor::{self, Sensor};
 use crate::yfilter;
 use fmi_layer::memo::{Memo, Tracked};
 
@@ -104,8 +105,12 @@ pub struct Params {
     /// Shortest prediction horizon of the implicit law with a spool [s].
     pub valve_horizon: f64,
     /// Time constant of the first-order filter of y before the implicit
-    /// law's observer [s]; 0 = none.
+    /// law's observer [s]; 0 = none (or derived from the declared sensor).
     pub y_filter: f64,
+    /// Declared quantization step of the measured y [m]; 0 = exact.
+    pub y_resolution: f64,
+    /// Declared white-noise rms of the measured y [m]; 0 = none.
+    pub y_noise: f64,
 }
 
 impl Params {
@@ -160,6 +165,14 @@ impl Params {
         self.hydraulics
     }
 
+    /// The declared position sensor.
+    pub fn sensor(&self) -> Sensor {
+        Sensor {
+            resolution: self.y_resolution,
+            noise: self.y_noise,
+        }
+    }
+
     /// The implicit law's nominal spool, if `valve_bandwidth > 0`.
     pub fn spool_model(&self) -> Option<SpoolModel> {
         (self.valve_bandwidth > 0.0).then_some(SpoolModel {
@@ -199,6 +212,12 @@ pub struct State {
     pub spool: [f64; 2],
     /// The filtered y the implicit observer consumed last (`y_filter`).
     pub y_filt: f64,
+    /// The observer's chamber pressures (P̂1, P̂2) at the last sample it
+    /// consumed [Pa] (with a real sensor declared: [`implicit::ChamberModel`]).
+    pub p_hat: [f64; 2],
+    /// The mean valve opening the law assumed over the last step [A]: the
+    /// chamber model's known input over the catch-up.
+    pub opening_prev: f64,
 }
 
 /// The paper's controller as an FMI 2.0 Co-Simulation model.
@@ -221,7 +240,7 @@ pub struct Controller {
     /// The law configuration of the parameters' last generation.
     config_memo: Memo<u64, Option<Config>>,
     /// The implicit observer brought up to the current sample of y.
-    observer_memo: Memo<ObserverKey, (ObserverState, f64)>,
+    observer_memo: Memo<ObserverKey, (ObserverState, f64, [f64; 2])>,
     /// The sub-steps run so far (see [`Controller::substeps_run`]).
     work: Work,
 }
@@ -346,7 +365,7 @@ impl Controller {
             period
         };
         // With a spool, at least valve_horizon.
-        match self.params.spool_model() {
+        match self.law_spool() {
             Some(_) => h.max(self.params.valve_horizon),
             None => h,
         }
@@ -358,7 +377,7 @@ impl Controller {
         // With y_filter, the observer's estimates lag by the filter: the law
         // takes v at t_k from them (yfilter.rs), once the observer has seen
         // a sample (before, they are its start values, which do not lag).
-        let tau = self.params.y_filter;
+        let tau = self.y_filter_time();
         let v = if fb == Feedback::Observer && tau > 0.0 && self.state.have_prev {
             yfilter::velocity(obs, &self.params.observer(), tau)
         } else {
@@ -371,7 +390,12 @@ impl Controller {
             e,
             p: match fb {
                 Feedback::FullState => Some((self.inputs.p1, self.inputs.p2)),
-                Feedback::Observer => None,
+                // The observer's chamber pressures with a real sensor, else
+                // the steady flow balance of each direction (implicit.rs).
+                Feedback::Observer => self.chamber_model().map(|_| {
+                    let p = self.catch_up().2;
+                    (p[0], p[1])
+                }),
             },
             y_int: self.state.y_int,
         }
@@ -394,6 +418,52 @@ impl Controller {
         })
     }
 
+    /// Whether a real position sensor is declared for the implicit law's
+    /// observer feedback: then the observer keeps the chamber pressures,
+    /// the spool model is used only where ω·h < 1/4, and y is filtered as
+    /// the sensor needs (`sensor.rs`).
+    fn real_sensor(&self) -> bool {
+        self.params.sensor().is_declared()
+            && self.params.feedback == Feedback::Observer as i32
+            && self.params.is_implicit()
+    }
+
+    /// The spool model the law predicts with at the current sampling
+    /// period: the nominal spool, except with a real sensor where the
+    /// static valve is the better model (ω·h ≥ 1/4, `sensor.rs`).
+    fn law_spool(&self) -> Option<SpoolModel> {
+        self.params.spool_model().filter(|sm| {
+            !self.real_sensor() || sensor::uses_valve_model(sm, self.sampling_period())
+        })
+    }
+
+    /// The filter time constant of y the observer uses [s]: `y_filter` if
+    /// it is set, else, with a real sensor and the spool model, the one
+    /// derived from the sensor (`sensor.rs`), else 0.
+    fn y_filter_time(&self) -> f64 {
+        let p = &self.params;
+        if p.y_filter > 0.0 || !self.real_sensor() {
+            return p.y_filter;
+        }
+        match (self.law_spool(), self.config()) {
+            (Some(sm), Some(cfg)) => {
+                let hyd = p.hydraulics();
+                let g0 = implicit::nominal_gain(&cfg, &hyd) * p.design.s1;
+                let du_dv = sensor::velocity_sensitivity(&p.design, &hyd, &sm, g0, p.valve_horizon);
+                sensor::filter_time(&p.sensor(), du_dv, p.u_max)
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// The observer's model of the chamber pressures, with a real sensor.
+    fn chamber_model(&self) -> Option<implicit::ChamberModel> {
+        self.real_sensor().then_some(implicit::ChamberModel {
+            design: self.params.design,
+            hyd: self.params.hydraulics(),
+        })
+    }
+
     /// [`implicit::law`], with the nominal spool if the law knows one.
     fn predict_law(
         &self,
@@ -408,7 +478,7 @@ impl Controller {
     /// [`implicit::predict`], with the nominal spool if the law knows one.
     fn predict(&self, cfg: &Config, h: f64, sample: &implicit::Sample) -> implicit::Prediction {
         let p = implicit::predict(cfg, &self.params.hydraulics(), h, sample);
-        match self.params.spool_model() {
+        match self.law_spool() {
             Some(sm) => sm.prediction(&p, self.state.spool, cfg.design.s1),
             None => p,
         }
@@ -427,9 +497,16 @@ impl Controller {
     /// (with `y_filter > 0`, the observer sees y through a first-order
     /// low-pass: the filter, stepped exactly on the interpolated samples).
     fn current_observer_filter(&self) -> (ObserverState, f64) {
+        let (obs, y_f, _) = self.catch_up();
+        (obs, y_f)
+    }
+
+    /// [`Controller::current_observer_filter`] and the chamber pressures
+    /// (with a real sensor; the state's otherwise) at the current sample.
+    fn catch_up(&self) -> (ObserverState, f64, [f64; 2]) {
         let s = &self.state;
         if !(s.have_prev && self.params.is_implicit()) {
-            return (s.observer, s.y_filt);
+            return (s.observer, s.y_filt, s.p_hat);
         }
         let key = ObserverKey {
             params: self.params.generation(),
@@ -449,9 +526,11 @@ impl Controller {
                 .get_or((dt, op.tau_z2, op.tau_z1), || op.factors(dt));
             let mut obs = s.observer;
             let y = self.inputs.y;
-            let tau = self.params.y_filter;
+            let tau = self.y_filter_time();
             let gain = yfilter::gain(tau, dt);
             let mut y_f = s.y_filt;
+            let chambers = self.chamber_model();
+            let mut p_hat = s.p_hat;
             for i in 1..=n {
                 let mut y_obs = s.y_prev + (y - s.y_prev) * (i as f64 / n as f64);
                 if tau > 0.0 {
@@ -459,13 +538,16 @@ impl Controller {
                     y_obs = y_f;
                 }
                 obs.step_with(&op, y_obs, &f, &s.e_model_prev);
+                if let Some(cm) = &chambers {
+                    p_hat = cm.advance(p_hat, obs.y_hat, s.opening_prev, obs.delta, dt);
+                }
             }
             // The implicit law brings the loop exactly to rest, where the
             // observer's estimates decay into subnormal numbers that cost
             // about 100 times a normal operation; they are below any physical
             // meaning (< 2.2e-308), so they are set to 0.
             obs.flush_subnormals();
-            (obs, y_f)
+            (obs, y_f, p_hat)
         })
     }
 
@@ -615,6 +697,8 @@ impl Controller {
             non_negative(p.valve_horizon, "valve_horizon")?;
         }
         non_negative(p.y_filter, "y_filter")?;
+        non_negative(p.y_resolution, "y_resolution")?;
+        non_negative(p.y_noise, "y_noise")?;
         let hyd = &p.hydraulics;
         let nominal = " (nominal model of discretization = implicit)";
         positive(hyd.bulk, "B", nominal)?;
@@ -788,7 +872,7 @@ impl Controller {
         // per communication point (the memo's solution), and the u that
         // y_int, the spool model and the observer's known input take over the
         // step is the u read at t_k.
-        let (obs, y_filt) = self.current_observer_filter();
+        let (obs, y_filt, p_hat) = self.catch_up();
         let (period, horizon) = (self.sampling_period(), self.horizon());
         let (step, pred) = self
             .implicit_solution(horizon)
@@ -811,7 +895,8 @@ impl Controller {
             Feedback::FullState => implicit::e_model(cfg, &hyd, sample.y, obs.delta, step.u),
         };
         let spool = self.state.spool;
-        let e_model = match self.params.spool_model() {
+        let law_spool = self.law_spool();
+        let e_model = match law_spool {
             None => e_model,
             Some(sm) => {
                 let own = match feedback {
@@ -825,12 +910,17 @@ impl Controller {
                 sm.e_model(&own, spool, step.u, h)
             }
         };
+        // The opening the chamber model takes over the step: the spool
+        // model's mean where the law uses it, else u (the static valve).
+        let opening = law_spool.map_or(step.u, |sm| sm.integral(spool, step.u, h) / h);
         let spool = self
             .params
             .spool_model()
             .map_or(spool, |sm| sm.advance(spool, step.u, h));
         let y_first = self.inputs.y;
         let s = &mut *self.state;
+        s.p_hat = p_hat;
+        s.opening_prev = if opening.is_finite() { opening } else { 0.0 };
         s.y_int = y_int;
         s.observer = obs;
         s.e_model_prev = e_model;
@@ -906,12 +996,14 @@ impl Controller {
             warned_step: false,
             spool: [0.0; 2],
             y_filt: self.inputs.y,
+            p_hat: [0.5 * (p.hydraulics.ps + p.hydraulics.pr); 2],
+            opening_prev: 0.0,
         });
     }
 }
 
 /// Names of the saved states, in the order of [`Model::save_state`].
-const STATE_NAMES: [&str; 13] = [
+const STATE_NAMES: [&str; 16] = [
     "y_int",
     "y_hat",
     "v_hat",
@@ -925,6 +1017,9 @@ const STATE_NAMES: [&str; 13] = [
     "spool_hat",
     "spool_rate_hat",
     "y_filt",
+    "P1_hat",
+    "P2_hat",
+    "opening_prev",
 ];
 
 /// The communication steps where the implicit law is measured to settle
@@ -964,7 +1059,7 @@ fn too_many_substeps(h: f64, step: f64, name: &str) -> String {
     )
 }
 
-const STATE_MAGIC: &[u8; 8] = b"ISMCst04";
+const STATE_MAGIC: &[u8; 8] = b"ISMCst05";
 
 impl Model for Controller {
     fn info() -> &'static ModelInfo<Self> {
@@ -1023,6 +1118,8 @@ impl Model for Controller {
                 valve_damping: 0.0,
                 valve_horizon: 0.0,
                 y_filter: 0.0,
+                y_resolution: 0.0,
+                y_noise: 0.0,
             }),
             state: Tracked::new(State {
                 y_int: 0.0,
@@ -1034,6 +1131,8 @@ impl Model for Controller {
                 warned_step: false,
                 spool: [0.0; 2],
                 y_filt: 0.0,
+                p_hat: [0.0; 2],
+                opening_prev: 0.0,
             }),
             law_memo: Memo::default(),
             observer_memo: Memo::default(),
@@ -1113,14 +1212,14 @@ impl Model for Controller {
     /// Inputs and parameters are variables, saved by the layer; this is
     /// the rest: the integral and observer states.
     ///
-    /// Format `ISMCst04`: the magic, the 13 reals of [`STATE_NAMES`] and
-    /// two booleans. What [`Model::load_state`] accepts: every real finite,
-    /// `h_prev >= 0`, and, with the implicit law, `h_prev` within
+    /// Format `ISMCst05`: the magic, the 16 reals of [`STATE_NAMES`] and
+    /// two booleans (`ISMCst04` had 13: the chamber pressures and the last
+    /// opening joined it). What [`Model::load_state`] accepts: every real
+    /// finite, `h_prev >= 0`, and, with the implicit law, `h_prev` within
     /// [`MAX_SUBSTEPS`] steps of `observer_step` (the catch-up the first
     /// read runs); a state beyond is refused, not clipped, so the instance
     /// keeps the state it had. Every state this FMU writes meets the rule
-    /// (`fmi2DoStep` refuses a longer step), so the layout and the magic
-    /// are those of the states written before the rule.
+    /// (`fmi2DoStep` refuses a longer step).
     fn save_state(&self, w: &mut Writer) {
         w.u64(u64::from_le_bytes(*STATE_MAGIC));
         let s = &self.state;
@@ -1139,6 +1238,9 @@ impl Model for Controller {
             s.spool[0],
             s.spool[1],
             s.y_filt,
+            s.p_hat[0],
+            s.p_hat[1],
+            s.opening_prev,
         ]);
         w.bool(s.have_prev);
         w.bool(s.warned_step);
@@ -1148,7 +1250,7 @@ impl Model for Controller {
         if r.u64()? != u64::from_le_bytes(*STATE_MAGIC) {
             return Err("not an IntegralSMC state (bad magic)".to_string());
         }
-        let all: [f64; 13] = r.f64s()?;
+        let all: [f64; 16] = r.f64s()?;
         let have_prev = r.bool()?;
         let warned_step = r.bool()?;
         r.finish()?;
@@ -1172,6 +1274,9 @@ impl Model for Controller {
             spool_hat,
             spool_rate_hat,
             y_filt,
+            p1_hat,
+            p2_hat,
+            opening_prev,
         ] = all;
         // h_prev sets the sub-steps of the observer's next catch-up, which
         // the implicit law runs at the first read after the state is set:
@@ -1207,6 +1312,8 @@ impl Model for Controller {
             warned_step,
             spool: [spool_hat, spool_rate_hat],
             y_filt,
+            p_hat: [p1_hat, p2_hat],
+            opening_prev,
         });
         Ok(())
     }
@@ -1447,6 +1554,12 @@ static VARIABLES: &[Variable<Controller>] = &[
 
     parameter("y_filter", "Time constant of a first-order low-pass filter of y before the observer of the implicit law (discretization = implicit; >= 0, 0 = none): it spreads a quantization step or a noise sample of y over y_filter, instead of differentiating it within one sample.")
         .min(0.0).real("s", 0.0, field!(params.y_filter)),
+    // The position sensor the controller is told (appended, so every other
+    // variable keeps its value reference).
+    parameter("y_resolution", "Declared quantization step of the measured y (design; >= 0, 0 = exact). With y_resolution or y_noise > 0, feedback = observer and discretization = implicit, the observer keeps the chamber pressures, the valve model is used only where 2*pi*valve_bandwidth*h < 1/4, and y is filtered as the sensor needs unless y_filter is set.")
+        .min(0.0).real("m", 0.0, field!(params.y_resolution)),
+    parameter("y_noise", "Declared white-noise rms of the measured y, one sample per communication step (design; >= 0, 0 = none); see y_resolution.")
+        .min(0.0).real("m", 0.0, field!(params.y_noise)),
 ];
 
 /// The default `valve_horizon` [s].
@@ -1504,6 +1617,8 @@ const U_INIT: &[&str] = fmi_layer::names!(
         "observer_horizon",
         "valve_bandwidth",
         "valve_damping",
-        "valve_horizon"
+        "valve_horizon",
+        "y_resolution",
+        "y_noise"
     ],
 );

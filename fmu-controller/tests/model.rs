@@ -423,9 +423,9 @@ fn load_rejects_bad_buffers_and_keeps_the_state() {
             .unwrap_err()
             .contains("trailing")
     );
-    // The variables come first (5 inputs, 5 enums, 33 real parameters), then
+    // The variables come first (5 inputs, 5 enums, 35 real parameters), then
     // the model's magic and its states.
-    let magic_at = 5 * 8 + 5 * 4 + 33 * 8;
+    let magic_at = 5 * 8 + 5 * 4 + 35 * 8;
     let mut bad = snap.clone();
     bad[magic_at] ^= 1;
     assert!(
@@ -464,9 +464,9 @@ fn internal_substeps_are_bounded_by_internal_step() {
 }
 
 /// The serialized state with `h_prev` replaced by `h`: h_prev is the 8th of
-/// the 13 reals that, with two booleans, end the model's payload.
+/// the 16 reals that, with two booleans, end the model's payload.
 fn with_h_prev(snap: &[u8], h: f64) -> Vec<u8> {
-    let at = snap.len() - 2 - 6 * 8;
+    let at = snap.len() - 2 - 9 * 8;
     let mut b = snap.to_vec();
     b[at..at + 8].copy_from_slice(&h.to_le_bytes());
     b

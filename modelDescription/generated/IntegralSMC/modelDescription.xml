@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{14e7223e-11c8-dd6b-9461-309060fb732c}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="IntegralSMC" guid="{30d1eb36-3508-f814-12a4-2097b994b860}" description="Integral sliding-mode position controller with realizable reference and sliding-mode observer for a hydraulic servo (also P, PI, PI with anti-windup)." version="0.1.0" copyright="Copyright (c) 2026 The hydraulic-servo-fmu authors" license="MIT OR Apache-2.0; texts in documentation/licenses/" generationTool="hydraulic-servo-fmu fmu-pack 0.1.0" generationDateAndTime="1980-01-01T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="IntegralSMC" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -285,6 +285,12 @@
     <ScalarVariable name="y_filter" valueReference="53" description="Time constant of a first-order low-pass filter of y before the observer of the implicit law (discretization = implicit; &gt;= 0, 0 = none): it spreads a quantization step or a noise sample of y over y_filter, instead of differentiating it within one sample." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0"/>
     </ScalarVariable>
+    <ScalarVariable name="y_resolution" valueReference="54" description="Declared quantization step of the measured y (design; &gt;= 0, 0 = exact). With y_resolution or y_noise &gt; 0, feedback = observer and discretization = implicit, the observer keeps the chamber pressures, the valve model is used only where 2*pi*valve_bandwidth*h &lt; 1/4, and y is filtered as the sensor needs unless y_filter is set." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_noise" valueReference="55" description="Declared white-noise rms of the measured y, one sample per communication step (design; &gt;= 0, 0 = none); see y_resolution." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -297,13 +303,13 @@
       <Unknown index="38" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48 50 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48 50 51 52 53 55 56" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="33" dependencies="1 2 3 4 5 8 13 17 18 19 20 21 22 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="34" dependencies=""/>
       <Unknown index="35" dependencies="26" dependenciesKind="dependent"/>
       <Unknown index="36" dependencies="27" dependenciesKind="dependent"/>
       <Unknown index="37" dependencies="28" dependenciesKind="dependent"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48 50 51 52 53" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 13 14 15 16 17 18 19 20 21 22 27 28 43 44 45 46 47 48 50 51 52 53 55 56" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="39" dependencies="19 20" dependenciesKind="dependent dependent"/>
       <Unknown index="40" dependencies="13 17 18 19 21" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="41" dependencies="13 17 18 19 22" dependenciesKind="dependent dependent dependent dependent dependent"/>

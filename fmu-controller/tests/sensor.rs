@@ -1,0 +1,221 @@
+//! The declared position sensor (`y_resolution`, `y_noise`) and what the
+//! observer derives from it (`src/sensor.rs`): the filter time from an
+//! independent computation of its formula, the chamber model's rest and
+//! constraint, the switch of the valve model, and that the feature changes
+//! nothing where it does not apply.
+
+use fmi_layer::{Kind, Model, NoLog, Reader, Writer, fresh};
+use fmu_controller::gains::Design;
+use fmu_controller::implicit::{ChamberModel, Hydraulics, SpoolModel};
+use fmu_controller::sensor::{self, Sensor};
+use fmu_controller::{Controller, Feedback};
+
+fn set_real(c: &mut Controller, name: &str, v: f64) {
+    match &fmu_controller::INFO.by_name(name).unwrap().kind {
+        Kind::Real { set: Some(f), .. } => f(c, v),
+        Kind::Enumeration { set: Some(f), .. } => f(c, v as i32),
+        _ => panic!("{name}"),
+    }
+}
+
+const OMEGA: f64 = 2.0 * std::f64::consts::PI * 100.0;
+
+/// I1 = ∫_0^t x(s) ds of the spool's free response from (x, x') = (1, 0)
+/// (x'' = −ω²x − 2ζωx'), by classical RK4 with the integral as a third state.
+fn i1_rk4(omega: f64, zeta: f64, t: f64, n: usize) -> f64 {
+    let f = |s: [f64; 3]| {
+        [
+            s[1],
+            -omega * omega * s[0] - 2.0 * zeta * omega * s[1],
+            s[0],
+        ]
+    };
+    let dt = t / n as f64;
+    let mut s = [1.0, 0.0, 0.0];
+    for _ in 0..n {
+        let k1 = f(s);
+        let a = |k: [f64; 3], c: f64| [s[0] + c * k[0], s[1] + c * k[1], s[2] + c * k[2]];
+        let k2 = f(a(k1, dt / 2.0));
+        let k3 = f(a(k2, dt / 2.0));
+        let k4 = f(a(k3, dt));
+        for i in 0..3 {
+            s[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+    s[2]
+}
+
+#[test]
+fn the_filter_time_follows_from_the_declared_noise() {
+    let (d, hyd) = (Design::PAPER, Hydraulics::PAPER);
+    let spool = SpoolModel {
+        omega: OMEGA,
+        zeta: 0.7,
+    };
+    let horizon = 3e-3;
+    // Independently: K_h = B·(S1² + S2²)/V0 and G0 = B·k·(S1·√(Ps − Pm) +
+    // S2·√(Pm − Pr))/V0 at rest mid-stroke (Pm = (Ps + Pr)/2), I1 by RK4.
+    let k_h = 2.2e9 * (3.1e-3f64.powi(2) + 1.5e-3f64.powi(2)) / 0.458e-3;
+    let pm: f64 = 0.5 * (300e5 + 1e5);
+    let g0 =
+        2.2e9 * 1.46e-5 * (3.1e-3 * (300e5 - pm).sqrt() + 1.5e-3 * (pm - 1e5f64).sqrt()) / 0.458e-3;
+    let i1 = i1_rk4(OMEGA, 0.7, horizon, 30_000);
+    let du_dv = horizon * k_h / ((horizon - i1) * g0);
+    let got = sensor::velocity_sensitivity(&d, &hyd, &spool, g0, horizon);
+    assert!((got - du_dv).abs() < 1e-9 * du_dv, "{got} {du_dv}");
+    for (q, noise) in [(1e-6, 5e-6), (1e-6, 0.5e-6), (1e-6, 0.0), (0.0, 2e-6)] {
+        let s = Sensor {
+            resolution: q,
+            noise,
+        };
+        let tau = sensor::filter_time(&s, du_dv, 0.02);
+        let want = (noise * noise + q * q).sqrt() * du_dv * sensor::U_NOISE_SHARE / 0.02;
+        assert!((tau - want).abs() < 1e-12 * want, "{tau} {want}");
+    }
+    // The figures the documentation gives: 1.56 ms for 5 um at 1 um, 0.35 ms
+    // for 0.5 um.
+    let tau5 = sensor::filter_time(
+        &Sensor {
+            resolution: 1e-6,
+            noise: 5e-6,
+        },
+        du_dv,
+        0.02,
+    );
+    assert!((tau5 - 1.56e-3).abs() < 0.01e-3, "{tau5}");
+    let tau05 = sensor::filter_time(
+        &Sensor {
+            resolution: 1e-6,
+            noise: 0.5e-6,
+        },
+        du_dv,
+        0.02,
+    );
+    assert!((tau05 - 0.35e-3).abs() < 0.01e-3, "{tau05}");
+    // An ideal sensor needs no filter.
+    assert_eq!(
+        sensor::filter_time(
+            &Sensor {
+                resolution: 0.0,
+                noise: 0.0
+            },
+            du_dv,
+            0.02
+        ),
+        0.0
+    );
+}
+
+#[test]
+fn the_valve_model_is_used_where_the_spool_barely_moves_within_a_sample() {
+    let sm = SpoolModel {
+        omega: OMEGA,
+        zeta: 0.7,
+    };
+    // ω·h < 1/4: h < 0.398 ms at 100 Hz.
+    for (h, uses) in [
+        (1e-4, true),
+        (2e-4, true),
+        (3.9e-4, true),
+        (4e-4, false),
+        (1e-3, false),
+        (2e-3, false),
+    ] {
+        assert_eq!(sensor::uses_valve_model(&sm, h), uses, "h = {h}");
+    }
+}
+
+#[test]
+fn the_chamber_model_holds_the_force_and_rests_at_the_flow_balance() {
+    let cm = ChamberModel {
+        design: Design::PAPER,
+        hyd: Hydraulics::PAPER,
+    };
+    let (s1, s2, ps, pr) = (3.1e-3, 1.5e-3, 300e5, 1e5);
+    for (x, e) in [(-4.6e-3, 30e3), (4.6e-3, 30e3), (-0.02, -10e3), (0.01, 5e3)] {
+        let mut p = [150.5e5; 2];
+        for _ in 0..200_000 {
+            p = cm.advance(p, 0.2, x, e, 1e-5);
+            assert!(
+                (s1 * p[0] - s2 * p[1] - e).abs() < 1e-6 * e.abs().max(1.0),
+                "{p:?}"
+            );
+        }
+        // The rest: S2²·(Ps − P1) = S1²·(P2 − Pr) for x > 0,
+        // S2²·(P1 − Pr) = S1²·(Ps − P2) for x < 0 (the flows S2·Q1 = S1·Q2).
+        let balance = if x > 0.0 {
+            s2 * s2 * (ps - p[0]) - s1 * s1 * (p[1] - pr)
+        } else {
+            s2 * s2 * (p[0] - pr) - s1 * s1 * (ps - p[1])
+        };
+        assert!(
+            balance.abs() < 1e-6 * s1 * s1 * ps,
+            "x = {x}, e = {e}: {p:?} {balance}"
+        );
+        assert!(p.iter().all(|q| (pr..=ps).contains(q)), "{p:?}");
+    }
+}
+
+fn controller(fb: Feedback, declared: bool, h_valve: bool) -> Controller {
+    let mut c = fresh::<Controller>();
+    c.set_feedback(fb);
+    for (name, v) in [("lambda", 90.0), ("y_ref", 0.2)] {
+        set_real(&mut c, name, v);
+    }
+    if h_valve {
+        set_real(&mut c, "valve_bandwidth", 100.0);
+    }
+    if declared {
+        set_real(&mut c, "y_resolution", 1e-6);
+        set_real(&mut c, "y_noise", 0.5e-6);
+    }
+    c.initialize(&mut NoLog).unwrap();
+    c
+}
+
+/// u over `n` steps of `h` against a prescribed y, v, P1, P2.
+fn us(c: &mut Controller, h: f64, n: usize) -> Vec<u64> {
+    (0..n)
+        .map(|k| {
+            let t = k as f64 * h;
+            let y = 0.2 * (1.0 - (-10.0 * t).exp()) + 1e-6 * ((k * 7919) % 5) as f64;
+            c.set_inputs(0.2, y, 2.0 * (-10.0 * t).exp(), 120e5, 60e5);
+            let u = c.output_u();
+            c.do_step(t, h, &mut NoLog).unwrap();
+            u.to_bits()
+        })
+        .collect()
+}
+
+#[test]
+fn a_declared_sensor_changes_only_the_implicit_observer() {
+    // Full state: the sensor declared or not, the same bits.
+    let a = us(
+        &mut controller(Feedback::FullState, false, true),
+        1e-4,
+        3000,
+    );
+    let b = us(&mut controller(Feedback::FullState, true, true), 1e-4, 3000);
+    assert_eq!(a, b);
+    // The observer: different (the chamber model, the filter).
+    let a = us(&mut controller(Feedback::Observer, false, true), 1e-4, 3000);
+    let b = us(&mut controller(Feedback::Observer, true, true), 1e-4, 3000);
+    assert_ne!(a, b);
+}
+
+#[test]
+fn with_a_declared_sensor_a_restored_state_continues_bit_for_bit() {
+    for h in [1e-4, 1e-3] {
+        let mut a = controller(Feedback::Observer, true, true);
+        us(&mut a, h, 500);
+        let mut w = Writer::default();
+        fmi_layer::save(&a, &mut w);
+        let mut b = fresh::<Controller>();
+        fmi_layer::load(&mut b, &mut Reader::new(&w.buf)).unwrap();
+        assert_eq!(b.state().p_hat, a.state().p_hat);
+        assert_ne!(a.state().p_hat, [150.5e5; 2], "the chamber model ran");
+        let ua = us(&mut a, h, 300);
+        let ub = us(&mut b, h, 300);
+        assert_eq!(ua, ub, "h = {h}");
+    }
+}
