@@ -221,6 +221,21 @@ pub fn pressures_from_force(cfg: &Config, hyd: &Hydraulics, e: f64) -> [(f64, f6
     ]
 }
 
+/// The one-step model's Ė = G±·u − stiffness·v̂ of the prediction `p`, from
+/// its valve gains (with [`predict_exact`], whose slope is not h·G±/S1).
+pub fn e_model_of_gains(p: &Prediction, u: f64) -> EModel {
+    let g = if u >= 0.0 { p.gains.0 } else { p.gains.1 };
+    let valve = g * u;
+    EModel {
+        valve: if valve.is_finite() { valve } else { 0.0 },
+        stiffness: if p.stiffness.is_finite() {
+            p.stiffness
+        } else {
+            0.0
+        },
+    }
+}
+
 /// The nominal model's Ė under the command `u` at position `y`, with the
 /// chamber pressures estimated from the force `e` (as with the observer):
 /// what [`Prediction::e_model`] gives, without the rest of the prediction.
@@ -574,4 +589,177 @@ impl ChamberModel {
         }
         [p1.clamp(h.pr, h.ps), p2.clamp(h.pr, h.ps)]
     }
+}
+
+/// The one-step prediction of [`predict`], with the free motion and the
+/// command's effect over the horizon `h` taken from the exact solution of
+/// the linearized nominal model at t_k instead of one explicit Euler step.
+///
+/// Over a horizon of milliseconds one Euler step of the hydraulic spring is
+/// far from its motion: the rod and the oil column (1c), (1a)–(1b) are an
+/// oscillator of ω_h = √(K_h/(m + m0)), 900 rad/s mid-stroke (with K_h =
+/// B·(S1²/V1 + S2²/V2)), so ω_h·h = 2.7 over the 3 ms of the valve horizon, where Euler
+/// amplifies the free motion by √(1 + (ω_h·h)²) = 2.9 instead of turning it.
+/// With K_h, G± and the volumes frozen at t_k, the model
+///
+/// ```text
+///   ỹ' = v,   v' = (E − E_e − b·v − kl·ỹ)/(m + m0),   E' = −K_h·v + G±·x_v     (1), (1c)
+///   x_v = u (static valve), or x_v'' = ω²·(u − x_v) − 2ζω·x_v' (the spool)
+/// ```
+///
+/// is linear with u held, and its transition over h is the exponential of
+/// its matrix (augmented by the constant u; scaling and squaring of a
+/// Taylor series on the states scaled to one unit, ω_h·h at most a few).
+/// σ of (6) at t_k + h is then C4·(ỹ_int + h·ỹ_k) + C3·ỹ + C2·v + (E −
+/// E_e)/S1 of the solution, with the same rectangle rule for ỹ_int as
+/// [`predict`] (so D and [`y_int_next`] keep their form); σ̃ is its value at
+/// u = 0 and the slope per ampere of u its change, both linear in G± (the
+/// valve drives the mechanics, not the reverse), so one exponential serves
+/// both valve directions.
+pub fn predict_exact(
+    cfg: &Config,
+    hyd: &Hydraulics,
+    h: f64,
+    s: &Sample,
+    spool: Option<(SpoolModel, [f64; 2])>,
+) -> Prediction {
+    let euler = predict(cfg, hyd, h, s);
+    let (g, d) = (&cfg.gains, &cfg.design);
+    let mass = d.mass();
+    let k_h = euler.stiffness;
+    let w_h = (k_h / mass).sqrt();
+    if !(w_h.is_finite() && w_h > 0.0 && h > 0.0) {
+        return euler;
+    }
+    // States scaled to comparable units: ỹ [m], v/w_h, E'/k_h [m] (E' = E −
+    // E_e), then x_v [A], w_v/ω [A], u [A]; the valve enters E'/k_h with
+    // gain 1/k_h per (N/s per A) of G, taken as 1 here and applied after.
+    let e_e = d.kl * s.y_ref;
+    let (n, om, ze) = match spool {
+        Some((sm, _)) => (6, sm.omega, sm.zeta),
+        None => (4, 0.0, 0.0),
+    };
+    let mut a = [[0.0f64; 6]; 6];
+    a[0][1] = w_h;
+    a[1][0] = -d.kl / (mass * w_h);
+    a[1][1] = -d.b / mass;
+    a[1][2] = k_h / (mass * w_h);
+    a[2][1] = -w_h;
+    if n == 6 {
+        a[2][3] = 1.0 / k_h;
+        a[3][4] = om;
+        a[4][3] = -om;
+        a[4][4] = -2.0 * ze * om;
+        a[4][5] = om;
+    } else {
+        a[2][3] = 1.0 / k_h; // x_v = u: the last state
+    }
+    let m = expm(&a, n, h);
+    let x0 = [
+        s.y - s.y_ref,
+        s.v / w_h,
+        (s.e - e_e) / k_h,
+        spool.map_or(0.0, |(_, x)| x[0]),
+        spool.map_or(0.0, |(sm, x)| x[1] / sm.omega),
+    ];
+    let u_col = n - 1;
+    // σ of the mechanical states [ỹ, v/w_h, E'/k_h] at t_k + h.
+    let c = [g.c3, g.c2 * w_h, k_h / d.s1];
+    let sig = |col: &dyn Fn(usize) -> f64| c[0] * col(0) + c[1] * col(1) + c[2] * col(2);
+    let mech = sig(&|r| (0..3).map(|j| m[r][j] * x0[j]).sum::<f64>());
+    let valve_free = if n == 6 {
+        sig(&|r| m[r][3] * x0[3] + m[r][4] * x0[4])
+    } else {
+        0.0
+    };
+    let per_u = sig(&|r| m[r][u_col]);
+    let int = g.c4 * (s.y_int + h * (s.y - s.y_ref));
+    let g_free = if x0[3] >= 0.0 {
+        euler.gains.0
+    } else {
+        euler.gains.1
+    };
+    let sigma_free = int + mech + g_free * valve_free;
+    let slope = (per_u * euler.gains.0, per_u * euler.gains.1);
+    if !(sigma_free.is_finite() && slope.0.is_finite() && slope.1.is_finite()) {
+        return euler;
+    }
+    Prediction {
+        sigma_free,
+        slope,
+        ..euler
+    }
+}
+
+/// ω_h·h from which [`predict_exact`] replaces the Euler step: one Euler
+/// step of the oscillator then errs by √(1 + (ω_h·h)²) − 1 ≥ 12 % in
+/// amplitude. Measured with a real sensor and a valve declared (true valve
+/// 50–300 Hz, damping 0.5–0.9, against the told 100 Hz / 0.7): at 2 ms the
+/// exact prediction settles in 24 of 36 cases with full state where Euler
+/// settles in none, and with the observer at 1 ms and 2 ms in 36 and 28 of
+/// 36 (Euler 34 and 23); at 0.1 ms to 0.5 ms Euler settles in more (full
+/// state 34 of 36 against 22), where valves faster than told limit-cycle
+/// with the exact one near the oscillator's frequency.
+pub const EXACT_OMEGA_H: f64 = 0.5;
+
+/// ω_h = √(K_h/(m + m0)) [rad/s] at rest in the middle of the stroke, K_h =
+/// B·(S1² + S2²)/V0.
+pub fn oscillator_frequency(d: &crate::gains::Design, hyd: &Hydraulics) -> f64 {
+    (hyd.bulk * (d.s1 * d.s1 + d.s2 * d.s2) / hyd.v0 / d.mass()).sqrt()
+}
+
+/// exp(A·t) of the leading n×n block of `a`, by scaling and squaring of a
+/// Taylor series (the block's entries times t of order one or a few).
+fn expm(a: &[[f64; 6]; 6], n: usize, t: f64) -> [[f64; 6]; 6] {
+    let norm = (0..n)
+        .map(|i| (0..n).map(|j| (a[i][j] * t).abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let mut sq = 0;
+    let mut scale = t;
+    while norm * scale / t > 0.25 && sq < 40 {
+        scale *= 0.5;
+        sq += 1;
+    }
+    let mul = |x: &[[f64; 6]; 6], y: &[[f64; 6]; 6]| {
+        let mut z = [[0.0; 6]; 6];
+        for i in 0..n {
+            for k in 0..n {
+                let xik = x[i][k];
+                for j in 0..n {
+                    z[i][j] += xik * y[k][j];
+                }
+            }
+        }
+        z
+    };
+    let mut b = [[0.0; 6]; 6];
+    for i in 0..n {
+        for j in 0..n {
+            b[i][j] = a[i][j] * scale;
+        }
+    }
+    // I + B + B²/2! + ... + B^12/12!
+    let mut sum = [[0.0; 6]; 6];
+    let mut term = [[0.0; 6]; 6];
+    for i in 0..n {
+        sum[i][i] = 1.0;
+        term[i][i] = 1.0;
+    }
+    for k in 1..=12 {
+        term = mul(&term, &b);
+        for row in term.iter_mut().take(n) {
+            for x in row.iter_mut().take(n) {
+                *x /= k as f64;
+            }
+        }
+        for i in 0..n {
+            for j in 0..n {
+                sum[i][j] += term[i][j];
+            }
+        }
+    }
+    for _ in 0..sq {
+        sum = mul(&sum, &sum);
+    }
+    sum
 }

@@ -456,6 +456,18 @@ impl Controller {
         }
     }
 
+    /// Whether the law predicts with the exact solution of its linearized
+    /// model ([`implicit::predict_exact`]): with a real sensor and a valve
+    /// declared (the realistic plant), where the sample is long against the
+    /// hydraulic oscillator, ω_h·h ≥ 1/2.
+    fn exact_prediction(&self) -> bool {
+        let p = &self.params;
+        p.sensor().is_declared()
+            && p.spool_model().is_some()
+            && implicit::oscillator_frequency(&p.design, &p.hydraulics()) * self.sampling_period()
+                >= implicit::EXACT_OMEGA_H
+    }
+
     /// The observer's model of the chamber pressures, with a real sensor.
     fn chamber_model(&self) -> Option<implicit::ChamberModel> {
         self.real_sensor().then_some(implicit::ChamberModel {
@@ -477,6 +489,10 @@ impl Controller {
 
     /// [`implicit::predict`], with the nominal spool if the law knows one.
     fn predict(&self, cfg: &Config, h: f64, sample: &implicit::Sample) -> implicit::Prediction {
+        if self.exact_prediction() {
+            let spool = self.law_spool().map(|sm| (sm, self.state.spool));
+            return implicit::predict_exact(cfg, &self.params.hydraulics(), h, sample, spool);
+        }
         let p = implicit::predict(cfg, &self.params.hydraulics(), h, sample);
         match self.law_spool() {
             Some(sm) => sm.prediction(&p, self.state.spool, cfg.design.s1),
@@ -891,6 +907,9 @@ impl Controller {
         // The observer's known input: Ė of the law's one-step model, from the
         // observer's own estimates (so it uses y and u only, whatever the feedback).
         let e_model = match feedback {
+            Feedback::Observer if self.exact_prediction() => {
+                implicit::e_model_of_gains(&pred, step.u)
+            }
             Feedback::Observer => pred.e_model(step.u, cfg.design.s1),
             Feedback::FullState => implicit::e_model(cfg, &hyd, sample.y, obs.delta, step.u),
         };
@@ -1556,7 +1575,7 @@ static VARIABLES: &[Variable<Controller>] = &[
         .min(0.0).real("s", 0.0, field!(params.y_filter)),
     // The position sensor the controller is told (appended, so every other
     // variable keeps its value reference).
-    parameter("y_resolution", "Declared quantization step of the measured y (design; >= 0, 0 = exact). With y_resolution or y_noise > 0, feedback = observer and discretization = implicit, the observer keeps the chamber pressures, the valve model is used only where 2*pi*valve_bandwidth*h < 1/4, and y is filtered as the sensor needs unless y_filter is set.")
+    parameter("y_resolution", "Declared quantization step of the measured y (design; >= 0, 0 = exact). With y_resolution or y_noise > 0 and discretization = implicit: with feedback = observer the observer keeps the chamber pressures, the valve model is used only where 2*pi*valve_bandwidth*h < 1/4, and y is filtered as the sensor needs unless y_filter is set; with valve_bandwidth > 0 the law predicts with the exact solution of its linearized model where the hydraulic oscillator's omega_h*h >= 1/2. 0 and y_noise = 0: as without these parameters.")
         .min(0.0).real("m", 0.0, field!(params.y_resolution)),
     parameter("y_noise", "Declared white-noise rms of the measured y, one sample per communication step (design; >= 0, 0 = none); see y_resolution.")
         .min(0.0).real("m", 0.0, field!(params.y_noise)),

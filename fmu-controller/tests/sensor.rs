@@ -1,8 +1,9 @@
 //! The declared position sensor (`y_resolution`, `y_noise`) and what the
 //! observer derives from it (`src/sensor.rs`): the filter time from an
 //! independent computation of its formula, the chamber model's rest and
-//! constraint, the switch of the valve model, and that the feature changes
-//! nothing where it does not apply.
+//! constraint, the switch of the valve model, the exact prediction against
+//! an RK4 of its model, and that the feature changes nothing where it does
+//! not apply.
 
 use fmi_layer::{Kind, Model, NoLog, Reader, Writer, fresh};
 use fmu_controller::gains::Design;
@@ -178,8 +179,10 @@ fn us(c: &mut Controller, h: f64, n: usize) -> Vec<u64> {
     (0..n)
         .map(|k| {
             let t = k as f64 * h;
-            let y = 0.2 * (1.0 - (-10.0 * t).exp()) + 1e-6 * ((k * 7919) % 5) as f64;
-            c.set_inputs(0.2, y, 2.0 * (-10.0 * t).exp(), 120e5, 60e5);
+            // Near the rest of the loop (E = kl*y_ref + b*d, v = -d), so that
+            // u is not saturated.
+            let y = 0.2 - 1e-3 * (-20.0 * t).exp() + 1e-6 * ((k * 7919) % 5) as f64;
+            c.set_inputs(0.2, y, -0.1, 110.1e5, 60.0e5);
             let u = c.output_u();
             c.do_step(t, h, &mut NoLog).unwrap();
             u.to_bits()
@@ -188,14 +191,26 @@ fn us(c: &mut Controller, h: f64, n: usize) -> Vec<u64> {
 }
 
 #[test]
-fn a_declared_sensor_changes_only_the_implicit_observer() {
-    // Full state: the sensor declared or not, the same bits.
+fn a_declared_sensor_changes_the_full_state_law_only_at_long_steps() {
+    // Full state at 0.1 ms (omega_h*h = 0.09 < 1/2): declared or not, the
+    // same bits; at 1 ms the exact prediction.
     let a = us(
         &mut controller(Feedback::FullState, false, true),
         1e-4,
         3000,
     );
     let b = us(&mut controller(Feedback::FullState, true, true), 1e-4, 3000);
+    assert_eq!(a, b);
+    let a = us(&mut controller(Feedback::FullState, false, true), 1e-3, 300);
+    let b = us(&mut controller(Feedback::FullState, true, true), 1e-3, 300);
+    assert_ne!(a, b);
+    // Without a valve declared, the sensor changes nothing with full state.
+    let a = us(
+        &mut controller(Feedback::FullState, false, false),
+        1e-3,
+        300,
+    );
+    let b = us(&mut controller(Feedback::FullState, true, false), 1e-3, 300);
     assert_eq!(a, b);
     // The observer: different (the chamber model, the filter).
     let a = us(&mut controller(Feedback::Observer, false, true), 1e-4, 3000);
@@ -217,5 +232,127 @@ fn with_a_declared_sensor_a_restored_state_continues_bit_for_bit() {
         let ua = us(&mut a, h, 300);
         let ub = us(&mut b, h, 300);
         assert_eq!(ua, ub, "h = {h}");
+    }
+}
+
+/// σ(t_k + H) of the linearized model of `predict_exact`, integrated by
+/// classical RK4 in 20 000 steps: states (ỹ, v, E − E_e, x_v, w_v), the
+/// rectangle rule for ỹ_int.
+#[allow(clippy::too_many_arguments)]
+fn sigma_rk4(
+    g: &fmu_controller::Gains,
+    d: &Design,
+    k_h: f64,
+    gain: f64,
+    spool: Option<(f64, f64)>,
+    x0: [f64; 5],
+    u: f64,
+    y_int: f64,
+    horizon: f64,
+) -> f64 {
+    let m = d.mass();
+    let f = |x: [f64; 5]| {
+        let xv = if spool.is_some() { x[3] } else { u };
+        let (w, z) = spool.unwrap_or((0.0, 0.0));
+        [
+            x[1],
+            (x[2] - d.b * x[1] - d.kl * x[0]) / m,
+            -k_h * x[1] + gain * xv,
+            x[4],
+            w * w * (u - x[3]) - 2.0 * z * w * x[4],
+        ]
+    };
+    let n = 20_000;
+    let dt = horizon / n as f64;
+    let mut x = x0;
+    for _ in 0..n {
+        let k1 = f(x);
+        let add = |k: [f64; 5], c: f64| std::array::from_fn::<f64, 5, _>(|i| x[i] + c * k[i]);
+        let k2 = f(add(k1, dt / 2.0));
+        let k3 = f(add(k2, dt / 2.0));
+        let k4 = f(add(k3, dt));
+        for i in 0..5 {
+            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+    g.c4 * (y_int + horizon * x0[0]) + g.c3 * x[0] + g.c2 * x[1] + x[2] / d.s1
+}
+
+#[test]
+fn the_exact_prediction_is_the_solution_of_the_linearized_model() {
+    use fmu_controller::implicit::{Sample, predict, predict_exact};
+    let mut c = fresh::<Controller>();
+    set_real(&mut c, "lambda", 90.0);
+    c.initialize(&mut NoLog).unwrap();
+    let cfg = c.params.config().unwrap();
+    let hyd = Hydraulics::PAPER;
+    let d = Design::PAPER;
+    let s = Sample {
+        y_ref: 0.2,
+        y: 0.17,
+        v: 0.12,
+        e: 31e3,
+        p: Some((120e5, 60e5)),
+        y_int: -2e-4,
+    };
+    let sm = SpoolModel {
+        omega: OMEGA,
+        zeta: 0.7,
+    };
+    for (spool, horizon) in [
+        (None, 2e-3),
+        (Some((sm, [-3e-3, 1.5])), 3e-3),
+        (Some((sm, [4e-3, -2.0])), 1e-3),
+    ] {
+        let p = predict_exact(&cfg, &hyd, horizon, &s, spool);
+        let euler = predict(&cfg, &hyd, horizon, &s);
+        let k_h = euler.stiffness;
+        for u in [-0.02, -4e-3, 0.0, 6e-3, 0.02] {
+            let gain = if u >= 0.0 {
+                euler.gains.0
+            } else {
+                euler.gains.1
+            };
+            // The free part of the spool with the gain of its own direction.
+            let (x0v, w0v) = spool.map_or((0.0, 0.0), |(_, x)| (x[0], x[1]));
+            let g_free = if x0v >= 0.0 {
+                euler.gains.0
+            } else {
+                euler.gains.1
+            };
+            let x0 = [s.y - s.y_ref, s.v, s.e - d.kl * s.y_ref, x0v, w0v];
+            let sp = spool.map(|(m, _)| (m.omega, m.zeta));
+            // Free motion with g_free, the command's part with gain: split
+            // by linearity as the law does.
+            let free = sigma_rk4(&cfg.gains, &d, k_h, g_free, sp, x0, 0.0, s.y_int, horizon);
+            let mech = sigma_rk4(
+                &cfg.gains,
+                &d,
+                k_h,
+                0.0,
+                sp,
+                [x0[0], x0[1], x0[2], 0.0, 0.0],
+                0.0,
+                s.y_int,
+                horizon,
+            );
+            let forced = sigma_rk4(
+                &cfg.gains,
+                &d,
+                k_h,
+                gain,
+                sp,
+                [x0[0], x0[1], x0[2], 0.0, 0.0],
+                u,
+                s.y_int,
+                horizon,
+            );
+            let want = free + (forced - mech);
+            let got = p.sigma_free + if u >= 0.0 { p.slope.0 } else { p.slope.1 } * u;
+            assert!(
+                (got - want).abs() < 1e-7 * want.abs().max(1e5),
+                "H = {horizon}, u = {u}: {got} {want}"
+            );
+        }
     }
 }
