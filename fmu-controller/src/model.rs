@@ -429,11 +429,20 @@ impl Controller {
     }
 
     /// The spool model the law predicts with at the current sampling
-    /// period: the nominal spool, except with a real sensor where the
-    /// static valve is the better model (ω·h ≥ 1/4, `sensor.rs`).
+    /// period: the nominal spool, except with a real sensor declared where
+    /// the static valve is the better model (ω·h ≥ 1/4 with the observer,
+    /// ≥ 1 with full state; `sensor.rs`).
     fn law_spool(&self) -> Option<SpoolModel> {
-        self.params.spool_model().filter(|sm| {
-            !self.real_sensor() || sensor::uses_valve_model(sm, self.sampling_period())
+        let p = &self.params;
+        p.spool_model().filter(|sm| {
+            let h = self.sampling_period();
+            if self.real_sensor() {
+                sensor::uses_valve_model(sm, h)
+            } else if p.sensor().is_declared() && p.is_implicit() {
+                sensor::full_state_uses_valve_model(sm, h)
+            } else {
+                true
+            }
         })
     }
 

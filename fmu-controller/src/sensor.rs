@@ -38,6 +38,17 @@
 //! (and 75 Hz with damping 0.9 at 1 ms), and at 2 ms in few. So the spool
 //! model is used where ω·h < 1/4 ([`VALVE_MODEL_OMEGA_H`]).
 //!
+//! With full state (the measured pressures and v, the sensor declared) the
+//! law reacts to the measured force itself, not to an internal model, and
+//! the static valve is the better model only from ω·h ≥ 1
+//! ([`VALVE_MODEL_OMEGA_H_FULL_STATE`]), with the exact prediction of
+//! [`crate::implicit::predict_exact`] there: measured over the same 36
+//! cases, at 2 ms (ω·h = 1.26) the static valve settles in all 36 and the
+//! spool model in 24; at 1 ms (0.63) 26 and 24, but the static valve
+//! misses the told valve itself (100 Hz / 0.7, 5.9 mA) where the spool
+//! model misses only valves faster than told; at 0.5 ms (0.31, Euler
+//! prediction) the static valve settles in none and the spool model in 34.
+//!
 //! # 3. The filter of y, from the declared noise (with the spool model)
 //! The observer differentiates y. A first-order filter τ·ẏ_f = y − y_f of
 //! a white noise of rms σ_y moves y_f by (y − y_f)·h/τ per sample, a
@@ -97,9 +108,17 @@ impl Sensor {
     }
 }
 
-/// Whether the spool model is used at the sampling period `h`.
+/// With full state, the spool model is used where ω·h is below this.
+pub const VALVE_MODEL_OMEGA_H_FULL_STATE: f64 = 1.0;
+
+/// Whether the spool model is used at the sampling period `h` (observer).
 pub fn uses_valve_model(spool: &SpoolModel, h: f64) -> bool {
     spool.omega * h < VALVE_MODEL_OMEGA_H
+}
+
+/// Whether the spool model is used at the sampling period `h` (full state).
+pub fn full_state_uses_valve_model(spool: &SpoolModel, h: f64) -> bool {
+    spool.omega * h < VALVE_MODEL_OMEGA_H_FULL_STATE
 }
 
 /// ∂u/∂v [A·s/m] of the law with the spool model over the horizon `horizon`,
