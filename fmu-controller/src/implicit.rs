@@ -691,15 +691,18 @@ pub fn predict_exact(
     }
 }
 
-/// ω_h·h from which [`predict_exact`] replaces the Euler step: one Euler
-/// step of the oscillator then errs by √(1 + (ω_h·h)²) − 1 ≥ 12 % in
-/// amplitude. Measured with a real sensor and a valve declared (true valve
-/// 50–300 Hz, damping 0.5–0.9, against the told 100 Hz / 0.7): at 2 ms the
-/// exact prediction settles in 24 of 36 cases with full state where Euler
-/// settles in none, and with the observer at 1 ms and 2 ms in 36 and 28 of
-/// 36 (Euler 34 and 23); at 0.1 ms to 0.5 ms Euler settles in more (full
-/// state 34 of 36 against 22), where valves faster than told limit-cycle
-/// with the exact one near the oscillator's frequency.
+/// ω_h·h from which [`predict_exact`] replaces the Euler step with the
+/// observer: one Euler step of the oscillator then errs by √(1 + (ω_h·h)²)
+/// − 1 ≥ 12 % in amplitude. Measured with a real sensor and a valve
+/// declared (true valve 50–300 Hz, damping 0.5–0.9, against the told 100 Hz
+/// / 0.7; 36 cases per step): with the observer at 1 ms and 2 ms the exact
+/// prediction settles in 36 and 28 (Euler 34 and 23); at 0.1 ms to 0.5 ms
+/// Euler settles in more (full state 34 against 22), where valves faster
+/// than told limit-cycle with the exact one near the oscillator's
+/// frequency. With full state the exact prediction goes with the static
+/// valve (`sensor.rs`): at 2 ms it settles in all 36, Euler with the spool
+/// model in none; at 1 ms with the spool model Euler settles in more of the
+/// whole grid (312 of 432 runs against 270).
 pub const EXACT_OMEGA_H: f64 = 0.5;
 
 /// ω_h = √(K_h/(m + m0)) [rad/s] at rest in the middle of the stroke, K_h =

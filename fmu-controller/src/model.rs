@@ -467,14 +467,21 @@ impl Controller {
 
     /// Whether the law predicts with the exact solution of its linearized
     /// model ([`implicit::predict_exact`]): with a real sensor and a valve
-    /// declared (the realistic plant), where the sample is long against the
-    /// hydraulic oscillator, ω_h·h ≥ 1/2.
+    /// declared (the realistic plant), with the observer where the sample is
+    /// long against the hydraulic oscillator (ω_h·h ≥ 1/2), with full state
+    /// where it uses the static valve (ω·h ≥ 1).
     fn exact_prediction(&self) -> bool {
         let p = &self.params;
-        p.sensor().is_declared()
-            && p.spool_model().is_some()
-            && implicit::oscillator_frequency(&p.design, &p.hydraulics()) * self.sampling_period()
+        if !(p.sensor().is_declared() && p.spool_model().is_some()) {
+            return false;
+        }
+        if self.real_sensor() {
+            implicit::oscillator_frequency(&p.design, &p.hydraulics()) * self.sampling_period()
                 >= implicit::EXACT_OMEGA_H
+        } else {
+            // Full state: together with the static valve (sensor.rs).
+            self.law_spool().is_none()
+        }
     }
 
     /// The observer's model of the chamber pressures, with a real sensor.

@@ -192,25 +192,23 @@ fn us(c: &mut Controller, h: f64, n: usize) -> Vec<u64> {
 
 #[test]
 fn a_declared_sensor_changes_the_full_state_law_only_at_long_steps() {
-    // Full state at 0.1 ms (omega_h*h = 0.09 < 1/2): declared or not, the
-    // same bits; at 1 ms the exact prediction.
-    let a = us(
-        &mut controller(Feedback::FullState, false, true),
-        1e-4,
-        3000,
-    );
-    let b = us(&mut controller(Feedback::FullState, true, true), 1e-4, 3000);
-    assert_eq!(a, b);
-    let a = us(&mut controller(Feedback::FullState, false, true), 1e-3, 300);
-    let b = us(&mut controller(Feedback::FullState, true, true), 1e-3, 300);
+    // Full state below omega*h = 1 (0.1 ms, 1 ms): declared or not, the
+    // same bits; at 2 ms the static valve with the exact prediction.
+    for (h, n) in [(1e-4, 3000), (1e-3, 300)] {
+        let a = us(&mut controller(Feedback::FullState, false, true), h, n);
+        let b = us(&mut controller(Feedback::FullState, true, true), h, n);
+        assert_eq!(a, b, "h = {h}");
+    }
+    let a = us(&mut controller(Feedback::FullState, false, true), 2e-3, 300);
+    let b = us(&mut controller(Feedback::FullState, true, true), 2e-3, 300);
     assert_ne!(a, b);
     // Without a valve declared, the sensor changes nothing with full state.
     let a = us(
         &mut controller(Feedback::FullState, false, false),
-        1e-3,
+        2e-3,
         300,
     );
-    let b = us(&mut controller(Feedback::FullState, true, false), 1e-3, 300);
+    let b = us(&mut controller(Feedback::FullState, true, false), 2e-3, 300);
     assert_eq!(a, b);
     // The observer: different (the chamber model, the filter).
     let a = us(&mut controller(Feedback::Observer, false, true), 1e-4, 3000);
