@@ -372,6 +372,7 @@ impl Controller {
     }
 
     /// The implicit law's samples at the current inputs and state.
+    #[inline(always)]
     fn implicit_sample(&self, fb: Feedback, obs: &ObserverState) -> implicit::Sample {
         let (v, e) = self.feedback_signals(fb, obs);
         // With y_filter, the observer's estimates lag by the filter: the law
@@ -503,11 +504,25 @@ impl Controller {
         (implicit::solve(cfg, &p), p)
     }
 
+    /// [`implicit::predict_exact`] with the law's spool (kept out of line:
+    /// only a real sensor with a valve takes it).
+    #[cold]
+    #[inline(never)]
+    fn predict_exact(
+        &self,
+        cfg: &Config,
+        h: f64,
+        sample: &implicit::Sample,
+    ) -> implicit::Prediction {
+        let spool = self.law_spool().map(|sm| (sm, self.state.spool));
+        implicit::predict_exact(cfg, &self.params.hydraulics(), h, sample, spool)
+    }
+
     /// [`implicit::predict`], with the nominal spool if the law knows one.
+    #[inline]
     fn predict(&self, cfg: &Config, h: f64, sample: &implicit::Sample) -> implicit::Prediction {
         if self.exact_prediction() {
-            let spool = self.law_spool().map(|sm| (sm, self.state.spool));
-            return implicit::predict_exact(cfg, &self.params.hydraulics(), h, sample, spool);
+            return self.predict_exact(cfg, h, sample);
         }
         let p = implicit::predict(cfg, &self.params.hydraulics(), h, sample);
         match self.law_spool() {
