@@ -587,7 +587,9 @@ impl ChamberModel {
         if !(p1.is_finite() && p2.is_finite()) {
             return p;
         }
-        [p1.clamp(h.pr, h.ps), p2.clamp(h.pr, h.ps)]
+        // max then min, not clamp: a restored state's parameters are only
+        // known finite, and clamp panics for Pr > Ps.
+        [p1.max(h.pr).min(h.ps), p2.max(h.pr).min(h.ps)]
     }
 }
 

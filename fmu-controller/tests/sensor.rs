@@ -354,3 +354,19 @@ fn the_exact_prediction_is_the_solution_of_the_linearized_model() {
         }
     }
 }
+
+/// Found by state-controller: a restored state's parameters are only known
+/// finite, and the chamber model's clamp to [Pr, Ps] panicked for Pr > Ps.
+#[test]
+fn the_chamber_model_does_not_panic_on_parameters_it_would_refuse() {
+    let cm = ChamberModel {
+        design: Design::PAPER,
+        hyd: Hydraulics {
+            ps: 1e5,
+            pr: 300e5,
+            ..Hydraulics::PAPER
+        },
+    };
+    let p = cm.advance([150e5; 2], 0.1, -4e-3, 20e3, 1e-5);
+    assert!(p.iter().all(|x| x.is_finite()), "{p:?}");
+}
