@@ -419,12 +419,21 @@ impl Controller {
         })
     }
 
+    /// Whether a real position sensor is declared (the one test on the
+    /// path of an ideal sensor, kept inline).
+    #[inline(always)]
+    fn declared(&self) -> bool {
+        self.params.y_resolution > 0.0 || self.params.y_noise > 0.0
+    }
+
     /// Whether a real position sensor is declared for the implicit law's
     /// observer feedback: then the observer keeps the chamber pressures,
     /// the spool model is used only where ω·h < 1/4, and y is filtered as
     /// the sensor needs (`sensor.rs`).
+    #[inline(always)]
     fn real_sensor(&self) -> bool {
-        self.params.sensor().is_declared()
+        self.declared()
+            && self.params.sensor().is_declared()
             && self.params.feedback == Feedback::Observer as i32
             && self.params.is_implicit()
     }
@@ -433,7 +442,11 @@ impl Controller {
     /// period: the nominal spool, except with a real sensor declared where
     /// the static valve is the better model (ω·h ≥ 1/4 with the observer,
     /// ≥ 1 with full state; `sensor.rs`).
+    #[inline(always)]
     fn law_spool(&self) -> Option<SpoolModel> {
+        if !self.declared() {
+            return self.params.spool_model();
+        }
         let p = &self.params;
         p.spool_model().filter(|sm| {
             let h = self.sampling_period();
@@ -450,7 +463,11 @@ impl Controller {
     /// The filter time constant of y the observer uses [s]: `y_filter` if
     /// it is set, else, with a real sensor and the spool model, the one
     /// derived from the sensor (`sensor.rs`), else 0.
+    #[inline(always)]
     fn y_filter_time(&self) -> f64 {
+        if !self.declared() {
+            return self.params.y_filter;
+        }
         let p = &self.params;
         if p.y_filter > 0.0 || !self.real_sensor() {
             return p.y_filter;
@@ -471,7 +488,11 @@ impl Controller {
     /// declared (the realistic plant), with the observer where the sample is
     /// long against the hydraulic oscillator (ω_h·h ≥ 1/2), with full state
     /// where it uses the static valve (ω·h ≥ 1).
+    #[inline(always)]
     fn exact_prediction(&self) -> bool {
+        if !self.declared() {
+            return false;
+        }
         let p = &self.params;
         if !(p.sensor().is_declared() && p.spool_model().is_some()) {
             return false;
