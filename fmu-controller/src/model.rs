@@ -13,6 +13,7 @@ use crate::gains::{Design, Gains};
 use crate::implicit::{self, Discretization, EModel, Hydraulics, SpoolModel};
 use crate::laws::{AntiWindup, Config, Law, Operating, Switching};
 use crate::observer::{ObserverParams, ObserverState, StepFactors, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
+use crate::sensor::{self, Sensor};
 use crate::yfilter;
 use fmi_layer::memo::{Memo, Tracked};
 
@@ -104,8 +105,12 @@ pub struct Params {
     /// Shortest prediction horizon of the implicit law with a spool [s].
     pub valve_horizon: f64,
     /// Time constant of the first-order filter of y before the implicit
-    /// law's observer [s]; 0 = none.
+    /// law's observer [s]; 0 = none (or derived from the declared sensor).
     pub y_filter: f64,
+    /// Declared quantization step of the measured y [m]; 0 = exact.
+    pub y_resolution: f64,
+    /// Declared white-noise rms of the measured y [m]; 0 = none.
+    pub y_noise: f64,
 }
 
 impl Params {
@@ -160,6 +165,14 @@ impl Params {
         self.hydraulics
     }
 
+    /// The declared position sensor.
+    pub fn sensor(&self) -> Sensor {
+        Sensor {
+            resolution: self.y_resolution,
+            noise: self.y_noise,
+        }
+    }
+
     /// The implicit law's nominal spool, if `valve_bandwidth > 0`.
     pub fn spool_model(&self) -> Option<SpoolModel> {
         (self.valve_bandwidth > 0.0).then_some(SpoolModel {
@@ -199,6 +212,12 @@ pub struct State {
     pub spool: [f64; 2],
     /// The filtered y the implicit observer consumed last (`y_filter`).
     pub y_filt: f64,
+    /// The observer's chamber pressures (P̂1, P̂2) at the last sample it
+    /// consumed [Pa] (with a real sensor declared: [`implicit::ChamberModel`]).
+    pub p_hat: [f64; 2],
+    /// The mean valve opening the law assumed over the last step [A]: the
+    /// chamber model's known input over the catch-up.
+    pub opening_prev: f64,
 }
 
 /// The paper's controller as an FMI 2.0 Co-Simulation model.
@@ -221,7 +240,28 @@ pub struct Controller {
     /// The law configuration of the parameters' last generation.
     config_memo: Memo<u64, Option<Config>>,
     /// The implicit observer brought up to the current sample of y.
-    observer_memo: Memo<ObserverKey, (ObserverState, f64)>,
+    observer_memo: Memo<ObserverKey, (ObserverState, f64, [f64; 2])>,
+    /// The sub-steps run so far (see [`Controller::substeps_run`]).
+    work: Work,
+}
+
+/// A count of the sub-steps an instance has run (the observer's catch-up
+/// and the explicit law's internal steps): the work of its calls, which
+/// [`MAX_SUBSTEPS`] bounds per call. Like a [`Memo`], not part of the
+/// model's value: not saved in FMU states, and ignored by `==`.
+#[derive(Debug, Clone, Default)]
+struct Work(std::cell::Cell<u64>);
+
+impl Work {
+    fn add(&self, n: u64) {
+        self.0.set(self.0.get().saturating_add(n));
+    }
+}
+
+impl PartialEq for Work {
+    fn eq(&self, _: &Work) -> bool {
+        true
+    }
 }
 
 /// Everything [`Controller::current_observer`] depends on: the parameters,
@@ -325,19 +365,20 @@ impl Controller {
             period
         };
         // With a spool, at least valve_horizon.
-        match self.params.spool_model() {
+        match self.law_spool() {
             Some(_) => h.max(self.params.valve_horizon),
             None => h,
         }
     }
 
     /// The implicit law's samples at the current inputs and state.
+    #[inline(always)]
     fn implicit_sample(&self, fb: Feedback, obs: &ObserverState) -> implicit::Sample {
         let (v, e) = self.feedback_signals(fb, obs);
         // With y_filter, the observer's estimates lag by the filter: the law
         // takes v at t_k from them (yfilter.rs), once the observer has seen
         // a sample (before, they are its start values, which do not lag).
-        let tau = self.params.y_filter;
+        let tau = self.y_filter_time();
         let v = if fb == Feedback::Observer && tau > 0.0 && self.state.have_prev {
             yfilter::velocity(obs, &self.params.observer(), tau)
         } else {
@@ -350,7 +391,12 @@ impl Controller {
             e,
             p: match fb {
                 Feedback::FullState => Some((self.inputs.p1, self.inputs.p2)),
-                Feedback::Observer => None,
+                // The observer's chamber pressures with a real sensor, else
+                // the steady flow balance of each direction (implicit.rs).
+                Feedback::Observer => self.chamber_model().map(|_| {
+                    let p = self.catch_up().2;
+                    (p[0], p[1])
+                }),
             },
             y_int: self.state.y_int,
         }
@@ -373,6 +419,101 @@ impl Controller {
         })
     }
 
+    /// Whether a real position sensor is declared (the one test on the
+    /// path of an ideal sensor, kept inline).
+    #[inline(always)]
+    fn declared(&self) -> bool {
+        self.params.y_resolution > 0.0 || self.params.y_noise > 0.0
+    }
+
+    /// Whether a real position sensor is declared for the implicit law's
+    /// observer feedback: then the observer keeps the chamber pressures,
+    /// the spool model is used only where ω·h < 1/4, and y is filtered as
+    /// the sensor needs (`sensor.rs`).
+    #[inline(always)]
+    fn real_sensor(&self) -> bool {
+        self.declared()
+            && self.params.sensor().is_declared()
+            && self.params.feedback == Feedback::Observer as i32
+            && self.params.is_implicit()
+    }
+
+    /// The spool model the law predicts with at the current sampling
+    /// period: the nominal spool, except with a real sensor declared where
+    /// the static valve is the better model (ω·h ≥ 1/4 with the observer,
+    /// ≥ 1 with full state; `sensor.rs`).
+    #[inline(always)]
+    fn law_spool(&self) -> Option<SpoolModel> {
+        if !self.declared() {
+            return self.params.spool_model();
+        }
+        let p = &self.params;
+        p.spool_model().filter(|sm| {
+            let h = self.sampling_period();
+            if self.real_sensor() {
+                sensor::uses_valve_model(sm, h)
+            } else if p.sensor().is_declared() && p.is_implicit() {
+                sensor::full_state_uses_valve_model(sm, h)
+            } else {
+                true
+            }
+        })
+    }
+
+    /// The filter time constant of y the observer uses [s]: `y_filter` if
+    /// it is set, else, with a real sensor and the spool model, the one
+    /// derived from the sensor (`sensor.rs`), else 0.
+    #[inline(always)]
+    fn y_filter_time(&self) -> f64 {
+        if !self.declared() {
+            return self.params.y_filter;
+        }
+        let p = &self.params;
+        if p.y_filter > 0.0 || !self.real_sensor() {
+            return p.y_filter;
+        }
+        match (self.law_spool(), self.config()) {
+            (Some(sm), Some(cfg)) => {
+                let hyd = p.hydraulics();
+                let g0 = implicit::nominal_gain(&cfg, &hyd) * p.design.s1;
+                let du_dv = sensor::velocity_sensitivity(&p.design, &hyd, &sm, g0, p.valve_horizon);
+                sensor::filter_time(&p.sensor(), du_dv, p.u_max)
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// Whether the law predicts with the exact solution of its linearized
+    /// model ([`implicit::predict_exact`]): with a real sensor and a valve
+    /// declared (the realistic plant), with the observer where the sample is
+    /// long against the hydraulic oscillator (ω_h·h ≥ 1/2), with full state
+    /// where it uses the static valve (ω·h ≥ 1).
+    #[inline(always)]
+    fn exact_prediction(&self) -> bool {
+        if !self.declared() {
+            return false;
+        }
+        let p = &self.params;
+        if !(p.sensor().is_declared() && p.spool_model().is_some()) {
+            return false;
+        }
+        if self.real_sensor() {
+            implicit::oscillator_frequency(&p.design, &p.hydraulics()) * self.sampling_period()
+                >= implicit::EXACT_OMEGA_H
+        } else {
+            // Full state: together with the static valve (sensor.rs).
+            self.law_spool().is_none()
+        }
+    }
+
+    /// The observer's model of the chamber pressures, with a real sensor.
+    fn chamber_model(&self) -> Option<implicit::ChamberModel> {
+        self.real_sensor().then_some(implicit::ChamberModel {
+            design: self.params.design,
+            hyd: self.params.hydraulics(),
+        })
+    }
+
     /// [`implicit::law`], with the nominal spool if the law knows one.
     fn predict_law(
         &self,
@@ -384,10 +525,28 @@ impl Controller {
         (implicit::solve(cfg, &p), p)
     }
 
+    /// [`implicit::predict_exact`] with the law's spool (kept out of line:
+    /// only a real sensor with a valve takes it).
+    #[cold]
+    #[inline(never)]
+    fn predict_exact(
+        &self,
+        cfg: &Config,
+        h: f64,
+        sample: &implicit::Sample,
+    ) -> implicit::Prediction {
+        let spool = self.law_spool().map(|sm| (sm, self.state.spool));
+        implicit::predict_exact(cfg, &self.params.hydraulics(), h, sample, spool)
+    }
+
     /// [`implicit::predict`], with the nominal spool if the law knows one.
+    #[inline]
     fn predict(&self, cfg: &Config, h: f64, sample: &implicit::Sample) -> implicit::Prediction {
+        if self.exact_prediction() {
+            return self.predict_exact(cfg, h, sample);
+        }
         let p = implicit::predict(cfg, &self.params.hydraulics(), h, sample);
-        match self.params.spool_model() {
+        match self.law_spool() {
             Some(sm) => sm.prediction(&p, self.state.spool, cfg.design.s1),
             None => p,
         }
@@ -406,9 +565,16 @@ impl Controller {
     /// (with `y_filter > 0`, the observer sees y through a first-order
     /// low-pass: the filter, stepped exactly on the interpolated samples).
     fn current_observer_filter(&self) -> (ObserverState, f64) {
+        let (obs, y_f, _) = self.catch_up();
+        (obs, y_f)
+    }
+
+    /// [`Controller::current_observer_filter`] and the chamber pressures
+    /// (with a real sensor; the state's otherwise) at the current sample.
+    fn catch_up(&self) -> (ObserverState, f64, [f64; 2]) {
         let s = &self.state;
         if !(s.have_prev && self.params.is_implicit()) {
-            return (s.observer, s.y_filt);
+            return (s.observer, s.y_filt, s.p_hat);
         }
         let key = ObserverKey {
             params: self.params.generation(),
@@ -417,16 +583,22 @@ impl Controller {
         };
         self.observer_memo.get_or(key, || {
             let op = self.params.observer();
+            // h_prev is a step do_step accepted, or one a restored state
+            // holds, which load_state checks by the same rule: at most
+            // MAX_SUBSTEPS sub-steps (the fallback is never taken).
             let n = substeps(s.h_prev, self.params.observer_step, "observer_step").unwrap_or(1);
+            self.work.add(n);
             let dt = s.h_prev / n as f64;
             let f = self
                 .factors_memo
                 .get_or((dt, op.tau_z2, op.tau_z1), || op.factors(dt));
             let mut obs = s.observer;
             let y = self.inputs.y;
-            let tau = self.params.y_filter;
+            let tau = self.y_filter_time();
             let gain = yfilter::gain(tau, dt);
             let mut y_f = s.y_filt;
+            let chambers = self.chamber_model();
+            let mut p_hat = s.p_hat;
             for i in 1..=n {
                 let mut y_obs = s.y_prev + (y - s.y_prev) * (i as f64 / n as f64);
                 if tau > 0.0 {
@@ -434,13 +606,16 @@ impl Controller {
                     y_obs = y_f;
                 }
                 obs.step_with(&op, y_obs, &f, &s.e_model_prev);
+                if let Some(cm) = &chambers {
+                    p_hat = cm.advance(p_hat, obs.y_hat, s.opening_prev, obs.delta, dt);
+                }
             }
             // The implicit law brings the loop exactly to rest, where the
             // observer's estimates decay into subnormal numbers that cost
             // about 100 times a normal operation; they are below any physical
             // meaning (< 2.2e-308), so they are set to 0.
             obs.flush_subnormals();
-            (obs, y_f)
+            (obs, y_f, p_hat)
         })
     }
 
@@ -460,6 +635,15 @@ impl Controller {
             (Some(cfg), Some(op)) => cfg.saturated(&op),
             _ => false,
         }
+    }
+
+    /// The sub-steps this instance has run since it was made: the
+    /// observer's catch-up (implicit law) and the internal steps (explicit
+    /// laws, P, PI). Every call adds at most [`MAX_SUBSTEPS`]; the count
+    /// is the work of the calls, for tests and benchmarks (not saved in
+    /// FMU states).
+    pub fn substeps_run(&self) -> u64 {
+        self.work.0.get()
     }
 
     /// The controller's state.
@@ -581,6 +765,8 @@ impl Controller {
             non_negative(p.valve_horizon, "valve_horizon")?;
         }
         non_negative(p.y_filter, "y_filter")?;
+        non_negative(p.y_resolution, "y_resolution")?;
+        non_negative(p.y_noise, "y_noise")?;
         let hyd = &p.hydraulics;
         let nominal = " (nominal model of discretization = implicit)";
         positive(hyd.bulk, "B", nominal)?;
@@ -715,6 +901,7 @@ impl Controller {
         log: &mut dyn Log,
     ) -> Result<(), String> {
         let n = substeps(h, self.params.internal_step, "internal_step")?;
+        self.work.add(n);
         let dt = h / n as f64;
         let op = self.params.observer();
         let factors = self
@@ -753,7 +940,7 @@ impl Controller {
         // per communication point (the memo's solution), and the u that
         // y_int, the spool model and the observer's known input take over the
         // step is the u read at t_k.
-        let (obs, y_filt) = self.current_observer_filter();
+        let (obs, y_filt, p_hat) = self.catch_up();
         let (period, horizon) = (self.sampling_period(), self.horizon());
         let (step, pred) = self
             .implicit_solution(horizon)
@@ -772,11 +959,15 @@ impl Controller {
         // The observer's known input: Ė of the law's one-step model, from the
         // observer's own estimates (so it uses y and u only, whatever the feedback).
         let e_model = match feedback {
+            Feedback::Observer if self.exact_prediction() => {
+                implicit::e_model_of_gains(&pred, step.u)
+            }
             Feedback::Observer => pred.e_model(step.u, cfg.design.s1),
             Feedback::FullState => implicit::e_model(cfg, &hyd, sample.y, obs.delta, step.u),
         };
         let spool = self.state.spool;
-        let e_model = match self.params.spool_model() {
+        let law_spool = self.law_spool();
+        let e_model = match law_spool {
             None => e_model,
             Some(sm) => {
                 let own = match feedback {
@@ -790,12 +981,17 @@ impl Controller {
                 sm.e_model(&own, spool, step.u, h)
             }
         };
+        // The opening the chamber model takes over the step: the spool
+        // model's mean where the law uses it, else u (the static valve).
+        let opening = law_spool.map_or(step.u, |sm| sm.integral(spool, step.u, h) / h);
         let spool = self
             .params
             .spool_model()
             .map_or(spool, |sm| sm.advance(spool, step.u, h));
         let y_first = self.inputs.y;
         let s = &mut *self.state;
+        s.p_hat = p_hat;
+        s.opening_prev = if opening.is_finite() { opening } else { 0.0 };
         s.y_int = y_int;
         s.observer = obs;
         s.e_model_prev = e_model;
@@ -871,12 +1067,14 @@ impl Controller {
             warned_step: false,
             spool: [0.0; 2],
             y_filt: self.inputs.y,
+            p_hat: [0.5 * (p.hydraulics.ps + p.hydraulics.pr); 2],
+            opening_prev: 0.0,
         });
     }
 }
 
 /// Names of the saved states, in the order of [`Model::save_state`].
-const STATE_NAMES: [&str; 13] = [
+const STATE_NAMES: [&str; 16] = [
     "y_int",
     "y_hat",
     "v_hat",
@@ -890,6 +1088,9 @@ const STATE_NAMES: [&str; 13] = [
     "spool_hat",
     "spool_rate_hat",
     "y_filt",
+    "P1_hat",
+    "P2_hat",
+    "opening_prev",
 ];
 
 /// The communication steps where the implicit law is measured to settle
@@ -899,8 +1100,15 @@ const IMPLICIT_STEPS: (f64, f64) = (2e-6, 2e-3);
 /// The largest step where the explicit law settles with the observer [s].
 const EXPLICIT_OBSERVER_STEP: f64 = 1e-5;
 
-/// The largest number of internal steps in one communication step.
-const MAX_SUBSTEPS: f64 = 1e9;
+/// The largest number of sub-steps one FMI call runs: the internal steps
+/// of one communication step (`internal_step`, explicit laws, P, PI), or
+/// the observer's catch-up over the last step (`observer_step`, implicit
+/// law), which the first read of an output at a communication point, or
+/// the step itself, runs. `fmi2DoStep` refuses a step that needs more, and
+/// a restored FMU state whose `h_prev` would need more for its catch-up is
+/// refused when it is set (deserialized), so no call runs more than this
+/// (about 2 ms of the observer's sub-steps on the build machines).
+pub const MAX_SUBSTEPS: f64 = 1e5;
 
 /// ceil(h/step) sub-steps (at least 1), or why h needs too many.
 #[inline]
@@ -922,7 +1130,7 @@ fn too_many_substeps(h: f64, step: f64, name: &str) -> String {
     )
 }
 
-const STATE_MAGIC: &[u8; 8] = b"ISMCst04";
+const STATE_MAGIC: &[u8; 8] = b"ISMCst05";
 
 impl Model for Controller {
     fn info() -> &'static ModelInfo<Self> {
@@ -981,6 +1189,8 @@ impl Model for Controller {
                 valve_damping: 0.0,
                 valve_horizon: 0.0,
                 y_filter: 0.0,
+                y_resolution: 0.0,
+                y_noise: 0.0,
             }),
             state: Tracked::new(State {
                 y_int: 0.0,
@@ -992,11 +1202,14 @@ impl Model for Controller {
                 warned_step: false,
                 spool: [0.0; 2],
                 y_filt: 0.0,
+                p_hat: [0.0; 2],
+                opening_prev: 0.0,
             }),
             law_memo: Memo::default(),
             observer_memo: Memo::default(),
             factors_memo: Memo::default(),
             config_memo: Memo::default(),
+            work: Work::default(),
         }
     }
 
@@ -1069,6 +1282,15 @@ impl Model for Controller {
 
     /// Inputs and parameters are variables, saved by the layer; this is
     /// the rest: the integral and observer states.
+    ///
+    /// Format `ISMCst05`: the magic, the 16 reals of [`STATE_NAMES`] and
+    /// two booleans (`ISMCst04` had 13: the chamber pressures and the last
+    /// opening joined it). What [`Model::load_state`] accepts: every real
+    /// finite, `h_prev >= 0`, and, with the implicit law, `h_prev` within
+    /// [`MAX_SUBSTEPS`] steps of `observer_step` (the catch-up the first
+    /// read runs); a state beyond is refused, not clipped, so the instance
+    /// keeps the state it had. Every state this FMU writes meets the rule
+    /// (`fmi2DoStep` refuses a longer step).
     fn save_state(&self, w: &mut Writer) {
         w.u64(u64::from_le_bytes(*STATE_MAGIC));
         let s = &self.state;
@@ -1087,6 +1309,9 @@ impl Model for Controller {
             s.spool[0],
             s.spool[1],
             s.y_filt,
+            s.p_hat[0],
+            s.p_hat[1],
+            s.opening_prev,
         ]);
         w.bool(s.have_prev);
         w.bool(s.warned_step);
@@ -1096,7 +1321,7 @@ impl Model for Controller {
         if r.u64()? != u64::from_le_bytes(*STATE_MAGIC) {
             return Err("not an IntegralSMC state (bad magic)".to_string());
         }
-        let all: [f64; 13] = r.f64s()?;
+        let all: [f64; 16] = r.f64s()?;
         let have_prev = r.bool()?;
         let warned_step = r.bool()?;
         r.finish()?;
@@ -1120,17 +1345,27 @@ impl Model for Controller {
             spool_hat,
             spool_rate_hat,
             y_filt,
+            p1_hat,
+            p2_hat,
+            opening_prev,
         ] = all;
-        // h_prev sets the sub-steps of the observer's next catch-up.
+        // h_prev sets the sub-steps of the observer's next catch-up, which
+        // the implicit law runs at the first read after the state is set:
+        // a state asking for more than MAX_SUBSTEPS of them is refused (a
+        // state this FMU wrote never does: do_step refuses such a step).
         if h_prev < 0.0 {
             return Err(format!(
                 "state holds a negative h_prev = {}",
                 exact(h_prev, "s")
             ));
         }
-        if h_prev > 0.0 && self.params.observer_step > 0.0 {
-            substeps(h_prev, self.params.observer_step, "observer_step")
-                .map_err(|e| format!("state holds h_prev = {}: {e}", exact(h_prev, "s")))?;
+        if h_prev > 0.0 && self.params.is_implicit() {
+            substeps(h_prev, self.params.observer_step, "observer_step").map_err(|e| {
+                format!(
+                    "state holds h_prev = {}, the observer's catch-up at the next read: {e}",
+                    exact(h_prev, "s")
+                )
+            })?;
         }
         self.state = Tracked::new(State {
             y_int,
@@ -1148,6 +1383,8 @@ impl Model for Controller {
             warned_step,
             spool: [spool_hat, spool_rate_hat],
             y_filt,
+            p_hat: [p1_hat, p2_hat],
+            opening_prev,
         });
         Ok(())
     }
@@ -1388,6 +1625,12 @@ static VARIABLES: &[Variable<Controller>] = &[
 
     parameter("y_filter", "Time constant of a first-order low-pass filter of y before the observer of the implicit law (discretization = implicit; >= 0, 0 = none): it spreads a quantization step or a noise sample of y over y_filter, instead of differentiating it within one sample.")
         .min(0.0).real("s", 0.0, field!(params.y_filter)),
+    // The position sensor the controller is told (appended, so every other
+    // variable keeps its value reference).
+    parameter("y_resolution", "Declared quantization step of the measured y (design; >= 0, 0 = exact). With y_resolution or y_noise > 0 and discretization = implicit: with feedback = observer the observer keeps the chamber pressures, the valve model is used only where 2*pi*valve_bandwidth*h < 1/4, and y is filtered as the sensor needs unless y_filter is set; with valve_bandwidth > 0 the law predicts with the exact solution of its linearized model where the hydraulic oscillator's omega_h*h >= 1/2. 0 and y_noise = 0: as without these parameters.")
+        .min(0.0).real("m", 0.0, field!(params.y_resolution)),
+    parameter("y_noise", "Declared white-noise rms of the measured y, one sample per communication step (design; >= 0, 0 = none); see y_resolution.")
+        .min(0.0).real("m", 0.0, field!(params.y_noise)),
 ];
 
 /// The default `valve_horizon` [s].
@@ -1445,6 +1688,8 @@ const U_INIT: &[&str] = fmi_layer::names!(
         "observer_horizon",
         "valve_bandwidth",
         "valve_damping",
-        "valve_horizon"
+        "valve_horizon",
+        "y_resolution",
+        "y_noise"
     ],
 );
