@@ -9,6 +9,7 @@
 
 pub mod c_rk4;
 pub mod harness;
+pub mod libm_cmp;
 pub mod reference;
 
 use fmi_host::{Instance, Library};

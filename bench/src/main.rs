@@ -11,6 +11,11 @@
 //!          count closed-fmi|closed-inproc H N [explicit|implicit]   (scenario 5, the same)
 //!          fingerprint                   (bit patterns of results through the C ABI,
 //!                                         to diff two builds of the FMUs)
+//!          libm                          (fmi_layer::math against the system's libm:
+//!                                         results that differ, and by how many ulps)
+//!          count math std|libm|none CASE N   (N calls of one function of `libm`'s
+//!                                         table, for callgrind; `count math list`;
+//!                                         `count math dump CASE N`: its draws)
 //! ```
 //!
 //! `--fmpy` reads the fmpy timings written by `bench/fmpy_bench.py` for the
@@ -63,7 +68,7 @@ fn parse_args() -> Opts {
             "--wp-csv" => o.wp_csv = args.next(),
             "--rk4-csv" => o.rk4_csv = args.next(),
             "rhs" | "dostep" | "closed" | "wp" | "sampled" | "me" | "me-plant" | "rk4"
-            | "prof-dostep" | "prof-closed" | "fingerprint" | "fmi3" => o.sections.push(a),
+            | "prof-dostep" | "prof-closed" | "fingerprint" | "fmi3" | "libm" => o.sections.push(a),
             "count" => {
                 let rest: Vec<String> = args.by_ref().collect();
                 if let Err(e) = count(&rest) {
@@ -75,8 +80,9 @@ fn parse_args() -> Opts {
             "-h" | "--help" => {
                 eprintln!(
                     "usage: fmu-bench [--quick] [--fmpy FILE.json] [--wp-csv FILE.csv] \
-                     [--rk4-csv FILE.csv] [rhs|dostep|closed|wp|sampled|me|me-plant|fmi3|rk4]...\n       \
-                     fmu-bench count fmi|inproc|c|closed-fmi|closed-inproc H N [SUB|DISC]"
+                     [--rk4-csv FILE.csv] [rhs|dostep|closed|wp|sampled|me|me-plant|fmi3|rk4|libm]...\n       \
+                     fmu-bench count fmi|inproc|c|closed-fmi|closed-inproc H N [SUB|DISC]\n       \
+                     fmu-bench count math std|libm|none CASE N | count math list | count math dump CASE N"
                 );
                 std::process::exit(0);
             }
@@ -114,6 +120,7 @@ fn main() {
             "prof-dostep" => prof_dostep(),
             "prof-closed" => prof_closed(),
             "fingerprint" => fingerprint(&mut out),
+            "libm" => libm_section(&o, &mut out),
             _ => unreachable!(),
         };
         if let Err(e) = r {
@@ -1511,6 +1518,9 @@ fn count(args: &[String]) -> Res {
             .parse::<f64>()
             .map_err(|e| e.to_string())
     };
+    if args.first().map(String::as_str) == Some("math") {
+        return count_math(&args[1..]);
+    }
     let (h, n) = (num(1)?, num(2)? as usize);
     let x = match args.first().map(String::as_str) {
         Some("fmi") => open_loop_fmi(&Binaries::load()?.plant, h, n)?.x,
@@ -1526,6 +1536,56 @@ fn count(args: &[String]) -> Res {
         _ => return Err("usage: count fmi|inproc|c H N [SUB]".into()),
     };
     eprintln!("count: final state {x:?}");
+    Ok(())
+}
+
+/// `count math list`: the cases of `libm_cmp::CASES`, one a line (index,
+/// function, range, tab-separated); `count math std|libm|none CASE N`: N
+/// calls of case CASE (an index) with that implementation.
+fn count_math(args: &[String]) -> Res {
+    use fmu_bench::libm_cmp::{CASES, Impl, calls, table};
+    let usage = "usage: count math std|libm|none CASE N | count math list | count math dump CASE N";
+    let arg = |i: usize| -> Result<usize, String> {
+        args.get(i)
+            .ok_or(usage)?
+            .parse::<usize>()
+            .map_err(|e| e.to_string())
+    };
+    if args.first().map(String::as_str) == Some("list") {
+        for (i, c) in CASES.iter().enumerate() {
+            println!("{i}\t{}\t{}", c.name, c.range);
+        }
+        return Ok(());
+    }
+    if args.first().map(String::as_str) == Some("dump") {
+        // The first N draws of `libm` for CASE: x, y, the system's and the
+        // libm crate's result, as bit patterns (scripts/libm-accuracy.py).
+        let (i, n) = (arg(1)?, arg(2)?);
+        let case = CASES.get(i).ok_or("no such case (count math list)")?;
+        let mut r = fmu_bench::libm_cmp::Uniform::new(1000 + i as u64);
+        let mut text = String::new();
+        for _ in 0..n {
+            let (x, y) = (case.draw)(r.draw(), r.draw());
+            let bits = [x, y, (case.std)(x, y), (case.libm)(x, y)].map(f64::to_bits);
+            writeln!(
+                text,
+                "{:016x} {:016x} {:016x} {:016x}",
+                bits[0], bits[1], bits[2], bits[3]
+            )
+            .unwrap();
+        }
+        print!("{text}");
+        return Ok(());
+    }
+    let which = match args.first().map(String::as_str) {
+        Some("std") => Impl::Std,
+        Some("libm") => Impl::Libm,
+        Some("none") => Impl::None,
+        _ => return Err(usage.into()),
+    };
+    let case = CASES.get(arg(1)?).ok_or("no such case (count math list)")?;
+    let args = table(case);
+    eprintln!("count: sum {}", calls(case, which, &args, arg(2)?));
     Ok(())
 }
 
@@ -1546,6 +1606,45 @@ fn prof_closed() -> Res {
     let bin = Binaries::load()?;
     let a = closed_loop_fmi(&bin, 1e-5, 300_000)?;
     eprintln!("prof-closed: y(3 s) = {}", a.last[1]);
+    Ok(())
+}
+
+/// The FMUs' elementary functions (`fmi_layer::math`, the libm crate)
+/// against the standard library's (the system's libm), on random arguments
+/// in the models' ranges: how many results differ, and by how many ulps at
+/// most. (The cost of a call: `scripts/libm-counts.sh math`, callgrind.)
+fn libm_section(o: &Opts, out: &mut String) -> Res {
+    use fmu_bench::libm_cmp::{CASES, agreement};
+    let n = if o.quick { 100_000 } else { 10_000_000 };
+    writeln!(
+        out,
+        "## libm: the libm crate against the system's libm\n\n\
+         {n} random arguments per row (fixed seed).\n\n\
+         | function | range | results that differ | max ulps | at |\n\
+         |---|---|---|---|---|"
+    )
+    .unwrap();
+    for (i, c) in CASES.iter().enumerate() {
+        let a = agreement(c, n, 1000 + i as u64);
+        let at = if a.max_ulps == 0 {
+            String::new()
+        } else if c.name == "pow" {
+            format!("{:e}, {}", a.worst.0, a.worst.1)
+        } else {
+            format!("{:e}", a.worst.0)
+        };
+        writeln!(
+            out,
+            "| {} | {} | {} ({:.3} %) | {} | {at} |",
+            c.name,
+            c.range,
+            a.differ,
+            100.0 * a.differ as f64 / n as f64,
+            a.max_ulps,
+        )
+        .unwrap();
+    }
+    writeln!(out).unwrap();
     Ok(())
 }
 

@@ -23,7 +23,7 @@ pub fn sig(x: f64) -> String {
         return format!("{}e{e}", trim(m));
     }
     // Digits after the point for 4 significant digits (0..=6 here).
-    let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+    let decimals = (3 - crate::math::log10(a).floor() as i32).max(0) as usize;
     let s = format!("{x:.decimals$}");
     // Rounding can carry into a fifth digit (9999.5 -> "10000"): still exact
     // to 4 digits, and the next decade keeps the plain form.

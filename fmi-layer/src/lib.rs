@@ -9,7 +9,8 @@
 //!
 //! The version-neutral core is the table ([`table`], [`decl`]), the
 //! [`Model`] trait, the instance and its boundary, the FMU-state format,
-//! logging and the number formatter ([`fmt`]). The two fronts, [`fmi2`] and
+//! logging, the number formatter ([`fmt`]) and the elementary functions
+//! of the code that runs in an FMU ([`math`]). The two fronts, [`fmi2`] and
 //! [`fmi3`], hold each standard's C types, its call-sequence table and the
 //! bodies of its functions.
 
@@ -17,6 +18,7 @@
 // status, the units, the fronts' C types, and `export_fmu!`.
 pub mod decl;
 pub mod fmt;
+pub mod math;
 pub mod memo;
 pub mod status;
 pub mod table;

@@ -54,6 +54,7 @@
 //! gain is below twice the estimate.
 
 use crate::laws::{Config, Law, Switching, saturate};
+use fmi_layer::math;
 
 /// Which discretization the sliding-mode laws use; the numbers are the FMI items.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -315,14 +316,15 @@ impl SpoolModel {
         // exp(M) = e^mu·(c·I + s·(M − mu·I)) for the 2×2 M = A·t.
         let (c, s) = if q > 0.0 {
             let r = q.sqrt();
-            let (ep, em) = ((mu + r).exp(), (mu - r).exp());
+            let (ep, em) = (math::exp(mu + r), math::exp(mu - r));
             (0.5 * (ep + em), 0.5 * (ep - em) / r)
         } else if q < 0.0 {
             let r = (-q).sqrt();
-            let e = mu.exp();
-            (e * r.cos(), e * r.sin() / r)
+            let e = math::exp(mu);
+            let (sin, cos) = math::sin_cos(r);
+            (e * cos, e * sin / r)
         } else {
-            let e = mu.exp();
+            let e = math::exp(mu);
             (e, e)
         };
         let zwt = z * w * t;
@@ -441,7 +443,7 @@ pub fn solve(cfg: &Config, p: &Prediction) -> Step {
 /// |F|.
 fn solve_tanh(a: f64, u_max: f64, sf: f64, slope: f64, d: f64) -> f64 {
     let f = |u: f64| {
-        let t = (a * (sf + slope * u) / d).tanh();
+        let t = math::tanh(a * (sf + slope * u) / d);
         (u + u_max * t, 1.0 + u_max * a * slope / d * (1.0 - t * t))
     };
     let (mut lo, mut hi) = if sf > 0.0 {

@@ -3,6 +3,7 @@
 //! and integral SMC with the realizable reference (18)–(19).
 
 use crate::gains::{Design, Gains};
+use fmi_layer::math;
 
 /// The actuator saturation of eq. (4), ½(|u + u_max| − |u − u_max|), evaluated
 /// as the equivalent clamp to [−u_max, u_max]: the literal form rounds past the
@@ -133,7 +134,7 @@ impl Switching {
     pub fn eval(self, sigma: f64, a: f64, phi: f64) -> f64 {
         match self {
             Switching::Sign => sgn(sigma),
-            Switching::Tanh => (a * sigma).tanh(),
+            Switching::Tanh => math::tanh(a * sigma),
             Switching::Sat => saturate(sigma / phi, 1.0),
         }
     }

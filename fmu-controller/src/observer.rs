@@ -44,6 +44,7 @@
 
 use crate::implicit::EModel;
 use crate::laws::saturate;
+use fmi_layer::math;
 
 /// Observer gains, filter time constants and the nominal model used in (26).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -130,8 +131,8 @@ impl ObserverParams {
     pub fn factors(&self, dt: f64) -> StepFactors {
         StepFactors {
             dt,
-            alpha_z2: -(-dt / self.tau_z2).exp_m1(),
-            alpha_z1: -(-dt / self.tau_z1).exp_m1(),
+            alpha_z2: -math::exp_m1(-dt / self.tau_z2),
+            alpha_z1: -math::exp_m1(-dt / self.tau_z1),
         }
     }
 }

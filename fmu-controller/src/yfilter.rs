@@ -26,11 +26,12 @@
 //! the measurements).
 
 use crate::observer::{ObserverParams, ObserverState};
+use fmi_layer::math;
 
 /// The exact factor of one step `dt` of the filter with time constant `tau`:
 /// `y_f += gain·(y − y_f)`.
 pub fn gain(tau: f64, dt: f64) -> f64 {
-    -(-dt / tau).exp_m1()
+    -math::exp_m1(-dt / tau)
 }
 
 /// The velocity at the sample from the estimates of the filtered motion:

@@ -9,7 +9,7 @@
 use fmi_layer::decl::{derivative, output, parameter};
 use fmi_layer::{
     Access, DefaultExperiment, Log, Model, ModelInfo, Reader, StepError, Variable, Writer, field,
-    units,
+    math, units,
 };
 
 /// The model: its parameters and its state.
@@ -83,7 +83,7 @@ impl Model for Dahlquist {
 
     fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), StepError> {
         // The exact solution over the step.
-        let x = self.x * (-self.k * h).exp();
+        let x = self.x * math::exp(-self.k * h);
         if !x.is_finite() {
             return Err(StepError {
                 t_good: t,

@@ -6,6 +6,7 @@
 //! All quantities are SI; the valve current `u` is in amperes. State vector
 //! `x = [P1, P2, v, y]` (Pa, Pa, m/s, m).
 
+use fmi_layer::math;
 use nalgebra::{SMatrix, SVector};
 
 /// The state vector `[P1, P2, v, y]`.
@@ -255,7 +256,7 @@ impl Params {
             let s = (p - P_ATM) / span;
             (1.0 - s * s * (3.0 - 2.0 * s), -6.0 * s * (1.0 - s) / span)
         };
-        let a = self.air_fraction * (P_ATM / p).powf(1.0 / self.n_poly);
+        let a = self.air_fraction * math::pow(P_ATM / p, 1.0 / self.n_poly);
         self.B * (1.0 + a * theta) / (1.0 + a * self.B * (theta / (self.n_poly * p) - dtheta))
     }
 
@@ -441,7 +442,7 @@ impl Params {
                 -6.0 * (1.0 - 2.0 * s) / (span * span),
             )
         };
-        let a = self.air_fraction * (P_ATM / p).powf(1.0 / n);
+        let a = self.air_fraction * math::pow(P_ATM / p, 1.0 / n);
         let da = -a / (n * p);
         let num = self.B * (1.0 + a * theta);
         let dnum = self.B * (da * theta + a * dtheta);

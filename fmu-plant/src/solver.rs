@@ -8,7 +8,7 @@
 //! and FSAL derivative across calls; [`Dopri5::save`]/[`Dopri5::load`] carry
 //! all of it, so restore-and-continue is bit-identical.
 
-use fmi_layer::{Reader, Writer};
+use fmi_layer::{Reader, Writer, math};
 use nalgebra::SVector;
 
 // Butcher tableau of DOPRI5(4).
@@ -59,6 +59,26 @@ const FACOLD_MIN: f64 = 1e-4;
 /// Below this error an accepted step never asks for a smaller step while
 /// `facold ≥ FACOLD_MIN`: err^EXPO1 / FACOLD_MIN^BETA / SAFE < 0.97 < 1.
 const ERR_KEEPS_GUESS: f64 = 0.05;
+
+/// `err^EXPO1 / facold^BETA`, the PI controller's quotient (Hairer's DOPRI5),
+/// as `exp(EXPO1·ln err − BETA·ln facold)`: two `ln` and one `exp` of
+/// `fmi_layer::math` cost about 190 instructions, two of its `pow` about 530
+/// (the system's: 250), which made the plant's doStep at h = 1e-3 s 10 %
+/// dearer (docs/libm.md). The step size needs no last-bit accuracy of the
+/// quotient (it is scaled by SAFE and clamped); the two forms differ by the
+/// rounding of the exponent, relative 3e-15 at most for err ≥ 1e-30.
+/// `err = 0` gives 0, as the powers do.
+#[inline]
+fn pi_quotient(err: f64, facold: f64) -> f64 {
+    math::exp(EXPO1 * math::ln(err) - BETA * math::ln(facold))
+}
+
+/// `err^EXPO1` in the same form as [`pi_quotient`].
+#[inline]
+fn err_factor(err: f64) -> f64 {
+    math::exp(EXPO1 * math::ln(err))
+}
+
 /// A step within this fraction of the remaining interval is stretched to it,
 /// so no sliver step is left over.
 const STRETCH: f64 = 1.01;
@@ -256,7 +276,7 @@ impl<const N: usize> Dopri5<N> {
         let h1 = if !(der12 > 1e-15) {
             (h * 1e-3).max(1e-6)
         } else {
-            (0.01 / der12).powf(0.2)
+            math::pow(0.01 / der12, 0.2)
         };
         let h = (100.0 * h).min(h1).min(self.max_step);
         if h.is_finite() && h > 0.0 { h } else { 1e-6 }
@@ -348,10 +368,9 @@ impl<const N: usize> Dopri5<N> {
                 // A clipped step only updates the controller if hnew < h,
                 // i.e. fac > 1; with err < ERR_KEEPS_GUESS and facold ≥ 1e-4,
                 // fac < 1 (see `keeps_guess_bound`), so the update, and its
-                // two powf, would do nothing: skipping it is exact.
+                // logarithms, would do nothing: skipping it is exact.
                 if !(clipped && err < ERR_KEEPS_GUESS && self.facold >= FACOLD_MIN) {
-                    let fac11 = err.powf(EXPO1);
-                    let fac = (fac11 / self.facold.powf(BETA) / SAFE).clamp(FACC2, FACC1);
+                    let fac = (pi_quotient(err, self.facold) / SAFE).clamp(FACC2, FACC1);
                     let mut hnew = (h / fac).min(self.max_step);
                     if self.reject_last {
                         hnew = hnew.min(h);
@@ -378,7 +397,7 @@ impl<const N: usize> Dopri5<N> {
                 t += h;
             } else {
                 // Rejected: shrink, no growth on the next success.
-                let fac11 = err.powf(EXPO1);
+                let fac11 = err_factor(err);
                 self.stats.rejected = self.stats.rejected.saturating_add(1);
                 self.reject_last = true;
                 self.h = h / (fac11 / SAFE).min(FACC1);
@@ -459,6 +478,39 @@ mod tests {
         assert_eq!(s.stats.rhs, u64::MAX);
     }
 
+    /// The logarithmic form of the PI quotient is the quotient of the powers
+    /// to within the rounding of its exponent `x` (relative 2·(1 + |x|)·ε),
+    /// over the errors and memories of a run and beyond; an exact step
+    /// (err = 0) gives 0 and an infinite error an infinite factor, as the
+    /// powers do.
+    #[test]
+    fn pi_quotient_is_the_quotient_of_the_powers() {
+        let within = |got: f64, want: f64, x: f64| {
+            (got / want - 1.0).abs() <= 2.0 * (1.0 + x.abs()) * f64::EPSILON
+        };
+        for i in 0..=3000 {
+            let err = 10f64.powf(-30.0 + 33.0 * i as f64 / 3000.0);
+            for j in 0..=100 {
+                let facold = FACOLD_MIN * 10f64.powf(8.0 * j as f64 / 100.0);
+                let want = math::pow(err, EXPO1) / math::pow(facold, BETA);
+                let x = EXPO1 * err.ln() - BETA * facold.ln();
+                let got = pi_quotient(err, facold);
+                assert!(
+                    within(got, want, x),
+                    "err {err:e}, facold {facold:e}: {got:e}, {want:e}"
+                );
+            }
+            let (got, want) = (err_factor(err), math::pow(err, EXPO1));
+            assert!(
+                within(got, want, EXPO1 * err.ln()),
+                "err {err:e}: {got:e}, {want:e}"
+            );
+        }
+        assert_eq!(pi_quotient(0.0, 1.0), 0.0);
+        assert_eq!(err_factor(0.0), 0.0);
+        assert_eq!(err_factor(f64::INFINITY), f64::INFINITY);
+    }
+
     /// The premise of the shortcut for clipped steps: for every err below
     /// ERR_KEEPS_GUESS and facold ≥ FACOLD_MIN, the computed fac is < 1, so
     /// `hnew = h / fac > h` and the clipped step leaves the controller alone.
@@ -477,7 +529,7 @@ mod tests {
             // state may hold more, and fac only falls as facold grows).
             for j in 0..=400 {
                 let facold = FACOLD_MIN * 10f64.powf(8.0 * j as f64 / 400.0);
-                let fac = (err.powf(EXPO1) / facold.powf(BETA) / SAFE).clamp(FACC2, FACC1);
+                let fac = (pi_quotient(err, facold) / SAFE).clamp(FACC2, FACC1);
                 worst = worst.max(fac);
                 let h = 1e-5;
                 assert!(h / fac > h, "err {err:e}, facold {facold:e}: fac {fac}");

@@ -26,6 +26,7 @@
 //! has to hold `k`, and a restored state continues the same sequence.
 
 use crate::physics::{P1, P2, Params, State, U, V, Y};
+use fmi_layer::math;
 use nalgebra::{SMatrix, SVector};
 
 /// The extended state `[P1, P2, v, y, x_v, w_v]`.
@@ -248,5 +249,5 @@ pub fn normal(seed: i32, k: u64, channel: u64) -> f64 {
     // below 2^63).
     let u1 = open_unit(mix(stream ^ mix(k.wrapping_mul(2))));
     let u2 = open_unit(mix(stream ^ mix(k.wrapping_mul(2).wrapping_add(1))));
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    (-2.0 * math::ln(u1)).sqrt() * math::cos(2.0 * std::f64::consts::PI * u2)
 }
