@@ -13,7 +13,7 @@ import zipfile
 
 import pytest
 
-from conftest import PACKED
+from conftest import PACKED, PLATFORMS, X86_64_WINDOWS
 
 # The elementary functions a Rust f64 method can import from the C library.
 LIBM_FUNCTIONS = {"pow", "exp", "exp2", "expm1", "log", "log2", "log10", "log1p", "sin", "cos",
@@ -44,6 +44,32 @@ def test_shipped_binary_uses_nothing_of_the_system_libm(ident, tmp_path):
     assert (needed, required, functions) == ([], [], []), (
         f"{ident}.so uses the system's libm: NEEDED {needed}, versions required from "
         f"{required}, functions {functions}; call fmi_layer::math instead of the f64 methods")
+
+
+def pe_imports(path):
+    """The functions the Windows DLL `path` imports, by DLL (objdump -p)."""
+    text = subprocess.run(["objdump", "-p", str(path)], capture_output=True, text=True,
+                          check=True, timeout=60).stdout
+    imports = {}
+    for block in text.split("DLL Name: ")[1:]:
+        dll, _, rest = block.partition("\n")
+        names = re.findall(r"^\s+[0-9a-f]+\s+\d+\s+(\S+)", rest.split("\n\n")[0], flags=re.M)
+        imports[dll.strip().lower()] = set(names)
+    return imports
+
+
+@pytest.mark.parametrize("platform", PLATFORMS[1:], ids=lambda p: p.triple)
+@pytest.mark.parametrize("ident", sorted(PACKED))
+def test_the_other_platforms_binaries_import_no_elementary_function(platform, ident):
+    # scripts/cross.sh's aarch64 Linux and x86-64 Windows binaries (as root).
+    path = platform.binary(ident)
+    if platform is X86_64_WINDOWS:
+        imports = pe_imports(path)
+        assert "kernel32.dll" in imports and imports["kernel32.dll"], imports
+        found = {d: sorted(f & LIBM_FUNCTIONS) for d, f in imports.items() if f & LIBM_FUNCTIONS}
+        assert not found, f"{path.name} imports {found}; call fmi_layer::math"
+    else:
+        assert libm_use(path) == ([], [], []), f"{path.name}: {libm_use(path)}"
 
 
 def test_the_reader_sees_a_binary_that_uses_libm(tmp_path):

@@ -5,8 +5,10 @@ as built and run on their platforms, emulated in the Debian 13 folder
 - what each binary exports (exactly the FMI 2.0 and 3.0 functions) and
   imports (aarch64: glibc 2.17 symbol versions at most; Windows: system DLLs
   only, so no MinGW runtime DLL to ship);
-- the closed loop of scenario 5 (realizable_sign) and of the paper's
-  observer run (observer), through the native master cosim-loop built for
+- the closed loop of scenario 5 (realizable_sign), of the paper's
+  observer run (observer), and of observer_1ms_implicit and realistic_1ms,
+  which lean on the elementary functions (fmi_layer::math, docs/libm.md),
+  through the native master cosim-loop built for
   the platform, with the binaries as packed in dist/fmi3/: the record must
   equal, bit for bit, that of the x86-64 Linux binaries through the host's
   cosim-loop;
@@ -132,7 +134,12 @@ def _record(stdout: bytes) -> tuple[dict, bytes]:
 
 
 @pytest.mark.parametrize("platform", [AARCH64_LINUX, X86_64_WINDOWS], ids=lambda p: p.triple)
-@pytest.mark.parametrize("name", ["realizable_sign", "observer"])
+# The last two lean on the elementary functions (the plant's step-size
+# control at 1 ms; with realistic_1ms also the sensors' noise and the
+# spool's transition): with glibc's libm in place of fmi_layer::math their
+# records differ, by up to 1e-10 relative (docs/libm.md).
+@pytest.mark.parametrize("name", ["realizable_sign", "observer", "observer_1ms_implicit",
+                                  "realistic_1ms"])
 def test_the_closed_loop_gives_the_x86_64_linux_record_bit_for_bit(platform, name, run_dir):
     (sc,) = scenarios.select(scenarios.load(), [name])
     cmd = native.command(sc, record=True)
