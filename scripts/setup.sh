@@ -69,7 +69,8 @@ fi
 if [ "$(id -u)" = 0 ]; then
   bash scripts/debian11.sh >/dev/null
   bash scripts/debian13.sh >/dev/null
-  bash scripts/debian13-arm64.sh >/dev/null
+  bash scripts/debian13-arm64.sh >/dev/null ||
+    echo "setup: no arm64 folder (see above): tests/test_platforms.py's fmpy run on arm64 will fail" >&2
 else
   echo "setup: not root: no Debian 11 folder, tests/test_old_glibc.py will skip its load test" >&2
   echo "setup: not root: no Debian 13 folder: no aarch64 or Windows binaries, no build with Rust 1.85" >&2
