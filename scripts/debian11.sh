@@ -23,42 +23,8 @@ say() { echo "debian11.sh: $*" >&2; }
 command -v debootstrap >/dev/null || { say "debootstrap is missing (apt-get install debootstrap)"; exit 1; }
 
 # What the base is made of: a folder made otherwise is made anew.
-base="debootstrap --variant=minbase --include=python3-venv bullseye"
-if ! [ "$(cat "$dir/.base-done" 2>/dev/null)" = "$base" ]; then
-  # The mirror of this machine's own Debian sources (label "Debian", not the
-  # security archive), as apt resolved it.
-  mirror=$(apt-get indextargets --format '$(REPO_URI) $(LABEL)' |
-    awk '$2 == "Debian" { print $1; exit }')
-  [ -n "$mirror" ] || { say "no Debian mirror in this machine's apt sources"; exit 1; }
-  say "$base from $mirror (a few minutes)"
-  rm -rf "$dir.partial"
-  mkdir -p "$(dirname "$dir")"
-  $base "$dir.partial" "$mirror" \
-    >"$(dirname "$dir")/debootstrap.log" 2>&1 ||
-    { say "debootstrap failed; see $(dirname "$dir")/debootstrap.log"; exit 1; }
-  rm -rf "$dir"
-  mv "$dir.partial" "$dir"
-  echo "$base" >"$dir/.base-done"
-fi
+. scripts/debootstrap-once.sh
+base_folder "$dir" debootstrap.log --variant=minbase --include=python3-venv bullseye
 
-if ! cmp -s "$reqs" "$dir/opt/requirements.installed"; then
-  say "installing $reqs into $dir/opt/venv"
-  # pip inside the folder reaches PyPI as pip does here: the same name
-  # servers and certificate bundle, and pip's index/proxy settings if any.
-  cp /etc/resolv.conf "$dir/etc/resolv.conf"
-  cert=${PIP_CERT:-/etc/ssl/certs/ca-certificates.crt}
-  cp "$cert" "$dir/opt/host-ca.crt"
-  cp "$reqs" "$dir/opt/requirements.txt"
-  rm -rf "$dir/opt/venv"
-  env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LANG=C.UTF-8 \
-    ${PIP_INDEX_URL:+PIP_INDEX_URL=$PIP_INDEX_URL} \
-    ${PIP_EXTRA_INDEX_URL:+PIP_EXTRA_INDEX_URL=$PIP_EXTRA_INDEX_URL} \
-    ${https_proxy:+https_proxy=$https_proxy} ${HTTPS_PROXY:+HTTPS_PROXY=$HTTPS_PROXY} \
-    chroot "$dir" /bin/sh -ec '
-      python3 -m venv /opt/venv
-      /opt/venv/bin/pip install --quiet --disable-pip-version-check --no-cache-dir \
-        --cert /opt/host-ca.crt --only-binary=:all: --no-deps -r /opt/requirements.txt
-      /opt/venv/bin/python -c "import fmpy, numpy"'
-  cp "$reqs" "$dir/opt/requirements.installed"
-fi
+fmpy_venv "$dir" "$reqs"
 echo "$dir"

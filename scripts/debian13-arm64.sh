@@ -37,37 +37,8 @@ if ! [ -e "$binfmt/hydraulic-servo-aarch64" ]; then
   echo ":hydraulic-servo-aarch64:M::$magic:$mask:$qemu:F" >"$binfmt/register"
 fi
 
-base="debootstrap --arch=arm64 --variant=minbase --include=python3-venv trixie"
-if ! [ "$(cat "$dir/.base-done" 2>/dev/null)" = "$base" ]; then
-  mirror=$(apt-get indextargets --format '$(REPO_URI) $(LABEL)' |
-    awk '$2 == "Debian" { print $1; exit }')
-  [ -n "$mirror" ] || { say "no Debian mirror in this machine's apt sources"; exit 1; }
-  say "$base from $mirror (several minutes)"
-  for m in "$dir.partial/proc" "$dir.partial/sys"; do mountpoint -q "$m" && umount "$m"; done
-  rm -rf "$dir.partial"
-  mkdir -p "$(dirname "$dir")"
-  $base "$dir.partial" "$mirror" >"$(dirname "$dir")/debootstrap13-arm64.log" 2>&1 ||
-    { say "debootstrap failed; see $(dirname "$dir")/debootstrap13-arm64.log"; exit 1; }
-  for m in "$dir.partial/proc" "$dir.partial/sys"; do mountpoint -q "$m" && umount "$m"; done
-  rm -rf "$dir"
-  mv "$dir.partial" "$dir"
-  echo "$base" >"$dir/.base-done"
-fi
+. scripts/debootstrap-once.sh
+base_folder "$dir" debootstrap13-arm64.log --arch=arm64 --variant=minbase --include=python3-venv trixie
 
-if ! cmp -s "$reqs" "$dir/opt/requirements.installed"; then
-  say "installing $reqs into $dir/opt/venv"
-  cp /etc/resolv.conf "$dir/etc/resolv.conf"
-  cp "${PIP_CERT:-/etc/ssl/certs/ca-certificates.crt}" "$dir/opt/host-ca.crt"
-  cp "$reqs" "$dir/opt/requirements.txt"
-  rm -rf "$dir/opt/venv"
-  env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LANG=C.UTF-8 \
-    ${PIP_INDEX_URL:+PIP_INDEX_URL=$PIP_INDEX_URL} \
-    ${https_proxy:+https_proxy=$https_proxy} ${HTTPS_PROXY:+HTTPS_PROXY=$HTTPS_PROXY} \
-    chroot "$dir" /bin/sh -ec '
-      python3 -m venv /opt/venv
-      /opt/venv/bin/pip install --quiet --disable-pip-version-check --no-cache-dir \
-        --cert /opt/host-ca.crt --only-binary=:all: --no-deps -r /opt/requirements.txt
-      /opt/venv/bin/python -c "import fmpy, numpy"'
-  cp "$reqs" "$dir/opt/requirements.installed"
-fi
+fmpy_venv "$dir" "$reqs"
 echo "$dir"

@@ -67,20 +67,8 @@ fi
 
 command -v debootstrap >/dev/null || { say "debootstrap is missing (apt-get install debootstrap)"; exit 1; }
 
-base="debootstrap --variant=minbase trixie"
-if ! [ "$(cat "$dir/.base-done" 2>/dev/null)" = "$base" ]; then
-  mirror=$(apt-get indextargets --format '$(REPO_URI) $(LABEL)' |
-    awk '$2 == "Debian" { print $1; exit }')
-  [ -n "$mirror" ] || { say "no Debian mirror in this machine's apt sources"; exit 1; }
-  say "$base from $mirror"
-  rm -rf "$dir.partial"
-  mkdir -p "$(dirname "$dir")"
-  $base "$dir.partial" "$mirror" >"$(dirname "$dir")/debootstrap13.log" 2>&1 ||
-    { say "debootstrap failed; see $(dirname "$dir")/debootstrap13.log"; exit 1; }
-  rm -rf "$dir"
-  mv "$dir.partial" "$dir"
-  echo "$base" >"$dir/.base-done"
-fi
+. scripts/debootstrap-once.sh
+base_folder "$dir" debootstrap13.log --variant=minbase trixie
 
 # rustc 1.85.1 is trixie's; its arm64 std comes with libstd-rust-dev:arm64.
 packages="ca-certificates gcc libc6-dev rustc cargo rust-src libstd-rust-dev:arm64 gcc-aarch64-linux-gnu

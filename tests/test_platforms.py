@@ -38,21 +38,13 @@ import pytest
 from conftest import (AARCH64_LINUX, CROSS, PACKED, PACKED3, PACKED_AARCH64, PLATFORMS, ROOT,
                       X86_64_LINUX, X86_64_WINDOWS)
 from cosim import native, scenarios
+from test_c_abi import FUNCTIONS
 
 pytestmark = pytest.mark.skipif(not CROSS, reason="the other platforms are built as root only "
                                 "(scripts/cross.sh); HYDRAULIC_SERVO_CROSS=0 or not root")
 
 FOLDER = pathlib.Path("/var/cache/hydraulic-servo/debian13")
-FMI2 = """GetTypesPlatform GetVersion SetDebugLogging Instantiate FreeInstance
-SetupExperiment EnterInitializationMode ExitInitializationMode Terminate Reset
-GetReal GetInteger GetBoolean GetString SetReal SetInteger SetBoolean SetString
-GetFMUstate SetFMUstate FreeFMUstate SerializedFMUstateSize SerializeFMUstate
-DeSerializeFMUstate GetDirectionalDerivative SetRealInputDerivatives
-GetRealOutputDerivatives DoStep CancelStep GetStatus GetRealStatus
-GetIntegerStatus GetBooleanStatus GetStringStatus
-SetTime SetContinuousStates GetContinuousStates GetDerivatives
-GetNominalsOfContinuousStates GetEventIndicators EnterEventMode
-NewDiscreteStates EnterContinuousTimeMode CompletedIntegratorStep""".split()
+FMI2 = FUNCTIONS  # every FMI 2.0 function, as tests/test_c_abi.py lists them
 RUNNER = {AARCH64_LINUX.triple: "qemu-aarch64 -L /usr/aarch64-linux-gnu", X86_64_WINDOWS.triple: "wine"}
 IDS = sorted(PACKED3)
 

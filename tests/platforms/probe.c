@@ -41,6 +41,17 @@ static void report(const char *name, int ok, int status) {
 
 #define F(name) fmi2##name##TYPE *name = (fmi2##name##TYPE *)SYM(lib, "fmi2" #name)
 
+static fmi2SetupExperimentTYPE *SetupExperiment;
+static fmi2EnterInitializationModeTYPE *EnterInitializationMode;
+static fmi2ExitInitializationModeTYPE *ExitInitializationMode;
+
+/* Setup (no tolerance, start 0, no stop time) and initialization, defaults kept. */
+static fmi2Status initialize(fmi2Component c) {
+    fmi2Status s = SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
+    s = s == fmi2OK ? EnterInitializationMode(c) : s;
+    return s == fmi2OK ? ExitInitializationMode(c) : s;
+}
+
 int main(int argc, char **argv) {
     if (argc != 3) { fprintf(stderr, "usage: probe LIBRARY GUID\n"); return 2; }
 #ifdef _WIN32
@@ -50,8 +61,10 @@ int main(int argc, char **argv) {
 #endif
     if (!lib) { fprintf(stderr, "probe: cannot load %s\n", argv[1]); return 2; }
     const char *guid = argv[2];
-    F(GetVersion); F(GetTypesPlatform); F(Instantiate); F(FreeInstance); F(SetupExperiment);
-    F(EnterInitializationMode); F(ExitInitializationMode); F(Terminate); F(DoStep);
+    F(GetVersion); F(GetTypesPlatform); F(Instantiate); F(FreeInstance); F(Terminate); F(DoStep);
+    SetupExperiment = (fmi2SetupExperimentTYPE *)SYM(lib, "fmi2SetupExperiment");
+    EnterInitializationMode = (fmi2EnterInitializationModeTYPE *)SYM(lib, "fmi2EnterInitializationMode");
+    ExitInitializationMode = (fmi2ExitInitializationModeTYPE *)SYM(lib, "fmi2ExitInitializationMode");
     F(GetReal); F(SetReal); F(SerializedFMUstateSize); F(SerializeFMUstate);
     F(DeSerializeFMUstate); F(GetFMUstate); F(FreeFMUstate);
     if (!GetVersion || !Instantiate || !DeSerializeFMUstate) {
@@ -97,9 +110,7 @@ int main(int argc, char **argv) {
 
     c = Instantiate("probe", fmi2CoSimulation, guid, "", &callbacks, fmi2False, fmi2False);
     first_message[0] = '\0'; /* the warning that "" is no resource location */
-    s = SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
-    s = s == fmi2OK ? EnterInitializationMode(c) : s;
-    s = s == fmi2OK ? ExitInitializationMode(c) : s;
+    s = initialize(c);
     report("initialization", s == fmi2OK, s);
     s = DoStep(c, 0.0, -1e-3, fmi2True);
     report("a negative step is refused", s == fmi2Error && first_message[0], s);
@@ -107,9 +118,7 @@ int main(int argc, char **argv) {
 
     c = Instantiate("probe", fmi2CoSimulation, guid, "", &callbacks, fmi2False, fmi2False);
     first_message[0] = '\0'; /* the warning that "" is no resource location */
-    s = SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
-    s = s == fmi2OK ? EnterInitializationMode(c) : s;
-    s = s == fmi2OK ? ExitInitializationMode(c) : s;
+    s = initialize(c);
     s = s == fmi2OK ? DoStep(c, NAN, 1e-3, fmi2True) : s;
     report("a NaN communication point is refused", s == fmi2Error && first_message[0], s);
     FreeInstance(c);
@@ -118,9 +127,7 @@ int main(int argc, char **argv) {
      * values printed exactly, and a state saved, serialized and restored. */
     c = Instantiate("probe", fmi2CoSimulation, guid, "", &callbacks, fmi2False, fmi2False);
     first_message[0] = '\0'; /* the warning that "" is no resource location */
-    s = SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
-    s = s == fmi2OK ? EnterInitializationMode(c) : s;
-    s = s == fmi2OK ? ExitInitializationMode(c) : s;
+    s = initialize(c);
     for (int k = 0; k < 200 && s == fmi2OK; k++) s = DoStep(c, k * 1e-3, 1e-3, fmi2True);
     report("200 steps", s == fmi2OK, s);
     fmi2ValueReference vr[8] = {0, 1, 2, 3, 4, 5, 6, 7};
