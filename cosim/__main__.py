@@ -83,10 +83,45 @@ def _parser(prog: str) -> argparse.ArgumentParser:
     return ap
 
 
+# Options whose value may start with "-": argparse takes "--step -1e-5" for
+# two options ("-1e-5" is not one of the negative numbers it recognises), so
+# such a value is joined to its option ("--step=-1e-5") before parsing.
+VALUE_OPTIONS = ("--step", "--set")
+
+
+def _join_dash_values(argv: list[str]) -> list[str]:
+    """argv with "--step -X" and "--set -X" written "--step=-X", "--set=-X"
+    when -X is a value: a number, or any "-..." that is not an option ("--...", -h)."""
+    out, i = [], 0
+    while i < len(argv):
+        tok = argv[i]
+        nxt = argv[i + 1] if i + 1 < len(argv) else None
+        if tok in VALUE_OPTIONS and nxt is not None and nxt.startswith("-") and nxt != "-h" and (
+                not nxt.startswith("--") or _is_number(nxt)):
+            out.append(f"{tok}={nxt}")
+            i += 2
+            continue
+        if tok == "--":
+            out += argv[i:]
+            break
+        out.append(tok)
+        i += 1
+    return out
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def main(argv=None, prog="python -m cosim") -> int:
     t_start = time.perf_counter()
-    args = _parser(prog).parse_args(argv)
-    args.command = f"{prog} " + shlex.join(sys.argv[1:] if argv is None else argv)
+    given = sys.argv[1:] if argv is None else list(argv)
+    args = _parser(prog).parse_args(_join_dash_values(given))
+    args.command = f"{prog} " + shlex.join(given)
     if args.cmd == "linearize":
         return _linearize(args)
     if args.cmd == "sweep":

@@ -347,3 +347,32 @@ def test_stop_time_from_the_command_line(short):
     out = run_short(short, "--set", "stop_time=0.02", "--out", "res")
     assert out.returncode == 0, out.stderr
     assert len(csvfile.read(short / "res" / "short+stop_time=0.02.csv")[0]["t"]) == 201
+
+
+# --- values that start with "-" ------------------------------------------------------
+
+@pytest.mark.parametrize("args, needle", [
+    (["--step", "-1e-5"], "step=-1e-5: step (communication step h [s]) must be > 0"),
+    (["--step", "-.5e-3"], "step=-.5e-3: step (communication step h [s]) must be > 0"),
+    (["--set", "-kl=1"], "--set -kl=1: "),
+])
+def test_a_value_that_starts_with_a_minus_is_a_value(short, args, needle):
+    out = run_short(short, *args, "--out", "res")
+    assert out.returncode == 2 and "Traceback" not in out.stderr, out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0] and "expected one argument" not in lines[0], out.stderr
+    assert not (short / "res").exists()
+
+
+def test_a_negative_value_is_set(short):
+    out = run_short(short, "--set", "plant.F_load=-2000", "--set", "stop_time=0.01", "--out", "res")
+    assert out.returncode == 0, out.stderr
+    assert "plant.F_load = -2000" in (short / "res" / "summary.md").read_text()
+
+
+def test_linearize_takes_a_value_that_starts_with_a_minus(tmp_path):
+    out = hs(["linearize", "--set", "-kl=1"], tmp_path)
+    assert out.returncode == 2 and "expected one argument" not in out.stderr, out.stderr
+    assert "--set -kl=1: " in out.stderr and len(out.stderr.strip().splitlines()) == 1, out.stderr
+    assert not (tmp_path / "results").exists()
+
