@@ -231,12 +231,39 @@ def _linearize(args) -> int:
         params = {k.removeprefix("plant."): v for k, v in values.items()}
         res = linearize.run(plant, args.y, params, args.out,
                             given={k.removeprefix("plant."): v for k, v in given.items()})
+    except settings.BadSetting as e:
+        print(f"cosim linearize: {_controller_setting(args.set, args.dist, str(e)) or e}", file=sys.stderr)
+        return 2
     except (CosimError, ValueError, OSError) as e:
         print(f"cosim linearize: {e}", file=sys.stderr)
         return 2
     print(linearize.describe(res))
     print(f"wrote {args.out}/linearization.json and {args.out}/bode.png")
     return 0
+
+
+def _controller_setting(texts, dist, error: str) -> str:
+    """For linearize's --set refused with `error`: if the setting refused is
+    NAME or controller.NAME of the controller FMU, the message that says
+    linearize uses the plant FMU alone; else ""."""
+    fmus = fmus_in(dist)
+    try:
+        every = settings.variables(fmus, ("plant", "controller"))
+    except Exception:  # noqa: BLE001  (then the plain message)
+        return ""
+    for text in texts:
+        if not error.startswith(f"--set {text}:"):
+            continue
+        key = text.partition("=")[0].strip()
+        comp, dot, name = key.rpartition(".")
+        if (comp == "controller" or not dot) and name in every["controller"] and name not in every["plant"]:
+            return (f"--set {text}: linearize trims and linearizes the plant FMU alone "
+                    f"({fmus['plant'].name}); {name!r} is a variable of the controller FMU "
+                    f"({fmus['controller'].name}), which linearize does not use")
+        if comp == "controller":
+            return (f"--set {text}: linearize trims and linearizes the plant FMU alone "
+                    f"({fmus['plant'].name}); it takes NAME or plant.NAME")
+    return ""
 
 
 def cli():

@@ -60,7 +60,7 @@ def _why_not(comp: str, name: str, var, connected: dict) -> str:
     return f"{comp}.{name} is {kind} of the {comp} FMU, not settable"
 
 
-def _closest(word: str, names) -> str:
+def closest(word: str, names) -> str:
     """"; did you mean ...?" with the settable names (COMPONENT.NAME) closest
     to `word` by their NAME: difflib's, then those that start with it."""
     bare = word.rpartition(".")[2]
@@ -84,7 +84,7 @@ def resolve(key: str, allowed: dict, connected: dict) -> tuple[str, str]:
         ok, every = allowed[comp]
         if name not in ok:
             names = [f"{comp}.{n}" for n in ok]
-            raise BadSetting(_why_not(comp, name, every.get(name), connected) + _closest(key, names))
+            raise BadSetting(_why_not(comp, name, every.get(name), connected) + closest(key, names))
         return comp, name
     names = [f"{c}.{n}" for c, (ok, _) in allowed.items() for n in ok]
     hits = [c for c, (ok, _) in allowed.items() if name in ok]
@@ -95,8 +95,8 @@ def resolve(key: str, allowed: dict, connected: dict) -> tuple[str, str]:
                          f"{' or '.join(f'{c}.{name}' for c in hits)}")
     for c, (_, every) in allowed.items():
         if name in every:
-            raise BadSetting(_why_not(c, name, every[name], connected) + _closest(name, names))
-    raise BadSetting(f"no FMU has a settable variable {name!r}" + _closest(name, names))
+            raise BadSetting(_why_not(c, name, every[name], connected) + closest(name, names))
+    raise BadSetting(f"no FMU has a settable variable {name!r}" + closest(name, names))
 
 
 def _number(text: str) -> float:

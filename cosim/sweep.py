@@ -38,7 +38,7 @@ import uuid
 
 import numpy as np
 
-from . import native, runner, scenarios
+from . import native, runner, scenarios, settings
 from .fmu import CosimError
 from .scenarios import Scenario
 
@@ -89,9 +89,13 @@ def check_axes(axes: list[Axis], fmus=None):
     files = {**native.FMUS, **(fmus or {})}
     for a in axes:
         comp, name = scenarios.split_key(a.key)
-        var = native.fmu_file(files[comp]).variables.get(name)
+        every = native.fmu_file(files[comp]).variables
+        var = every.get(name)
         if var is None:
-            raise ValueError(f"{a.key}: the {comp} FMU has no variable {name!r}")
+            names = [f"{comp}.{n}" for n, v in settings.settable(comp, every, settings.CONNECTED).items()
+                     if v.type == "Real"]
+            raise ValueError(f"--vary {a.key}: the {comp} FMU has no variable {name!r}"
+                             + settings.closest(a.key, names))
         if var.causality not in ("parameter", "input") or name in CONNECTED[comp]:
             raise ValueError(f"{a.key}: only parameters and unconnected inputs can be varied "
                              f"({name} is {'connected' if name in CONNECTED[comp] else var.causality})")

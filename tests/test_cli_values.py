@@ -376,3 +376,23 @@ def test_linearize_takes_a_value_that_starts_with_a_minus(tmp_path):
     assert "--set -kl=1: " in out.stderr and len(out.stderr.strip().splitlines()) == 1, out.stderr
     assert not (tmp_path / "results").exists()
 
+
+# --- names: suggestions, and what linearize uses -------------------------------------
+
+def test_sweep_suggests_the_name_meant(short):
+    out = hs(["sweep", "short", "--file", "short.toml", "--vary", "plant.kll=140000:160000", "--samples", "2",
+              "--quiet", "--out", "sw"], short)
+    assert out.returncode == 2 and "Traceback" not in out.stderr, out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and "plant.kll" in lines[0] and "did you mean plant.kl?" in lines[0], out.stderr
+    assert not (short / "sw").exists()
+
+
+@pytest.mark.parametrize("assignment", ["lambda=3", "controller.lambda=3"])
+def test_linearize_says_it_uses_only_the_plant(tmp_path, assignment):
+    out = hs(["linearize", "--set", assignment], tmp_path)
+    assert out.returncode == 2 and "Traceback" not in out.stderr, out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and f"--set {assignment}" in lines[0], out.stderr
+    assert "plant FMU alone" in lines[0] and "controller FMU" in lines[0], lines[0]
+    assert not (tmp_path / "results").exists()
