@@ -22,7 +22,7 @@ import shlex
 import sys
 import time
 
-from . import limits, report, runner, scenarios, settings, ssp
+from . import fmucheck, limits, report, runner, scenarios, settings, ssp
 
 DIST_ENV = runner.DIST_ENV
 fmus_in = runner.fmus_in
@@ -137,6 +137,11 @@ def main(argv=None, prog="python -m cosim") -> int:
     if missing:
         print(missing, file=sys.stderr)
         return 2
+    try:
+        fmucheck.check_all(fmus_in(args.dist, fmi))
+    except fmucheck.BadFMU as e:
+        print(f"cosim: {e}", file=sys.stderr)
+        return 2
     if args.cmd == "limits":
         for name in limits.write_all(args.out, fmus_in(args.dist)):
             print(f"wrote {args.out}/{name}")
@@ -226,6 +231,7 @@ def _linearize(args) -> int:
         print(missing.replace("cosim:", "cosim linearize:", 1), file=sys.stderr)
         return 2
     try:
+        fmucheck.check(plant, "plant")
         values, given = settings.parse(args.set, {"plant": plant}, components=("plant",), master=False,
                                        connected=settings.TRIMMED)
         params = {k.removeprefix("plant."): v for k, v in values.items()}

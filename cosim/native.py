@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from fmpy import read_model_description
 
-from . import metrics
+from . import fmucheck, metrics
 from .fmu import CosimError, enum_value
 from .runner import FMUS, ROOT
 from .scenarios import Scenario
@@ -57,6 +57,7 @@ class FmuFile:
 
 @functools.lru_cache(maxsize=16)
 def _fmu_file(path: str, mtime_ns: int, size: int) -> FmuFile:
+    fmucheck.check(path)
     data = pathlib.Path(path).read_bytes()
     sha = hashlib.sha256(data).hexdigest()
     md = read_model_description(path)

@@ -38,7 +38,7 @@ import uuid
 
 import numpy as np
 
-from . import native, runner, scenarios, settings
+from . import fmucheck, native, runner, scenarios, settings
 from .fmu import CosimError
 from .scenarios import Scenario
 
@@ -453,6 +453,7 @@ def main(args, t_start: float) -> int:
             if args.samples != n:
                 raise ValueError(f"--grid runs the full factorial ({n} samples); drop --samples {args.samples}")
         fmus = runner.fmus_in(args.dist)
+        fmucheck.check_all(fmus)
         sw = run(sc, axes, samples=args.samples, seed=args.seed, grid=args.grid, scheduler=args.scheduler,
                  fmus=fmus, progress=not args.quiet, t_start=t_start)
     except (ValueError, OSError, CosimError) as e:
