@@ -40,7 +40,7 @@ def _parser(prog: str) -> argparse.ArgumentParser:
     run.add_argument("--list", action="store_true", help="list the scenarios with their titles, and exit")
     run.add_argument("--jobs", type=int, default=os.cpu_count(), help="parallel processes (default: cores)")
     run.add_argument("--out", metavar="DIR", help="output directory (default: results/, or with "
-                     "--set or --step results/<the overrides>/)")
+                     "--set or --step results/<the --scenario names>+<the overrides>/)")
     run.add_argument("--file", default=str(scenarios.DEFAULT_FILE), help=FILE_HELP)
     run.add_argument("--quiet", action="store_true", help="no progress lines")
     run.add_argument("--dist", help=DIST_HELP)
@@ -195,8 +195,23 @@ def _overridden(chosen, args) -> list:
         sc.n_steps  # noqa: B018  (ValueError for a step that does not divide the stop time)
         out.append(sc)
     if args.out is None:
-        args.out = "results" + (f"/{scenarios.overrides_slug(given)}" if given else "")
+        args.out = "results" + (f"/{_tuned_folder(args.scenario, given)}" if given else "")
     return out
+
+
+def _tuned_folder(names, given: dict) -> str:
+    """The folder of a tuned run under results/: the scenarios chosen with
+    --scenario (none: all of the file) and the overrides, so that two tuned
+    runs of different scenarios never share one."""
+    slug = scenarios.overrides_slug(given)
+    if not names:
+        return slug
+    prefix = "+".join(dict.fromkeys(names))  # in command-line order, each once
+    if len(prefix) > 120:  # a name a file system takes
+        import hashlib
+
+        prefix = f"{len(set(names))}-scenarios-{hashlib.sha1(prefix.encode()).hexdigest()[:10]}"
+    return f"{prefix}+{slug}"
 
 
 def _run(chosen, args, fmus) -> int:

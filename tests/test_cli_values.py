@@ -396,3 +396,28 @@ def test_linearize_says_it_uses_only_the_plant(tmp_path, assignment):
     assert len(lines) == 1 and f"--set {assignment}" in lines[0], out.stderr
     assert "plant FMU alone" in lines[0] and "controller FMU" in lines[0], lines[0]
     assert not (tmp_path / "results").exists()
+
+
+# --- tuned runs of different scenarios keep their own folders ------------------------
+
+TWO = SHORT + """
+[[scenario]]
+name = "other"
+title = "The same start with lambda = 60"
+controller = { law = "ISMC_realizable", switching = "sign", lambda = 60.0, discretization = "implicit" }
+"""
+
+
+def test_tuned_runs_of_two_scenarios_do_not_overwrite_each_other(tmp_path):
+    (tmp_path / "two.toml").write_text(TWO)
+    for name in ("short", "other"):
+        out = hs(["run", "--file", "two.toml", "--jobs", "1", "--quiet", "--scenario", name,
+                  "--step", "5e-4", "--set", "stop_time=0.01"], tmp_path)
+        assert out.returncode == 0, out.stderr
+    slug = "stop_time=0.01+step=5e-4"  # --set first, then --step
+    for name in ("short", "other"):
+        res = tmp_path / "results" / f"{name}+{slug}"
+        assert (res / f"{name}+{slug}.csv").is_file(), sorted(p.name for p in (tmp_path / "results").iterdir())
+        text = (res / "summary.md").read_text()
+        assert f"--scenario {name} " in text and f"`{name}`" in text, text
+    assert not (tmp_path / "results" / slug).exists()
