@@ -7,6 +7,7 @@ import os
 import pathlib
 import re
 import shutil
+import struct
 import subprocess
 import sys
 import zipfile
@@ -39,8 +40,14 @@ def _truncated(src, dst):
 
 
 def _flipped(src, dst):
+    """One byte flipped in the middle of the linux64 binary's compressed bytes."""
     data = bytearray(pathlib.Path(src).read_bytes())
-    data[len(data) // 2] ^= 0xFF  # in the binary's compressed bytes
+    with zipfile.ZipFile(src) as z:
+        info = z.getinfo("binaries/linux64/HydraulicServo.so")
+    # The local header: 30 bytes, then the name and the extra field.
+    name_len, extra_len = struct.unpack_from("<HH", data, info.header_offset + 26)
+    start = info.header_offset + 30 + name_len + extra_len
+    data[start + info.compress_size // 2] ^= 0xFF
     pathlib.Path(dst).write_bytes(bytes(data))
 
 
