@@ -168,14 +168,7 @@ impl Prediction {
     pub fn e_model(&self, u: f64, s1: f64) -> EModel {
         let slope = if u >= 0.0 { self.slope.0 } else { self.slope.1 };
         let valve = slope * s1 / self.h * u;
-        EModel {
-            valve: if valve.is_finite() { valve } else { 0.0 },
-            stiffness: if self.stiffness.is_finite() {
-                self.stiffness
-            } else {
-                0.0
-            },
-        }
+        EModel::finite(valve, self.stiffness)
     }
 }
 
@@ -187,6 +180,18 @@ pub struct EModel {
     pub valve: f64,
     /// B·(S1²/V1 + S2²/V2) [N/m].
     pub stiffness: f64,
+}
+
+impl EModel {
+    /// The model of these terms, a term that is not finite (outside the
+    /// stroke, or a state the law cannot model) taken as 0.
+    fn finite(valve: f64, stiffness: f64) -> EModel {
+        let or_zero = |x: f64| if x.is_finite() { x } else { 0.0 };
+        EModel {
+            valve: or_zero(valve),
+            stiffness: or_zero(stiffness),
+        }
+    }
 }
 
 fn root(x: f64) -> f64 {
@@ -227,14 +232,7 @@ pub fn pressures_from_force(cfg: &Config, hyd: &Hydraulics, e: f64) -> [(f64, f6
 pub fn e_model_of_gains(p: &Prediction, u: f64) -> EModel {
     let g = if u >= 0.0 { p.gains.0 } else { p.gains.1 };
     let valve = g * u;
-    EModel {
-        valve: if valve.is_finite() { valve } else { 0.0 },
-        stiffness: if p.stiffness.is_finite() {
-            p.stiffness
-        } else {
-            0.0
-        },
-    }
+    EModel::finite(valve, p.stiffness)
 }
 
 /// The nominal model's Ė under the command `u` at position `y`, with the
@@ -251,14 +249,7 @@ pub fn e_model(cfg: &Config, hyd: &Hydraulics, y: f64, e: f64, u: f64) -> EModel
     let (v1, v2) = (hyd.v0 + d.s1 * y, hyd.v0 - d.s2 * y);
     let stiffness = hyd.bulk * (d.s1 * d.s1 / v1 + d.s2 * d.s2 / v2);
     let valve = g * u;
-    EModel {
-        valve: if valve.is_finite() { valve } else { 0.0 },
-        stiffness: if stiffness.is_finite() {
-            stiffness
-        } else {
-            0.0
-        },
-    }
+    EModel::finite(valve, stiffness)
 }
 
 /// The one-step prediction of σ from the samples `s`, for a period `h`.
@@ -398,14 +389,7 @@ impl SpoolModel {
     pub fn e_model(&self, p: &Prediction, spool: [f64; 2], u: f64, h: f64) -> EModel {
         let g = if u >= 0.0 { p.gains.0 } else { p.gains.1 };
         let valve = g * self.integral(spool, u, h) / h;
-        EModel {
-            valve: if valve.is_finite() { valve } else { 0.0 },
-            stiffness: if p.stiffness.is_finite() {
-                p.stiffness
-            } else {
-                0.0
-            },
-        }
+        EModel::finite(valve, p.stiffness)
     }
 }
 
