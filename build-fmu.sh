@@ -5,7 +5,7 @@
 # (FMI 2.0, the aarch64 binary in binaries/linux64/) and
 # dist/fmi3/<ModelIdentifier>.fmu (FMI 3.0, binaries/x86_64-linux/,
 # aarch64-linux/ and x86_64-windows/), all with the same documentation:
-#   1. the release cdylibs, linked by zig (cargo-zigbuild) against glibc 2.17
+#   1. the release cdylibs (cargo fmu build, as below), linked by zig (cargo-zigbuild) against glibc 2.17
 #      symbol versions, so that they load on glibc 2.17 and newer. These are
 #      the shipped binaries: target/x86_64-unknown-linux-gnu/release/lib*.so
 #      (the directory of the triple; the host tools stay in target/release/),
@@ -19,7 +19,9 @@
 #   3. both versions' modelDescription.xml and documentation/ from the
 #      variable tables (copies kept in modelDescription/generated/<id>/, the
 #      FMI 3.0 XML as modelDescription-fmi3.xml), and the zip archives with
-#      fixed entry order and timestamps (fmu-pack);
+#      fixed entry order and timestamps: `cargo fmu build` (cargo-fmu/), one
+#      model at a time, the path any model crate takes; `fmu-pack docs` then
+#      writes the README's variables tables and the value-reference header;
 #   4. target/release/cosim-loop, the native master `python -m cosim sweep` runs
 #      (a separate cargo call, so it cannot change the FMUs' feature set).
 set -euo pipefail
@@ -41,28 +43,31 @@ export CARGO_ZIGBUILD_PYTHON_PATH="$PWD/.venv/bin/python"
 # (manylinux2014's level); tests/test_old_glibc.py checks them against it.
 GLIBC_BASELINE=2.17
 TRIPLE=x86_64-unknown-linux-gnu
-BINARIES=target/$TRIPLE/release
 
 cargo build --release --quiet -p model-description --bin fmu-pack
+cargo build --release --quiet -p cargo-fmu
 packages=()
-while read -r package _; do packages+=(-p "$package"); done < <(target/release/fmu-pack list)
-cargo zigbuild --release --quiet --target "$TRIPLE.$GLIBC_BASELINE" "${packages[@]}"
-printf '%s\n' "target: $TRIPLE" "compiler: $(rustc -V)" \
-  "linker: zig $(.venv/bin/python -m ziglang version) cc (cargo-zigbuild), glibc $GLIBC_BASELINE symbol versions" \
-  >"$BINARIES/fmu-build.txt"
+while read -r package _; do packages+=("$package"); done < <(target/release/fmu-pack list)
 also=()
 if [ "$(id -u)" = 0 ] && [ "${HYDRAULIC_SERVO_CROSS:-1}" != 0 ]; then
   bash scripts/cross.sh
   for t in aarch64-unknown-linux-gnu x86_64-pc-windows-gnu; do
-    also+=(--also "$t=target/$t/release")
+    also+=(--binaries "$t=target/$t/release")
   done
 else
   echo "build-fmu.sh: only the x86-64 Linux binaries (the others need root: scripts/cross.sh)" >&2
 fi
+# One model at a time, the same command a user runs for their own model:
+# `cargo fmu build -p PACKAGE` builds that cdylib alone (here linked by zig
+# against glibc 2.17 symbol versions) and packs its FMUs.
+for package in "${packages[@]}"; do
+  target/release/cargo-fmu fmu build --manifest-path Cargo.toml --package "$package" \
+    --target "$TRIPLE" --glibc "$GLIBC_BASELINE" "${also[@]}" \
+    --out dist --keep modelDescription/generated
+done
 cbindgen --quiet --config cbindgen.toml --lang c fmi-layer/src/fmi2/c_api.rs \
   -o include/hydraulic_servo_fmu.h
 cbindgen --quiet --config cbindgen3.toml --lang c fmi-layer/src/fmi3/c_api.rs \
   -o include/hydraulic_servo_fmu3.h
-target/release/fmu-pack "${also[@]}" "$BINARIES" dist modelDescription/generated README.md \
-  include/fmu_value_references.h
+target/release/fmu-pack docs README.md include/fmu_value_references.h
 cargo build --release --quiet -p fmi-host --bin cosim-loop

@@ -47,7 +47,10 @@ for triple in "${triples[@]}"; do
       linker="zig $("$dir/opt/ziglang/zig" version) cc, glibc 2.17 symbol versions"
       ext=.so pre=lib exe= ;;
     x86_64-pc-windows-gnu)
+      # --no-insert-timestamp: the PE header's link time would make every
+      # build's DLL differ (reproducible builds).
       build="env RUSTC_BOOTSTRAP=1 CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc"
+      build+=" CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS=-Clink-arg=-Wl,--no-insert-timestamp"
       build+=" cargo build -Zbuild-std=std,panic_unwind --target $triple"
       linker="x86_64-w64-mingw32-gcc (mingw-w64), C runtime msvcrt.dll, libgcc static"
       ext=.dll pre= exe=.exe ;;

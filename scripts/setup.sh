@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what the build and the tests need on a fresh machine: cbindgen and
-# cargo-zigbuild (crates.io), the pinned Python packages in .venv (PyPI; zig
+# cargo-zigbuild (crates.io), `cargo fmu` (cargo-fmu, from this checkout), the pinned Python packages in .venv (PyPI; zig
 # among them, as `ziglang`), the cosim package in .venv (editable, with its
 # `hydraulic-servo` command), Debian tools (chromium among them), and, as
 # root, the Debian 11 folder in which tests/test_old_glibc.py loads the FMUs
@@ -30,6 +30,10 @@ if ! cargo-zigbuild --version 2>/dev/null | grep -q "$CARGO_ZIGBUILD_VERSION"; t
   echo "setup: installing cargo-zigbuild $CARGO_ZIGBUILD_VERSION"
   cargo install --locked --quiet cargo-zigbuild --version "$CARGO_ZIGBUILD_VERSION"
 fi
+# `cargo fmu`, the exporter, from this checkout (its scaffolds and packer
+# point at this checkout's fmi-layer and modelDescription).
+echo "setup: installing cargo-fmu from $(pwd)/cargo-fmu"
+cargo install --locked --quiet --force --path cargo-fmu --target-dir target/cargo-install
 
 # Debian packages by the command they bring: objdump reads the binaries'
 # glibc versions, debootstrap builds the Debian 11 folder (root only),

@@ -66,8 +66,18 @@ X86_64_WINDOWS = Platform("x86_64-pc-windows-gnu", "", ".dll", "win64", "", "x86
 # (scripts/cross.sh, in the Debian 13 folder), unless HYDRAULIC_SERVO_CROSS=0.
 CROSS = os.geteuid() == 0 and os.environ.get("HYDRAULIC_SERVO_CROSS", "1") != "0"
 PLATFORMS = [X86_64_LINUX] + ([AARCH64_LINUX, X86_64_WINDOWS] if CROSS else [])
-# fmu-pack's options for them, as build-fmu.sh passes them.
-PACK_ALSO = [a for p in PLATFORMS[1:] for a in ("--also", f"{p.triple}={p.dir}")]
+# The exporter (cargo-fmu, built by ./build-fmu.sh), and its options that
+# pack the binaries built here as build-fmu.sh does, without building.
+CARGO_FMU = ROOT / "target" / "release" / "cargo-fmu"
+PACK_BUILT = [a for p in PLATFORMS for a in ("--binaries", f"{p.triple}={p.dir}")]
+
+
+def repack(package, out, keep, *extra, env=None):
+    """`cargo fmu build` of one workspace model from the binaries built
+    already, into `out` (and the kept copy into `keep`)."""
+    cmd = [str(CARGO_FMU), "fmu", "build", "--manifest-path", str(ROOT / "Cargo.toml"),
+           "--package", package, *(extra or PACK_BUILT), "--out", str(out), "--keep", str(keep)]
+    return subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=900)
 # The aarch64 FMI 2.0 archives, dist/aarch64-linux/<id>.fmu.
 PACKED_AARCH64 = {ident: DIST / "aarch64-linux" / f"{ident}.fmu" for _, _, ident in _model_list()}
 

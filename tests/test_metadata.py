@@ -10,7 +10,7 @@ import zipfile
 
 import pytest
 
-from conftest import BINARIES, FMUS, PACKED, ROOT
+from conftest import FMUS, PACKED, ROOT, repack
 
 # The parameters a model refuses at 0 whatever the other parameters are.
 STRICTLY_POSITIVE = {
@@ -159,12 +159,10 @@ def test_generation_date_is_the_source_date(ident):
 
 def test_source_date_epoch_sets_the_date_and_repacks_identically(tmp_path):
     env = dict(os.environ, SOURCE_DATE_EPOCH="1700000000")
-    cmd = ["cargo", "run", "--release", "--quiet", "-p", "model-description", "--bin", "fmu-pack",
-           "--", str(BINARIES)]
     for out in ["a", "b"]:
-        r = subprocess.run(cmd + [str(tmp_path / out), str(tmp_path / f"gen-{out}")], cwd=ROOT,
-                           env=env, capture_output=True, text=True, timeout=600)
-        assert r.returncode == 0, r.stderr
+        for package, _ in PACKED.values():
+            r = repack(package, tmp_path / out, tmp_path / f"gen-{out}", env=env)
+            assert r.returncode == 0, r.stderr
     for _, path in PACKED.values():
         a, b = (tmp_path / d / path.name for d in ["a", "b"])
         assert a.read_bytes() == b.read_bytes(), path.name

@@ -9,7 +9,7 @@ import zipfile
 
 import pytest
 
-from conftest import BINARIES, CROSS, PACK_ALSO, PACKED, PACKED3, PACKED_AARCH64, PLATFORMS, ROOT
+from conftest import CROSS, PACKED, PACKED3, PACKED_AARCH64, PLATFORMS, ROOT, repack
 
 EXPECTED = [
     "modelDescription.xml",
@@ -57,10 +57,9 @@ def test_layout_order_and_timestamps(ident):
 
 
 def test_repacking_gives_identical_bytes(tmp_path):
-    cmd = ["cargo", "run", "--release", "--quiet", "-p", "model-description", "--bin", "fmu-pack",
-           "--", *PACK_ALSO, str(BINARIES), str(tmp_path / "dist"), str(tmp_path / "gen")]
-    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
-    assert out.returncode == 0, out.stderr
+    for package, _ in PACKED.values():
+        out = repack(package, tmp_path / "dist", tmp_path / "gen")
+        assert out.returncode == 0, out.stderr
     for _, path in PACKED.values():
         assert (tmp_path / "dist" / path.name).read_bytes() == path.read_bytes(), path.name
     for path in PACKED3.values():
@@ -71,8 +70,9 @@ def test_repacking_gives_identical_bytes(tmp_path):
 
 
 def test_packer_fails_loudly_on_a_missing_binary(tmp_path):
-    cmd = ["cargo", "run", "--release", "--quiet", "-p", "model-description", "--bin", "fmu-pack",
-           "--", str(tmp_path / "nothing"), str(tmp_path / "dist"), str(tmp_path / "gen")]
-    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    package = next(iter(PACKED.values()))[0]
+    out = repack(package, tmp_path / "dist", tmp_path / "gen",
+                 "--binaries", f"x86_64-unknown-linux-gnu={tmp_path / 'nothing'}")
     assert out.returncode != 0
     assert "is missing: build it first" in out.stderr
+    assert not (tmp_path / "dist").exists()

@@ -5,11 +5,17 @@
 pub mod capabilities;
 pub mod date;
 pub mod docs;
+pub mod fmu;
 pub mod header;
+pub mod identity;
 pub mod licenses;
 pub mod markdown;
 pub mod math;
+pub mod model_crate;
+#[cfg(feature = "workspace-models")]
 pub mod models;
+pub mod pack;
+pub mod packer;
 pub mod page;
 pub mod platforms;
 mod structure;

@@ -1,5 +1,5 @@
 //! The licences shipped in each FMU's `documentation/licenses/`: the
-//! project's own, and those of every crate statically linked into the FMU's
+//! model's own (its crate's, [`Identity`]), and those of every crate statically linked into the FMU's
 //! binary, found from `cargo metadata` (the cdylib's dependency graph,
 //! normal dependencies only, proc-macros left out since they run at build
 //! time and are not linked).
@@ -9,13 +9,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 use std::process::Command;
 
-/// The project's licence expression (the workspace's `license`).
-pub const LICENSE: &str = env!("CARGO_PKG_LICENSE");
-/// The project's copyright line, as in LICENSE-MIT.
-pub const COPYRIGHT: &str = "Copyright (c) 2026 The hydraulic-servo-fmu authors";
-
-const PROJECT_MIT: &str = include_str!("../../LICENSE-MIT");
-const PROJECT_APACHE: &str = include_str!("../../LICENSE-APACHE");
+use crate::identity::Identity;
 
 /// One linked crate from outside this workspace.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,20 +46,19 @@ pub fn union(per_platform: Vec<(&str, Vec<Crate>)>) -> Vec<Crate> {
         .collect()
 }
 
-/// The workspace's `cargo metadata`, restricted to one platform of the
-/// FMUs' binaries (a target triple).
-pub fn metadata(platform: &str) -> Result<Value, String> {
+/// The `cargo metadata` of the workspace of `manifest` (a `Cargo.toml`),
+/// restricted to one platform of the FMUs' binaries (a target triple).
+pub fn metadata(manifest: &Path, platform: &str) -> Result<Value, String> {
+    run_metadata(manifest, &["--filter-platform", platform])
+}
+
+fn run_metadata(manifest: &Path, more: &[&str]) -> Result<Value, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let manifest = concat!(env!("CARGO_MANIFEST_DIR"), "/../Cargo.toml");
     let out = Command::new(cargo)
-        .args([
-            "metadata",
-            "--format-version",
-            "1",
-            "--filter-platform",
-            platform,
-        ])
-        .args(["--manifest-path", manifest])
+        .args(["metadata", "--format-version", "1"])
+        .args(more)
+        .arg("--manifest-path")
+        .arg(manifest)
         .output()
         .map_err(|e| format!("cargo metadata: {e}"))?;
     if !out.status.success() {
@@ -75,6 +68,11 @@ pub fn metadata(platform: &str) -> Result<Value, String> {
         ));
     }
     serde_json::from_slice(&out.stdout).map_err(|e| format!("cargo metadata: {e}"))
+}
+
+/// The `cargo metadata` of the workspace of `manifest`, for every platform.
+pub fn metadata_all(manifest: &Path) -> Result<Value, String> {
+    run_metadata(manifest, &[])
 }
 
 fn str_of<'a>(v: &'a Value, key: &str) -> &'a str {
@@ -146,7 +144,16 @@ fn required(pkg: &Value, name: &str) -> bool {
 fn licence_files(pkg: &Value) -> Result<Vec<(String, Vec<u8>)>, String> {
     let manifest = Path::new(str_of(pkg, "manifest_path"));
     let dir = manifest.parent().ok_or("manifest without a directory")?;
-    let mut names = BTreeSet::new();
+    licence_files_in(dir, pkg["license_file"].as_str())
+}
+
+/// The licence files in `dir` (LICENSE*, LICENCE*, COPYING*, NOTICE*) and
+/// the `license_file` (relative to `dir`), sorted by name.
+pub fn licence_files_in(
+    dir: &Path,
+    license_file: Option<&str>,
+) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let mut paths = BTreeMap::new();
     let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().into_owned();
@@ -155,19 +162,18 @@ fn licence_files(pkg: &Value) -> Result<Vec<(String, Vec<u8>)>, String> {
             .iter()
             .any(|p| up.starts_with(p));
         if is_licence && e.path().is_file() {
-            names.insert(name);
+            paths.insert(name, e.path());
         }
     }
-    if let Some(name) = pkg["license_file"]
-        .as_str()
-        .and_then(|f| Path::new(f).file_name())
-    {
-        names.insert(name.to_string_lossy().into_owned());
+    if let Some(f) = license_file {
+        let p = dir.join(f);
+        if let Some(name) = p.file_name() {
+            paths.insert(name.to_string_lossy().into_owned(), p.clone());
+        }
     }
-    names
+    paths
         .into_iter()
-        .map(|n| {
-            let p = dir.join(&n);
+        .map(|(n, p)| {
             std::fs::read(&p)
                 .map(|t| (n, t))
                 .map_err(|e| format!("{}: {e}", p.display()))
@@ -240,20 +246,42 @@ pub fn linked_crates(meta: &Value, package: &str) -> Result<Vec<Crate>, String> 
     Ok(out)
 }
 
+/// "MIT OR Apache-2.0 (`LICENSE-MIT`, `LICENSE-APACHE`), at your option":
+/// the licence, its files quoted by `quote`, and the choice an OR gives.
+fn licensed_under(id: &Identity, quote: &str, where_: &str) -> String {
+    let names: Vec<String> = id
+        .licence_names()
+        .iter()
+        .map(|n| format!("{quote}{n}{quote}"))
+        .collect();
+    let mut s = format!(
+        "{}This FMU is licensed under {}",
+        if id.copyright.is_empty() {
+            String::new()
+        } else {
+            format!("{}. ", id.copyright)
+        },
+        id.license_text()
+    );
+    if !names.is_empty() {
+        s.push_str(&format!(" ({}{where_})", names.join(", ")));
+    }
+    if id.license.contains(" OR ") {
+        s.push_str(", at your option");
+    }
+    s.push('.');
+    s
+}
+
 /// The `documentation/licenses/` entries (path below it, bytes) for an FMU
-/// whose binaries link `crates` (those of every platform).
-pub fn entries(model_identifier: &str, crates: &[Crate]) -> Vec<(String, Vec<u8>)> {
-    let mut out = vec![
-        ("LICENSE-MIT".to_string(), PROJECT_MIT.as_bytes().to_vec()),
-        (
-            "LICENSE-APACHE".to_string(),
-            PROJECT_APACHE.as_bytes().to_vec(),
-        ),
-        (
-            "README.md".to_string(),
-            index(model_identifier, crates).into_bytes(),
-        ),
-    ];
+/// whose binaries link `crates` (those of every platform): the model's own
+/// licence files, the list, then each crate's files.
+pub fn entries(model_identifier: &str, id: &Identity, crates: &[Crate]) -> Vec<(String, Vec<u8>)> {
+    let mut out = id.licence_files.clone();
+    out.push((
+        "README.md".to_string(),
+        index(model_identifier, id, crates).into_bytes(),
+    ));
     for c in crates {
         for (name, text) in &c.files {
             out.push((format!("{}-{}/{name}", c.name, c.version), text.clone()));
@@ -264,32 +292,30 @@ pub fn entries(model_identifier: &str, crates: &[Crate]) -> Vec<(String, Vec<u8>
 
 /// The licence entry point FMI 3.0 asks for in `documentation/licenses/`
 /// (section 2.5: `license.{txt|html|spdx}`), as (file name, text): the
-/// project's licence, and where the list of the linked crates is.
-pub fn entry_point(model_identifier: &str) -> (String, Vec<u8>) {
+/// model's licence, and where the list of the linked crates is.
+pub fn entry_point(model_identifier: &str, id: &Identity) -> (String, Vec<u8>) {
     let text = format!(
-        "Licences of {model_identifier}.fmu\n\n\
-         {COPYRIGHT}. This FMU is licensed under {LICENSE} (LICENSE-MIT, LICENSE-APACHE \
-         in this directory), at your option.\n\n\
+        "Licences of {model_identifier}.fmu\n\n{}\n\n\
          Its binaries, in binaries/, statically link the Rust standard library and the crates \
          listed, with their licences, in README.md in this directory; each crate's licence \
-         files are in the directory named after the crate.\n"
+         files are in the directory named after the crate.\n",
+        licensed_under(id, "", " in this directory")
     );
     ("license.txt".into(), text.into_bytes())
 }
 
 /// The list of licences, generated from the crates' metadata.
-pub fn index(model_identifier: &str, crates: &[Crate]) -> String {
+pub fn index(model_identifier: &str, id: &Identity, crates: &[Crate]) -> String {
     let mut s = format!(
-        "# Licences of {model_identifier}.fmu\n\n\
-         {COPYRIGHT}. This FMU is licensed under {LICENSE} \
-         (`LICENSE-MIT`, `LICENSE-APACHE`), at your option.\n\n\
+        "# Licences of {model_identifier}.fmu\n\n{}\n\n\
          Its binaries, in `binaries/`, statically link the Rust \
          standard library (MIT OR Apache-2.0) and the crates below. This list is generated \
          by the packager from `cargo metadata` (the normal dependencies of the FMU's cdylib, \
          on every platform it is built for; a crate marked with platforms is linked on those only); \
          each crate's licence files, as published in it, are in the directory named after the \
          crate.\n\n\
-         | crate | version | licence | source | files |\n|---|---|---|---|---|\n"
+         | crate | version | licence | source | files |\n|---|---|---|---|---|\n",
+        licensed_under(id, "`", "")
     );
     for c in crates {
         let files: Vec<String> = c

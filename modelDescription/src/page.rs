@@ -14,6 +14,7 @@
 //! No script, font or style sheet is fetched: the page is one file, its
 //! figures and reference files sit beside it in the FMU.
 
+use crate::identity::Identity;
 use crate::lower_camel;
 use crate::markdown::{esc, to_html};
 use crate::math::to_mathml;
@@ -26,6 +27,8 @@ pub struct Links<'a> {
     pub attachments: &'a [&'a str],
     /// The licence files, relative to documentation/licenses/.
     pub licences: &'a [String],
+    /// Whose model it is, under which licence.
+    pub identity: &'a Identity,
 }
 
 const STYLE: &str = "\
@@ -266,14 +269,33 @@ fn files_section(links: &Links) -> String {
         out.push_str(&format!("<li><a href=\"{0}\">{0}</a></li>\n", esc(a)));
     }
     out.push_str("</ul>\n");
+    let id = links.identity;
+    let who = if id.copyright.is_empty() {
+        "This FMU".to_string()
+    } else {
+        id.copyright.replacen("Copyright (c) ", "© ", 1)
+    };
+    let own: Vec<String> = id
+        .licence_names()
+        .iter()
+        .map(|n| format!("<a href=\"licenses/{0}\">{0}</a>", esc(n)))
+        .collect();
+    let choice = if id.license.contains(" OR ") {
+        " at your option"
+    } else {
+        ""
+    };
+    let files = if own.is_empty() {
+        String::new()
+    } else {
+        format!(": {}", own.join(", "))
+    };
     out.push_str(&format!(
-        "<p>{} is licensed under {} at your option: \
-         <a href=\"licenses/LICENSE-MIT\">LICENSE-MIT</a>, \
-         <a href=\"licenses/LICENSE-APACHE\">LICENSE-APACHE</a>. Its binaries statically \
+        "<p>{} is licensed under {}{choice}{files}. Its binaries statically \
          link the Rust standard library and the crates listed in \
          <a href=\"licenses/README.md\">licenses/README.md</a>; their licence files:</p>\n<ul>\n",
-        esc(&crate::licenses::COPYRIGHT.replace("Copyright (c) 2026 ", "© 2026 ")),
-        crate::licenses::LICENSE
+        esc(&who),
+        esc(id.license_text()),
     ));
     for l in links.licences {
         if l.contains('/') {
@@ -339,15 +361,19 @@ pub fn page<M>(
     ))
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "workspace-models"))]
 mod tests {
     use super::*;
 
     #[test]
     fn every_model_page_renders_its_math_and_sections() {
         for fmu in crate::models::all() {
-            let html = (fmu.html)(&fmu.doc, &["crate-1.0/LICENSE".into()])
-                .unwrap_or_else(|e| panic!("{}: {e}", fmu.key));
+            let html = (fmu.html)(
+                &fmu.doc,
+                &crate::models::project_identity(),
+                &["crate-1.0/LICENSE".into()],
+            )
+            .unwrap_or_else(|e| panic!("{}: {e}", fmu.key));
             assert!(
                 !html.contains("<eq") && !html.contains("<m>"),
                 "{}",
@@ -367,7 +393,7 @@ mod tests {
                 );
             }
             assert!(html.contains("<a href=\"licenses/crate-1.0/LICENSE\">"));
-            for (name, _) in fmu.doc.attachments {
+            for (name, _) in &fmu.doc.attachments {
                 assert!(html.contains(&format!("<a href=\"{name}\">")), "{name}");
             }
             assert_eq!(
@@ -380,7 +406,7 @@ mod tests {
     #[test]
     fn variables_are_grouped_by_causality_with_display_units() {
         let fmu = &crate::models::all()[0];
-        let html = (fmu.html)(&fmu.doc, &[]).unwrap();
+        let html = (fmu.html)(&fmu.doc, &crate::models::project_identity(), &[]).unwrap();
         let at = |s: &str| html.find(s).unwrap_or_else(|| panic!("{s} missing"));
         assert!(at("id=\"var-parameters\"") < at("id=\"var-inputs\""));
         assert!(at("id=\"var-inputs\"") < at("id=\"var-outputs\""));

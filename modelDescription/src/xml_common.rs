@@ -4,6 +4,7 @@
 //! `<ModelStructure>` is [`crate::structure`].
 
 use crate::capabilities as cap;
+use crate::identity::Identity;
 use crate::lower_camel;
 use fmi_layer::Model;
 use fmi_layer::table::{EnumType, Kind, ModelInfo, Variable, fmt_real};
@@ -40,25 +41,28 @@ impl Fmi {
 
 /// The complete modelDescription.xml of a model for `fmi`, byte-identical
 /// for the same table, tool and `generationDateAndTime` (see [`crate::date`]).
+/// `id` is whose model it is (its crate's authors, licence, copyright).
 pub fn model_description<M: Model>(
     fmi: Fmi,
     info: &ModelInfo<M>,
+    id: &Identity,
     generation_tool: &str,
     date: &str,
 ) -> Result<String, String> {
     info.check()?;
-    write(fmi, info, generation_tool, date).map_err(|e| e.to_string())
+    write(fmi, info, id, generation_tool, date).map_err(|e| e.to_string())
 }
 
 fn write<M: Model>(
     fmi: Fmi,
     info: &ModelInfo<M>,
+    id: &Identity,
     tool: &str,
     date: &str,
 ) -> std::io::Result<String> {
     let mut w = writer()?;
-    let identity = fmi.pick("guid", "instantiationToken");
-    let mut root = root(info, fmi.pick("2.0", "3.0"), identity, tool, date);
+    let token = fmi.pick("guid", "instantiationToken");
+    let mut root = root(info, fmi.pick("2.0", "3.0"), token, id, tool, date);
     if fmi == Fmi::V2 {
         root.push(("numberOfEventIndicators", s(M::N_EVENT_INDICATORS)));
     }
@@ -138,11 +142,8 @@ pub(crate) fn s(x: impl ToString) -> String {
 }
 
 /// The `license` attribute: the expression and where the texts are.
-fn license() -> String {
-    format!(
-        "{}; texts in documentation/licenses/",
-        crate::licenses::LICENSE
-    )
+fn license(id: &Identity) -> String {
+    format!("{}; texts in documentation/licenses/", id.license_text())
 }
 
 /// The root element's attributes, in order, with the version's identity
@@ -151,22 +152,31 @@ fn license() -> String {
 fn root<M: Model>(
     info: &ModelInfo<M>,
     fmi_version: &str,
-    identity: &'static str,
+    token: &'static str,
+    id: &Identity,
     tool: &str,
     date: &str,
 ) -> Attrs {
-    vec![
+    let mut a = vec![
         ("fmiVersion", s(fmi_version)),
         ("modelName", s(info.model_name)),
-        (identity, fmi_layer::guid(info)),
+        (token, fmi_layer::guid(info)),
         ("description", s(info.description)),
-        ("version", s(info.version)),
-        ("copyright", s(crate::licenses::COPYRIGHT)),
-        ("license", license()),
+    ];
+    if !id.authors.is_empty() {
+        a.push(("author", id.authors.join(", ")));
+    }
+    a.push(("version", s(info.version)));
+    if !id.copyright.is_empty() {
+        a.push(("copyright", id.copyright.clone()));
+    }
+    a.extend([
+        ("license", license(id)),
         ("generationTool", s(tool)),
         ("generationDateAndTime", s(date)),
         ("variableNamingConvention", s("structured")),
-    ]
+    ]);
+    a
 }
 
 /// An empty `<ModelExchange>` or `<CoSimulation>`: the model identifier,

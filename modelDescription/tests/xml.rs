@@ -3,7 +3,7 @@
 
 use model_description::Fmi;
 use model_description::date::FALLBACK;
-use model_description::models::all;
+use model_description::models::{all, project_identity};
 mod common;
 
 use common::{attr, elements};
@@ -11,8 +11,8 @@ use common::{attr, elements};
 #[test]
 fn reproducible_and_well_formed() {
     for fmu in all() {
-        let a = (fmu.xml)(Fmi::V2, "tool", FALLBACK).unwrap();
-        let b = (fmu.xml)(Fmi::V2, "tool", FALLBACK).unwrap();
+        let a = (fmu.xml)(Fmi::V2, &project_identity(), "tool", FALLBACK).unwrap();
+        let b = (fmu.xml)(Fmi::V2, &project_identity(), "tool", FALLBACK).unwrap();
         assert_eq!(a, b, "{}: not byte-identical", fmu.key);
         assert!(!elements(&a).is_empty());
     }
@@ -22,7 +22,7 @@ fn reproducible_and_well_formed() {
 fn required_attributes_and_sections() {
     let mut guids = Vec::new();
     for fmu in all() {
-        let xml = (fmu.xml)(Fmi::V2, "tool", FALLBACK).unwrap();
+        let xml = (fmu.xml)(Fmi::V2, &project_identity(), "tool", FALLBACK).unwrap();
         let els = elements(&xml);
         let root = &els[0];
         assert_eq!(root.0, "fmiModelDescription");
@@ -98,7 +98,7 @@ fn required_attributes_and_sections() {
 fn value_reference_constants_match_the_xml() {
     let mut enums = Vec::new();
     for fmu in all() {
-        let xml = (fmu.xml)(Fmi::V2, "test", FALLBACK).unwrap();
+        let xml = (fmu.xml)(Fmi::V2, &project_identity(), "test", FALLBACK).unwrap();
         let text = (fmu.vr_enum)();
         let els = elements(&xml);
         let mut n = 0;

@@ -7,14 +7,15 @@ mod common;
 use common::{attr, elements};
 use model_description::Fmi;
 use model_description::date::FALLBACK;
-use model_description::models::{Fmu, all};
+use model_description::fmu::Fmu;
+use model_description::models::{all, project_identity};
 use model_description::xml3::TIME_VR;
 
 type Element = (String, Vec<(String, String)>);
 
 fn both(fmu: &Fmu) -> (Vec<Element>, Vec<Element>) {
-    let xml2 = (fmu.xml)(Fmi::V2, "tool", FALLBACK).unwrap();
-    let xml3 = (fmu.xml)(Fmi::V3, "tool", FALLBACK).unwrap();
+    let xml2 = (fmu.xml)(Fmi::V2, &project_identity(), "tool", FALLBACK).unwrap();
+    let xml3 = (fmu.xml)(Fmi::V3, &project_identity(), "tool", FALLBACK).unwrap();
     (elements(&xml2), elements(&xml3))
 }
 
@@ -65,10 +66,10 @@ fn sorted(mut a: Vec<(String, String)>) -> Vec<(String, String)> {
 #[test]
 fn reproducible_root_and_instantiation_token() {
     for fmu in all() {
-        let a = (fmu.xml)(Fmi::V3, "tool", FALLBACK).unwrap();
+        let a = (fmu.xml)(Fmi::V3, &project_identity(), "tool", FALLBACK).unwrap();
         assert_eq!(
             a,
-            (fmu.xml)(Fmi::V3, "tool", FALLBACK).unwrap(),
+            (fmu.xml)(Fmi::V3, &project_identity(), "tool", FALLBACK).unwrap(),
             "{}",
             fmu.key
         );
