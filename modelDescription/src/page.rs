@@ -215,6 +215,37 @@ fn range(min: Option<String>, max: Option<String>) -> String {
     }
 }
 
+/// The interfaces, from the model's declarations: for a model whose
+/// `page.html` has no section of its own on them.
+fn interfaces_section<M: fmi_layer::Model>(info: &ModelInfo<M>) -> String {
+    let e = &info.default_experiment;
+    let mut out = String::from(
+        "<section id=\"interfaces\">\n<h2 id=\"interfaces-h\">Interfaces</h2>\n<ul>\n\
+         <li>Co-Simulation, FMI 2.0 and 3.0: any communication step; the FMU state can be \
+         got, set and serialized.</li>\n",
+    );
+    if M::MODEL_EXCHANGE {
+        out.push_str(&format!(
+            "<li>Model Exchange, FMI 2.0 and 3.0: {} continuous state{}, {} event indicator{}.</li>\n",
+            info.n_states(),
+            if info.n_states() == 1 { "" } else { "s" },
+            M::N_EVENT_INDICATORS,
+            if M::N_EVENT_INDICATORS == 1 { "" } else { "s" },
+        ));
+    }
+    if M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+        out.push_str("<li>Directional derivatives: exact, from the model.</li>\n");
+    }
+    out.push_str(&format!(
+        "<li>Default experiment: from {} s to {} s, step {} s, tolerance {}.</li>\n</ul>\n</section>\n",
+        fmt_real(e.start_time),
+        fmt_real(e.stop_time),
+        fmt_real(e.step_size),
+        fmt_real(e.tolerance)
+    ));
+    out
+}
+
 fn variables_section<M>(info: &ModelInfo<M>) -> String {
     let mut out = String::from(
         "<section id=\"variables\">\n<h2 id=\"variables-h\">Variables</h2>\n\
@@ -323,7 +354,7 @@ fn contents(body: &str) -> String {
 }
 
 /// The whole page.
-pub fn page<M>(
+pub fn page<M: fmi_layer::Model>(
     info: &ModelInfo<M>,
     readme: &str,
     fragment: &str,
@@ -335,6 +366,9 @@ pub fn page<M>(
         to_html(opening, 1)
     );
     body.push_str(&expand_math(fragment)?);
+    if !fragment.contains("<section id=\"interfaces\">") {
+        body.push_str(&interfaces_section(info));
+    }
     body.push_str(&variables_section(info));
     if !notes.trim().is_empty() {
         body.push_str(&format!(
@@ -364,6 +398,7 @@ pub fn page<M>(
 #[cfg(all(test, feature = "workspace-models"))]
 mod tests {
     use super::*;
+    use fmi_layer::Model;
 
     #[test]
     fn every_model_page_renders_its_math_and_sections() {
@@ -417,6 +452,32 @@ mod tests {
         assert!(
             html.contains("<td><code>u</code></td><td>0</td><td>Real</td><td>A</td><td>mA</td>")
         );
+    }
+
+    #[test]
+    fn a_model_without_a_page_gets_one_from_its_table_and_readme() {
+        let id = crate::models::project_identity();
+        let links = Links {
+            attachments: &[],
+            licences: &[],
+            identity: &id,
+        };
+        let readme = "# D\n\nThe test equation.\n\n## More\n\nNotes.\n";
+        let html = page(fmu_dahlquist::Dahlquist::info(), readme, "", &links).unwrap();
+        for id in ["model", "interfaces", "variables", "notes", "files"] {
+            assert_eq!(
+                html.matches(&format!("<section id=\"{id}\">")).count(),
+                1,
+                "{id}"
+            );
+        }
+        assert!(html.contains("1 continuous state, 0 event indicators"));
+        assert!(html.contains("from 0 s to 5 s, step 0.1 s"));
+        // A page that has its own interfaces section keeps it alone.
+        let own = "<section id=\"interfaces\"><h2 id=\"interfaces-h\">I</h2></section>";
+        let html = page(fmu_dahlquist::Dahlquist::info(), readme, own, &links).unwrap();
+        assert_eq!(html.matches("<section id=\"interfaces\">").count(), 1);
+        assert!(!html.contains("continuous state,"));
     }
 
     #[test]
