@@ -10,6 +10,16 @@ use quick_xml::Reader;
 use quick_xml::events::Event;
 use std::collections::BTreeSet;
 
+/// FMI 2.0's causalities (FMI 3.0 adds structuralParameter).
+const CAUSALITIES: &[&str] = &[
+    "parameter",
+    "calculatedParameter",
+    "input",
+    "output",
+    "local",
+    "independent",
+];
+
 /// An element: its name, attributes and children.
 #[derive(Debug, Default)]
 pub struct Node {
@@ -320,14 +330,6 @@ impl Description {
         let (mut names, mut vrs) = (BTreeSet::new(), BTreeSet::new());
         let n = vars.kids("ScalarVariable").count();
         for (i, v) in vars.kids("ScalarVariable").enumerate() {
-            let causalities = [
-                "parameter",
-                "calculatedParameter",
-                "input",
-                "output",
-                "local",
-                "independent",
-            ];
             let typed: Vec<&Node> = v
                 .children
                 .iter()
@@ -343,7 +345,7 @@ impl Description {
                 Some(k) => k,
                 None => "",
             };
-            let name = self.variable_common(v, i + 1, &mut names, &mut vrs, &causalities, kind);
+            let name = self.variable_common(v, i + 1, &mut names, &mut vrs, CAUSALITIES, kind);
             if let [t] = typed.as_slice() {
                 self.typed_attrs(&name, t, units, types);
                 if let Some(d) = t.attr("derivative") {
@@ -381,15 +383,7 @@ impl Description {
             "Enumeration",
             "Clock",
         ];
-        let causalities = [
-            "parameter",
-            "calculatedParameter",
-            "input",
-            "output",
-            "local",
-            "independent",
-            "structuralParameter",
-        ];
+        let causalities = [CAUSALITIES, &["structuralParameter"]].concat();
         for (i, v) in vars.children.iter().enumerate() {
             if !kinds.contains(&v.name.as_str()) {
                 self.fault(format!(

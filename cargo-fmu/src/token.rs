@@ -6,6 +6,7 @@
 use crate::schema::Description;
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::path::PathBuf;
+use std::ptr::{null, null_mut};
 
 type Fmi2Instantiate = unsafe extern "C" fn(
     *const c_char,
@@ -136,23 +137,14 @@ fn instantiates(lib: &libloading::Library, md: &Description, token: &str) -> Res
     // SAFETY: see above.
     let free_instance: libloading::Symbol<FreeInstance> =
         unsafe { lib.get(b"fmi3FreeInstance") }.map_err(|_| symbol("fmi3FreeInstance"))?;
+    let (n, t, r) = (name.as_ptr(), token.as_ptr(), resources.as_ptr());
     let c = if md.has("ModelExchange") {
         // SAFETY: see above.
         let inst: libloading::Symbol<Fmi3InstantiateMe> =
             unsafe { lib.get(b"fmi3InstantiateModelExchange") }
                 .map_err(|_| symbol("fmi3InstantiateModelExchange"))?;
         // SAFETY: see above.
-        unsafe {
-            inst(
-                name.as_ptr(),
-                token.as_ptr(),
-                resources.as_ptr(),
-                false,
-                false,
-                std::ptr::null_mut(),
-                Some(log3),
-            )
-        }
+        unsafe { inst(n, t, r, false, false, null_mut(), Some(log3)) }
     } else {
         // SAFETY: see above.
         let inst: libloading::Symbol<Fmi3InstantiateCs> =
@@ -161,16 +153,16 @@ fn instantiates(lib: &libloading::Library, md: &Description, token: &str) -> Res
         // SAFETY: see above.
         unsafe {
             inst(
-                name.as_ptr(),
-                token.as_ptr(),
-                resources.as_ptr(),
+                n,
+                t,
+                r,
                 false,
                 false,
                 false,
                 false,
-                std::ptr::null(),
+                null(),
                 0,
-                std::ptr::null_mut(),
+                null_mut(),
                 Some(log3),
                 None,
             )
