@@ -19,8 +19,8 @@ pub struct Fmu {
     pub xml: fn(Fmi, &Identity, &str, &str) -> Result<String, String>,
     /// documentation/variables.md.
     pub markdown: fn() -> String,
-    /// documentation/index.html, given the licence files' names.
-    pub html: fn(&Doc, &Identity, &[String]) -> Result<String, String>,
+    /// documentation/index.html of a version, given the licence files' names.
+    pub html: fn(&Doc, &Identity, &[String], Fmi) -> Result<String, String>,
     pub doc: Doc,
 }
 
@@ -37,6 +37,21 @@ pub struct Doc {
     pub attachments: Vec<(String, Vec<u8>)>,
 }
 
+impl Doc {
+    /// The notes and the page as the FMU of version `fmi` ships them
+    /// ([`crate::versioned`]).
+    pub fn for_version(&self, fmi: Fmi) -> Result<Doc, String> {
+        let v = |what: &str, text: &str| {
+            crate::versioned::for_version(text, fmi).map_err(|e| format!("{what}: {e}"))
+        };
+        Ok(Doc {
+            notes: v("the README", &self.notes)?,
+            page: v("documentation/page.html", &self.page)?,
+            attachments: self.attachments.clone(),
+        })
+    }
+}
+
 impl Fmu {
     /// The packer's view of the model `M`, exported by the cdylib `package`.
     pub fn of<M: Model>(package: &str, doc: Doc) -> Fmu {
@@ -48,7 +63,7 @@ impl Fmu {
             n_variables: info.variables.len(),
             xml: |fmi, id, tool, date| crate::model_description(fmi, M::info(), id, tool, date),
             markdown: || crate::variables_markdown(M::info()),
-            html: |doc, id, licences| {
+            html: |doc, id, licences, fmi| {
                 let attachments: Vec<&str> =
                     doc.attachments.iter().map(|(n, _)| n.as_str()).collect();
                 let links = crate::page::Links {
@@ -56,7 +71,7 @@ impl Fmu {
                     licences,
                     identity: id,
                 };
-                crate::page::page(M::info(), &doc.notes, &doc.page, &links)
+                crate::page::page(M::info(), &doc.notes, &doc.page, &links, fmi)
             },
             doc,
         }

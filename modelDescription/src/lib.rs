@@ -19,6 +19,7 @@ pub mod packer;
 pub mod page;
 pub mod platforms;
 mod structure;
+pub mod versioned;
 mod xml;
 pub mod xml3;
 mod xml_common;

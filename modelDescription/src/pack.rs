@@ -129,7 +129,8 @@ fn files(req: &Request, archive: &Archive) -> Result<Vec<Entry>, String> {
         licences.insert(0, licenses::entry_point(fmu.model_identifier, id));
     }
     let names: Vec<String> = licences.iter().map(|(n, _)| n.clone()).collect();
-    let html = (fmu.html)(&fmu.doc, id, &names)?;
+    let doc = fmu.doc.for_version(version.fmi)?;
+    let html = (fmu.html)(&doc, id, &names, version.fmi)?;
     let licence_files = licences
         .into_iter()
         .map(|(name, data)| (format!("documentation/licenses/{name}"), data, 0o644));
@@ -156,7 +157,7 @@ fn files(req: &Request, archive: &Archive) -> Result<Vec<Entry>, String> {
         ),
         (
             "documentation/model.md".into(),
-            fmu.doc.notes.as_bytes().to_vec(),
+            doc.notes.as_bytes().to_vec(),
             0o644,
         ),
         (

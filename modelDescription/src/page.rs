@@ -359,6 +359,7 @@ pub fn page<M: fmi_layer::Model>(
     readme: &str,
     fragment: &str,
     links: &Links,
+    fmi: crate::Fmi,
 ) -> Result<String, String> {
     let (opening, notes) = split_readme(readme);
     let mut body = format!(
@@ -379,12 +380,12 @@ pub fn page<M: fmi_layer::Model>(
     ));
     }
     body.push_str(&files_section(links));
-    Ok(format!(
+    let html = format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
          <title>{name} — FMU documentation</title>\n<style>{STYLE}</style></head><body><main>\n\
          <header><h1>{name}</h1>\n<p class=\"lead\">{desc}</p></header>\n{nav}{body}\
-         <footer>FMI 2.0 FMU <code>{id}</code>, version {version}. This page was generated \
+         <footer>FMI {version_fmi} FMU <code>{id}</code>, version {version}. This page was generated \
          by the packager from the model's variable table and notes; it loads nothing from \
          outside the FMU.</footer>\n</main></body></html>\n",
         name = esc(info.model_name),
@@ -392,7 +393,10 @@ pub fn page<M: fmi_layer::Model>(
         nav = contents(&body),
         id = esc(info.model_identifier),
         version = esc(info.version),
-    ))
+        version_fmi = if fmi == crate::Fmi::V2 { "2.0" } else { "3.0" },
+    );
+    // The page's own words name FMI 2.0's calls; FMI 3.0's page names its own.
+    crate::versioned::for_version(&html, fmi)
 }
 
 #[cfg(all(test, feature = "workspace-models"))]
@@ -441,7 +445,13 @@ mod tests {
     #[test]
     fn variables_are_grouped_by_causality_with_display_units() {
         let fmu = &crate::models::all()[0];
-        let html = (fmu.html)(&fmu.doc, &crate::models::project_identity(), &[]).unwrap();
+        let html = (fmu.html)(
+            &fmu.doc,
+            &crate::models::project_identity(),
+            &[],
+            crate::Fmi::V2,
+        )
+        .unwrap();
         let at = |s: &str| html.find(s).unwrap_or_else(|| panic!("{s} missing"));
         assert!(at("id=\"var-parameters\"") < at("id=\"var-inputs\""));
         assert!(at("id=\"var-inputs\"") < at("id=\"var-outputs\""));
@@ -463,7 +473,14 @@ mod tests {
             identity: &id,
         };
         let readme = "# D\n\nThe test equation.\n\n## More\n\nNotes.\n";
-        let html = page(fmu_dahlquist::Dahlquist::info(), readme, "", &links).unwrap();
+        let html = page(
+            fmu_dahlquist::Dahlquist::info(),
+            readme,
+            "",
+            &links,
+            crate::Fmi::V2,
+        )
+        .unwrap();
         for id in ["model", "interfaces", "variables", "notes", "files"] {
             assert_eq!(
                 html.matches(&format!("<section id=\"{id}\">")).count(),
@@ -475,7 +492,14 @@ mod tests {
         assert!(html.contains("from 0 s to 5 s, step 0.1 s"));
         // A page that has its own interfaces section keeps it alone.
         let own = "<section id=\"interfaces\"><h2 id=\"interfaces-h\">I</h2></section>";
-        let html = page(fmu_dahlquist::Dahlquist::info(), readme, own, &links).unwrap();
+        let html = page(
+            fmu_dahlquist::Dahlquist::info(),
+            readme,
+            own,
+            &links,
+            crate::Fmi::V3,
+        )
+        .unwrap();
         assert_eq!(html.matches("<section id=\"interfaces\">").count(), 1);
         assert!(!html.contains("continuous state,"));
     }
