@@ -76,7 +76,7 @@ pub mod export {
 include!(concat!(env!("OUT_DIR"), "/export_fmu.rs"));
 pub use decl::Access;
 pub use guid::guid;
-pub use model::{DiscreteUpdate, Log, Model, NoLog, StepError, fresh, load, save};
+pub use model::{DiscreteUpdate, Log, Model, NoLog, StepError, assert_table_ok, fresh, load, save};
 pub use status::Status;
 pub use table::{
     BaseType, Causality, DefaultExperiment, EnumType, Initial, Kind, ModelInfo, Unit, Variability,

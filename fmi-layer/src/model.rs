@@ -227,6 +227,31 @@ pub fn fresh<M: Model>() -> M {
     m
 }
 
+/// Panics with every fault of `M`'s table ([`ModelInfo::faults`]), one
+/// per line, if it has any: the test every model crate carries, so that
+/// `cargo test` finds what would otherwise stop the FMU at packing or at
+/// instantiation.
+///
+/// ```ignore
+/// #[test]
+/// fn table_is_consistent() {
+///     fmi_layer::assert_table_ok::<MyModel>();
+/// }
+/// ```
+#[track_caller]
+pub fn assert_table_ok<M: Model>() {
+    let info = M::info();
+    let faults = info.faults();
+    if !faults.is_empty() {
+        panic!(
+            "the variable table of {} has {} fault(s):\n{}",
+            info.model_identifier,
+            faults.len(),
+            faults.join("\n")
+        );
+    }
+}
+
 /// Writes the complete model: every variable with a setter (parameters and
 /// inputs), in table order, through its getter, then [`Model::save_state`].
 pub fn save<M: Model>(m: &M, w: &mut Writer) {

@@ -346,120 +346,265 @@ impl<M> ModelInfo<M> {
             .copied()
     }
 
-    /// Checks the table's own consistency: names are unique, units and enumeration types are declared, and every
-    /// causality/variability/initial combination is one FMI 2.0 allows.
+    /// Checks the table's own consistency ([`ModelInfo::faults`]): `Err`
+    /// holds every fault, joined by "; ".
     pub fn check(&self) -> Result<(), String> {
+        let faults = self.faults();
+        if faults.is_empty() {
+            Ok(())
+        } else {
+            Err(faults.join("; "))
+        }
+    }
+
+    /// Every fault of the table, each as `name: problem`, in table order
+    /// after the model-wide ones: names are unique and not FMI 3.0's `time`;
+    /// units, display units and enumeration types are declared and
+    /// consistent; every causality/variability/initial combination is one
+    /// FMI 2.0 and FMI 3.0 allow, with a start value where they need one
+    /// and only there; bounds, nominals and start values agree; states,
+    /// derivatives and the ModelStructure dependencies name variables that
+    /// exist and may be named there. A table without faults is one the XML
+    /// generator writes without an error.
+    pub fn faults(&self) -> Vec<String> {
+        let mut f = Vec::new();
+        self.model_faults(&mut f);
         for (i, v) in self.variables.iter().enumerate() {
+            let mut fault = |problem: String| f.push(format!("{}: {problem}", v.name));
+            if v.name.is_empty() {
+                fault("empty name".into());
+            }
             if self.variables[..i].iter().any(|w| w.name == v.name) {
-                return Err(format!("{}: duplicate name", v.name));
+                fault("duplicate name".into());
+            }
+            if v.name == "time" {
+                fault("the name of FMI 3.0's independent variable `time`".into());
             }
             if v.description.is_empty() {
-                return Err(format!("{}: no description", v.name));
+                fault("no description".into());
             }
-            match &v.kind {
-                Kind::Real { unit, start, .. } => {
-                    if !self.units.iter().any(|u| u.name == *unit) {
-                        return Err(format!("{}: unit '{unit}' not declared", v.name));
-                    }
-                    if start.is_some_and(|s| !s.is_finite()) {
-                        return Err(format!("{}: non-finite start", v.name));
-                    }
-                }
-                Kind::Enumeration { ty, start, .. } => {
-                    if !self.enums.iter().any(|e| e.name == ty.name) {
-                        return Err(format!(
-                            "{}: enumeration '{}' not declared",
-                            v.name, ty.name
-                        ));
-                    }
-                    if let Some(s) = start.filter(|&s| s < 1 || s as usize > ty.items.len()) {
-                        return Err(format!("{}: start {s} out of the enumeration", v.name));
-                    }
-                }
-                _ => {}
+            self.kind_faults(v, &mut fault);
+            combination_faults(v, &mut fault);
+            self.state_faults(i, v, &mut fault);
+            self.dependency_faults(v, &mut fault);
+        }
+        f
+    }
+
+    /// The faults of the model as a whole: its identifier, units,
+    /// enumeration types, log categories, default experiment and size.
+    fn model_faults(&self, f: &mut Vec<String>) {
+        let id = self.model_identifier;
+        let c_name = id
+            .chars()
+            .enumerate()
+            .all(|(i, c)| c == '_' || c.is_ascii_alphabetic() || (i > 0 && c.is_ascii_digit()));
+        if id.is_empty() || !c_name {
+            f.push(format!(
+                "model identifier '{id}': not a C identifier (it names the binary and the functions)"
+            ));
+        }
+        for (i, u) in self.units.iter().enumerate() {
+            if self.units[..i].iter().any(|w| w.name == u.name) {
+                f.push(format!("unit '{}': declared twice", u.name));
             }
-            check_combination(v)?;
-            if let Some(x) = v.derivative_of {
-                match self.by_name(x) {
-                    Some(w)
-                        if w.variability == Variability::Continuous
-                            && w.base_type() == BaseType::Real
-                            && w.derivative_of.is_none() => {}
-                    _ => {
-                        return Err(format!(
-                            "{}: derivative of '{x}', not a continuous Real state",
-                            v.name
-                        ));
-                    }
-                }
-                if v.causality != Causality::Local || v.variability != Variability::Continuous {
-                    return Err(format!(
-                        "{}: a derivative must be a continuous local",
-                        v.name
-                    ));
-                }
-                if self.variables[..i]
-                    .iter()
-                    .any(|w| w.derivative_of == Some(x))
-                {
-                    return Err(format!("{}: '{x}' has two derivatives", v.name));
+        }
+        for (i, e) in self.enums.iter().enumerate() {
+            if self.enums[..i].iter().any(|w| w.name == e.name) {
+                f.push(format!("enumeration '{}': declared twice", e.name));
+            }
+            if e.items.is_empty() {
+                f.push(format!("enumeration '{}': no items", e.name));
+            }
+            for (j, (item, _)) in e.items.iter().enumerate() {
+                if e.items[..j].iter().any(|(w, _)| w == item) {
+                    f.push(format!("enumeration '{}': item '{item}' twice", e.name));
                 }
             }
-            for d in v.depends_on {
-                let is_state = self.variables.iter().any(|w| w.derivative_of == Some(*d));
-                match self.by_name(d) {
-                    Some(w) if w.causality == Causality::Input => {}
-                    Some(_) if is_state => {}
-                    _ => {
-                        return Err(format!(
-                            "{}: depends on '{d}', neither an input nor a state",
-                            v.name
-                        ));
-                    }
+        }
+        let categories: Vec<&str> = self.all_log_categories().map(|(n, _)| n).collect();
+        for (i, c) in categories.iter().enumerate() {
+            if categories[..i].contains(c) {
+                f.push(format!("log category '{c}': declared twice"));
+            }
+        }
+        let d = self.default_experiment;
+        let finite = [d.start_time, d.stop_time, d.tolerance, d.step_size]
+            .iter()
+            .all(|x| x.is_finite());
+        if !finite || d.stop_time <= d.start_time || d.tolerance <= 0.0 || d.step_size <= 0.0 {
+            f.push(format!(
+                "default experiment: startTime {} < stopTime {}, tolerance {} > 0 and \
+                 stepSize {} > 0 must hold (all finite)",
+                d.start_time, d.stop_time, d.tolerance, d.step_size
+            ));
+        }
+        // FMI 3.0's `time` has the value reference just above every position.
+        if self.variables.len() as u64 > u64::from(crate::fmi3::TIME_VR) {
+            f.push(format!(
+                "{} variables: a table position reaches the value reference of `time`",
+                self.variables.len()
+            ));
+        }
+    }
+
+    /// The faults of a variable's type: its unit, display unit, bounds,
+    /// nominal, start and enumeration type.
+    fn kind_faults(&self, v: &Variable<M>, fault: &mut impl FnMut(String)) {
+        match &v.kind {
+            Kind::Real {
+                unit,
+                start,
+                min,
+                max,
+                nominal,
+                ..
+            } => {
+                if !self.units.iter().any(|u| u.name == *unit) {
+                    fault(format!("unit '{unit}' not declared"));
                 }
+                if start.is_some_and(|s| !s.is_finite()) {
+                    fault("non-finite start".into());
+                }
+                if min.is_some_and(f64::is_nan) || max.is_some_and(f64::is_nan) {
+                    fault("min or max is NaN".into());
+                }
+                bound_faults(*start, *min, *max, fault);
+                if let Some(n) = nominal.filter(|n| !(n.is_finite() && *n > 0.0)) {
+                    fault(format!("nominal {n} is not finite and > 0"));
+                }
+            }
+            Kind::Integer {
+                start, min, max, ..
+            } => bound_faults(*start, *min, *max, fault),
+            Kind::Enumeration { ty, start, .. } => {
+                if !self.enums.iter().any(|e| e.name == ty.name) {
+                    fault(format!("enumeration '{}' not declared", ty.name));
+                }
+                if let Some(s) = start.filter(|&s| s < 1 || s as usize > ty.items.len()) {
+                    fault(format!("start {s} out of the enumeration"));
+                }
+            }
+            Kind::Boolean { .. } => {}
+        }
+    }
+
+    /// The faults of a state derivative and of a state: what each may be,
+    /// and one derivative per state.
+    fn state_faults(&self, i: usize, v: &Variable<M>, fault: &mut impl FnMut(String)) {
+        if let Some(x) = v.derivative_of {
+            match self.by_name(x) {
+                Some(w)
+                    if w.variability == Variability::Continuous
+                        && w.base_type() == BaseType::Real
+                        && w.derivative_of.is_none()
+                        && matches!(w.causality, Causality::Output | Causality::Local) => {}
+                Some(_) => fault(format!(
+                    "derivative of '{x}', not a continuous Real output or local"
+                )),
+                None => fault(format!("derivative of '{x}', no such variable")),
+            }
+            if v.causality != Causality::Local || v.variability != Variability::Continuous {
+                fault("a derivative must be a continuous local".into());
+            }
+            if self.variables[..i]
+                .iter()
+                .any(|w| w.derivative_of == Some(x))
+            {
+                fault(format!("'{x}' has two derivatives"));
+            }
+        }
+    }
+
+    /// Whether the variable named `name` is a continuous state.
+    fn is_state_named(&self, name: &str) -> bool {
+        self.variables.iter().any(|w| w.derivative_of == Some(name))
+    }
+
+    /// Whether `v` is an InitialUnknown of ModelStructure: as
+    /// [`Variable::is_initial_unknown`] says, or a state with `initial`
+    /// approx or calculated.
+    fn is_initial_unknown_in_table(&self, v: &Variable<M>) -> bool {
+        v.is_initial_unknown()
+            || (self.is_state_named(v.name)
+                && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+    }
+
+    /// The faults of the ModelStructure dependencies: `depends_on` only on
+    /// outputs and derivatives, naming inputs and states once each;
+    /// `initial_depends_on` exactly on the InitialUnknowns, naming inputs
+    /// and exact variables once each.
+    fn dependency_faults(&self, v: &Variable<M>, fault: &mut impl FnMut(String)) {
+        let structured = v.causality == Causality::Output || v.derivative_of.is_some();
+        if !structured && !v.depends_on.is_empty() {
+            fault("depends_on given, but neither an output nor a derivative".into());
+        }
+        for (j, d) in v.depends_on.iter().enumerate() {
+            if v.depends_on[..j].contains(d) {
+                fault(format!("depends on '{d}' twice"));
+            }
+            match self.by_name(d) {
+                Some(w) if w.causality == Causality::Input => {}
+                Some(_) if self.is_state_named(d) => {}
+                Some(_) => fault(format!("depends on '{d}', neither an input nor a state")),
+                None => fault(format!("depends on '{d}', no such variable")),
             }
         }
         // ModelStructure <InitialUnknowns>: every InitialUnknown declares
         // the knowns it depends on, since a master reads a missing
         // `dependencies` attribute as "depends on every known".
-        for v in self.variables {
-            let Some(knowns) = v.initial_depends_on else {
-                if v.is_initial_unknown() {
-                    return Err(format!(
-                        "{}: InitialUnknown without initial_depends_on",
-                        v.name
-                    ));
-                }
-                continue;
-            };
-            if !v.is_initial_unknown() {
-                return Err(format!(
-                    "{}: initial dependencies given, not an InitialUnknown",
-                    v.name
-                ));
+        let unknown = self.is_initial_unknown_in_table(v);
+        let Some(knowns) = v.initial_depends_on else {
+            if unknown {
+                fault("InitialUnknown without initial_depends_on".into());
             }
-            for k in knowns {
-                match self.by_name(k) {
-                    Some(w)
-                        if w.causality == Causality::Input || w.initial == Some(Initial::Exact) => {
-                    }
-                    _ => {
-                        return Err(format!(
-                            "{}: depends at initialization on '{k}', not an input or an \
-                             exact parameter",
-                            v.name
-                        ));
-                    }
+            return;
+        };
+        if !unknown {
+            fault("initial dependencies given, not an InitialUnknown".into());
+        }
+        for (j, k) in knowns.iter().enumerate() {
+            if knowns[..j].contains(k) {
+                fault(format!("depends at initialization on '{k}' twice"));
+            }
+            match self.by_name(k) {
+                Some(w) if w.causality == Causality::Input || w.initial == Some(Initial::Exact) => {
                 }
+                Some(_) => fault(format!(
+                    "depends at initialization on '{k}', not an input or an exact parameter"
+                )),
+                None => fault(format!(
+                    "depends at initialization on '{k}', no such variable"
+                )),
             }
         }
-        Ok(())
+    }
+}
+
+/// A start value outside `[min, max]`, or `min > max`.
+fn bound_faults<T: PartialOrd + std::fmt::Display + Copy>(
+    start: Option<T>,
+    min: Option<T>,
+    max: Option<T>,
+    fault: &mut impl FnMut(String),
+) {
+    if let (Some(lo), Some(hi)) = (min, max) {
+        if lo > hi {
+            fault(format!("min {lo} > max {hi}"));
+        }
+    }
+    if let Some(s) = start {
+        if min.is_some_and(|lo| s < lo) || max.is_some_and(|hi| s > hi) {
+            fault(format!("start {s} outside [min, max]"));
+        }
     }
 }
 
 /// The combinations of FMI 2.0, section 2.2.7 (table of valid combinations,
-/// with the rules for `initial`).
-fn check_combination<M>(v: &Variable<M>) -> Result<(), String> {
+/// with the rules for `initial`; FMI 3.0's table is the same for these
+/// causalities), and whether a start value is given exactly where one is
+/// needed.
+fn combination_faults<M>(v: &Variable<M>, fault: &mut impl FnMut(String)) {
     use Causality as C;
     use Initial as I;
     use Variability as V;
@@ -474,29 +619,31 @@ fn check_combination<M>(v: &Variable<M>) -> Result<(), String> {
         (C::Parameter, Some(I::Exact)) => true,
         (C::CalculatedParameter, Some(I::Approx | I::Calculated)) => true,
         (C::Input, None) => true,
-        (C::Output, Some(I::Calculated | I::Exact | I::Approx)) => {
-            v.variability != V::Constant || v.initial == Some(I::Exact)
+        (C::Output | C::Local, Some(I::Exact)) => true,
+        (C::Output | C::Local, Some(I::Calculated | I::Approx)) => {
+            // Constants are exact; a fixed or tunable local is not exact.
+            v.variability != V::Constant
         }
-        (C::Local, _) => true,
         _ => false,
     };
-    let needs_start = matches!(v.initial, Some(I::Exact | I::Approx)) || v.causality == C::Input;
-    let has_start = v.start_text().is_some();
-    if !ok_var || !ok_init {
-        return Err(format!(
-            "{}: invalid causality/variability/initial combination",
-            v.name
+    let local_exact_fixed = v.causality == C::Local
+        && matches!(v.variability, V::Fixed | V::Tunable)
+        && v.initial == Some(I::Exact);
+    if !ok_var || !ok_init || local_exact_fixed {
+        fault(format!(
+            "invalid causality/variability/initial combination ({:?}, {:?}, {:?})",
+            v.causality, v.variability, v.initial
         ));
     }
+    let needs_start = matches!(v.initial, Some(I::Exact | I::Approx)) || v.causality == C::Input;
+    let has_start = v.start_text().is_some();
     if needs_start != has_start {
-        return Err(format!(
-            "{}: start value {} but initial/causality says {}",
-            v.name,
+        fault(format!(
+            "start value {} but initial/causality says {}",
             if has_start { "given" } else { "missing" },
             if needs_start { "required" } else { "forbidden" }
         ));
     }
-    Ok(())
 }
 
 /// How many state value references [`StateVrs`] holds by value.
@@ -527,5 +674,192 @@ impl StateVrs {
         } else {
             info.is_state(vr)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::decl::{derivative, input, output, parameter};
+    use crate::field;
+
+    #[derive(Clone)]
+    struct M {
+        k: f64,
+        u: f64,
+        x: f64,
+    }
+
+    const UNITS: &[Unit] = &[Unit {
+        name: "1",
+        base: Some([0, 0, 0, 0]),
+    }];
+
+    fn info(variables: &'static [Variable<M>]) -> ModelInfo<M> {
+        ModelInfo {
+            model_name: "M",
+            model_identifier: "M",
+            description: "test table",
+            version: "1",
+            variables,
+            units: UNITS,
+            enums: &[],
+            log_categories: &[],
+            default_experiment: DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 1.0,
+                tolerance: 1e-6,
+                step_size: 0.1,
+            },
+        }
+    }
+
+    static GOOD: &[Variable<M>] = &[
+        parameter("k", "gain").real("1", 1.0, field!(k)),
+        input("u", "input").real("1", 0.0, field!(u)),
+        output("x", "state")
+            .depends_on(&["u"])
+            .initial_depends_on(&["k"])
+            .real_out("1", |m| m.x),
+        derivative("der(x)", "its derivative", "x")
+            .depends_on(&["x", "u"])
+            .initial_depends_on(&["k", "u"])
+            .real_out("1", |m| m.k * m.u),
+    ];
+
+    #[test]
+    fn a_consistent_table_has_no_faults() {
+        assert_eq!(info(GOOD).faults(), Vec::<String>::new());
+        assert_eq!(info(GOOD).check(), Ok(()));
+    }
+
+    static TWO_FAULTS: &[Variable<M>] = &[
+        parameter("k", "gain").real("N", 1.0, field!(k)),
+        output("x", "state")
+            .depends_on(&["v"])
+            .initial_depends_on(&[])
+            .real_out("1", |m| m.x),
+    ];
+
+    #[test]
+    fn every_fault_is_reported_by_name() {
+        let faults = info(TWO_FAULTS).faults();
+        assert_eq!(
+            faults,
+            [
+                "k: unit 'N' not declared",
+                "x: depends on 'v', no such variable"
+            ]
+        );
+        assert_eq!(
+            info(TWO_FAULTS).check(),
+            Err("k: unit 'N' not declared; x: depends on 'v', no such variable".to_string())
+        );
+    }
+
+    static MANY_FAULTS: &[Variable<M>] = &[
+        parameter("k", "")
+            .min(2.0)
+            .max(1.0)
+            .real("1", 0.5, field!(k)),
+        parameter("k", "again").real("1", 1.0, field!(k)),
+        output("time", "a clash with FMI 3.0's time")
+            .depends_on(&["k", "u", "u"])
+            .real_out("1", |m| m.x),
+        input("u", "input")
+            .initial_depends_on(&["nope"])
+            .real("1", 0.0, field!(u)),
+        derivative("der(u)", "of an input", "u").real_out("1", |m| m.u),
+    ];
+
+    #[test]
+    fn faults_of_structure_and_attributes_are_all_found() {
+        let faults = info(MANY_FAULTS).faults();
+        let expected = [
+            "k: no description",
+            "k: min 2 > max 1",
+            "k: start 0.5 outside [min, max]",
+            "k: duplicate name",
+            "time: the name of FMI 3.0's independent variable `time`",
+            "time: depends on 'u' twice",
+            "time: depends on 'k', neither an input nor a state",
+            "time: InitialUnknown without initial_depends_on",
+            "u: initial dependencies given, not an InitialUnknown",
+            "u: depends at initialization on 'nope', no such variable",
+            "der(u): derivative of 'u', not a continuous Real output or local",
+            "der(u): InitialUnknown without initial_depends_on",
+        ];
+        for e in expected {
+            assert!(faults.iter().any(|f| f == e), "{e:?} not in {faults:#?}");
+        }
+        assert_eq!(faults.len(), expected.len(), "{faults:#?}");
+    }
+
+    #[test]
+    fn model_wide_faults_are_found() {
+        let mut i = info(GOOD);
+        i.model_identifier = "2M";
+        i.default_experiment.step_size = 0.0;
+        let faults = i.faults();
+        assert_eq!(faults.len(), 2, "{faults:#?}");
+        assert!(faults[0].starts_with("model identifier '2M'"), "{faults:?}");
+        assert!(faults[1].starts_with("default experiment"), "{faults:?}");
+    }
+
+    static FAULTY: ModelInfo<M> = ModelInfo {
+        model_name: "M",
+        model_identifier: "M",
+        description: "test table",
+        version: "1",
+        variables: TWO_FAULTS,
+        units: UNITS,
+        enums: &[],
+        log_categories: &[],
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            tolerance: 1e-6,
+            step_size: 0.1,
+        },
+    };
+
+    impl crate::Model for M {
+        fn info() -> &'static ModelInfo<Self> {
+            &FAULTY
+        }
+        fn blank() -> Self {
+            M {
+                k: 0.0,
+                u: 0.0,
+                x: 0.0,
+            }
+        }
+        fn initialize(&mut self, _: &mut dyn crate::Log) -> Result<(), String> {
+            Ok(())
+        }
+        fn do_step(
+            &mut self,
+            _: f64,
+            _: f64,
+            _: &mut dyn crate::Log,
+        ) -> Result<(), crate::StepError> {
+            Ok(())
+        }
+        fn save_state(&self, _: &mut crate::Writer) {}
+        fn load_state(&mut self, _: &mut crate::Reader) -> Result<(), String> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn assert_table_ok_lists_every_fault_one_per_line() {
+        let panic = std::panic::catch_unwind(crate::assert_table_ok::<M>).unwrap_err();
+        let text = panic.downcast_ref::<String>().unwrap();
+        assert_eq!(
+            text,
+            "the variable table of M has 2 fault(s):\n\
+             k: unit 'N' not declared\n\
+             x: depends on 'v', no such variable"
+        );
     }
 }

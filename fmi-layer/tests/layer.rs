@@ -104,6 +104,7 @@ fn set(c: fmi2Component, vr: u32, x: f64) -> fmi2Status {
 #[test]
 fn table_is_consistent_and_guid_is_stable() {
     INFO.check().unwrap();
+    fmi_layer::assert_table_ok::<Tiny>();
     assert_eq!(fmi_layer::guid(&INFO), fmi_layer::guid(&INFO));
     assert_eq!(fmi_layer::guid(&INFO).len(), 38);
 }

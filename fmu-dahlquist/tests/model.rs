@@ -6,7 +6,7 @@ use fmu_dahlquist::{Dahlquist, INFO};
 
 #[test]
 fn table_is_consistent() {
-    INFO.check().unwrap();
+    fmi_layer::assert_table_ok::<Dahlquist>();
     let names: Vec<&str> = INFO.variables.iter().map(|v| v.name).collect();
     assert_eq!(names, ["k", "x_start", "x", "steps", "der(x)"]);
     assert_eq!(INFO.n_states(), 1);
