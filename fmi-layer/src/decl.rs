@@ -4,7 +4,7 @@
 //! table's type).
 //!
 //! ```
-//! use fmi_layer::decl::{input, output, parameter};
+//! use fmi_layer::decl::{input, local, output, parameter};
 //! use fmi_layer::{Access, Variable, field};
 //! struct M { k: f64, u: f64, x: f64, n: i32 }
 //! static VARIABLES: &[Variable<M>] = &[
@@ -12,6 +12,7 @@
 //!     input("u", "Input").real("1", 0.0, field!(u)),
 //!     output("x", "State").depends_on(&["u"]).real_out("1", |m| m.x),
 //!     output("n", "Steps taken").discrete().integer_out(|m| m.n),
+//!     local("ku", "Rate k*u, for plotting").real_out("1/s", |m| m.k * m.u),
 //! ];
 //! ```
 //!
@@ -113,6 +114,21 @@ pub const fn output(name: &'static str, description: &'static str) -> Decl {
     )
 }
 
+/// A continuous local (`initial="calculated"`, `.discrete()` for a
+/// discrete one): an internal quantity the model computes, such as a force
+/// exposed for plotting, that the master reads through the getters but
+/// cannot set, and that ModelStructure does not list. Its type is a
+/// read-only one (`real_out`, `integer_out`, `boolean_out`).
+pub const fn local(name: &'static str, description: &'static str) -> Decl {
+    decl(
+        name,
+        description,
+        Causality::Local,
+        Variability::Continuous,
+        Some(Initial::Calculated),
+    )
+}
+
 /// The derivative of the continuous state `state` (Model Exchange): a
 /// continuous local, `initial="calculated"`, with `derivative=` the state's
 /// index in the XML. `.depends_on(..)` names the states and inputs it
@@ -197,7 +213,7 @@ impl Decl {
         self.with(self.real_kind(unit, Some(start), a.get, Some(a.set)))
     }
 
-    /// A read-only Real (an output or a calculated parameter).
+    /// A read-only Real (an output, a local or a calculated parameter).
     pub const fn real_out<M>(self, unit: &'static str, get: fn(&M) -> f64) -> Variable<M> {
         self.with(self.real_kind(unit, None, get, None))
     }
@@ -290,7 +306,7 @@ impl Decl {
         self
     }
 
-    /// `variability="discrete"` (inputs and outputs).
+    /// `variability="discrete"` (inputs, outputs and locals).
     pub const fn discrete(mut self) -> Self {
         self.variability = Variability::Discrete;
         self

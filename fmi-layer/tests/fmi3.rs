@@ -5,7 +5,7 @@
 #![allow(non_snake_case)]
 
 mod common;
-pub use common::{INFO, Tiny};
+pub use common::{INFO, Tiny, VR_KU, VR_X_POSITIVE};
 
 use fmi_layer::fmi3::types::*;
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
@@ -403,4 +403,34 @@ fn n_values_is_checked_for_types_without_variables() {
         assert_eq!(fmi3SetFloat32(c, ptr::null(), 0, ptr::null(), 0), fmi3OK);
         fmi3FreeInstance(c);
     }
+}
+
+#[test]
+fn locals_are_read_by_the_getters_and_never_set() {
+    let c = stepping(11);
+    assert_eq!(set_f64(c, U, 1.5), fmi3OK);
+    // ku = k·u with the start value k = 2.
+    assert_eq!(get_f64(c, VR_KU), 3.0);
+    let mut b = 7u8;
+    // SAFETY: one reference, one value.
+    assert_eq!(
+        unsafe { fmi3GetBoolean(c, &VR_X_POSITIVE, 1, &mut b, 1) },
+        fmi3OK
+    );
+    assert_eq!(b, 0);
+    assert_eq!(step(c, 0.0, 0.1).0, fmi3OK);
+    // SAFETY: one reference, one value.
+    assert_eq!(
+        unsafe { fmi3GetBoolean(c, &VR_X_POSITIVE, 1, &mut b, 1) },
+        fmi3OK
+    );
+    assert_eq!(b, 1);
+    assert_eq!(set_f64(c, VR_KU, 1.0), fmi3Error);
+    assert!(
+        last_error(11).contains("ku (vr 5) is local; it cannot be set"),
+        "{}",
+        last_error(11)
+    );
+    // SAFETY: a live instance.
+    unsafe { fmi3FreeInstance(c) };
 }

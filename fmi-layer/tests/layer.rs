@@ -7,7 +7,7 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::sync::Mutex;
 
 mod common;
-pub use common::{INFO, Tiny};
+pub use common::{INFO, Tiny, VR_KU, VR_X_POSITIVE};
 
 fmi_layer::export_fmu!(crate::Tiny);
 use __fmi2_functions::*;
@@ -197,6 +197,27 @@ fn steps_integrate_and_time_is_checked() {
         // A wrong communication point is refused.
         assert_eq!(fmi2DoStep(c, 0.5, 0.1, 1), fmi2Error);
         assert!(logged("currentCommunicationPoint = 0.5"));
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn locals_are_read_by_the_getters_and_never_set() {
+    let _g = SERIAL.lock().unwrap();
+    let cb = callbacks();
+    let c = ready(&cb);
+    unsafe {
+        assert_eq!(set(c, 1, 1.5), fmi2OK);
+        // ku = k·u with the start value k = 2.
+        assert_eq!(get(c, VR_KU), 3.0);
+        let mut b = fmi2True;
+        assert_eq!(fmi2GetBoolean(c, &VR_X_POSITIVE, 1, &mut b), fmi2OK);
+        assert_eq!(b, fmi2False);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), fmi2OK);
+        assert_eq!(fmi2GetBoolean(c, &VR_X_POSITIVE, 1, &mut b), fmi2OK);
+        assert_eq!(b, fmi2True);
+        assert_eq!(set(c, VR_KU, 1.0), fmi2Error);
+        assert!(logged("ku (vr 5) is local; it cannot be set"));
         fmi2FreeInstance(c);
     }
 }

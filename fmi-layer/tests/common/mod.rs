@@ -3,7 +3,7 @@
 //! panic, fail, warn or degrade, and a boolean with a rule of its own.
 #![allow(dead_code)]
 
-use fmi_layer::decl::{input, output, parameter};
+use fmi_layer::decl::{input, local, output, parameter};
 use fmi_layer::{
     DefaultExperiment, EnumType, Log, Model, ModelInfo, Reader, StepError, Unit, Variable, Writer,
     field,
@@ -41,7 +41,16 @@ pub static VARS: &[Variable<Tiny>] = &[
         .real_out("1", |m| m.x),
     parameter("mode", "step behaviour").enumeration(&MODE, 1, field!(mode)),
     parameter("flag", "a boolean parameter").boolean(false, field!(flag)),
+    local("ku", "the rate k*u, a local").real_out("1/s", |m| m.k * m.u),
+    local("x_positive", "whether x > 0, a discrete local")
+        .discrete()
+        .boolean_out(|m| m.x > 0.0),
 ];
+
+/// The value references of the locals `ku` and `x_positive`.
+pub const VR_KU: u32 = 5;
+/// See [`VR_KU`].
+pub const VR_X_POSITIVE: u32 = 6;
 
 pub static INFO: ModelInfo<Tiny> = ModelInfo {
     model_name: "Tiny",
