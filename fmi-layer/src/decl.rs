@@ -22,7 +22,8 @@
 //! docs, the GUID, start values ([`crate::fresh`]) and the variables'
 //! part of a serialized FMU state ([`crate::save`], [`crate::load`]).
 
-use crate::table::{Causality, EnumType, Initial, Kind, Variability, Variable};
+use crate::table::{Causality, DisplayAs, EnumType, Initial, Kind, Variability, Variable};
+use crate::units::DisplayUnit;
 
 /// A variable's getter and setter.
 pub struct Access<M, T> {
@@ -53,6 +54,7 @@ pub struct Decl {
     min: Option<f64>,
     max: Option<f64>,
     nominal: Option<f64>,
+    display: DisplayAs,
     depends_on: &'static [&'static str],
     initial_depends_on: Option<&'static [&'static str]>,
     derivative_of: Option<&'static str>,
@@ -74,6 +76,7 @@ const fn decl(
         min: None,
         max: None,
         nominal: None,
+        display: DisplayAs::UnitDefault,
         depends_on: &[],
         initial_depends_on: None,
         derivative_of: None,
@@ -185,6 +188,7 @@ impl Decl {
     ) -> Kind<M> {
         Kind::Real {
             unit,
+            display: self.display,
             start,
             min: self.min,
             max: self.max,
@@ -206,6 +210,14 @@ impl Decl {
             self.min.is_none() && self.max.is_none(),
             "min/max on a Boolean or Enumeration"
         );
+        self.not_displayed();
+    }
+
+    const fn not_displayed(&self) {
+        assert!(
+            matches!(self.display, DisplayAs::UnitDefault),
+            "a display unit on a variable that is not a Real"
+        );
     }
 
     /// A settable Real with its start value.
@@ -220,6 +232,7 @@ impl Decl {
 
     /// A settable Integer with its start value.
     pub const fn integer<M>(self, start: i32, a: Access<M, i32>) -> Variable<M> {
+        self.not_displayed();
         self.with(Kind::Integer {
             start: Some(start),
             min: Self::int_bound(self.min),
@@ -231,6 +244,7 @@ impl Decl {
 
     /// A read-only Integer.
     pub const fn integer_out<M>(self, get: fn(&M) -> i32) -> Variable<M> {
+        self.not_displayed();
         self.with(Kind::Integer {
             start: None,
             min: Self::int_bound(self.min),
@@ -295,6 +309,21 @@ impl Decl {
     /// error control and scaling use).
     pub const fn nominal(mut self, x: f64) -> Self {
         self.nominal = Some(x);
+        self
+    }
+
+    /// The display unit of a Real, instead of its unit's default
+    /// ([`crate::units::display_unit`]): `.display_unit(units::KN)`. The
+    /// XML defines it under the unit's `<Unit>`.
+    pub const fn display_unit(mut self, d: DisplayUnit) -> Self {
+        self.display = DisplayAs::Declared(d);
+        self
+    }
+
+    /// No display unit for a Real, even where its unit has a default: the
+    /// value is shown in its unit.
+    pub const fn no_display_unit(mut self) -> Self {
+        self.display = DisplayAs::Unit;
         self
     }
 

@@ -107,6 +107,11 @@ pub fn guid<M>(info: &ModelInfo<M>) -> String {
         if let Some(r) = v.kind.real_attrs() {
             let f = format!("|{}|{:?}|{:?}|{:?}", r.unit, r.min, r.max, r.nominal);
             text.push_str(&f);
+            // A display unit other than the unit's default (so the GUIDs of
+            // tables that keep the defaults are what they were).
+            if r.display_unit != crate::units::display_unit(r.unit) {
+                text.push_str(&format!("|display {:?}", r.display_unit));
+            }
         }
         match &v.kind {
             Kind::Integer { min, max, .. } => text.push_str(&format!("|{min:?}|{max:?}")),

@@ -79,6 +79,6 @@ pub use guid::guid;
 pub use model::{DiscreteUpdate, Log, Model, NoLog, StepError, assert_table_ok, fresh, load, save};
 pub use status::Status;
 pub use table::{
-    BaseType, Causality, DefaultExperiment, EnumType, Initial, Kind, ModelInfo, Unit, Variability,
-    Variable,
+    BaseType, Causality, DefaultExperiment, DisplayAs, EnumType, Initial, Kind, ModelInfo, Unit,
+    Variability, Variable,
 };

@@ -1,6 +1,8 @@
 //! The static variable table: one per model, the single source of truth for
 //! value-reference dispatch, `modelDescription.xml` and the documentation.
 
+use crate::units::{DisplayUnit, display_unit};
+
 /// `causality` of a scalar variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
@@ -46,10 +48,23 @@ pub struct EnumType {
     pub items: &'static [(&'static str, &'static str)],
 }
 
+/// The `displayUnit` of a Real.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DisplayAs {
+    /// Its unit's default ([`crate::units::display_unit`]), if it has one.
+    UnitDefault,
+    /// None: the value is shown in its unit.
+    Unit,
+    /// This display unit.
+    Declared(DisplayUnit),
+}
+
 /// Type, accessors and attributes of one variable.
 pub enum Kind<M> {
     Real {
         unit: &'static str,
+        /// Which display unit it is shown in.
+        display: DisplayAs,
         start: Option<f64>,
         min: Option<f64>,
         max: Option<f64>,
@@ -84,6 +99,8 @@ pub enum Kind<M> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RealAttrs {
     pub unit: &'static str,
+    /// The display unit it is shown in, if any (the choice resolved).
+    pub display_unit: Option<DisplayUnit>,
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub nominal: Option<f64>,
@@ -95,12 +112,18 @@ impl<M> Kind<M> {
         match *self {
             Kind::Real {
                 unit,
+                display,
                 min,
                 max,
                 nominal,
                 ..
             } => Some(RealAttrs {
                 unit,
+                display_unit: match display {
+                    DisplayAs::UnitDefault => display_unit(unit),
+                    DisplayAs::Unit => None,
+                    DisplayAs::Declared(d) => Some(d),
+                },
                 min,
                 max,
                 nominal,
@@ -473,6 +496,7 @@ impl<M> ModelInfo<M> {
                 if let Some(n) = nominal.filter(|n| !(n.is_finite() && *n > 0.0)) {
                     fault(format!("nominal {n} is not finite and > 0"));
                 }
+                self.display_unit_faults(v, unit, fault);
             }
             Kind::Integer {
                 start, min, max, ..
@@ -487,6 +511,55 @@ impl<M> ModelInfo<M> {
             }
             Kind::Boolean { .. } => {}
         }
+    }
+
+    /// The faults of a Real's display unit: a name, a finite non-zero factor
+    /// and a finite offset, and the same factor and offset as every other
+    /// display unit of that name for the same unit (the XML defines each
+    /// once, under its `<Unit>`).
+    fn display_unit_faults(&self, v: &Variable<M>, unit: &str, fault: &mut impl FnMut(String)) {
+        let Some(d) = v.kind.real_attrs().and_then(|r| r.display_unit) else {
+            return;
+        };
+        if d.name.is_empty() {
+            fault("display unit with an empty name".into());
+        }
+        if !(d.factor.is_finite() && d.factor != 0.0 && d.offset.is_finite()) {
+            fault(format!(
+                "display unit '{}': factor {} and offset {} must be finite, the factor non-zero",
+                d.name, d.factor, d.offset
+            ));
+        }
+        let clash = self
+            .display_units(unit)
+            .find(|e| e.name == d.name && (e.factor, e.offset) != (d.factor, d.offset));
+        if let Some(e) = clash {
+            fault(format!(
+                "display unit '{}' of '{unit}': factor {} offset {}, but elsewhere factor {} offset {}",
+                d.name, d.factor, d.offset, e.factor, e.offset
+            ));
+        }
+    }
+
+    /// The display units of `unit`, each name once (its first definition):
+    /// the unit's default ([`crate::units::display_unit`]), then those the
+    /// Reals of that unit are shown in, in table order. The XML's
+    /// `<DisplayUnit>` elements.
+    pub fn display_units<'a>(&'a self, unit: &'a str) -> impl Iterator<Item = DisplayUnit> + 'a {
+        let used = self
+            .variables
+            .iter()
+            .filter_map(move |v| match v.kind.real_attrs() {
+                Some(r) if r.unit == unit => r.display_unit,
+                _ => None,
+            });
+        let all = display_unit(unit).into_iter().chain(used);
+        let mut seen: Vec<&'static str> = Vec::new();
+        all.filter(move |d| {
+            let new = !seen.contains(&d.name);
+            seen.push(d.name);
+            new
+        })
     }
 
     /// The faults of a state derivative and of a state: what each may be,
@@ -793,6 +866,59 @@ mod tests {
             assert!(faults.iter().any(|f| f == e), "{e:?} not in {faults:#?}");
         }
         assert_eq!(faults.len(), expected.len(), "{faults:#?}");
+    }
+
+    const UNITS_M: &[Unit] = &[
+        Unit {
+            name: "1",
+            base: Some([0, 0, 0, 0]),
+        },
+        Unit {
+            name: "m",
+            base: Some([0, 1, 0, 0]),
+        },
+    ];
+
+    /// A display unit "mm" that is not the default's, one that is not a
+    /// number, and one that is defined twice.
+    static DISPLAY_FAULTS: &[Variable<M>] = &[
+        parameter("k", "gain")
+            .display_unit(crate::units::DisplayUnit {
+                name: "mm",
+                factor: 1e2,
+                offset: 0.0,
+            })
+            .real("m", 1.0, field!(k)),
+        input("u", "input")
+            .display_unit(crate::units::DisplayUnit {
+                name: "cm",
+                factor: f64::INFINITY,
+                offset: 0.0,
+            })
+            .real("m", 0.0, field!(u)),
+        output("x", "state")
+            .initial_depends_on(&[])
+            .display_unit(crate::units::DisplayUnit {
+                name: "cm",
+                factor: 1e2,
+                offset: 0.0,
+            })
+            .real_out("m", |m| m.x),
+    ];
+
+    #[test]
+    fn display_units_must_be_numbers_and_agree() {
+        let mut i = info(DISPLAY_FAULTS);
+        i.units = UNITS_M;
+        let faults = i.faults();
+        assert_eq!(faults.len(), 3, "{faults:#?}");
+        assert!(faults[0].starts_with("k: display unit 'mm' of 'm': factor 100"));
+        assert!(faults[1].starts_with("u: display unit 'cm': factor inf"));
+        assert!(faults[2].starts_with("x: display unit 'cm' of 'm': factor 100"));
+        // Defined once each, the default first.
+        let names: Vec<_> = i.display_units("m").map(|d| d.name).collect();
+        assert_eq!(names, ["mm", "cm"]);
+        assert_eq!(i.display_units("1").count(), 0);
     }
 
     #[test]

@@ -10,22 +10,68 @@ pub struct DisplayUnit {
     pub offset: f64,
 }
 
+/// Millimetres, for metres.
+pub const MM: DisplayUnit = DisplayUnit {
+    name: "mm",
+    factor: 1e3,
+    offset: 0.0,
+};
+/// Bar, for pascals.
+pub const BAR: DisplayUnit = DisplayUnit {
+    name: "bar",
+    factor: 1e-5,
+    offset: 0.0,
+};
+/// Megapascals, for pascals.
+pub const MPA: DisplayUnit = DisplayUnit {
+    name: "MPa",
+    factor: 1e-6,
+    offset: 0.0,
+};
+/// Milliamperes, for amperes.
+pub const MA: DisplayUnit = DisplayUnit {
+    name: "mA",
+    factor: 1e3,
+    offset: 0.0,
+};
+/// Millimetres per second, for metres per second.
+pub const MM_PER_S: DisplayUnit = DisplayUnit {
+    name: "mm/s",
+    factor: 1e3,
+    offset: 0.0,
+};
+/// Kilonewtons, for newtons.
+pub const KN: DisplayUnit = DisplayUnit {
+    name: "kN",
+    factor: 1e-3,
+    offset: 0.0,
+};
+/// Litres per minute, for cubic metres per second.
+pub const L_PER_MIN: DisplayUnit = DisplayUnit {
+    name: "l/min",
+    factor: 6e4,
+    offset: 0.0,
+};
+/// Milliseconds, for seconds.
+pub const MS: DisplayUnit = DisplayUnit {
+    name: "ms",
+    factor: 1e3,
+    offset: 0.0,
+};
+
 /// The display unit an engineer reads a value of `unit` in (bar, mm, mA,
-/// mm/s), if it has one. The XML's `<DisplayUnit>` and `displayUnit`
-/// attributes and the log messages' numbers ([`crate::fmt`]) both use it.
+/// mm/s), if it has one: the default of every Real of that unit, which a
+/// variable may replace or drop (`Decl::display_unit`,
+/// `Decl::no_display_unit`). The XML's `<DisplayUnit>` and `displayUnit`
+/// attributes and the log messages' numbers ([`crate::fmt`]) use it.
 pub fn display_unit(unit: &str) -> Option<DisplayUnit> {
-    let (name, factor) = match unit {
-        "Pa" => ("bar", 1e-5),
-        "m" => ("mm", 1e3),
-        "A" => ("mA", 1e3),
-        "m/s" => ("mm/s", 1e3),
-        _ => return None,
-    };
-    Some(DisplayUnit {
-        name,
-        factor,
-        offset: 0.0,
-    })
+    match unit {
+        "Pa" => Some(BAR),
+        "m" => Some(MM),
+        "A" => Some(MA),
+        "m/s" => Some(MM_PER_S),
+        _ => None,
+    }
 }
 
 pub const AMPERE: Unit = Unit {

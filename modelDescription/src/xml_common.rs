@@ -7,7 +7,6 @@ use crate::capabilities as cap;
 use crate::lower_camel;
 use fmi_layer::Model;
 use fmi_layer::table::{EnumType, Kind, ModelInfo, Variable, fmt_real};
-use fmi_layer::units::display_unit;
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 
@@ -190,24 +189,29 @@ fn interface<M: Model>(
 }
 
 /// `<UnitDefinitions>`: each unit with its `<BaseUnit>` exponents (where
-/// they are integers) and its `<DisplayUnit>`, the same in both versions.
+/// they are integers) and its `<DisplayUnit>`s (its default, then those its
+/// variables are shown in: [`ModelInfo::display_units`]), the same in both
+/// versions.
 fn unit_definitions<M>(w: &mut W, info: &ModelInfo<M>) -> std::io::Result<()> {
     start(w, "UnitDefinitions", &[], false)?;
     for u in info.units {
-        let Some(b) = u.base else {
+        let displays: Vec<_> = info.display_units(u.name).collect();
+        if u.base.is_none() && displays.is_empty() {
             start(w, "Unit", &[("name", s(u.name))], true)?;
             continue;
-        };
+        }
         start(w, "Unit", &[("name", s(u.name))], false)?;
-        let names = ["kg", "m", "s", "A"];
-        let attrs: Vec<(&str, String)> = names
-            .iter()
-            .zip(b)
-            .filter(|(_, e)| *e != 0)
-            .map(|(n, e)| (*n, s(e)))
-            .collect();
-        start(w, "BaseUnit", &attrs, true)?;
-        if let Some(d) = display_unit(u.name) {
+        if let Some(b) = u.base {
+            let names = ["kg", "m", "s", "A"];
+            let attrs: Vec<(&str, String)> = names
+                .iter()
+                .zip(b)
+                .filter(|(_, e)| *e != 0)
+                .map(|(n, e)| (*n, s(e)))
+                .collect();
+            start(w, "BaseUnit", &attrs, true)?;
+        }
+        for d in displays {
             let a = [
                 ("name", s(d.name)),
                 ("factor", fmt_real(d.factor)),
@@ -311,7 +315,7 @@ pub(crate) fn type_attrs<M>(
     let mut a = Vec::new();
     if let Some(r) = v.kind.real_attrs() {
         a.push(("unit", s(r.unit)));
-        a.extend(display_unit(r.unit).map(|d| ("displayUnit", s(d.name))));
+        a.extend(r.display_unit.map(|d| ("displayUnit", s(d.name))));
         a.extend(r.min.map(|x| ("min", fmt_real(x))));
         a.extend(r.max.map(|x| ("max", fmt_real(x))));
         a.extend(r.nominal.map(|x| ("nominal", fmt_real(x))));

@@ -1,6 +1,6 @@
 //! The XML of a model that is not one of ours, as a new user writes it: a
-//! mass-spring-damper with a local (the spring force, exposed for plotting),
-//! read back in both versions.
+//! mass-spring-damper with a local (the spring force, exposed for plotting)
+//! and display units of its own, read back in both versions.
 
 mod common;
 
@@ -30,12 +30,15 @@ static VARIABLES: &[Variable<Msd>] = &[
     parameter("m", "Mass").min(0.0).real("kg", 1.0, field!(m)),
     parameter("c", "Spring rate").real("N/m", 10.0, field!(c)),
     output("x", "Position")
+        .no_display_unit()
         .initial_depends_on(&[])
         .real_out("m", |s| s.x),
     output("v", "Velocity")
         .initial_depends_on(&[])
         .real_out("m/s", |s| s.v),
-    local("F_spring", "Spring force").real_out("N", Msd::spring),
+    local("F_spring", "Spring force")
+        .display_unit(units::KN)
+        .real_out("N", Msd::spring),
     local("n_steps", "Steps taken")
         .discrete()
         .integer_out(|s| s.n),
@@ -181,5 +184,48 @@ impl Reference for Fmi {
             Fmi::V2 => (vr + 1).to_string(),
             Fmi::V3 => vr.to_string(),
         }
+    }
+}
+
+#[test]
+fn display_units_are_the_variables_own_and_each_is_defined() {
+    for fmi in [Fmi::V2, Fmi::V3] {
+        let els = xml(fmi);
+        let shown = |name: &str| {
+            let (_, a) = variable(&els, name);
+            attr(&a, "displayUnit").map(str::to_string)
+        };
+        assert_eq!(shown("F_spring").as_deref(), Some("kN"), "{fmi:?}");
+        assert_eq!(shown("x"), None, "{fmi:?}: no display unit");
+        assert_eq!(shown("v").as_deref(), Some("mm/s"), "{fmi:?}: the default");
+        // Each display unit under its unit, once: N has kN (used), m keeps
+        // its default mm (unused here, as for every table).
+        let units = els.iter().position(|e| e.0 == "UnitDefinitions").unwrap();
+        let mut under = Vec::new();
+        let mut unit = String::new();
+        for e in els[units + 1..]
+            .iter()
+            .take_while(|e| e.0 != "LogCategories")
+        {
+            match e.0.as_str() {
+                "Unit" => unit = attr(&e.1, "name").unwrap().to_string(),
+                "DisplayUnit" => under.push((
+                    unit.clone(),
+                    attr(&e.1, "name").unwrap().to_string(),
+                    attr(&e.1, "factor").unwrap().to_string(),
+                )),
+                _ => {}
+            }
+        }
+        let expected = [
+            ("m", "mm", "1000"),
+            ("m/s", "mm/s", "1000"),
+            ("N", "kN", "0.001"),
+        ];
+        let expected: Vec<_> = expected
+            .iter()
+            .map(|(u, d, f)| (u.to_string(), d.to_string(), f.to_string()))
+            .collect();
+        assert_eq!(under, expected, "{fmi:?}");
     }
 }
