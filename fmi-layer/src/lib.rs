@@ -80,5 +80,5 @@ pub use model::{DiscreteUpdate, Log, Model, NoLog, StepError, assert_table_ok, f
 pub use status::Status;
 pub use table::{
     BaseType, Causality, DefaultExperiment, DisplayAs, EnumType, Initial, Kind, ModelInfo, Unit,
-    Variability, Variable,
+    Variability, Variable, Vr, fill_jacobian,
 };

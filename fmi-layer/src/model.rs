@@ -175,7 +175,10 @@ pub trait Model: Clone + Send + 'static {
     /// the current point, row-major into `jac` (`unknowns.len()` rows of
     /// `knowns.len()`). The layer has checked the value references: in
     /// Model Exchange unknowns are derivatives or outputs and knowns states
-    /// or inputs; in Co-Simulation outputs and inputs.
+    /// or inputs; in Co-Simulation outputs and inputs. A model names them
+    /// by [`crate::Vr`] handles found by name (`const X: Vr =
+    /// Vr::named(VARIABLES, "x")`), and [`crate::fill_jacobian`] fills `jac`
+    /// from one partial derivative per pair.
     fn jacobian(&self, unknowns: &[u32], knowns: &[u32], jac: &mut [f64]) -> Result<(), String> {
         let _ = (unknowns, knowns, jac);
         Err("directional derivatives are not provided".into())

@@ -218,6 +218,94 @@ impl<M> Variable<M> {
     }
 }
 
+/// A variable's value reference (its table position) as a typed handle,
+/// found by name once, at compile time, so that a model's code never
+/// writes a position down:
+///
+/// ```
+/// # use fmi_layer::decl::output;
+/// # use fmi_layer::{Variable, Vr};
+/// # struct M { x: f64 }
+/// static VARIABLES: &[Variable<M>] = &[
+///     output("x", "State").initial_depends_on(&[]).real_out("1", |m| m.x),
+/// ];
+/// const X: Vr = Vr::named(VARIABLES, "x");
+/// assert_eq!(X, Vr(0));
+/// ```
+///
+/// A name no variable has does not compile:
+///
+/// ```compile_fail
+/// # use fmi_layer::decl::output;
+/// # use fmi_layer::{Variable, Vr};
+/// # struct M { x: f64 }
+/// # static VARIABLES: &[Variable<M>] = &[
+/// #     output("x", "State").initial_depends_on(&[]).real_out("1", |m| m.x),
+/// # ];
+/// const Y: Vr = Vr::named(VARIABLES, "y");
+/// # fn main() { let _ = Y; }
+/// ```
+///
+/// It is a pattern (`match Vr(u) { X => … }`); `Vr(u)` makes one of the
+/// value reference `u` the C API passed, `.0` is the number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Vr(pub u32);
+
+impl Vr {
+    /// The value reference of the variable named `name` in `table`;
+    /// panics (in a `const`: fails to compile) if there is none.
+    pub const fn named<M>(table: &[Variable<M>], name: &str) -> Vr {
+        let mut i = 0;
+        while i < table.len() {
+            if str_eq(table[i].name, name) {
+                return Vr(i as u32);
+            }
+            i += 1;
+        }
+        panic!("Vr::named: no variable of this name in the table");
+    }
+}
+
+impl From<Vr> for u32 {
+    fn from(vr: Vr) -> u32 {
+        vr.0
+    }
+}
+
+/// `a == b`, in a `const fn`.
+const fn str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// The body of most [`crate::Model::jacobian`]s: `partial(unknown, known)`
+/// for every pair, row-major into `jac` (`unknowns.len()` rows of
+/// `knowns.len()`), the value references as [`Vr`]s; the first error is
+/// returned.
+pub fn fill_jacobian(
+    unknowns: &[u32],
+    knowns: &[u32],
+    jac: &mut [f64],
+    mut partial: impl FnMut(Vr, Vr) -> Result<f64, String>,
+) -> Result<(), String> {
+    for (row, &u) in jac.chunks_mut(knowns.len().max(1)).zip(unknowns) {
+        for (j, &k) in row.iter_mut().zip(knowns) {
+            *j = partial(Vr(u), Vr(k))?;
+        }
+    }
+    Ok(())
+}
+
 /// Shortest round-tripping text of an f64 (Rust's `Display` for f64 is).
 pub fn fmt_real(x: f64) -> String {
     if x != 0.0 && (x.abs() >= 1e7 || x.abs() < 1e-4) {
@@ -321,6 +409,12 @@ impl<M> ModelInfo<M> {
             .iter()
             .position(|v| v.name == name)
             .map(|i| i as u32)
+    }
+
+    /// The [`Vr`] of the variable named `name`; panics (in a `const`: fails
+    /// to compile) if there is none: `const X: Vr = INFO.handle("x");`.
+    pub const fn handle(&self, name: &str) -> Vr {
+        Vr::named(self.variables, name)
     }
 
     /// `(value reference, variable)` in table order.
@@ -919,6 +1013,26 @@ mod tests {
         let names: Vec<_> = i.display_units("m").map(|d| d.name).collect();
         assert_eq!(names, ["mm", "cm"]);
         assert_eq!(i.display_units("1").count(), 0);
+    }
+
+    #[test]
+    fn handles_are_found_by_name_and_fill_the_jacobian_row_major() {
+        const DER_X: Vr = Vr::named(GOOD, "der(x)");
+        assert_eq!(DER_X, Vr(3));
+        assert_eq!(info(GOOD).handle("u"), Vr(1));
+        assert_eq!(u32::from(DER_X), 3);
+        let named = std::panic::catch_unwind(|| Vr::named(GOOD, "y"));
+        assert!(named.is_err(), "no variable y");
+        let mut jac = [0.0; 6];
+        let partial = |u: Vr, k: Vr| Ok(f64::from(10 * u.0 + k.0));
+        fill_jacobian(&[2, 3], &[0, 1, 2], &mut jac, partial).unwrap();
+        assert_eq!(jac, [20.0, 21.0, 22.0, 30.0, 31.0, 32.0]);
+        let refuse = |u: Vr, k: Vr| match (u, k) {
+            (DER_X, Vr(1)) => Err("no partial of der(x) by u".to_string()),
+            _ => Ok(1.0),
+        };
+        let e = fill_jacobian(&[2, 3], &[0, 1], &mut jac[..4], refuse).unwrap_err();
+        assert_eq!(e, "no partial of der(x) by u");
     }
 
     #[test]

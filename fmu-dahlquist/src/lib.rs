@@ -8,8 +8,8 @@
 
 use fmi_layer::decl::{derivative, output, parameter};
 use fmi_layer::{
-    Access, DefaultExperiment, Log, Model, ModelInfo, Reader, StepError, Variable, Writer, field,
-    math, units,
+    Access, DefaultExperiment, Log, Model, ModelInfo, Reader, StepError, Variable, Vr, Writer,
+    field, math, units,
 };
 
 /// The model: its parameters and its state.
@@ -25,9 +25,10 @@ pub struct Dahlquist {
     pub steps: i32,
 }
 
-/// Value references (table positions).
-const VR_X: u32 = 2;
-const VR_DER_X: u32 = 4;
+/// The variables of the Jacobian, found in the table by name.
+const X: Vr = Vr::named(VARIABLES, "x");
+/// See [`X`].
+const DER_X: Vr = Vr::named(VARIABLES, "der(x)");
 
 impl Dahlquist {
     /// The right-hand side der(x) = -k·x.
@@ -37,10 +38,10 @@ impl Dahlquist {
 
     /// The exact partial derivative of `unknown` (der(x) or the output x)
     /// with respect to `known` (the state x).
-    pub fn partial(&self, unknown: u32, known: u32) -> f64 {
+    pub fn partial(&self, unknown: Vr, known: Vr) -> f64 {
         match (unknown, known) {
-            (VR_DER_X, VR_X) => -self.k,
-            (VR_X, VR_X) => 1.0,
+            (DER_X, X) => -self.k,
+            (X, X) => 1.0,
             _ => 0.0,
         }
     }
@@ -113,12 +114,7 @@ impl Model for Dahlquist {
     }
 
     fn jacobian(&self, unknowns: &[u32], knowns: &[u32], jac: &mut [f64]) -> Result<(), String> {
-        for (row, &u) in jac.chunks_mut(knowns.len().max(1)).zip(unknowns) {
-            for (j, &k) in row.iter_mut().zip(knowns) {
-                *j = self.partial(u, k);
-            }
-        }
-        Ok(())
+        fmi_layer::fill_jacobian(unknowns, knowns, jac, |u, k| Ok(self.partial(u, k)))
     }
 
     fn save_state(&self, w: &mut Writer) {

@@ -1246,56 +1246,63 @@ impl Model for Plant {
 // ---------------------------------------------------------------------------
 // The variable table.
 
-/// Value references (table positions) of the variables in the Jacobian.
-pub const VR_U: u32 = 0;
+/// The value reference (table position) of the variable `name`, found at
+/// compile time (a name the table does not have does not compile).
+const fn vr(name: &str) -> u32 {
+    fmi_layer::Vr::named(VARIABLES, name).0
+}
+
+/// Value references (table positions) of the variables in the Jacobian,
+/// by name.
+pub const VR_U: u32 = vr("u");
 /// See [`VR_U`].
-pub const VR_D: u32 = 1;
+pub const VR_D: u32 = vr("d");
 /// See [`VR_U`].
-pub const VR_F_LOAD: u32 = 2;
+pub const VR_F_LOAD: u32 = vr("F_load");
 /// See [`VR_U`].
-pub const VR_Y: u32 = 24;
+pub const VR_Y: u32 = vr("y");
 /// See [`VR_U`].
-pub const VR_V: u32 = 25;
+pub const VR_V: u32 = vr("v");
 /// See [`VR_U`].
-pub const VR_P1: u32 = 26;
+pub const VR_P1: u32 = vr("P1");
 /// See [`VR_U`].
-pub const VR_P2: u32 = 27;
+pub const VR_P2: u32 = vr("P2");
 /// See [`VR_U`].
-pub const VR_Q1: u32 = 28;
+pub const VR_Q1: u32 = vr("Q1");
 /// See [`VR_U`].
-pub const VR_Q2: u32 = 29;
+pub const VR_Q2: u32 = vr("Q2");
 /// See [`VR_U`].
-pub const VR_F_HYD: u32 = 30;
+pub const VR_F_HYD: u32 = vr("F_hyd");
 /// See [`VR_U`].
-pub const VR_N_STEPS: u32 = 31;
+pub const VR_N_STEPS: u32 = vr("n_steps");
 /// See [`VR_U`].
-pub const VR_N_RHS: u32 = 32;
+pub const VR_N_RHS: u32 = vr("n_rhs");
 /// See [`VR_U`].
-pub const VR_U_TRIM: u32 = 43;
+pub const VR_U_TRIM: u32 = vr("u_trim");
 /// See [`VR_U`].
-pub const VR_F_STOP: u32 = 44;
+pub const VR_F_STOP: u32 = vr("F_stop");
 /// See [`VR_U`].
-pub const VR_DER_P1: u32 = 46;
+pub const VR_DER_P1: u32 = vr("der(P1)");
 /// See [`VR_U`].
-pub const VR_DER_P2: u32 = 47;
+pub const VR_DER_P2: u32 = vr("der(P2)");
 /// See [`VR_U`].
-pub const VR_DER_V: u32 = 48;
+pub const VR_DER_V: u32 = vr("der(v)");
 /// See [`VR_U`].
-pub const VR_DER_Y: u32 = 49;
+pub const VR_DER_Y: u32 = vr("der(y)");
 /// See [`VR_U`].
-pub const VR_SPOOL: u32 = 50;
+pub const VR_SPOOL: u32 = vr("spool");
 /// See [`VR_U`].
-pub const VR_SPOOL_RATE: u32 = 51;
+pub const VR_SPOOL_RATE: u32 = vr("spool_rate");
 /// See [`VR_U`].
-pub const VR_DER_SPOOL: u32 = 52;
+pub const VR_DER_SPOOL: u32 = vr("der(spool)");
 /// See [`VR_U`].
-pub const VR_DER_SPOOL_RATE: u32 = 53;
+pub const VR_DER_SPOOL_RATE: u32 = vr("der(spool_rate)");
 /// See [`VR_U`].
-pub const VR_Y_MEAS: u32 = 61;
+pub const VR_Y_MEAS: u32 = vr("y_meas");
 /// See [`VR_U`].
-pub const VR_P1_MEAS: u32 = 62;
+pub const VR_P1_MEAS: u32 = vr("P1_meas");
 /// See [`VR_U`].
-pub const VR_P2_MEAS: u32 = 63;
+pub const VR_P2_MEAS: u32 = vr("P2_meas");
 
 /// What the chamber pressures' derivatives depend on at initialization
 /// (from the start values, as the state outputs), besides the chamber's own
