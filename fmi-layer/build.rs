@@ -31,9 +31,20 @@ fn main() {
          /// `fmi_layer::export_fmu!(my_crate::MyModel);` in the crate root of a\n\
          /// cdylib. The functions are generated from `src/fmi2/c_api.rs` and\n\
          /// `src/fmi3/c_api.rs`.\n\
+         ///\n\
+         /// The crate must be built with `panic = \"unwind\"` (the default,\n\
+         /// and what the workspace's `[profile.release]` says): the FMI\n\
+         /// boundary catches a model's panic and turns it into fmi2Fatal or\n\
+         /// fmi3Fatal, which needs unwinding. With `panic = \"abort\"` the\n\
+         /// macro does not compile.\n\
          #[macro_export]\n\
          macro_rules! export_fmu {{\n\
          ($model:ty) => {{\n\
+         #[cfg(panic = \"abort\")]\n\
+         compile_error!(\"fmi_layer::export_fmu!: this crate is built with panic = \\\"abort\\\", \
+         but the FMI boundary turns a panic into fmi2Fatal or fmi3Fatal by unwinding: set \
+         panic = \\\"unwind\\\" in [profile.release] (and in any profile the FMU is built \
+         with) of the workspace's Cargo.toml\");\n\
          #[doc(hidden)]\n\
          pub type __FmiLayerModel = $model;\n\
          /// The FMI 2.0 C functions of this FMU.\n\
