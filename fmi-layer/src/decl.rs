@@ -4,7 +4,7 @@
 //! table's type).
 //!
 //! ```
-//! use fmi_layer::decl::{input, output, parameter};
+//! use fmi_layer::decl::{input, local, output, parameter};
 //! use fmi_layer::{Access, Variable, field};
 //! struct M { k: f64, u: f64, x: f64, n: i32 }
 //! static VARIABLES: &[Variable<M>] = &[
@@ -12,6 +12,7 @@
 //!     input("u", "Input").real("1", 0.0, field!(u)),
 //!     output("x", "State").depends_on(&["u"]).real_out("1", |m| m.x),
 //!     output("n", "Steps taken").discrete().integer_out(|m| m.n),
+//!     local("ku", "Rate k*u, for plotting").real_out("1/s", |m| m.k * m.u),
 //! ];
 //! ```
 //!
@@ -21,7 +22,8 @@
 //! docs, the GUID, start values ([`crate::fresh`]) and the variables'
 //! part of a serialized FMU state ([`crate::save`], [`crate::load`]).
 
-use crate::table::{Causality, EnumType, Initial, Kind, Variability, Variable};
+use crate::table::{Causality, DisplayAs, EnumType, Initial, Kind, Variability, Variable};
+use crate::units::DisplayUnit;
 
 /// A variable's getter and setter.
 pub struct Access<M, T> {
@@ -52,6 +54,7 @@ pub struct Decl {
     min: Option<f64>,
     max: Option<f64>,
     nominal: Option<f64>,
+    display: DisplayAs,
     depends_on: &'static [&'static str],
     initial_depends_on: Option<&'static [&'static str]>,
     derivative_of: Option<&'static str>,
@@ -73,6 +76,7 @@ const fn decl(
         min: None,
         max: None,
         nominal: None,
+        display: DisplayAs::UnitDefault,
         depends_on: &[],
         initial_depends_on: None,
         derivative_of: None,
@@ -108,6 +112,21 @@ pub const fn output(name: &'static str, description: &'static str) -> Decl {
         name,
         description,
         Causality::Output,
+        Variability::Continuous,
+        Some(Initial::Calculated),
+    )
+}
+
+/// A continuous local (`initial="calculated"`, `.discrete()` for a
+/// discrete one): an internal quantity the model computes, such as a force
+/// exposed for plotting, that the master reads through the getters but
+/// cannot set, and that ModelStructure does not list. Its type is a
+/// read-only one (`real_out`, `integer_out`, `boolean_out`).
+pub const fn local(name: &'static str, description: &'static str) -> Decl {
+    decl(
+        name,
+        description,
+        Causality::Local,
         Variability::Continuous,
         Some(Initial::Calculated),
     )
@@ -169,6 +188,7 @@ impl Decl {
     ) -> Kind<M> {
         Kind::Real {
             unit,
+            display: self.display,
             start,
             min: self.min,
             max: self.max,
@@ -190,6 +210,14 @@ impl Decl {
             self.min.is_none() && self.max.is_none(),
             "min/max on a Boolean or Enumeration"
         );
+        self.not_displayed();
+    }
+
+    const fn not_displayed(&self) {
+        assert!(
+            matches!(self.display, DisplayAs::UnitDefault),
+            "a display unit on a variable that is not a Real"
+        );
     }
 
     /// A settable Real with its start value.
@@ -197,13 +225,14 @@ impl Decl {
         self.with(self.real_kind(unit, Some(start), a.get, Some(a.set)))
     }
 
-    /// A read-only Real (an output or a calculated parameter).
+    /// A read-only Real (an output, a local or a calculated parameter).
     pub const fn real_out<M>(self, unit: &'static str, get: fn(&M) -> f64) -> Variable<M> {
         self.with(self.real_kind(unit, None, get, None))
     }
 
     /// A settable Integer with its start value.
     pub const fn integer<M>(self, start: i32, a: Access<M, i32>) -> Variable<M> {
+        self.not_displayed();
         self.with(Kind::Integer {
             start: Some(start),
             min: Self::int_bound(self.min),
@@ -215,6 +244,7 @@ impl Decl {
 
     /// A read-only Integer.
     pub const fn integer_out<M>(self, get: fn(&M) -> i32) -> Variable<M> {
+        self.not_displayed();
         self.with(Kind::Integer {
             start: None,
             min: Self::int_bound(self.min),
@@ -282,6 +312,21 @@ impl Decl {
         self
     }
 
+    /// The display unit of a Real, instead of its unit's default
+    /// ([`crate::units::display_unit`]): `.display_unit(units::KN)`. The
+    /// XML defines it under the unit's `<Unit>`.
+    pub const fn display_unit(mut self, d: DisplayUnit) -> Self {
+        self.display = DisplayAs::Declared(d);
+        self
+    }
+
+    /// No display unit for a Real, even where its unit has a default: the
+    /// value is shown in its unit.
+    pub const fn no_display_unit(mut self) -> Self {
+        self.display = DisplayAs::Unit;
+        self
+    }
+
     /// `variability="tunable"`: a parameter the master may change between
     /// steps (checked by `Model::retune`), or a calculated parameter that
     /// follows tunable ones.
@@ -290,7 +335,7 @@ impl Decl {
         self
     }
 
-    /// `variability="discrete"` (inputs and outputs).
+    /// `variability="discrete"` (inputs, outputs and locals).
     pub const fn discrete(mut self) -> Self {
         self.variability = Variability::Discrete;
         self

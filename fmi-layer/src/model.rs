@@ -175,7 +175,10 @@ pub trait Model: Clone + Send + 'static {
     /// the current point, row-major into `jac` (`unknowns.len()` rows of
     /// `knowns.len()`). The layer has checked the value references: in
     /// Model Exchange unknowns are derivatives or outputs and knowns states
-    /// or inputs; in Co-Simulation outputs and inputs.
+    /// or inputs; in Co-Simulation outputs and inputs. A model names them
+    /// by [`crate::Vr`] handles found by name (`const X: Vr =
+    /// Vr::named(VARIABLES, "x")`), and [`crate::fill_jacobian`] fills `jac`
+    /// from one partial derivative per pair.
     fn jacobian(&self, unknowns: &[u32], knowns: &[u32], jac: &mut [f64]) -> Result<(), String> {
         let _ = (unknowns, knowns, jac);
         Err("directional derivatives are not provided".into())
@@ -225,6 +228,31 @@ pub fn fresh<M: Model>() -> M {
         }
     }
     m
+}
+
+/// Panics with every fault of `M`'s table ([`ModelInfo::faults`]), one
+/// per line, if it has any: the test every model crate carries, so that
+/// `cargo test` finds what would otherwise stop the FMU at packing or at
+/// instantiation.
+///
+/// ```ignore
+/// #[test]
+/// fn table_is_consistent() {
+///     fmi_layer::assert_table_ok::<MyModel>();
+/// }
+/// ```
+#[track_caller]
+pub fn assert_table_ok<M: Model>() {
+    let info = M::info();
+    let faults = info.faults();
+    if !faults.is_empty() {
+        panic!(
+            "the variable table of {} has {} fault(s):\n{}",
+            info.model_identifier,
+            faults.len(),
+            faults.join("\n")
+        );
+    }
 }
 
 /// Writes the complete model: every variable with a setter (parameters and
