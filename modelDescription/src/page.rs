@@ -411,6 +411,7 @@ mod tests {
                 &fmu.doc,
                 &crate::models::project_identity(),
                 &["crate-1.0/LICENSE".into()],
+                crate::Fmi::V2,
             )
             .unwrap_or_else(|e| panic!("{}: {e}", fmu.key));
             assert!(

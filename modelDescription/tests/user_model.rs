@@ -9,6 +9,7 @@ use fmi_layer::decl::{derivative, local, output, parameter};
 use fmi_layer::{
     DefaultExperiment, Log, Model, ModelInfo, Reader, StepError, Variable, Writer, field, units,
 };
+use model_description::identity::Identity;
 use model_description::{Fmi, model_description};
 
 #[derive(Clone)]
@@ -115,7 +116,16 @@ impl Model for Msd {
 type Element = (String, Vec<(String, String)>);
 
 fn xml(fmi: Fmi) -> Vec<Element> {
-    elements(&model_description(fmi, &INFO, "test", "2024-01-01T00:00:00Z").unwrap())
+    elements(
+        &model_description(
+            fmi,
+            &INFO,
+            &Identity::default(),
+            "test",
+            "2024-01-01T00:00:00Z",
+        )
+        .unwrap(),
+    )
 }
 
 /// The attributes of the variable `name` (FMI 2.0: the `<ScalarVariable>`'s
