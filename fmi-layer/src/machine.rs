@@ -134,3 +134,60 @@ pub trait Call: Copy {
     /// Where the standard gives the call-sequence rules of `interface`.
     fn rules(interface: Interface) -> &'static str;
 }
+
+/// A front's [`Call`] from its `Func`'s `name`, `interface` and `mask`,
+/// with `Func::allowed_in`, and where its standard gives the rules of
+/// Model Exchange (`me`) and Co-Simulation (`cs`).
+macro_rules! front_call {
+    ($func:ident, $version:expr, me: $me:literal, cs: $cs:literal) => {
+        impl $func {
+            /// Whether the function may be called in `state`.
+            pub const fn allowed_in(self, state: MachineState) -> bool {
+                self.mask() & state.bit() != 0
+            }
+        }
+
+        impl $crate::machine::Call for $func {
+            const VERSION: $crate::machine::Version = $version;
+            fn name(self) -> &'static str {
+                $func::name(self)
+            }
+            fn interface(self) -> Interface {
+                $func::interface(self)
+            }
+            fn allowed_in(self, state: MachineState) -> bool {
+                $func::allowed_in(self, state)
+            }
+            fn rules(interface: Interface) -> &'static str {
+                match interface {
+                    Interface::ModelExchange => $me,
+                    _ => $cs,
+                }
+            }
+        }
+    };
+}
+pub(crate) use front_call;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{fmi2, fmi3};
+
+    /// The functions of a front's list that may be called in `state`.
+    fn allowed<F: Call>(all: &[F], state: MachineState) -> Vec<F> {
+        all.iter()
+            .copied()
+            .filter(|f| f.allowed_in(state))
+            .collect()
+    }
+
+    #[test]
+    fn after_fatal_only_free() {
+        let fatal = MachineState::Fatal;
+        let free2 = fmi2::machine::Func::FreeInstance;
+        assert_eq!(allowed(fmi2::machine::Func::ALL, fatal), vec![free2]);
+        let free3 = fmi3::machine::Func::FreeInstance;
+        assert_eq!(allowed(fmi3::machine::Func::ALL, fatal), vec![free3]);
+    }
+}

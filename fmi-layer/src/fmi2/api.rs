@@ -12,10 +12,13 @@
 //! arrays from the master, their conversions (`in_slice`, `out_slice`, each
 //! with its own `SAFETY` comment). The copies are intended: they keep each
 //! FMI entry point's unsafe steps visible where they are taken, one per
-//! block, instead of hiding them in a macro.
+//! block, instead of hiding them in a macro. Where both fronts or several
+//! functions take the same steps, one generic body takes them (`get_all`,
+//! `set_typed`, `set_experiment`).
 
 use crate::fmi2::machine::{Func, Interface, MachineState};
 use crate::fmi2::types::*;
+use crate::fmi3::api::{apply_float64, enumeration_item, finite};
 use crate::fmt::{exact, time as tm};
 use crate::fmustate;
 use crate::guid::identity;
@@ -403,12 +406,33 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
 ) -> fmi2Status {
+    let tol = (tolerance_defined != fmi2False).then_some(tolerance);
+    let stop = (stop_time_defined != fmi2False).then_some(stop_time);
+    // SAFETY: the caller's contract is set_experiment's (module documentation).
+    unsafe { set_experiment::<M, _>(Func::SetupExperiment, c, tol, start_time, stop, None) }
+}
+
+/// The body of fmi2SetupExperiment and fmi3EnterInitializationMode: the
+/// [`experiment`], then the state `next` (if any).
+///
+/// # Safety
+/// See the module documentation.
+pub(crate) unsafe fn set_experiment<M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+    tol: Option<f64>,
+    start_time: f64,
+    stop: Option<f64>,
+    next: Option<MachineState>,
+) -> Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::SetupExperiment, |inst| {
-        let tol = (tolerance_defined != fmi2False).then_some(tolerance);
-        let stop = (stop_time_defined != fmi2False).then_some(stop_time);
-        experiment(inst, tol, start_time, stop)
+    with_instance::<M, _>(inst, func, |inst| {
+        experiment(inst, tol, start_time, stop)?;
+        if let Some(state) = next {
+            inst.sim.state = state;
+        }
+        Ok(fmi2OK)
     })
 }
 
@@ -448,17 +472,37 @@ pub(crate) fn experiment<M: Model>(
     Ok(fmi2OK)
 }
 
+/// The body of the functions that only change the state: `func`, where
+/// it may be called, moves the instance to `next`.
+///
+/// # Safety
+/// See the module documentation.
+pub(crate) unsafe fn enter<M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+    next: MachineState,
+) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M, _>(inst, func, |inst| {
+        inst.sim.state = next;
+        Ok(fmi2OK)
+    })
+}
+
 /// fmi2EnterInitializationMode.
 ///
 /// # Safety
 /// See the module documentation.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::EnterInitializationMode, |inst| {
-        inst.sim.state = MachineState::InitializationMode;
-        Ok(fmi2OK)
-    })
+    // SAFETY: the caller's contract is enter's (module documentation).
+    unsafe {
+        enter::<M, _>(
+            Func::EnterInitializationMode,
+            c,
+            MachineState::InitializationMode,
+        )
+    }
 }
 
 /// fmi2ExitInitializationMode: checks every variable against the table's
@@ -497,12 +541,8 @@ pub unsafe fn exit_initialization_mode<M: Model, F: Call>(func: F, c: fmi2Compon
 /// # Safety
 /// See the module documentation.
 pub unsafe fn terminate<M: Model, F: Call>(func: F, c: fmi2Component) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, func, |inst| {
-        inst.sim.state = MachineState::Terminated;
-        Ok(fmi2OK)
-    })
+    // SAFETY: the caller's contract is enter's (module documentation).
+    unsafe { enter::<M, _>(func, c, MachineState::Terminated) }
 }
 
 /// fmi2Reset: back to the freshly instantiated condition.
@@ -723,6 +763,33 @@ pub(crate) fn set_all<M: Model, T: Copy>(
     Ok(fmi2OK)
 }
 
+/// Shared frame of the setters: the master's arrays, then [`set_all`] over
+/// the variables of base type `ty`.
+///
+/// # Safety
+/// See the module documentation.
+#[allow(clippy::too_many_arguments)]
+pub(crate) unsafe fn set_typed<M: Model, F: Call, T: Copy>(
+    func: F,
+    c: fmi2Component,
+    ty: BaseType,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const T,
+    check: impl Fn(&'static Variable<M>, T) -> Result<(), Fail>,
+    apply: impl Fn(&'static Variable<M>, &mut M, T),
+) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M, _>(inst, func, |inst| {
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
+        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
+        let values = unsafe { in_slice(value, nvr, "value") }?;
+        set_all(inst, vrs, values, |r| lookup::<M>(r, ty), check, apply)
+    })
+}
+
 /// fmi2SetReal. A NaN or infinite value is refused and nothing changes.
 ///
 /// # Safety
@@ -734,36 +801,9 @@ pub unsafe fn set_real<M: Model, F: Call>(
     nvr: size_t,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, func, |inst| {
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
-        let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
-        let values = unsafe { in_slice(value, nvr, "value") }?;
-        set_all(
-            inst,
-            vrs,
-            values,
-            |r| lookup::<M>(r, BaseType::Real),
-            |v, x: f64| {
-                if x.is_finite() {
-                    Ok(())
-                } else {
-                    Err(error(format!(
-                        "{} (vr {}) = {x} refused: not finite; the value is kept",
-                        v.name,
-                        vr_of(v)
-                    )))
-                }
-            },
-            |v, m, x| {
-                if let Kind::Real { set: Some(f), .. } = v.kind {
-                    f(m, x)
-                }
-            },
-        )
-    })
+    let (check, apply) = (finite::<M>, apply_float64::<M>);
+    // SAFETY: the caller's contract is set_typed's (module documentation).
+    unsafe { set_typed(func, c, BaseType::Real, vr, nvr, value, check, apply) }
 }
 
 /// fmi2SetInteger (Integers and Enumerations; an enumeration value must be
@@ -778,38 +818,13 @@ pub unsafe fn set_integer<M: Model, F: Call>(
     nvr: size_t,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, func, |inst| {
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
-        let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
-        let values = unsafe { in_slice(value, nvr, "value") }?;
-        set_all(
-            inst,
-            vrs,
-            values,
-            |r| lookup::<M>(r, BaseType::Integer),
-            |v, x: i32| match v.kind {
-                Kind::Enumeration { ty, .. } if x < 1 || x as usize > ty.items.len() => {
-                    Err(error(format!(
-                        "{} = {x} is not an item of {} (1..={}: {})",
-                        v.name,
-                        ty.name,
-                        ty.items.len(),
-                        ty.items.iter().map(|i| i.0).collect::<Vec<_>>().join(", ")
-                    )))
-                }
-                _ => Ok(()),
-            },
-            |v, m, x| match v.kind {
-                Kind::Integer { set: Some(f), .. } | Kind::Enumeration { set: Some(f), .. } => {
-                    f(m, x)
-                }
-                _ => {}
-            },
-        )
-    })
+    let check = |v, x: i32| enumeration_item(v, i64::from(x));
+    let apply = |v: &'static Variable<M>, m: &mut M, x| match v.kind {
+        Kind::Integer { set: Some(f), .. } | Kind::Enumeration { set: Some(f), .. } => f(m, x),
+        _ => {}
+    };
+    // SAFETY: the caller's contract is set_typed's (module documentation).
+    unsafe { set_typed(func, c, BaseType::Integer, vr, nvr, value, check, apply) }
 }
 
 /// fmi2SetBoolean.
@@ -822,29 +837,19 @@ pub unsafe fn set_boolean<M: Model>(
     nvr: size_t,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::SetBoolean, |inst| {
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
-        let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
-        let values = unsafe { in_slice(value, nvr, "value") }?;
-        set_all(
-            inst,
-            vrs,
-            values,
-            |r| lookup::<M>(r, BaseType::Boolean),
-            |_, _: fmi2Boolean| Ok(()),
-            |v, m, x| {
-                if let Kind::Boolean { set: Some(f), .. } = v.kind {
-                    f(m, x != fmi2False)
-                }
-            },
-        )
-    })
+    let check = |_: &'static Variable<M>, _: fmi2Boolean| Ok(());
+    let apply = |v: &'static Variable<M>, m: &mut M, x: fmi2Boolean| {
+        if let Kind::Boolean { set: Some(f), .. } = v.kind {
+            f(m, x != fmi2False)
+        }
+    };
+    let func = Func::SetBoolean;
+    // SAFETY: the caller's contract is set_typed's (module documentation).
+    unsafe { set_typed(func, c, BaseType::Boolean, vr, nvr, value, check, apply) }
 }
 
-/// fmi2SetString: these models have no String variables.
+/// fmi2SetString: these models have no String variables, so the first
+/// value reference is refused (after the arrays are checked).
 ///
 /// # Safety
 /// See the module documentation.
@@ -855,18 +860,10 @@ pub unsafe fn set_string<M: Model, F: Call>(
     nvr: size_t,
     value: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, func, |_| {
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
-        let vrs = unsafe { in_slice(vr, nvr, "vr") }?;
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
-        unsafe { in_slice(value, nvr, "value") }?;
-        match vrs.first() {
-            Some(&r) => lookup::<M>(r, BaseType::String).map(|_| fmi2OK),
-            None => Ok(fmi2OK),
-        }
-    })
+    let check = |_: &'static Variable<M>, _: fmi2String| Ok(());
+    let apply = |_: &'static Variable<M>, _: &mut M, _: fmi2String| {};
+    // SAFETY: the caller's contract is set_typed's (module documentation).
+    unsafe { set_typed(func, c, BaseType::String, vr, nvr, value, check, apply) }
 }
 
 // -------------------------------------------------------------- stepping
@@ -1084,6 +1081,35 @@ pub(crate) fn live<M: Model>(
     })
 }
 
+/// The master's `fmi2FMUstate*` argument, where a state is written.
+///
+/// # Safety
+/// `state` must be NULL or writable.
+unsafe fn state_slot<'a>(state: *mut fmi2FMUstate) -> Result<&'a mut fmi2FMUstate, Fail> {
+    // SAFETY: per the contract, a non-NULL `state` is writable.
+    unsafe { state.as_mut() }.ok_or_else(|| error("FMUstate is NULL"))
+}
+
+/// The frame of the functions that write the master's `fmi2FMUstate*`:
+/// the instance, the boundary, and the slot, not NULL.
+///
+/// # Safety
+/// See the module documentation.
+unsafe fn with_state_slot<M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+    body: impl FnOnce(&mut Instance<M>, &mut fmi2FMUstate) -> Outcome,
+) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) };
+    with_instance::<M, _>(inst, func, |inst| {
+        // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
+        let slot = unsafe { state_slot(state) }?;
+        body(inst, slot)
+    })
+}
+
 /// fmi2GetFMUstate.
 ///
 /// # Safety
@@ -1093,19 +1119,15 @@ pub unsafe fn get_fmu_state<M: Model, F: Call>(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, func, |inst| {
-        // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
-        let Some(slot) = (unsafe { state.as_mut() }) else {
-            return Err(error("FMUstate is NULL"));
-        };
+    let body = |inst: &mut Instance<M>, slot: &mut fmi2FMUstate| {
         let snap = Snapshot {
             sim: inst.sim,
             model: inst.model.clone(),
         };
         store(inst, slot, snap)
-    })
+    };
+    // SAFETY: the caller's contract is with_state_slot's (module documentation).
+    unsafe { with_state_slot(func, c, state, body) }
 }
 
 /// fmi2SetFMUstate: restores data and machine state from a state of ours.
@@ -1138,13 +1160,7 @@ pub unsafe fn free_fmu_state<M: Model, F: Call>(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, func, |inst| {
-        // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
-        let Some(slot) = (unsafe { state.as_mut() }) else {
-            return Err(error("FMUstate is NULL"));
-        };
+    let body = |inst: &mut Instance<M>, slot: &mut fmi2FMUstate| {
         if slot.is_null() {
             return Ok(fmi2OK);
         }
@@ -1156,7 +1172,9 @@ pub unsafe fn free_fmu_state<M: Model, F: Call>(
         drop(inst.states.swap_remove(i));
         *slot = ptr::null_mut();
         Ok(fmi2OK)
-    })
+    };
+    // SAFETY: the caller's contract is with_state_slot's (module documentation).
+    unsafe { with_state_slot(func, c, state, body) }
 }
 
 /// fmi2SerializedFMUstateSize.
@@ -1221,13 +1239,7 @@ pub unsafe fn deserialize_fmu_state<M: Model, F: Call>(
     size: size_t,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, func, |inst| {
-        // SAFETY: a non-NULL FMUstate* from the master is writable (FMI 2.0).
-        let Some(slot) = (unsafe { state.as_mut() }) else {
-            return Err(error("FMUstate is NULL"));
-        };
+    let body = |inst: &mut Instance<M>, slot: &mut fmi2FMUstate| {
         // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
         let data = unsafe { in_slice(bytes as *const u8, size, "serializedState") }?;
         let snap = fmustate::deserialize::<M>(inst.guid.as_str(), data)
@@ -1239,5 +1251,7 @@ pub unsafe fn deserialize_fmu_state<M: Model, F: Call>(
             "the instance keeps its own state",
         )?;
         store(inst, slot, snap)
-    })
+    };
+    // SAFETY: the caller's contract is with_state_slot's (module documentation).
+    unsafe { with_state_slot(func, c, state, body) }
 }

@@ -183,30 +183,9 @@ impl Func {
             Func::GetNominalsOfContinuousStates => INST | INIT | EVENT | CONT | TERM | ERR,
         }
     }
-
-    pub fn allowed_in(self, state: MachineState) -> bool {
-        self.mask() & state.bit() != 0
-    }
 }
 
-impl Call for Func {
-    const VERSION: Version = Version::Fmi2;
-    fn name(self) -> &'static str {
-        Func::name(self)
-    }
-    fn interface(self) -> Interface {
-        Func::interface(self)
-    }
-    fn allowed_in(self, state: MachineState) -> bool {
-        Func::allowed_in(self, state)
-    }
-    fn rules(interface: Interface) -> &'static str {
-        match interface {
-            Interface::ModelExchange => "FMI 2.0 section 3.2.3",
-            _ => "FMI 2.0 section 4.2.4",
-        }
-    }
-}
+front_call!(Func, Version::Fmi2, me: "FMI 2.0 section 3.2.3", cs: "FMI 2.0 section 4.2.4");
 
 #[cfg(test)]
 mod tests {
@@ -270,16 +249,6 @@ mod tests {
         }
         assert!(!Func::DoStep.allowed_in(S::Error));
         assert!(!Func::SetReal.allowed_in(S::Error));
-    }
-
-    #[test]
-    fn after_fatal_only_free() {
-        let allowed: Vec<Func> = Func::ALL
-            .iter()
-            .copied()
-            .filter(|f| f.allowed_in(S::Fatal))
-            .collect();
-        assert_eq!(allowed, vec![Func::FreeInstance]);
     }
 
     #[test]

@@ -8,13 +8,13 @@
 //! As in `api.rs`: the master passes pointers valid for the lengths it
 //! states; NULL is answered with fmi2Error.
 
-use crate::fmi2::api::{in_slice, out_slice};
+use crate::fmi2::api::{enter, in_slice, out_slice};
 use crate::fmi2::machine::{Func, Interface, MachineState};
 use crate::fmi2::types::*;
-use crate::instance::{Fail, Instance, error, with_instance};
+use crate::instance::{Fail, Instance, Outcome, error, with_instance};
 use crate::machine::Call;
 use crate::model::Model;
-use crate::table::{BaseType, Causality, ModelInfo, StateVrs};
+use crate::table::{BaseType, Causality, ModelInfo, StateVrs, Variable};
 use libc::size_t;
 use std::mem::MaybeUninit;
 
@@ -108,6 +108,19 @@ pub unsafe fn set_continuous_states<M: Model, F: Call>(
     })
 }
 
+/// The number of continuous states of an instance.
+fn n_states<M: Model>(inst: &Instance<M>) -> usize {
+    inst.state_vrs.count()
+}
+
+/// A vector getter's read for a vector the model always fills.
+fn always<M>(fill: fn(&M, &mut [f64])) -> impl FnOnce(&M, &mut [f64]) -> Result<(), String> {
+    move |m, out| {
+        fill(m, out);
+        Ok(())
+    }
+}
+
 /// Shared shape of the vector getters: length check, the model's answer,
 /// and never a non-finite value with fmi2OK.
 unsafe fn get_vector<M: Model, F: Call>(
@@ -146,13 +159,9 @@ pub unsafe fn get_continuous_states<M: Model, F: Call>(
     x: *mut fmi2Real,
     nx: size_t,
 ) -> fmi2Status {
-    let n = |inst: &Instance<M>| inst.state_vrs.count();
-    let read = |m: &M, x: &mut [f64]| {
-        m.continuous_states(x);
-        Ok(())
-    };
+    let read = always(M::continuous_states);
     // SAFETY: the caller's contract is get_vector's (module documentation).
-    unsafe { get_vector(c, func, x, nx, n, state_name::<M>, read) }
+    unsafe { get_vector(c, func, x, nx, n_states, state_name::<M>, read) }
 }
 
 /// fmi2GetDerivatives.
@@ -165,10 +174,9 @@ pub unsafe fn get_derivatives<M: Model, F: Call>(
     dx: *mut fmi2Real,
     nx: size_t,
 ) -> fmi2Status {
-    let n = |inst: &Instance<M>| inst.state_vrs.count();
     let read = |m: &M, dx: &mut [f64]| m.derivatives(dx);
     // SAFETY: the caller's contract is get_vector's (module documentation).
-    unsafe { get_vector(c, func, dx, nx, n, derivative_name::<M>, read) }
+    unsafe { get_vector(c, func, dx, nx, n_states, derivative_name::<M>, read) }
 }
 
 /// fmi2GetNominalsOfContinuousStates.
@@ -181,14 +189,10 @@ pub unsafe fn get_nominals<M: Model, F: Call>(
     nominals: *mut fmi2Real,
     nx: size_t,
 ) -> fmi2Status {
-    let n = |inst: &Instance<M>| inst.state_vrs.count();
-    let read = |m: &M, x: &mut [f64]| {
-        m.nominals(x);
-        Ok(())
-    };
+    let read = always(M::nominals);
     let name = |i| format!("the nominal of {}", state_name::<M>(i));
     // SAFETY: the caller's contract is get_vector's (module documentation).
-    unsafe { get_vector(c, func, nominals, nx, n, name, read) }
+    unsafe { get_vector(c, func, nominals, nx, n_states, name, read) }
 }
 
 /// fmi2GetEventIndicators.
@@ -202,10 +206,7 @@ pub unsafe fn get_event_indicators<M: Model, F: Call>(
     ni: size_t,
 ) -> fmi2Status {
     let n = |_: &Instance<M>| M::N_EVENT_INDICATORS;
-    let read = |m: &M, z: &mut [f64]| {
-        m.event_indicators(z);
-        Ok(())
-    };
+    let read = always(M::event_indicators);
     let name = |i| format!("event indicator {i}");
     // SAFETY: the caller's contract is get_vector's (module documentation).
     unsafe { get_vector(c, func, z, ni, n, name, read) }
@@ -216,12 +217,8 @@ pub unsafe fn get_event_indicators<M: Model, F: Call>(
 /// # Safety
 /// See the module documentation.
 pub unsafe fn enter_event_mode<M: Model, F: Call>(func: F, c: fmi2Component) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, func, |inst| {
-        inst.sim.state = MachineState::EventMode;
-        Ok(fmi2OK)
-    })
+    // SAFETY: the caller's contract is enter's (module documentation).
+    unsafe { enter::<M, _>(func, c, MachineState::EventMode) }
 }
 
 /// fmi2NewDiscreteStates: one step of the model's event iteration.
@@ -265,24 +262,42 @@ pub unsafe fn enter_continuous_time_mode<M: Model, F: Call>(
     func: F,
     c: fmi2Component,
 ) -> fmi2Status {
+    // SAFETY: the caller's contract is enter's (module documentation).
+    unsafe { enter::<M, _>(func, c, MachineState::ContinuousTimeMode) }
+}
+
+/// A completed integrator step, for both fronts: the model says whether it
+/// asks for Event Mode (written to `enter_event_mode` in the front's C
+/// boolean, `boolean`), and the current time becomes the last successful
+/// one.
+///
+/// # Safety
+/// See the module documentation.
+pub(crate) unsafe fn completed_step<M: Model, F: Call, B>(
+    func: F,
+    c: *mut libc::c_void,
+    enter_event_mode: *mut B,
+    terminate_simulation: *mut B,
+    boolean: fn(bool) -> B,
+) -> Status {
     // SAFETY: `c` is NULL or a live instance (module documentation).
     let inst = unsafe { Instance::<M>::from_ptr(c) };
     with_instance::<M, _>(inst, func, |inst| {
-        inst.sim.state = MachineState::ContinuousTimeMode;
-        Ok(fmi2OK)
+        // SAFETY: a non-NULL boolean pointer from the master is writable (FMI 2.0 and 3.0).
+        let event =
+            unsafe { enter_event_mode.as_mut() }.ok_or_else(|| error("enterEventMode is NULL"))?;
+        // SAFETY: a non-NULL boolean pointer from the master is writable (FMI 2.0 and 3.0).
+        let stop = unsafe { terminate_simulation.as_mut() }
+            .ok_or_else(|| error("terminateSimulation is NULL"))?;
+        let wants_event = inst
+            .model
+            .completed_integrator_step(&mut inst.log)
+            .map_err(error)?;
+        inst.sim.last_successful_time = inst.sim.time;
+        *event = boolean(wants_event);
+        *stop = boolean(false);
+        Ok(Status::OK)
     })
-}
-
-/// The model's side of a completed integrator step, shared by both fronts:
-/// whether the model asks for Event Mode; the current time becomes the last
-/// successful one.
-pub(crate) fn integrator_step_done<M: Model>(inst: &mut Instance<M>) -> Result<bool, Fail> {
-    let wants_event = inst
-        .model
-        .completed_integrator_step(&mut inst.log)
-        .map_err(error)?;
-    inst.sim.last_successful_time = inst.sim.time;
-    Ok(wants_event)
 }
 
 /// fmi2CompletedIntegratorStep.
@@ -295,73 +310,79 @@ pub unsafe fn completed_integrator_step<M: Model>(
     enter_event_mode: *mut fmi2Boolean,
     terminate_simulation: *mut fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::CompletedIntegratorStep, |inst| {
-        // SAFETY: a non-NULL fmi2Boolean* from the master is writable (FMI 2.0).
-        let event =
-            unsafe { enter_event_mode.as_mut() }.ok_or_else(|| error("enterEventMode is NULL"))?;
-        // SAFETY: a non-NULL fmi2Boolean* from the master is writable (FMI 2.0).
-        let stop = unsafe { terminate_simulation.as_mut() }
-            .ok_or_else(|| error("terminateSimulation is NULL"))?;
-        let wants_event = integrator_step_done(inst)?;
-        *event = boolean(wants_event);
-        *stop = fmi2False;
-        Ok(fmi2OK)
-    })
+    let func = Func::CompletedIntegratorStep;
+    // SAFETY: the caller's contract is completed_step's (module documentation).
+    unsafe { completed_step::<M, _, _>(func, c, enter_event_mode, terminate_simulation, boolean) }
+}
+
+/// Whether `vr` is a Real variable of the table that `fits`; the error
+/// names it (`what`) and says what it should be (`expected`).
+fn derivative_variable<M: Model>(
+    vr: u32,
+    what: &str,
+    fits: impl FnOnce(&Variable<M>) -> bool,
+    expected: &str,
+) -> Result<(), Fail> {
+    let v = M::info()
+        .variable(vr)
+        .ok_or_else(|| error(format!("unknown value reference {vr}")))?;
+    if v.base_type() == BaseType::Real && fits(v) {
+        return Ok(());
+    }
+    Err(error(format!("{what} {vr} ({}) is not {expected}", v.name)))
 }
 
 /// Whether `vr` may be an unknown of a directional derivative.
-pub(crate) fn valid_unknown<M: Model>(
-    vr: u32,
-    interface: Interface,
-    what: &str,
-) -> Result<(), Fail> {
-    let info = M::info();
-    let v = info
-        .variable(vr)
-        .ok_or_else(|| error(format!("unknown value reference {vr}")))?;
-    let ok = v.base_type() == BaseType::Real
-        && (v.causality == Causality::Output
-            || (interface == Interface::ModelExchange && v.derivative_of.is_some()));
-    if ok {
-        return Ok(());
-    }
-    Err(error(format!(
-        "{what} {vr} ({}) is not {}",
-        v.name,
-        match interface {
-            Interface::ModelExchange => "a Real output or a state derivative",
-            _ => "a Real output",
-        }
-    )))
+fn valid_unknown<M: Model>(vr: u32, interface: Interface, what: &str) -> Result<(), Fail> {
+    let me = interface == Interface::ModelExchange;
+    let fits =
+        |v: &Variable<M>| v.causality == Causality::Output || (me && v.derivative_of.is_some());
+    let expected = match interface {
+        Interface::ModelExchange => "a Real output or a state derivative",
+        _ => "a Real output",
+    };
+    derivative_variable(vr, what, fits, expected)
 }
 
 /// Whether `vr` may be a known of a directional derivative.
-pub(crate) fn valid_known<M: Model>(
+fn valid_known<M: Model>(
     vr: u32,
     interface: Interface,
     states: &StateVrs,
     what: &str,
 ) -> Result<(), Fail> {
-    let info = M::info();
-    let v = info
-        .variable(vr)
-        .ok_or_else(|| error(format!("unknown value reference {vr}")))?;
-    let ok = v.base_type() == BaseType::Real
-        && (v.causality == Causality::Input
-            || (interface == Interface::ModelExchange && states.contains(info, vr)));
-    if ok {
-        return Ok(());
+    let me = interface == Interface::ModelExchange;
+    let fits =
+        |v: &Variable<M>| v.causality == Causality::Input || (me && states.contains(M::info(), vr));
+    let expected = match interface {
+        Interface::ModelExchange => "a Real input or a continuous state",
+        _ => "a Real input",
+    };
+    derivative_variable(vr, what, fits, expected)
+}
+
+/// The checks and the product of a directional (or, `adjoint`, an adjoint)
+/// derivative, for both fronts: every unknown and known valid, the seed
+/// finite, then `out = J · seed` (`Jᵀ · seed`). `names` are the front's
+/// names of the unknowns, the knowns, the seed and the result.
+pub(crate) fn directional<M: Model>(
+    inst: &Instance<M>,
+    [unknowns, knowns]: [&[u32]; 2],
+    seed: &[f64],
+    out: &mut [f64],
+    adjoint: bool,
+    names: [&str; 4],
+) -> Outcome {
+    for &vr in unknowns {
+        valid_unknown::<M>(vr, inst.interface, names[0])?;
     }
-    Err(error(format!(
-        "{what} {vr} ({}) is not {}",
-        v.name,
-        match interface {
-            Interface::ModelExchange => "a Real input or a continuous state",
-            _ => "a Real input",
-        }
-    )))
+    for &vr in knowns {
+        valid_known::<M>(vr, inst.interface, &inst.state_vrs, names[1])?;
+    }
+    check_finite(seed, |j| format!("{}[{j}]", names[2]))?;
+    jacobian_times(&inst.model, unknowns, knowns, seed, out, adjoint)
+        .map_err(|f| error(f.message.replace("result", names[3])))?;
+    Ok(Status::OK)
 }
 
 /// fmi2GetDirectionalDerivative: `dvUnknown = J · dvKnown`, with `J` from
@@ -395,16 +416,8 @@ pub unsafe fn get_directional_derivative<M: Model>(
         let seed = unsafe { in_slice(dv_known, n_known, "dvKnown") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
         let out = unsafe { out_slice(dv_unknown, n_unknown, "dvUnknown") }?;
-        for &vr in unknowns {
-            valid_unknown::<M>(vr, inst.interface, "vUnknown_ref")?;
-        }
-        for &vr in knowns {
-            valid_known::<M>(vr, inst.interface, &inst.state_vrs, "vKnown_ref")?;
-        }
-        check_finite(seed, |j| format!("dvKnown[{j}]"))?;
-        jacobian_times(&inst.model, unknowns, knowns, seed, out, false)
-            .map_err(|f| error(f.message.replace("result", "dvUnknown")))?;
-        Ok(fmi2OK)
+        let names = ["vUnknown_ref", "vKnown_ref", "dvKnown", "dvUnknown"];
+        directional(inst, [unknowns, knowns], seed, out, false, names)
     })
 }
 

@@ -15,10 +15,8 @@
 pub use super::machine::Interface;
 use super::machine::{Func, MachineState};
 use super::types::*;
-use crate::fmi2::api::{c_str, experiment, in_slice, out_slice, set_all, step};
-use crate::fmi2::me::{
-    check_finite, integrator_step_done, jacobian_times, valid_known, valid_unknown,
-};
+use crate::fmi2::api::{c_str, enter, in_slice, out_slice, set_all, set_experiment, step};
+use crate::fmi2::me::{completed_step, directional};
 use crate::guid::identity;
 use crate::instance::{Fail, Instance, error, with_instance};
 use crate::logging::{LogCtx, Logger};
@@ -159,15 +157,14 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     stop_time_defined: fmi3Boolean,
     stop_time: fmi3Float64,
 ) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::EnterInitializationMode, |inst| {
-        let tol = (tolerance_defined != fmi3False).then_some(tolerance);
-        let stop = (stop_time_defined != fmi3False).then_some(stop_time);
-        experiment(inst, tol, start_time, stop)?;
-        inst.sim.state = MachineState::InitializationMode;
-        Ok(fmi3OK)
-    })
+    let tol = (tolerance_defined != fmi3False).then_some(tolerance);
+    let stop = (stop_time_defined != fmi3False).then_some(stop_time);
+    let (func, next) = (
+        Func::EnterInitializationMode,
+        MachineState::InitializationMode,
+    );
+    // SAFETY: the caller's contract is the shared body's.
+    unsafe { set_experiment::<M, _>(func, c, tol, start_time, stop, Some(next)) }
 }
 
 /// fmi3EnterEventMode: from Continuous-Time Mode in Model Exchange; a
@@ -196,12 +193,8 @@ pub unsafe fn enter_event_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
 /// # Safety
 /// `c` must be NULL or a live instance.
 pub unsafe fn enter_step_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::EnterStepMode, |inst| {
-        inst.sim.state = MachineState::StepComplete;
-        Ok(fmi3OK)
-    })
+    // SAFETY: the caller's contract is enter's (module documentation).
+    unsafe { enter::<M, _>(Func::EnterStepMode, c, MachineState::StepComplete) }
 }
 
 // ------------------------------------------------------------ get and set
@@ -647,16 +640,8 @@ pub unsafe fn derivative<M: Model>(
         let seed = unsafe { in_slice(seed, n_seed, "seed") }?;
         // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 3.0).
         let out = unsafe { out_slice(sensitivity, n_sensitivity, "sensitivity") }?;
-        for &vr in unknowns {
-            valid_unknown::<M>(vr, inst.interface, "unknowns:")?;
-        }
-        for &vr in knowns {
-            valid_known::<M>(vr, inst.interface, &inst.state_vrs, "knowns:")?;
-        }
-        check_finite(seed, |j| format!("seed[{j}]"))?;
-        jacobian_times(&inst.model, unknowns, knowns, seed, out, adjoint)
-            .map_err(|f| error(f.message.replace("result", "sensitivity")))?;
-        Ok(fmi3OK)
+        let names = ["unknowns:", "knowns:", "seed", "sensitivity"];
+        directional(inst, [unknowns, knowns], seed, out, adjoint, names)
     })
 }
 
@@ -737,20 +722,9 @@ pub unsafe fn completed_integrator_step<M: Model>(
     enter_event_mode: *mut fmi3Boolean,
     terminate_simulation: *mut fmi3Boolean,
 ) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) };
-    with_instance::<M, _>(inst, Func::CompletedIntegratorStep, |inst| {
-        // SAFETY: a non-NULL fmi3Boolean* from the master is writable (FMI 3.0).
-        let event =
-            unsafe { enter_event_mode.as_mut() }.ok_or_else(|| error("enterEventMode is NULL"))?;
-        // SAFETY: a non-NULL fmi3Boolean* from the master is writable (FMI 3.0).
-        let stop = unsafe { terminate_simulation.as_mut() }
-            .ok_or_else(|| error("terminateSimulation is NULL"))?;
-        let wants_event = integrator_step_done(inst)?;
-        *event = boolean(wants_event);
-        *stop = fmi3False;
-        Ok(fmi3OK)
-    })
+    let func = Func::CompletedIntegratorStep;
+    // SAFETY: the caller's contract is the shared body's.
+    unsafe { completed_step::<M, _, _>(func, c, enter_event_mode, terminate_simulation, boolean) }
 }
 
 // ------------------------------------------------- capabilities not offered

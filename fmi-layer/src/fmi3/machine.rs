@@ -10,8 +10,8 @@
 //! Co-Simulation (`hasEventMode="false"`), Scheduled Execution.
 
 use crate::machine::{CONT, DONE, EVENT, FATAL, INIT, INST, TERM};
-use crate::machine::{Call, Version};
 pub use crate::machine::{Interface, MachineState};
+use crate::machine::{Version, front_call};
 
 /// Every live state: the "FMU State Settable" super state.
 const ANY: u16 = INST | INIT | DONE | EVENT | CONT | TERM;
@@ -136,30 +136,7 @@ functions! {
     ActivateModelPartition "fmi3ActivateModelPartition" Both 0;
 }
 
-impl Func {
-    pub const fn allowed_in(self, state: MachineState) -> bool {
-        self.mask() & state.bit() != 0
-    }
-}
-
-impl Call for Func {
-    const VERSION: Version = Version::Fmi3;
-    fn name(self) -> &'static str {
-        Func::name(self)
-    }
-    fn interface(self) -> Interface {
-        Func::interface(self)
-    }
-    fn allowed_in(self, state: MachineState) -> bool {
-        Func::allowed_in(self, state)
-    }
-    fn rules(interface: Interface) -> &'static str {
-        match interface {
-            Interface::ModelExchange => "FMI 3.0 sections 2.3 and 3.2",
-            _ => "FMI 3.0 sections 2.3 and 4.2",
-        }
-    }
-}
+front_call!(Func, Version::Fmi3, me: "FMI 3.0 sections 2.3 and 3.2", cs: "FMI 3.0 sections 2.3 and 4.2");
 
 #[cfg(test)]
 mod tests {
@@ -176,16 +153,6 @@ mod tests {
         S::EventMode,
         S::ContinuousTimeMode,
     ];
-
-    #[test]
-    fn after_fatal_only_free() {
-        let allowed: Vec<Func> = Func::ALL
-            .iter()
-            .copied()
-            .filter(|f| f.allowed_in(S::Fatal))
-            .collect();
-        assert_eq!(allowed, vec![Func::FreeInstance]);
-    }
 
     #[test]
     fn the_error_state_is_never_used() {
