@@ -7,8 +7,7 @@
 
 use crate::Messages;
 use libc::{c_char, c_int, c_void, size_t};
-use std::ffi::{CStr, CString};
-use std::path::{Path, PathBuf};
+use std::ffi::CString;
 use std::ptr;
 use std::sync::Arc;
 
@@ -25,44 +24,9 @@ pub const DISCARD: c_int = 2;
 pub const ERROR: c_int = 3;
 pub const FATAL: c_int = 4;
 
-macro_rules! fmi3_functions {
-    ($($name:ident : $ty:ty;)*) => {
-        /// The binary's FMI 3.0 functions, resolved once.
-        #[derive(Clone, Copy)]
-        pub struct Fns3 { $(pub $name: $ty,)* }
-
-        impl Fns3 {
-            /// # Safety
-            /// `lib` must export these symbols with the FMI 3.0 signatures.
-            unsafe fn resolve(lib: &libloading::Library) -> Result<Fns3, String> {
-                Ok(Fns3 { $($name:
-                    // SAFETY: per this function's contract the symbol has type `$ty`.
-                    *unsafe { lib.get::<$ty>(concat!(stringify!($name), "\0").as_bytes()) }
-                        .map_err(|e| format!("{}: {e}", stringify!($name)))?
-                ,)* })
-            }
-        }
-
-        /// The FMI 3.0 functions of the `export_fmu!` invocation in the
-        /// calling crate (module `__fmi3_functions` of its root), as [`Fns3`].
-        #[allow(clippy::crate_in_macro_def)]
-        #[macro_export]
-        macro_rules! in_process_fns3 {
-            () => {{
-                #[allow(clippy::missing_transmute_annotations)]
-                let fns = $crate::fmi3::Fns3 { $($name:
-                    // SAFETY: `export_fmu!` defines each of these functions
-                    // with the FMI 3.0 signature the field's type spells
-                    // (the status enum as a C int, bool as a byte).
-                    unsafe { ::std::mem::transmute(crate::__fmi3_functions::$name as *const ()) }
-                ,)* };
-                fns
-            }};
-        }
-    };
-}
-
-fmi3_functions! {
+crate::loader::fmi_functions! {
+    /// The binary's FMI 3.0 functions, resolved once.
+    struct Fns3, in_process_fns3, __fmi3_functions, fmi3::Fns3;
     fmi3GetVersion: unsafe extern "C" fn() -> *const c_char;
     fmi3SetDebugLogging: unsafe extern "C" fn(Inst, u8, size_t, *const *const c_char) -> c_int;
     fmi3InstantiateModelExchange: unsafe extern "C" fn(*const c_char, *const c_char, *const c_char,
@@ -141,36 +105,7 @@ fmi3_functions! {
 }
 
 /// A binary's FMI 3.0 functions (or those linked into this process).
-pub struct Library3 {
-    _lib: Option<libloading::Library>,
-    pub fns: Fns3,
-    pub path: PathBuf,
-}
-
-impl Library3 {
-    /// Loads a binary and resolves its fmi3* functions.
-    pub fn load(path: &Path) -> Result<Arc<Library3>, String> {
-        // SAFETY: loading runs the library's initialisers; ours have none.
-        let lib = unsafe { libloading::Library::new(path) }
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        // SAFETY: a binary of this project, which exports FMI 3.0 beside FMI 2.0.
-        let fns = unsafe { Fns3::resolve(&lib)? };
-        Ok(Arc::new(Library3 {
-            _lib: Some(lib),
-            fns,
-            path: path.to_path_buf(),
-        }))
-    }
-
-    /// The functions linked into this process ([`in_process_fns3!`]).
-    pub fn in_process(fns: Fns3, name: &str) -> Arc<Library3> {
-        Arc::new(Library3 {
-            _lib: None,
-            fns,
-            path: PathBuf::from(name),
-        })
-    }
-}
+pub type Library3 = crate::loader::Loaded<Fns3>;
 
 /// The FMI 3.0 logger: appends (status, category, message) to the
 /// [`Messages`] that `env` points to.
@@ -184,18 +119,8 @@ pub unsafe extern "C" fn log_message(
     category: *const c_char,
     message: *const c_char,
 ) {
-    let s = |p: *const c_char| {
-        if p.is_null() {
-            String::new()
-        } else {
-            // SAFETY: the FMU passes NUL-terminated strings.
-            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-        }
-    };
-    // SAFETY: per the contract, env is NULL or a live &Messages.
-    if let Some(Ok(mut m)) = unsafe { (env as *const Messages).as_ref() }.map(|m| m.lock()) {
-        m.push((status, s(category), s(message)));
-    }
+    // SAFETY: the caller's contract is push_message's.
+    unsafe { crate::loader::push_message(env, status, category, message) }
 }
 
 /// Which interface an instance was instantiated for.
@@ -284,11 +209,8 @@ impl Instance3 {
             },
         };
         if c.is_null() {
-            let text = messages
-                .lock()
-                .map(|m| format!("{m:?}"))
-                .unwrap_or_default();
-            return Err(format!("fmi3Instantiate{kind:?} returned NULL: {text}"));
+            let function = format!("fmi3Instantiate{kind:?}");
+            return Err(crate::loader::null_instance(&function, &messages));
         }
         Ok(Instance3 {
             lib: lib.clone(),
@@ -304,11 +226,7 @@ impl Instance3 {
 
     /// Ok for fmi3OK and fmi3Warning, else Err with the status and the last message.
     pub fn check(&self, status: c_int) -> Result<(), String> {
-        if status <= WARNING {
-            Ok(())
-        } else {
-            Err(format!("status {status}: {}", self.last_message()))
-        }
+        crate::loader::check(status, &self.messages)
     }
 
     /// fmi3EnterInitializationMode(start 0, stop), the Float64 parameters,
@@ -415,11 +333,7 @@ impl Instance3 {
 
     /// The text of the last log message, or "".
     pub fn last_message(&self) -> String {
-        self.messages
-            .lock()
-            .ok()
-            .and_then(|m| m.last().map(|x| x.2.clone()))
-            .unwrap_or_default()
+        crate::loader::last_message(&self.messages)
     }
 }
 

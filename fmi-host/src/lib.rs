@@ -11,12 +11,13 @@
 
 use fmi_layer::types::*;
 use libc::{c_char, c_int, c_void, size_t};
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 pub mod closed_loop;
 pub mod fmi3;
+pub mod loader;
 pub mod metrics;
 pub mod shadow;
 pub mod shadow3;
@@ -26,51 +27,11 @@ pub fn vr_of<M: fmi_layer::Model>(name: &str) -> Option<u32> {
     M::info().vr(name)
 }
 
-macro_rules! fmi_functions {
-    ($($name:ident : $ty:ty;)*) => {
-        /// The FMU's exported functions, resolved once.
-        #[derive(Clone, Copy)]
-        pub struct Fns { $(pub $name: $ty,)* }
-
-        impl Fns {
-            /// # Safety
-            /// `lib` must be an FMI 2.0 binary exporting these symbols with the
-            /// standard's signatures.
-            unsafe fn resolve(lib: &libloading::Library) -> Result<Fns, String> {
-                Ok(Fns { $($name:
-                    // SAFETY: per this function's contract the symbol has type `$ty`.
-                    *unsafe { lib.get::<$ty>(concat!(stringify!($name), "\0").as_bytes()) }
-                        .map_err(|e| format!("{}: {e}", stringify!($name)))?
-                ,)* })
-            }
-        }
-
-        /// The FMI functions of the `export_fmu!` invocation in the calling
-        /// crate (in scope by their C names), as [`Fns`]: the fuzz targets
-        /// call the real C ABI in-process, without dlopen.
-        /// (`export_fmu!` defines them in the module `__fmi2_functions` of
-        /// the crate root.)
-        // `crate::` on purpose: the module is in the calling crate.
-        #[allow(clippy::crate_in_macro_def)]
-        #[macro_export]
-        macro_rules! in_process_fns {
-            () => {{
-                #[allow(clippy::missing_transmute_annotations)]
-                let fns = $crate::Fns { $($name:
-                    // SAFETY: `export_fmu!` defines each of these functions
-                    // with the FMI 2.0 signature the field's type spells
-                    // (status enums as C ints).
-                    unsafe { ::std::mem::transmute(crate::__fmi2_functions::$name as *const ()) }
-                ,)* };
-                fns
-            }};
-        }
-    };
-}
-
 type Vr = *const fmi2ValueReference;
 
-fmi_functions! {
+loader::fmi_functions! {
+    /// The FMU's exported FMI 2.0 functions, resolved once.
+    struct Fns, in_process_fns, __fmi2_functions, Fns;
     fmi2GetVersion: unsafe extern "C" fn() -> fmi2String;
     fmi2GetTypesPlatform: unsafe extern "C" fn() -> fmi2String;
     fmi2Instantiate: unsafe extern "C" fn(fmi2String, c_int, fmi2String, fmi2String,
@@ -122,40 +83,8 @@ fmi_functions! {
         *mut fmi2Boolean, *mut fmi2Boolean) -> c_int;
 }
 
-/// A loaded FMU binary (or the FMI functions linked into this process).
-pub struct Library {
-    _lib: Option<libloading::Library>,
-    pub fns: Fns,
-    pub path: PathBuf,
-}
-
-impl Library {
-    /// Loads a binary and resolves its FMI functions.
-    pub fn load(path: &Path) -> Result<Arc<Library>, String> {
-        // SAFETY: loading runs the library's initialisers; ours have none.
-        let lib = unsafe { libloading::Library::new(path) }
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        // SAFETY: an FMI 2.0 binary of this project.
-        let fns = unsafe { Fns::resolve(&lib)? };
-        Ok(Arc::new(Library {
-            _lib: Some(lib),
-            fns,
-            path: path.to_path_buf(),
-        }))
-    }
-}
-
-impl Library {
-    /// The FMI functions linked into this process ([`in_process_fns!`]),
-    /// named `name` in messages.
-    pub fn in_process(fns: Fns, name: &str) -> Arc<Library> {
-        Arc::new(Library {
-            _lib: None,
-            fns,
-            path: PathBuf::from(name),
-        })
-    }
-}
+/// A loaded FMI 2.0 binary (or the FMI functions linked into this process).
+pub type Library = loader::Loaded<Fns>;
 
 /// Where `./build-fmu.sh` puts the shipped binaries: the cdylibs linked by
 /// zig against old glibc symbol versions, in the directory of the target
@@ -185,19 +114,10 @@ unsafe extern "C" fn logger6(
     _fmt: fmi2String,
     text: *const c_char,
 ) {
-    let s = |p: *const c_char| {
-        if p.is_null() {
-            String::new()
-        } else {
-            // SAFETY: the FMU passes NUL-terminated strings.
-            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-        }
-    };
     // SAFETY: env is the &Messages we put in componentEnvironment, which the
-    // Instance keeps alive for as long as the FMU instance exists.
-    if let Some(Ok(mut m)) = unsafe { (env as *const Messages).as_ref() }.map(|m| m.lock()) {
-        m.push((status, s(category), s(text)));
-    }
+    // Instance keeps alive for as long as the FMU instance exists; the FMU
+    // passes NUL-terminated strings.
+    unsafe { loader::push_message(env, status, category, text) }
 }
 
 /// The callbacks struct for an instance logging into `sink`.
@@ -284,11 +204,7 @@ impl Instance {
             )
         };
         if c.is_null() {
-            let text = messages
-                .lock()
-                .map(|m| format!("{m:?}"))
-                .unwrap_or_default();
-            return Err(format!("fmi2Instantiate returned NULL: {text}"));
+            return Err(loader::null_instance("fmi2Instantiate", &messages));
         }
         Ok(Instance {
             lib: lib.clone(),
@@ -347,11 +263,7 @@ impl Instance {
 
     /// Ok for fmi2OK and fmi2Warning, else Err with the status and the last message.
     pub fn check(&self, status: c_int) -> Result<(), String> {
-        if status <= 1 {
-            Ok(())
-        } else {
-            Err(format!("status {status}: {}", self.last_message()))
-        }
+        loader::check(status, &self.messages)
     }
 
     pub fn set_real(&self, vr: &[u32], x: &[f64]) -> c_int {
@@ -451,11 +363,7 @@ impl Instance {
 
     /// The text of the last log message, or "".
     pub fn last_message(&self) -> String {
-        self.messages
-            .lock()
-            .ok()
-            .and_then(|m| m.last().map(|x| x.2.clone()))
-            .unwrap_or_default()
+        loader::last_message(&self.messages)
     }
 
     /// Whether any log message contains `needle`.
