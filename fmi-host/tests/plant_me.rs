@@ -7,24 +7,13 @@
 
 mod common;
 
+use common::rng::Rng;
 use common::{plant_guid, plant_lib};
 use fmi_host::{Instance, vr_of};
 use fmu_plant::{Params, Plant, State};
 
 fn vr(name: &str) -> u32 {
     vr_of::<Plant>(name).unwrap()
-}
-
-/// xorshift64*, uniform in [lo, hi).
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let r = (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * r
-    }
 }
 
 /// A Model Exchange plant in continuous-time mode.

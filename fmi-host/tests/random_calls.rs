@@ -32,13 +32,13 @@
 //! A watchdog fails the test if the sequence does not finish in time (a hang).
 
 mod common;
+use common::rng::Rng;
 use common::*;
 use fmi_host::shadow::{ALL_F, F, ME_F, MeF, MeS, S};
 use fmi_host::{Instance, Library, Messages, callbacks};
-use fmi_layer::export::deserialize;
 use fmi_layer::export::time_tolerance;
 use fmi_layer::types::*;
-use fmi_layer::{BaseType, Kind, Model, Writer};
+use fmi_layer::{BaseType, Kind, Model};
 use fmu_controller::Controller;
 use fmu_plant::{Orifice, P_START_DEFAULT, Params, Plant, State};
 use libc::{c_char, c_int, size_t};
@@ -63,33 +63,10 @@ fn watchdog() -> Duration {
 
 // ------------------------------------------------------------------ PRNG
 
-/// xorshift64* (Vigna 2016).
-struct Rng(u64);
-
 impl Rng {
-    fn next(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn chance(&mut self, p: f64) -> bool {
-        self.unit() < p
-    }
     /// `chance(p)`, except never when `tame`.
     fn wild(&mut self, tame: bool, p: f64) -> bool {
         !tame && self.chance(p)
-    }
-    fn pick<T: Copy>(&mut self, xs: &[T]) -> T {
-        xs[self.below(xs.len())]
     }
 }
 
@@ -175,17 +152,6 @@ struct Stats {
     steps_ok: u64,
     exits_ok: u64,
     instantiated: u64,
-}
-
-/// The data of an instance, for "nothing changed" checks: the model's own
-/// payload and the layer's time keeping, read from its serialized state.
-#[derive(Debug, PartialEq)]
-struct Data {
-    model: Vec<u8>,
-    times: [u64; 6],
-    stop: Option<u64>,
-    tolerance: Option<u64>,
-    n_const: u64,
 }
 
 fn fnv(bytes: &[u8]) -> u64 {
@@ -292,26 +258,7 @@ impl<M: Model> Fuzz<M> {
         inst.free_state(&mut st)
             .expect("fmi2FreeFMUstate for a check");
         self.stats.calls += 4;
-        let snap = deserialize::<M>(&self.guid, &blob)
-            .unwrap_or_else(|e| panic!("the FMU's own serialized state does not decode: {e}"));
-        let mut w = Writer::default();
-        fmi_layer::save(&snap.model, &mut w);
-        let s = snap.sim;
-        Data {
-            model: w.buf,
-            times: [
-                s.start_time,
-                s.time,
-                s.t_base,
-                s.h_const,
-                s.last_successful_time,
-                0.0,
-            ]
-            .map(f64::to_bits),
-            stop: s.stop_time.map(f64::to_bits),
-            tolerance: s.tolerance.map(f64::to_bits),
-            n_const: s.n_const,
-        }
+        Data::decode::<M>(&self.guid, &blob)
     }
 
     /// The current time of a slot in StepComplete or Terminated.

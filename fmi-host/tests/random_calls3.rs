@@ -23,11 +23,14 @@
 //!
 //! Floors on each kind of refusal make sure the run reached them.
 
+mod common;
+use common::Data;
+use common::rng::Rng;
 use fmi_host::fmi3::{ERROR, FATAL, Instance3, Library3, State, log_message};
 use fmi_host::shadow3::{ALL_F3, F3, If3, Rule, S3, T3, declined, type_of};
 use fmi_host::{Messages, workspace_binary};
-use fmi_layer::export::{deserialize, time_tolerance};
-use fmi_layer::{Causality, Kind, Model, Variability, Writer};
+use fmi_layer::export::time_tolerance;
+use fmi_layer::{Causality, Kind, Model, Variability};
 use fmu_controller::Controller;
 use fmu_dahlquist::Dahlquist;
 use fmu_plant::Plant;
@@ -64,27 +67,7 @@ fn dahlquist3() -> Arc<Library3> {
     L.get_or_init(|| lib3("libdahlquist.so")).clone()
 }
 
-/// xorshift64* (Vigna 2016).
-struct Rng(u64);
-
 impl Rng {
-    fn next(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-    fn chance(&mut self, p: f64) -> bool {
-        ((self.next() >> 11) as f64 / (1u64 << 53) as f64) < p
-    }
-    fn pick<T: Copy>(&mut self, xs: &[T]) -> T {
-        xs[self.below(xs.len())]
-    }
     /// A Float64 argument: ordinary, or one of the values that break things.
     fn float(&mut self, normal: f64) -> f64 {
         match self.below(12) {
@@ -113,16 +96,6 @@ enum Expect {
     Error(Vec<&'static str>),
     /// Either; an error names one of these (empty: any reason).
     OkOr(Vec<&'static str>),
-}
-
-/// The data of an instance: the model's payload and the time keeping,
-/// from its own serialized FMU state (the machine state aside).
-#[derive(Debug, PartialEq)]
-struct Data {
-    model: Vec<u8>,
-    times: [u64; 5],
-    stop: Option<u64>,
-    tolerance: Option<u64>,
 }
 
 struct Slot {
@@ -278,24 +251,7 @@ impl<M: Model> Fuzz<M> {
             .inst
             .snapshot()
             .expect("the FMU-state functions work in every state");
-        let snap = deserialize::<M>(&self.token, &blob)
-            .unwrap_or_else(|e| panic!("the FMU's own state does not decode: {e}"));
-        let mut w = Writer::default();
-        fmi_layer::save(&snap.model, &mut w);
-        let s = snap.sim;
-        Data {
-            model: w.buf,
-            times: [
-                s.start_time,
-                s.time,
-                s.t_base,
-                s.h_const,
-                s.last_successful_time,
-            ]
-            .map(f64::to_bits),
-            stop: s.stop_time.map(f64::to_bits),
-            tolerance: s.tolerance.map(f64::to_bits),
-        }
+        Data::decode::<M>(&self.token, &blob)
     }
 
     /// The instance's time, through the independent variable.

@@ -13,6 +13,7 @@
 //!   no fmi2Fatal, no non-finite value returned with fmi2OK.
 
 mod common;
+use common::rng::Rng;
 use common::*;
 use fmi_host::{Instance, Library};
 use fmi_layer::Model;
@@ -23,22 +24,6 @@ use fmu_plant::Plant;
 use std::sync::Arc;
 
 const MUTANTS: usize = 4000;
-
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
 
 fn fix_checksum(b: &mut [u8]) {
     if b.len() >= 20 {

@@ -3,6 +3,8 @@
 //! scenario 5 as a [`Setup`].
 #![allow(dead_code)]
 
+pub mod rng;
+
 use fmi_host::closed_loop::{ControllerVrs, PlantVrs, Setup, Side};
 use fmi_host::{Library, vr_of, workspace_binary};
 use fmi_layer::{Kind, Model};
@@ -132,4 +134,41 @@ pub fn scenario5() -> Setup {
 /// Steps of a horizon of `seconds` at step [`H`].
 pub fn steps(seconds: f64) -> u64 {
     (seconds / H).round() as u64
+}
+
+/// The data of an instance, for "nothing changed" checks: the model's own
+/// payload and the layer's time keeping, from its serialized FMU state
+/// (the machine state aside).
+#[derive(Debug, PartialEq)]
+pub struct Data {
+    pub model: Vec<u8>,
+    pub times: [u64; 5],
+    pub stop: Option<u64>,
+    pub tolerance: Option<u64>,
+    pub n_const: u64,
+}
+
+impl Data {
+    /// The data of `blob`, a serialized state of the FMU of `guid`.
+    pub fn decode<M: Model>(guid: &str, blob: &[u8]) -> Data {
+        let snap = fmi_layer::export::deserialize::<M>(guid, blob)
+            .unwrap_or_else(|e| panic!("the FMU's own serialized state does not decode: {e}"));
+        let mut w = fmi_layer::Writer::default();
+        fmi_layer::save(&snap.model, &mut w);
+        let s = snap.sim;
+        Data {
+            model: w.buf,
+            times: [
+                s.start_time,
+                s.time,
+                s.t_base,
+                s.h_const,
+                s.last_successful_time,
+            ]
+            .map(f64::to_bits),
+            stop: s.stop_time.map(f64::to_bits),
+            tolerance: s.tolerance.map(f64::to_bits),
+            n_const: s.n_const,
+        }
+    }
 }
