@@ -9,7 +9,6 @@ mod common;
 use common::{allocs, assert_counter_sees_allocations, callbacks};
 use fmi_layer::types::fmi2OK;
 use fmu_controller::{Discretization, Feedback, Law, Switching};
-use std::ffi::CString;
 
 fmi_layer::export_fmu!(fmu_controller::Controller);
 use __fmi2_functions::*;
@@ -23,27 +22,10 @@ fn vr(name: &str) -> u32 {
 fn run_without_allocation(law: Law, switching: Switching, feedback: Feedback, d: Discretization) {
     assert_counter_sees_allocations();
     let cb = callbacks();
-    let guid = CString::new(fmi_layer::guid(&fmu_controller::INFO)).unwrap();
-    let before_instantiate = allocs();
-    // SAFETY: valid strings and callbacks that outlive the instance.
-    let c = unsafe {
-        fmi2Instantiate(
-            c"controller".as_ptr(),
-            1, // fmi2CoSimulation
-            guid.as_ptr(),
-            c"file:///tmp".as_ptr(),
-            &cb,
-            0,
-            0,
-        )
-    };
-    assert!(!c.is_null());
-    assert!(allocs() > before_instantiate);
+    let c = co_simulation_in_initialization!(c"controller", &fmu_controller::INFO, &cb);
     let ok = fmi2OK as i32;
     // SAFETY (all calls below): a live instance; arrays of the stated length.
     unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 10.0) as i32, ok);
-        assert_eq!(fmi2EnterInitializationMode(c) as i32, ok);
         let reals = [vr("lambda"), vr("u_max"), vr("kl"), vr("y_ref")];
         let x = [90.0, 0.02, 125000.0, 0.2];
         assert_eq!(fmi2SetReal(c, reals.as_ptr(), 4, x.as_ptr()) as i32, ok);

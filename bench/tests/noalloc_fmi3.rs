@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{allocs, assert_counter_sees_allocations};
+use common::{allocations_in_steps, allocs, assert_counter_sees_allocations};
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::ptr;
 
@@ -59,34 +59,23 @@ fn fmi3_co_simulation_set_step_get_do_not_allocate_after_initialization() {
     let counters = ["n_steps", "n_rhs"].map(vr);
     let mut y = [0.0; 7];
     let mut n = [0i32; 2];
-    let mut t_now = 0.0f64;
-    let mut run = |steps: usize, h: f64| {
-        let t_base = t_now;
-        for k in 0..steps {
-            let t = t_base + k as f64 * h;
-            let u = 0.02 * (2.0 * std::f64::consts::PI * 5.0 * t).sin();
-            let (mut e, mut s, mut r, mut last) = (0u8, 0u8, 0u8, 0.0);
-            // SAFETY: as above.
-            unsafe {
-                assert_eq!(fmi3SetFloat64(c, &vu, 1, &u, 1), OK);
-                assert_eq!(
-                    fmi3DoStep(c, t, h, 1, &mut e, &mut s, &mut r, &mut last),
-                    OK
-                );
-                assert_eq!(
-                    fmi3GetFloat64(c, outputs.as_ptr(), 7, y.as_mut_ptr(), 7),
-                    OK
-                );
-                assert_eq!(fmi3GetInt32(c, counters.as_ptr(), 2, n.as_mut_ptr(), 2), OK);
-            }
+    let run = |_: usize, t: f64, h: f64, u: f64| {
+        let (mut e, mut s, mut r, mut last) = (0u8, 0u8, 0u8, 0.0);
+        // SAFETY: as above.
+        unsafe {
+            assert_eq!(fmi3SetFloat64(c, &vu, 1, &u, 1), OK);
+            assert_eq!(
+                fmi3DoStep(c, t, h, 1, &mut e, &mut s, &mut r, &mut last),
+                OK
+            );
+            assert_eq!(
+                fmi3GetFloat64(c, outputs.as_ptr(), 7, y.as_mut_ptr(), 7),
+                OK
+            );
+            assert_eq!(fmi3GetInt32(c, counters.as_ptr(), 2, n.as_mut_ptr(), 2), OK);
         }
-        t_now = t_base + steps as f64 * h;
     };
-    run(10, 1e-5);
-    let a0 = allocs();
-    run(20_000, 1e-5);
-    run(500, 1e-3);
-    let spent = allocs() - a0;
+    let spent = allocations_in_steps(run);
     assert_eq!(
         spent, 0,
         "{spent} heap allocations in 20500 x (fmi3SetFloat64, fmi3DoStep, fmi3GetFloat64, fmi3GetInt32)"

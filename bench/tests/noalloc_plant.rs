@@ -7,9 +7,8 @@
 
 mod common;
 
-use common::{allocs, assert_counter_sees_allocations, callbacks};
+use common::{allocations_in_steps, assert_counter_sees_allocations, callbacks};
 use fmi_layer::types::fmi2OK;
-use std::ffi::CString;
 
 fmi_layer::export_fmu!(fmu_plant::Plant);
 use __fmi2_functions::*;
@@ -22,28 +21,10 @@ fn vr(name: &str) -> u32 {
 fn set_step_get_do_not_allocate_after_initialization() {
     assert_counter_sees_allocations();
     let cb = callbacks();
-    let guid = CString::new(fmi_layer::guid(&fmu_plant::INFO)).unwrap();
-    let before_instantiate = allocs();
-    // SAFETY: valid strings and callbacks that outlive the instance.
-    let c = unsafe {
-        fmi2Instantiate(
-            c"plant".as_ptr(),
-            1, // fmi2CoSimulation
-            guid.as_ptr(),
-            c"file:///tmp".as_ptr(),
-            &cb,
-            0,
-            0,
-        )
-    };
-    assert!(!c.is_null());
-    // The counter sees the C ABI's own allocations (the instance itself).
-    assert!(allocs() > before_instantiate);
+    let c = co_simulation_in_initialization!(c"plant", &fmu_plant::INFO, &cb);
     let ok = fmi2OK as i32;
     // SAFETY (all calls below): a live instance; arrays of the stated length.
     unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 10.0) as i32, ok);
-        assert_eq!(fmi2EnterInitializationMode(c) as i32, ok);
         let params = [vr("kl"), vr("d")];
         assert_eq!(
             fmi2SetReal(c, params.as_ptr(), 2, [150000.0, 0.1].as_ptr()) as i32,
@@ -59,59 +40,44 @@ fn set_step_get_do_not_allocate_after_initialization() {
     let mut y = [0.0; 7];
     let mut dy = [0.0; 7];
     let mut n_steps = [0; 2];
-    let mut t_now = 0.0f64;
-    // `steps` communication steps of `h`, time computed as the FMU does.
-    let mut run = |steps: usize, h: f64| {
-        let t_base = t_now;
-        for k in 0..steps {
-            let t = t_base + k as f64 * h;
-            let u = 0.02 * (2.0 * std::f64::consts::PI * 5.0 * t).sin();
-            // SAFETY: as above.
-            unsafe {
-                assert_eq!(fmi2SetReal(c, &vu, 1, &u) as i32, ok);
-                if k % 7 == 0 {
-                    // All three inputs in one call (d and F_load unchanged).
-                    let x = [u, 0.1, 0.0];
-                    assert_eq!(fmi2SetReal(c, inputs.as_ptr(), 3, x.as_ptr()) as i32, ok);
-                }
-                assert_eq!(fmi2DoStep(c, t, h, 1) as i32, ok);
-                if k % 50 == 0 {
-                    // A column of the outputs' Jacobian by the inputs.
-                    let seed = [1.0];
-                    let col = &inputs[k / 50 % 3..][..1];
-                    assert_eq!(
-                        fmi2GetDirectionalDerivative(
-                            c,
-                            outputs.as_ptr(),
-                            7,
-                            col.as_ptr(),
-                            1,
-                            seed.as_ptr(),
-                            dy.as_mut_ptr()
-                        ) as i32,
-                        ok
-                    );
-                }
+    let run = |k: usize, t: f64, h: f64, u: f64| {
+        // SAFETY: as above.
+        unsafe {
+            assert_eq!(fmi2SetReal(c, &vu, 1, &u) as i32, ok);
+            if k % 7 == 0 {
+                // All three inputs in one call (d and F_load unchanged).
+                let x = [u, 0.1, 0.0];
+                assert_eq!(fmi2SetReal(c, inputs.as_ptr(), 3, x.as_ptr()) as i32, ok);
+            }
+            assert_eq!(fmi2DoStep(c, t, h, 1) as i32, ok);
+            if k % 50 == 0 {
+                // A column of the outputs' Jacobian by the inputs.
+                let seed = [1.0];
+                let col = &inputs[k / 50 % 3..][..1];
                 assert_eq!(
-                    fmi2GetReal(c, outputs.as_ptr(), 7, y.as_mut_ptr()) as i32,
-                    ok
-                );
-                assert_eq!(
-                    fmi2GetInteger(c, counters.as_ptr(), 2, n_steps.as_mut_ptr()) as i32,
+                    fmi2GetDirectionalDerivative(
+                        c,
+                        outputs.as_ptr(),
+                        7,
+                        col.as_ptr(),
+                        1,
+                        seed.as_ptr(),
+                        dy.as_mut_ptr()
+                    ) as i32,
                     ok
                 );
             }
+            assert_eq!(
+                fmi2GetReal(c, outputs.as_ptr(), 7, y.as_mut_ptr()) as i32,
+                ok
+            );
+            assert_eq!(
+                fmi2GetInteger(c, counters.as_ptr(), 2, n_steps.as_mut_ptr()) as i32,
+                ok
+            );
         }
-        t_now = t_base + steps as f64 * h;
     };
-    // Warm-up: the first step chooses the initial step size.
-    run(10, 1e-5);
-    let a0 = allocs();
-    // Communication steps of 1e-5 s (one clipped internal step each), then of
-    // 1e-3 s (several internal steps: FSAL, step-size control, rejections).
-    run(20_000, 1e-5);
-    run(500, 1e-3);
-    let n = allocs() - a0;
+    let n = allocations_in_steps(run);
     assert_eq!(
         n, 0,
         "{n} heap allocations in 20500 x (SetReal, DoStep, GetReal, GetInteger) and 410 x \

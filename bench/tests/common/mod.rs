@@ -73,3 +73,63 @@ pub fn assert_counter_sees_allocations() {
         "the counting allocator saw no allocation"
     );
 }
+
+/// The allocations in a plant's timed run of `step(k, t, h, u)`, the k-th
+/// communication step of `h` from `t` (the time computed as the FMU does)
+/// with the input `u` (5 Hz, 0.02): after a warm-up of 10 x 1e-5 s (the
+/// first step chooses the initial step size), 20000 x 1e-5 s (one clipped
+/// internal step each) and 500 x 1e-3 s (several internal steps: FSAL,
+/// step-size control, rejections) are counted.
+pub fn allocations_in_steps(mut step: impl FnMut(usize, f64, f64, f64)) -> usize {
+    let mut t_now = 0.0f64;
+    let mut run = |steps: usize, h: f64| {
+        let t_base = t_now;
+        for k in 0..steps {
+            let t = t_base + k as f64 * h;
+            let u = 0.02 * (2.0 * std::f64::consts::PI * 5.0 * t).sin();
+            step(k, t, h, u);
+        }
+        t_now = t_base + steps as f64 * h;
+    };
+    run(10, 1e-5);
+    let a0 = allocs();
+    run(20_000, 1e-5);
+    run(500, 1e-3);
+    allocs() - a0
+}
+
+/// An FMI 2.0 Co-Simulation instance named `$name` of the model `$info`
+/// (a `ModelInfo`), from the C ABI that `export_fmu!` compiled into this
+/// test binary (its functions in scope), in Initialization Mode after
+/// fmi2SetupExperiment (0 to 10 s); the counter sees the instance's own
+/// allocations.
+#[macro_export]
+macro_rules! co_simulation_in_initialization {
+    ($name:expr, $info:expr, $cb:expr) => {{
+        let ok = fmi_layer::types::fmi2OK as i32;
+        let guid = std::ffi::CString::new(fmi_layer::guid($info)).unwrap();
+        let (name, cb): (&std::ffi::CStr, &fmi_layer::types::fmi2CallbackFunctions) = ($name, $cb);
+        let before_instantiate = common::allocs();
+        // SAFETY: valid strings and callbacks that outlive the instance.
+        let c = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                1, // fmi2CoSimulation
+                guid.as_ptr(),
+                c"file:///tmp".as_ptr(),
+                cb,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null());
+        // The counter sees the C ABI's own allocations (the instance itself).
+        assert!(common::allocs() > before_instantiate);
+        // SAFETY: a live instance.
+        unsafe {
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 10.0) as i32, ok);
+            assert_eq!(fmi2EnterInitializationMode(c) as i32, ok);
+        }
+        c
+    }};
+}
