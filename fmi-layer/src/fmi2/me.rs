@@ -13,7 +13,7 @@ use crate::fmi2::machine::{Func, Interface, MachineState};
 use crate::fmi2::types::*;
 use crate::instance::{Fail, Instance, Outcome, error, with_instance};
 use crate::machine::Call;
-use crate::model::Model;
+use crate::model::{DiscreteUpdate, Model};
 use crate::table::{BaseType, Causality, ModelInfo, StateVrs, Variable};
 use libc::size_t;
 use std::mem::MaybeUninit;
@@ -221,6 +221,20 @@ pub unsafe fn enter_event_mode<M: Model, F: Call>(func: F, c: fmi2Component) -> 
     unsafe { enter::<M, _>(func, c, MachineState::EventMode) }
 }
 
+/// One step of the model's event iteration, for both fronts: on a copy of
+/// the model, kept only if the step succeeds with a finite next event time.
+pub(crate) fn discrete_update<M: Model>(inst: &mut Instance<M>) -> Result<DiscreteUpdate, Fail> {
+    let mut model = inst.model.clone();
+    let u = model
+        .update_discrete_states(inst.sim.time, &mut inst.log)
+        .map_err(|e| error(format!("{e}; the model is kept")))?;
+    if let Some(t) = u.next_event_time.filter(|&t| !t.is_finite()) {
+        return Err(error(format!("next event time {t} is not finite")));
+    }
+    inst.model = model;
+    Ok(u)
+}
+
 /// fmi2NewDiscreteStates: one step of the model's event iteration.
 ///
 /// # Safety
@@ -234,14 +248,7 @@ pub unsafe fn new_discrete_states<M: Model>(
     with_instance::<M, _>(inst, Func::NewDiscreteStates, |inst| {
         // SAFETY: a non-NULL fmi2EventInfo* from the master is writable (FMI 2.0).
         let out = unsafe { event_info.as_mut() }.ok_or_else(|| error("fmi2EventInfo is NULL"))?;
-        let mut model = inst.model.clone();
-        let u = model
-            .update_discrete_states(inst.sim.time, &mut inst.log)
-            .map_err(|e| error(format!("{e}; the model is kept")))?;
-        if let Some(t) = u.next_event_time.filter(|&t| !t.is_finite()) {
-            return Err(error(format!("next event time {t} is not finite")));
-        }
-        inst.model = model;
+        let u = discrete_update(inst)?;
         *out = fmi2EventInfo {
             newDiscreteStatesNeeded: fmi2False,
             terminateSimulation: boolean(u.terminate),
@@ -361,27 +368,48 @@ fn valid_known<M: Model>(
     derivative_variable(vr, what, fits, expected)
 }
 
-/// The checks and the product of a directional (or, `adjoint`, an adjoint)
-/// derivative, for both fronts: every unknown and known valid, the seed
-/// finite, then `out = J · seed` (`Jᵀ · seed`). `names` are the front's
-/// names of the unknowns, the knowns, the seed and the result.
-pub(crate) fn directional<M: Model>(
+/// The arrays of a directional (or adjoint) derivative as the master
+/// passes them, each with its length, and the names the front gives them:
+/// `names` of the unknowns, the knowns, the seed and the result, `roles` of
+/// an unknown and a known in the message on an invalid one.
+pub(crate) struct Seeded<'a> {
+    pub unknowns: (*const u32, size_t),
+    pub knowns: (*const u32, size_t),
+    pub seed: (*const f64, size_t),
+    pub out: (*mut f64, size_t),
+    pub names: [&'a str; 4],
+    pub roles: [&'a str; 2],
+}
+
+/// The arrays, the checks and the product of a directional (or, `adjoint`,
+/// an adjoint) derivative, for both fronts: every unknown and known valid,
+/// the seed finite, then `out = J · seed` (`Jᵀ · seed`).
+///
+/// # Safety
+/// Each array of `a` must be NULL or valid for its length.
+pub(crate) unsafe fn directional<M: Model>(
     inst: &Instance<M>,
-    [unknowns, knowns]: [&[u32]; 2],
-    seed: &[f64],
-    out: &mut [f64],
+    a: Seeded<'_>,
     adjoint: bool,
-    names: [&str; 4],
 ) -> Outcome {
+    let [n_unknowns, n_knowns, n_seed, n_out] = a.names;
+    // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0 and 3.0).
+    let unknowns = unsafe { in_slice(a.unknowns.0, a.unknowns.1, n_unknowns) }?;
+    // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0 and 3.0).
+    let knowns = unsafe { in_slice(a.knowns.0, a.knowns.1, n_knowns) }?;
+    // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0 and 3.0).
+    let seed = unsafe { in_slice(a.seed.0, a.seed.1, n_seed) }?;
+    // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0 and 3.0).
+    let out = unsafe { out_slice(a.out.0, a.out.1, n_out) }?;
     for &vr in unknowns {
-        valid_unknown::<M>(vr, inst.interface, names[0])?;
+        valid_unknown::<M>(vr, inst.interface, a.roles[0])?;
     }
     for &vr in knowns {
-        valid_known::<M>(vr, inst.interface, &inst.state_vrs, names[1])?;
+        valid_known::<M>(vr, inst.interface, &inst.state_vrs, a.roles[1])?;
     }
-    check_finite(seed, |j| format!("{}[{j}]", names[2]))?;
+    check_finite(seed, |j| format!("{n_seed}[{j}]"))?;
     jacobian_times(&inst.model, unknowns, knowns, seed, out, adjoint)
-        .map_err(|f| error(f.message.replace("result", names[3])))?;
+        .map_err(|f| error(f.message.replace("result", n_out)))?;
     Ok(Status::OK)
 }
 
@@ -408,16 +436,16 @@ pub unsafe fn get_directional_derivative<M: Model>(
                 "directional derivatives are not provided (providesDirectionalDerivative=\"false\")",
             ));
         }
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
-        let unknowns = unsafe { in_slice(v_unknown, n_unknown, "vUnknown_ref") }?;
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
-        let knowns = unsafe { in_slice(v_known, n_known, "vKnown_ref") }?;
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 2.0).
-        let seed = unsafe { in_slice(dv_known, n_known, "dvKnown") }?;
-        // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 2.0).
-        let out = unsafe { out_slice(dv_unknown, n_unknown, "dvUnknown") }?;
-        let names = ["vUnknown_ref", "vKnown_ref", "dvKnown", "dvUnknown"];
-        directional(inst, [unknowns, knowns], seed, out, false, names)
+        let a = Seeded {
+            unknowns: (v_unknown, n_unknown),
+            knowns: (v_known, n_known),
+            seed: (dv_known, n_known),
+            out: (dv_unknown, n_unknown),
+            names: ["vUnknown_ref", "vKnown_ref", "dvKnown", "dvUnknown"],
+            roles: ["vUnknown_ref", "vKnown_ref"],
+        };
+        // SAFETY: the arrays are as the master states (module documentation).
+        unsafe { directional(inst, a, false) }
     })
 }
 

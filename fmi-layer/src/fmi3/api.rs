@@ -16,7 +16,7 @@ pub use super::machine::Interface;
 use super::machine::{Func, MachineState};
 use super::types::*;
 use crate::fmi2::api::{c_str, enter, in_slice, out_slice, set_all, set_experiment, step};
-use crate::fmi2::me::{completed_step, directional};
+use crate::fmi2::me::{Seeded, completed_step, directional, discrete_update};
 use crate::guid::identity;
 use crate::instance::{Fail, Instance, error, with_instance};
 use crate::logging::{LogCtx, Logger};
@@ -632,16 +632,16 @@ pub unsafe fn derivative<M: Model>(
                 func.name()
             )));
         }
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 3.0).
-        let unknowns = unsafe { in_slice(unknowns, n_unknowns, "unknowns") }?;
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 3.0).
-        let knowns = unsafe { in_slice(knowns, n_knowns, "knowns") }?;
-        // SAFETY: a non-NULL array from the master holds the stated number of readable elements (FMI 3.0).
-        let seed = unsafe { in_slice(seed, n_seed, "seed") }?;
-        // SAFETY: a non-NULL array from the master holds the stated number of writable elements (FMI 3.0).
-        let out = unsafe { out_slice(sensitivity, n_sensitivity, "sensitivity") }?;
-        let names = ["unknowns:", "knowns:", "seed", "sensitivity"];
-        directional(inst, [unknowns, knowns], seed, out, adjoint, names)
+        let a = Seeded {
+            unknowns: (unknowns, n_unknowns),
+            knowns: (knowns, n_knowns),
+            seed: (seed, n_seed),
+            out: (sensitivity, n_sensitivity),
+            names: ["unknowns", "knowns", "seed", "sensitivity"],
+            roles: ["unknowns:", "knowns:"],
+        };
+        // SAFETY: the arrays are as the master states (module documentation).
+        unsafe { directional(inst, a, adjoint) }
     })
 }
 
@@ -694,14 +694,7 @@ pub unsafe fn update_discrete_states<M: Model>(
         let defined = unsafe { output(next_event_time_defined, "nextEventTimeDefined") }?;
         // SAFETY: as above.
         let next = unsafe { output(next_event_time, "nextEventTime") }?;
-        let mut model = inst.model.clone();
-        let u = model
-            .update_discrete_states(inst.sim.time, &mut inst.log)
-            .map_err(|e| error(format!("{e}; the model is kept")))?;
-        if let Some(t) = u.next_event_time.filter(|&t| !t.is_finite()) {
-            return Err(error(format!("next event time {t} is not finite")));
-        }
-        inst.model = model;
+        let u = discrete_update(inst)?;
         *again = fmi3False;
         *stop = boolean(u.terminate);
         *nominals = boolean(u.nominals_changed);
