@@ -489,13 +489,7 @@ impl<M: Model> Fuzz<M> {
         let which = if self.tame { 49 } else { self.rng.below(50) };
         let foreign = which == 0;
         let null = which == 1;
-        let c = if foreign {
-            self.witness.c
-        } else if null {
-            ptr::null_mut()
-        } else {
-            self.slots[i].inst.c
-        };
+        let c = common::component(foreign, null, self.witness.c, self.slots[i].inst.c);
         let before = self.data(i);
         let n_msgs = self.slots[i].inst.messages.lock().map(|m| m.len()).unwrap();
         let n_witness = self.witness.messages.lock().map(|m| m.len()).unwrap();

@@ -467,13 +467,7 @@ impl<M: Model> Fuzz<M> {
         let name = f.c_name();
         let which = if tame { 99 } else { self.rng.below(60) };
         let (foreign, null) = (which == 0, which == 1);
-        let c = if foreign {
-            self.witness.c
-        } else if null {
-            ptr::null_mut()
-        } else {
-            self.slots[i].inst.c
-        };
+        let c = common::component(foreign, null, self.witness.c, self.slots[i].inst.c);
         let before = self.data(i);
         let n0 = self.slots[i].inst.n_messages();
         let nw = self.witness.n_messages();

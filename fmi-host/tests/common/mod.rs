@@ -172,3 +172,20 @@ impl Data {
         }
     }
 }
+
+/// The instance a random call passes: the other FMU's (`foreign`), NULL,
+/// or its own (`own`).
+pub fn component(
+    foreign: bool,
+    null: bool,
+    witness: *mut libc::c_void,
+    own: *mut libc::c_void,
+) -> *mut libc::c_void {
+    if foreign {
+        witness
+    } else if null {
+        std::ptr::null_mut()
+    } else {
+        own
+    }
+}
