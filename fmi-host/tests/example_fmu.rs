@@ -2,21 +2,13 @@
 //! stepping against the analytic solution, FMU-state get/set/serialize
 //! cycles, and a refused parameter. Run under valgrind by scripts/memcheck.sh.
 
-use fmi_host::{Library, vr_of, workspace_binary};
-use fmi_layer::Model;
+mod common;
+
+use common::{dahlquist_guid as guid, dahlquist_lib as lib};
 use fmu_dahlquist::Dahlquist;
 
-fn lib() -> std::sync::Arc<Library> {
-    Library::load(&workspace_binary("libdahlquist.so"))
-        .unwrap_or_else(|e| panic!("{e}: run ./build-fmu.sh first"))
-}
-
 fn vr(name: &str) -> u32 {
-    vr_of::<Dahlquist>(name).unwrap()
-}
-
-fn guid() -> String {
-    fmi_layer::guid(Dahlquist::info())
+    common::vr::<Dahlquist>(name)
 }
 
 #[test]

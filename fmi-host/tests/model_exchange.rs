@@ -6,24 +6,26 @@
 //! reverse; non-finite states and time refused; the derivatives and the
 //! Jacobian against -k·x. Run under valgrind by scripts/memcheck.sh.
 
-use fmi_host::{Instance, Library, vr_of, workspace_binary};
-use fmi_layer::Model;
-use fmi_layer::types::fmi2EventInfo;
+mod common;
+
+use common::{dahlquist_guid as guid, dahlquist_lib as lib, event_info_all_set};
+use fmi_host::{Instance, Library};
 use fmu_dahlquist::Dahlquist;
 use std::ptr::{null, null_mut};
 use std::sync::Arc;
 
-fn lib() -> Arc<Library> {
-    Library::load(&workspace_binary("libdahlquist.so"))
-        .unwrap_or_else(|e| panic!("{e}: run ./build-fmu.sh first"))
-}
-
 fn vr(name: &str) -> u32 {
-    vr_of::<Dahlquist>(name).unwrap()
+    common::vr::<Dahlquist>(name)
 }
 
-fn guid() -> String {
-    fmi_layer::guid(Dahlquist::info())
+/// fmi2GetDirectionalDerivative of one unknown by one known with `seed`:
+/// the status.
+fn one_derivative(inst: &Instance, unknown: u32, known: u32, seed: f64) -> i32 {
+    let mut du = 0.0;
+    // SAFETY: a live instance; arrays of length 1.
+    unsafe {
+        (inst.fns().fmi2GetDirectionalDerivative)(inst.c, &unknown, 1, &known, 1, &seed, &mut du)
+    }
 }
 
 /// The Model Exchange states a test can put an instance in.
@@ -194,14 +196,7 @@ fn calls() -> Vec<(&'static str, Call)> {
             (i.fns().fmi2EnterEventMode)(i.c)
         }),
         ("fmi2NewDiscreteStates", |i| {
-            let mut e = fmi2EventInfo {
-                newDiscreteStatesNeeded: 1,
-                terminateSimulation: 1,
-                nominalsOfContinuousStatesChanged: 1,
-                valuesOfContinuousStatesChanged: 1,
-                nextEventTimeDefined: 1,
-                nextEventTime: 7.0,
-            };
+            let mut e = event_info_all_set(7.0);
             let st = unsafe { (i.fns().fmi2NewDiscreteStates)(i.c, &mut e) };
             if st == 0 {
                 assert_eq!(e.newDiscreteStatesNeeded, 0);
@@ -354,19 +349,7 @@ fn derivatives_and_jacobian_follow_minus_k_x() {
     }
     // A parameter is not a known, a derivative is not a known.
     for bad in [vr("k"), vr("der(x)")] {
-        let (u, k, dk, mut du) = ([vr("der(x)")], [bad], [1.0], [0.0]);
-        let st = unsafe {
-            (f.fmi2GetDirectionalDerivative)(
-                c,
-                u.as_ptr(),
-                1,
-                k.as_ptr(),
-                1,
-                dk.as_ptr(),
-                du.as_mut_ptr(),
-            )
-        };
-        assert_eq!(st, 3);
+        assert_eq!(one_derivative(&inst, vr("der(x)"), bad, 1.0), 3);
         assert!(
             inst.last_message()
                 .contains("is not a Real input or a continuous state")
@@ -398,20 +381,7 @@ fn non_finite_states_time_and_seeds_are_refused_and_the_state_kept() {
         assert!(inst.last_message().contains("fmi2SetTime: time = "));
 
         let inst = in_state(&lib, St::ContinuousTimeMode);
-        let c = inst.c;
-        let (u, k, dk, mut du) = ([vr("der(x)")], [vr("x")], [bad], [0.0]);
-        let st = unsafe {
-            (f.fmi2GetDirectionalDerivative)(
-                c,
-                u.as_ptr(),
-                1,
-                k.as_ptr(),
-                1,
-                dk.as_ptr(),
-                du.as_mut_ptr(),
-            )
-        };
-        assert_eq!(st, 3);
+        assert_eq!(one_derivative(&inst, vr("der(x)"), vr("x"), bad), 3);
         assert!(inst.last_message().contains("dvKnown[0]"));
     }
     // Wrong lengths and NULL arrays.

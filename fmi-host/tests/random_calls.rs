@@ -1769,14 +1769,7 @@ fn me_fuzz<M: MeModel>(
             }
             MeF::NewDiscreteStates => {
                 let null = rng.wild(tame, 0.1);
-                let mut e = fmi2EventInfo {
-                    newDiscreteStatesNeeded: 1,
-                    terminateSimulation: 1,
-                    nominalsOfContinuousStatesChanged: 1,
-                    valuesOfContinuousStatesChanged: 1,
-                    nextEventTimeDefined: 1,
-                    nextEventTime: 1.0,
-                };
+                let mut e = event_info_all_set(1.0);
                 if null {
                     expect = Some("fmi2EventInfo is NULL".into());
                 }

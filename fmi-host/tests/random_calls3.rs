@@ -98,6 +98,22 @@ enum Expect {
     OkOr(Vec<&'static str>),
 }
 
+/// What a vector call of `n` elements (the model has `want`), its array
+/// NULL if `null_p`, must be refused for: the messages' needles and the
+/// refusal kinds.
+fn vector_faults(n: usize, want: usize, null_p: bool) -> (Vec<&'static str>, Vec<&'static str>) {
+    let (mut ndl, mut k) = (vec![], vec![]);
+    if n != want {
+        ndl.push("but this model has");
+        k.push("length");
+    }
+    if null_p && n > 0 {
+        ndl.push("is NULL");
+        k.push("NULL");
+    }
+    (ndl, k)
+}
+
 struct Slot {
     inst: Instance3,
     s: S3,
@@ -979,16 +995,7 @@ impl<M: Model> Fuzz<M> {
                     }
                     let p = if null_p { ptr::null() } else { x.as_ptr() };
                     let st = (fns.fmi3SetContinuousStates)(c, p, n);
-                    let mut ndl = vec![];
-                    let mut k = vec![];
-                    if n != nx {
-                        ndl.push("but this model has");
-                        k.push("length");
-                    }
-                    if null_p && n > 0 {
-                        ndl.push("is NULL");
-                        k.push("NULL");
-                    }
+                    let (mut ndl, mut k) = vector_faults(n, nx, null_p);
                     if poison && !null_p {
                         ndl.push("not finite");
                         k.push("non-finite");
@@ -1033,16 +1040,7 @@ impl<M: Model> Fuzz<M> {
                             "{f:?} gave {x:?} with OK"
                         );
                     }
-                    let mut ndl = vec![];
-                    let mut k = vec![];
-                    if n != want {
-                        ndl.push("but this model has");
-                        k.push("length");
-                    }
-                    if null_p && n > 0 {
-                        ndl.push("is NULL");
-                        k.push("NULL");
-                    }
+                    let (ndl, k) = vector_faults(n, want, null_p);
                     let e = if !ndl.is_empty() {
                         Expect::Error(ndl)
                     } else if f == GetContinuousStateDerivatives {

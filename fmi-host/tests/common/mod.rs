@@ -9,6 +9,7 @@ use fmi_host::closed_loop::{ControllerVrs, PlantVrs, Setup, Side};
 use fmi_host::{Library, vr_of, workspace_binary};
 use fmi_layer::{Kind, Model};
 use fmu_controller::Controller;
+use fmu_dahlquist::Dahlquist;
 use fmu_plant::Plant;
 use std::sync::{Arc, OnceLock};
 
@@ -27,6 +28,16 @@ pub fn plant_lib() -> Arc<Library> {
 pub fn controller_lib() -> Arc<Library> {
     static L: OnceLock<Arc<Library>> = OnceLock::new();
     L.get_or_init(|| load("libintegral_smc.so")).clone()
+}
+
+/// target/x86_64-unknown-linux-gnu/release/libdahlquist.so, the example FMU, loaded once per process.
+pub fn dahlquist_lib() -> Arc<Library> {
+    static L: OnceLock<Arc<Library>> = OnceLock::new();
+    L.get_or_init(|| load("libdahlquist.so")).clone()
+}
+
+pub fn dahlquist_guid() -> String {
+    fmi_layer::guid(<Dahlquist as Model>::info())
 }
 
 pub fn plant_guid() -> String {
@@ -187,5 +198,18 @@ pub fn component(
         std::ptr::null_mut()
     } else {
         own
+    }
+}
+
+/// An `fmi2EventInfo` with every flag set and `next_event_time`, for
+/// fmi2NewDiscreteStates to overwrite.
+pub fn event_info_all_set(next_event_time: f64) -> fmi_layer::types::fmi2EventInfo {
+    fmi_layer::types::fmi2EventInfo {
+        newDiscreteStatesNeeded: 1,
+        terminateSimulation: 1,
+        nominalsOfContinuousStatesChanged: 1,
+        valuesOfContinuousStatesChanged: 1,
+        nextEventTimeDefined: 1,
+        nextEventTime: next_event_time,
     }
 }
