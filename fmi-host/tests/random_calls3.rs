@@ -98,6 +98,16 @@ enum Expect {
     OkOr(Vec<&'static str>),
 }
 
+/// What a call whose output pointer is NULL if `null_p` (and that
+/// otherwise may answer OK or as the model says) must answer.
+fn null_or_ok(null_p: bool) -> Expect {
+    if null_p {
+        Expect::Error(vec!["is NULL"])
+    } else {
+        Expect::OkOr(vec![])
+    }
+}
+
 /// What a vector call of `n` elements (the model has `want`), its array
 /// NULL if `null_p`, must be refused for: the messages' needles and the
 /// refusal kinds.
@@ -943,12 +953,7 @@ impl<M: Model> Fuzz<M> {
                     if st <= 1 {
                         assert!(b.iter().all(|&x| x <= 1), "fmi3Boolean outputs are 0 or 1");
                     }
-                    let e = if null_p {
-                        Expect::Error(vec!["is NULL"])
-                    } else {
-                        Expect::OkOr(vec![])
-                    };
-                    (st, e, vec!["NULL"], None)
+                    (st, null_or_ok(null_p), vec!["NULL"], None)
                 }
                 CompletedIntegratorStep => {
                     let (mut a, mut b) = (9u8, 9u8);
@@ -957,12 +962,7 @@ impl<M: Model> Fuzz<M> {
                     } else {
                         (fns.fmi3CompletedIntegratorStep)(c, 1, &mut a, &mut b)
                     };
-                    let e = if null_p {
-                        Expect::Error(vec!["is NULL"])
-                    } else {
-                        Expect::OkOr(vec![])
-                    };
-                    (st, e, vec!["NULL"], None)
+                    (st, null_or_ok(null_p), vec!["NULL"], None)
                 }
                 SetTime => {
                     let t = if tame {
