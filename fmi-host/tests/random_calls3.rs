@@ -23,11 +23,14 @@
 //!
 //! Floors on each kind of refusal make sure the run reached them.
 
+mod common;
+use common::Data;
+use common::rng::Rng;
 use fmi_host::fmi3::{ERROR, FATAL, Instance3, Library3, State, log_message};
 use fmi_host::shadow3::{ALL_F3, F3, If3, Rule, S3, T3, declined, type_of};
 use fmi_host::{Messages, workspace_binary};
-use fmi_layer::export::{deserialize, time_tolerance};
-use fmi_layer::{Causality, Kind, Model, Variability, Writer};
+use fmi_layer::export::time_tolerance;
+use fmi_layer::{Causality, Kind, Model, Variability};
 use fmu_controller::Controller;
 use fmu_dahlquist::Dahlquist;
 use fmu_plant::Plant;
@@ -64,27 +67,7 @@ fn dahlquist3() -> Arc<Library3> {
     L.get_or_init(|| lib3("libdahlquist.so")).clone()
 }
 
-/// xorshift64* (Vigna 2016).
-struct Rng(u64);
-
 impl Rng {
-    fn next(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-    fn chance(&mut self, p: f64) -> bool {
-        ((self.next() >> 11) as f64 / (1u64 << 53) as f64) < p
-    }
-    fn pick<T: Copy>(&mut self, xs: &[T]) -> T {
-        xs[self.below(xs.len())]
-    }
     /// A Float64 argument: ordinary, or one of the values that break things.
     fn float(&mut self, normal: f64) -> f64 {
         match self.below(12) {
@@ -115,14 +98,30 @@ enum Expect {
     OkOr(Vec<&'static str>),
 }
 
-/// The data of an instance: the model's payload and the time keeping,
-/// from its own serialized FMU state (the machine state aside).
-#[derive(Debug, PartialEq)]
-struct Data {
-    model: Vec<u8>,
-    times: [u64; 5],
-    stop: Option<u64>,
-    tolerance: Option<u64>,
+/// What a call whose output pointer is NULL if `null_p` (and that
+/// otherwise may answer OK or as the model says) must answer.
+fn null_or_ok(null_p: bool) -> Expect {
+    if null_p {
+        Expect::Error(vec!["is NULL"])
+    } else {
+        Expect::OkOr(vec![])
+    }
+}
+
+/// What a vector call of `n` elements (the model has `want`), its array
+/// NULL if `null_p`, must be refused for: the messages' needles and the
+/// refusal kinds.
+fn vector_faults(n: usize, want: usize, null_p: bool) -> (Vec<&'static str>, Vec<&'static str>) {
+    let (mut ndl, mut k) = (vec![], vec![]);
+    if n != want {
+        ndl.push("but this model has");
+        k.push("length");
+    }
+    if null_p && n > 0 {
+        ndl.push("is NULL");
+        k.push("NULL");
+    }
+    (ndl, k)
 }
 
 struct Slot {
@@ -278,24 +277,7 @@ impl<M: Model> Fuzz<M> {
             .inst
             .snapshot()
             .expect("the FMU-state functions work in every state");
-        let snap = deserialize::<M>(&self.token, &blob)
-            .unwrap_or_else(|e| panic!("the FMU's own state does not decode: {e}"));
-        let mut w = Writer::default();
-        fmi_layer::save(&snap.model, &mut w);
-        let s = snap.sim;
-        Data {
-            model: w.buf,
-            times: [
-                s.start_time,
-                s.time,
-                s.t_base,
-                s.h_const,
-                s.last_successful_time,
-            ]
-            .map(f64::to_bits),
-            stop: s.stop_time.map(f64::to_bits),
-            tolerance: s.tolerance.map(f64::to_bits),
-        }
+        Data::decode::<M>(&self.token, &blob)
     }
 
     /// The instance's time, through the independent variable.
@@ -511,13 +493,7 @@ impl<M: Model> Fuzz<M> {
         let name = f.c_name();
         let which = if tame { 99 } else { self.rng.below(60) };
         let (foreign, null) = (which == 0, which == 1);
-        let c = if foreign {
-            self.witness.c
-        } else if null {
-            ptr::null_mut()
-        } else {
-            self.slots[i].inst.c
-        };
+        let c = common::component(foreign, null, self.witness.c, self.slots[i].inst.c);
         let before = self.data(i);
         let n0 = self.slots[i].inst.n_messages();
         let nw = self.witness.n_messages();
@@ -977,12 +953,7 @@ impl<M: Model> Fuzz<M> {
                     if st <= 1 {
                         assert!(b.iter().all(|&x| x <= 1), "fmi3Boolean outputs are 0 or 1");
                     }
-                    let e = if null_p {
-                        Expect::Error(vec!["is NULL"])
-                    } else {
-                        Expect::OkOr(vec![])
-                    };
-                    (st, e, vec!["NULL"], None)
+                    (st, null_or_ok(null_p), vec!["NULL"], None)
                 }
                 CompletedIntegratorStep => {
                     let (mut a, mut b) = (9u8, 9u8);
@@ -991,12 +962,7 @@ impl<M: Model> Fuzz<M> {
                     } else {
                         (fns.fmi3CompletedIntegratorStep)(c, 1, &mut a, &mut b)
                     };
-                    let e = if null_p {
-                        Expect::Error(vec!["is NULL"])
-                    } else {
-                        Expect::OkOr(vec![])
-                    };
-                    (st, e, vec!["NULL"], None)
+                    (st, null_or_ok(null_p), vec!["NULL"], None)
                 }
                 SetTime => {
                     let t = if tame {
@@ -1029,16 +995,7 @@ impl<M: Model> Fuzz<M> {
                     }
                     let p = if null_p { ptr::null() } else { x.as_ptr() };
                     let st = (fns.fmi3SetContinuousStates)(c, p, n);
-                    let mut ndl = vec![];
-                    let mut k = vec![];
-                    if n != nx {
-                        ndl.push("but this model has");
-                        k.push("length");
-                    }
-                    if null_p && n > 0 {
-                        ndl.push("is NULL");
-                        k.push("NULL");
-                    }
+                    let (mut ndl, mut k) = vector_faults(n, nx, null_p);
                     if poison && !null_p {
                         ndl.push("not finite");
                         k.push("non-finite");
@@ -1083,16 +1040,7 @@ impl<M: Model> Fuzz<M> {
                             "{f:?} gave {x:?} with OK"
                         );
                     }
-                    let mut ndl = vec![];
-                    let mut k = vec![];
-                    if n != want {
-                        ndl.push("but this model has");
-                        k.push("length");
-                    }
-                    if null_p && n > 0 {
-                        ndl.push("is NULL");
-                        k.push("NULL");
-                    }
+                    let (ndl, k) = vector_faults(n, want, null_p);
                     let e = if !ndl.is_empty() {
                         Expect::Error(ndl)
                     } else if f == GetContinuousStateDerivatives {

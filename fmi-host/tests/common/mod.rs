@@ -3,10 +3,13 @@
 //! scenario 5 as a [`Setup`].
 #![allow(dead_code)]
 
+pub mod rng;
+
 use fmi_host::closed_loop::{ControllerVrs, PlantVrs, Setup, Side};
 use fmi_host::{Library, vr_of, workspace_binary};
 use fmi_layer::{Kind, Model};
 use fmu_controller::Controller;
+use fmu_dahlquist::Dahlquist;
 use fmu_plant::Plant;
 use std::sync::{Arc, OnceLock};
 
@@ -25,6 +28,16 @@ pub fn plant_lib() -> Arc<Library> {
 pub fn controller_lib() -> Arc<Library> {
     static L: OnceLock<Arc<Library>> = OnceLock::new();
     L.get_or_init(|| load("libintegral_smc.so")).clone()
+}
+
+/// target/x86_64-unknown-linux-gnu/release/libdahlquist.so, the example FMU, loaded once per process.
+pub fn dahlquist_lib() -> Arc<Library> {
+    static L: OnceLock<Arc<Library>> = OnceLock::new();
+    L.get_or_init(|| load("libdahlquist.so")).clone()
+}
+
+pub fn dahlquist_guid() -> String {
+    fmi_layer::guid(<Dahlquist as Model>::info())
 }
 
 pub fn plant_guid() -> String {
@@ -132,4 +145,71 @@ pub fn scenario5() -> Setup {
 /// Steps of a horizon of `seconds` at step [`H`].
 pub fn steps(seconds: f64) -> u64 {
     (seconds / H).round() as u64
+}
+
+/// The data of an instance, for "nothing changed" checks: the model's own
+/// payload and the layer's time keeping, from its serialized FMU state
+/// (the machine state aside).
+#[derive(Debug, PartialEq)]
+pub struct Data {
+    pub model: Vec<u8>,
+    pub times: [u64; 5],
+    pub stop: Option<u64>,
+    pub tolerance: Option<u64>,
+    pub n_const: u64,
+}
+
+impl Data {
+    /// The data of `blob`, a serialized state of the FMU of `guid`.
+    pub fn decode<M: Model>(guid: &str, blob: &[u8]) -> Data {
+        let snap = fmi_layer::export::deserialize::<M>(guid, blob)
+            .unwrap_or_else(|e| panic!("the FMU's own serialized state does not decode: {e}"));
+        let mut w = fmi_layer::Writer::default();
+        fmi_layer::save(&snap.model, &mut w);
+        let s = snap.sim;
+        Data {
+            model: w.buf,
+            times: [
+                s.start_time,
+                s.time,
+                s.t_base,
+                s.h_const,
+                s.last_successful_time,
+            ]
+            .map(f64::to_bits),
+            stop: s.stop_time.map(f64::to_bits),
+            tolerance: s.tolerance.map(f64::to_bits),
+            n_const: s.n_const,
+        }
+    }
+}
+
+/// The instance a random call passes: the other FMU's (`foreign`), NULL,
+/// or its own (`own`).
+pub fn component(
+    foreign: bool,
+    null: bool,
+    witness: *mut libc::c_void,
+    own: *mut libc::c_void,
+) -> *mut libc::c_void {
+    if foreign {
+        witness
+    } else if null {
+        std::ptr::null_mut()
+    } else {
+        own
+    }
+}
+
+/// An `fmi2EventInfo` with every flag set and `next_event_time`, for
+/// fmi2NewDiscreteStates to overwrite.
+pub fn event_info_all_set(next_event_time: f64) -> fmi_layer::types::fmi2EventInfo {
+    fmi_layer::types::fmi2EventInfo {
+        newDiscreteStatesNeeded: 1,
+        terminateSimulation: 1,
+        nominalsOfContinuousStatesChanged: 1,
+        valuesOfContinuousStatesChanged: 1,
+        nextEventTimeDefined: 1,
+        nextEventTime: next_event_time,
+    }
 }
