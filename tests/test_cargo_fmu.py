@@ -205,3 +205,21 @@ def test_building_one_model_leaves_the_others_untouched(tmp_path):
         assert p.stat().st_mtime_ns == mtime and p.read_bytes() == data, p
     for p, mtime in libs.items():
         assert p.stat().st_mtime_ns == mtime, p
+
+
+def test_two_table_faults_are_both_named_by_the_crates_cargo_test(tmp_path):
+    new = subprocess.run(["cargo", "fmu", "new", str(tmp_path / "faulty")], env=ENV,
+                         capture_output=True, text=True, timeout=120)
+    assert new.returncode == 0, new.stderr
+    lib = tmp_path / "faulty" / "src" / "lib.rs"
+    src = lib.read_text()
+    bad = src.replace('.real("N/m", 4.0, field!(k))', '.real("lbf/in", 4.0, field!(k))')
+    bad = bad.replace('.depends_on(&["x", "v", "F"])', '.depends_on(&["x", "v", "G"])')
+    assert bad.count("lbf/in") == 1 and bad.count('"G"') == 1
+    lib.write_text(bad)
+    out = sh("cargo test --test physics table_is_consistent", tmp_path / "faulty", timeout=600)
+    assert out.returncode != 0
+    text = out.stdout + out.stderr
+    assert "has 2 fault(s)" in text, text[-2000:]
+    assert "k: unit 'lbf/in' not declared" in text
+    assert "der(v): depends on 'G', no such variable" in text
