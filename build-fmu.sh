@@ -21,7 +21,7 @@
 #      FMI 3.0 XML as modelDescription-fmi3.xml), and the zip archives with
 #      fixed entry order and timestamps: `cargo fmu build` (cargo-fmu/), one
 #      model at a time, the path any model crate takes; `fmu-pack docs` then
-#      writes the README's variables tables and the value-reference header;
+#      writes the guide's variables tables (docs/guide/variables.md) and the value-reference header;
 #   4. target/release/cosim-loop, the native master `python -m cosim sweep` runs
 #      (a separate cargo call, so it cannot change the FMUs' feature set).
 set -euo pipefail
@@ -69,5 +69,5 @@ cbindgen --quiet --config cbindgen.toml --lang c fmi-layer/src/fmi2/c_api.rs \
   -o include/hydraulic_servo_fmu.h
 cbindgen --quiet --config cbindgen3.toml --lang c fmi-layer/src/fmi3/c_api.rs \
   -o include/hydraulic_servo_fmu3.h
-target/release/fmu-pack docs README.md include/fmu_value_references.h
+target/release/fmu-pack docs docs/guide/variables.md include/fmu_value_references.h
 cargo build --release --quiet -p fmi-host --bin cosim-loop

@@ -35,7 +35,7 @@ bash scripts/memcheck.sh
 echo "== soak, quick (scripts/soak.sh --quick)"
 bash scripts/soak.sh --quick
 
-stale=$(git status --porcelain -- include modelDescription/generated README.md)
+stale=$(git status --porcelain -- include modelDescription/generated docs/guide/variables.md)
 if [ -n "$stale" ]; then
   echo "test.sh: the committed header or generated model descriptions are stale:" >&2
   echo "$stale" >&2
