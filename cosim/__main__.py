@@ -194,6 +194,8 @@ def _overridden(chosen, args) -> list:
         sc = dataclasses.replace(scenarios.override(sc, values), overrides=given, command=args.command)
         sc.n_steps  # noqa: B018  (ValueError for a step that does not divide the stop time)
         out.append(sc)
+    for line in settings.unread_notes(out, given, fmus_in(args.dist)):
+        print(f"cosim: {line}", file=sys.stderr)
     if args.out is None:
         args.out = "results" + (f"/{_tuned_folder(args.scenario, given)}" if given else "")
     return out

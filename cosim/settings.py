@@ -226,3 +226,74 @@ def check_tables(sc, fmus: dict):
             except BadSetting as e:
                 raise BadSetting(f"scenario {sc.name!r}: {comp}.{name} is {var.type}; {value!r} is {e}; "
                                  f"accepted: {accepted(var)}") from None
+
+
+# The controller parameters that only some laws read: parameter -> (the laws
+# that read it, and the other parameter's item it also needs, or None). As
+# the controller FMU computes u (fmu-controller/src/laws.rs): the P laws read
+# k0 and ki, the sliding-mode laws their switching function, discretization
+# and the switching function's own A or phi.
+SLIDING = ("ISMC", "ISMC_realizable")
+LAW_PARAMETERS = {
+    "k0": (("P", "PI", "PI_antiwindup"), None),
+    "ki": (("PI", "PI_antiwindup"), None),
+    "antiwindup": (("PI_antiwindup",), None),
+    "Tt": (("PI_antiwindup",), ("antiwindup", "back_calculation")),
+    "switching": (SLIDING, None),
+    "discretization": (SLIDING, None),
+    "A": (SLIDING, ("switching", "tanh")),
+    "phi": (SLIDING, ("switching", "sat")),
+}
+
+
+def item(sc, name: str, every: dict) -> str:
+    """The item name of the controller's Enumeration `name` in scenario
+    `sc`: its table's value (item name or number), else the FMU's start."""
+    var = every["controller"][name]
+    value = sc.controller.get(name, var.start)
+    names = [it.name for it in var.declaredType.items]
+    if isinstance(value, str) and value in names:
+        return value
+    by_value = {enum_value(var, n): n for n in names}
+    try:
+        return by_value.get(int(value), str(value))
+    except (TypeError, ValueError):
+        return str(value)
+
+
+def unread(sc, keys, fmus: dict) -> list[tuple[str, str, str]]:
+    """(key, context, readers) for each controller parameter among `keys`
+    ("controller.NAME") that the control law of scenario `sc` does not read,
+    e.g. ("controller.k0", "law = ISMC", "law = P, PI, PI_antiwindup")."""
+    every = variables(fmus, ("controller",))
+    out = []
+    for key in keys:
+        comp, _, name = key.partition(".")
+        if comp != "controller" or name not in LAW_PARAMETERS:
+            continue
+        laws, needs = LAW_PARAMETERS[name]
+        law = item(sc, "law", every)
+        readers = f"law = {', '.join(laws)}" + (f" with {needs[0]} = {needs[1]}" if needs else "")
+        if law not in laws:
+            out.append((key, f"law = {law}", readers))
+        elif needs and item(sc, needs[0], every) != needs[1]:
+            out.append((key, f"law = {law}, {needs[0]} = {item(sc, needs[0], every)}", readers))
+    return out
+
+
+def unread_notes(chosen, given: dict, fmus: dict) -> list[str]:
+    """One line per --set parameter that the law of some chosen scenario does
+    not read, naming those scenarios and the laws that do read it; the runs
+    go on."""
+    by_key: dict = {}
+    for sc in chosen:
+        for key, context, readers in unread(sc, given, fmus):
+            by_key.setdefault(key, ([], readers))[0].append(f"{sc.name} ({context})")
+    lines = []
+    for key, (where, readers) in by_key.items():
+        name = key.partition(".")[2]
+        many = len(where) > 1
+        lines.append(f"note: --set {key}={given[key]}: scenario{'s' if many else ''} {', '.join(where)} "
+                     f"{'do' if many else 'does'} not read {name} (read only by {readers}); "
+                     f"{'they run' if many else 'it runs'}, unchanged by it")
+    return lines
