@@ -11,7 +11,11 @@ Definitions:
 - u std: standard deviation of the valve current u over the last second
   (chattering shows as about u_max);
 - y swing: max - min of y over the last 0.5 s (a loop that still
-  oscillates inside the 5 % band shows here).
+  oscillates inside the 5 % band shows here);
+- time to the band (`first_in_band`, not part of `compute`): the first
+  time |y - y_ref| <= 5 % of y_ref (NaN if never), what decides whether a
+  run is long enough to judge its settling (`cosim.report.too_short`;
+  the runner's row carries it as `t_band`).
 """
 
 from __future__ import annotations
@@ -26,6 +30,12 @@ def settling_time(t, y, y_ref, band=0.05):
     if idx.size == 0:
         return 0.0, True
     return float(t[idx[-1]]), bool(idx[-1] != len(t) - 1)
+
+
+def first_in_band(t, y, y_ref, band=0.05) -> float:
+    """The first time |y - y_ref| <= band*|y_ref|, NaN if y never gets there."""
+    inside = np.abs(np.asarray(y) - y_ref) <= band * abs(y_ref)
+    return float(np.asarray(t)[np.argmax(inside)]) if inside.any() else float("nan")
 
 
 def overshoot(y, y_ref):

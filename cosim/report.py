@@ -15,6 +15,7 @@ TS_MARGIN_ABS, TS_MARGIN_REL = 0.05, 0.10  # max(0.05 s, 10 % of the paper's Ts5
 OVERSHOOT_MARGIN = 0.05  # 5 percentage points of y_ref
 SSE_MARGIN = 0.01  # 1 percentage point of y_ref
 SWING_LIMIT = 0.01  # a run has settled only if y swings by less than 1 % of y_ref over its last 0.5 s
+SWING_WINDOW = 0.5  # s: that last part of the run (cosim.metrics.swing)
 
 
 def _pct(x, digits=2):
@@ -34,8 +35,35 @@ def unsettled(r) -> str:
     return ""
 
 
+def too_short(r) -> str:
+    """Why the run of row `r` is too short to judge whether y settles ("" if
+    it is long enough). Long enough: y reaches the ±5 % band at t_band and
+    the run lasts at least 2 × t_band and SWING_WINDOW past it (so that the
+    last SWING_WINDOW, where the swing is measured, follows the approach);
+    or y never reaches the band, but holds still outside it over the last
+    SWING_WINDOW of a run of at least 2 × SWING_WINDOW."""
+    m, sc = r["metrics"], r["scenario"]
+    t_band = r.get("t_band")
+    if t_band is None:  # a row without it (run by another master): judged as before
+        return ""
+    stop = sc.stop_time
+    if t_band == t_band:  # not NaN
+        need = max(2 * t_band, t_band + SWING_WINDOW)
+        if stop >= need - 1e-12:
+            return ""
+        return (f"y first reaches the ±5 % band at {t_band:.3g} s, and the run, {stop:g} s long, "
+                f"ends before {need:.3g} s (2 × that, and {SWING_WINDOW:g} s past it)")
+    still = m.get("y_swing", 0.0) < SWING_LIMIT * abs(sc.y_ref)
+    if still and stop >= 2 * SWING_WINDOW - 1e-12:
+        return ""
+    return (f"y has not reached the ±5 % band of y_ref by the end of the run, {stop:g} s"
+            + ("" if still else ", and is still moving"))
+
+
 def _ts(r):
     m = r["metrics"]
+    if too_short(r):
+        return "– (too short to judge)"
     return f"{m['ts5']:.3f}" if not unsettled(r) else f"> {m['ts5']:.2f} (did not settle)"
 
 
@@ -94,10 +122,16 @@ def disagreements(rows) -> list[str]:
             out.append(f"- **{i}. {sc.name}** did not run: {r['error'].splitlines()[0]}")
             continue
         m, p, diffs = r["metrics"], _paper(sc), []
-        why = unsettled(r)
-        if why:
+        short = too_short(r)
+        why = short or unsettled(r)
+        if short:
+            diffs.append(f"is too short to judge whether y settles: {short}")
+        elif why:
             diffs.append(f"did not settle: {why}"
                          + (f" (paper: Ts5% = {p['ts5']:.2f} s)" if "ts5" in p else ""))
+        if short and not sc.overrides:
+            out.append(f"- **{i}. {sc.name}** ({sc.title}) {diffs[0]}; it is not compared with the paper.")
+            continue
         if sc.overrides:
             out.append(f"- **{i}. {sc.stem}** is not compared with the paper: it sets "
                        f"{scenarios.overrides_text(sc.overrides)} on top of scenario `{sc.name}`"
@@ -184,7 +218,9 @@ def summary_markdown(rows, jobs, fmus=None, command: str = "") -> str:
         "of status Warning or worse (listed below), cavitation events the plant's "
         "n_cavitation_events at the end (excursions of P1 or P2 below 0 Pa). A run that did "
         f"not settle ends outside the ±5 % band, or has y swing by {_pct(SWING_LIMIT, 0)} % "
-        "of y_ref or more over its last 0.5 s. Paper values as read in "
+        "of y_ref or more over its last 0.5 s; a run shorter than twice the time y takes to first "
+        "reach the band (or than 0.5 s past it) is too short to judge, and is not compared. "
+        "Paper values as read in "
         "docs/paper-notes.md; nothing is tuned to match them.",
         "",
         table(rows),

@@ -262,6 +262,7 @@ def run_one(sc: Scenario, out_dir=None, fmus=None, keep_data=False, progress=Tru
     try:
         run = simulate(sc, fmus, coupling, _stderr_progress if progress else None)
         row["metrics"] = run.metrics
+        row["t_band"] = metrics.first_in_band(run.t, run["y"], sc.y_ref)  # for report.too_short
         row["warnings"], row["cavitation_events"] = run.warnings, run.cavitation_events
         if out_dir is not None:
             from . import plots

@@ -55,10 +55,31 @@ class Scenario:
 
     @property
     def label(self) -> str:
-        """The title, with the overrides; with the paper's figure unless overridden."""
+        """The title with the paper's figure; for an overridden run, the name
+        and the law's settings as they ran (`effective`), with the overrides,
+        as the file's title may state values that the overrides replaced."""
         if self.overrides:
-            return f"{self.title or self.name} with {overrides_text(self.overrides)}"
+            return f"{self.name}: {self.effective}, with {overrides_text(self.overrides)}"
         return self.title + (f" (paper {self.figure})" if self.figure else "")
+
+    @property
+    def effective(self) -> str:
+        """"law = ISMC_realizable, lambda = 60, switching = sat, ..., h = 0.001 s":
+        the controller table's law and the parameters that law reads, and the
+        step, with the values this run uses."""
+        c = self.controller
+        law = c.get("law")
+        parts = [f"law = {law}"] if law is not None else []
+        for key in LAW_KEYS:
+            if key not in c:
+                continue
+            laws, needs = LAW_PARAMETERS.get(key, (None, None))
+            if law is not None and laws is not None and law not in laws:
+                continue
+            if needs and c.get(needs[0], needs[1]) != needs[1]:
+                continue
+            parts.append(f"{key} = {_value_text(c[key])}")
+        return ", ".join(parts + [f"h = {self.step:g} s"])
 
     @property
     def compared(self) -> bool:
@@ -160,6 +181,34 @@ def overrides_text(overrides: dict) -> str:
 def overrides_slug(overrides: dict) -> str:
     """A directory or file name part naming the overrides."""
     return re.sub(r"[^\w.=+-]", "_", "+".join(f"{k}={v}" for k, v in overrides.items()))
+
+
+# The controller parameters that only some laws read: parameter -> (the laws
+# that read it, and the other parameter's item it also needs, or None). As
+# the controller FMU computes u (fmu-controller/src/laws.rs): the P laws read
+# k0 and ki, the sliding-mode laws their switching function, discretization
+# and the switching function's own A or phi.
+SLIDING = ("ISMC", "ISMC_realizable")
+LAW_PARAMETERS = {
+    "k0": (("P", "PI", "PI_antiwindup"), None),
+    "ki": (("PI", "PI_antiwindup"), None),
+    "antiwindup": (("PI_antiwindup",), None),
+    "Tt": (("PI_antiwindup",), ("antiwindup", "back_calculation")),
+    "lambda": (SLIDING, None),
+    "switching": (SLIDING, None),
+    "A": (SLIDING, ("switching", "tanh")),
+    "phi": (SLIDING, ("switching", "sat")),
+    "discretization": (SLIDING, None),
+}
+# The controller settings a title of an overridden run shows, in this order.
+LAW_KEYS = ("k0", "ki", "antiwindup", "Tt", "lambda", "switching", "A", "phi", "discretization",
+            "feedback", "y_hat_start")
+
+
+def _value_text(value) -> str:
+    if isinstance(value, bool):
+        return str(value).lower()
+    return f"{value:g}" if isinstance(value, (int, float)) else str(value)
 
 
 COMPONENTS = ("plant", "controller")

@@ -18,6 +18,7 @@ import math
 
 from fmpy import read_model_description
 
+from . import scenarios
 from .fmu import enum_value
 
 # Inputs that the closed loop connects: what the master writes over a value
@@ -228,22 +229,9 @@ def check_tables(sc, fmus: dict):
                                  f"accepted: {accepted(var)}") from None
 
 
-# The controller parameters that only some laws read: parameter -> (the laws
-# that read it, and the other parameter's item it also needs, or None). As
-# the controller FMU computes u (fmu-controller/src/laws.rs): the P laws read
-# k0 and ki, the sliding-mode laws their switching function, discretization
-# and the switching function's own A or phi.
-SLIDING = ("ISMC", "ISMC_realizable")
-LAW_PARAMETERS = {
-    "k0": (("P", "PI", "PI_antiwindup"), None),
-    "ki": (("PI", "PI_antiwindup"), None),
-    "antiwindup": (("PI_antiwindup",), None),
-    "Tt": (("PI_antiwindup",), ("antiwindup", "back_calculation")),
-    "switching": (SLIDING, None),
-    "discretization": (SLIDING, None),
-    "A": (SLIDING, ("switching", "tanh")),
-    "phi": (SLIDING, ("switching", "sat")),
-}
+# The controller parameters that only some laws read (cosim.scenarios).
+# lambda is left out: every law computes the output sigma with it.
+LAW_PARAMETERS = {k: v for k, v in scenarios.LAW_PARAMETERS.items() if k != "lambda"}
 
 
 def item(sc, name: str, every: dict) -> str:

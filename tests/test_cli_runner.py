@@ -66,3 +66,66 @@ def test_the_note_counts_the_scenarios_of_another_law(tmp_path):
     assert out.returncode == 0, out.stderr
     (line,) = notes(out.stderr)
     assert "scenario short (" in line and "short_p" not in line, line
+
+
+# --- settling judged only where the run is long enough ---------------------------
+
+def verdicts(text: str) -> str:
+    """The lines of the list of disagreements and unsettled runs."""
+    return "\n".join(ln for ln in text.splitlines() if ln.startswith("- **"))
+
+
+def summary_row(text: str, n: int = 1) -> str:
+    return next(ln for ln in text.splitlines() if ln.startswith(f"| {n} |"))
+
+
+def test_a_run_shorter_than_the_approach_is_too_short_to_judge(tmp_path):
+    """Scenario 5 stopped at 0.5 s: y first reaches the band at about 0.35 s,
+    so the last 0.5 s are the approach, not a steady state."""
+    out = hs(["run", "--scenario", "realizable_sign", "--set", "stop_time=0.5", "--jobs", "1", "--quiet",
+              "--out", "res"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    text = (tmp_path / "res" / "summary.md").read_text()
+    assert "(too short to judge)" in summary_row(text)
+    assert "did not settle" not in verdicts(text) + verdicts(out.stdout)
+    assert "too short to judge whether y settles: y first reaches the ±5 % band at 0.3" in out.stdout
+
+
+def test_a_run_that_never_reaches_the_band_while_moving_is_too_short_to_judge(tmp_path):
+    write(tmp_path)  # 50 ms, compared with the paper's Ts5% = 0.35 s as the file has it
+    out = run_file(tmp_path, "short.toml", "--out", "res")
+    assert out.returncode == 0, out.stderr
+    text = (tmp_path / "res" / "summary.md").read_text()
+    assert "(too short to judge)" in summary_row(text) and "did not settle" not in verdicts(text)
+    assert "has not reached the ±5 % band of y_ref by the end of the run, 0.05 s, and is still moving" in text
+    assert "it is not compared with the paper" in text and "settles later" not in text
+
+
+def test_a_run_long_enough_is_still_judged(tmp_path):
+    """The same scenario at 1 s: 0.35 s to the band, judged from 0.85 s on; it settles."""
+    out = hs(["run", "--scenario", "realizable_sign", "--set", "stop_time=1", "--jobs", "1", "--quiet",
+              "--out", "res"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    text = (tmp_path / "res" / "summary.md").read_text()
+    assert "too short to judge whether" not in text and "(too short" not in text
+    assert "did not settle" not in verdicts(text) and "(did not settle)" not in text
+    ts = summary_row(text).split("|")[7].strip()
+    assert 0.3 < float(ts) < 0.4, ts
+
+
+# --- titles from the values that ran --------------------------------------------
+
+def test_titles_of_a_tuned_run_show_the_values_that_ran(tmp_path):
+    """The file says "Scenario 7 at h = 1 ms" (lambda = 90); a run with
+    lambda = 60 and h = 0.5 ms must not say so anywhere in its titles."""
+    out = hs(["run", "--scenario", "observer_1ms_implicit", "--set", "controller.lambda=60",
+              "--step", "5e-4", "--set", "stop_time=0.1", "--jobs", "1", "--quiet", "--out", "res"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    pngs = sorted((tmp_path / "res").glob("observer_1ms_implicit+*.png"))
+    assert len(pngs) == 4, pngs  # states, control, observer, observer_start
+    for png in pngs:
+        title = png_text(png)["Title"]
+        assert "lambda = 60" in title and "h = 0.0005 s" in title, (png.name, title)
+        assert "lambda = 90" not in title and "1 ms" not in title, (png.name, title)
+    row = summary_row((tmp_path / "res" / "summary.md").read_text())
+    assert "lambda = 60" in row and "lambda = 90" not in row and "1 ms" not in row
