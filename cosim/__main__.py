@@ -225,6 +225,9 @@ def _run(chosen, args, fmus) -> int:
         for role, status, count, text in report.kinds(r["warnings"]):
             times = f" ({count} messages of this kind)" if count > 1 else ""
             print(f"cosim: [{r['scenario'].stem}] {role} FMU {status}{times}: {text}", file=sys.stderr)
+    if not args.quiet:
+        print(f"cosim: writing the figures across scenarios and {args.out}/summary.md", file=sys.stderr,
+              flush=True)
     from . import plots
 
     plots.plot_comparisons(rows, args.out)

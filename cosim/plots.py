@@ -17,6 +17,7 @@ from __future__ import annotations
 import os
 import pathlib
 import textwrap
+import time
 
 import matplotlib
 
@@ -29,27 +30,69 @@ OBSERVER_START = 0.02  # s: the span of <name>_observer_start.png
 OVERLAY = "laws_y.png"
 
 
+# Long records are drawn thinned (`thin`): per bucket of samples, its first
+# sample, its minimum and its maximum, THIN buckets across the run (a few per
+# pixel column of a 7-inch figure at 110 dpi). A spike or the chattering
+# band stays as drawn; matplotlib no longer transforms, lays out and places
+# legends around 300 000 points per line.
+THIN = 2000
+
+
+def thin(t, y):
+    """(t, y) with, for more than 3 * THIN samples, only each bucket's first,
+    lowest and highest sample (and a NaN of it, so a gap stays a gap), in
+    time order."""
+    import numpy as np
+
+    t, y = np.asarray(t), np.asarray(y)
+    n = y.size
+    if n <= 3 * THIN:
+        return t, y
+    m = -(-n // THIN)  # samples per bucket
+    pad = np.full(THIN * m, np.nan)
+    pad[:n] = y
+    rows = pad.reshape(THIN, m)
+    lo = np.argmin(np.where(np.isnan(rows), np.inf, rows), axis=1)
+    hi = np.argmax(np.where(np.isnan(rows), -np.inf, rows), axis=1)
+    base = np.arange(THIN) * m
+    gaps = np.isnan(rows)
+    gap = (base + np.argmax(gaps, axis=1))[gaps.any(axis=1)]  # a NaN of each bucket that has one
+    idx = np.unique(np.concatenate([base, base + lo, base + hi, gap, [n - 1]]))
+    idx = idx[idx < n]
+    return t[idx], y[idx]
+
+
+def _plot(ax, t, y, *args, **kw):
+    """ax.plot of the thinned (t, y)."""
+    return ax.plot(*thin(t, y), *args, **kw)
+
+
 def _wrap(title: str, width: int = 80) -> str:
     """A figure title in lines that fit a 7-inch figure at 10 pt."""
     return textwrap.fill(title, width)
 
 
-def caption(fig, sc) -> None:
-    """Writes the command line that made the figure, and the overrides, under it."""
+def caption(fig, sc=None, command: str = "") -> None:
+    """Lays the figure out (tight_layout), with a footer under the plot: the
+    command line that made it (`command`, else the scenario's), and the
+    overrides of scenario `sc`."""
     lines = []
-    if sc is not None and sc.command:
-        lines.append(f"command: {sc.command}")
+    command = command or (sc.command if sc is not None else "")
+    if command:
+        lines.append(f"command: {command}")
     if sc is not None and sc.overrides:
         from .scenarios import overrides_text
 
         lines.append(f"set on top of scenario {sc.name}: {overrides_text(sc.overrides)}")
     if not lines:
+        fig.tight_layout()
         return
     lines = [textwrap.fill(line, 150, subsequent_indent="    ") for line in lines]
     text = "\n".join(lines)
     fig.text(0.01, 0.005, text, fontsize=6, color="0.3", ha="left", va="bottom")
     fig.cosim_caption = " ".join(text.split())
-    fig.tight_layout(rect=(0, 0.016 * (1 + text.count("\n") + 1), 1, 1))
+    height = fig.get_figheight()
+    fig.tight_layout(rect=(0, min(0.3, 0.016 * 8 / height * (1 + text.count("\n") + 1)), 1, 1))
 
 
 def metadata(fig) -> dict:
@@ -68,24 +111,38 @@ def _save(fig, path: pathlib.Path):
     return path.name
 
 
-def plot_run(run, out_dir: pathlib.Path) -> list[str]:
-    """Writes the scenario's figures to `out_dir`; returns their file names."""
+class _Names(list):
+    """The figure names written, each reported to `progress` as it is added."""
+
+    def __init__(self, stem, progress):
+        super().__init__()
+        self.stem, self.progress, self.t0 = stem, progress, time.perf_counter()
+
+    def append(self, name):
+        super().append(name)
+        if self.progress:
+            self.progress(f"[{self.stem}] wrote {name} ({time.perf_counter() - self.t0:.1f} s)")
+
+
+def plot_run(run, out_dir: pathlib.Path, progress=None) -> list[str]:
+    """Writes the scenario's figures to `out_dir`; returns their file names.
+    `progress` (a function of one line), if given, hears of each figure."""
     sc, t = run.scenario, run.t
     from .runner import parameter
 
     pr, ps = parameter(sc, "plant", "Pr"), parameter(sc, "plant", "Ps")
-    names = []
+    names = _Names(sc.stem, progress)
 
     fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
-    ax[0].plot(t, run["y"], label="y")
+    _plot(ax[0], t, run["y"], label="y")
     ax[0].axhline(sc.y_ref, color="k", ls="--", lw=0.8, label="y_ref")
     ax[0].axhspan(0.95 * sc.y_ref, 1.05 * sc.y_ref, color="g", alpha=0.15, label="±5 %")
     ax[0].set_ylabel("position y [m]")
     ax[0].legend(loc="lower right")
-    ax[1].plot(t, run["v"], lw=0.7)
+    _plot(ax[1], t, run["v"], lw=0.7)
     ax[1].set_ylabel("velocity v [m/s]")
-    ax[2].plot(t, run["P1"] / BAR, lw=0.7, label="P1")
-    ax[2].plot(t, run["P2"] / BAR, lw=0.7, label="P2")
+    _plot(ax[2], t, run["P1"] / BAR, lw=0.7, label="P1")
+    _plot(ax[2], t, run["P2"] / BAR, lw=0.7, label="P2")
     for p, lab in ((pr, "Pr"), (ps, "Ps")):
         ax[2].axhline(p / BAR, color="k", ls=":", lw=0.8)
         ax[2].annotate(lab, (t[-1], p / BAR), ha="right", va="bottom")
@@ -93,18 +150,16 @@ def plot_run(run, out_dir: pathlib.Path) -> list[str]:
     ax[2].set_xlabel("t [s]")
     ax[2].legend(loc="best")
     fig.suptitle(_wrap(sc.label), fontsize=10)
-    fig.tight_layout()
     caption(fig, sc)
     names.append(_save(fig, out_dir / f"{sc.stem}_states.png"))
 
     fig, ax = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
-    ax[0].plot(t, run["u"] * 1e3, lw=0.7)
+    _plot(ax[0], t, run["u"] * 1e3, lw=0.7)
     ax[0].set_ylabel("u [mA]")
     _sigma(ax[1], run)
     ax[1].set_ylabel(f"σ [Pa] (symlog, linear within ±{SIGMA_LINEAR:g})")
     ax[1].set_xlabel("t [s]")
     fig.suptitle(_wrap(f"{sc.label}: control and sliding surface"), fontsize=10)
-    fig.tight_layout()
     caption(fig, sc)
     names.append(_save(fig, out_dir / f"{sc.stem}_control.png"))
 
@@ -115,7 +170,7 @@ def plot_run(run, out_dir: pathlib.Path) -> list[str]:
         n = int((t <= OBSERVER_START + 1e-12).sum())
         names.append(_observer(run, out_dir, n, f"{sc.stem}_observer_start.png",
                                f"{sc.label}: observer, first {1e3 * OBSERVER_START:g} ms"))
-    return names
+    return list(names)
 
 
 def _label(ax, text, y, above=True):
@@ -143,7 +198,7 @@ def _sigma(ax, run):
     sc, t = run.scenario, run.t
     sliding = sc.controller.get("law", "ISMC_realizable") in ("ISMC", "ISMC_realizable")
     implicit = sliding and _implicit(sc)
-    ax.plot(t, run["sigma"], lw=0.7, label="σ_k of (6) at the sample" if implicit else "σ")
+    _plot(ax, t, run["sigma"], lw=0.7, label="σ_k of (6) at the sample" if implicit else "σ")
     ax.set_yscale("symlog", linthresh=SIGMA_LINEAR)
     ax.axhline(0.0, color="k", lw=0.5)
     if sliding and sc.controller.get("switching") == "sat":
@@ -151,7 +206,7 @@ def _sigma(ax, run):
         if implicit:
             u = np.asarray(run["u"])
             nxt = np.where(np.abs(u) < u_max * (1 - 1e-9), -phi * u / u_max, np.nan)
-            ax.plot(t, nxt, lw=0.9, color="tab:orange",
+            _plot(ax, t, nxt, lw=0.9, color="tab:orange",
                     label="σ_(k+1) the implicit law solves for: −φ·u/u_max (|u| < u_max)")
         for s in (phi, -phi):
             ax.axhline(s, color="g", ls="--", lw=0.8)
@@ -172,9 +227,9 @@ def plot_comparison(sc, other, out_dir: pathlib.Path) -> str:
     for run, s, style in ((b, other, dict(lw=0.7, color="tab:red")),
                           (a, sc, dict(lw=1.0, color="tab:blue"))):
         label = f"{s.stem} (h = {s.step:g} s)"
-        ax[0].plot(run["t"], run["y"], label=label, **style)
-        ax[1].plot(run["t"], run["u"] * 1e3, label=label, **style)
-        ax[2].plot(run["t"], run["sigma"], label=label, **style)
+        _plot(ax[0], run["t"], run["y"], label=label, **style)
+        _plot(ax[1], run["t"], run["u"] * 1e3, label=label, **style)
+        _plot(ax[2], run["t"], run["sigma"], label=label, **style)
     ax[0].axhline(sc.y_ref, color="k", ls="--", lw=0.8)
     ax[0].axhspan(0.95 * sc.y_ref, 1.05 * sc.y_ref, color="g", alpha=0.15)
     ax[0].set_ylabel("position y [m]")
@@ -183,7 +238,6 @@ def plot_comparison(sc, other, out_dir: pathlib.Path) -> str:
     ax[2].set_ylabel("σ [Pa]")
     ax[2].set_xlabel("t [s]")
     fig.suptitle(_wrap(f"{sc.label} vs {other.label}"), fontsize=10)
-    fig.tight_layout()
     caption(fig, sc)
     return _save(fig, out_dir / f"{sc.stem}_vs_{other.stem}.png")
 
@@ -203,18 +257,18 @@ def _observer(run, out_dir, n, name, title):
 
     sc, t = run.scenario, run.t[:n]
     fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
-    ax[0].plot(t, run["y"][:n], label="y")
-    ax[0].plot(t, run["y_hat"][:n], "--", label="ŷ")
+    _plot(ax[0], t, run["y"][:n], label="y")
+    _plot(ax[0], t, run["y_hat"][:n], "--", label="ŷ")
     ax[0].set_ylabel("[m]")
-    ax[1].plot(t, run["v"][:n] + sc.d, label="v + d")
-    ax[1].plot(t, run["v_hat"][:n], "--", lw=0.7, label="v̂")
+    _plot(ax[1], t, run["v"][:n] + sc.d, label="v + d")
+    _plot(ax[1], t, run["v_hat"][:n], "--", lw=0.7, label="v̂")
     ax[1].set_ylabel("[m/s]")
-    ax[2].plot(t, run["E"][:n], label="E = S1·P1 − S2·P2")
+    _plot(ax[2], t, run["E"][:n], label="E = S1·P1 − S2·P2")
     dkl = parameter(sc, "plant", "kl") - parameter(sc, "controller", "kl")
     b = parameter(sc, "controller", "b")
-    ax[2].plot(t, run["E"][:n] + b * sc.d - dkl * run["y"][:n], ":", color="k", lw=0.8,
+    _plot(ax[2], t, run["E"][:n] + b * sc.d - dkl * run["y"][:n], ":", color="k", lw=0.8,
                label="E + b·d − δkl·y (eq. 36)")
-    ax[2].plot(t, run["E_hat"][:n], "--", lw=0.7, label="Ê")
+    _plot(ax[2], t, run["E_hat"][:n], "--", lw=0.7, label="Ê")
     ax[2].set_ylabel("[N]")
     ax[2].set_xlabel("t [s]")
     for a in ax:
@@ -222,7 +276,6 @@ def _observer(run, out_dir, n, name, title):
     if n < run.t.size:
         ax[2].set_xlabel(f"t [s] (first {1e3 * t[-1]:g} ms)")
     fig.suptitle(_wrap(title), fontsize=10)
-    fig.tight_layout()
     caption(fig, sc)
     return _save(fig, out_dir / name)
 
@@ -245,7 +298,7 @@ def plot_overlay(out_dir, rows) -> str | None:
         cols, units = read(out_dir / f"{r['scenario'].stem}.csv")
         if units["t"] != "s" or units["y"] != "m":
             raise ValueError(f"{r['scenario'].stem}.csv: t and y must be in s and m, not {units}")
-        ax.plot(cols["t"], cols["y"], lw=0.9, label=f"{i}. {r['scenario'].label}")
+        _plot(ax, cols["t"], cols["y"], lw=0.9, label=f"{i}. {r['scenario'].label}")
     y_ref = ok[0]["scenario"].y_ref
     ax.axhline(y_ref, color="k", ls="--", lw=0.8)
     ax.axhspan(0.95 * y_ref, 1.05 * y_ref, color="g", alpha=0.12, label="y_ref ±5 %")
@@ -253,6 +306,5 @@ def plot_overlay(out_dir, rows) -> str | None:
     ax.set_ylabel("position y [m]")
     ax.legend(loc="lower right", fontsize=7.5)
     ax.set_title("Rod position y(t) of each scenario")
-    fig.tight_layout()
     caption(fig, ok[0]["scenario"])
     return _save(fig, out_dir / OVERLAY)

@@ -265,12 +265,15 @@ def run_one(sc: Scenario, out_dir=None, fmus=None, keep_data=False, progress=Tru
         row["t_band"] = metrics.first_in_band(run.t, run["y"], sc.y_ref)  # for report.too_short
         row["warnings"], row["cavitation_events"] = run.warnings, run.cavitation_events
         if out_dir is not None:
+            say = _stderr_progress if progress else None
+            if say:
+                say(f"[{sc.stem}] writing {sc.stem}.csv and the figures")
             from . import plots
 
             out = pathlib.Path(out_dir)
             out.mkdir(parents=True, exist_ok=True)
             write_csv(run, out / f"{sc.stem}.csv")
-            row["figures"] = plots.plot_run(run, out)
+            row["figures"] = plots.plot_run(run, out, say)
         if keep_data:
             row["run"] = run
     except Exception as e:  # reported by the caller

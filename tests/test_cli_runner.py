@@ -129,3 +129,36 @@ def test_titles_of_a_tuned_run_show_the_values_that_ran(tmp_path):
         assert "lambda = 90" not in title and "1 ms" not in title, (png.name, title)
     row = summary_row((tmp_path / "res" / "summary.md").read_text())
     assert "lambda = 60" in row and "lambda = 90" not in row and "1 ms" not in row
+
+
+# --- the figure phase: progress, and long records drawn thinned --------------------
+
+def test_the_figure_phase_reports_each_figure(tmp_path):
+    write(tmp_path)
+    out = hs(["run", "--file", "short.toml", "--jobs", "1", "--out", "res"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    lines = out.stderr.splitlines()
+    start = lines.index("[short] writing short.csv and the figures")
+    wrote = [ln for ln in lines[start:] if ln.startswith("[short] wrote ")]
+    assert [ln.split()[2] for ln in wrote] == ["short_states.png", "short_control.png"], lines
+    assert any(ln.startswith("cosim: writing the figures across scenarios and res/summary.md")
+               for ln in lines[start:]), lines
+
+
+def test_thinning_keeps_every_spike_and_the_band_of_a_long_record():
+    import numpy as np
+
+    from cosim import plots
+
+    t = np.arange(300_001) * 1e-5
+    y = 0.2 * np.sin(40 * t) + 1e-3 * (-1.0) ** np.arange(t.size)  # chattering on a slow wave
+    y[123_457] = 9.0  # one sample's spike
+    y[200_000:200_010] = np.nan
+    tt, yy = plots.thin(t, y)
+    assert tt.size < 3 * plots.THIN + 2 < t.size
+    assert np.all(np.diff(tt) > 0) and tt[0] == t[0] and tt[-1] == t[-1]
+    assert np.nanmax(yy) == 9.0 and 123_457 * 1e-5 in tt
+    assert np.nanmin(yy) == np.nanmin(y)
+    assert np.isnan(yy).any()  # the gap stays a gap
+    short_t, short_y = plots.thin(t[:1000], y[:1000])
+    assert short_t.size == 1000  # a short record is drawn as it is
