@@ -130,7 +130,8 @@ def plot_run(run, out_dir: pathlib.Path, progress=None) -> list[str]:
     sc, t = run.scenario, run.t
     from .runner import parameter
 
-    pr, ps = parameter(sc, "plant", "Pr"), parameter(sc, "plant", "Ps")
+    fmus = getattr(run, "fmus", None)  # the FMUs that ran (--dist), for the start values the scenario does not set
+    pr, ps = parameter(sc, "plant", "Pr", fmus), parameter(sc, "plant", "Ps", fmus)
     names = _Names(sc.stem, progress)
 
     fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
@@ -180,12 +181,14 @@ def _label(ax, text, y, above=True):
                 bbox=dict(facecolor="white", edgecolor="none", alpha=0.7, pad=0.5))
 
 
-def _implicit(sc) -> bool:
+def _implicit(sc, fmus=None) -> bool:
     """Whether the controller runs the implicit discretization (item name or number)."""
     from .runner import parameter
 
     d = sc.controller.get("discretization")
-    return d == "implicit" if isinstance(d, str) else int(parameter(sc, "controller", "discretization")) == 2
+    if isinstance(d, str):
+        return d == "implicit"
+    return int(parameter(sc, "controller", "discretization", fmus)) == 2
 
 
 def _sigma(ax, run):
@@ -197,12 +200,13 @@ def _sigma(ax, run):
 
     sc, t = run.scenario, run.t
     sliding = sc.controller.get("law", "ISMC_realizable") in ("ISMC", "ISMC_realizable")
-    implicit = sliding and _implicit(sc)
+    fmus = getattr(run, "fmus", None)
+    implicit = sliding and _implicit(sc, fmus)
     _plot(ax, t, run["sigma"], lw=0.7, label="σ_k of (6) at the sample" if implicit else "σ")
     ax.set_yscale("symlog", linthresh=SIGMA_LINEAR)
     ax.axhline(0.0, color="k", lw=0.5)
     if sliding and sc.controller.get("switching") == "sat":
-        phi, u_max = parameter(sc, "controller", "phi"), parameter(sc, "controller", "u_max")
+        phi, u_max = parameter(sc, "controller", "phi", fmus), parameter(sc, "controller", "u_max", fmus)
         if implicit:
             u = np.asarray(run["u"])
             nxt = np.where(np.abs(u) < u_max * (1 - 1e-9), -phi * u / u_max, np.nan)
@@ -255,7 +259,7 @@ def _observer(run, out_dir, n, name, title):
     """y_hat, v_hat, E_hat against the plant's y, v + d, E over the first n samples."""
     from .runner import parameter
 
-    sc, t = run.scenario, run.t[:n]
+    sc, t, fmus = run.scenario, run.t[:n], getattr(run, "fmus", None)
     fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
     _plot(ax[0], t, run["y"][:n], label="y")
     _plot(ax[0], t, run["y_hat"][:n], "--", label="ŷ")
@@ -264,8 +268,8 @@ def _observer(run, out_dir, n, name, title):
     _plot(ax[1], t, run["v_hat"][:n], "--", lw=0.7, label="v̂")
     ax[1].set_ylabel("[m/s]")
     _plot(ax[2], t, run["E"][:n], label="E = S1·P1 − S2·P2")
-    dkl = parameter(sc, "plant", "kl") - parameter(sc, "controller", "kl")
-    b = parameter(sc, "controller", "b")
+    dkl = parameter(sc, "plant", "kl", fmus) - parameter(sc, "controller", "kl", fmus)
+    b = parameter(sc, "controller", "b", fmus)
     _plot(ax[2], t, run["E"][:n] + b * sc.d - dkl * run["y"][:n], ":", color="k", lw=0.8,
                label="E + b·d − δkl·y (eq. 36)")
     _plot(ax[2], t, run["E_hat"][:n], "--", lw=0.7, label="Ê")

@@ -124,6 +124,7 @@ class Run:
     # The FMUs' messages of status Warning or worse: (role, status, category, message).
     warnings: list = field(default_factory=list)
     cavitation_events: int | None = None  # the plant's n_cavitation_events at the end
+    fmus: dict | None = None  # role -> the FMU file that ran
 
     def __getitem__(self, name):
         return self.t if name == "t" else self.data[name]
@@ -238,7 +239,7 @@ def simulate(sc: Scenario, fmus=None, coupling="gauss_seidel", progress=_stderr_
     m["wall"] = wall
     m["plant_steps_per_s"] = stats[0] / (n * h)
     m["plant_rhs_per_s"] = stats[1] / (n * h)
-    return Run(sc, t, data, wall, m, warnings, cavitation)
+    return Run(sc, t, data, wall, m, warnings, cavitation, fmus)
 
 
 def write_csv(run: Run, path: pathlib.Path):

@@ -162,3 +162,26 @@ def test_thinning_keeps_every_spike_and_the_band_of_a_long_record():
     assert np.isnan(yy).any()  # the gap stays a gap
     short_t, short_y = plots.thin(t[:1000], y[:1000])
     assert short_t.size == 1000  # a short record is drawn as it is
+
+
+def test_figures_read_the_start_values_of_the_fmus_that_ran(tmp_path, monkeypatch):
+    """The figures take Pr, Ps, phi, kl, b from the FMUs the run used (--dist),
+    not from the repository's dist/: here the default FMUs do not exist."""
+    import shutil
+
+    from conftest import FMUS
+    from cosim import plots, runner, scenarios
+
+    fmus = {}
+    for role, p in FMUS.items():
+        fmus[role] = tmp_path / p.name
+        shutil.copy(p, fmus[role])
+    monkeypatch.setattr(runner, "FMUS", {r: tmp_path / "nowhere" / p.name for r, p in FMUS.items()})
+    sc = scenarios.select(scenarios.load(), ["observer"])[0]
+    import dataclasses
+
+    sc = dataclasses.replace(sc, stop_time=0.01)
+    run = runner.simulate(sc, fmus, progress=None)
+    names = plots.plot_run(run, tmp_path)
+    assert names == ["observer_states.png", "observer_control.png", "observer_observer.png",
+                     "observer_observer_start.png"]
