@@ -143,7 +143,7 @@ def main(argv=None, prog="python -m cosim") -> int:
         print(f"cosim: {e}", file=sys.stderr)
         return 2
     if args.cmd == "limits":
-        for name in limits.write_all(args.out, fmus_in(args.dist)):
+        for name in limits.write_all(args.out, fmus_in(args.dist), args.command):
             print(f"wrote {args.out}/{name}")
         print((pathlib.Path(args.out) / "limits.md").read_text())
         return 0
@@ -256,7 +256,8 @@ def _linearize(args) -> int:
                                        connected=settings.TRIMMED)
         params = {k.removeprefix("plant."): v for k, v in values.items()}
         res = linearize.run(plant, args.y, params, args.out,
-                            given={k.removeprefix("plant."): v for k, v in given.items()})
+                            given={k.removeprefix("plant."): v for k, v in given.items()},
+                            command=args.command)
     except settings.BadSetting as e:
         print(f"cosim linearize: {_controller_setting(args.set, args.dist, str(e)) or e}", file=sys.stderr)
         return 2

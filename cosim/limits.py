@@ -51,8 +51,8 @@ def _csv(path, header, cols):
     os.replace(tmp, path)
 
 
-def stroke_end(out: pathlib.Path, fmus=None) -> list[str]:
-    from .plots import _label, _save, plt
+def stroke_end(out: pathlib.Path, fmus=None, command: str = "") -> list[str]:
+    from .plots import _label, _save, caption, plt
 
     outs = ["y", "v", "P1", "P2", "F_stop"]
     t, x, ex = _open_loop(fmus, {"kl": 0.0}, lambda t: 0.02 if t < 1.0 - 1e-9 else -0.02, 2.0, 1e-3, outs)
@@ -72,7 +72,7 @@ def stroke_end(out: pathlib.Path, fmus=None) -> list[str]:
     ax[2].set_xlabel("t [s]")
     ax[2].legend(loc="best")
     fig.suptitle("End stops: u = +0.02 A for 1 s, then -0.02 A (kl = 0, h = 1 ms)")
-    fig.tight_layout()
+    caption(fig, command=command)
     name = _save(fig, out / "stroke_end.png")
     pen = max(y.max() - ex["y_max"], ex["y_min"] - y.min(), 0.0)
     return [name], [
@@ -82,8 +82,8 @@ def stroke_end(out: pathlib.Path, fmus=None) -> list[str]:
     ]
 
 
-def cavitation_start(out: pathlib.Path, fmus=None) -> list[str]:
-    from .plots import _save, plt
+def cavitation_start(out: pathlib.Path, fmus=None, command: str = "") -> list[str]:
+    from .plots import _save, caption, plt
 
     sc = scenarios.select(scenarios.load(), ["realizable_sign"])[0]
     runs = {}
@@ -105,7 +105,7 @@ def cavitation_start(out: pathlib.Path, fmus=None) -> list[str]:
         a.legend(loc="best")
     ax[1].set_xlabel("t [ms]")
     fig.suptitle("The paper's start (scenario 5): the first 20 ms")
-    fig.tight_layout()
+    caption(fig, command=command)
     name = _save(fig, out / "cavitation_start.png")
     lines = []
     for cav in (False, True):
@@ -116,8 +116,8 @@ def cavitation_start(out: pathlib.Path, fmus=None) -> list[str]:
     return [name], lines
 
 
-def still_start(out: pathlib.Path, fmus=None) -> list[str]:
-    from .plots import _save, plt
+def still_start(out: pathlib.Path, fmus=None, command: str = "") -> list[str]:
+    from .plots import _save, caption, plt
 
     base = {"kl": 150000.0, "y_start": 0.1}
     t, xe, ex = _open_loop(fmus, {**base, "init": 2}, lambda t: 0.0, 0.0, 1e-3, ["y"])  # u_trim only
@@ -136,7 +136,7 @@ def still_start(out: pathlib.Path, fmus=None) -> list[str]:
     ax[1].set_ylabel("velocity v [m/s]")
     ax[1].set_xlabel("t [s]")
     fig.suptitle("Still start at y_start = 0.1 m (kl = 150 000 N/m, d = 0)")
-    fig.tight_layout()
+    caption(fig, command=command)
     name = _save(fig, out / "still_start.png")
     return [name], [
         f"- still start (`still_start.png`): u_trim = {u_trim:.6e} A; over 0.5 s max |y - 0.1| = "
@@ -146,12 +146,14 @@ def still_start(out: pathlib.Path, fmus=None) -> list[str]:
     ]
 
 
-def write_all(out_dir="results", fmus=None) -> list[str]:
+def write_all(out_dir="results", fmus=None, command: str = "") -> list[str]:
+    """Writes the three figures (with `command`, the command line, under each)
+    and limits.md; returns their names."""
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     names, lines = [], []
     for f in (stroke_end, cavitation_start, still_start):
-        n, ls = f(out, fmus)
+        n, ls = f(out, fmus, command)
         names += n
         lines += ls
     text = ("# The plant beyond the paper's idealisation\n\nWritten by `python -m cosim limits` "

@@ -233,7 +233,8 @@ def frequencies(eigenvalues, wn: float) -> np.ndarray:
     return np.logspace(lo, math.log10(wn) + 1.5, 800)
 
 
-def plot_bode(lin: dict, wn: float, zeta: float, path, y: float, given: dict | None = None):
+def plot_bode(lin: dict, wn: float, zeta: float, path, y: float, given: dict | None = None,
+              command: str = ""):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -264,8 +265,9 @@ def plot_bode(lin: dict, wn: float, zeta: float, path, y: float, given: dict | N
     extra = ", ".join(f"{k} = {v}" for k, v in (given or {}).items())
     a1.set_title(f"Plant y/u linearized at the trim point y = {y:g} m (v = 0, d = 0, F_load = 0)"
                  + (f"\nset: {extra}" if extra else ""), fontsize=10)
-    fig.tight_layout()
-    from .plots import metadata
+    from .plots import caption, metadata
+
+    caption(fig, command=command)
 
     fig.savefig(path, dpi=110, metadata=metadata(fig))
     plt.close(fig)
@@ -276,11 +278,11 @@ def parameters_of(m: MEModel) -> dict:
     return {v.name: m.get(v.name) for v in m.fmu.md.modelVariables if v.causality == "parameter"}
 
 
-def run(path, y: float, params: dict, out_dir, given: dict | None = None) -> dict:
+def run(path, y: float, params: dict, out_dir, given: dict | None = None, command: str = "") -> dict:
     """Trim, linearize, write linearization.json and bode.png; returns the
     JSON's content (`parameters`: every parameter's value in the FMU; `set`:
     the values given in `params`). `given` (name -> text) goes into the
-    Bode plot's title."""
+    Bode plot's title, `command` (the command line) under it."""
     out = pathlib.Path(out_dir)
     m = MEModel(path, params)
     try:
@@ -315,7 +317,7 @@ def run(path, y: float, params: dict, out_dir, given: dict | None = None) -> dic
     }
     out.mkdir(parents=True, exist_ok=True)
     (out / "linearization.json").write_text(json.dumps(result, indent=1) + "\n")
-    plot_bode(lin, wn, zeta, out / "bode.png", y, given)
+    plot_bode(lin, wn, zeta, out / "bode.png", y, given, command)
     return result
 
 

@@ -67,6 +67,54 @@ def _plot(ax, t, y, *args, **kw):
     return ax.plot(*thin(t, y), *args, **kw)
 
 
+# A panel's y-axis covers its lines' samples from the ROBUST_Q to the
+# 1 - ROBUST_Q quantile (with a margin) when the full range is more than
+# ROBUST_FACTOR times that: a short spike (v_hat's 9 m/s in the observer's
+# first millisecond) then no longer flattens the panel. The clipped extremes
+# are marked at the panel's edge with their value and time.
+ROBUST_Q = 0.005
+ROBUST_FACTOR = 3.0
+
+
+def robust_ylim(ax, t, lines: dict, unit: str) -> list[str]:
+    """Sets `ax`'s y-limits from `lines` (label -> samples at times `t`) as
+    ROBUST_Q says, and marks what falls outside; returns one text per mark
+    ("v̂ up to 9.02 m/s at t = 0.4 ms"), none if nothing is clipped."""
+    import numpy as np
+
+    t = np.asarray(t)
+    both = np.concatenate([np.asarray(y, dtype=float) for y in lines.values()])
+    both = both[np.isfinite(both)]
+    if both.size == 0:
+        return []
+    lo, hi = np.quantile(both, [ROBUST_Q, 1 - ROBUST_Q])
+    span = hi - lo
+    full = both.max() - both.min()
+    if not (span > 0 and full > ROBUST_FACTOR * span):
+        return []
+    bottom, top = lo - 0.15 * span, hi + 0.15 * span
+    ax.set_ylim(bottom, top)
+    marks = []
+    for label, y in lines.items():
+        y = np.asarray(y, dtype=float)
+        for k, edge, outside, word in ((np.nanargmax(y), top, y > top, "up to"),
+                                       (np.nanargmin(y), bottom, y < bottom, "down to")):
+            if not outside.any():
+                continue
+            ax.plot([t[k]], [edge], marker="^" if edge == top else "v", color="C3", ms=6, clip_on=False,
+                    zorder=5)
+            marks.append(f"{label} {word} {y[k]:.3g} {unit} at t = {_time(t[k])}")
+    if marks:
+        ax.text(0.5, 0.97, "clipped (▲▼): " + "; ".join(marks), transform=ax.transAxes, fontsize=7,
+                color="C3", ha="center", va="top",
+                bbox=dict(facecolor="white", edgecolor="none", alpha=0.8, pad=0.5))
+    return marks
+
+
+def _time(t: float) -> str:
+    return f"{1e3 * t:.3g} ms" if abs(t) < 1 else f"{t:.3g} s"
+
+
 def _wrap(title: str, width: int = 80) -> str:
     """A figure title in lines that fit a 7-inch figure at 10 pt."""
     return textwrap.fill(title, width)
@@ -100,7 +148,22 @@ def metadata(fig) -> dict:
     title = fig._suptitle.get_text() if fig._suptitle is not None else ""
     if not title and fig.axes:
         title = fig.axes[0].get_title()
-    return {"Title": " ".join(title.split()), "Description": getattr(fig, "cosim_caption", "")}
+    return {"Title": " ".join(title.split()), "Description": getattr(fig, "cosim_caption", ""),
+            "Axes": axes_text(fig)}
+
+
+def axes_text(fig) -> str:
+    """Each panel's title, axis labels and panel notes (a clipped spike), for
+    the PNG's "Axes" text: "title; x: t [s]; y: velocity v [m/s]; clipped ... | ..."."""
+    panels = []
+    for a in fig.axes:
+        parts = [a.get_title()] if a.get_title() else []
+        parts += [f"x: {a.get_xlabel()}"] if a.get_xlabel() else []
+        parts += [f"y: {a.get_ylabel()}"] if a.get_ylabel() else []
+        parts += [t.get_text() for t in a.texts if t.get_text().startswith("clipped")]
+        if parts:
+            panels.append("; ".join(" ".join(p.split()) for p in parts))
+    return " | ".join(panels)
 
 
 def _save(fig, path: pathlib.Path):
@@ -141,6 +204,7 @@ def plot_run(run, out_dir: pathlib.Path, progress=None) -> list[str]:
     ax[0].set_ylabel("position y [m]")
     ax[0].legend(loc="lower right")
     _plot(ax[1], t, run["v"], lw=0.7)
+    robust_ylim(ax[1], t, {"v": run["v"]}, "m/s")
     ax[1].set_ylabel("velocity v [m/s]")
     _plot(ax[2], t, run["P1"] / BAR, lw=0.7, label="P1")
     _plot(ax[2], t, run["P2"] / BAR, lw=0.7, label="P2")
@@ -158,7 +222,10 @@ def plot_run(run, out_dir: pathlib.Path, progress=None) -> list[str]:
     _plot(ax[0], t, run["u"] * 1e3, lw=0.7)
     ax[0].set_ylabel("u [mA]")
     _sigma(ax[1], run)
-    ax[1].set_ylabel(f"σ [Pa] (symlog, linear within ±{SIGMA_LINEAR:g})")
+    ax[1].set_ylabel("σ [Pa]")
+    ax[1].text(0.99, 0.03, f"symmetric-log axis, linear within ±{SIGMA_LINEAR:g} Pa", fontsize=7,
+               color="0.3", transform=ax[1].transAxes, ha="right", va="bottom",
+               bbox=dict(facecolor="white", edgecolor="none", alpha=0.8, pad=0.5))
     ax[1].set_xlabel("t [s]")
     fig.suptitle(_wrap(f"{sc.label}: control and sliding surface"), fontsize=10)
     caption(fig, sc)
@@ -263,17 +330,19 @@ def _observer(run, out_dir, n, name, title):
     fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
     _plot(ax[0], t, run["y"][:n], label="y")
     _plot(ax[0], t, run["y_hat"][:n], "--", label="ŷ")
-    ax[0].set_ylabel("[m]")
+    ax[0].set_ylabel("position y, ŷ [m]")
     _plot(ax[1], t, run["v"][:n] + sc.d, label="v + d")
     _plot(ax[1], t, run["v_hat"][:n], "--", lw=0.7, label="v̂")
-    ax[1].set_ylabel("[m/s]")
+    robust_ylim(ax[1], t, {"v + d": run["v"][:n] + sc.d, "v̂": run["v_hat"][:n]}, "m/s")
+    ax[1].set_ylabel("velocity v + d, v̂ [m/s]")
     _plot(ax[2], t, run["E"][:n], label="E = S1·P1 − S2·P2")
     dkl = parameter(sc, "plant", "kl", fmus) - parameter(sc, "controller", "kl", fmus)
     b = parameter(sc, "controller", "b", fmus)
     _plot(ax[2], t, run["E"][:n] + b * sc.d - dkl * run["y"][:n], ":", color="k", lw=0.8,
                label="E + b·d − δkl·y (eq. 36)")
     _plot(ax[2], t, run["E_hat"][:n], "--", lw=0.7, label="Ê")
-    ax[2].set_ylabel("[N]")
+    robust_ylim(ax[2], t, {"E": run["E"][:n], "Ê": run["E_hat"][:n]}, "N")
+    ax[2].set_ylabel("force E, Ê [N]")
     ax[2].set_xlabel("t [s]")
     for a in ax:
         a.legend(loc="best")

@@ -285,6 +285,21 @@ def axis_label(key: str, fmus=None) -> str:
     return f"{key} [{unit}]" if unit else key
 
 
+# Below this many successful samples, a random sweep's maps are the samples
+# themselves, coloured by the metric: hexagonal cells of the mean would be
+# mostly empty.
+SCATTER_BELOW = 200
+MAP_TITLE = {"grid": "", "scatter": " (each sample)", "hexbin": " (mean per cell)"}
+
+
+def map_kind(n_ok: int, grid: bool) -> str:
+    """How sweep.png maps a metric over two parameters: "grid" (the full
+    factorial's cells), "scatter" (each sample) or "hexbin" (mean per cell)."""
+    if grid:
+        return "grid"
+    return "scatter" if n_ok < SCATTER_BELOW else "hexbin"
+
+
 def plot(sw: Sweep, path: pathlib.Path):
     """sweep.png: Ts5 and overshoot against each varied parameter; heat maps for two."""
     import matplotlib
@@ -323,6 +338,7 @@ def plot(sw: Sweep, path: pathlib.Path):
                         frameon=False)
     if heat:
         a0, a1 = sw.axes
+        kind = map_kind(len(ok), sw.grid)
         for i, (col, label, scale, _) in enumerate(specs):
             axis = ax[i][n]
             x = np.array([r[a0.key] for r in ok])
@@ -334,17 +350,24 @@ def plot(sw: Sweep, path: pathlib.Path):
                 for xi, yi, zi in zip(x, y, z):
                     grid[np.argmin(abs(ys - yi)), np.argmin(abs(xs - xi))] = zi
                 im = axis.pcolormesh(xs, ys, grid, shading="nearest", cmap="viridis")
+            elif kind == "scatter":
+                im = axis.scatter(x, y, c=z, s=36, cmap="viridis", edgecolors="0.3", linewidths=0.4)
+                for a, setlim in ((a0, axis.set_xlim), (a1, axis.set_ylim)):
+                    pad = 0.04 * (a.hi - a.lo) or 0.04 * max(1.0, abs(a.lo))
+                    setlim(a.lo - pad, a.hi + pad)
             else:
                 im = axis.hexbin(x, y, C=z, gridsize=max(3, int(math.sqrt(len(ok)) / 1.5)),
                                  reduce_C_function=np.mean, cmap="viridis")
             fig.colorbar(im, ax=axis, label=label)
             axis.set_xlabel(axis_label(a0.key))
             axis.set_ylabel(axis_label(a1.key))
-            axis.set_title(f"{label.split(' [')[0]}" + ("" if sw.grid else " (mean per cell)"), fontsize=9)
+            axis.set_title(f"{label.split(' [')[0]}" + MAP_TITLE[kind], fontsize=9)
     fig.suptitle(f"sweep of {sw.scenario.name}: {len(sw.rows)} runs, {len(failed)} failed", fontsize=10)
-    fig.tight_layout()
+    from .plots import caption, metadata
+
+    caption(fig, command=sw.command)
     tmp = path.with_name(path.stem + ".part.png")
-    fig.savefig(tmp, dpi=100)
+    fig.savefig(tmp, dpi=100, metadata=metadata(fig))
     plt.close(fig)
     os.replace(tmp, path)
 
@@ -394,8 +417,8 @@ def summary_markdown(sw: Sweep) -> str:
         for q in (0.05, 0.5, 0.95):
             vals = [_show(m, float(np.quantile([r[m] for r in ok], q))) for m in METRICS]
             lines.append(f"| {round(100 * q)} % | " + " | ".join(vals) + " |")
-        paper = [("Ts5", "ts5"), ("overshoot", "overshoot"), ("SSE", "sse")]
-        vals = [_show(m, sc.paper[p]) if p in sc.paper else "–" for m, p in paper] + ["–"] * 3
+        paper = {"Ts5": "ts5", "overshoot": "overshoot", "SSE": "sse"}  # what the paper reports
+        vals = [_show(m, sc.paper[paper[m]]) if paper.get(m) in sc.paper else "–" for m in METRICS]
         lines += ["| paper | " + " | ".join(vals) + " |", ""]
         worst = max(ok, key=lambda r: (r["Ts5"], r["overshoot"]))
         params = ", ".join(f"`{a.key}` = {worst[a.key]:.6g}" for a in sw.axes)

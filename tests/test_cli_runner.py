@@ -185,3 +185,74 @@ def test_figures_read_the_start_values_of_the_fmus_that_ran(tmp_path, monkeypatc
     names = plots.plot_run(run, tmp_path)
     assert names == ["observer_states.png", "observer_control.png", "observer_observer.png",
                      "observer_observer_start.png"]
+
+
+# --- figures: units, robust limits, the command line, sweep maps -------------------
+
+def test_observer_figure_has_units_on_every_axis_and_a_spike_does_not_flatten_it(tmp_path):
+    """Scenario 7: v_hat starts with a spike to about 9 m/s within the first
+    few ms while v + d stays below 1.1 m/s; the velocity panel is limited to
+    the bulk of the samples and says what it clipped."""
+    out = hs(["run", "--scenario", "observer", "--jobs", "1", "--quiet", "--out", "res"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    panels = png_text(tmp_path / "res" / "observer_observer.png")["Axes"].split(" | ")
+    assert len(panels) == 3, panels
+    for panel, unit in zip(panels, ("[m]", "[m/s]", "[N]")):
+        label = next(p for p in panel.split("; ") if p.startswith("y: "))
+        assert label.endswith(unit) and len(label) > len(f"y: {unit}"), panel
+    assert "clipped" in panels[1] and "v̂ up to 9" in panels[1], panels[1]
+    states = png_text(tmp_path / "res" / "observer_states.png")["Axes"]
+    assert "y: velocity v [m/s]" in states
+
+
+def test_robust_limits_clip_a_spike_and_leave_a_plain_signal_alone():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from cosim import plots
+
+    t = np.linspace(0, 3, 30_001)
+    v = 0.5 * np.exp(-t)
+    spiky = v.copy()
+    spiky[10:20] = 9.0
+    fig, (a, b) = plt.subplots(2)
+    a.plot(t, spiky)
+    marks = plots.robust_ylim(a, t, {"v̂": spiky}, "m/s")
+    assert marks == ["v̂ up to 9 m/s at t = 1 ms"], marks
+    lo, hi = a.get_ylim()
+    assert hi < 1.0 and lo < v.min() and hi > v.max()
+    b.plot(t, v)
+    before = b.get_ylim()
+    assert plots.robust_ylim(b, t, {"v": v}, "m/s") == [] and b.get_ylim() == before
+    plt.close(fig)
+
+
+def test_sweep_figure_carries_the_command_maps_each_sample_and_a_full_table(tmp_path):
+    write(tmp_path)
+    out = hs(["sweep", "short", "--file", "short.toml", "--vary", "plant.kl=100000:200000",
+              "--vary", "controller.lambda=60:120", "--samples", "8", "--quiet", "--out", "sw"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    meta = png_text(tmp_path / "sw" / "sweep.png")
+    assert meta["Description"].startswith("command: hydraulic-servo sweep short --file short.toml"), meta
+    assert "Ts5% (each sample)" in meta["Axes"] and "mean per cell" not in meta["Axes"], meta["Axes"]
+    lines = (tmp_path / "sw" / "summary.md").read_text().splitlines()
+    start = lines.index("## Quantiles of the successful runs")
+    table = [ln for ln in lines[start:] if ln.startswith("|")]
+    table = table[:next(i for i, ln in enumerate(table) if ln.startswith("| paper")) + 1]
+    cells = {ln.count("|") for ln in table}
+    assert len(table) == 6 and cells == {table[0].count("|")}, table  # head, rule, 3 quantiles, paper
+    assert "| paper | 0.350 | 1.5 |" in table[-1]
+
+
+def test_bode_and_limits_figures_carry_the_command(tmp_path):
+    out = hs(["linearize", "--set", "kl=140000", "--out", "lin"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert png_text(tmp_path / "lin" / "bode.png")["Description"] == (
+        "command: hydraulic-servo linearize --set kl=140000 --out lin")
+    out = hs(["limits", "--out", "lim"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    for png in ("stroke_end.png", "cavitation_start.png", "still_start.png"):
+        assert png_text(tmp_path / "lim" / png)["Description"] == "command: hydraulic-servo limits --out lim"
