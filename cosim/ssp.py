@@ -50,6 +50,7 @@ import os
 import pathlib
 import re
 import tempfile
+import time
 import zipfile
 from xml.sax.saxutils import quoteattr
 
@@ -267,10 +268,14 @@ def simulate_libcosim(ssp_path, sc: Scenario, signals=("y",), work_dir=None):
     return t, out
 
 
-def simulate_fmpy(ssp_path, sc: Scenario, stop_time=None):
+def simulate_fmpy(ssp_path, sc: Scenario, stop_time=None, progress=None):
     """Runs the SSP with fmpy's `simulate_ssp` (step = sc.step, to `stop_time`,
     default sc.stop_time), applying the archive's `resources/<scenario>.ssv`;
     returns fmpy's structured result (columns `time`, `plant.y`, ...).
+    `progress` (a function of one line, e.g. print), if given, hears of every
+    tenth of the run: simulate_ssp itself prints nothing while it runs
+    (7.6 s for scenario 5's 3 s at 1e-5 s, measured once on a shared 2 vCPU
+    machine).
 
     fmpy's master initializes every connector to 0 and steps the FMUs one
     after the other, transferring outputs after all have stepped: the plant
@@ -281,6 +286,42 @@ def simulate_fmpy(ssp_path, sc: Scenario, stop_time=None):
     from fmpy.ssp.ssd import read_ssv
 
     parameter_set = read_ssv(str(ssp_path), resource=ssv_resource(sc))
-    return simulate_ssp(str(ssp_path), start_time=0.0, step_size=sc.step,
-                        stop_time=sc.stop_time if stop_time is None else stop_time,
-                        parameter_set=parameter_set)
+    stop = sc.stop_time if stop_time is None else stop_time
+    with _stepping_reported(stop, progress):
+        return simulate_ssp(str(ssp_path), start_time=0.0, step_size=sc.step, stop_time=stop,
+                            parameter_set=parameter_set)
+
+
+class _stepping_reported:
+    """Within it, fmpy's SSP master reports each tenth of the time to `stop`
+    to `progress`: its loop calls the module's `do_step(component, time,
+    step)` once per component and step, which this wraps (and restores on
+    leaving). Without `progress`, nothing changes."""
+
+    def __init__(self, stop: float, progress):
+        self.stop, self.progress = stop, progress
+
+    def __enter__(self):
+        if self.progress is None:
+            return self
+        from fmpy.ssp import simulation
+
+        self.module, self.inner = simulation, simulation.do_step
+        wall0, marks = time.perf_counter(), iter(range(1, 11))
+        state = {"next": next(marks)}
+
+        def do_step(component, t, h):
+            out = self.inner(component, t, h)
+            if state["next"] is not None and t + h >= state["next"] * self.stop / 10 - 1e-12 * self.stop:
+                self.progress(f"simulate_ssp: {10 * state['next']:3d} %  t = {t + h:.3f} s  "
+                              f"({time.perf_counter() - wall0:.1f} s)")
+                state["next"] = next(marks, None)
+            return out
+
+        simulation.do_step = do_step
+        return self
+
+    def __exit__(self, *exc):
+        if self.progress is not None:
+            self.module.do_step = self.inner
+        return False

@@ -256,3 +256,25 @@ def test_bode_and_limits_figures_carry_the_command(tmp_path):
     assert out.returncode == 0, out.stderr
     for png in ("stroke_end.png", "cavitation_start.png", "still_start.png"):
         assert png_text(tmp_path / "lim" / png)["Description"] == "command: hydraulic-servo limits --out lim"
+
+
+# --- simulate_ssp with progress ------------------------------------------------------
+
+def test_simulate_ssp_reports_each_tenth_and_gives_the_same_result(tmp_path):
+    import numpy as np
+    from fmpy.ssp import simulation
+
+    from cosim import scenarios, ssp
+
+    out = hs(["ssp", "--out", "res"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    archive = tmp_path / "res" / ssp.ARCHIVE
+    sc = scenarios.select(scenarios.load(), [ssp.SSP_SCENARIO])[0]
+    inner = simulation.do_step
+    lines = []
+    with_progress = ssp.simulate_fmpy(archive, sc, stop_time=0.01, progress=lines.append)
+    assert simulation.do_step is inner  # fmpy is left as it was
+    assert [ln.split()[1] for ln in lines] == [str(10 * k) for k in range(1, 11)], lines
+    assert lines[-1].startswith("simulate_ssp: 100 %  t = 0.010 s"), lines
+    plain = ssp.simulate_fmpy(archive, sc, stop_time=0.01)
+    assert np.array_equal(with_progress["plant.y"], plain["plant.y"])
