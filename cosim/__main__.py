@@ -186,8 +186,16 @@ def _list(path) -> int:
 def _overridden(chosen, args) -> list:
     """The scenarios with --set and --step applied, each recording them and
     the command line; BadSetting (a ValueError) before anything runs."""
-    texts = list(args.set) + ([f"step={args.step}"] if args.step is not None else [])
-    values, given = settings.parse(texts, fmus_in(args.dist))
+    values, given = settings.parse(list(args.set), fmus_in(args.dist))
+    if args.step is not None:
+        try:
+            v, g = settings.parse([f"step={args.step}"], fmus_in(args.dist))
+        except settings.BadSetting as e:  # said as the user gave it
+            raise settings.BadSetting(str(e).replace(f"--set step={args.step}:", f"--step {args.step}:", 1)) \
+                from None
+        given.pop("step", None)  # --step after --set step=...: --step's value, last, as before
+        values.update(v)
+        given.update(g)
     out = []
     for sc in chosen:
         settings.check_tables(sc, fmus_in(args.dist))

@@ -278,3 +278,16 @@ def test_simulate_ssp_reports_each_tenth_and_gives_the_same_result(tmp_path):
     assert lines[-1].startswith("simulate_ssp: 100 %  t = 0.010 s"), lines
     plain = ssp.simulate_fmpy(archive, sc, stop_time=0.01)
     assert np.array_equal(with_progress["plant.y"], plain["plant.y"])
+
+
+# --- messages in the user's own words ----------------------------------------------
+
+def test_a_bad_step_is_refused_in_the_words_the_user_gave_it(tmp_path):
+    write(tmp_path)
+    for args, start in ((["--step", "-1e-5"], "cosim: --step -1e-5: step (communication step h [s]) must be > 0"),
+                        (["--step=abc"], "cosim: --step abc: step (communication step h [s]) takes a finite"),
+                        (["--set", "step=0"], "cosim: --set step=0: step (communication step h [s]) must be > 0")):
+        out = run_file(tmp_path, "short.toml", *args, "--out", "res")
+        assert out.returncode == 2 and out.stderr.startswith(start), (args, out.stderr)
+        assert len(out.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "res").exists()
