@@ -190,9 +190,9 @@ def _overridden(chosen, args) -> list:
     if args.step is not None:
         try:
             v, g = settings.parse([f"step={args.step}"], fmus_in(args.dist))
-        except settings.BadSetting as e:  # said as the user gave it
-            raise settings.BadSetting(str(e).replace(f"--set step={args.step}:", f"--step {args.step}:", 1)) \
-                from None
+        except settings.BadSetting as e:  # named as the user gave it, then as what it sets
+            raise settings.BadSetting(str(e).replace(f"--set step={args.step}:",
+                                                     f"--step {args.step} is --set step={args.step}:", 1)) from None
         given.pop("step", None)  # --step after --set step=...: --step's value, last, as before
         values.update(v)
         given.update(g)

@@ -284,8 +284,10 @@ def test_simulate_ssp_reports_each_tenth_and_gives_the_same_result(tmp_path):
 
 def test_a_bad_step_is_refused_in_the_words_the_user_gave_it(tmp_path):
     write(tmp_path)
-    for args, start in ((["--step", "-1e-5"], "cosim: --step -1e-5: step (communication step h [s]) must be > 0"),
-                        (["--step=abc"], "cosim: --step abc: step (communication step h [s]) takes a finite"),
+    for args, start in ((["--step", "-1e-5"], "cosim: --step -1e-5 is --set step=-1e-5: step (communication "
+                                              "step h [s]) must be > 0"),
+                        (["--step=abc"], "cosim: --step abc is --set step=abc: step (communication step h [s]) "
+                                         "takes a finite"),
                         (["--set", "step=0"], "cosim: --set step=0: step (communication step h [s]) must be > 0")):
         out = run_file(tmp_path, "short.toml", *args, "--out", "res")
         assert out.returncode == 2 and out.stderr.startswith(start), (args, out.stderr)
