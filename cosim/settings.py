@@ -269,10 +269,10 @@ def unread(sc, keys, fmus: dict) -> list[tuple[str, str, str]]:
     return out
 
 
-def unread_notes(chosen, given: dict, fmus: dict) -> list[str]:
-    """One line per --set parameter that the law of some chosen scenario does
-    not read, naming those scenarios and the laws that do read it; the runs
-    go on."""
+def unread_notes(chosen, given: dict, fmus: dict, option: str = "--set") -> list[str]:
+    """One line per --set (or `option`) parameter that the law of some chosen
+    scenario does not read, naming those scenarios and the laws that do read
+    it; the runs go on."""
     by_key: dict = {}
     for sc in chosen:
         for key, context, readers in unread(sc, given, fmus):
@@ -281,7 +281,7 @@ def unread_notes(chosen, given: dict, fmus: dict) -> list[str]:
     for key, (where, readers) in by_key.items():
         name = key.partition(".")[2]
         many = len(where) > 1
-        lines.append(f"note: --set {key}={given[key]}: scenario{'s' if many else ''} {', '.join(where)} "
+        lines.append(f"note: {option} {key}={given[key]}: scenario{'s' if many else ''} {', '.join(where)} "
                      f"{'do' if many else 'does'} not read {name} (read only by {readers}); "
                      f"{'they run' if many else 'it runs'}, unchanged by it")
     return lines

@@ -477,6 +477,9 @@ def main(args, t_start: float) -> int:
                 raise ValueError(f"--grid runs the full factorial ({n} samples); drop --samples {args.samples}")
         fmus = runner.fmus_in(args.dist)
         fmucheck.check_all(fmus)
+        ranges = {a.key: v.partition("=")[2] for a, v in zip(axes, args.vary)}
+        for line in settings.unread_notes([sc], ranges, fmus, option="--vary"):
+            print(f"cosim sweep: {line}", file=sys.stderr)
         sw = run(sc, axes, samples=args.samples, seed=args.seed, grid=args.grid, scheduler=args.scheduler,
                  fmus=fmus, progress=not args.quiet, t_start=t_start)
     except (ValueError, OSError, CosimError) as e:

@@ -68,6 +68,15 @@ def test_the_note_counts_the_scenarios_of_another_law(tmp_path):
     assert "scenario short (" in line and "short_p" not in line, line
 
 
+def test_sweep_notes_a_varied_parameter_the_law_does_not_read(tmp_path):
+    write(tmp_path)
+    out = hs(["sweep", "short", "--file", "short.toml", "--vary", "controller.k0=0.1:1", "--samples", "2",
+              "--quiet", "--out", "sw"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    (line,) = [ln for ln in out.stderr.splitlines() if ln.startswith("cosim sweep: note:")]
+    assert "--vary controller.k0=0.1:1" in line and "does not read k0" in line, line
+
+
 # --- settling judged only where the run is long enough ---------------------------
 
 def verdicts(text: str) -> str:
