@@ -202,7 +202,8 @@ def _overridden(chosen, args) -> list:
         sc = dataclasses.replace(scenarios.override(sc, values), overrides=given, command=args.command)
         sc.n_steps  # noqa: B018  (ValueError for a step that does not divide the stop time)
         out.append(sc)
-    for line in settings.unread_notes(out, given, fmus_in(args.dist)):
+    args.notes = settings.unread_notes(out, given, fmus_in(args.dist))
+    for line in args.notes:
         print(f"cosim: {line}", file=sys.stderr)
     if args.out is None:
         args.out = "results" + (f"/{_tuned_folder(args.scenario, given)}" if given else "")
@@ -240,7 +241,7 @@ def _run(chosen, args, fmus) -> int:
 
     plots.plot_comparisons(rows, args.out)
     plots.plot_overlay(args.out, rows)
-    report.write_summary(rows, args.out, jobs, fmus, args.command)
+    report.write_summary(rows, args.out, jobs, fmus, args.command, getattr(args, "notes", ()))
     print(report.table(rows))
     dis = report.disagreements(rows)
     if dis:

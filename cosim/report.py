@@ -185,7 +185,7 @@ def warning_lines(rows) -> list[str]:
     return out + ([] if found else ["None."]) + [""]
 
 
-def summary_markdown(rows, jobs, fmus=None, command: str = "") -> str:
+def summary_markdown(rows, jobs, fmus=None, command: str = "", notes=()) -> str:
     """The whole of results/summary.md; `fmus` (role -> path, default the
     runner's) are the FMUs whose GUIDs it records, `command` the command
     line that ran it, `jobs` the processes it ran in."""
@@ -206,6 +206,7 @@ def summary_markdown(rows, jobs, fmus=None, command: str = "") -> str:
         *provenance.lines(fmus),
         "",
         *rerun_lines(rows, command),
+        *[f"Note: {n.removeprefix('note: ')}" + "\n" for n in notes],
         (f"y_ref = {sc0.y_ref} m, d = {sc0.d:+g} m/s, plant kl = {sc0.plant.get('kl')} N/m, "
          f"controller kl = {sc0.controller.get('kl')} N/m, communication step h as listed, "
          f"{sc0.stop_time:g} s. " if sc0 else "")
@@ -243,9 +244,10 @@ def summary_markdown(rows, jobs, fmus=None, command: str = "") -> str:
     return "\n".join(parts)
 
 
-def write_summary(rows, out_dir, jobs, fmus=None, command: str = "") -> str:
-    """Writes results/summary.md atomically and returns its text."""
-    text = summary_markdown(rows, jobs, fmus, command)
+def write_summary(rows, out_dir, jobs, fmus=None, command: str = "", notes=()) -> str:
+    """Writes results/summary.md atomically and returns its text; `notes`
+    are the command's notes (a --set the law does not read)."""
+    text = summary_markdown(rows, jobs, fmus, command, notes)
     path = pathlib.Path(out_dir) / "summary.md"
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".part")

@@ -35,6 +35,8 @@ def test_a_parameter_the_law_does_not_read_is_one_note_and_the_run_goes_on(tmp_p
     assert "--set controller.k0=50" in line and "short (law = ISMC_realizable)" in line, line
     assert "does not read k0" in line and "P, PI, PI_antiwindup" in line, line
     assert (tmp_path / "res" / "short+controller.k0=50.csv").is_file()
+    summary = (tmp_path / "res" / "summary.md").read_text()
+    assert f"Note: {line.removeprefix('cosim: note: ')}" in summary
 
 
 def test_a_parameter_the_law_reads_gets_no_note(tmp_path):
