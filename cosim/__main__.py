@@ -143,7 +143,7 @@ def main(argv=None, prog="python -m cosim") -> int:
         print(f"cosim: {e}", file=sys.stderr)
         return 2
     if args.cmd == "limits":
-        for name in limits.write_all(args.out, fmus_in(args.dist)):
+        for name in limits.write_all(args.out, fmus_in(args.dist), args.command):
             print(f"wrote {args.out}/{name}")
         print((pathlib.Path(args.out) / "limits.md").read_text())
         return 0
@@ -186,14 +186,25 @@ def _list(path) -> int:
 def _overridden(chosen, args) -> list:
     """The scenarios with --set and --step applied, each recording them and
     the command line; BadSetting (a ValueError) before anything runs."""
-    texts = list(args.set) + ([f"step={args.step}"] if args.step is not None else [])
-    values, given = settings.parse(texts, fmus_in(args.dist))
+    values, given = settings.parse(list(args.set), fmus_in(args.dist))
+    if args.step is not None:
+        try:
+            v, g = settings.parse([f"step={args.step}"], fmus_in(args.dist))
+        except settings.BadSetting as e:  # named as the user gave it, then as what it sets
+            raise settings.BadSetting(str(e).replace(f"--set step={args.step}:",
+                                                     f"--step {args.step} is --set step={args.step}:", 1)) from None
+        given.pop("step", None)  # --step after --set step=...: --step's value, last, as before
+        values.update(v)
+        given.update(g)
     out = []
     for sc in chosen:
         settings.check_tables(sc, fmus_in(args.dist))
         sc = dataclasses.replace(scenarios.override(sc, values), overrides=given, command=args.command)
         sc.n_steps  # noqa: B018  (ValueError for a step that does not divide the stop time)
         out.append(sc)
+    args.notes = settings.unread_notes(out, given, fmus_in(args.dist))
+    for line in args.notes:
+        print(f"cosim: {line}", file=sys.stderr)
     if args.out is None:
         args.out = "results" + (f"/{_tuned_folder(args.scenario, given)}" if given else "")
     return out
@@ -223,11 +234,14 @@ def _run(chosen, args, fmus) -> int:
         for role, status, count, text in report.kinds(r["warnings"]):
             times = f" ({count} messages of this kind)" if count > 1 else ""
             print(f"cosim: [{r['scenario'].stem}] {role} FMU {status}{times}: {text}", file=sys.stderr)
+    if not args.quiet:
+        print(f"cosim: writing the figures across scenarios and {args.out}/summary.md", file=sys.stderr,
+              flush=True)
     from . import plots
 
     plots.plot_comparisons(rows, args.out)
     plots.plot_overlay(args.out, rows)
-    report.write_summary(rows, args.out, jobs, fmus, args.command)
+    report.write_summary(rows, args.out, jobs, fmus, args.command, getattr(args, "notes", ()))
     print(report.table(rows))
     dis = report.disagreements(rows)
     if dis:
@@ -251,7 +265,8 @@ def _linearize(args) -> int:
                                        connected=settings.TRIMMED)
         params = {k.removeprefix("plant."): v for k, v in values.items()}
         res = linearize.run(plant, args.y, params, args.out,
-                            given={k.removeprefix("plant."): v for k, v in given.items()})
+                            given={k.removeprefix("plant."): v for k, v in given.items()},
+                            command=args.command)
     except settings.BadSetting as e:
         print(f"cosim linearize: {_controller_setting(args.set, args.dist, str(e)) or e}", file=sys.stderr)
         return 2

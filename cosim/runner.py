@@ -124,6 +124,7 @@ class Run:
     # The FMUs' messages of status Warning or worse: (role, status, category, message).
     warnings: list = field(default_factory=list)
     cavitation_events: int | None = None  # the plant's n_cavitation_events at the end
+    fmus: dict | None = None  # role -> the FMU file that ran
 
     def __getitem__(self, name):
         return self.t if name == "t" else self.data[name]
@@ -238,7 +239,7 @@ def simulate(sc: Scenario, fmus=None, coupling="gauss_seidel", progress=_stderr_
     m["wall"] = wall
     m["plant_steps_per_s"] = stats[0] / (n * h)
     m["plant_rhs_per_s"] = stats[1] / (n * h)
-    return Run(sc, t, data, wall, m, warnings, cavitation)
+    return Run(sc, t, data, wall, m, warnings, cavitation, fmus)
 
 
 def write_csv(run: Run, path: pathlib.Path):
@@ -262,14 +263,18 @@ def run_one(sc: Scenario, out_dir=None, fmus=None, keep_data=False, progress=Tru
     try:
         run = simulate(sc, fmus, coupling, _stderr_progress if progress else None)
         row["metrics"] = run.metrics
+        row["t_band"] = metrics.first_in_band(run.t, run["y"], sc.y_ref)  # for report.too_short
         row["warnings"], row["cavitation_events"] = run.warnings, run.cavitation_events
         if out_dir is not None:
+            say = _stderr_progress if progress else None
+            if say:
+                say(f"[{sc.stem}] writing {sc.stem}.csv and the figures")
             from . import plots
 
             out = pathlib.Path(out_dir)
             out.mkdir(parents=True, exist_ok=True)
             write_csv(run, out / f"{sc.stem}.csv")
-            row["figures"] = plots.plot_run(run, out)
+            row["figures"] = plots.plot_run(run, out, say)
         if keep_data:
             row["run"] = run
     except Exception as e:  # reported by the caller
