@@ -223,3 +223,32 @@ def test_two_table_faults_are_both_named_by_the_crates_cargo_test(tmp_path):
     assert "has 2 fault(s)" in text, text[-2000:]
     assert "k: unit 'lbf/in' not declared" in text
     assert "der(v): depends on 'G', no such variable" in text
+
+
+# Faults of the FMI 2.0 XML that fmpy's schema validation also reports: what
+# `cargo fmu check` says of each, as a fragment of its message.
+XML_FAULTS = {
+    "no guid": (lambda x: re.sub(r' guid="[^"]*"', "", x, count=1), "has no guid"),
+    "a causality FMI does not have": (
+        lambda x: x.replace('causality="output"', 'causality="result"', 1), 'causality="result"'),
+    "a variability FMI does not have": (
+        lambda x: x.replace('variability="tunable"', 'variability="sometimes"', 1),
+        'variability="sometimes"'),
+    "a start that is not a number": (
+        lambda x: re.sub(r'start="[-0-9.e]+"', 'start="one"', x, count=1), 'start="one" is not a number'),
+    "no ModelVariables": (
+        lambda x: re.sub(r"<ModelVariables>.*</ModelVariables>", "", x, flags=re.S), "no <ModelVariables>"),
+}
+
+
+@pytest.mark.parametrize("fault", sorted(XML_FAULTS))
+def test_check_finds_what_the_fmi_schema_finds(guide, tmp_path, fault):
+    crate, _ = guide
+    mutate, said = XML_FAULTS[fault]
+    bad = tmp_path / "bad.fmu"
+    rezip(fmus(crate)[0], bad,
+          change=lambda n, d: mutate(d.decode()).encode() if n == "modelDescription.xml" else d)
+    assert validate_fmu(str(bad)) != [], "fmpy's schema validation finds it too"
+    out = check(bad)
+    assert out.returncode == 1
+    assert said in out.stderr, out.stderr

@@ -1,5 +1,6 @@
 //! The rules of the FMI 2.0 and 3.0 schemas (fmi2ModelDescription.xsd,
-//! fmi3ModelDescription.xsd) that a master relies on when it loads an FMU:
+//! fmi3ModelDescription.xsd) that a master relies on when it loads an FMU,
+//! written out as code (no XSD engine is linked):
 //! the root's required attributes, at least one interface with a
 //! `modelIdentifier` that is a C name, unique variable names and value
 //! references, one type element per FMI 2.0 variable, the enumerated values
