@@ -206,17 +206,22 @@ def _overridden(chosen, args) -> list:
     for line in args.notes:
         print(f"cosim: {line}", file=sys.stderr)
     if args.out is None:
-        args.out = "results" + (f"/{_tuned_folder(args.scenario, given)}" if given else "")
+        args.out = "results" + (f"/{_tuned_folder(args.scenario, given, args.file)}" if given else "")
     return out
 
 
-def _tuned_folder(names, given: dict) -> str:
+def _tuned_folder(names, given: dict, file=None) -> str:
     """The folder of a tuned run under results/: the scenarios chosen with
-    --scenario (none: all of the file) and the overrides, so that two tuned
-    runs of different scenarios never share one."""
+    --scenario (none: all of the file, named by the file's stem unless it is
+    the project's own) and the overrides, so that two tuned runs of different
+    scenarios, or of two scenario files, never share one."""
     slug = scenarios.overrides_slug(given)
     if not names:
-        return slug
+        own = file is None or pathlib.Path(file).resolve() == pathlib.Path(scenarios.DEFAULT_FILE).resolve()
+        if own:
+            return slug
+        stem = "".join(c if c.isalnum() or c in "._-" else "_" for c in pathlib.Path(file).stem)
+        return f"{stem}+{slug}"
     prefix = "+".join(dict.fromkeys(names))  # in command-line order, each once
     if len(prefix) > 120:  # a name a file system takes
         import hashlib

@@ -182,9 +182,20 @@ def test_overridden_run_records_command_and_overrides_and_is_not_compared(short)
 def test_a_second_tuned_run_does_not_overwrite_the_first(short):
     for value in ("60", "70"):
         assert run_short(short, "--set", f"controller.lambda={value}").returncode == 0
-    first = short / "results" / "controller.lambda=60" / "summary.md"
-    second = short / "results" / "controller.lambda=70" / "summary.md"
+    first = short / "results" / "short+controller.lambda=60" / "summary.md"
+    second = short / "results" / "short+controller.lambda=70" / "summary.md"
     assert "controller.lambda = 60" in first.read_text() and "controller.lambda = 70" in second.read_text()
+
+
+def test_tuned_runs_of_two_scenario_files_do_not_share_a_folder(short):
+    (short / "other.toml").write_text(SHORT)
+    assert run_short(short, "--set", "controller.lambda=60").returncode == 0
+    other = hs(["run", "--file", "other.toml", "--jobs", "1", "--quiet", "--set", "controller.lambda=60"],
+               short)
+    assert other.returncode == 0, other.stderr
+    for stem in ("short", "other"):
+        summary = short / "results" / f"{stem}+controller.lambda=60" / "summary.md"
+        assert summary.is_file(), stem
 
 
 def test_scenario_without_figure_key_has_no_empty_paper_reference(short):
