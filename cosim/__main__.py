@@ -147,10 +147,13 @@ def main(argv=None, prog="python -m cosim") -> int:
             print(f"wrote {args.out}/{name}")
         print((pathlib.Path(args.out) / "limits.md").read_text())
         return 0
+    out_named = getattr(args, "out", None) is not None
     try:
         chosen = scenarios.select(scenarios.load(args.file), args.scenario if args.cmd == "run" else [args.scenario])
         if args.cmd == "run":
             chosen = _overridden(chosen, args)
+            if out_named:
+                _refuse_another_commands_folder(args.out, args.command)
     except (ValueError, OSError, TypeError) as e:
         print(f"cosim: {e}", file=sys.stderr)
         return 2
@@ -208,6 +211,29 @@ def _overridden(chosen, args) -> list:
     if args.out is None:
         args.out = "results" + (f"/{_tuned_folder(args.scenario, given, args.file)}" if given else "")
     return out
+
+
+def _arguments(command: str) -> str:
+    """A command line without its program (`hydraulic-servo` or `python -m cosim`)."""
+    for prog in ("hydraulic-servo ", "python -m cosim "):
+        if command.startswith(prog):
+            return command[len(prog):]
+    return command
+
+
+def _refuse_another_commands_folder(out, command: str) -> None:
+    """A folder named by --out that holds another command's results is not
+    written over (ValueError naming that command): the runner's own folders
+    are one per command, and one the user names is kept the same way."""
+    summary = pathlib.Path(out) / "summary.md"
+    if not summary.is_file():
+        return
+    earlier = next((line.split("`")[1] for line in summary.read_text().splitlines()
+                    if line.startswith("Command: `") and line.count("`") >= 2), None)
+    if earlier is not None and _arguments(earlier) != _arguments(command):
+        raise ValueError(f"--out {out} holds the results of another command (`{earlier}`); this one "
+                         f"would overwrite its summary.md and figures: give another --out, or remove "
+                         f"{summary} to replace them")
 
 
 def _tuned_folder(names, given: dict, file=None) -> str:

@@ -161,7 +161,7 @@ def test_bode_axis_starts_a_decade_below_the_slowest_pole():
 def test_overridden_run_records_command_and_overrides_and_is_not_compared(short):
     out = run_short(short, "--set", "controller.lambda=60", "--set", "controller.switching=sat")
     assert out.returncode == 0, out.stderr
-    res = short / "results" / "controller.lambda=60+controller.switching=sat"
+    res = short / "results" / "short+controller.lambda=60+controller.switching=sat"
     stem = "short+controller.lambda=60+controller.switching=sat"
     assert {f"{stem}.csv", f"{stem}_states.png", f"{stem}_control.png", "summary.md"} <= {
         p.name for p in res.iterdir()}
@@ -432,3 +432,17 @@ def test_tuned_runs_of_two_scenarios_do_not_overwrite_each_other(tmp_path):
         text = (res / "summary.md").read_text()
         assert f"--scenario {name} " in text and f"`{name}`" in text, text
     assert not (tmp_path / "results" / slug).exists()
+
+
+def test_a_folder_named_by_out_is_not_written_over_by_another_command(short):
+    assert run_short(short, "--set", "controller.lambda=60", "--out", "res").returncode == 0
+    first = (short / "res" / "summary.md").read_text()
+    again = run_short(short, "--set", "controller.lambda=60", "--out", "res")
+    assert again.returncode == 0, again.stderr  # the same command replaces its own results
+    other = run_short(short, "--set", "controller.lambda=70", "--out", "res")
+    assert other.returncode == 2
+    assert "--out res holds the results of another command" in other.stderr
+    assert "controller.lambda=60" in other.stderr
+    kept = (short / "res" / "summary.md").read_text()
+    command = next(ln for ln in first.splitlines() if ln.startswith("Command:"))
+    assert "controller.lambda=60" in command and command in kept
