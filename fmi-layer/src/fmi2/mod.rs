@@ -1,6 +1,6 @@
 //! The FMI 2.0 front: its C types, its call-sequence table and the generic
-//! bodies of its functions (Co-Simulation in [`api`], Model Exchange and
-//! directional derivatives in [`me`]). The C symbols themselves are in
+//! bodies of its functions (Co-Simulation in `api.rs`, Model Exchange and
+//! directional derivatives in `me.rs`). The C symbols themselves are in
 //! `c_api.rs`, which `export_fmu!` expands.
 
 pub(crate) mod api;

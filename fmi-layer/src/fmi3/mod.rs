@@ -1,5 +1,5 @@
 //! The FMI 3.0 front: its C types, its call-sequence table and the bodies
-//! of the functions that differ from FMI 2.0 ([`api`]); the others forward
+//! of the functions that differ from FMI 2.0 (`api.rs`); the others forward
 //! to the shared bodies with this front's function names. The C symbols
 //! are in `c_api.rs`, which `export_fmu!` expands beside FMI 2.0's.
 //!
