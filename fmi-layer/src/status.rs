@@ -7,10 +7,20 @@
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Status {
+    /// `fmi2OK` / `fmi3OK`: the call succeeded.
     OK = 0,
+    /// `fmi2Warning` / `fmi3Warning`: the call succeeded, and logged
+    /// something the master should look at.
     Warning = 1,
+    /// `fmi2Discard` / `fmi3Discard`: the result is not valid (e.g. a step
+    /// that could not be completed); the instance can go on, from its last
+    /// good point.
     Discard = 2,
+    /// `fmi2Error` / `fmi3Error`: the call failed; the instance can only be
+    /// reset, freed, or set to a saved FMU state.
     Error = 3,
+    /// `fmi2Fatal` / `fmi3Fatal`: the model's computations are broken beyond
+    /// repair, for every instance.
     Fatal = 4,
     /// FMI 2.0 only (asynchronous steps); never returned by this layer.
     Pending = 5,
