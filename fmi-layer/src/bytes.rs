@@ -1,30 +1,41 @@
-//! A small little-endian byte codec for FMU state payloads.
+//! A small little-endian byte codec for FMU state payloads: what
+//! [`crate::Model::save_state`] writes and [`crate::Model::load_state`]
+//! reads, in both versions' serialized FMU states.
 
 /// Appends values to a byte buffer.
 #[derive(Default)]
 pub struct Writer {
+    /// The bytes written so far.
     pub buf: Vec<u8>,
 }
 
 impl Writer {
+    /// Appends an `f64`, 8 bytes, bit-exact (NaN payloads and -0 survive).
     pub fn f64(&mut self, x: f64) {
         self.buf.extend_from_slice(&x.to_bits().to_le_bytes());
     }
+    /// Appends every element of `xs`, without a length (read back with
+    /// [`Reader::f64s`], whose length is a constant).
     pub fn f64s(&mut self, xs: &[f64]) {
         xs.iter().for_each(|&x| self.f64(x));
     }
+    /// Appends a `u64`, 8 bytes.
     pub fn u64(&mut self, x: u64) {
         self.buf.extend_from_slice(&x.to_le_bytes());
     }
+    /// Appends a `u32`, 4 bytes.
     pub fn u32(&mut self, x: u32) {
         self.buf.extend_from_slice(&x.to_le_bytes());
     }
+    /// Appends an `i32`, 4 bytes.
     pub fn i32(&mut self, x: i32) {
         self.buf.extend_from_slice(&x.to_le_bytes());
     }
+    /// Appends a `bool`, one byte, 0 or 1.
     pub fn bool(&mut self, x: bool) {
         self.buf.push(x as u8);
     }
+    /// Appends `b` after its length (a `u64`).
     pub fn bytes(&mut self, b: &[u8]) {
         self.u64(b.len() as u64);
         self.buf.extend_from_slice(b);
@@ -38,6 +49,7 @@ pub struct Reader<'a> {
 }
 
 impl<'a> Reader<'a> {
+    /// A reader at the start of `data`.
     pub fn new(data: &'a [u8]) -> Self {
         Reader { data, pos: 0 }
     }
@@ -64,9 +76,11 @@ impl<'a> Reader<'a> {
         Ok(a)
     }
 
+    /// Reads what [`Writer::f64`] wrote.
     pub fn f64(&mut self) -> Result<f64, String> {
         Ok(f64::from_bits(u64::from_le_bytes(self.array()?)))
     }
+    /// Reads `N` values that [`Writer::f64s`] wrote.
     pub fn f64s<const N: usize>(&mut self) -> Result<[f64; N], String> {
         let mut out = [0.0; N];
         for x in out.iter_mut() {
@@ -74,15 +88,19 @@ impl<'a> Reader<'a> {
         }
         Ok(out)
     }
+    /// Reads what [`Writer::u64`] wrote.
     pub fn u64(&mut self) -> Result<u64, String> {
         Ok(u64::from_le_bytes(self.array()?))
     }
+    /// Reads what [`Writer::u32`] wrote.
     pub fn u32(&mut self) -> Result<u32, String> {
         Ok(u32::from_le_bytes(self.array()?))
     }
+    /// Reads what [`Writer::i32`] wrote.
     pub fn i32(&mut self) -> Result<i32, String> {
         Ok(i32::from_le_bytes(self.array()?))
     }
+    /// Reads what [`Writer::bool`] wrote; a byte other than 0 or 1 is an error.
     pub fn bool(&mut self) -> Result<bool, String> {
         match self.take(1)?[0] {
             0 => Ok(false),
@@ -93,11 +111,13 @@ impl<'a> Reader<'a> {
             )),
         }
     }
+    /// Reads what [`Writer::bytes`] wrote.
     pub fn bytes(&mut self) -> Result<&'a [u8], String> {
         let n = self.u64()?;
         let n = usize::try_from(n).map_err(|_| format!("length {n} too large"))?;
         self.take(n)
     }
+    /// The number of bytes not read yet.
     pub fn remaining(&self) -> usize {
         self.data.len() - self.pos
     }

@@ -27,7 +27,9 @@ use crate::units::DisplayUnit;
 
 /// A variable's getter and setter.
 pub struct Access<M, T> {
+    /// Reads the variable's value from the model.
     pub get: fn(&M) -> T,
+    /// Writes the variable's value into the model.
     pub set: fn(&mut M, T),
 }
 

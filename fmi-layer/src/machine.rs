@@ -58,8 +58,11 @@ impl MachineState {
 /// Which interface a function belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Interface {
+    /// Both interfaces (instantiation, get/set, FMU state, …).
     Both,
+    /// Co-Simulation only (e.g. fmi2DoStep, fmi3EnterStepMode).
     CoSimulation,
+    /// Model Exchange only (e.g. fmi2SetTime, fmi3GetContinuousStates).
     ModelExchange,
 }
 

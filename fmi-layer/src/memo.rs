@@ -26,6 +26,7 @@ fn fresh_generation() -> u64 {
 }
 
 impl<T> Tracked<T> {
+    /// `value`, with a fresh generation.
     pub fn new(value: T) -> Tracked<T> {
         Tracked {
             value,

@@ -195,6 +195,7 @@ pub trait Model: Clone + Send + 'static {
 pub struct StepError {
     /// The last time at which the model's state is good.
     pub t_good: f64,
+    /// What went wrong: the layer logs it, and the step returns Error.
     pub message: String,
 }
 

@@ -217,10 +217,12 @@ pub(crate) fn check_range<M>(v: &Variable<M>, m: &M) -> Result<(), Fail> {
 
 // ---------------------------------------------------------------- inquiry
 
+/// fmi2GetTypesPlatform: `"default"`, the standard's `fmi2TypesPlatform.h`.
 pub fn get_types_platform() -> fmi2String {
     c"default".as_ptr()
 }
 
+/// fmi2GetVersion: `"2.0"`.
 pub fn get_version() -> fmi2String {
     c"2.0".as_ptr()
 }
@@ -996,11 +998,13 @@ pub unsafe fn get_status<M: Model, T>(
     })
 }
 
-/// The fmi2Get*Status answers this layer can give.
+/// fmi2GetRealStatus: the last successful time, the one kind it answers.
 pub fn real_status<M: Model>(inst: &Instance<M>, k: Fmi2StatusKind) -> Option<fmi2Real> {
     (k == Fmi2StatusKind::LastSuccessfulTime).then_some(inst.sim.last_successful_time)
 }
 
+/// fmi2GetBooleanStatus: `fmi2Terminated` is always false (a model stops
+/// the master through a step error or an event, not this status).
 pub fn boolean_status<M: Model>(_: &Instance<M>, k: Fmi2StatusKind) -> Option<fmi2Boolean> {
     (k == Fmi2StatusKind::Terminated).then_some(fmi2False)
 }

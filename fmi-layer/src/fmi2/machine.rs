@@ -8,7 +8,10 @@ use crate::machine::*;
 pub use crate::machine::{Interface, MachineState};
 
 listed_enum! {
-    /// Every FMI function that takes an instance.
+    /// Every FMI 2.0 function that takes an instance, each variant named
+    /// after its function (`DoStep` is fmi2DoStep); public only for the
+    /// code `export_fmu!` generates.
+    #[doc(hidden)]
     #[derive(Debug, Clone, Copy, PartialEq, Eq)]
     #[allow(clippy::enum_variant_names)]
     pub enum Func {

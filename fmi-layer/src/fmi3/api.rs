@@ -36,10 +36,15 @@ pub const TIME_VR: u32 = 2_147_483_647;
 
 /// The arguments every fmi3Instantiate* shares.
 pub struct Instantiation {
+    /// `instanceName`: the instance's name, for log messages.
     pub instance_name: fmi3String,
+    /// `instantiationToken`: must match the modelDescription's.
     pub token: fmi3String,
+    /// `loggingOn`: whether debug logging starts enabled.
     pub logging_on: fmi3Boolean,
+    /// `instanceEnvironment`: the master's pointer, passed back to its logger.
     pub environment: fmi3InstanceEnvironment,
+    /// `logMessage`: the master's logger.
     pub log_message: fmi3LogMessageCallback,
 }
 
@@ -202,19 +207,33 @@ pub unsafe fn enter_step_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
 /// The FMI 3.0 type of a variable, and the types the C API names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Type {
+    /// `fmi3Float32`.
     Float32,
+    /// `fmi3Float64`: a table's Real.
     Float64,
+    /// `fmi3Int8`.
     Int8,
+    /// `fmi3UInt8`.
     UInt8,
+    /// `fmi3Int16`.
     Int16,
+    /// `fmi3UInt16`.
     UInt16,
+    /// `fmi3Int32`: a table's Integer.
     Int32,
+    /// `fmi3UInt32`.
     UInt32,
+    /// `fmi3Int64`: a table's Enumeration.
     Int64,
+    /// `fmi3UInt64`.
     UInt64,
+    /// `fmi3Boolean`: a table's Boolean.
     Boolean,
+    /// `fmi3String`.
     String,
+    /// `fmi3Binary`.
     Binary,
+    /// `fmi3Clock`.
     Clock,
 }
 
@@ -450,19 +469,22 @@ pub fn bool_byte<M: Model>(v: &'static Variable<M>, x: fmi3Boolean) -> Result<()
     }
 }
 
-/// Writes through the table's setter of each type.
+/// Writes an fmi3Float64 through the table's setter of a Real; the
+/// `apply_*` functions do nothing for a variable of another type.
 pub fn apply_float64<M: Model>(v: &'static Variable<M>, m: &mut M, x: f64) {
     if let Kind::Real { set: Some(f), .. } = v.kind {
         f(m, x)
     }
 }
 
+/// Writes an fmi3Int32 through the table's setter of an Integer.
 pub fn apply_int32<M: Model>(v: &'static Variable<M>, m: &mut M, x: i32) {
     if let Kind::Integer { set: Some(f), .. } = v.kind {
         f(m, x)
     }
 }
 
+/// Writes an fmi3Int64 through the table's setter of an Enumeration.
 pub fn apply_int64<M: Model>(v: &'static Variable<M>, m: &mut M, x: i64) {
     // enumeration_item has checked the range, so the value fits an i32.
     if let Kind::Enumeration { set: Some(f), .. } = v.kind {
@@ -470,6 +492,8 @@ pub fn apply_int64<M: Model>(v: &'static Variable<M>, m: &mut M, x: i64) {
     }
 }
 
+/// Writes an fmi3Boolean through the table's setter of a Boolean
+/// (any byte but 0 is true).
 pub fn apply_boolean<M: Model>(v: &'static Variable<M>, m: &mut M, x: fmi3Boolean) {
     if let Kind::Boolean { set: Some(f), .. } = v.kind {
         f(m, x != fmi3False)
@@ -750,14 +774,24 @@ pub fn co_simulation_refusal(event_mode_used: fmi3Boolean, n_required: size_t) -
     None
 }
 
-/// The reasons the capabilities not offered give.
+// The reasons the capabilities not offered give.
+
+/// Why fmi3GetNumberOfVariableDependencies and fmi3GetVariableDependencies
+/// return fmi3Error.
 pub const NO_DEPENDENCIES: &str = "per-element dependencies are not provided \
     (providesPerElementDependencies=\"false\"); the modelDescription's ModelStructure lists them";
+/// Why fmi3EnterConfigurationMode and fmi3ExitConfigurationMode return
+/// fmi3Error.
 pub const NO_STRUCTURAL_PARAMETERS: &str =
     "this FMU has no structural parameters, so no Configuration Mode";
+/// Why the clocks' interval and shift functions (fmi3GetIntervalDecimal to
+/// fmi3SetShiftFraction) return fmi3Error.
 pub const NO_CLOCKS: &str = "this FMU has no clocks";
+/// Why fmi3EvaluateDiscreteStates returns fmi3Error.
 pub const NO_EVALUATE_DISCRETE_STATES: &str =
     "not provided (providesEvaluateDiscreteStates=\"false\")";
+/// Why fmi3GetOutputDerivatives returns fmi3Error.
 pub const NO_OUTPUT_DERIVATIVES: &str =
     "output derivatives are not provided (maxOutputDerivativeOrder=\"0\")";
+/// Why fmi3ActivateModelPartition returns fmi3Error.
 pub const NO_SCHEDULED_EXECUTION: &str = "this FMU does not offer Scheduled Execution";

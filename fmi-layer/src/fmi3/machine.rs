@@ -29,7 +29,11 @@ const VECTORS: u16 = INIT | EVENT | CONT | TERM;
 macro_rules! functions {
     ($($variant:ident $name:literal $iface:ident $mask:expr;)+) => {
         crate::listed_enum! {
-            /// Every FMI 3.0 function that takes an instance.
+            /// Every FMI 3.0 function that takes an instance, each variant
+            /// named after its function (`EnterStepMode` is
+            /// fmi3EnterStepMode); public only for the code `export_fmu!`
+            /// generates.
+            #[doc(hidden)]
             #[derive(Debug, Clone, Copy, PartialEq, Eq)]
             pub enum Func {
                 $($variant,)+
