@@ -14,6 +14,8 @@
 //! [`fmi3`], hold each standard's C types, its call-sequence table and the
 //! bodies of its functions.
 
+#![warn(missing_docs)]
+
 // The public API: the model trait, the table and its declarations, the
 // status, the units, the fronts' C types, and `export_fmu!`.
 pub mod decl;

@@ -1,33 +1,51 @@
 //! The static variable table: one per model, the single source of truth for
 //! value-reference dispatch, `modelDescription.xml` and the documentation.
+//! The same table serves FMI 2.0 and FMI 3.0: its attributes are the ones
+//! both standards share, and its types FMI 2.0's, which the FMI 3.0 front
+//! maps (Real is Float64, Integer Int32, Enumeration Int64).
 
 use crate::units::{DisplayUnit, display_unit};
 
-/// `causality` of a scalar variable.
+/// `causality` of a scalar variable (the values FMI 2.0 and FMI 3.0 share).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
+    /// `parameter`: set by the master, fixed or tunable.
     Parameter,
+    /// `calculatedParameter`: computed from parameters at initialization.
     CalculatedParameter,
+    /// `input`: set by the master, between steps too.
     Input,
+    /// `output`: computed by the model, read by the master.
     Output,
+    /// `local`: computed by the model, for inspection only (states,
+    /// derivatives, internals).
     Local,
 }
 
 /// `variability` of a scalar variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Variability {
+    /// `constant`: never changes.
     Constant,
+    /// `fixed`: set before initialization, fixed after it.
     Fixed,
+    /// `tunable`: may change between steps (or events), which calls
+    /// [`crate::Model::retune`].
     Tunable,
+    /// `discrete`: changes only at events (in Co-Simulation, at steps).
     Discrete,
+    /// `continuous`: may change at any time (Reals only).
     Continuous,
 }
 
 /// `initial` of a scalar variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Initial {
+    /// `exact`: the start value is the value at initialization.
     Exact,
+    /// `approx`: the start value is an iteration's guess.
     Approx,
+    /// `calculated`: the model computes it at initialization (no start value).
     Calculated,
 }
 
@@ -36,15 +54,20 @@ pub enum Initial {
 /// Pa^-1/2), in which case the XML declares the unit by name only.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Unit {
+    /// The unit's symbol, as variables name it (`"Pa"`, `"m3/s"`).
     pub name: &'static str,
+    /// The exponents of kg, m, s and A, or `None` if they are not integers.
     pub base: Option<[i32; 4]>,
 }
 
 /// An `<EnumerationType>`: items are numbered 1, 2, … in order.
 #[derive(Debug, Clone, Copy)]
 pub struct EnumType {
+    /// The type's name, which an Enumeration variable declares.
     pub name: &'static str,
+    /// What the type stands for.
     pub description: &'static str,
+    /// `(name, description)` of each item, the first numbered 1.
     pub items: &'static [(&'static str, &'static str)],
 }
 
@@ -59,37 +82,62 @@ pub enum DisplayAs {
     Declared(DisplayUnit),
 }
 
-/// Type, accessors and attributes of one variable.
+/// Type, accessors and attributes of one variable. A `set` of `None`
+/// makes the variable read-only (outputs, locals, calculated parameters).
 pub enum Kind<M> {
+    /// A Real: fmi2Real in FMI 2.0, Float64 in FMI 3.0.
     Real {
+        /// Its unit's symbol (one of [`ModelInfo::units`]).
         unit: &'static str,
         /// Which display unit it is shown in.
         display: DisplayAs,
+        /// `start`, applied by [`crate::fresh`].
         start: Option<f64>,
+        /// `min`, checked when initialization ends and when the
+        /// master sets it after.
         min: Option<f64>,
+        /// `max`, checked like `min`.
         max: Option<f64>,
         /// `nominal`: the magnitude a master scales this variable by.
         nominal: Option<f64>,
+        /// Reads the value from the model.
         get: fn(&M) -> f64,
+        /// Writes the value into the model.
         set: Option<fn(&mut M, f64)>,
     },
+    /// An Integer: fmi2Integer in FMI 2.0, Int32 in FMI 3.0.
     Integer {
+        /// `start`, applied by [`crate::fresh`].
         start: Option<i32>,
+        /// `min`, checked when initialization ends and when the
+        /// master sets it after.
         min: Option<i32>,
+        /// `max`, checked like `min`.
         max: Option<i32>,
+        /// Reads the value from the model.
         get: fn(&M) -> i32,
+        /// Writes the value into the model.
         set: Option<fn(&mut M, i32)>,
     },
+    /// A Boolean: fmi2Boolean in FMI 2.0, fmi3Boolean in FMI 3.0.
     Boolean {
+        /// `start`, applied by [`crate::fresh`].
         start: Option<bool>,
+        /// Reads the value from the model.
         get: fn(&M) -> bool,
+        /// Writes the value into the model.
         set: Option<fn(&mut M, bool)>,
     },
-    /// An Enumeration, read and written through fmi2Get/SetInteger.
+    /// An Enumeration, read and written through fmi2Get/SetInteger in
+    /// FMI 2.0 and fmi3Get/SetInt64 in FMI 3.0.
     Enumeration {
+        /// Its type, one of [`ModelInfo::enums`].
         ty: &'static EnumType,
+        /// `start`: an item's number, applied by [`crate::fresh`].
         start: Option<i32>,
+        /// Reads the item's number from the model.
         get: fn(&M) -> i32,
+        /// Writes an item's number (checked to be one) into the model.
         set: Option<fn(&mut M, i32)>,
     },
 }
@@ -98,11 +146,15 @@ pub enum Kind<M> {
 /// XML writes and the GUID hashes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RealAttrs {
+    /// The unit's symbol.
     pub unit: &'static str,
     /// The display unit it is shown in, if any (the choice resolved).
     pub display_unit: Option<DisplayUnit>,
+    /// `min`.
     pub min: Option<f64>,
+    /// `max`.
     pub max: Option<f64>,
+    /// `nominal`.
     pub nominal: Option<f64>,
 }
 
@@ -133,16 +185,23 @@ impl<M> Kind<M> {
     }
 }
 
-/// The FMI base type of a variable, as the C API sees it.
+/// The FMI 2.0 base type of a variable, as its C API sees it (an
+/// Enumeration is an Integer there); FMI 3.0's types are the front's own.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BaseType {
+    /// fmi2Get/SetReal.
     Real,
+    /// fmi2Get/SetInteger: Integers and Enumerations.
     Integer,
+    /// fmi2Get/SetBoolean.
     Boolean,
+    /// fmi2Get/SetString (no variable of a table has it).
     String,
 }
 
 impl BaseType {
+    /// The name as in the function names (`"Real"` of fmi2GetReal), for
+    /// log messages.
     pub fn name(self) -> &'static str {
         match self {
             BaseType::Real => "Real",
@@ -156,11 +215,18 @@ impl BaseType {
 /// One scalar variable, declared once (see [`crate::decl`]). Its value
 /// reference is its position in the table.
 pub struct Variable<M> {
+    /// `name`, unique in the table.
     pub name: &'static str,
+    /// `description`.
     pub description: &'static str,
+    /// `causality`.
     pub causality: Causality,
+    /// `variability`.
     pub variability: Variability,
+    /// `initial`, if declared (`None`: the standard's default for the
+    /// causality and variability).
     pub initial: Option<Initial>,
+    /// Its type, accessors and type-specific attributes.
     pub kind: Kind<M>,
     /// For outputs: the inputs it depends on directly (direct feedthrough),
     /// and in Model Exchange the states; for state derivatives: the states
@@ -175,6 +241,7 @@ pub struct Variable<M> {
 }
 
 impl<M> Variable<M> {
+    /// Its FMI 2.0 base type (see [`BaseType`]).
     pub fn base_type(&self) -> BaseType {
         match self.kind {
             Kind::Real { .. } => BaseType::Real,
@@ -318,23 +385,36 @@ pub fn fmt_real(x: f64) -> String {
 /// `<DefaultExperiment>`.
 #[derive(Debug, Clone, Copy)]
 pub struct DefaultExperiment {
+    /// `startTime`, in seconds.
     pub start_time: f64,
+    /// `stopTime`, in seconds.
     pub stop_time: f64,
+    /// `tolerance`: the relative tolerance a master's solver may use.
     pub tolerance: f64,
+    /// `stepSize`: the communication step, in seconds.
     pub step_size: f64,
 }
 
 /// Everything the layer, the XML generator and the docs know about a model.
 pub struct ModelInfo<M: 'static> {
+    /// `modelName`: the model's name for people.
     pub model_name: &'static str,
+    /// `modelIdentifier`: the name of the FMU's shared library, a C
+    /// identifier.
     pub model_identifier: &'static str,
+    /// `description` of the model.
     pub description: &'static str,
+    /// `version` of the model.
     pub version: &'static str,
+    /// The variables; a variable's value reference is its position.
     pub variables: &'static [Variable<M>],
+    /// The units the variables name (`<UnitDefinitions>`).
     pub units: &'static [Unit],
+    /// The enumeration types the variables name (`<TypeDefinitions>`).
     pub enums: &'static [&'static EnumType],
     /// Model-specific log categories, in addition to the layer's standard ones.
     pub log_categories: &'static [(&'static str, &'static str)],
+    /// `<DefaultExperiment>`.
     pub default_experiment: DefaultExperiment,
 }
 
