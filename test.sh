@@ -15,6 +15,8 @@ cargo clippy --workspace --all-targets --quiet -- -D warnings
 # Every unsafe block says why it is sound, and holds one unsafe operation.
 cargo clippy --workspace --quiet -- -D clippy::undocumented_unsafe_blocks \
   -D clippy::multiple_unsafe_ops_per_block
+# fmi-layer's API docs build without a warning (no broken or private links).
+RUSTDOCFLAGS="-D warnings" cargo doc -p fmi-layer --no-deps --quiet
 
 echo "== build the FMUs"
 ./build-fmu.sh
