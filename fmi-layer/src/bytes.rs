@@ -2,7 +2,23 @@
 //! [`crate::Model::save_state`] writes and [`crate::Model::load_state`]
 //! reads, in both versions' serialized FMU states.
 
-/// Appends values to a byte buffer.
+/// Appends values to a byte buffer, for [`Reader`] to read back in the
+/// same order:
+///
+/// ```
+/// use fmi_layer::{Reader, Writer};
+///
+/// let mut w = Writer::default();
+/// w.f64(-0.0);
+/// w.bool(true);
+/// w.bytes(b"ab");
+/// let mut r = Reader::new(&w.buf);
+/// assert!(r.f64()?.is_sign_negative());
+/// assert!(r.bool()?);
+/// assert_eq!(r.bytes()?, b"ab");
+/// r.finish()?;
+/// # Ok::<(), String>(())
+/// ```
 #[derive(Default)]
 pub struct Writer {
     /// The bytes written so far.
