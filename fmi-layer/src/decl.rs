@@ -136,9 +136,10 @@ pub const fn local(name: &'static str, description: &'static str) -> Decl {
 
 /// The derivative of the continuous state `state` (Model Exchange): a
 /// continuous local, `initial="calculated"`, with `derivative=` the state's
-/// index in the XML. `.depends_on(..)` names the states and inputs it
-/// depends on (`<Derivatives>`). One per state; their order is the order
-/// of the state vector.
+/// index in FMI 2.0's XML and its value reference in FMI 3.0's.
+/// `.depends_on(..)` names the states and inputs it depends on (FMI 2.0's
+/// `<Derivatives>`, FMI 3.0's `<ContinuousStateDerivative>`). One per
+/// state; their order is the order of the state vector.
 pub const fn derivative(
     name: &'static str,
     description: &'static str,
@@ -343,16 +344,19 @@ impl Decl {
         self
     }
 
-    /// The inputs an output depends on directly (`<Outputs>` dependencies;
-    /// in Model Exchange also states), or the states and inputs a
-    /// derivative depends on (`<Derivatives>`).
+    /// The inputs an output depends on directly (its dependencies in
+    /// ModelStructure's outputs, FMI 2.0's `<Outputs>` and FMI 3.0's
+    /// `<Output>`; in Model Exchange also states), or the states and inputs a
+    /// derivative depends on (FMI 2.0's `<Derivatives>`, FMI 3.0's
+    /// `<ContinuousStateDerivative>`).
     pub const fn depends_on(mut self, inputs: &'static [&'static str]) -> Self {
         self.depends_on = inputs;
         self
     }
 
-    /// The variables an initial unknown depends on (`<InitialUnknowns>`
-    /// dependencies, for example an output on its `*_start` parameter).
+    /// The variables an initial unknown depends on (FMI 2.0's
+    /// `<InitialUnknowns>` and FMI 3.0's `<InitialUnknown>` dependencies, for
+    /// example an output on its `*_start` parameter).
     pub const fn initial_depends_on(mut self, vars: &'static [&'static str]) -> Self {
         self.initial_depends_on = Some(vars);
         self

@@ -81,7 +81,9 @@ pub fn fnv1a(mut h: u64, data: &[u8]) -> u64 {
 /// The FNV-1a 64 offset basis.
 pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 
-/// The GUID of a model, as `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`.
+/// The GUID of a model, as `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`: FMI 2.0's
+/// `guid` and FMI 3.0's `instantiationToken`, which the master passes back at
+/// instantiation and the binary compares with its own.
 pub fn guid<M>(info: &ModelInfo<M>) -> String {
     let mut text = String::new();
     text.push_str(info.model_identifier);

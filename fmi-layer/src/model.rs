@@ -37,7 +37,8 @@ impl Log for NoLog {
     }
 }
 
-/// What a model's discrete-state update (fmi2NewDiscreteStates) reports.
+/// What a model's discrete-state update (fmi2NewDiscreteStates,
+/// fmi3UpdateDiscreteStates) reports.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DiscreteUpdate {
     /// The continuous states were changed (reinitialized) by the event.
@@ -50,8 +51,11 @@ pub struct DiscreteUpdate {
     pub next_event_time: Option<f64>,
 }
 
-/// A model served by the layer as an FMI 2.0 Co-Simulation slave, and,
-/// if it opts in ([`Model::MODEL_EXCHANGE`]), as a Model Exchange model.
+/// A model the layer serves as a Co-Simulation FMU of FMI 2.0 and of
+/// FMI 3.0 (one binary answers both), and, if it opts in
+/// ([`Model::MODEL_EXCHANGE`]), as a Model Exchange FMU of both versions.
+/// The methods are version-neutral; where the docs name an FMI 2.0
+/// function, the FMI 3.0 one named beside it calls the method the same way.
 ///
 /// The layer does: the C ABI, the call-sequence rules, value-reference
 /// dispatch through [`ModelInfo::variables`], start values, min/max checks,
@@ -65,14 +69,18 @@ pub trait Model: Clone + Send + 'static {
     /// table's start values through the setters.
     fn blank() -> Self;
 
-    /// Called by `fmi2ExitInitializationMode` after the table's min/max checks,
-    /// and again after a tunable parameter changes. Checks the model's own rules
-    /// and computes derived quantities. The error names the parameter, its
-    /// value and the rule.
+    /// Called by `fmi2ExitInitializationMode` or `fmi3ExitInitializationMode`
+    /// (once per initialization: again only after fmi2Reset or fmi3Reset),
+    /// after the table's min/max checks, on a copy of the model (an error
+    /// leaves the instance as it was). Checks the model's own rules, computes
+    /// derived quantities and sets the initial state. The error names the
+    /// parameter, its value and the rule. A tunable parameter set later calls
+    /// [`Model::retune`], not this.
     fn initialize(&mut self, log: &mut dyn Log) -> Result<(), String>;
 
-    /// Called when the master changes tunable parameters between steps, on a
-    /// copy of the model (an error leaves the instance as it was): checks the
+    /// Called when the master sets tunable parameters after initialization
+    /// (in Co-Simulation between steps), in either version, on a copy of the
+    /// model (an error leaves the instance as it was): checks the
     /// model's rules again and updates derived quantities, without resetting
     /// the state. Models without tunable parameters keep the default.
     fn retune(&mut self, log: &mut dyn Log) -> Result<(), String> {
@@ -80,14 +88,16 @@ pub trait Model: Clone + Send + 'static {
         Err("this model has no tunable parameters".into())
     }
 
-    /// The tolerance the master passed to fmi2SetupExperiment (`None` if
-    /// not defined), before initialization. Models with an error-controlled
-    /// solver may use it; the default ignores it.
+    /// The tolerance the master passed to fmi2SetupExperiment or
+    /// fmi3EnterInitializationMode (`None` if not defined), before
+    /// initialization. Models with an error-controlled solver may use it; the
+    /// default ignores it.
     fn set_master_tolerance(&mut self, tolerance: Option<f64>) {
         let _ = tolerance;
     }
 
-    /// Advances from `t` to `t + h`. On error the model must leave itself at
+    /// fmi2DoStep, fmi3DoStep (Co-Simulation): advances from `t` to `t + h`.
+    /// On error the model must leave itself at
     /// its last good point and return that time with the message.
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), StepError>;
 
@@ -104,15 +114,18 @@ pub trait Model: Clone + Send + 'static {
     /// derivatives through the table's getters.
     const MODEL_EXCHANGE: bool = false;
 
-    /// The number of event indicators (Model Exchange).
+    /// The number of event indicators (Model Exchange:
+    /// `numberOfEventIndicators`).
     const N_EVENT_INDICATORS: usize = 0;
 
-    /// Whether [`Model::jacobian`] is implemented
-    /// (`providesDirectionalDerivative`).
+    /// Whether [`Model::jacobian`] is implemented: FMI 2.0's
+    /// `providesDirectionalDerivative`, FMI 3.0's
+    /// `providesDirectionalDerivatives`.
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
 
     /// The current time in Model Exchange: the start time at
-    /// fmi2ExitInitializationMode, then every fmi2SetTime (finite).
+    /// fmi2ExitInitializationMode or fmi3ExitInitializationMode, then every
+    /// fmi2SetTime or fmi3SetTime (finite).
     fn set_time(&mut self, t: f64) {
         let _ = t;
     }
@@ -155,7 +168,8 @@ pub trait Model: Clone + Send + 'static {
         let _ = z;
     }
 
-    /// fmi2NewDiscreteStates at time `t`: the model's event iteration.
+    /// fmi2NewDiscreteStates, fmi3UpdateDiscreteStates at time `t`: the
+    /// model's event iteration.
     fn update_discrete_states(
         &mut self,
         t: f64,
@@ -165,7 +179,8 @@ pub trait Model: Clone + Send + 'static {
         Ok(DiscreteUpdate::default())
     }
 
-    /// fmi2CompletedIntegratorStep: `Ok(true)` asks for event mode.
+    /// fmi2CompletedIntegratorStep, fmi3CompletedIntegratorStep: `Ok(true)`
+    /// asks for event mode.
     fn completed_integrator_step(&mut self, log: &mut dyn Log) -> Result<bool, String> {
         let _ = log;
         Ok(false)

@@ -50,8 +50,9 @@ pub enum Initial {
 }
 
 /// A unit with its SI base-unit exponents `[kg, m, s, A]`. `base` is `None`
-/// where the exponents are not integers (FMI 2.0 `<BaseUnit>` cannot say
-/// Pa^-1/2), in which case the XML declares the unit by name only.
+/// where the exponents are not integers (the `<BaseUnit>` of FMI 2.0 and
+/// FMI 3.0 cannot say Pa^-1/2), in which case the XML declares the unit by
+/// name only.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Unit {
     /// The unit's symbol, as variables name it (`"Pa"`, `"m3/s"`).
@@ -250,7 +251,8 @@ impl<M> Variable<M> {
         }
     }
 
-    /// Whether the master may set it before `fmi2ExitInitializationMode`.
+    /// Whether the master may set it before initialization ends
+    /// (`fmi2ExitInitializationMode`, `fmi3ExitInitializationMode`).
     pub fn settable_during_init(&self) -> bool {
         matches!(self.causality, Causality::Parameter | Causality::Input)
             && self.variability != Variability::Constant

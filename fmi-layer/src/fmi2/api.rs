@@ -1,5 +1,7 @@
-//! The generic bodies of the FMI 2.0 Co-Simulation functions. The exported
-//! C symbols (see `c_api.rs`) forward here with the model type filled in.
+//! The generic bodies of the FMI 2.0 functions common to both interfaces and
+//! of Co-Simulation's, which the FMI 3.0 front shares where the two standards
+//! agree. The exported C symbols (see `c_api.rs`) forward here with the model
+//! type filled in.
 //!
 //! # Safety
 //! Every function takes raw pointers from the master. Each one checks them
