@@ -4,7 +4,8 @@
 
 use crate::table::Unit;
 
-/// A `<DisplayUnit>`: `display = factor * value + offset` (FMI 2.0, 2.2.2).
+/// A `<DisplayUnit>`: `display = factor * value + offset` (FMI 2.0, 2.2.2;
+/// FMI 3.0's has the same two, and `inverse`, which the layer does not write).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DisplayUnit {
     /// The display unit's symbol, e.g. `bar`.
