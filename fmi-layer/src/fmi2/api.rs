@@ -1,5 +1,7 @@
-//! The generic bodies of the FMI 2.0 Co-Simulation functions. The exported
-//! C symbols (see `c_api.rs`) forward here with the model type filled in.
+//! The generic bodies of the FMI 2.0 functions common to both interfaces and
+//! of Co-Simulation's, which the FMI 3.0 front shares where the two standards
+//! agree. The exported C symbols (see `c_api.rs`) forward here with the model
+//! type filled in.
 //!
 //! # Safety
 //! Every function takes raw pointers from the master. Each one checks them
@@ -217,10 +219,12 @@ pub(crate) fn check_range<M>(v: &Variable<M>, m: &M) -> Result<(), Fail> {
 
 // ---------------------------------------------------------------- inquiry
 
+/// fmi2GetTypesPlatform: `"default"`, the standard's `fmi2TypesPlatform.h`.
 pub fn get_types_platform() -> fmi2String {
     c"default".as_ptr()
 }
 
+/// fmi2GetVersion: `"2.0"`.
 pub fn get_version() -> fmi2String {
     c"2.0".as_ptr()
 }
@@ -996,11 +1000,13 @@ pub unsafe fn get_status<M: Model, T>(
     })
 }
 
-/// The fmi2Get*Status answers this layer can give.
+/// fmi2GetRealStatus: the last successful time, the one kind it answers.
 pub fn real_status<M: Model>(inst: &Instance<M>, k: Fmi2StatusKind) -> Option<fmi2Real> {
     (k == Fmi2StatusKind::LastSuccessfulTime).then_some(inst.sim.last_successful_time)
 }
 
+/// fmi2GetBooleanStatus: `fmi2Terminated` is always false (a model stops
+/// the master through a step error or an event, not this status).
 pub fn boolean_status<M: Model>(_: &Instance<M>, k: Fmi2StatusKind) -> Option<fmi2Boolean> {
     (k == Fmi2StatusKind::Terminated).then_some(fmi2False)
 }
