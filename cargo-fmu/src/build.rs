@@ -267,7 +267,9 @@ fn packer_crate(t: &Target) -> Result<PathBuf, String> {
     let checkout = std::fs::canonicalize(CHECKOUT).map_err(|e| format!("{CHECKOUT}: {e}"))?;
     let toml = format!(
         "# Written by cargo fmu build: the model's packer. Do not edit.\n\
-         [package]\nname = \"fmu-packer-{pkg_name}\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n\
+         [package]\nname = \"fmu-packer-{pkg_name}\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\
+         # MSRV-aware: the dependencies it adds to the model's lock are ones this rustc compiles.\n\
+         resolver = \"3\"\n\n\
          [workspace]\n\n\
          [dependencies]\n\
          model = {{ package = {pkg}, path = {dir} }}\n\
