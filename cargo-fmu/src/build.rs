@@ -378,11 +378,15 @@ pub fn run(a: Args) -> Result<(), String> {
     let packer = packer_crate(&t)?;
     eprintln!("cargo fmu: compiling the packer of {}", t.package);
     let packer_target = t.target_dir.join("fmu-packer").join("target");
+    // The packer runs here, with the host's std: a std built from source for
+    // the model's targets (cargo's build-std, set in the environment) is
+    // not for it.
     let status = Command::new(cargo())
         .args(["build", "--quiet", "--manifest-path"])
         .arg(&packer)
         .arg("--target-dir")
         .arg(&packer_target)
+        .env_remove("CARGO_UNSTABLE_BUILD_STD")
         .status()
         .map_err(|e| format!("cargo build (packer): {e}"))?;
     if !status.success() {
