@@ -16,7 +16,9 @@ three binaries together (tests/cargo_fmu/build_targets.sh). Then, outside:
   the Windows DLL through a C master (tests/cargo_fmu/msd_cs.c) compiled by
   mingw-w64 and run under wine.
 
-Only as root, where the Debian folders can be built; otherwise skipped."""
+About 45 s with the folder's cargo caches warm, about 5 min cold (costs in
+docs/platforms.md). Only as root, where the Debian folders can be built;
+otherwise skipped."""
 
 import fcntl
 import json
