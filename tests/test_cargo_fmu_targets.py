@@ -7,7 +7,8 @@ aarch64-unknown-linux-gnu, then for x86_64-pc-windows-gnu, then packs the
 three binaries together (tests/cargo_fmu/build_targets.sh). Then, outside:
 
 - `cargo fmu check` passes the three archives, and each holds its
-  platforms' binaries, of the right machine;
+  platforms' binaries, of the right machine; the Windows DLL imports system
+  DLLs only;
 - each binary, run on its platform, follows the exact solution of the free
   damped oscillator (the model's defaults) within 1e-9 at 10 ms
   communication steps, as tests/test_cargo_fmu.py asks of the host build:
@@ -23,8 +24,8 @@ otherwise skipped."""
 import fcntl
 import json
 import math
-import os
 import pathlib
+import re
 import shutil
 import subprocess
 import tempfile
@@ -131,6 +132,19 @@ def test_each_archive_holds_its_platforms_binaries_built_by_rust_1_85(fmus):
         built = z.read("documentation/binaries.md").decode()
     for triple in ("x86_64-unknown-linux-gnu", "aarch64-unknown-linux-gnu", "x86_64-pc-windows-gnu"):
         assert f"target: {triple}\ncompiler: rustc 1.85.1" in built, built
+
+
+def test_the_windows_dll_imports_only_system_dlls(fmus, tmp_path):
+    """No MinGW runtime DLL to ship beside it (libgcc is linked statically)."""
+    dll = tmp_path / "Msd.dll"
+    dll.write_bytes(binaries(fmus["fmi2"])["binaries/win64/Msd.dll"])
+    text = subprocess.run(["objdump", "-p", str(dll)], capture_output=True, text=True,
+                          check=True).stdout
+    dlls = {d.lower() for d in re.findall(r"DLL Name: (\S+)", text)}
+    system = {"kernel32.dll", "msvcrt.dll", "ntdll.dll", "bcryptprimitives.dll", "ws2_32.dll",
+              "userenv.dll", "advapi32.dll"}
+    assert "kernel32.dll" in dlls, text
+    assert all(d in system or d.startswith("api-ms-win-core-") for d in dlls), dlls
 
 
 @pytest.mark.parametrize("key", ["fmi2", "fmi3"])
