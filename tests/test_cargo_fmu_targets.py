@@ -2,7 +2,8 @@
 model crate runs it: in the Debian 13 folder (scripts/debian13.sh), with its
 Rust 1.85.1 (the workspace's oldest) and its cross tools, cargo-fmu is
 built, `cargo-fmu new` scaffolds the mass-spring-damper crate, and
-`cargo-fmu build` exports it for x86_64-unknown-linux-gnu and
+the crate's own `cargo test` passes, `cargo-fmu build` exports it for
+x86_64-unknown-linux-gnu and
 aarch64-unknown-linux-gnu, then for x86_64-pc-windows-gnu, then packs the
 three binaries together (tests/cargo_fmu/build_targets.sh). Then, outside:
 
@@ -17,7 +18,7 @@ three binaries together (tests/cargo_fmu/build_targets.sh). Then, outside:
   the Windows DLL through a C master (tests/cargo_fmu/msd_cs.c) compiled by
   mingw-w64 and run under wine.
 
-About 45 s with the folder's cargo caches warm, about 5 min cold (costs in
+About 55 s with the folder's cargo caches warm, about 5 min cold (costs in
 docs/platforms.md). Only as root, where the Debian folders can be built;
 otherwise skipped."""
 

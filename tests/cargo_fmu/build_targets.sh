@@ -1,8 +1,8 @@
 # Run inside the Debian 13 folder (scripts/debian13.sh run), after
 # scripts/debian13.sh sync, by tests/test_cargo_fmu_targets.py: builds
 # cargo-fmu with the folder's Rust 1.85.1, scaffolds a model crate with
-# `cargo-fmu new` and exports it with `cargo-fmu build` for the three
-# targets, as a user with these cross tools would. The FMUs land in
+# `cargo-fmu new`, runs its tests and exports it with `cargo-fmu build` for
+# the three targets, as a user with these cross tools would. The FMUs land in
 # /build/cargo-fmu-targets/out. cargo's build folders stay in the folder
 # between runs (/build/target-cargo-fmu, /build/target-cargo-fmu-msd).
 set -eu
@@ -21,6 +21,9 @@ cd msd
 # Rust 1.85 compiles (newer releases of a dependency may need a newer Rust).
 cp /build/src/Cargo.lock .
 export CARGO_TARGET_DIR=/build/target-cargo-fmu-msd
+# The crate's own tests (its physics against the exact solution, the
+# table's check), with this Rust.
+cargo test --quiet
 
 # The two Linux targets: Debian's std for both, aarch64 linked by its GNU
 # cross linker.
