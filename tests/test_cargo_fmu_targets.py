@@ -1,11 +1,11 @@
 """`cargo fmu build --target ...` for the three platforms, as a user of a
 model crate runs it: in the Debian 13 folder (scripts/debian13.sh), with its
 Rust 1.85.1 (the workspace's oldest) and its cross tools, cargo-fmu is
-built, `cargo-fmu new` scaffolds the mass-spring-damper crate, and
-the crate's own `cargo test` passes, `cargo-fmu build` exports it for
-x86_64-unknown-linux-gnu and
-aarch64-unknown-linux-gnu, then for x86_64-pc-windows-gnu, then packs the
-three binaries together (tests/cargo_fmu/build_targets.sh). Then, outside:
+built, `cargo-fmu new` scaffolds the mass-spring-damper crate, whose own
+`cargo test` passes, and `cargo-fmu build` exports it for
+x86_64-unknown-linux-gnu and aarch64-unknown-linux-gnu, then for
+x86_64-pc-windows-gnu, then packs the three binaries together
+(tests/cargo_fmu/build_targets.sh). Then, outside:
 
 - `cargo fmu check` passes the three archives, and each holds its
   platforms' binaries, of the right machine; the Windows DLL imports system
