@@ -267,7 +267,9 @@ fn packer_crate(t: &Target) -> Result<PathBuf, String> {
     let checkout = std::fs::canonicalize(CHECKOUT).map_err(|e| format!("{CHECKOUT}: {e}"))?;
     let toml = format!(
         "# Written by cargo fmu build: the model's packer. Do not edit.\n\
-         [package]\nname = \"fmu-packer-{pkg_name}\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n\
+         [package]\nname = \"fmu-packer-{pkg_name}\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\
+         # MSRV-aware: the dependencies it adds to the model's lock are ones this rustc compiles.\n\
+         resolver = \"3\"\n\n\
          [workspace]\n\n\
          [dependencies]\n\
          model = {{ package = {pkg}, path = {dir} }}\n\
@@ -376,11 +378,15 @@ pub fn run(a: Args) -> Result<(), String> {
     let packer = packer_crate(&t)?;
     eprintln!("cargo fmu: compiling the packer of {}", t.package);
     let packer_target = t.target_dir.join("fmu-packer").join("target");
+    // The packer runs here, with the host's std: a std built from source for
+    // the model's targets (cargo's build-std, set in the environment) is
+    // not for it.
     let status = Command::new(cargo())
         .args(["build", "--quiet", "--manifest-path"])
         .arg(&packer)
         .arg("--target-dir")
         .arg(&packer_target)
+        .env_remove("CARGO_UNSTABLE_BUILD_STD")
         .status()
         .map_err(|e| format!("cargo build (packer): {e}"))?;
     if !status.success() {
