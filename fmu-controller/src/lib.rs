@@ -1,4 +1,4 @@
-//! The paper's controller as the FMI 2.0 Co-Simulation model `IntegralSMC`:
+//! The paper's controller as the Co-Simulation model `IntegralSMC` (FMI 2.0 and 3.0):
 //! P, PI, PI with anti-windup, integral sliding-mode control (5)–(6) with and
 //! without the realizable reference (19), and the sliding-mode observer
 //! (25)–(29). Pure Rust; the C ABI lives in the `cdylib` crate beside it.

@@ -1,5 +1,5 @@
 //! The hydraulic servo plant of the paper, eqs. (1)–(3), as a pure-Rust model
-//! for the generic FMI 2.0 layer (`fmi-layer`). The C exports live in the
+//! for the generic FMI 2.0 and 3.0 layer (`fmi-layer`). The C exports live in the
 //! separate `fmu-plant/cdylib` crate.
 //!
 //! - [`physics`]: parameters, valve flows (2)–(3), right-hand side (1a)–(1d);
