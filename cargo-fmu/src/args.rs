@@ -7,7 +7,8 @@ pub struct Args {
 }
 
 impl Args {
-    /// Every `--flag` takes one value (`--flag VALUE` or `--flag=VALUE`).
+    /// Every `--flag` takes one value (`--flag VALUE` or `--flag=VALUE`);
+    /// `-p` is `--package`, as in cargo.
     pub fn new(argv: &[String]) -> Args {
         let mut a = Args {
             pairs: Vec::new(),
@@ -16,6 +17,11 @@ impl Args {
         };
         let mut it = argv.iter();
         while let Some(w) = it.next() {
+            // cargo's short forms.
+            let w = match w.as_str() {
+                "-p" => "--package",
+                other => other,
+            };
             match w.strip_prefix("--") {
                 Some(flag) => {
                     let (k, v) = match flag.split_once('=') {
@@ -27,7 +33,7 @@ impl Args {
                         None => a.error = Some(format!("--{k} needs a value")),
                     }
                 }
-                None => a.positional.push(w.clone()),
+                None => a.positional.push(w.to_string()),
             }
         }
         a
@@ -71,5 +77,31 @@ impl Args {
             .filter(|(k, _)| k == key)
             .map(|(_, v)| v.as_str())
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn words(s: &str) -> Vec<String> {
+        s.split_whitespace().map(str::to_string).collect()
+    }
+
+    #[test]
+    fn flags_take_one_value_and_p_is_package() {
+        let a = Args::new(&words("-p msd --out=o --target a --target b x.fmu"));
+        assert_eq!(a.one("package"), Some("msd"));
+        assert_eq!(a.one("out"), Some("o"));
+        assert_eq!(a.all("target"), ["a", "b"]);
+        assert_eq!(a.positional, ["x.fmu"]);
+        assert!(a.only(&["package", "out", "target"]).is_ok());
+        assert!(a.only(&["package"]).unwrap_err().contains("--out"));
+        assert!(
+            Args::new(&words("--fmi"))
+                .only(&["fmi"])
+                .unwrap_err()
+                .contains("needs a value")
+        );
     }
 }
