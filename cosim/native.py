@@ -10,6 +10,10 @@ the pipe; with `record=True` the record comes too, and the metrics are then
 cosim-loop's own in `native_metrics` (equal to 1e-12:
 `tests/test_native_metrics.py`). One process per run; a failed run (an FMU
 error, the rod leaving the stroke) comes back as a status, not an exception.
+
+Without `cosim-loop` (the installed wheel does not carry it: `cosim.locate`),
+`simulate` runs the scenario through fmpy (`cosim.runner.simulate`) instead,
+with the same metrics and the same statuses; only slower.
 """
 
 from __future__ import annotations
@@ -27,9 +31,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from fmpy import read_model_description
 
-from . import fmucheck, metrics
+from . import fmucheck, locate, metrics
 from .fmu import CosimError, enum_value
-from .runner import FMUS, ROOT
+from .runner import FMUS
 from .scenarios import Scenario
 
 PLANT_VRS = ["u", "d", "y", "v", "P1", "P2", "n_steps", "n_rhs"]  # cosim-loop's --plant-vrs
@@ -38,9 +42,10 @@ COLUMNS = ["y", "v", "P1", "P2", "u"]  # the record, one row per communication p
 MEAS_VRS = ["y_meas", "P1_meas", "P2_meas"]  # --plant-meas-vrs, with `measured`
 
 
-def binary() -> pathlib.Path:
-    """The `cosim-loop` executable: $COSIM_LOOP, else this checkout's release build."""
-    return pathlib.Path(os.environ.get("COSIM_LOOP") or ROOT / "target" / "release" / "cosim-loop")
+def binary() -> pathlib.Path | None:
+    """The `cosim-loop` executable: $COSIM_LOOP, else this checkout's release
+    build; None outside a checkout without $COSIM_LOOP (then fmpy runs the loop)."""
+    return locate.cosim_loop()
 
 
 @dataclass(frozen=True)
@@ -62,7 +67,7 @@ def _fmu_file(path: str, mtime_ns: int, size: int) -> FmuFile:
     sha = hashlib.sha256(data).hexdigest()
     md = read_model_description(path)
     ident = md.coSimulation.modelIdentifier
-    lib = ROOT / "target" / "cosim-native" / sha[:16] / f"{ident}.so"
+    lib = locate.cache_dir() / sha[:16] / f"{ident}.so"
     if not lib.is_file():
         lib.parent.mkdir(parents=True, exist_ok=True)
         with zipfile.ZipFile(path) as z:
@@ -167,6 +172,8 @@ def simulate(sc: Scenario, fmus=None, record=False) -> NativeRun:
     `record`, also the record, and the metrics computed from it in Python."""
     wall0 = time.perf_counter()
     run = NativeRun(sc, "ok")
+    if binary() is None:
+        return _simulate_fmpy(sc, fmus, record, run, wall0)
     try:
         cmd = command(sc, fmus, record)
         if not pathlib.Path(cmd[0]).is_file():
@@ -206,6 +213,24 @@ def simulate(sc: Scenario, fmus=None, record=False) -> NativeRun:
         d = run.data
         run.metrics = metrics.compute(run.t, d["y"], d["v"], d["P1"], d["P2"], sc.y_ref, sc.d, d["u"])
         run.metrics.update(stats)
+    except Exception as e:  # noqa: BLE001  (a status, by design)
+        run.status = str(e) if isinstance(e, CosimError) else f"{type(e).__name__}: {e}"
+    finally:
+        run.wall = time.perf_counter() - wall0
+    return run
+
+
+def _simulate_fmpy(sc: Scenario, fmus, record: bool, run: NativeRun, wall0: float) -> NativeRun:
+    """`simulate` through fmpy (`cosim.runner.simulate`), for want of cosim-loop."""
+    from . import runner
+
+    try:
+        res = runner.simulate(sc, fmus, progress=None)
+        run.warnings = list(res.warnings)
+        run.metrics = res.metrics
+        if record:
+            run.t = res.t
+            run.data = {c: res.data[c] for c in COLUMNS}
     except Exception as e:  # noqa: BLE001  (a status, by design)
         run.status = str(e) if isinstance(e, CosimError) else f"{type(e).__name__}: {e}"
     finally:

@@ -36,20 +36,22 @@ from dataclasses import dataclass, field
 import numpy as np
 from fmpy import read_model_description
 
-from . import csvfile, metrics
+from . import csvfile, locate, metrics
 from .fmu import FMU, STATUS, CosimError, enum_value  # noqa: F401  (part of this module's API)
 from .scenarios import Scenario
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-FMUS = {"plant": ROOT / "dist" / "HydraulicServo.fmu", "controller": ROOT / "dist" / "IntegralSMC.fmu"}
+DIST = locate.default_dist()  # the checkout's dist/, else the installed wheel's FMUs
+FMUS = {"plant": DIST / "HydraulicServo.fmu", "controller": DIST / "IntegralSMC.fmu"}
 DIST_ENV = "HYDRAULIC_SERVO_DIST"
 
 
 def fmus_in(dist, fmi: int = 2) -> dict:
-    """role -> FMU path: in `dist`, else in $HYDRAULIC_SERVO_DIST, else the repository's dist/;
+    """role -> FMU path: in `dist`, else in $HYDRAULIC_SERVO_DIST, else the checkout's dist/
+    or the installed wheel's FMUs (`locate.default_dist`);
     with `fmi` = 3, the FMI 3.0 FMUs, in its subdirectory fmi3/."""
     dist = dist or os.environ.get(DIST_ENV)
-    base = pathlib.Path(dist).expanduser().resolve() if dist else ROOT / "dist"
+    base = pathlib.Path(dist).expanduser().resolve() if dist else DIST
     if fmi == 3:
         base = base / "fmi3"
     elif fmi != 2:

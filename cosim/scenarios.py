@@ -6,8 +6,12 @@ import dataclasses
 import math
 import pathlib
 import re
-import tomllib
 from dataclasses import dataclass, field
+
+try:
+    import tomllib
+except ImportError:  # Python < 3.11: the same parser as the package tomli
+    import tomli as tomllib
 
 DEFAULT_FILE = pathlib.Path(__file__).with_name("scenarios.toml")
 # More communication steps than any run could take (a year at 1e-5 s is 3e12).

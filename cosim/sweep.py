@@ -42,6 +42,7 @@ from . import fmucheck, native, runner, scenarios, settings
 from .fmu import CosimError
 from .scenarios import Scenario
 
+PACKAGE = "hydraulic-servo-cosim"  # pyproject.toml's name, whose extra [sweep] brings Dask and tqdm
 METRICS = ["Ts5", "overshoot", "SSE", "v_ripple", "P_min", "P_max", "u_std", "P_min_50ms", "P_max_50ms"]
 # What a plant or controller input is connected to; such inputs cannot be varied.
 CONNECTED = {"plant": {"u"}, "controller": {"y", "v", "P1", "P2"}}
@@ -167,6 +168,7 @@ class Sweep:
     wall: float  # command start-up (cluster included) to the last result [s]
     run_wall: float  # first submission to the last result [s]
     command: str = ""
+    master: str = ""  # what ran each closed loop: cosim-loop, or fmpy without it
 
 
 def _local_cluster():
@@ -183,8 +185,12 @@ def _local_cluster():
 def run(sc: Scenario, axes: list[Axis], *, samples=None, seed=0, grid=False, scheduler=None,
         fmus=None, progress=True, t_start=None) -> Sweep:
     """Runs the sweep on Dask and returns its rows (one per sample, in order)."""
-    from distributed import Client, as_completed
-    from tqdm import tqdm
+    try:
+        from distributed import Client, as_completed
+        from tqdm import tqdm
+    except ImportError as e:
+        raise CosimError(f"sweep needs {e.name}, part of the extra [sweep]: "
+                         f"pip install '{PACKAGE}[sweep]' (Dask, distributed, tqdm)") from None
 
     t_start = time.perf_counter() if t_start is None else t_start
     if sc.n_steps < 1:  # (n_steps raises for a step that does not divide the stop time)
@@ -193,8 +199,9 @@ def run(sc: Scenario, axes: list[Axis], *, samples=None, seed=0, grid=False, sch
     points = draw(axes, samples, seed, grid)
     files = {**native.FMUS, **(fmus or {})}
     sha = {comp: native.fmu_file(files[comp]).sha256 for comp in files}
-    if not native.binary().is_file():
-        raise CosimError(f"{native.binary()} is missing; run ./build-fmu.sh")
+    loop = native.binary()  # None: fmpy runs each sample (an installed runner)
+    if loop is not None and not loop.is_file():
+        raise CosimError(f"{loop} is missing; run ./build-fmu.sh")
     if fmus:
         fmus = {k: str(pathlib.Path(v).resolve()) for k, v in fmus.items()}
     tasks = [{"sample": i, "values": p, "scenario": scenarios.override(sc, p), "fmus": fmus,
@@ -228,7 +235,8 @@ def run(sc: Scenario, axes: list[Axis], *, samples=None, seed=0, grid=False, sch
         client.close()
         if cluster is not None:
             cluster.close()
-    return Sweep(sc, axes, rows, grid, seed, where, time.perf_counter() - t_start, run_wall)
+    master = f"cosim-loop ({loop})" if loop is not None else "fmpy (no cosim-loop: an installed runner)"
+    return Sweep(sc, axes, rows, grid, seed, where, time.perf_counter() - t_start, run_wall, master=master)
 
 
 # -- outputs -----------------------------------------------------------------
@@ -385,6 +393,7 @@ def summary_markdown(sw: Sweep) -> str:
                      + (f" (scenario: {nominal:g})" if nominal is not None else ""))
     lines += [f"- failed runs: {len(failed)}; not settled within {sc.stop_time:g} s: {len(unsettled)}",
               f"- scheduler: {sw.scheduler}",
+              *([f"- closed loop: {sw.master}"] if sw.master else []),
               f"- wall time: {sw.wall:.2f} s in all ({sw.wall / max(1, len(rows)):.3f} s per sample, "
               f"start-up included); {sw.run_wall:.2f} s from the first submission to the last result",
               "", "Metrics as in `results/summary.md`; P min/max over both chambers.", ""]
