@@ -71,3 +71,6 @@ cbindgen --quiet --config cbindgen3.toml --lang c fmi-layer/src/fmi3/c_api.rs \
   -o include/hydraulic_servo_fmu3.h
 target/release/fmu-pack docs README.md include/fmu_value_references.h
 cargo build --release --quiet -p fmi-host --bin cosim-loop
+# 5. dist/python/*.whl: the runner, the FMUs above and the C headers in one
+#    py3-none-any wheel, reproducible (scripts/wheel.py, docs/wheel.md).
+.venv/bin/python scripts/wheel.py

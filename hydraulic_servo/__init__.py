@@ -4,9 +4,10 @@
     path = hydraulic_servo.fmu("HydraulicServo", fmi=2)   # a pathlib.Path to the .fmu
     fmpy.simulate_fmu(str(path), ...)
 
-In the installed wheel the files are in this package (`dist/`, `include/`);
-in a checkout, where this package holds none, they are the checkout's
-`dist/` (as ./build-fmu.sh writes it) and `include/`. Nothing here imports
+In the installed wheel the files are in this package: `fmus/` (laid out as
+the checkout's `dist/`) and `include/`. In a checkout, where this package
+holds none, they are the checkout's `dist/` (as ./build-fmu.sh writes it)
+and `include/`. Nothing here imports
 fmpy or loads a binary: the FMUs' binaries are loaded by whatever simulates
 them.
 """
@@ -28,8 +29,9 @@ AARCH64 = "aarch64-linux"
 
 
 def dist_dir() -> pathlib.Path:
-    """The folder of the FMUs: this package's dist/ (the wheel), else the checkout's dist/."""
-    packed = HERE / "dist"
+    """The folder of the FMUs (FMI 2.0; fmi3/, aarch64-linux/ under it): this
+    package's fmus/ (the wheel), else the checkout's dist/."""
+    packed = HERE / "fmus"
     return packed if packed.is_dir() else CHECKOUT / "dist"
 
 
