@@ -9,8 +9,9 @@
 3. The Python API in a checkout gives the checkout's dist/ files.
 4. Without Dask, `sweep` names the extra to install.
 5. Installed into a fresh venv of this machine's Python with the [sweep]
-   extra from the package registry, with no repository and no cargo on PATH
-   or PYTHONPATH, from an empty folder: `run --scenario
+   extra from the package registry (the newest dependencies, and again each
+   at its lower bound's release series), with no repository and no cargo on
+   PATH or PYTHONPATH, from an empty folder: `run --scenario
    realizable_sign_1ms_implicit` and a two-sample `sweep` pass on the packed
    FMUs, and each FMU loads into fmpy through `hydraulic_servo.fmu`.
 6. The same in the Debian 11 folder (its Python 3.9, the lowest the wheel
@@ -207,10 +208,22 @@ def check_runs(out: dict, where: str, empty: pathlib.Path, versions=(2, 3)):
 
 
 def pip_env() -> dict:
-    return {k: v for k, v in os.environ.items() if k.startswith(PIP_ENV)}
+    """This environment's pip settings, but none that adds local wheels: the
+    dependencies come from the registry."""
+    return {k: v for k, v in os.environ.items()
+            if k.startswith(PIP_ENV) and k not in ("PIP_FIND_LINKS", "PIP_NO_INDEX")}
 
 
-def test_installed_from_the_registry_runs_without_the_repository(wheel, tmp_path):
+def lowest(requirement: str) -> str:
+    """A constraint for the release series of `requirement`'s lower bound:
+    "numpy>=2.0,<3" -> "numpy==2.0.*" (with its marker)."""
+    spec, sep, marker = requirement.partition(";")
+    name, _, rest = spec.partition(">=")
+    return f"{name.strip()}=={rest.split(',')[0].strip()}.*" + (f";{marker}" if sep else "")
+
+
+@pytest.mark.parametrize("bounds", ["newest", "lowest"])
+def test_installed_from_the_registry_runs_without_the_repository(wheel, tmp_path, bounds):
     python = shutil.which("python3", path="/usr/bin:/bin")
     assert python, "no system python3"
     venv, home, empty = tmp_path / "venv", tmp_path / "home", tmp_path / "empty"
@@ -220,12 +233,24 @@ def test_installed_from_the_registry_runs_without_the_repository(wheel, tmp_path
     path = f"{venv / 'bin'}:/usr/bin:/bin"
     env = {"PATH": path, "HOME": str(home), "LANG": "C.UTF-8"}
     assert shutil.which("cargo", path=path) is None
+    pins = []
+    if bounds == "lowest":  # every dependency at its lower bound's release series, but
+        # numpy: fmpy 0.3.24 needs numpy 2.1.3 or newer (numpy 2.0 runs in Debian 11, below).
+        deps = [d for d in PROJECT["dependencies"] + PROJECT["optional-dependencies"]["sweep"]
+                if not d.startswith("numpy")]
+        (tmp_path / "lowest.txt").write_text("".join(lowest(d) + "\n" for d in deps))
+        pins = ["--constraint", str(tmp_path / "lowest.txt")]
     t0 = time.perf_counter()
-    pip = subprocess.run([str(venv / "bin" / "pip"), "install", "--quiet", f"{wheel}[sweep]"],
+    pip = subprocess.run([str(venv / "bin" / "pip"), "install", "--quiet", f"{wheel}[sweep]", *pins],
                          cwd=empty, env={**env, **pip_env()}, capture_output=True, text=True, timeout=1200)
     assert pip.returncode == 0, pip.stderr
-    print(f"pip install {wheel.name}[sweep] ({wheel.stat().st_size / 1e6:.1f} MB): "
+    print(f"pip install {wheel.name}[sweep] ({wheel.stat().st_size / 1e6:.1f} MB), {bounds}: "
           f"{time.perf_counter() - t0:.1f} s")
+    if bounds == "lowest":
+        listed = subprocess.run([str(venv / "bin" / "pip"), "list", "--format=json"], env=env,
+                                capture_output=True, text=True, timeout=60).stdout
+        got = {d["name"].lower(): d["version"] for d in json.loads(listed)}
+        assert got["fmpy"] == "0.3.24" and got["dask"].startswith("2024.8."), got
     hs = str(venv / "bin" / "hydraulic-servo")
     out = {"run": [hs, "run", "--scenario", SCENARIO, "--jobs", "1", "--quiet"],
            "sweep": [hs, *SWEEP], "load": [str(venv / "bin" / "python"), "-c", LOAD, "2", "3"]}
