@@ -28,6 +28,7 @@ from fmpy import read_model_description
 from .fmu import FMU, CosimError
 
 REBUILD = "rebuild it (./build-fmu.sh)"
+FMPY_FMI3 = (0, 3, 24)  # the oldest fmpy that reads these FMUs' FMI 3.0 model descriptions
 
 
 class BadFMU(CosimError, ValueError):
@@ -76,6 +77,11 @@ def _check(path: str, mtime_ns: int, size: int, role: str) -> None:
         md = read_model_description(path)
     except Exception as e:  # noqa: BLE001  (lxml's, fmpy's: any of them means it does not parse)
         first = (str(e).strip().splitlines() or [type(e).__name__])[0]
+        if _fmi3_too_new(path):
+            oldest = ".".join(map(str, FMPY_FMI3))
+            raise BadFMU(f"{what}: fmpy {fmpy.__version__} does not read this FMI 3.0 model description "
+                         f"({first}); FMI 3.0 needs fmpy {oldest} or newer, which needs Python 3.10 "
+                         "or newer; the FMI 2.0 FMUs (without --fmi 3) run with this fmpy") from None
         raise BadFMU(f"{what}: its modelDescription.xml does not parse: {first}; {REBUILD}") from None
     fmi3 = md.fmiVersion.startswith("3")
     kinds = [(k, getattr(md, attr)) for k, attr in (("CoSimulation", "coSimulation"),
@@ -113,3 +119,14 @@ def _check(path: str, mtime_ns: int, size: int, role: str) -> None:
                          + (f" ({log.strip()})" if log.strip() else "") + f"; {REBUILD}") from None
     finally:
         fmu.close()
+
+
+def _fmi3_too_new(path: str) -> bool:
+    """An FMI 3.0 archive and an fmpy older than FMPY_FMI3 (Python 3.9's newest is 0.3.21)."""
+    try:
+        version = tuple(int(x) for x in fmpy.__version__.split(".")[:3])
+        with zipfile.ZipFile(path) as z:
+            head = z.read("modelDescription.xml")[:500]
+    except (ValueError, KeyError, OSError, zipfile.BadZipFile):
+        return False
+    return version < FMPY_FMI3 and re.search(rb'fmiVersion="3\.', head) is not None

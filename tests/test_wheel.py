@@ -293,8 +293,13 @@ def test_installed_in_debian_11_runs_with_its_python_3_9(wheel, debian11, inside
            "sweep": f"{hs} " + " ".join(SWEEP), "load": f"{there}/venv/bin/python {there}/load.py 2",
            # fmpy 0.3.21, the newest for Python 3.9, reads no FMI 3.0 model
            # description of these FMUs (pyproject.toml, docs/wheel.md).
-           "fmi3": f"{there}/venv/bin/python {there}/load.py 3"}
+           "fmi3": f"{there}/venv/bin/python {there}/load.py 3",
+           "run3": f"{hs} run --fmi 3 --scenario {SCENARIO} --jobs 1 --quiet --out fmi3"}
     out = {k: chrooted(f"cd {there}/empty && {v}") for k, v in out.items()}
     check_runs(out, f"{there}/venv", pathlib.Path(here) / "empty", versions=(2,))
     assert out["fmi3"].returncode != 0
     assert "unexpected keyword argument 'description'" in out["fmi3"].stderr, out["fmi3"].stderr
+    # and the runner says so, in one line, instead of "rebuild it".
+    assert out["run3"].returncode == 2, out["run3"].stderr
+    assert "FMI 3.0 needs fmpy 0.3.24 or newer, which needs Python 3.10" in out["run3"].stderr
+    assert "Traceback" not in out["run3"].stderr and "rebuild" not in out["run3"].stderr
