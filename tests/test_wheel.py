@@ -1,7 +1,8 @@
 """The wheel (scripts/wheel.py, the last step of ./build-fmu.sh; docs/wheel.md).
 
-1. Two builds of the same files give the same bytes; the entries are sorted
-   and carry one timestamp (SOURCE_DATE_EPOCH when set).
+1. Two builds of the same files give the same bytes, those of the wheel
+   ./build-fmu.sh wrote; the entries are sorted and carry one timestamp
+   (SOURCE_DATE_EPOCH when set).
 2. It holds the runner, its scenario file, the Python API, every FMU of
    dist/ (the same bytes) and the C headers, and nothing Python loads itself
    that is not pure Python (the ground of its py3-none-any tag); RECORD's
@@ -111,6 +112,12 @@ def test_two_builds_give_the_same_bytes(wheel, tmp_path):
     dated = build(tmp_path / "dated", SOURCE_DATE_EPOCH="1700000000")  # 2023-11-14T22:13:20Z
     with zipfile.ZipFile(dated) as z:
         assert {i.date_time for i in z.infolist()} == {(2023, 11, 14, 22, 13, 20)}
+
+
+def test_build_fmu_sh_wrote_this_wheel(wheel):
+    built = sorted((DIST / "python").glob("*.whl"))
+    assert [p.name for p in built] == [NAME], f"{built}: run ./build-fmu.sh"
+    assert built[0].read_bytes() == wheel.read_bytes(), "dist/python/ is stale: run ./build-fmu.sh"
 
 
 def test_the_wheel_holds_the_runner_the_fmus_and_the_headers(wheel):
@@ -256,8 +263,10 @@ def test_installed_from_the_registry_runs_without_the_repository(wheel, tmp_path
            "sweep": [hs, *SWEEP], "load": [str(venv / "bin" / "python"), "-c", LOAD, "2", "3"]}
     out = {k: subprocess.run(v, cwd=empty, env=env, capture_output=True, text=True, timeout=600)
            for k, v in out.items()}
-    site = subprocess.run([str(venv / "bin" / "python"), "-c", "import hydraulic_servo; print(hydraulic_servo.HERE)"],
-                          cwd=empty, env=env, capture_output=True, text=True, timeout=60).stdout.strip()
+    where = "import hydraulic_servo, cosim; print(hydraulic_servo.HERE); print(cosim.__file__)"
+    site = subprocess.run([str(venv / "bin" / "python"), "-c", where], cwd=empty, env=env,
+                          capture_output=True, text=True, timeout=60).stdout.strip()
+    assert all(line.startswith(str(venv)) for line in site.splitlines()), site
     assert site.startswith(str(venv)), site
     check_runs(out, str(venv), empty)
 
