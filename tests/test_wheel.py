@@ -188,6 +188,25 @@ def test_sweep_without_dask_names_the_extra(monkeypatch, capsys, tmp_path):
     assert "Traceback" not in err
 
 
+def test_without_cosim_loop_a_sample_runs_through_fmpy_with_the_same_metrics(monkeypatch):
+    # What the installed sweep does (no cosim-loop in the wheel), against the
+    # native master's record, whose metrics cosim.metrics computes too.
+    from cosim import native, scenarios
+
+    (sc,) = scenarios.select(scenarios.load(), [SCENARIO])
+    by_loop = native.simulate(sc, record=True)
+    assert by_loop.status == "ok", by_loop.status
+    monkeypatch.setattr(native.locate, "cosim_loop", lambda: None)
+    assert native.binary() is None
+    by_fmpy = native.simulate(sc, record=True)
+    assert by_fmpy.status == "ok", by_fmpy.status
+    for k in ("ts5", "overshoot", "sse", "v_ripple", "P1_min", "P2_max", "u_std", "settled"):
+        assert by_fmpy.metrics[k] == by_loop.metrics[k], k
+    for c in native.COLUMNS:
+        assert by_fmpy.data[c].tobytes() == by_loop.data[c].tobytes(), c
+    assert [w[:2] for w in by_fmpy.warnings] == [w[:2] for w in by_loop.warnings]
+
+
 def check_runs(out: dict, where: str, empty: pathlib.Path, versions=(2, 3)):
     """The outputs of the installed runs (`out`: name -> CompletedProcess,
     plus the LOAD script's), `where` the installed package's folder as the
