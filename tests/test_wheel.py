@@ -257,7 +257,7 @@ def test_installed_from_the_registry_runs_without_the_repository(wheel, tmp_path
     empty.mkdir()
     subprocess.run([python, "-m", "venv", str(venv)], check=True, timeout=300)
     path = f"{venv / 'bin'}:/usr/bin:/bin"
-    env = {"PATH": path, "HOME": str(home), "LANG": "C.UTF-8"}
+    env = {"PATH": path, "HOME": str(home), "LANG": "C.UTF-8", "TMPDIR": str(home)}  # Dask's scratch too
     assert shutil.which("cargo", path=path) is None
     pins = []
     if bounds == "lowest":  # every dependency at its lower bound's release series, but
@@ -301,7 +301,7 @@ def test_installed_in_debian_11_runs_with_its_python_3_9(wheel, debian11, inside
               f"&& python3 -m venv {there}/venv && {there}/venv/bin/pip install --quiet "
               f"--disable-pip-version-check --cert /opt/host-ca.crt --only-binary=:all: "
               f"'{there}/{wheel.name}[sweep]'")
-    env = {"PATH": "/usr/bin:/bin", "LANG": "C.UTF-8", "HOME": there}
+    env = {"PATH": "/usr/bin:/bin", "LANG": "C.UTF-8", "HOME": there, "TMPDIR": there}
 
     def chrooted(cmd, extra=None):
         # A private mount namespace with /proc mounted in the folder (Dask reads /proc/meminfo).
