@@ -7,7 +7,8 @@ of the plant). "python -m cosim COMMAND" from the repository is the same as
 the installed "hydraulic-servo COMMAND".
 
 The FMUs are taken from --dist DIR, else from the directory in the
-environment variable HYDRAULIC_SERVO_DIST, else from the repository's dist/.
+environment variable HYDRAULIC_SERVO_DIST, else from the repository's dist/,
+else from the installed package (hydraulic_servo.dist_dir()).
 --set NAME=VALUE takes plant.NAME, controller.NAME or a NAME that only one
 FMU can set; values are read by the variable's declared type (Booleans
 true/false/1/0, Enumerations by item name or number)."""
@@ -26,7 +27,8 @@ from . import fmucheck, limits, report, runner, scenarios, settings, ssp
 
 DIST_ENV = runner.DIST_ENV
 fmus_in = runner.fmus_in
-DIST_HELP = f"directory holding the two FMUs (default: ${DIST_ENV}, else the repository's dist/)"
+DIST_HELP = (f"directory holding the two FMUs (default: ${DIST_ENV}, else the repository's dist/, "
+             "else the installed package's FMUs)")
 FILE_HELP = "scenario file (TOML; default: the runner's scenarios.toml)"
 
 
