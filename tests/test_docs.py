@@ -157,6 +157,11 @@ SH = {
     # README
     'ROOT=$(pwd)              # the checkout':
         ("readme", "tests/test_readme.py runs the quickstarts from an empty folder"),
+    'ROOT=$(pwd)              # the checkout, where dist/python/ is':
+        ("readme", "tests/test_readme.py runs the quickstarts from an empty folder"),
+    # docs/wheel.md: a fresh venv, the wheel, a run and a sweep.
+    "python3 -m venv venv":
+        ("elsewhere", {"tests/test_wheel.py": ["venv", "realizable_sign_1ms_implicit", "--samples"]}),
     "./paper.sh    # setup, build dist/*.fmu, run the 18 closed-loop scenarios (the paper's 7, 7 at "
     "0.1 ms to 2 ms, and 4 with a real valve and sensors) in parallel, print the summary":
         ("elsewhere", {".ci/run": ["./test.sh"],

@@ -140,9 +140,13 @@ def test_archive_layout(ident):
         for p, name in zip(PLATFORMS, binaries):
             assert z3.read(name) == p.binary(ident).read_bytes(), name
             assert z3.getinfo(name).external_attr >> 16 & 0o777 == 0o755
+        # The page and the notes are each version's own (tests/test_version_pages.py);
+        # the rest of the documentation is FMI 2.0's.
+        own = (entry, "documentation/binaries.md", "documentation/index.html", "documentation/model.md")
         for name in expected:
-            if name.startswith("documentation/") and name not in (entry, "documentation/binaries.md"):
+            if name.startswith("documentation/") and name not in own:
                 assert z3.read(name) == z2.read(name), name
+        assert z3.read("documentation/index.html") != z2.read("documentation/index.html")
         text = z3.read(entry).decode()
         assert "binaries/" in text and "README.md" in text and "MIT OR Apache-2.0" in text
         infos = z3.infolist()

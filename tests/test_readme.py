@@ -25,7 +25,8 @@ def test_readme_gives_a_quickstart_for_each_reader():
     # The FMU user and the runner user each get a block that leaves the checkout;
     # the Rust developer the chapter that tests/test_cargo_fmu.py runs.
     assert len(QUICKSTARTS) == 2
-    assert "HydraulicServo.fmu" in QUICKSTARTS[0] and "fmpy" in QUICKSTARTS[0]
+    assert 'hydraulic_servo.fmu("HydraulicServo"' in QUICKSTARTS[0] and "fmpy" in QUICKSTARTS[0]
+    assert "dist/python/hydraulic_servo_cosim-" in QUICKSTARTS[0]  # from the wheel
     assert "hydraulic-servo" in QUICKSTARTS[1]
     assert "](docs/guide/export-your-model.md)" in README
 
