@@ -6,6 +6,7 @@ import os
 import pathlib
 import shutil
 import subprocess
+import sys
 import tempfile
 
 import pytest
@@ -80,6 +81,19 @@ def repack(package, out, keep, *extra, env=None):
     return subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=900)
 # The aarch64 FMI 2.0 archives, dist/aarch64-linux/<id>.fmu.
 PACKED_AARCH64 = {ident: DIST / "aarch64-linux" / f"{ident}.fmu" for _, _, ident in _model_list()}
+
+
+def assert_fmutool_check_passes(path):
+    """fmutool's `-check` of the FMU at `path`: compliant with FMI 2.0, no
+    semantic error, and no line of an error or a warning."""
+    fmutool = pathlib.Path(sys.executable).parent / "fmutool"
+    out = subprocess.run([str(fmutool), "-input", str(path), "-check"],
+                         capture_output=True, text=True, timeout=120)
+    text = out.stdout + out.stderr
+    assert out.returncode == 0, text
+    assert "seems to be compliant with FMI-2.0" in text, text
+    assert "No semantic error" in text, text
+    assert not any(line.startswith(("ERROR", "WARNING")) for line in text.splitlines()), text
 
 
 def pytest_configure(config):

@@ -4,12 +4,12 @@ analytic solution."""
 
 import math
 import pathlib
-import subprocess
-import sys
 
 import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
+
+from conftest import assert_fmutool_check_passes
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 DAHLQUIST = ROOT / "dist" / "Dahlquist.fmu"
@@ -26,14 +26,7 @@ def test_validate_fmu_reports_no_problems():
 
 
 def test_fmutool_check_passes():
-    fmutool = pathlib.Path(sys.executable).parent / "fmutool"
-    out = subprocess.run([str(fmutool), "-input", str(DAHLQUIST), "-check"],
-                         capture_output=True, text=True, timeout=120)
-    text = out.stdout + out.stderr
-    assert out.returncode == 0, text
-    assert "seems to be compliant with FMI-2.0" in text, text
-    assert "No semantic error" in text, text
-    assert not any(line.startswith(("ERROR", "WARNING")) for line in text.splitlines()), text
+    assert_fmutool_check_passes(DAHLQUIST)
 
 
 def test_initial_unknown_x_depends_on_x_start():

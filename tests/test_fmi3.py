@@ -13,8 +13,8 @@ from fmpy.fmi3 import FMU3Model, FMU3Slave
 
 from cosim import runner, scenarios
 from cosim.__main__ import main
-from test_plant_me import (INPUTS, ME_STATES, NX, STEP_FLOOR, T_END, check_columns, random_point,
-                           u_profile)
+from test_plant_me import (INPUTS, ME_STATES, NX, T_END, central_differences, check_columns,
+                           random_point, u_profile)
 
 FMI2 = runner.fmus_in(None, 2)
 FMI3 = runner.fmus_in(None, 3)
@@ -120,15 +120,7 @@ def test_directional_and_adjoint_derivatives_match_central_differences():
     for _ in range(100):
         x, w = random_point(rng)
         z = x + w
-        fd = [[0.0] * len(knowns) for _ in rows]
-        for j, n in enumerate(knowns):
-            h = 1e-6 * max(abs(z[j]), STEP_FLOOR[n])
-            zp, zm = list(z), list(z)
-            zp[j] += h
-            zm[j] -= h
-            fp, fm = evaluate(zp), evaluate(zm)
-            for i in range(len(rows)):
-                fd[i][j] = (fp[i] - fm[i]) / (2 * h)
+        fd = central_differences(evaluate, z, knowns, len(rows))
         evaluate(z)
         dd = [[0.0] * len(knowns) for _ in rows]
         for j in range(len(knowns)):
@@ -160,24 +152,18 @@ def test_co_simulation_adjoint_is_the_transpose_of_the_directional_derivative():
     fmu.exitInitializationMode()
     rows = ["y", "v", "P1", "P2", "Q1", "Q2", "F_hyd", "F_stop"]
     row_vrs, in_vrs = [vr[n] for n in rows], [vr[n] for n in INPUTS]
+
+    def outputs_at(w):
+        fmu.setFloat64(in_vrs, w)
+        return fmu.getFloat64(row_vrs)
+
     t = 0.0
     for _ in range(100):
         _, w = random_point(rng)
         fmu.setFloat64(in_vrs, w)
         fmu.doStep(t, 1e-3)
         t += 1e-3
-        fd = [[0.0] * 3 for _ in rows]
-        for j, n in enumerate(INPUTS):
-            h = 1e-6 * max(abs(w[j]), STEP_FLOOR[n])
-            wp, wm = list(w), list(w)
-            wp[j] += h
-            wm[j] -= h
-            fmu.setFloat64(in_vrs, wp)
-            fp = fmu.getFloat64(row_vrs)
-            fmu.setFloat64(in_vrs, wm)
-            fm = fmu.getFloat64(row_vrs)
-            for i in range(len(rows)):
-                fd[i][j] = (fp[i] - fm[i]) / (2 * h)
+        fd = central_differences(outputs_at, w, INPUTS, len(rows))
         fmu.setFloat64(in_vrs, w)
         adj = [fmu.getAdjointDerivative([row_vrs[i]], in_vrs, [1.0], nSensitivity=3)
                for i in range(len(rows))]

@@ -1,13 +1,11 @@
 """The generic FMI layer, checked through fmpy on both FMUs."""
 
-import subprocess
-import sys
 import pathlib
 
 import pytest
 from fmpy.validation import validate_fmu
 
-from conftest import FMUS, FMICallException, run_steps
+from conftest import FMUS, FMICallException, assert_fmutool_check_passes, run_steps
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -18,18 +16,7 @@ def test_validate_fmu_reports_no_problems(key):
 
 
 def test_fmutool_check_passes(key):
-    fmutool = pathlib.Path(sys.executable).parent / "fmutool"
-    out = subprocess.run(
-        [str(fmutool), "-input", str(FMUS[key]), "-check"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    text = out.stdout + out.stderr
-    assert out.returncode == 0, text
-    assert "seems to be compliant with FMI-2.0" in text, text
-    assert "No semantic error" in text, text
-    assert not any(line.startswith(("ERROR", "WARNING")) for line in text.splitlines()), text
+    assert_fmutool_check_passes(FMUS[key])
 
 
 def test_wrong_guid_fails_instantiation(make, key):

@@ -7,8 +7,6 @@ import ctypes
 import math
 import pathlib
 import random
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -17,7 +15,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model, FMU2Slave
 from fmpy.validation import validate_fmu
 
-from conftest import MESSAGES, _callbacks
+from conftest import MESSAGES, _callbacks, assert_fmutool_check_passes
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 PLANT = ROOT / "dist" / "HydraulicServo.fmu"
@@ -82,14 +80,7 @@ def test_both_interfaces_are_declared_and_valid():
 
 
 def test_fmutool_check_passes():
-    fmutool = pathlib.Path(sys.executable).parent / "fmutool"
-    out = subprocess.run([str(fmutool), "-input", str(PLANT), "-check"],
-                         capture_output=True, text=True, timeout=120)
-    text = out.stdout + out.stderr
-    assert out.returncode == 0, text
-    assert "seems to be compliant with FMI-2.0" in text, text
-    assert "No semantic error" in text, text
-    assert not any(line.startswith(("ERROR", "WARNING")) for line in text.splitlines()), text
+    assert_fmutool_check_passes(PLANT)
 
 
 def u_profile(k):
@@ -191,6 +182,21 @@ def check_columns(jac, fd, rows, what):
         assert err <= 1e-6 * norm or err < 1e-12, (what, j, jac, fd)
 
 
+def central_differences(evaluate, z, knowns, nrows):
+    """The Jacobian of `evaluate` at z by central differences, a column per
+    known (its step scaled by STEP_FLOOR), `nrows` rows."""
+    fd = [[0.0] * len(knowns) for _ in range(nrows)]
+    for j, n in enumerate(knowns):
+        h = 1e-6 * max(abs(z[j]), STEP_FLOOR[n])
+        zp, zm = list(z), list(z)
+        zp[j] += h
+        zm[j] -= h
+        fp, fm = evaluate(zp), evaluate(zm)
+        for i in range(nrows):
+            fd[i][j] = (fp[i] - fm[i]) / (2 * h)
+    return fd
+
+
 def random_point(rng):
     x = [rng.uniform(2e5, 2.9e7), rng.uniform(2e5, 2.9e7), rng.uniform(-0.5, 0.5),
          rng.uniform(-0.049, 0.269)]
@@ -226,15 +232,7 @@ def test_model_exchange_directional_derivatives_match_central_differences(unzipp
     for _ in range(100):
         x, w = random_point(rng)
         z = x + w
-        fd = [[0.0] * len(knowns) for _ in rows]
-        for j, n in enumerate(knowns):
-            h = 1e-6 * max(abs(z[j]), STEP_FLOOR[n])
-            zp, zm = list(z), list(z)
-            zp[j] += h
-            zm[j] -= h
-            fp, fm = evaluate(zp), evaluate(zm)
-            for i in range(len(rows)):
-                fd[i][j] = (fp[i] - fm[i]) / (2 * h)
+        fd = central_differences(evaluate, z, knowns, len(rows))
         evaluate(z)
         jac = [[0.0] * len(knowns) for _ in rows]
         for j, n in enumerate(knowns):
@@ -262,24 +260,18 @@ def test_co_simulation_directional_derivatives_match_central_differences(unzippe
     fmu.exitInitializationMode()
     rows = ["y", "v", "P1", "P2", "Q1", "Q2", "F_hyd", "F_stop"]
     row_vrs = [vr(n) for n in rows]
+
+    def outputs_at(w):
+        fmu.setReal([vr(n) for n in INPUTS], w)
+        return fmu.getReal(row_vrs)
+
     t = 0.0
     for _ in range(100):
         _, w = random_point(rng)
         fmu.setReal([vr(n) for n in INPUTS], w)
         fmu.doStep(t, 1e-3)
         t += 1e-3
-        fd = [[0.0] * 3 for _ in rows]
-        for j, n in enumerate(INPUTS):
-            h = 1e-6 * max(abs(w[j]), STEP_FLOOR[n])
-            wp, wm = list(w), list(w)
-            wp[j] += h
-            wm[j] -= h
-            fmu.setReal([vr(n) for n in INPUTS], wp)
-            fp = fmu.getReal(row_vrs)
-            fmu.setReal([vr(n) for n in INPUTS], wm)
-            fm = fmu.getReal(row_vrs)
-            for i in range(len(rows)):
-                fd[i][j] = (fp[i] - fm[i]) / (2 * h)
+        fd = central_differences(outputs_at, w, INPUTS, len(rows))
         fmu.setReal([vr(n) for n in INPUTS], w)
         jac = [[0.0] * 3 for _ in rows]
         for j, n in enumerate(INPUTS):
