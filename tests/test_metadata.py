@@ -56,15 +56,21 @@ def test_strictly_positive_parameters_have_a_minimum_above_zero(key):
         assert 0 < lo < float(real.get("start")), (name, lo)
 
 
+def initializing_with(make, key, name, value):
+    """An instance of `key` in initialization mode, `name` set to `value`."""
+    c = make(key)
+    c.slave.setupExperiment(startTime=0.0)
+    c.slave.enterInitializationMode()
+    c.set(name, value)
+    return c
+
+
 @pytest.mark.parametrize("key", sorted(STRICTLY_POSITIVE))
 def test_a_value_below_the_minimum_is_refused_naming_the_rule(make, key):
     vs = variables(key)
     for name in STRICTLY_POSITIVE[key]:
         lo = float(vs[name][1].get("min"))
-        c = make(key)
-        c.slave.setupExperiment(startTime=0.0)
-        c.slave.enterInitializationMode()
-        c.set(name, lo / 2)
+        c = initializing_with(make, key, name, lo / 2)
         with pytest.raises(Exception):
             c.slave.exitInitializationMode()
         assert c.logged(f"{name} = ") and c.logged("is below its minimum"), c.text()
@@ -76,10 +82,7 @@ def test_the_minimum_itself_passes_the_layer_range_check(make, key):
     vs = variables(key)
     for name in STRICTLY_POSITIVE[key]:
         lo = float(vs[name][1].get("min"))
-        c = make(key)
-        c.slave.setupExperiment(startTime=0.0)
-        c.slave.enterInitializationMode()
-        c.set(name, lo)
+        c = initializing_with(make, key, name, lo)
         try:
             c.slave.exitInitializationMode()
         except Exception:
