@@ -129,6 +129,18 @@ fn allowed(name: &str) -> Option<&'static [St]> {
 
 type Call = fn(&Instance) -> i32;
 
+/// The entry of `calls` for the status getter `$f`: its name, and a call
+/// asking for status kind `$kind` into a value that starts as `$init`.
+macro_rules! status_call {
+    ($f:ident, $kind:expr, $init:expr) => {
+        (stringify!($f), |i| {
+            let mut s = $init;
+            // SAFETY: a live instance and a valid pointer.
+            unsafe { (i.fns().$f)(i.c, $kind, &mut s) }
+        })
+    };
+}
+
 /// Every function that takes an instance (except fmi2FreeInstance), each
 /// called with valid arguments.
 fn calls() -> Vec<(&'static str, Call)> {
@@ -220,26 +232,11 @@ fn calls() -> Vec<(&'static str, Call)> {
         ("fmi2CancelStep", |i| unsafe {
             (i.fns().fmi2CancelStep)(i.c)
         }),
-        ("fmi2GetStatus", |i| {
-            let mut s = 0;
-            unsafe { (i.fns().fmi2GetStatus)(i.c, 0, &mut s) }
-        }),
-        ("fmi2GetRealStatus", |i| {
-            let mut s = 0.0;
-            unsafe { (i.fns().fmi2GetRealStatus)(i.c, 2, &mut s) }
-        }),
-        ("fmi2GetIntegerStatus", |i| {
-            let mut s = 0;
-            unsafe { (i.fns().fmi2GetIntegerStatus)(i.c, 0, &mut s) }
-        }),
-        ("fmi2GetBooleanStatus", |i| {
-            let mut s = 0;
-            unsafe { (i.fns().fmi2GetBooleanStatus)(i.c, 4, &mut s) }
-        }),
-        ("fmi2GetStringStatus", |i| {
-            let mut s = null();
-            unsafe { (i.fns().fmi2GetStringStatus)(i.c, 1, &mut s) }
-        }),
+        status_call!(fmi2GetStatus, 0, 0),
+        status_call!(fmi2GetRealStatus, 2, 0.0),
+        status_call!(fmi2GetIntegerStatus, 0, 0),
+        status_call!(fmi2GetBooleanStatus, 4, 0),
+        status_call!(fmi2GetStringStatus, 1, null()),
         ("fmi2SetRealInputDerivatives", |i| unsafe {
             (i.fns().fmi2SetRealInputDerivatives)(i.c, null(), 0, null(), null())
         }),

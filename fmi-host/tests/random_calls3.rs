@@ -1424,48 +1424,36 @@ fn fuzz<M: Model>(label: &str, lib: Arc<Library3>, iface: If3, witness: Instance
         "{label}: {} calls in Terminated",
         st.in_terminated
     );
-    let floors: &[&str] = match iface {
-        If3::CoSimulation => &[
-            "state",
-            "vr",
-            "type",
-            "NULL",
-            "nValues",
-            "non-finite",
-            "not settable",
-            "time",
-            "bool byte",
-            "enumeration",
-            "option not offered",
-            "bad state",
-            "instantiation",
-            "NULL instance",
-            "foreign instance",
-        ],
-        If3::ModelExchange => &[
-            "state",
-            "vr",
-            "type",
-            "NULL",
-            "nValues",
-            "non-finite",
-            "not settable",
-            "time",
-            "length",
-            "option not offered",
-            "bad state",
-            "instantiation",
-            "NULL instance",
-            "foreign instance",
-        ],
+    // The kinds of refusal both interfaces must show, around those of one.
+    let before: &[&str] = &[
+        "state",
+        "vr",
+        "type",
+        "NULL",
+        "nValues",
+        "non-finite",
+        "not settable",
+        "time",
+    ];
+    let only: &[&str] = match iface {
+        If3::CoSimulation => &["bool byte", "enumeration"],
+        If3::ModelExchange => &["length"],
     };
+    let after: &[&str] = &[
+        "option not offered",
+        "bad state",
+        "instantiation",
+        "NULL instance",
+        "foreign instance",
+    ];
+    let floors = [before, only, after].concat();
     // Only a model with a settable variable of the type can refuse its values.
     let settable = |t: T3| {
         M::info().variables.iter().any(|v| {
             type_of(&v.kind) == t && matches!(v.causality, Causality::Parameter | Causality::Input)
         })
     };
-    for &k in floors {
+    for &k in &floors {
         if (k == "bool byte" && !settable(T3::Boolean))
             || (k == "enumeration" && !settable(T3::Int64))
         {

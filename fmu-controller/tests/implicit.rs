@@ -103,36 +103,53 @@ const STATES: [X; 5] = [
 
 const LAWS: [(Law, f64); 2] = [(Law::IsmcRealizable, 90.0), (Law::Ismc, 15.0)];
 
+/// Calls `f` with every law of LAWS under switching `sw`, every step of
+/// `steps` and every state of STATES, in that nesting: f(law, λ, the law's
+/// configuration, h, the state, C4, σ_k at y_int = 0).
+fn each_case(
+    sw: Switching,
+    steps: &[f64],
+    mut f: impl FnMut(Law, f64, &Config, f64, &X, f64, f64),
+) {
+    for (law, lambda) in LAWS {
+        let cfg = config(law, sw, lambda);
+        for &h in steps {
+            for x in &STATES {
+                let (_, _, c4) = gains(lambda);
+                let sig0 = sigma(lambda, 0.0, x, 0.2);
+                f(law, lambda, &cfg, h, x, c4, sig0);
+            }
+        }
+    }
+}
+
 #[test]
 fn sign_law_reaches_sigma_zero_in_one_step_when_the_command_fits() {
     let hyd = Hydraulics::PAPER;
     let mut checked = [0usize; 2];
-    for (law, lambda) in LAWS {
-        let cfg = config(law, Switching::Sign, lambda);
-        for h in [1e-5, 1e-4, 1e-3] {
-            for x in &STATES {
-                // y_int sweeps σ_k through ±1.2 of the one-step authority.
-                let (_, _, c4) = gains(lambda);
-                let sig0 = sigma(lambda, 0.0, x, 0.2);
-                let authority = h * 4e11 * U_MAX;
-                for i in -50..=50 {
-                    let target = i as f64 / 50.0 * 1.2 * authority;
-                    let y_int = (target - sig0) / c4;
-                    let (step, _) = implicit::law(&cfg, &hyd, h, &sample(x, y_int));
-                    let s1 = sigma_next(law, lambda, x, y_int, step.u, h);
-                    let scale = sig0.abs().max(authority);
-                    if step.u.abs() < U_MAX {
-                        assert!(
-                            s1.abs() <= 1e-9 * scale,
-                            "{law:?} h {h} x {x:?}: u = {} leaves σ_k+1 = {s1}",
-                            step.u
-                        );
-                        checked[usize::from(step.u < 0.0)] += 1;
-                    }
+    each_case(
+        Switching::Sign,
+        &[1e-5, 1e-4, 1e-3],
+        |law, lambda, cfg, h, x, c4, sig0| {
+            // y_int sweeps σ_k through ±1.2 of the one-step authority.
+            let authority = h * 4e11 * U_MAX;
+            for i in -50..=50 {
+                let target = i as f64 / 50.0 * 1.2 * authority;
+                let y_int = (target - sig0) / c4;
+                let (step, _) = implicit::law(cfg, &hyd, h, &sample(x, y_int));
+                let s1 = sigma_next(law, lambda, x, y_int, step.u, h);
+                let scale = sig0.abs().max(authority);
+                if step.u.abs() < U_MAX {
+                    assert!(
+                        s1.abs() <= 1e-9 * scale,
+                        "{law:?} h {h} x {x:?}: u = {} leaves σ_k+1 = {s1}",
+                        step.u
+                    );
+                    checked[usize::from(step.u < 0.0)] += 1;
                 }
             }
-        }
-    }
+        },
+    );
     // Both valve directions were exercised.
     assert!(checked[0] > 100 && checked[1] > 100, "{checked:?}");
 }
@@ -140,27 +157,24 @@ fn sign_law_reaches_sigma_zero_in_one_step_when_the_command_fits() {
 #[test]
 fn sign_law_saturates_with_the_explicit_sign_when_the_command_does_not_fit() {
     let hyd = Hydraulics::PAPER;
-    for (law, lambda) in LAWS {
-        let cfg = config(law, Switching::Sign, lambda);
-        for h in [1e-5, 1e-4, 1e-3] {
-            for x in &STATES {
-                let (_, _, c4) = gains(lambda);
-                let sig0 = sigma(lambda, 0.0, x, 0.2);
-                for target in [-5e8, -3e7, 3e7, 5e8] {
-                    let y_int = (target - sig0) / c4;
-                    let s = sample(x, y_int);
-                    let (step, _) = implicit::law(&cfg, &hyd, h, &s);
-                    // The explicit law at the same samples: −u_max·sign(σ_k).
-                    let explicit = cfg.evaluate(s.y_ref, s.y, s.v, s.e, y_int);
-                    assert_eq!(step.u, explicit.u, "{law:?} h {h} σ {target}");
-                    assert_eq!(step.u.abs(), U_MAX);
-                    // Saturated because σ = 0 was out of reach: σ_k+1 keeps its sign.
-                    let s1 = sigma_next(law, lambda, x, y_int, step.u, h);
-                    assert_eq!(s1.signum(), target.signum(), "{law:?} h {h} σ {target}");
-                }
+    each_case(
+        Switching::Sign,
+        &[1e-5, 1e-4, 1e-3],
+        |law, lambda, cfg, h, x, c4, sig0| {
+            for target in [-5e8, -3e7, 3e7, 5e8] {
+                let y_int = (target - sig0) / c4;
+                let s = sample(x, y_int);
+                let (step, _) = implicit::law(cfg, &hyd, h, &s);
+                // The explicit law at the same samples: −u_max·sign(σ_k).
+                let explicit = cfg.evaluate(s.y_ref, s.y, s.v, s.e, y_int);
+                assert_eq!(step.u, explicit.u, "{law:?} h {h} σ {target}");
+                assert_eq!(step.u.abs(), U_MAX);
+                // Saturated because σ = 0 was out of reach: σ_k+1 keeps its sign.
+                let s1 = sigma_next(law, lambda, x, y_int, step.u, h);
+                assert_eq!(s1.signum(), target.signum(), "{law:?} h {h} σ {target}");
             }
-        }
-    }
+        },
+    );
 }
 
 #[test]
@@ -214,26 +228,19 @@ fn smooth_switching_solves_the_implicit_equation() {
         ),
         (Switching::Tanh, |x: f64| (2e-6 * x).tanh()),
     ] {
-        for (law, lambda) in LAWS {
-            let cfg = config(law, sw, lambda);
-            for h in [1e-5, 1e-3] {
-                for x in &STATES {
-                    let (_, _, c4) = gains(lambda);
-                    let sig0 = sigma(lambda, 0.0, x, 0.2);
-                    for target in [-2e7, -1e6, -1e5, 0.0, 3e5, 2e6, 4e7] {
-                        let y_int = (target - sig0) / c4;
-                        let (step, _) = implicit::law(&cfg, &hyd, h, &sample(x, y_int));
-                        let s1 = sigma_next(law, lambda, x, y_int, step.u, h);
-                        let residual = step.u + U_MAX * s(s1);
-                        assert!(
-                            residual.abs() <= 1e-9 * U_MAX,
-                            "{sw:?} {law:?} h {h} σ {target}: u {} residual {residual}",
-                            step.u
-                        );
-                    }
-                }
+        each_case(sw, &[1e-5, 1e-3], |law, lambda, cfg, h, x, c4, sig0| {
+            for target in [-2e7, -1e6, -1e5, 0.0, 3e5, 2e6, 4e7] {
+                let y_int = (target - sig0) / c4;
+                let (step, _) = implicit::law(cfg, &hyd, h, &sample(x, y_int));
+                let s1 = sigma_next(law, lambda, x, y_int, step.u, h);
+                let residual = step.u + U_MAX * s(s1);
+                assert!(
+                    residual.abs() <= 1e-9 * U_MAX,
+                    "{sw:?} {law:?} h {h} σ {target}: u {} residual {residual}",
+                    step.u
+                );
             }
-        }
+        });
     }
 }
 
