@@ -3,10 +3,10 @@
 //! nomenclature (orifice "paper": sqrt arguments clamped at 0) and a classical
 //! fixed-step RK4. Uses nothing from `fmu_plant::physics` or `fmu_plant::solver`.
 //!
-//! The plant's tests hold the same equations and RK4
-//! (`fmu-plant/tests/common/mod.rs`), on purpose: they cannot depend on this
-//! crate, which depends on the plant, and a reference must not come from the
-//! plant's own code.
+//! The plant's tests use this file too (`fmu-plant/tests/common/mod.rs`
+//! compiles it as a module of theirs): they cannot depend on this crate,
+//! which depends on the plant, and a reference must not come from the
+//! plant's own code. So it stays free of any dependency.
 
 const B: f64 = 2.2e9;
 const PS: f64 = 300e5;

@@ -91,11 +91,10 @@ fn fixed_step_order_is_5_on_the_plant() {
     // on the independent equations of tests/common.
     let (u, t_end) = (0.002, 0.02);
     let x0 = [P_START_DEFAULT, P_START_DEFAULT, 0.05, 0.0];
-    let pc = common::P { kl: 125000.0 };
     let mut xr = x0;
     let n_ref = 20000;
     for _ in 0..n_ref {
-        common::rk4_step(&pc, &mut xr, u, 0.0, t_end / n_ref as f64);
+        common::rk4_step(125000.0, &mut xr, u, 0.0, t_end / n_ref as f64);
     }
     let p = Params::NOMINAL;
     let f = |_: f64, x: &State| p.rhs(x, u, 0.0, 0.0);
