@@ -96,14 +96,7 @@ fn allowed(name: &str) -> Option<&'static [St]> {
         Terminated,
         Error,
     ];
-    const ALL: &[St] = &[
-        Instantiated,
-        InitializationMode,
-        EventMode,
-        ContinuousTimeMode,
-        Terminated,
-        Error,
-    ];
+    const ALL: &[St] = &STATES;
     Some(match name {
         "fmi2SetDebugLogging" | "fmi2Reset" | "fmi2GetFMUstate" => ALL,
         "fmi2SetupExperiment" | "fmi2EnterInitializationMode" => &[Instantiated],

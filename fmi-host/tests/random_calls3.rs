@@ -88,6 +88,10 @@ impl Rng {
 type BadValue<'a, M> =
     dyn Fn(usize, &fmi_layer::Variable<M>) -> Option<(&'static str, &'static str)> + 'a;
 
+/// What a performed call gives: the status, the expectation, the kinds of
+/// refusal predicted, and the state after success if it is not the rule's.
+type Outcome = (c_int, Expect, Vec<&'static str>, Option<S3>);
+
 /// The expectation of a call that the state allows.
 #[derive(Debug, Clone)]
 enum Expect {
@@ -619,17 +623,8 @@ impl<M: Model> Fuzz<M> {
         }
     }
 
-    /// Performs the call: the status, the expectation, the kinds of
-    /// refusal predicted, and the state after success if it is not the
-    /// rule's.
-    fn dispatch(
-        &mut self,
-        i: usize,
-        f: F3,
-        c: *mut c_void,
-        s: S3,
-        tame: bool,
-    ) -> (c_int, Expect, Vec<&'static str>, Option<S3>) {
+    /// Performs the call, giving its [`Outcome`].
+    fn dispatch(&mut self, i: usize, f: F3, c: *mut c_void, s: S3, tame: bool) -> Outcome {
         let fns = self.lib.fns;
         let nx = M::info().n_states();
         let null_p = !tame && self.rng.chance(0.05);
@@ -1125,14 +1120,7 @@ impl<M: Model> Fuzz<M> {
     }
 
     /// fmi3Get<type>.
-    unsafe fn get(
-        &mut self,
-        f: F3,
-        c: *mut c_void,
-        s: S3,
-        tame: bool,
-        null_p: bool,
-    ) -> (c_int, Expect, Vec<&'static str>, Option<S3>) {
+    unsafe fn get(&mut self, f: F3, c: *mut c_void, s: S3, tame: bool, null_p: bool) -> Outcome {
         let fns = self.lib.fns;
         let ty = match f {
             F3::GetFloat64 => Some(T3::Float64),
@@ -1236,7 +1224,7 @@ impl<M: Model> Fuzz<M> {
         s: S3,
         tame: bool,
         null_p: bool,
-    ) -> (c_int, Expect, Vec<&'static str>, Option<S3>) {
+    ) -> Outcome {
         let fns = self.lib.fns;
         let info = M::info();
         let ty = match f {
