@@ -862,7 +862,7 @@ mod tests {
         base: Some([0, 0, 0, 0]),
     }];
 
-    fn info(variables: &'static [Variable<M>]) -> ModelInfo<M> {
+    const fn info(variables: &'static [Variable<M>]) -> ModelInfo<M> {
         ModelInfo {
             model_name: "M",
             model_identifier: "M",
@@ -1046,22 +1046,7 @@ mod tests {
         assert!(faults[1].starts_with("default experiment"), "{faults:?}");
     }
 
-    static FAULTY: ModelInfo<M> = ModelInfo {
-        model_name: "M",
-        model_identifier: "M",
-        description: "test table",
-        version: "1",
-        variables: TWO_FAULTS,
-        units: UNITS,
-        enums: &[],
-        log_categories: &[],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            tolerance: 1e-6,
-            step_size: 0.1,
-        },
-    };
+    static FAULTY: ModelInfo<M> = info(TWO_FAULTS);
 
     impl crate::Model for M {
         fn info() -> &'static ModelInfo<Self> {
