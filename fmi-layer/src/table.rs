@@ -844,6 +844,19 @@ impl StateVrs {
     }
 }
 
+impl DefaultExperiment {
+    /// A run from t = 0 to `stop_time` at `tolerance`, in communication
+    /// steps of `step_size`.
+    pub const fn from_zero(stop_time: f64, tolerance: f64, step_size: f64) -> Self {
+        DefaultExperiment {
+            start_time: 0.0,
+            stop_time,
+            tolerance,
+            step_size,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -872,12 +885,7 @@ mod tests {
             units: UNITS,
             enums: &[],
             log_categories: &[],
-            default_experiment: DefaultExperiment {
-                start_time: 0.0,
-                stop_time: 1.0,
-                tolerance: 1e-6,
-                step_size: 0.1,
-            },
+            default_experiment: DefaultExperiment::from_zero(1.0, 1e-6, 0.1),
         }
     }
 

@@ -69,12 +69,7 @@ static INFO: ModelInfo<Msd> = ModelInfo {
     ],
     enums: &[],
     log_categories: &[],
-    default_experiment: DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 1.0,
-        tolerance: 1e-6,
-        step_size: 0.01,
-    },
+    default_experiment: DefaultExperiment::from_zero(1.0, 1e-6, 0.01),
 };
 
 impl Model for Msd {

@@ -70,12 +70,7 @@ pub static INFO: ModelInfo<Tiny> = ModelInfo {
     ],
     enums: &[&MODE],
     log_categories: &[],
-    default_experiment: DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 1.0,
-        tolerance: 1e-6,
-        step_size: 0.1,
-    },
+    default_experiment: DefaultExperiment::from_zero(1.0, 1e-6, 0.1),
 };
 
 impl Model for Tiny {
