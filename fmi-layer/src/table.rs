@@ -926,6 +926,19 @@ impl StateVrs {
     }
 }
 
+impl DefaultExperiment {
+    /// A run from t = 0 to `stop_time` at `tolerance`, in communication
+    /// steps of `step_size`.
+    pub const fn from_zero(stop_time: f64, tolerance: f64, step_size: f64) -> Self {
+        DefaultExperiment {
+            start_time: 0.0,
+            stop_time,
+            tolerance,
+            step_size,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -944,7 +957,7 @@ mod tests {
         base: Some([0, 0, 0, 0]),
     }];
 
-    fn info(variables: &'static [Variable<M>]) -> ModelInfo<M> {
+    const fn info(variables: &'static [Variable<M>]) -> ModelInfo<M> {
         ModelInfo {
             model_name: "M",
             model_identifier: "M",
@@ -954,12 +967,7 @@ mod tests {
             units: UNITS,
             enums: &[],
             log_categories: &[],
-            default_experiment: DefaultExperiment {
-                start_time: 0.0,
-                stop_time: 1.0,
-                tolerance: 1e-6,
-                step_size: 0.1,
-            },
+            default_experiment: DefaultExperiment::from_zero(1.0, 1e-6, 0.1),
         }
     }
 
@@ -1128,22 +1136,7 @@ mod tests {
         assert!(faults[1].starts_with("default experiment"), "{faults:?}");
     }
 
-    static FAULTY: ModelInfo<M> = ModelInfo {
-        model_name: "M",
-        model_identifier: "M",
-        description: "test table",
-        version: "1",
-        variables: TWO_FAULTS,
-        units: UNITS,
-        enums: &[],
-        log_categories: &[],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            tolerance: 1e-6,
-            step_size: 0.1,
-        },
-    };
+    static FAULTY: ModelInfo<M> = info(TWO_FAULTS);
 
     impl crate::Model for M {
         fn info() -> &'static ModelInfo<Self> {
