@@ -186,6 +186,13 @@ fn build_one(
 ) -> Result<(PathBuf, String), String> {
     let linux = platform.triple.ends_with("-linux-gnu");
     let zig = glibc.filter(|_| linux);
+    if zig.is_some() && zig_version().is_none() {
+        return Err(format!(
+            "--glibc for {} links with cargo-zigbuild, which needs zig: install the PyPI package \
+             ziglang and set CARGO_ZIGBUILD_PYTHON_PATH to its Python, or put zig on the PATH",
+            platform.triple
+        ));
+    }
     let mut cmd = Command::new(cargo());
     match zig {
         Some(v) => cmd
