@@ -36,17 +36,32 @@ echo
 echo "Instructions per communication step: the difference of two runs of different"
 echo "length (start-up cancels), \`scripts/bench-counts.sh\`. Open-loop case of section 7 over"
 echo "its second half (0.5 → 1 s); scenario 5 over 0.2 → 0.4 s (20 000 steps of 1e-5 s)."
+echo "The anchor is the FMU's own algorithm in C (\`bench/c/dopri5_plant.c\`: the same"
+echo "Dormand–Prince 5(4) at the same tolerances, giving the FMU's bits and step counts);"
+echo "the C RK4 is the hand-written baseline with the sub-steps of equal error in y."
 echo
-echo "| what | h [s] | FMU through the C ABI | FMU in process | C RK4 (sub-steps) | FMU (C ABI) / C RK4 |"
-echo "|---|---|---|---|---|---|"
+echo "| what | h [s] | FMU through the C ABI | FMU in process | C DOPRI5 (anchor) | FMU (C ABI) / C DOPRI5 | C RK4 (sub-steps) | FMU (C ABI) / C RK4 |"
+echo "|---|---|---|---|---|---|---|---|"
 while IFS=, read -r h sub _; do
   [[ $h == h ]] && continue
   n=$("$PY" -c "print(round(1 / $h))"); n1=$((n / 2))
   f=$(per_step "$n1" "$n" $BENCH count fmi "$h" "$n1" -- $BENCH count fmi "$h" "$n")
   i=$(per_step "$n1" "$n" $BENCH count inproc "$h" "$n1" -- $BENCH count inproc "$h" "$n")
+  a=$(per_step "$n1" "$n" $BENCH count c-dopri5 "$h" "$n1" -- $BENCH count c-dopri5 "$h" "$n")
   c=$(per_step "$n1" "$n" $BENCH count c "$h" "$n1" "$sub" -- $BENCH count c "$h" "$n" "$sub")
-  echo "| plant doStep, open loop | $h | $f | $i | $c ($sub) | $("$PY" -c "print(f'{$f / $c:.2f}')") |"
+  echo "| plant doStep, open loop | $h | $f | $i | $a | $("$PY" -c "print(f'{$f / $a:.2f}')") | $c ($sub) | $("$PY" -c "print(f'{$f / $c:.2f}')") |"
 done < "$RK4_CSV"
+echo
+echo "The right-hand side per call: 100 000 calls minus 100 000 of an out-of-line"
+echo "function that does nothing (the loop's own instructions), \`fmu-bench count"
+echo "rhs-plant|rhs-c|rhs-none 0 N\`; the plant's as its Co-Simulation step calls it per"
+echo "stage (parameters read from memory), the C DOPRI5's out of line."
+echo
+rhs_call() { local a b; a=$(ir $BENCH count "$1" 0 100000); b=$(ir $BENCH count "$1" 0 200000); echo $(( b - a )); }
+r0=$(rhs_call rhs-none); rp=$(rhs_call rhs-plant); rc=$(rhs_call rhs-c)
+echo "| right-hand side | plant | C DOPRI5 | plant / C |"
+echo "|---|---|---|---|"
+"$PY" -c "p, c = ($rp - $r0) / 1e5, ($rc - $r0) / 1e5; print(f'| instructions per call | {p:.1f} | {c:.1f} | {p / c:.2f} |')"
 echo
 echo "| scenario 5, h = 1e-5 s | native master \`cosim-loop\` (fmi-host) | native master of \`fmu-bench\` (section 3) | in process | cosim-loop / in process | fmu-bench / in process |"
 echo "|---|---|---|---|---|---|"

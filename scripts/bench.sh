@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every benchmark (sections 1-8: the RHS, doStep, the closed loop, work-precision, the controller at sampled
-# rates, Model Exchange of the example and the plant; fmpy ME vs CS; doStep against a hand-written C RK4;
+# rates, Model Exchange of the example and the plant; fmpy ME vs CS; doStep against the FMU's DOPRI5 in C
+# (the anchor) and a hand-written C RK4;
 # instruction counts under callgrind) and writes results/bench.md (with the machine and the date),
 # results/work_precision.{csv,png}, results/bench_fmpy.json, results/bench_fmpy_me.md and
 # results/bench_sweep.md (sweep throughput).

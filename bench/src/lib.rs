@@ -7,6 +7,7 @@
 //! on the Rust models (`Plant`, `Controller`) without FMI. Both return their
 //! final state so the caller can check they agree bit for bit.
 
+pub mod c_dopri5;
 pub mod c_rk4;
 pub mod harness;
 pub mod libm_cmp;

@@ -8,6 +8,10 @@
 //!          count fmi|inproc|c H N [SUB]  (N open-loop steps of H through the C ABI, in
 //!                                         process, or of the C RK4 with SUB sub-steps:
 //!                                         one untimed run, for callgrind)
+//!          count c-dopri5 H N            (the same with the C DOPRI5, bench/c/dopri5_plant.c)
+//!          count rhs-plant|rhs-c|rhs-none 0 N  (N calls of the plant's per-stage
+//!                                         right-hand side, of the C DOPRI5's, out of
+//!                                         line, or of none: the loop alone)
 //!          count closed-fmi|closed-inproc H N [explicit|implicit]   (scenario 5, the same)
 //!          fingerprint                   (bit patterns of results through the C ABI,
 //!                                         to diff two builds of the FMUs)
@@ -1430,8 +1434,10 @@ fn rk4_section(o: &Opts, out: &mut String) -> Res {
          fmi2DoStep, fmi2GetReal(y); the C plant (`bench/c/rk4_plant.c`, eqs. (1)–(3) \
          written from the paper, gcc -O2 -fno-math-errno) with a classical RK4 of \
          h/sub, sub chosen as the count whose error in y at 1 s is closest to the FMU's \
-         (in ratio). Errors against the same C RK4 at 1e-7 s. Wall: runs alternate \
-         FMU / C, 100 000 communication steps each; ratio per pair, median [min–max] \
+         (in ratio). The anchor: the FMU's own algorithm in C (`bench/c/dopri5_plant.c`, \
+         the same Dormand–Prince 5(4) and tolerances, the FMU's bits; `bench/tests/c_dopri5.rs`). \
+         Errors against the same C RK4 at 1e-7 s. Wall: runs alternate \
+         FMU / C RK4 / C DOPRI5, 100 000 communication steps each; ratio per pair, median [min–max] \
          of {runs} (+1 warm-up). Instructions per communication step: \
          `results/bench.md`'s callgrind rows (`scripts/bench.sh`).\n"
     )
@@ -1446,6 +1452,8 @@ fn rk4_section(o: &Opts, out: &mut String) -> Res {
             "FMU ns / step",
             "C ns / step",
             "ratio FMU / C",
+            "C DOPRI5 ns / step",
+            "ratio FMU / C DOPRI5",
         ],
     );
     let mut csv = String::from("h,sub,err_y_fmu,err_y_c\n");
@@ -1459,12 +1467,20 @@ fn rk4_section(o: &Opts, out: &mut String) -> Res {
         let p1_c = c_rk4::open_loop_c(h, n, sub).x[0];
         let rel = |a: f64| (a - x_ref[0]).abs() / x_ref[0];
         let reps = (100_000 / n).max(1);
+        let anchor = c_dopri5::open_loop_c(h, n)?;
+        if anchor.x.map(f64::to_bits) != fmu.x.map(f64::to_bits) {
+            return Err(format!(
+                "h = {h:e}: the C DOPRI5 does not give the FMU's bits"
+            ));
+        }
         let (mut f_ns, mut c_ns, mut ratio) = (vec![], vec![], vec![]);
+        let (mut d_ns, mut ratio_d) = (vec![], vec![]);
         for r in 0..=runs {
-            let (mut fa, mut ca) = (0.0, 0.0);
+            let (mut fa, mut ca, mut da) = (0.0, 0.0, 0.0);
             for _ in 0..reps {
                 fa += open_loop_fmi(&bin.plant, h, n)?.secs;
                 ca += c_rk4::open_loop_c(h, n, sub).secs;
+                da += c_dopri5::open_loop_c(h, n)?.secs;
             }
             if r == 0 {
                 continue;
@@ -1473,16 +1489,20 @@ fn rk4_section(o: &Opts, out: &mut String) -> Res {
             f_ns.push(fa * 1e9 / m);
             c_ns.push(ca * 1e9 / m);
             ratio.push(fa / ca);
+            d_ns.push(da * 1e9 / m);
+            ratio_d.push(fa / da);
         }
         let ratio = Summary::of(&ratio);
         writeln!(
             out,
-            "| {h:e} | {e_fmu:.2e} / {:.2e} | {sub} | {e_c:.2e} / {:.2e} | {} | {} | {} |",
+            "| {h:e} | {e_fmu:.2e} / {:.2e} | {sub} | {e_c:.2e} / {:.2e} | {} | {} | {} | {} | {} |",
             rel(fmu.x[0]),
             rel(p1_c),
             Summary::of(&f_ns).show(0),
             Summary::of(&c_ns).show(0),
-            ratio.show(3)
+            ratio.show(3),
+            Summary::of(&d_ns).show(0),
+            Summary::of(&ratio_d).show(3)
         )
         .unwrap();
         target(
@@ -1514,7 +1534,7 @@ fn disc(args: &[String]) -> Result<Discretization, String> {
 fn count(args: &[String]) -> Res {
     let num = |i: usize| -> Result<f64, String> {
         args.get(i)
-            .ok_or("usage: count fmi|inproc|c H N [SUB]")?
+            .ok_or(COUNT_USAGE)?
             .parse::<f64>()
             .map_err(|e| e.to_string())
     };
@@ -1533,10 +1553,59 @@ fn count(args: &[String]) -> Res {
             .try_into()
             .unwrap(),
         Some("c") => c_rk4::open_loop_c(h, n, num(3)? as usize).x,
-        _ => return Err("usage: count fmi|inproc|c H N [SUB]".into()),
+        Some("c-dopri5") => {
+            let r = c_dopri5::open_loop_c(h, n)?;
+            eprintln!(
+                "count: {} accepted, {} rejected, {} rhs",
+                r.steps, r.rejected, r.rhs
+            );
+            r.x
+        }
+        Some("rhs-plant") => {
+            // The parameters as the plant holds them: read from memory.
+            let p = black_box(plant_params());
+            count_rhs(n, |u, x| plant_stage_rhs(&p, u, x))
+        }
+        Some("rhs-c") => count_rhs(n, c_dopri5::rhs),
+        Some("rhs-none") => count_rhs(n, no_rhs),
+        _ => return Err(COUNT_USAGE.into()),
     };
     eprintln!("count: final state {x:?}");
     Ok(())
+}
+
+const COUNT_USAGE: &str =
+    "usage: count fmi|inproc|c|c-dopri5 H N [SUB] | count rhs-plant|rhs-c|rhs-none 0 N";
+
+/// The plant's right-hand side as its Co-Simulation step calls it per
+/// stage, out of line (for its instructions per call).
+#[inline(never)]
+fn plant_stage_rhs(p: &fmu_plant::Params, u: f64, x: &[f64; 4]) -> [f64; 4] {
+    let f = fmu_plant::Plant::stage_rhs_of(p, u, D, 0.0, &State::from(*x));
+    [f[0], f[1], f[2], f[3]]
+}
+
+/// An out-of-line function of the same signature that does no work (the
+/// loop's own instructions, to subtract).
+#[inline(never)]
+fn no_rhs(u: f64, x: &[f64; 4]) -> [f64; 4] {
+    [x[0], x[1], x[2], u]
+}
+
+/// `n` calls of `f` at states along a line through the open-loop case's
+/// range (the state and u through `black_box`); the sum of the results.
+fn count_rhs(n: usize, f: impl Fn(f64, &[f64; 4]) -> [f64; 4]) -> [f64; 4] {
+    let mut acc = [0.0; 4];
+    let u = black_box(0.013);
+    for i in 0..n {
+        let s = (i % 64) as f64 * (1.0 / 64.0);
+        let x = black_box([1.2e7 + 1e6 * s, 1.9e7 - 1e6 * s, 0.03 * s, 0.01 * s]);
+        let g = f(u, &x);
+        for j in 0..4 {
+            acc[j] += g[j];
+        }
+    }
+    acc
 }
 
 /// `count math list`: the cases of `libm_cmp::CASES`, one a line (index,

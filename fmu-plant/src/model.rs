@@ -358,6 +358,18 @@ impl Plant {
         self.params.f_hyd(&self.x)
     }
 
+    /// The right-hand side one stage of a Co-Simulation step evaluates with
+    /// a static valve, at the parameters `p` and the inputs held over the
+    /// step: eqs. (1a)-(1d) inside the stroke, NaN outside (for benchmarks
+    /// of its cost per call).
+    pub fn stage_rhs_of(p: &Params, u: f64, d: f64, f_load: f64, x: &State) -> State {
+        if p.in_stroke(x[Y]) {
+            p.rhs(x, u, d, f_load)
+        } else {
+            State::repeat(f64::NAN)
+        }
+    }
+
     /// Advances from `t` to `t + h` without logging (in-process use).
     pub fn advance(&mut self, t: f64, h: f64) -> Result<(), StepError> {
         self.do_step(t, h, &mut NoLog)
