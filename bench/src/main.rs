@@ -1562,9 +1562,11 @@ fn count(args: &[String]) -> Res {
             r.x
         }
         Some("rhs-plant") => {
-            // The parameters as the plant holds them: read from memory.
+            // The parameters read from memory, as the plant holds them; the
+            // prepared terms made once (per communication step in the plant).
             let p = black_box(plant_params());
-            count_rhs(n, |u, x| plant_stage_rhs(&p, u, x))
+            let held = black_box(p.held(0.013, D, 0.0));
+            count_rhs(n, |u, x| plant_stage_rhs(&p, held.as_ref(), u, x))
         }
         Some("rhs-c") => count_rhs(n, c_dopri5::rhs),
         Some("rhs-none") => count_rhs(n, no_rhs),
@@ -1580,8 +1582,13 @@ const COUNT_USAGE: &str =
 /// The plant's right-hand side as its Co-Simulation step calls it per
 /// stage, out of line (for its instructions per call).
 #[inline(never)]
-fn plant_stage_rhs(p: &fmu_plant::Params, u: f64, x: &[f64; 4]) -> [f64; 4] {
-    let f = fmu_plant::Plant::stage_rhs_of(p, u, D, 0.0, &State::from(*x));
+fn plant_stage_rhs(
+    p: &fmu_plant::Params,
+    held: Option<&fmu_plant::physics::Held>,
+    u: f64,
+    x: &[f64; 4],
+) -> [f64; 4] {
+    let f = fmu_plant::Plant::stage_rhs_of(p, held, u, D, 0.0, &State::from(*x));
     [f[0], f[1], f[2], f[3]]
 }
 

@@ -1,7 +1,9 @@
 //! The FMI model: [`Plant`] implements [`fmi_layer::Model`] over the
 //! physics of [`crate::physics`] and the integrator of [`crate::solver`].
 
-use crate::physics::{D, F_LOAD, Jacobian, Orifice, P_ATM, P1, P2, Params, State, U, V, Y};
+use crate::physics::{
+    Beyond, D, F_LOAD, Held, Jacobian, Orifice, P_ATM, P1, P2, Params, State, U, V, Y,
+};
 use crate::solver::{Dopri5, Failure, Stats};
 use crate::trim::trim;
 use crate::valve::{self, SPOOL, SPOOL_RATE, Sensor, State6, Valve};
@@ -102,6 +104,14 @@ pub struct Plant {
 /// bits of the valve's parameters, the state `[P1, P2, v, y]`, the spool
 /// `[x_v, w_v]` and the inputs `u, d, F_load`.
 type JacobianKey = (u64, [u64; 12]);
+
+/// [`Params::rhs`] out of line: the stages beyond an end stop, and those
+/// [`Held`] does not serve.
+#[cold]
+#[inline(never)]
+fn beyond_stop(p: &Params, x: &State, u: f64, d: f64, f_load: f64) -> State {
+    p.rhs(x, u, d, f_load)
+}
 
 /// `init`: 1 = the given start values, 2 = the equilibrium at `y_start`.
 pub const INIT_GIVEN: i32 = 1;
@@ -360,13 +370,27 @@ impl Plant {
 
     /// The right-hand side one stage of a Co-Simulation step evaluates with
     /// a static valve, at the parameters `p` and the inputs held over the
-    /// step: eqs. (1a)-(1d) inside the stroke, NaN outside (for benchmarks
-    /// of its cost per call).
-    pub fn stage_rhs_of(p: &Params, u: f64, d: f64, f_load: f64, x: &State) -> State {
-        if p.in_stroke(x[Y]) {
-            p.rhs(x, u, d, f_load)
-        } else {
-            State::repeat(f64::NAN)
+    /// step, prepared by `held` (`p.held(u, d, f_load)`): eqs. (1a)-(1d)
+    /// inside the stroke, NaN outside (for benchmarks of its cost per call).
+    #[inline(always)]
+    pub fn stage_rhs_of(
+        p: &Params,
+        held: Option<&Held>,
+        u: f64,
+        d: f64,
+        f_load: f64,
+        x: &State,
+    ) -> State {
+        let r = match held {
+            Some(h) if p.end_stops => h.rhs::<true>(x),
+            Some(h) => h.rhs::<false>(x),
+            None if p.in_stroke(x[Y]) => Err(Beyond::Stop),
+            None => Err(Beyond::Stroke),
+        };
+        match r {
+            Ok(f) => f,
+            Err(Beyond::Stop) => beyond_stop(p, x, u, d, f_load),
+            Err(Beyond::Stroke) => State::repeat(f64::NAN),
         }
     }
 
@@ -1056,20 +1080,53 @@ impl Model for Plant {
             res
         } else {
             let nan = State::repeat(f64::NAN);
-            self.solver.integrate(
-                |tt, x: &State| {
-                    if p.in_stroke(x[Y]) {
-                        p.rhs(x, u, d, fl)
-                    } else {
-                        t_out.set(tt);
-                        nan
-                    }
-                },
-                |x: &State| p.in_stroke(x[Y]),
-                t,
-                t + h,
-                &mut self.x,
-            )
+            let inside = |x: &State| p.in_stroke(x[Y]);
+            match p.held(u, d, fl) {
+                // The paper's equations prepared once for the step's stages:
+                // the same bits as Params::rhs (below), beyond an end stop
+                // that one.
+                Some(held) if p.end_stops => self.solver.integrate(
+                    |tt, x: &State| match held.rhs::<true>(x) {
+                        Ok(f) => f,
+                        Err(Beyond::Stop) => beyond_stop(p, x, u, d, fl),
+                        Err(Beyond::Stroke) => {
+                            t_out.set(tt);
+                            nan
+                        }
+                    },
+                    inside,
+                    t,
+                    t + h,
+                    &mut self.x,
+                ),
+                Some(held) => self.solver.integrate(
+                    |tt, x: &State| match held.rhs::<false>(x) {
+                        Ok(f) => f,
+                        Err(_) => {
+                            t_out.set(tt);
+                            nan
+                        }
+                    },
+                    inside,
+                    t,
+                    t + h,
+                    &mut self.x,
+                ),
+                None => self.solver.integrate(
+                    |tt, x: &State| {
+                        if p.in_stroke(x[Y]) {
+                            p.rhs(x, u, d, fl)
+                        } else {
+                            t_out.set(tt);
+                            nan
+                        }
+                    },
+                    inside,
+                    t,
+                    t + h,
+                    &mut self.x,
+                ),
+            }
         };
         match res {
             Ok(()) => {

@@ -306,6 +306,125 @@ impl Params {
     }
 }
 
+/// Eqs. (1a)–(1d) prepared for the stages of one Co-Simulation step with
+/// the inputs held, the paper's orifice, no cavitation and a static valve:
+/// what depends only on the parameters and the inputs (`k·u`, `1 + γ|u|`,
+/// `Ps + Pr`, `m + m0`, which metering edges `u` opens) is evaluated once,
+/// at [`Params::held`], not at every stage. [`Held::rhs`] is
+/// [`Params::rhs`] bit for bit: the same operations in the same order.
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Held {
+    /// `k·u` of (2).
+    ku: f64,
+    /// `−k·u` of (3), as `(−k)·u`.
+    nku: f64,
+    /// `1 + γ|u|` of the leakage.
+    den: f64,
+    /// `Ps + Pr` of the leakage.
+    ps_pr: f64,
+    /// `u ≥ 0`: supply → chamber 1 and chamber 2 → return.
+    extend: bool,
+    Ps: f64,
+    Pr: f64,
+    alpha: f64,
+    B: f64,
+    V0: f64,
+    S1: f64,
+    S2: f64,
+    b: f64,
+    kl: f64,
+    /// `m + m0` of (1c).
+    mass: f64,
+    y_min: f64,
+    y_max: f64,
+    d: f64,
+    f_load: f64,
+}
+
+impl Params {
+    /// The stages' [`Held`] right-hand side at the held inputs, if it
+    /// applies: the paper's orifice and no cavitation (the caller checks the
+    /// valve is static).
+    #[inline]
+    pub fn held(&self, u: f64, d: f64, f_load: f64) -> Option<Held> {
+        if self.orifice != Orifice::Paper || self.cavitation {
+            return None;
+        }
+        Some(Held {
+            ku: self.k * u,
+            nku: -self.k * u,
+            den: 1.0 + self.gamma * u.abs(),
+            ps_pr: self.Ps + self.Pr,
+            extend: u >= 0.0,
+            Ps: self.Ps,
+            Pr: self.Pr,
+            alpha: self.alpha,
+            B: self.B,
+            V0: self.V0,
+            S1: self.S1,
+            S2: self.S2,
+            b: self.b,
+            kl: self.kl,
+            mass: self.m + self.m0,
+            y_min: self.y_min,
+            y_max: self.y_max,
+            d,
+            f_load,
+        })
+    }
+}
+
+impl Held {
+    /// Eqs. (1a)–(1d) at `x` between the end stops (`STOPS`: whether the
+    /// plant has them) and inside the stroke; `None` beyond a stop, where
+    /// the caller evaluates [`Params::rhs`], or outside the stroke (both
+    /// chamber volumes checked, as [`Params::in_stroke`]), where it fails.
+    #[inline(always)]
+    pub fn rhs<const STOPS: bool>(&self, x: &State) -> Result<State, Beyond> {
+        let (p1, p2, v, y) = (x[P1], x[P2], x[V], x[Y]);
+        let v1 = self.V0 + self.S1 * y;
+        let v2 = self.V0 - self.S2 * y;
+        if !(v1 > 0.0 && v2 > 0.0) {
+            return Err(Beyond::Stroke);
+        }
+        if STOPS && (y < self.y_min || y > self.y_max) {
+            return Err(Beyond::Stop);
+        }
+        let (r1, r2) = if self.extend {
+            (
+                Orifice::Paper.root(self.Ps - p1),
+                Orifice::Paper.root(p2 - self.Pr),
+            )
+        } else {
+            (
+                Orifice::Paper.root(p1 - self.Pr),
+                Orifice::Paper.root(self.Ps - p2),
+            )
+        };
+        let q1 = self.ku * r1 + self.alpha * (self.ps_pr - 2.0 * p1) / self.den; // (2)
+        let q2 = self.nku * r2 + self.alpha * (self.ps_pr - 2.0 * p2) / self.den; // (3)
+        let n1 = q1 - self.S1 * v;
+        let n2 = q2 + self.S2 * v;
+        let force = self.S1 * p1 - self.S2 * p2 - self.b * v - self.kl * y - self.f_load;
+        Ok(State::new(
+            self.B / v1 * n1,  // (1a)
+            self.B / v2 * n2,  // (1b)
+            force / self.mass, // (1c)
+            v + self.d,        // (1d)
+        ))
+    }
+}
+
+/// Where [`Held::rhs`] does not apply.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Beyond {
+    /// Outside the open stroke: a chamber volume is ≤ 0.
+    Stroke,
+    /// Beyond an end stop: the contact force enters (1c).
+    Stop,
+}
+
 impl Default for Params {
     fn default() -> Self {
         Params::NOMINAL
@@ -498,5 +617,87 @@ impl Params {
         fx[(Y, V)] = 1.0;
         fw[(Y, D)] = 1.0;
         Jacobian { fx, fw }
+    }
+}
+
+#[cfg(test)]
+mod held_tests {
+    use super::*;
+
+    /// [`Held::rhs`] is [`Params::rhs`] bit for bit, over states on both
+    /// sides of the supply and return pressures (clamped orifice), both signs
+    /// of u and u = ±0, loads and perturbations, with and without end stops;
+    /// beyond a stop and outside the stroke it says so.
+    #[test]
+    fn held_is_the_rhs_bit_for_bit() {
+        let (mut same, mut stops, mut strokes) = (0, 0, 0);
+        for end_stops in [true, false] {
+            let p = Params {
+                kl: 150_000.0,
+                end_stops,
+                ..Params::NOMINAL
+            };
+            for u in [0.013, -0.007, 0.0, -0.0, 0.02, -1e-9, 1.5] {
+                for (d, f_load) in [(0.1, 0.0), (-0.3, 2e4), (0.0, -0.0)] {
+                    let held = p.held(u, d, f_load).unwrap();
+                    for i in 0..=20 {
+                        let s = i as f64 / 20.0;
+                        for y in [-0.2, -0.06, -0.01, 0.0, 0.1, 0.28, 0.31] {
+                            let x = State::new(
+                                -1e5 + 3.2e7 * s,
+                                3.1e7 - 3.2e7 * s * s,
+                                0.4 * s - 0.2,
+                                y,
+                            );
+                            let f = if end_stops {
+                                held.rhs::<true>(&x)
+                            } else {
+                                held.rhs::<false>(&x)
+                            };
+                            match f {
+                                Ok(f) => {
+                                    let want = p.rhs(&x, u, d, f_load);
+                                    assert_eq!(
+                                        f.map(f64::to_bits),
+                                        want.map(f64::to_bits),
+                                        "u {u}, d {d}, F_load {f_load}, x {x:?}"
+                                    );
+                                    assert!(p.in_stroke(y) && !p.in_contact(y));
+                                    same += 1;
+                                }
+                                Err(Beyond::Stop) => {
+                                    assert!(p.in_stroke(y) && p.in_contact(y));
+                                    stops += 1;
+                                }
+                                Err(Beyond::Stroke) => {
+                                    assert!(!p.in_stroke(y));
+                                    strokes += 1;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            same > 1000 && stops > 100 && strokes > 100,
+            "{same} {stops} {strokes}"
+        );
+    }
+
+    /// Held does not serve the features it leaves out.
+    #[test]
+    fn held_only_for_the_papers_orifice_without_cavitation() {
+        let two_way = Params {
+            orifice: Orifice::TwoWay,
+            ..Params::NOMINAL
+        };
+        let cavitation = Params {
+            cavitation: true,
+            ..Params::NOMINAL
+        };
+        assert!(two_way.held(0.01, 0.0, 0.0).is_none());
+        assert!(cavitation.held(0.01, 0.0, 0.0).is_none());
+        assert!(Params::NOMINAL.held(0.01, 0.0, 0.0).is_some());
     }
 }
