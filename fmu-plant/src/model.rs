@@ -1086,6 +1086,7 @@ impl Model for Plant {
                 // the same bits as Params::rhs (below), beyond an end stop
                 // that one.
                 Some(held) if p.end_stops => self.solver.integrate(
+                    #[inline(always)]
                     |tt, x: &State| match held.rhs::<true>(x) {
                         Ok(f) => f,
                         Err(Beyond::Stop) => beyond_stop(p, x, u, d, fl),
@@ -1100,6 +1101,7 @@ impl Model for Plant {
                     &mut self.x,
                 ),
                 Some(held) => self.solver.integrate(
+                    #[inline(always)]
                     |tt, x: &State| match held.rhs::<false>(x) {
                         Ok(f) => f,
                         Err(_) => {

@@ -149,8 +149,11 @@ pub enum Failure {
 /// against a stroke end with the valve open, averages steps of microseconds;
 /// an average below 0.1 µs means the call would run for minutes.
 pub fn work_budget(span: f64) -> u64 {
-    100_000 + (span / 1e-7).min(1e12) as u64
+    WORK_BUDGET_BASE + (span / 1e-7).min(1e12) as u64
 }
+
+/// The constant part of [`work_budget`], its least value.
+const WORK_BUDGET_BASE: u64 = 100_000;
 
 impl Failure {
     /// The last good time (where the state was left).
@@ -232,7 +235,10 @@ impl<const N: usize> Dopri5<N> {
     fn err_norm(&self, x: &SVector<f64, N>, xn: &SVector<f64, N>, e: &SVector<f64, N>) -> f64 {
         let mut s = 0.0;
         for i in 0..N {
-            let sc = self.atol * self.nominal[i] + self.rtol * x[i].abs().max(xn[i].abs());
+            // max(|x_i|, |xn_i|) by one comparison: `x` is finite, and a
+            // trial with a non-finite `xn` is rejected whatever its norm.
+            let (a, b) = (x[i].abs(), xn[i].abs());
+            let sc = self.atol * self.nominal[i] + self.rtol * if b > a { b } else { a };
             let r = e[i] / sc;
             s += r * r;
         }
@@ -320,7 +326,6 @@ impl<const N: usize> Dopri5<N> {
             self.h = self.initial_step(&mut f, t0, x, &k1);
         }
         let mut t = t0;
-        let budget = work_budget(t1 - t0);
         let mut trials = 0u64;
         loop {
             let remaining = t1 - t;
@@ -328,8 +333,13 @@ impl<const N: usize> Dopri5<N> {
                 return Ok(());
             }
             trials += 1;
-            if trials > budget {
-                return Err(Failure::WorkLimit { t, trials: budget });
+            // The budget is at least its constant part: it is worked out
+            // only past that (rarely), not at every call.
+            if trials > WORK_BUDGET_BASE {
+                let budget = work_budget(t1 - t0);
+                if trials > budget {
+                    return Err(Failure::WorkLimit { t, trials: budget });
+                }
             }
             let h_ctrl = self.h.min(self.max_step);
             let last = remaining <= h_ctrl
