@@ -1584,7 +1584,7 @@ const COUNT_USAGE: &str =
 #[inline(never)]
 fn plant_stage_rhs(
     p: &fmu_plant::Params,
-    held: Option<&fmu_plant::physics::Held>,
+    held: Option<&fmu_plant::physics::Held<'_>>,
     u: f64,
     x: &[f64; 4],
 ) -> [f64; 4] {

@@ -105,12 +105,16 @@ pub struct Plant {
 /// `[x_v, w_v]` and the inputs `u, d, F_load`.
 type JacobianKey = (u64, [u64; 12]);
 
-/// [`Params::rhs`] out of line: the stages beyond an end stop, and those
-/// [`Held`] does not serve.
+/// [`Params::rhs`] out of line for the stages beyond an end stop, and
+/// those [`Held`] does not serve: `None` outside the stroke.
 #[cold]
 #[inline(never)]
-fn beyond_stop(p: &Params, x: &State, u: f64, d: f64, f_load: f64) -> State {
-    p.rhs(x, u, d, f_load)
+fn beyond_stop(p: &Params, x: &State, u: f64, d: f64, f_load: f64) -> Option<State> {
+    if p.in_stroke(x[Y]) {
+        Some(p.rhs(x, u, d, f_load))
+    } else {
+        None
+    }
 }
 
 /// `init`: 1 = the given start values, 2 = the equilibrium at `y_start`.
@@ -375,7 +379,7 @@ impl Plant {
     #[inline(always)]
     pub fn stage_rhs_of(
         p: &Params,
-        held: Option<&Held>,
+        held: Option<&Held<'_>>,
         u: f64,
         d: f64,
         f_load: f64,
@@ -384,12 +388,11 @@ impl Plant {
         let r = match held {
             Some(h) if p.end_stops => h.rhs::<true>(x),
             Some(h) => h.rhs::<false>(x),
-            None if p.in_stroke(x[Y]) => Err(Beyond::Stop),
-            None => Err(Beyond::Stroke),
+            None => Err(Beyond::Stop),
         };
         match r {
             Ok(f) => f,
-            Err(Beyond::Stop) => beyond_stop(p, x, u, d, f_load),
+            Err(Beyond::Stop) => beyond_stop(p, x, u, d, f_load).unwrap_or(State::repeat(f64::NAN)),
             Err(Beyond::Stroke) => State::repeat(f64::NAN),
         }
     }
@@ -1022,15 +1025,17 @@ impl Model for Plant {
                 ),
             });
         }
-        for (name, v) in [("u", self.u), ("d", self.d), ("F_load", self.f_load)] {
-            if !v.is_finite() {
-                return Err(StepError {
-                    t_good: t,
-                    message: format!(
-                        "input {name} = {v} is not finite; state kept at t = {}",
-                        exact(t, "s")
-                    ),
-                });
+        if !(self.u.is_finite() && self.d.is_finite() && self.f_load.is_finite()) {
+            for (name, v) in [("u", self.u), ("d", self.d), ("F_load", self.f_load)] {
+                if !v.is_finite() {
+                    return Err(StepError {
+                        t_good: t,
+                        message: format!(
+                            "input {name} = {v} is not finite; state kept at t = {}",
+                            exact(t, "s")
+                        ),
+                    });
+                }
             }
         }
         if h == 0.0 {
@@ -1089,11 +1094,13 @@ impl Model for Plant {
                     #[inline(always)]
                     |tt, x: &State| match held.rhs::<true>(x) {
                         Ok(f) => f,
-                        Err(Beyond::Stop) => beyond_stop(p, x, u, d, fl),
-                        Err(Beyond::Stroke) => {
-                            t_out.set(tt);
-                            nan
-                        }
+                        Err(_) => match beyond_stop(p, x, u, d, fl) {
+                            Some(f) => f,
+                            None => {
+                                t_out.set(tt);
+                                nan
+                            }
+                        },
                     },
                     inside,
                     t,

@@ -312,9 +312,10 @@ impl Params {
 /// `Ps + Pr`, `m + m0`, which metering edges `u` opens) is evaluated once,
 /// at [`Params::held`], not at every stage. [`Held::rhs`] is
 /// [`Params::rhs`] bit for bit: the same operations in the same order.
-#[allow(non_snake_case)]
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Held {
+pub struct Held<'a> {
+    /// The parameters.
+    p: &'a Params,
     /// `k·u` of (2).
     ku: f64,
     /// `−k·u` of (3), as `(−k)·u`.
@@ -323,21 +324,10 @@ pub struct Held {
     den: f64,
     /// `Ps + Pr` of the leakage.
     ps_pr: f64,
-    /// `u ≥ 0`: supply → chamber 1 and chamber 2 → return.
-    extend: bool,
-    Ps: f64,
-    Pr: f64,
-    alpha: f64,
-    B: f64,
-    V0: f64,
-    S1: f64,
-    S2: f64,
-    b: f64,
-    kl: f64,
     /// `m + m0` of (1c).
     mass: f64,
-    y_min: f64,
-    y_max: f64,
+    /// `u ≥ 0`: supply → chamber 1 and chamber 2 → return.
+    extend: bool,
     d: f64,
     f_load: f64,
 }
@@ -346,70 +336,76 @@ impl Params {
     /// The stages' [`Held`] right-hand side at the held inputs, if it
     /// applies: the paper's orifice and no cavitation (the caller checks the
     /// valve is static).
+    ///
+    /// With end stops, the stops must lie inside the stroke (both dead
+    /// volumes `V0 + S1·y_min`, `V0 − S2·y_max` positive, as the plant's
+    /// parameter check demands): then a rod between them is inside the
+    /// stroke, since rounding is monotonic, and [`Held::rhs`] tests only
+    /// the stops.
     #[inline]
-    pub fn held(&self, u: f64, d: f64, f_load: f64) -> Option<Held> {
+    pub fn held(&self, u: f64, d: f64, f_load: f64) -> Option<Held<'_>> {
         if self.orifice != Orifice::Paper || self.cavitation {
             return None;
         }
+        if self.end_stops
+            && !(self.V0 + self.S1 * self.y_min > 0.0 && self.V0 - self.S2 * self.y_max > 0.0)
+        {
+            return None;
+        }
         Some(Held {
+            p: self,
             ku: self.k * u,
             nku: -self.k * u,
             den: 1.0 + self.gamma * u.abs(),
             ps_pr: self.Ps + self.Pr,
-            extend: u >= 0.0,
-            Ps: self.Ps,
-            Pr: self.Pr,
-            alpha: self.alpha,
-            B: self.B,
-            V0: self.V0,
-            S1: self.S1,
-            S2: self.S2,
-            b: self.b,
-            kl: self.kl,
             mass: self.m + self.m0,
-            y_min: self.y_min,
-            y_max: self.y_max,
+            extend: u >= 0.0,
             d,
             f_load,
         })
     }
 }
 
-impl Held {
+impl Held<'_> {
     /// Eqs. (1a)–(1d) at `x` between the end stops (`STOPS`: whether the
-    /// plant has them) and inside the stroke; `None` beyond a stop, where
-    /// the caller evaluates [`Params::rhs`], or outside the stroke (both
-    /// chamber volumes checked, as [`Params::in_stroke`]), where it fails.
+    /// plant has them) and inside the stroke. `Err(Beyond::Stop)` beyond a
+    /// stop, or with `y` NaN: the caller checks the stroke and evaluates
+    /// [`Params::rhs`] there; `Err(Beyond::Stroke)` (without stops) outside
+    /// the stroke ([`Params::in_stroke`]).
     #[inline(always)]
     pub fn rhs<const STOPS: bool>(&self, x: &State) -> Result<State, Beyond> {
+        let p = self.p;
         let (p1, p2, v, y) = (x[P1], x[P2], x[V], x[Y]);
-        let v1 = self.V0 + self.S1 * y;
-        let v2 = self.V0 - self.S2 * y;
-        if !(v1 > 0.0 && v2 > 0.0) {
+        if STOPS {
+            // Beyond a stop (or y NaN); between them, inside the stroke
+            // (Params::held).
+            if !(y >= p.y_min && y <= p.y_max) {
+                return Err(Beyond::Stop);
+            }
+        } else if !p.in_stroke(y) {
             return Err(Beyond::Stroke);
         }
-        if STOPS && (y < self.y_min || y > self.y_max) {
-            return Err(Beyond::Stop);
-        }
+        let v1 = p.V0 + p.S1 * y;
+        let v2 = p.V0 - p.S2 * y;
         let (r1, r2) = if self.extend {
             (
-                Orifice::Paper.root(self.Ps - p1),
-                Orifice::Paper.root(p2 - self.Pr),
+                Orifice::Paper.root(p.Ps - p1),
+                Orifice::Paper.root(p2 - p.Pr),
             )
         } else {
             (
-                Orifice::Paper.root(p1 - self.Pr),
-                Orifice::Paper.root(self.Ps - p2),
+                Orifice::Paper.root(p1 - p.Pr),
+                Orifice::Paper.root(p.Ps - p2),
             )
         };
-        let q1 = self.ku * r1 + self.alpha * (self.ps_pr - 2.0 * p1) / self.den; // (2)
-        let q2 = self.nku * r2 + self.alpha * (self.ps_pr - 2.0 * p2) / self.den; // (3)
-        let n1 = q1 - self.S1 * v;
-        let n2 = q2 + self.S2 * v;
-        let force = self.S1 * p1 - self.S2 * p2 - self.b * v - self.kl * y - self.f_load;
+        let q1 = self.ku * r1 + p.alpha * (self.ps_pr - 2.0 * p1) / self.den; // (2)
+        let q2 = self.nku * r2 + p.alpha * (self.ps_pr - 2.0 * p2) / self.den; // (3)
+        let n1 = q1 - p.S1 * v;
+        let n2 = q2 + p.S2 * v;
+        let force = p.S1 * p1 - p.S2 * p2 - p.b * v - p.kl * y - self.f_load;
         Ok(State::new(
-            self.B / v1 * n1,  // (1a)
-            self.B / v2 * n2,  // (1b)
+            p.B / v1 * n1,     // (1a)
+            p.B / v2 * n2,     // (1b)
             force / self.mass, // (1c)
             v + self.d,        // (1d)
         ))
@@ -666,11 +662,11 @@ mod held_tests {
                                     same += 1;
                                 }
                                 Err(Beyond::Stop) => {
-                                    assert!(p.in_stroke(y) && p.in_contact(y));
+                                    assert!(end_stops && p.in_contact(y));
                                     stops += 1;
                                 }
                                 Err(Beyond::Stroke) => {
-                                    assert!(!p.in_stroke(y));
+                                    assert!(!end_stops && !p.in_stroke(y));
                                     strokes += 1;
                                 }
                             }

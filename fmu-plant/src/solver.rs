@@ -341,11 +341,16 @@ impl<const N: usize> Dopri5<N> {
                     return Err(Failure::WorkLimit { t, trials: budget });
                 }
             }
-            let h_ctrl = self.h.min(self.max_step);
+            // min and max by comparison: h, max_step and t are finite here.
+            let h_ctrl = if self.max_step < self.h {
+                self.max_step
+            } else {
+                self.h
+            };
             let last = remaining <= h_ctrl
                 || (remaining <= STRETCH * h_ctrl && remaining <= self.max_step);
             let h = if last { remaining } else { h_ctrl };
-            let h_min = 1e-12 * t.abs().max(1.0);
+            let h_min = 1e-12 * if t.abs() > 1.0 { t.abs() } else { 1.0 };
             if !last && h < h_min {
                 // The solution runs into a singularity (e.g. a chamber volume
                 // going to 0): steps would shrink forever.
