@@ -821,9 +821,21 @@ impl Plant {
     /// as written), each new excursion below 0 Pa is counted and logged with
     /// status fmi2Warning, and the call returns fmi2OK (an informational
     /// warning: the result is the equations' exact solution, not degraded).
+    #[inline]
     fn warn_below_zero(&mut self, t: f64, log: &mut dyn Log) {
         let (p1, p2) = (self.x[P1], self.x[P2]);
         let below = p1 < 0.0 || p2 < 0.0;
+        // Nothing to do while the state stays on its side of 0 Pa.
+        if below != self.cavitating {
+            self.cavitation_changed(below, t, log);
+        }
+    }
+
+    /// [`Plant::warn_below_zero`] when a pressure crossed 0 Pa.
+    #[cold]
+    #[inline(never)]
+    fn cavitation_changed(&mut self, below: bool, t: f64, log: &mut dyn Log) {
+        let (p1, p2) = (self.x[P1], self.x[P2]);
         if below && !self.cavitating {
             self.n_cavitation = self.n_cavitation.saturating_add(1);
         }
@@ -843,7 +855,18 @@ impl Plant {
     /// Logs (under `logEvents`, status OK) when the rod comes to rest on, or
     /// leaves, an end stop: reaching a stop is normal operation, so it is
     /// not a warning.
+    #[inline]
     fn log_stop(&mut self, t: f64, log: &mut dyn Log) {
+        // Nothing to do while the rod stays on its side of a stop.
+        if self.params.in_contact(self.x[Y]) != self.at_stop {
+            self.contact_changed(t, log);
+        }
+    }
+
+    /// [`Plant::log_stop`] when the rod reached or left a stop.
+    #[cold]
+    #[inline(never)]
+    fn contact_changed(&mut self, t: f64, log: &mut dyn Log) {
         let p = &self.params;
         let now = p.in_contact(self.x[Y]);
         if now != self.at_stop && log.enabled("logEvents") {
@@ -1015,7 +1038,9 @@ impl Model for Plant {
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), StepError> {
-        if !(h >= 0.0) || !t.is_finite() || !h.is_finite() {
+        // h in [0, MAX] and t finite by comparisons of floats (is_finite
+        // compiles to a longer test of the bits).
+        if !(h >= 0.0 && h <= f64::MAX && t.abs() <= f64::MAX) {
             return Err(StepError {
                 t_good: t,
                 message: format!(
@@ -1025,7 +1050,8 @@ impl Model for Plant {
                 ),
             });
         }
-        if !(self.u.is_finite() && self.d.is_finite() && self.f_load.is_finite()) {
+        let finite = |x: f64| x.abs() <= f64::MAX;
+        if !(finite(self.u) && finite(self.d) && finite(self.f_load)) {
             for (name, v) in [("u", self.u), ("d", self.d), ("F_load", self.f_load)] {
                 if !v.is_finite() {
                     return Err(StepError {
