@@ -361,7 +361,11 @@ impl<const N: usize> Dopri5<N> {
             self.stats.rhs = self.stats.rhs.saturating_add(6);
             let err = self.err_norm(x, &xn, &e);
 
-            let finite = err.is_finite() && xn.iter().all(|v| v.is_finite());
+            // Whether err and every xn_i are finite, by one comparison:
+            // v·0 is ±0 for a finite v and NaN for an infinite or NaN one, so
+            // the sum is 0 exactly when all are finite (cheaper than a test
+            // of the bits of each).
+            let finite = xn.iter().fold(err * 0.0, |z, &v| z + v * 0.0) == 0.0;
             let ok_domain = finite && inside(&xn);
             if !ok_domain {
                 self.stats.rejected = self.stats.rejected.saturating_add(1);
