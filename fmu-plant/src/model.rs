@@ -1040,7 +1040,7 @@ impl Model for Plant {
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), StepError> {
         // h in [0, MAX] and t finite by comparisons of floats (is_finite
         // compiles to a longer test of the bits).
-        if !(h >= 0.0 && h <= f64::MAX && t.abs() <= f64::MAX) {
+        if !((0.0..=f64::MAX).contains(&h) && t.abs() <= f64::MAX) {
             return Err(StepError {
                 t_good: t,
                 message: format!(
