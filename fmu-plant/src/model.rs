@@ -1,7 +1,9 @@
 //! The FMI model: [`Plant`] implements [`fmi_layer::Model`] over the
 //! physics of [`crate::physics`] and the integrator of [`crate::solver`].
 
-use crate::physics::{D, F_LOAD, Jacobian, Orifice, P_ATM, P1, P2, Params, State, U, V, Y};
+use crate::physics::{
+    Beyond, D, F_LOAD, Held, Jacobian, Orifice, P_ATM, P1, P2, Params, State, U, V, Y,
+};
 use crate::solver::{Dopri5, Failure, Stats};
 use crate::trim::trim;
 use crate::valve::{self, SPOOL, SPOOL_RATE, Sensor, State6, Valve};
@@ -102,6 +104,18 @@ pub struct Plant {
 /// bits of the valve's parameters, the state `[P1, P2, v, y]`, the spool
 /// `[x_v, w_v]` and the inputs `u, d, F_load`.
 type JacobianKey = (u64, [u64; 12]);
+
+/// [`Params::rhs`] out of line for the stages beyond an end stop, and
+/// those [`Held`] does not serve: `None` outside the stroke.
+#[cold]
+#[inline(never)]
+fn beyond_stop(p: &Params, x: &State, u: f64, d: f64, f_load: f64) -> Option<State> {
+    if p.in_stroke(x[Y]) {
+        Some(p.rhs(x, u, d, f_load))
+    } else {
+        None
+    }
+}
 
 /// `init`: 1 = the given start values, 2 = the equilibrium at `y_start`.
 pub const INIT_GIVEN: i32 = 1;
@@ -356,6 +370,31 @@ impl Plant {
     /// `S1·P1 − S2·P2` [N].
     pub fn f_hyd(&self) -> f64 {
         self.params.f_hyd(&self.x)
+    }
+
+    /// The right-hand side one stage of a Co-Simulation step evaluates with
+    /// a static valve, at the parameters `p` and the inputs held over the
+    /// step, prepared by `held` (`p.held(u, d, f_load)`): eqs. (1a)-(1d)
+    /// inside the stroke, NaN outside (for benchmarks of its cost per call).
+    #[inline(always)]
+    pub fn stage_rhs_of(
+        p: &Params,
+        held: Option<&Held<'_>>,
+        u: f64,
+        d: f64,
+        f_load: f64,
+        x: &State,
+    ) -> State {
+        let r = match held {
+            Some(h) if p.end_stops => h.rhs::<true>(x),
+            Some(h) => h.rhs::<false>(x),
+            None => Err(Beyond::Stop),
+        };
+        match r {
+            Ok(f) => f,
+            Err(Beyond::Stop) => beyond_stop(p, x, u, d, f_load).unwrap_or(State::repeat(f64::NAN)),
+            Err(Beyond::Stroke) => State::repeat(f64::NAN),
+        }
     }
 
     /// Advances from `t` to `t + h` without logging (in-process use).
@@ -782,9 +821,21 @@ impl Plant {
     /// as written), each new excursion below 0 Pa is counted and logged with
     /// status fmi2Warning, and the call returns fmi2OK (an informational
     /// warning: the result is the equations' exact solution, not degraded).
+    #[inline]
     fn warn_below_zero(&mut self, t: f64, log: &mut dyn Log) {
         let (p1, p2) = (self.x[P1], self.x[P2]);
         let below = p1 < 0.0 || p2 < 0.0;
+        // Nothing to do while the state stays on its side of 0 Pa.
+        if below != self.cavitating {
+            self.cavitation_changed(below, t, log);
+        }
+    }
+
+    /// [`Plant::warn_below_zero`] when a pressure crossed 0 Pa.
+    #[cold]
+    #[inline(never)]
+    fn cavitation_changed(&mut self, below: bool, t: f64, log: &mut dyn Log) {
+        let (p1, p2) = (self.x[P1], self.x[P2]);
         if below && !self.cavitating {
             self.n_cavitation = self.n_cavitation.saturating_add(1);
         }
@@ -804,7 +855,18 @@ impl Plant {
     /// Logs (under `logEvents`, status OK) when the rod comes to rest on, or
     /// leaves, an end stop: reaching a stop is normal operation, so it is
     /// not a warning.
+    #[inline]
     fn log_stop(&mut self, t: f64, log: &mut dyn Log) {
+        // Nothing to do while the rod stays on its side of a stop.
+        if self.params.in_contact(self.x[Y]) != self.at_stop {
+            self.contact_changed(t, log);
+        }
+    }
+
+    /// [`Plant::log_stop`] when the rod reached or left a stop.
+    #[cold]
+    #[inline(never)]
+    fn contact_changed(&mut self, t: f64, log: &mut dyn Log) {
         let p = &self.params;
         let now = p.in_contact(self.x[Y]);
         if now != self.at_stop && log.enabled("logEvents") {
@@ -976,7 +1038,9 @@ impl Model for Plant {
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), StepError> {
-        if !(h >= 0.0) || !t.is_finite() || !h.is_finite() {
+        // h in [0, MAX] and t finite by comparisons of floats (is_finite
+        // compiles to a longer test of the bits).
+        if !((0.0..=f64::MAX).contains(&h) && t.abs() <= f64::MAX) {
             return Err(StepError {
                 t_good: t,
                 message: format!(
@@ -986,15 +1050,18 @@ impl Model for Plant {
                 ),
             });
         }
-        for (name, v) in [("u", self.u), ("d", self.d), ("F_load", self.f_load)] {
-            if !v.is_finite() {
-                return Err(StepError {
-                    t_good: t,
-                    message: format!(
-                        "input {name} = {v} is not finite; state kept at t = {}",
-                        exact(t, "s")
-                    ),
-                });
+        let finite = |x: f64| x.abs() <= f64::MAX;
+        if !(finite(self.u) && finite(self.d) && finite(self.f_load)) {
+            for (name, v) in [("u", self.u), ("d", self.d), ("F_load", self.f_load)] {
+                if !v.is_finite() {
+                    return Err(StepError {
+                        t_good: t,
+                        message: format!(
+                            "input {name} = {v} is not finite; state kept at t = {}",
+                            exact(t, "s")
+                        ),
+                    });
+                }
             }
         }
         if h == 0.0 {
@@ -1044,20 +1111,57 @@ impl Model for Plant {
             res
         } else {
             let nan = State::repeat(f64::NAN);
-            self.solver.integrate(
-                |tt, x: &State| {
-                    if p.in_stroke(x[Y]) {
-                        p.rhs(x, u, d, fl)
-                    } else {
-                        t_out.set(tt);
-                        nan
-                    }
-                },
-                |x: &State| p.in_stroke(x[Y]),
-                t,
-                t + h,
-                &mut self.x,
-            )
+            let inside = |x: &State| p.in_stroke(x[Y]);
+            match p.held(u, d, fl) {
+                // The paper's equations prepared once for the step's stages:
+                // the same bits as Params::rhs (below), beyond an end stop
+                // that one.
+                Some(held) if p.end_stops => self.solver.integrate(
+                    #[inline(always)]
+                    |tt, x: &State| match held.rhs::<true>(x) {
+                        Ok(f) => f,
+                        Err(_) => match beyond_stop(p, x, u, d, fl) {
+                            Some(f) => f,
+                            None => {
+                                t_out.set(tt);
+                                nan
+                            }
+                        },
+                    },
+                    inside,
+                    t,
+                    t + h,
+                    &mut self.x,
+                ),
+                Some(held) => self.solver.integrate(
+                    #[inline(always)]
+                    |tt, x: &State| match held.rhs::<false>(x) {
+                        Ok(f) => f,
+                        Err(_) => {
+                            t_out.set(tt);
+                            nan
+                        }
+                    },
+                    inside,
+                    t,
+                    t + h,
+                    &mut self.x,
+                ),
+                None => self.solver.integrate(
+                    |tt, x: &State| {
+                        if p.in_stroke(x[Y]) {
+                            p.rhs(x, u, d, fl)
+                        } else {
+                            t_out.set(tt);
+                            nan
+                        }
+                    },
+                    inside,
+                    t,
+                    t + h,
+                    &mut self.x,
+                ),
+            }
         };
         match res {
             Ok(()) => {

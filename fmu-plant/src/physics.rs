@@ -306,6 +306,121 @@ impl Params {
     }
 }
 
+/// Eqs. (1a)–(1d) prepared for the stages of one Co-Simulation step with
+/// the inputs held, the paper's orifice, no cavitation and a static valve:
+/// what depends only on the parameters and the inputs (`k·u`, `1 + γ|u|`,
+/// `Ps + Pr`, `m + m0`, which metering edges `u` opens) is evaluated once,
+/// at [`Params::held`], not at every stage. [`Held::rhs`] is
+/// [`Params::rhs`] bit for bit: the same operations in the same order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Held<'a> {
+    /// The parameters.
+    p: &'a Params,
+    /// `k·u` of (2).
+    ku: f64,
+    /// `−k·u` of (3), as `(−k)·u`.
+    nku: f64,
+    /// `1 + γ|u|` of the leakage.
+    den: f64,
+    /// `Ps + Pr` of the leakage.
+    ps_pr: f64,
+    /// `m + m0` of (1c).
+    mass: f64,
+    /// `u ≥ 0`: supply → chamber 1 and chamber 2 → return.
+    extend: bool,
+    d: f64,
+    f_load: f64,
+}
+
+impl Params {
+    /// The stages' [`Held`] right-hand side at the held inputs, if it
+    /// applies: the paper's orifice and no cavitation (the caller checks the
+    /// valve is static).
+    ///
+    /// With end stops, the stops must lie inside the stroke (both dead
+    /// volumes `V0 + S1·y_min`, `V0 − S2·y_max` positive, as the plant's
+    /// parameter check demands): then a rod between them is inside the
+    /// stroke, since rounding is monotonic, and [`Held::rhs`] tests only
+    /// the stops.
+    #[inline]
+    pub fn held(&self, u: f64, d: f64, f_load: f64) -> Option<Held<'_>> {
+        if self.orifice != Orifice::Paper || self.cavitation {
+            return None;
+        }
+        if self.end_stops
+            && !(self.V0 + self.S1 * self.y_min > 0.0 && self.V0 - self.S2 * self.y_max > 0.0)
+        {
+            return None;
+        }
+        Some(Held {
+            p: self,
+            ku: self.k * u,
+            nku: -self.k * u,
+            den: 1.0 + self.gamma * u.abs(),
+            ps_pr: self.Ps + self.Pr,
+            mass: self.m + self.m0,
+            extend: u >= 0.0,
+            d,
+            f_load,
+        })
+    }
+}
+
+impl Held<'_> {
+    /// Eqs. (1a)–(1d) at `x` between the end stops (`STOPS`: whether the
+    /// plant has them) and inside the stroke. `Err(Beyond::Stop)` beyond a
+    /// stop, or with `y` NaN: the caller checks the stroke and evaluates
+    /// [`Params::rhs`] there; `Err(Beyond::Stroke)` (without stops) outside
+    /// the stroke ([`Params::in_stroke`]).
+    #[inline(always)]
+    pub fn rhs<const STOPS: bool>(&self, x: &State) -> Result<State, Beyond> {
+        let p = self.p;
+        let (p1, p2, v, y) = (x[P1], x[P2], x[V], x[Y]);
+        if STOPS {
+            // Beyond a stop (or y NaN); between them, inside the stroke
+            // (Params::held).
+            if !(y >= p.y_min && y <= p.y_max) {
+                return Err(Beyond::Stop);
+            }
+        } else if !p.in_stroke(y) {
+            return Err(Beyond::Stroke);
+        }
+        let v1 = p.V0 + p.S1 * y;
+        let v2 = p.V0 - p.S2 * y;
+        let (r1, r2) = if self.extend {
+            (
+                Orifice::Paper.root(p.Ps - p1),
+                Orifice::Paper.root(p2 - p.Pr),
+            )
+        } else {
+            (
+                Orifice::Paper.root(p1 - p.Pr),
+                Orifice::Paper.root(p.Ps - p2),
+            )
+        };
+        let q1 = self.ku * r1 + p.alpha * (self.ps_pr - 2.0 * p1) / self.den; // (2)
+        let q2 = self.nku * r2 + p.alpha * (self.ps_pr - 2.0 * p2) / self.den; // (3)
+        let n1 = q1 - p.S1 * v;
+        let n2 = q2 + p.S2 * v;
+        let force = p.S1 * p1 - p.S2 * p2 - p.b * v - p.kl * y - self.f_load;
+        Ok(State::new(
+            p.B / v1 * n1,     // (1a)
+            p.B / v2 * n2,     // (1b)
+            force / self.mass, // (1c)
+            v + self.d,        // (1d)
+        ))
+    }
+}
+
+/// Where [`Held::rhs`] does not apply.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Beyond {
+    /// Outside the open stroke: a chamber volume is ≤ 0.
+    Stroke,
+    /// Beyond an end stop: the contact force enters (1c).
+    Stop,
+}
+
 impl Default for Params {
     fn default() -> Self {
         Params::NOMINAL
@@ -498,5 +613,87 @@ impl Params {
         fx[(Y, V)] = 1.0;
         fw[(Y, D)] = 1.0;
         Jacobian { fx, fw }
+    }
+}
+
+#[cfg(test)]
+mod held_tests {
+    use super::*;
+
+    /// [`Held::rhs`] is [`Params::rhs`] bit for bit, over states on both
+    /// sides of the supply and return pressures (clamped orifice), both signs
+    /// of u and u = ±0, loads and perturbations, with and without end stops;
+    /// beyond a stop and outside the stroke it says so.
+    #[test]
+    fn held_is_the_rhs_bit_for_bit() {
+        let (mut same, mut stops, mut strokes) = (0, 0, 0);
+        for end_stops in [true, false] {
+            let p = Params {
+                kl: 150_000.0,
+                end_stops,
+                ..Params::NOMINAL
+            };
+            for u in [0.013, -0.007, 0.0, -0.0, 0.02, -1e-9, 1.5] {
+                for (d, f_load) in [(0.1, 0.0), (-0.3, 2e4), (0.0, -0.0)] {
+                    let held = p.held(u, d, f_load).unwrap();
+                    for i in 0..=20 {
+                        let s = i as f64 / 20.0;
+                        for y in [-0.2, -0.06, -0.01, 0.0, 0.1, 0.28, 0.31] {
+                            let x = State::new(
+                                -1e5 + 3.2e7 * s,
+                                3.1e7 - 3.2e7 * s * s,
+                                0.4 * s - 0.2,
+                                y,
+                            );
+                            let f = if end_stops {
+                                held.rhs::<true>(&x)
+                            } else {
+                                held.rhs::<false>(&x)
+                            };
+                            match f {
+                                Ok(f) => {
+                                    let want = p.rhs(&x, u, d, f_load);
+                                    assert_eq!(
+                                        f.map(f64::to_bits),
+                                        want.map(f64::to_bits),
+                                        "u {u}, d {d}, F_load {f_load}, x {x:?}"
+                                    );
+                                    assert!(p.in_stroke(y) && !p.in_contact(y));
+                                    same += 1;
+                                }
+                                Err(Beyond::Stop) => {
+                                    assert!(end_stops && p.in_contact(y));
+                                    stops += 1;
+                                }
+                                Err(Beyond::Stroke) => {
+                                    assert!(!end_stops && !p.in_stroke(y));
+                                    strokes += 1;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            same > 1000 && stops > 100 && strokes > 100,
+            "{same} {stops} {strokes}"
+        );
+    }
+
+    /// Held does not serve the features it leaves out.
+    #[test]
+    fn held_only_for_the_papers_orifice_without_cavitation() {
+        let two_way = Params {
+            orifice: Orifice::TwoWay,
+            ..Params::NOMINAL
+        };
+        let cavitation = Params {
+            cavitation: true,
+            ..Params::NOMINAL
+        };
+        assert!(two_way.held(0.01, 0.0, 0.0).is_none());
+        assert!(cavitation.held(0.01, 0.0, 0.0).is_none());
+        assert!(Params::NOMINAL.held(0.01, 0.0, 0.0).is_some());
     }
 }

@@ -149,8 +149,11 @@ pub enum Failure {
 /// against a stroke end with the valve open, averages steps of microseconds;
 /// an average below 0.1 µs means the call would run for minutes.
 pub fn work_budget(span: f64) -> u64 {
-    100_000 + (span / 1e-7).min(1e12) as u64
+    WORK_BUDGET_BASE + (span / 1e-7).min(1e12) as u64
 }
+
+/// The constant part of [`work_budget`], its least value.
+const WORK_BUDGET_BASE: u64 = 100_000;
 
 impl Failure {
     /// The last good time (where the state was left).
@@ -232,7 +235,10 @@ impl<const N: usize> Dopri5<N> {
     fn err_norm(&self, x: &SVector<f64, N>, xn: &SVector<f64, N>, e: &SVector<f64, N>) -> f64 {
         let mut s = 0.0;
         for i in 0..N {
-            let sc = self.atol * self.nominal[i] + self.rtol * x[i].abs().max(xn[i].abs());
+            // max(|x_i|, |xn_i|) by one comparison: `x` is finite, and a
+            // trial with a non-finite `xn` is rejected whatever its norm.
+            let (a, b) = (x[i].abs(), xn[i].abs());
+            let sc = self.atol * self.nominal[i] + self.rtol * if b > a { b } else { a };
             let r = e[i] / sc;
             s += r * r;
         }
@@ -320,7 +326,6 @@ impl<const N: usize> Dopri5<N> {
             self.h = self.initial_step(&mut f, t0, x, &k1);
         }
         let mut t = t0;
-        let budget = work_budget(t1 - t0);
         let mut trials = 0u64;
         loop {
             let remaining = t1 - t;
@@ -328,14 +333,24 @@ impl<const N: usize> Dopri5<N> {
                 return Ok(());
             }
             trials += 1;
-            if trials > budget {
-                return Err(Failure::WorkLimit { t, trials: budget });
+            // The budget is at least its constant part: it is worked out
+            // only past that (rarely), not at every call.
+            if trials > WORK_BUDGET_BASE {
+                let budget = work_budget(t1 - t0);
+                if trials > budget {
+                    return Err(Failure::WorkLimit { t, trials: budget });
+                }
             }
-            let h_ctrl = self.h.min(self.max_step);
+            // min and max by comparison: h, max_step and t are finite here.
+            let h_ctrl = if self.max_step < self.h {
+                self.max_step
+            } else {
+                self.h
+            };
             let last = remaining <= h_ctrl
                 || (remaining <= STRETCH * h_ctrl && remaining <= self.max_step);
             let h = if last { remaining } else { h_ctrl };
-            let h_min = 1e-12 * t.abs().max(1.0);
+            let h_min = 1e-12 * if t.abs() > 1.0 { t.abs() } else { 1.0 };
             if !last && h < h_min {
                 // The solution runs into a singularity (e.g. a chamber volume
                 // going to 0): steps would shrink forever.
@@ -346,7 +361,11 @@ impl<const N: usize> Dopri5<N> {
             self.stats.rhs = self.stats.rhs.saturating_add(6);
             let err = self.err_norm(x, &xn, &e);
 
-            let finite = err.is_finite() && xn.iter().all(|v| v.is_finite());
+            // Whether err and every xn_i are finite, by one comparison:
+            // v·0 is ±0 for a finite v and NaN for an infinite or NaN one, so
+            // the sum is 0 exactly when all are finite (cheaper than a test
+            // of the bits of each).
+            let finite = xn.iter().fold(err * 0.0, |z, &v| z + v * 0.0) == 0.0;
             let ok_domain = finite && inside(&xn);
             if !ok_domain {
                 self.stats.rejected = self.stats.rejected.saturating_add(1);
