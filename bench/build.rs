@@ -9,6 +9,7 @@ fn main() {
     println!("cargo:rerun-if-env-changed=CC");
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("OUT_DIR"));
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    println!("cargo:rerun-if-changed=c/plant_nomenclature.h");
     let mut objs = Vec::new();
     for name in ["rk4_plant", "dopri5_plant"] {
         let src = format!("c/{name}.c");

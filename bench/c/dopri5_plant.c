@@ -22,25 +22,12 @@
  * with -ffp-contract=off (no fused multiply-add, as the Rust build). */
 #include <math.h>
 
+#include "plant_nomenclature.h"
+
 /* The FMU's elementary functions (defined in bench/src/c_dopri5.rs). */
 double fmu_bench_exp(double x);
 double fmu_bench_ln(double x);
 double fmu_bench_pow(double x, double y);
-
-/* Nomenclature (SI; u in A). */
-#define B 2.2e9     /* bulk modulus [Pa] */
-#define PS 300e5    /* supply pressure [Pa] */
-#define PR 1e5      /* return pressure [Pa] */
-#define M_TOT 70.0  /* m + m0 [kg] */
-#define S1 3.1e-3   /* piston area, chamber 1 [m^2] */
-#define S2 1.5e-3   /* piston area, chamber 2 [m^2] */
-#define V0 0.458e-3 /* chamber volume at y = 0 [m^3] */
-#define BF 590.0    /* viscous friction b [kg/s] */
-#define KV 1.46e-5  /* valve flow gain k */
-#define ALPHA 4.605e-13
-#define GAMMA 10622.0
-
-static double root(double dp) { return dp > 0.0 ? sqrt(dp) : 0.0; }
 
 /* dx/dt for x = [P1, P2, v, y]: eqs. (1a)-(1d) with the flows (2)-(3). */
 static inline void rhs(double kl, double u, double d, const double x[4], double f[4]) {
