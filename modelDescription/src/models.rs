@@ -41,29 +41,30 @@ pub fn project_identity() -> Identity {
     }
 }
 
-/// The model's documentation as `cargo fmu build` packs it, from the
-/// cdylib's `[package.metadata.fmu]` (read with `cargo metadata`).
-fn doc(package: &str) -> Doc {
+/// The workspace's `cargo metadata`, where each model's documentation is
+/// declared (its cdylib's `[package.metadata.fmu]`, as `cargo fmu build` packs it).
+fn workspace_metadata() -> serde_json::Value {
     let manifest = concat!(env!("CARGO_MANIFEST_DIR"), "/../Cargo.toml");
-    let meta = crate::licenses::metadata_all(std::path::Path::new(manifest))
-        .unwrap_or_else(|e| panic!("cargo metadata of the workspace: {e}"));
-    crate::model_crate::Package::find(&meta, package)
-        .and_then(|p| p.doc())
-        .unwrap_or_else(|e| panic!("{package}: {e}"))
+    crate::licenses::metadata_all(std::path::Path::new(manifest))
+        .unwrap_or_else(|e| panic!("cargo metadata of the workspace: {e}"))
 }
 
-fn entry<M: fmi_layer::Model>(key: &'static str, package: &str, with_doc: bool) -> WorkspaceFmu {
+/// One model, with its documentation read from `meta` if given.
+fn entry<M: fmi_layer::Model>(
+    key: &'static str,
+    package: &str,
+    meta: Option<&serde_json::Value>,
+) -> WorkspaceFmu {
+    let doc = match meta {
+        Some(meta) => crate::model_crate::Package::find(meta, package)
+            .and_then(|p| p.doc())
+            .unwrap_or_else(|e| panic!("{package}: {e}")),
+        None => Doc::default(),
+    };
     WorkspaceFmu {
         key,
         cargo_lib: format!("lib{}.so", package.replace('-', "_")),
-        fmu: Fmu::of::<M>(
-            package,
-            if with_doc {
-                doc(package)
-            } else {
-                Doc::default()
-            },
-        ),
+        fmu: Fmu::of::<M>(package, doc),
     }
 }
 
@@ -78,9 +79,12 @@ pub fn names() -> Vec<WorkspaceFmu> {
 }
 
 fn list(with_doc: bool) -> Vec<WorkspaceFmu> {
+    // One `cargo metadata` for all the models.
+    let meta = with_doc.then(workspace_metadata);
+    let meta = meta.as_ref();
     vec![
-        entry::<fmu_plant::Plant>("plant", "hydraulic-servo", with_doc),
-        entry::<fmu_controller::Controller>("controller", "integral-smc", with_doc),
-        entry::<fmu_dahlquist::Dahlquist>("dahlquist", "dahlquist", with_doc),
+        entry::<fmu_plant::Plant>("plant", "hydraulic-servo", meta),
+        entry::<fmu_controller::Controller>("controller", "integral-smc", meta),
+        entry::<fmu_dahlquist::Dahlquist>("dahlquist", "dahlquist", meta),
     ]
 }
