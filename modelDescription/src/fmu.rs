@@ -19,7 +19,8 @@ pub struct Fmu {
     pub xml: fn(Fmi, &Identity, &str, &str) -> Result<String, String>,
     /// documentation/variables.md.
     pub markdown: fn() -> String,
-    /// documentation/index.html of a version, given the licence files' names.
+    /// documentation/index.html of a version (the doc's notes and page taken
+    /// in that version), given the licence files' names.
     pub html: fn(&Doc, &Identity, &[String], Fmi) -> Result<String, String>,
     pub doc: Doc,
 }
@@ -38,17 +39,15 @@ pub struct Doc {
 }
 
 impl Doc {
-    /// The notes and the page as the FMU of version `fmi` ships them
-    /// ([`crate::versioned`]).
-    pub fn for_version(&self, fmi: Fmi) -> Result<Doc, String> {
-        let v = |what: &str, text: &str| {
-            crate::versioned::for_version(text, fmi).map_err(|e| format!("{what}: {e}"))
-        };
-        Ok(Doc {
-            notes: v("the README", &self.notes)?,
-            page: v("documentation/page.html", &self.page)?,
-            attachments: self.attachments.clone(),
-        })
+    /// The notes as the FMU of version `fmi` ships them ([`crate::versioned`]).
+    pub fn notes_for(&self, fmi: Fmi) -> Result<String, String> {
+        crate::versioned::for_version(&self.notes, fmi).map_err(|e| format!("the README: {e}"))
+    }
+
+    /// The page's sections as the FMU of version `fmi` shows them.
+    pub fn page_for(&self, fmi: Fmi) -> Result<String, String> {
+        crate::versioned::for_version(&self.page, fmi)
+            .map_err(|e| format!("documentation/page.html: {e}"))
     }
 }
 
@@ -71,7 +70,8 @@ impl Fmu {
                     licences,
                     identity: id,
                 };
-                crate::page::page(M::info(), &doc.notes, &doc.page, &links, fmi)
+                let (notes, page) = (doc.notes_for(fmi)?, doc.page_for(fmi)?);
+                crate::page::page(M::info(), &notes, &page, &links, fmi)
             },
             doc,
         }

@@ -129,8 +129,7 @@ fn files(req: &Request, archive: &Archive) -> Result<Vec<Entry>, String> {
         licences.insert(0, licenses::entry_point(fmu.model_identifier, id));
     }
     let names: Vec<String> = licences.iter().map(|(n, _)| n.clone()).collect();
-    let doc = fmu.doc.for_version(version.fmi)?;
-    let html = (fmu.html)(&doc, id, &names, version.fmi)?;
+    let html = (fmu.html)(&fmu.doc, id, &names, version.fmi)?;
     let licence_files = licences
         .into_iter()
         .map(|(name, data)| (format!("documentation/licenses/{name}"), data, 0o644));
@@ -157,7 +156,7 @@ fn files(req: &Request, archive: &Archive) -> Result<Vec<Entry>, String> {
         ),
         (
             "documentation/model.md".into(),
-            doc.notes.as_bytes().to_vec(),
+            fmu.doc.notes_for(version.fmi)?.into_bytes(),
             0o644,
         ),
         (
