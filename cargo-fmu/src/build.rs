@@ -42,6 +42,22 @@ struct Target {
     workspace_root: PathBuf,
 }
 
+/// A package's library target (`cargo metadata`): its crate name, with `_`
+/// for `-`, and its crate types.
+fn library(p: &Value) -> Option<(String, Vec<&str>)> {
+    p["targets"].as_array()?.iter().find_map(|t| {
+        let types: Vec<&str> = t["crate_types"]
+            .as_array()?
+            .iter()
+            .filter_map(Value::as_str)
+            .collect();
+        types
+            .iter()
+            .any(|k| ["lib", "rlib", "cdylib", "dylib", "staticlib"].contains(k))
+            .then(|| (t["name"].as_str().unwrap_or("").replace('-', "_"), types))
+    })
+}
+
 fn find_package(manifest: &Path, package: Option<&str>) -> Result<Target, String> {
     let text = output(
         Command::new(cargo())
@@ -57,17 +73,9 @@ fn find_package(manifest: &Path, package: Option<&str>) -> Result<Target, String
     let meta: Value = serde_json::from_str(&text).map_err(|e| format!("cargo metadata: {e}"))?;
     let packages: Vec<&Value> = meta["packages"].as_array().into_iter().flatten().collect();
     let cdylib = |p: &&Value| -> Option<String> {
-        p["targets"].as_array().into_iter().flatten().find_map(|t| {
-            let kinds: Vec<&str> = t["crate_types"]
-                .as_array()
-                .into_iter()
-                .flatten()
-                .filter_map(Value::as_str)
-                .collect();
-            kinds
-                .contains(&"cdylib")
-                .then(|| t["name"].as_str().unwrap_or("").replace('-', "_"))
-        })
+        library(p)
+            .filter(|(_, types)| types.contains(&"cdylib"))
+            .map(|(name, _)| name)
     };
     let canonical =
         std::fs::canonicalize(manifest).map_err(|e| format!("{}: {e}", manifest.display()))?;
@@ -107,13 +115,8 @@ fn find_package(manifest: &Path, package: Option<&str>) -> Result<Target, String
              and fmi_layer::export_fmu!(YourModel) in src/lib.rs"
         )
     })?;
-    let has_rlib = chosen["targets"].as_array().into_iter().flatten().any(|t| {
-        t["crate_types"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .any(|k| k == "rlib" || k == "lib")
-    });
+    let has_rlib =
+        library(chosen).is_some_and(|(_, types)| types.iter().any(|k| *k == "rlib" || *k == "lib"));
     let package_manifest = PathBuf::from(chosen["manifest_path"].as_str().unwrap_or(""));
     let package_dir = package_manifest
         .parent()
