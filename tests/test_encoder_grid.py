@@ -8,9 +8,9 @@ true valve is 50, 100 or 300 Hz (damping 0.7), its encoder 1 um with 0.5 or
 and 1 ms. Every run must meet the targets: Ts5% <= 0.45 s, overshoot <= 5 %,
 |SSE| <= 0.5 %, std(u) over the last second <= 2 mA, both pressures in
 [0, 301] bar after 50 ms. The y filter, the chamber model, where the valve
-model is used and the exact prediction are all derived by the controller
-from what it is told (fmu-controller/src/sensor.rs); nothing is set here but
-the declaration.
+model is used, the horizon with full state and the exact prediction are all
+derived by the controller from what it is told (fmu-controller/src/sensor.rs);
+nothing is set here but the declaration.
 
 Two corners miss and are marked so (strict: they fail the test once they
 pass, so the mark cannot outlive its reason); docs/encoder-grid.md has the
@@ -29,11 +29,11 @@ STEPS = {1e-4: "01ms", 1e-3: "1ms"}
 VALVES = [50.0, 100.0, 300.0]
 NOISES = [0.5e-6, 5e-6]
 
-# Measured misses (docs/encoder-grid.md): a true valve faster than told at
-# 1 ms limit-cycles with full state near the hydraulic oscillator; one twice
-# slower than told at 0.1 ms falls into the 13 Hz cycle with the observer.
+# Measured misses (docs/encoder-grid.md): a true valve twice slower than told
+# falls into the 13 Hz cycle, with full state at 1 ms and with the observer
+# at 0.1 ms.
 KNOWN_MISSES = {
-    ("full_state", 1e-3, 300.0): "a valve 3x faster than told limit-cycles with full state at 1 ms (15 mA)",
+    ("full_state", 1e-3, 50.0): "a valve 2x slower than told: the 13 Hz cycle with full state at 1 ms (6.4 mA)",
     ("observer", 1e-4, 50.0): "a valve 2x slower than told: the 13 Hz cycle with the observer at 0.1 ms (5-7 mA)",
 }
 

@@ -350,6 +350,13 @@ impl SpoolModel {
         )
     }
 
+    /// The spool's lag [s]: the area between a unit step of the command and
+    /// the opening that follows it, ∫_0^∞ (1 − x_v) dt = 2ζ/ω (the limit of
+    /// I1 of [`SpoolModel::integrals`]).
+    pub fn lag(&self) -> f64 {
+        2.0 * self.zeta / self.omega
+    }
+
     /// The spool `(x_v, w_v)` after `t` under the held command `u`.
     pub fn advance(&self, spool: [f64; 2], u: f64, t: f64) -> [f64; 2] {
         let m = self.transition(t);

@@ -366,6 +366,10 @@ impl Controller {
         };
         // With a spool, at least valve_horizon.
         match self.law_spool() {
+            // Derived from the told valve with full state (sensor.rs).
+            Some(sm) if self.full_state_declared() => {
+                h.max(sensor::full_state_horizon(&sm, period))
+            }
             Some(_) => h.max(self.params.valve_horizon),
             None => h,
         }
@@ -435,6 +439,17 @@ impl Controller {
         self.declared()
             && self.params.sensor().is_declared()
             && self.params.feedback == Feedback::Observer as i32
+            && self.params.is_implicit()
+    }
+
+    /// Whether a real position sensor is declared for the implicit law
+    /// with full-state feedback: then the horizon of the spool model is
+    /// derived from the told valve and the step (`sensor.rs`).
+    #[inline(always)]
+    fn full_state_declared(&self) -> bool {
+        self.declared()
+            && self.params.sensor().is_declared()
+            && self.params.feedback == Feedback::FullState as i32
             && self.params.is_implicit()
     }
 
@@ -1620,7 +1635,7 @@ static VARIABLES: &[Variable<Controller>] = &[
         .min(0.0).real("Hz", 0.0, field!(params.valve_bandwidth)),
     parameter("valve_damping", "Nominal damping ratio of the spool (design; used with valve_bandwidth > 0; > 0).")
         .min(0.0).real("1", 0.7, field!(params.valve_damping)),
-    parameter("valve_horizon", "Shortest prediction horizon of the implicit law with valve_bandwidth > 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool's lag over it.")
+    parameter("valve_horizon", "Shortest prediction horizon of the implicit law with valve_bandwidth > 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool's lag over it. With full-state feedback and a declared sensor (y_resolution or y_noise > 0) the horizon is derived instead: 2*valve_damping/(2*pi*valve_bandwidth) + 1.5 h.")
         .min(0.0).real("s", VALVE_HORIZON, field!(params.valve_horizon)),
 
     parameter("y_filter", "Time constant of a first-order low-pass filter of y before the observer of the implicit law (discretization = implicit; >= 0, 0 = none): it spreads a quantization step or a noise sample of y over y_filter, instead of differentiating it within one sample.")

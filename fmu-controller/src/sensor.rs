@@ -1,12 +1,11 @@
 //! The declared position sensor (`y_resolution`, `y_noise`) and what the
-//! implicit law's observer derives from it: the filter of y, and where the
-//! valve model is used.
+//! implicit law derives from it: the observer's chamber pressures and filter
+//! of y, where the valve model is used, and the horizon with full state.
 //!
 //! With `y_resolution = y_noise = 0` (the defaults: an ideal sensor) nothing
 //! here is used and the controller is bit-identical to the one without these
-//! parameters. With a real sensor declared, and feedback = observer with the
-//! implicit law, three things follow from the declared sensor and valve,
-//! none tuned by hand:
+//! parameters. With a real sensor declared and the implicit law, these
+//! follow from the declared sensor and valve, none tuned by hand:
 //!
 //! # 1. The chamber pressures (always, with a real sensor)
 //! The law's valve gains G± (2)–(3) take the chamber pressures. Without
@@ -49,7 +48,34 @@
 //! model misses only valves faster than told; at 0.5 ms (0.31, Euler
 //! prediction) the static valve settles in none and the spool model in 34.
 //!
-//! # 3. The filter of y, from the declared noise (with the spool model)
+//! # 3. The horizon with full state (with the spool model)
+//! The law with the spool model puts σ on the switching law at the end of
+//! its horizon H, with the opening following the told lag over it. A true
+//! valve faster than told gives more of its opening within H than the law
+//! counts on, one slower gives less; the fixed `valve_horizon` of 3 ms is
+//! the compromise at one step only. With full state and the sensor declared
+//! the horizon is derived from the told valve and the step instead:
+//!
+//! ```text
+//!   H = 2ζ/ω + 1.5·h
+//! ```
+//!
+//! the told spool's lag (the area between a command step and the opening,
+//! [`SpoolModel::lag`]; 2.23 ms for 100 Hz / 0.7) and one and a half
+//! samples past it: the hold's mean delay h/2 and the sample on which the
+//! next command acts. Measured over the grid (true valve 50–300 Hz, damping
+//! 0.5–0.9, noise 0–5 µm, 0–1 bar; 432 runs per step): with the fixed 3 ms
+//! 414, 414, 414 and 312 meet every target at 0.1, 0.2, 0.5 and 1 ms; with
+//! this H 432, 432, 414 and 396. At 1 ms a longer H (4 ms) keeps valves
+//! faster than told from the hydraulic oscillator's limit cycle and a
+//! shorter one (2 ms) the 50 Hz valve from the 13 Hz cycle; no H serves
+//! both there. The coefficient of h, over the 36 valve and noise cases per
+//! step: 1 gives 36, 36, 34, 28 of 36; 1.5 gives 36, 36, 34, 32; 2 gives
+//! 36, 34, 34, 28. The observer keeps `valve_horizon`: its filter of y is
+//! set from the horizon (section 4), and a shorter one passes more noise
+//! to u (2.2–2.6 mA at 5 µm, 0.1 and 0.2 ms).
+//!
+//! # 4. The filter of y, from the declared noise (with the spool model)
 //! The observer differentiates y. A first-order filter τ·ẏ_f = y − y_f of
 //! a white noise of rms σ_y moves y_f by (y − y_f)·h/τ per sample, a
 //! velocity noise of rms σ_y/τ whatever h is. The rounding to a resolution
@@ -102,7 +128,7 @@ impl Sensor {
     }
 
     /// σ_y [m]: sqrt(noise² + q²), the noise and one quantum (see the
-    /// module's section 3).
+    /// module's section 4).
     pub fn rms(&self) -> f64 {
         (self.noise * self.noise + self.resolution * self.resolution).sqrt()
     }
@@ -119,6 +145,15 @@ pub fn uses_valve_model(spool: &SpoolModel, h: f64) -> bool {
 /// Whether the spool model is used at the sampling period `h` (full state).
 pub fn full_state_uses_valve_model(spool: &SpoolModel, h: f64) -> bool {
     spool.omega * h < VALVE_MODEL_OMEGA_H_FULL_STATE
+}
+
+/// The coefficient of h in the full-state horizon (the module's section 3).
+pub const FULL_STATE_HORIZON_SAMPLES: f64 = 1.5;
+
+/// The law's horizon [s] with full state, the sensor declared and the spool
+/// model `spool`, at the sampling period `h`: 2ζ/ω + 1.5·h.
+pub fn full_state_horizon(spool: &SpoolModel, h: f64) -> f64 {
+    spool.lag() + FULL_STATE_HORIZON_SAMPLES * h
 }
 
 /// ∂u/∂v [A·s/m] of the law with the spool model over the horizon `horizon`,

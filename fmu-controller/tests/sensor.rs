@@ -191,14 +191,21 @@ fn us(c: &mut Controller, h: f64, n: usize) -> Vec<u64> {
 }
 
 #[test]
-fn a_declared_sensor_changes_the_full_state_law_only_at_long_steps() {
-    // Full state below omega*h = 1 (0.1 ms, 1 ms): declared or not, the
-    // same bits; at 2 ms the static valve with the exact prediction.
-    for (h, n) in [(1e-4, 3000), (1e-3, 300)] {
-        let a = us(&mut controller(Feedback::FullState, false, true), h, n);
-        let b = us(&mut controller(Feedback::FullState, true, true), h, n);
-        assert_eq!(a, b, "h = {h}");
-    }
+fn a_declared_sensor_changes_the_full_state_law_by_its_horizon_and_at_long_steps() {
+    // Full state below omega*h = 1: declared, the law is the undeclared one
+    // with valve_horizon = 2*zeta/omega + 1.5 h (100 Hz / 0.7: 2.228 ms +
+    // 1.5 h), bit for bit, and not the one with the 3 ms default (at the
+    // DefaultExperiment's step, which the first sample predicts over); at
+    // 2 ms the static valve with the exact prediction.
+    let (h, n) = (1e-4, 3000);
+    let lag = 2.0 * 0.7 / (2.0 * std::f64::consts::PI * 100.0);
+    let mut told = controller(Feedback::FullState, false, true);
+    set_real(&mut told, "valve_horizon", lag + 1.5 * h);
+    let a = us(&mut told, h, n);
+    let b = us(&mut controller(Feedback::FullState, true, true), h, n);
+    assert_eq!(a, b);
+    let c = us(&mut controller(Feedback::FullState, false, true), h, n);
+    assert_ne!(b, c);
     let a = us(&mut controller(Feedback::FullState, false, true), 2e-3, 300);
     let b = us(&mut controller(Feedback::FullState, true, true), 2e-3, 300);
     assert_ne!(a, b);
@@ -369,4 +376,24 @@ fn the_chamber_model_does_not_panic_on_parameters_it_would_refuse() {
     };
     let p = cm.advance([150e5; 2], 0.1, -4e-3, 20e3, 1e-5);
     assert!(p.iter().all(|x| x.is_finite()), "{p:?}");
+}
+
+/// The spool's lag 2ζ/ω is the limit of I1, the area between a command step
+/// and the opening, computed by RK4 of the spool's equation over 0.3 s.
+#[test]
+fn the_spool_lag_is_the_limit_of_its_integral_deficit() {
+    for zeta in [0.5, 0.7, 0.9] {
+        for hz in [50.0, 100.0, 300.0] {
+            let sm = SpoolModel {
+                omega: 2.0 * std::f64::consts::PI * hz,
+                zeta,
+            };
+            let i1 = i1_rk4(sm.omega, zeta, 0.3, 300_000);
+            assert!(
+                (sm.lag() - i1).abs() < 1e-9,
+                "{hz} Hz / {zeta}: {} vs {i1}",
+                sm.lag()
+            );
+        }
+    }
 }

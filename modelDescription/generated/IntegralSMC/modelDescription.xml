@@ -279,7 +279,7 @@
     <ScalarVariable name="valve_damping" valueReference="51" description="Nominal damping ratio of the spool (design; used with valve_bandwidth &gt; 0; &gt; 0)." causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" start="0.7"/>
     </ScalarVariable>
-    <ScalarVariable name="valve_horizon" valueReference="52" description="Shortest prediction horizon of the implicit law with valve_bandwidth &gt; 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool&apos;s lag over it." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="valve_horizon" valueReference="52" description="Shortest prediction horizon of the implicit law with valve_bandwidth &gt; 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool&apos;s lag over it. With full-state feedback and a declared sensor (y_resolution or y_noise &gt; 0) the horizon is derived instead: 2*valve_damping/(2*pi*valve_bandwidth) + 1.5 h." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.003"/>
     </ScalarVariable>
     <ScalarVariable name="y_filter" valueReference="53" description="Time constant of a first-order low-pass filter of y before the observer of the implicit law (discretization = implicit; &gt;= 0, 0 = none): it spreads a quantization step or a noise sample of y over y_filter, instead of differentiating it within one sample." causality="parameter" variability="fixed" initial="exact">
