@@ -7,14 +7,10 @@ true valve is 50, 100 or 300 Hz (damping 0.7), its encoder 1 um with 0.5 or
 5 um rms noise, its pressure sensors 0.5 bar rms. Both feedbacks, h = 0.1 ms
 and 1 ms. Every run must meet the targets: Ts5% <= 0.45 s, overshoot <= 5 %,
 |SSE| <= 0.5 %, std(u) over the last second <= 2 mA, both pressures in
-[0, 301] bar after 50 ms. The y filter, the chamber model, where the valve
-model is used, the horizon with full state and the exact prediction are all
-derived by the controller from what it is told (fmu-controller/src/sensor.rs);
-nothing is set here but the declaration.
-
-Two corners miss and are marked so (strict: they fail the test once they
-pass, so the mark cannot outlive its reason); docs/encoder-grid.md has the
-whole grid and the reasons.
+[0, 301] bar after 50 ms. The chamber model, the law's sampling period and
+the exact prediction are all derived by the controller from what it is told
+(fmu-controller/src/sensor.rs); nothing is set here but the declaration.
+docs/encoder-grid.md has the whole grid.
 """
 
 import copy
@@ -28,14 +24,6 @@ BAR = 1e5
 STEPS = {1e-4: "01ms", 1e-3: "1ms"}
 VALVES = [50.0, 100.0, 300.0]
 NOISES = [0.5e-6, 5e-6]
-
-# Measured misses (docs/encoder-grid.md): a true valve twice slower than told
-# falls into the 13 Hz cycle, with full state at 1 ms and with the observer
-# at 0.1 ms.
-KNOWN_MISSES = {
-    ("full_state", 1e-3, 50.0): "a valve 2x slower than told: the 13 Hz cycle with full state at 1 ms (6.4 mA)",
-    ("observer", 1e-4, 50.0): "a valve 2x slower than told: the 13 Hz cycle with the observer at 0.1 ms (5-7 mA)",
-}
 
 
 def _case(fb, h, f, noise):
@@ -83,9 +71,7 @@ def misses(r):
 
 
 @pytest.mark.parametrize("case", [
-    pytest.param(c, id=f"{c[0]}-h{c[1]:g}-{c[2]:g}Hz-{1e6 * c[3]:g}um",
-                 marks=[pytest.mark.xfail(reason=KNOWN_MISSES[c[:3]], strict=True)] if c[:3] in KNOWN_MISSES else [])
-    for c in CASES])
+    pytest.param(c, id=f"{c[0]}-h{c[1]:g}-{c[2]:g}Hz-{1e6 * c[3]:g}um") for c in CASES])
 def test_the_grid_meets_the_targets(runs, case):
     r = runs[case]
     missed = misses(r)

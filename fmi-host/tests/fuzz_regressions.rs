@@ -103,9 +103,9 @@ fn a_state_asking_for_a_long_catch_up_is_refused() {
     let mut s = inst.get_state().unwrap();
     let good = inst.serialize(s).unwrap();
     inst.free_state(&mut s).unwrap();
-    // h_prev is the 8th of the 16 reals that, with two booleans, end the
-    // model's payload, the last thing in the serialized state.
-    let at = good.len() - 2 - 9 * 8;
+    // h_prev is the 8th of the 19 reals that, with two booleans and a
+    // count, end the model's payload, the last thing in the serialized state.
+    let at = good.len() - 8 - 2 - 12 * 8;
     assert_eq!(
         f64::from_le_bytes(good[at..at + 8].try_into().unwrap()),
         1e-4

@@ -125,7 +125,7 @@ pub struct Sample {
 }
 
 /// The law's answer for one sampling period.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Step {
     /// σ_k of (6) [Pa].
     pub sigma: f64,
@@ -137,7 +137,7 @@ pub struct Step {
 }
 
 /// The parts of the one-step prediction that do not depend on u.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Prediction {
     /// σ_k [Pa].
     pub sigma: f64,
@@ -348,13 +348,6 @@ impl SpoolModel {
             -(m[1][0] + 2.0 * z * w * (m[0][0] - 1.0)) / w2,
             -(m[1][1] - 1.0 + 2.0 * z * w * m[0][1]) / w2,
         )
-    }
-
-    /// The spool's lag [s]: the area between a unit step of the command and
-    /// the opening that follows it, ∫_0^∞ (1 − x_v) dt = 2ζ/ω (the limit of
-    /// I1 of [`SpoolModel::integrals`]).
-    pub fn lag(&self) -> f64 {
-        2.0 * self.zeta / self.omega
     }
 
     /// The spool `(x_v, w_v)` after `t` under the held command `u`.

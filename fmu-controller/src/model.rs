@@ -218,6 +218,11 @@ pub struct State {
     /// The mean valve opening the law assumed over the last step [A]: the
     /// chamber model's known input over the catch-up.
     pub opening_prev: f64,
+    /// The law's answer at its last sample, held while `hold_left > 0`.
+    pub held: implicit::Step,
+    /// Communication steps left over which the law's last command is held
+    /// (its sampling period is longer than the step: `sensor.rs`).
+    pub hold_left: u64,
 }
 
 /// The paper's controller as an FMI 2.0 Co-Simulation model.
@@ -345,13 +350,33 @@ impl Controller {
             .get_or(self.params.generation(), || self.params.config())
     }
 
-    /// The period the implicit law predicts over: the last communication
-    /// step, or the DefaultExperiment's before the first step.
+    /// The period the implicit law predicts over: the time since its last
+    /// sample, or before the first step the DefaultExperiment's step times
+    /// the law's samples at it.
     fn sampling_period(&self) -> f64 {
         if self.state.h_prev > 0.0 {
             self.state.h_prev
         } else {
-            INFO.default_experiment.step_size
+            let h = INFO.default_experiment.step_size;
+            h * self.law_samples(h) as f64
+        }
+    }
+
+    /// The communication steps of `h` per sample of the implicit law: 1,
+    /// except with a real sensor and a valve declared, where the law samples
+    /// at the shortest multiple of h over which the told valve responds
+    /// (`sensor.rs`).
+    #[inline(always)]
+    fn law_samples(&self, h: f64) -> u64 {
+        if !self.declared() {
+            return 1;
+        }
+        let p = &self.params;
+        match p.spool_model() {
+            Some(sm) if p.sensor().is_declared() && p.is_implicit() => {
+                sensor::law_samples(&sm, h, p.feedback == Feedback::Observer as i32)
+            }
+            _ => 1,
         }
     }
 
@@ -366,10 +391,6 @@ impl Controller {
         };
         // With a spool, at least valve_horizon.
         match self.law_spool() {
-            // Derived from the told valve with full state (sensor.rs).
-            Some(sm) if self.full_state_declared() => {
-                h.max(sensor::full_state_horizon(&sm, period))
-            }
             Some(_) => h.max(self.params.valve_horizon),
             None => h,
         }
@@ -416,6 +437,10 @@ impl Controller {
             h,
         };
         self.law_memo.get_or(key, || {
+            if self.state.hold_left > 0 {
+                // Between the law's samples: its last answer, held.
+                return Some((self.state.held, implicit::Prediction::default()));
+            }
             let obs = self.current_observer();
             let cfg = self.config()?;
             let sample = self.implicit_sample(self.params.feedback()?, &obs);
@@ -442,60 +467,26 @@ impl Controller {
             && self.params.is_implicit()
     }
 
-    /// Whether a real position sensor is declared for the implicit law
-    /// with full-state feedback: then the horizon of the spool model is
-    /// derived from the told valve and the step (`sensor.rs`).
-    #[inline(always)]
-    fn full_state_declared(&self) -> bool {
-        self.declared()
-            && self.params.sensor().is_declared()
-            && self.params.feedback == Feedback::FullState as i32
-            && self.params.is_implicit()
-    }
-
-    /// The spool model the law predicts with at the current sampling
-    /// period: the nominal spool, except with a real sensor declared where
-    /// the static valve is the better model (ω·h ≥ 1/4 with the observer,
-    /// ≥ 1 with full state; `sensor.rs`).
+    /// The spool model the law predicts with: the nominal spool, except
+    /// with a real sensor declared, where the law samples slowly enough for
+    /// the static valve (`sensor.rs`).
     #[inline(always)]
     fn law_spool(&self) -> Option<SpoolModel> {
         if !self.declared() {
             return self.params.spool_model();
         }
         let p = &self.params;
-        p.spool_model().filter(|sm| {
-            let h = self.sampling_period();
-            if self.real_sensor() {
-                sensor::uses_valve_model(sm, h)
-            } else if p.sensor().is_declared() && p.is_implicit() {
-                sensor::full_state_uses_valve_model(sm, h)
-            } else {
-                true
-            }
-        })
+        if p.sensor().is_declared() && p.is_implicit() {
+            None
+        } else {
+            p.spool_model()
+        }
     }
 
-    /// The filter time constant of y the observer uses [s]: `y_filter` if
-    /// it is set, else, with a real sensor and the spool model, the one
-    /// derived from the sensor (`sensor.rs`), else 0.
+    /// The filter time constant of y the observer uses [s] (`y_filter`).
     #[inline(always)]
     fn y_filter_time(&self) -> f64 {
-        if !self.declared() {
-            return self.params.y_filter;
-        }
-        let p = &self.params;
-        if p.y_filter > 0.0 || !self.real_sensor() {
-            return p.y_filter;
-        }
-        match (self.law_spool(), self.config()) {
-            (Some(sm), Some(cfg)) => {
-                let hyd = p.hydraulics();
-                let g0 = implicit::nominal_gain(&cfg, &hyd) * p.design.s1;
-                let du_dv = sensor::velocity_sensitivity(&p.design, &hyd, &sm, g0, p.valve_horizon);
-                sensor::filter_time(&p.sensor(), du_dv, p.u_max)
-            }
-            _ => 0.0,
-        }
+        self.params.y_filter
     }
 
     /// Whether the law predicts with the exact solution of its linearized
@@ -516,7 +507,7 @@ impl Controller {
             implicit::oscillator_frequency(&p.design, &p.hydraulics()) * self.sampling_period()
                 >= implicit::EXACT_OMEGA_H
         } else {
-            // Full state: together with the static valve (sensor.rs).
+            // Full state: at the law's period, with the static valve (sensor.rs).
             self.law_spool().is_none()
         }
     }
@@ -588,7 +579,9 @@ impl Controller {
     /// (with a real sensor; the state's otherwise) at the current sample.
     fn catch_up(&self) -> (ObserverState, f64, [f64; 2]) {
         let s = &self.state;
-        if !(s.have_prev && self.params.is_implicit()) {
+        // Between the law's samples the observer keeps its last sample's
+        // estimates; it consumes y again at the next one.
+        if !(s.have_prev && self.params.is_implicit()) || s.hold_left > 0 {
             return (s.observer, s.y_filt, s.p_hat);
         }
         let key = ObserverKey {
@@ -941,15 +934,14 @@ impl Controller {
     /// One implicit step: u_k as output at t_k, then y_int(t_k + h)
     /// consistent with it; the observer keeps its estimates at t_k (brought
     /// up to this sample) and the model's Ė under u_k, for the next step.
+    /// Returns the law's answer that u_k came from.
     fn implicit_step(
         &mut self,
         cfg: &Config,
         feedback: Feedback,
         h: f64,
-        log: &mut dyn Log,
-    ) -> Result<(), String> {
+    ) -> Result<implicit::Step, String> {
         substeps(h, self.params.observer_step, "observer_step")?;
-        self.warn_implicit_step(cfg, feedback, h, log);
         // Everything below comes from the state and inputs u_k was read from,
         // and the state is written only at the end: the law is solved once
         // per communication point (the memo's solution), and the u that
@@ -1013,6 +1005,18 @@ impl Controller {
         s.spool = spool;
         // The filter starts at the first sample of y.
         s.y_filt = if s.have_prev { y_filt } else { y_first };
+        Ok(step)
+    }
+
+    /// A communication step between the law's samples: u stays held, and
+    /// the time since the last sample, which the observer catches up over
+    /// at the next one, grows by `h` (refused past [`MAX_SUBSTEPS`]).
+    fn hold_step(&mut self, h: f64) -> Result<(), String> {
+        let span = self.state.h_prev + h;
+        substeps(span, self.params.observer_step, "observer_step")?;
+        let s = &mut *self.state;
+        s.h_prev = span;
+        s.hold_left -= 1;
         Ok(())
     }
 
@@ -1084,12 +1088,14 @@ impl Controller {
             y_filt: self.inputs.y,
             p_hat: [0.5 * (p.hydraulics.ps + p.hydraulics.pr); 2],
             opening_prev: 0.0,
+            held: implicit::Step::default(),
+            hold_left: 0,
         });
     }
 }
 
 /// Names of the saved states, in the order of [`Model::save_state`].
-const STATE_NAMES: [&str; 16] = [
+const STATE_NAMES: [&str; 19] = [
     "y_int",
     "y_hat",
     "v_hat",
@@ -1106,6 +1112,9 @@ const STATE_NAMES: [&str; 16] = [
     "P1_hat",
     "P2_hat",
     "opening_prev",
+    "u_held",
+    "sigma_held",
+    "u_raw_held",
 ];
 
 /// The communication steps where the implicit law is measured to settle
@@ -1145,7 +1154,7 @@ fn too_many_substeps(h: f64, step: f64, name: &str) -> String {
     )
 }
 
-const STATE_MAGIC: &[u8; 8] = b"ISMCst05";
+const STATE_MAGIC: &[u8; 8] = b"ISMCst06";
 
 impl Model for Controller {
     fn info() -> &'static ModelInfo<Self> {
@@ -1219,6 +1228,8 @@ impl Model for Controller {
                 y_filt: 0.0,
                 p_hat: [0.0; 2],
                 opening_prev: 0.0,
+                held: implicit::Step::default(),
+                hold_left: 0,
             }),
             law_memo: Memo::default(),
             observer_memo: Memo::default(),
@@ -1273,10 +1284,21 @@ impl Model for Controller {
             (Some(c), Some(f)) => (c, f),
             _ => return Err(fail("invalid enumeration parameter".to_string())),
         };
+        if self.state.hold_left > 0 {
+            return self.hold_step(h).map_err(fail);
+        }
         let saved = self.state;
         let y = self.inputs.y;
         if self.params.is_implicit() {
-            self.implicit_step(&cfg, feedback, h, log).map_err(fail)?;
+            // The law's sample: its command holds for n steps of h.
+            let n = self.law_samples(h);
+            let held = self
+                .implicit_step(&cfg, feedback, h * n as f64)
+                .map_err(fail)?;
+            self.warn_implicit_step(&cfg, feedback, h, log);
+            let s = &mut *self.state;
+            s.hold_left = n - 1;
+            s.held = held;
         } else {
             self.explicit_step(&cfg, feedback, h, log).map_err(fail)?;
         }
@@ -1298,14 +1320,17 @@ impl Model for Controller {
     /// Inputs and parameters are variables, saved by the layer; this is
     /// the rest: the integral and observer states.
     ///
-    /// Format `ISMCst05`: the magic, the 16 reals of [`STATE_NAMES`] and
-    /// two booleans (`ISMCst04` had 13: the chamber pressures and the last
-    /// opening joined it). What [`Model::load_state`] accepts: every real
-    /// finite, `h_prev >= 0`, and, with the implicit law, `h_prev` within
-    /// [`MAX_SUBSTEPS`] steps of `observer_step` (the catch-up the first
-    /// read runs); a state beyond is refused, not clipped, so the instance
-    /// keeps the state it had. Every state this FMU writes meets the rule
-    /// (`fmi2DoStep` refuses a longer step).
+    /// Format `ISMCst06`: the magic, the 19 reals of [`STATE_NAMES`], two
+    /// booleans and the count `hold_left` (`ISMCst05` had 16 reals and no
+    /// count: the law's held answer joined it, with its own sampling
+    /// period). What [`Model::load_state`] accepts: every real finite
+    /// (`u_raw_held` may be ±∞, the command of a valve without authority),
+    /// `h_prev >= 0`, with the implicit law `h_prev` within [`MAX_SUBSTEPS`]
+    /// steps of `observer_step` (the catch-up the first read runs; while
+    /// `hold_left > 0` each step checks the catch-up it adds), and
+    /// `hold_left <= MAX_SUBSTEPS`; a state beyond is refused, not clipped,
+    /// so the instance keeps the state it had. Every state this FMU writes
+    /// meets the rule (`fmi2DoStep` refuses a longer step).
     fn save_state(&self, w: &mut Writer) {
         w.u64(u64::from_le_bytes(*STATE_MAGIC));
         let s = &self.state;
@@ -1327,21 +1352,38 @@ impl Model for Controller {
             s.p_hat[0],
             s.p_hat[1],
             s.opening_prev,
+            s.held.u,
+            s.held.sigma,
+            s.held.u_raw,
         ]);
         w.bool(s.have_prev);
         w.bool(s.warned_step);
+        w.u64(s.hold_left);
     }
 
     fn load_state(&mut self, r: &mut Reader) -> Result<(), String> {
         if r.u64()? != u64::from_le_bytes(*STATE_MAGIC) {
             return Err("not an IntegralSMC state (bad magic)".to_string());
         }
-        let all: [f64; 16] = r.f64s()?;
+        let all: [f64; 19] = r.f64s()?;
         let have_prev = r.bool()?;
         let warned_step = r.bool()?;
+        let hold_left = r.u64()?;
         r.finish()?;
-        if let Some((x, name)) = all.iter().zip(STATE_NAMES).find(|(x, _)| !x.is_finite()) {
+        let bad = |(x, name): &(&f64, &str)| {
+            if *name == "u_raw_held" {
+                x.is_nan()
+            } else {
+                !x.is_finite()
+            }
+        };
+        if let Some((x, name)) = all.iter().zip(STATE_NAMES).find(bad) {
             return Err(format!("state holds a non-finite {name} = {x}"));
+        }
+        if hold_left as f64 > MAX_SUBSTEPS {
+            return Err(format!(
+                "state holds hold_left = {hold_left}, more than {MAX_SUBSTEPS:e} steps of a held command"
+            ));
         }
         if let Some((name, x)) = INFO.non_finite_settable(self) {
             return Err(format!("state holds a non-finite {name} = {x}"));
@@ -1363,6 +1405,9 @@ impl Model for Controller {
             p1_hat,
             p2_hat,
             opening_prev,
+            u_held,
+            sigma_held,
+            u_raw_held,
         ] = all;
         // h_prev sets the sub-steps of the observer's next catch-up, which
         // the implicit law runs at the first read after the state is set:
@@ -1400,6 +1445,12 @@ impl Model for Controller {
             y_filt,
             p_hat: [p1_hat, p2_hat],
             opening_prev,
+            held: implicit::Step {
+                sigma: sigma_held,
+                u_raw: u_raw_held,
+                u: u_held,
+            },
+            hold_left,
         });
         Ok(())
     }
@@ -1585,13 +1636,13 @@ static VARIABLES: &[Variable<Controller>] = &[
         .min(0.0).real("s", TAU_Z1_DEFAULT, field!(params.tau_z1)),
     parameter("internal_step", "Largest internal integration step: each communication step h is split into ceil(h/internal_step) equal sub-steps.")
         .min(1e-9).real("s", 1e-6, field!(params.internal_step)),
-    output("u", "Valve current u_k, saturated per (4); direct feedthrough, held over the communication step.")
+    output("u", "Valve current u_k, saturated per (4); direct feedthrough, held over the communication step. With the implicit law and a real sensor and valve declared (y_resolution or y_noise > 0, valve_bandwidth > 0), the law samples at the shortest multiple of the step over which the told valve responds and u is held between its samples.")
         .depends_on(ALL_INPUTS).initial_depends_on(U_INIT).real_out("A", Controller::output_u),
-    output("sigma", "Sliding surface sigma of (6) at the current inputs.")
+    output("sigma", "Sliding surface sigma of (6) at the current inputs (at the law's last sample, where it samples slower than the step).")
         .depends_on(ALL_INPUTS).initial_depends_on(SIGMA_INIT).real_out("Pa", Controller::sigma),
     output("y_int", "Integral state y_int (integral of y - y_ref, with the law's correction; 0 for P).")
         .initial_depends_on(&[]).real_out("m.s", Controller::y_int),
-    output("y_hat", "Observer estimate of y (27); with discretization = implicit, brought up to the current sample of y.")
+    output("y_hat", "Observer estimate of y (27); with discretization = implicit, brought up to the current sample of y (the law's last sample, where it samples slower than the step).")
         .depends_on(&["y"]).nominal(0.1).initial_depends_on(&["y_hat_start"]).real_out("m", Controller::y_hat),
     output("v_hat", "Observer estimate of v + d (26), at the current sample of y with discretization = implicit.")
         .depends_on(&["y"]).nominal(1.0).initial_depends_on(&["v_hat_start"]).real_out("m/s", Controller::v_hat),
@@ -1635,14 +1686,14 @@ static VARIABLES: &[Variable<Controller>] = &[
         .min(0.0).real("Hz", 0.0, field!(params.valve_bandwidth)),
     parameter("valve_damping", "Nominal damping ratio of the spool (design; used with valve_bandwidth > 0; > 0).")
         .min(0.0).real("1", 0.7, field!(params.valve_damping)),
-    parameter("valve_horizon", "Shortest prediction horizon of the implicit law with valve_bandwidth > 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool's lag over it. With full-state feedback and a declared sensor (y_resolution or y_noise > 0) the horizon is derived instead: 2*valve_damping/(2*pi*valve_bandwidth) + 1.5 h.")
+    parameter("valve_horizon", "Shortest prediction horizon of the implicit law with valve_bandwidth > 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool's lag over it. Not used with a declared sensor (y_resolution or y_noise > 0), where the law samples slowly enough for the static valve.")
         .min(0.0).real("s", VALVE_HORIZON, field!(params.valve_horizon)),
 
     parameter("y_filter", "Time constant of a first-order low-pass filter of y before the observer of the implicit law (discretization = implicit; >= 0, 0 = none): it spreads a quantization step or a noise sample of y over y_filter, instead of differentiating it within one sample.")
         .min(0.0).real("s", 0.0, field!(params.y_filter)),
     // The position sensor the controller is told (appended, so every other
     // variable keeps its value reference).
-    parameter("y_resolution", "Declared quantization step of the measured y (design; >= 0, 0 = exact). With y_resolution or y_noise > 0 and discretization = implicit: with feedback = observer the observer keeps the chamber pressures, the valve model is used only where 2*pi*valve_bandwidth*h < 1/4, and y is filtered as the sensor needs unless y_filter is set; with valve_bandwidth > 0 the law predicts with the exact solution of its linearized model where the hydraulic oscillator's omega_h*h >= 1/2. 0 and y_noise = 0: as without these parameters.")
+    parameter("y_resolution", "Declared quantization step of the measured y (design; >= 0, 0 = exact). With y_resolution or y_noise > 0 and discretization = implicit: with feedback = observer the observer keeps the chamber pressures; with valve_bandwidth > 0 the law samples at T = n*h, the least multiple of the communication step h with 2*pi*valve_bandwidth*T >= 1/4 (observer) or >= 1 (full state), holds u over the n steps and predicts with the static valve, with the exact solution of its linearized model where the hydraulic oscillator's omega_h*T >= 1/2 (observer) and always with full state. 0 and y_noise = 0: as without these parameters.")
         .min(0.0).real("m", 0.0, field!(params.y_resolution)),
     parameter("y_noise", "Declared white-noise rms of the measured y, one sample per communication step (design; >= 0, 0 = none); see y_resolution.")
         .min(0.0).real("m", 0.0, field!(params.y_noise)),

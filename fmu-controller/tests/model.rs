@@ -464,9 +464,9 @@ fn internal_substeps_are_bounded_by_internal_step() {
 }
 
 /// The serialized state with `h_prev` replaced by `h`: h_prev is the 8th of
-/// the 16 reals that, with two booleans, end the model's payload.
+/// the 19 reals that, with two booleans and a count, end the model's payload.
 fn with_h_prev(snap: &[u8], h: f64) -> Vec<u8> {
-    let at = snap.len() - 2 - 9 * 8;
+    let at = snap.len() - 8 - 2 - 12 * 8;
     let mut b = snap.to_vec();
     b[at..at + 8].copy_from_slice(&h.to_le_bytes());
     b

@@ -1,14 +1,14 @@
 //! The declared position sensor (`y_resolution`, `y_noise`) and what the
-//! observer derives from it (`src/sensor.rs`): the filter time from an
-//! independent computation of its formula, the chamber model's rest and
-//! constraint, the switch of the valve model, the exact prediction against
-//! an RK4 of its model, and that the feature changes nothing where it does
-//! not apply.
+//! controller derives from it (`src/sensor.rs`): the law's sampling period,
+//! counted, and the law at it against the controller stepped at that period;
+//! the chamber model's rest and constraint, the exact prediction against an
+//! RK4 of its model, and that the feature changes nothing where it does not
+//! apply.
 
 use fmi_layer::{Kind, Model, NoLog, Reader, Writer, fresh};
 use fmu_controller::gains::Design;
 use fmu_controller::implicit::{ChamberModel, Hydraulics, SpoolModel};
-use fmu_controller::sensor::{self, Sensor};
+use fmu_controller::sensor;
 use fmu_controller::{Controller, Feedback};
 
 fn set_real(c: &mut Controller, name: &str, v: f64) {
@@ -21,108 +21,86 @@ fn set_real(c: &mut Controller, name: &str, v: f64) {
 
 const OMEGA: f64 = 2.0 * std::f64::consts::PI * 100.0;
 
-/// I1 = ∫_0^t x(s) ds of the spool's free response from (x, x') = (1, 0)
-/// (x'' = −ω²x − 2ζωx'), by classical RK4 with the integral as a third state.
-fn i1_rk4(omega: f64, zeta: f64, t: f64, n: usize) -> f64 {
-    let f = |s: [f64; 3]| {
-        [
-            s[1],
-            -omega * omega * s[0] - 2.0 * zeta * omega * s[1],
-            s[0],
-        ]
-    };
-    let dt = t / n as f64;
-    let mut s = [1.0, 0.0, 0.0];
-    for _ in 0..n {
-        let k1 = f(s);
-        let a = |k: [f64; 3], c: f64| [s[0] + c * k[0], s[1] + c * k[1], s[2] + c * k[2]];
-        let k2 = f(a(k1, dt / 2.0));
-        let k3 = f(a(k2, dt / 2.0));
-        let k4 = f(a(k3, dt));
-        for i in 0..3 {
-            s[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-    }
-    s[2]
-}
-
 #[test]
-fn the_filter_time_follows_from_the_declared_noise() {
-    let (d, hyd) = (Design::PAPER, Hydraulics::PAPER);
-    let spool = SpoolModel {
-        omega: OMEGA,
-        zeta: 0.7,
-    };
-    let horizon = 3e-3;
-    // Independently: K_h = B·(S1² + S2²)/V0 and G0 = B·k·(S1·√(Ps − Pm) +
-    // S2·√(Pm − Pr))/V0 at rest mid-stroke (Pm = (Ps + Pr)/2), I1 by RK4.
-    let k_h = 2.2e9 * (3.1e-3f64.powi(2) + 1.5e-3f64.powi(2)) / 0.458e-3;
-    let pm: f64 = 0.5 * (300e5 + 1e5);
-    let g0 =
-        2.2e9 * 1.46e-5 * (3.1e-3 * (300e5 - pm).sqrt() + 1.5e-3 * (pm - 1e5f64).sqrt()) / 0.458e-3;
-    let i1 = i1_rk4(OMEGA, 0.7, horizon, 30_000);
-    let du_dv = horizon * k_h / ((horizon - i1) * g0);
-    let got = sensor::velocity_sensitivity(&d, &hyd, &spool, g0, horizon);
-    assert!((got - du_dv).abs() < 1e-9 * du_dv, "{got} {du_dv}");
-    for (q, noise) in [(1e-6, 5e-6), (1e-6, 0.5e-6), (1e-6, 0.0), (0.0, 2e-6)] {
-        let s = Sensor {
-            resolution: q,
-            noise,
-        };
-        let tau = sensor::filter_time(&s, du_dv, 0.02);
-        let want = (noise * noise + q * q).sqrt() * du_dv * sensor::U_NOISE_SHARE / 0.02;
-        assert!((tau - want).abs() < 1e-12 * want, "{tau} {want}");
-    }
-    // The figures the documentation gives: 1.56 ms for 5 um at 1 um, 0.35 ms
-    // for 0.5 um.
-    let tau5 = sensor::filter_time(
-        &Sensor {
-            resolution: 1e-6,
-            noise: 5e-6,
-        },
-        du_dv,
-        0.02,
-    );
-    assert!((tau5 - 1.56e-3).abs() < 0.01e-3, "{tau5}");
-    let tau05 = sensor::filter_time(
-        &Sensor {
-            resolution: 1e-6,
-            noise: 0.5e-6,
-        },
-        du_dv,
-        0.02,
-    );
-    assert!((tau05 - 0.35e-3).abs() < 0.01e-3, "{tau05}");
-    // An ideal sensor needs no filter.
-    assert_eq!(
-        sensor::filter_time(
-            &Sensor {
-                resolution: 0.0,
-                noise: 0.0
-            },
-            du_dv,
-            0.02
-        ),
-        0.0
-    );
-}
-
-#[test]
-fn the_valve_model_is_used_where_the_spool_barely_moves_within_a_sample() {
+fn the_law_samples_at_the_shortest_multiple_of_h_where_the_told_valve_responds() {
     let sm = SpoolModel {
         omega: OMEGA,
         zeta: 0.7,
     };
-    // ω·h < 1/4: h < 0.398 ms at 100 Hz.
-    for (h, uses) in [
-        (1e-4, true),
-        (2e-4, true),
-        (3.9e-4, true),
-        (4e-4, false),
-        (1e-3, false),
-        (2e-3, false),
+    // Counted: the least n with ω·n·h ≥ θ (1/4 observer, 1 full state).
+    let least = |h: f64, theta: f64| (1u64..).find(|&n| OMEGA * n as f64 * h >= theta).unwrap();
+    for h in [
+        1e-5, 1e-4, 2e-4, 3e-4, 3.9e-4, 4e-4, 5e-4, 1e-3, 1.5e-3, 1.6e-3, 2e-3,
     ] {
-        assert_eq!(sensor::uses_valve_model(&sm, h), uses, "h = {h}");
+        assert_eq!(
+            sensor::law_samples(&sm, h, true),
+            least(h, 0.25),
+            "observer, h = {h}"
+        );
+        assert_eq!(
+            sensor::law_samples(&sm, h, false),
+            least(h, 1.0),
+            "full state, h = {h}"
+        );
+    }
+    // The figures the documentation gives for 100 Hz: 0.1 ms -> 4 (0.4 ms),
+    // 0.2 ms -> 2, 0.5 ms -> 1 with the observer; 0.1 ms -> 16 (1.6 ms),
+    // 0.5 ms -> 4, 1 ms -> 2, 2 ms -> 1 with full state.
+    let obs: Vec<u64> = [1e-4, 2e-4, 5e-4]
+        .iter()
+        .map(|&h| sensor::law_samples(&sm, h, true))
+        .collect();
+    assert_eq!(obs, [4, 2, 1]);
+    let fs: Vec<u64> = [1e-4, 5e-4, 1e-3, 2e-3]
+        .iter()
+        .map(|&h| sensor::law_samples(&sm, h, false))
+        .collect();
+    assert_eq!(fs, [16, 4, 2, 1]);
+}
+
+/// u and the observer's y_hat over `n` steps of `h`, the inputs of step k
+/// from `inputs(k)` (y, v, P1, P2).
+fn run(
+    c: &mut Controller,
+    h: f64,
+    n: usize,
+    inputs: impl Fn(usize) -> [f64; 4],
+) -> Vec<(u64, u64)> {
+    (0..n)
+        .map(|k| {
+            let [y, v, p1, p2] = inputs(k);
+            c.set_inputs(0.2, y, v, p1, p2);
+            let out = (c.output_u().to_bits(), c.y_hat().to_bits());
+            c.do_step(k as f64 * h, h, &mut NoLog).unwrap();
+            out
+        })
+        .collect()
+}
+
+#[test]
+fn with_a_declared_sensor_the_law_is_the_controller_stepped_at_its_own_period() {
+    // h = 2^-13 s, so that n·h and the sum of n steps are the same double.
+    let h = 1.0 / 8192.0;
+    let y = |t: f64| 0.2 - 1e-3 * (-20.0 * t).exp() + 1e-6 * (t * 7919.0).sin();
+    for (fb, n) in [(Feedback::Observer, 4), (Feedback::FullState, 14)] {
+        let sm = SpoolModel {
+            omega: OMEGA,
+            zeta: 0.7,
+        };
+        assert_eq!(sensor::law_samples(&sm, h, fb == Feedback::Observer), n);
+        let inputs = |t: f64| [y(t), -0.1, 110.1e5, 60.0e5];
+        let mut fast = controller(fb, true, true);
+        let a = run(&mut fast, h, 40 * n as usize, |k| inputs(k as f64 * h));
+        let mut slow = controller(fb, true, true);
+        let t_law = n as f64 * h;
+        let b = run(&mut slow, t_law, 40, |j| inputs(j as f64 * t_law));
+        for (j, got) in b.iter().enumerate() {
+            // Each of the n steps of a sample holds the law's answer at it,
+            // and the observer's estimates of it.
+            for i in 0..n as usize {
+                assert_eq!(a[j * n as usize + i], *got, "{fb:?}: sample {j}, step {i}");
+            }
+        }
     }
 }
 
@@ -191,36 +169,19 @@ fn us(c: &mut Controller, h: f64, n: usize) -> Vec<u64> {
 }
 
 #[test]
-fn a_declared_sensor_changes_the_full_state_law_by_its_horizon_and_at_long_steps() {
-    // Full state below omega*h = 1: declared, the law is the undeclared one
-    // with valve_horizon = 2*zeta/omega + 1.5 h (100 Hz / 0.7: 2.228 ms +
-    // 1.5 h), bit for bit, and not the one with the 3 ms default (at the
-    // DefaultExperiment's step, which the first sample predicts over); at
-    // 2 ms the static valve with the exact prediction.
-    let (h, n) = (1e-4, 3000);
-    let lag = 2.0 * 0.7 / (2.0 * std::f64::consts::PI * 100.0);
-    let mut told = controller(Feedback::FullState, false, true);
-    set_real(&mut told, "valve_horizon", lag + 1.5 * h);
-    let a = us(&mut told, h, n);
-    let b = us(&mut controller(Feedback::FullState, true, true), h, n);
-    assert_eq!(a, b);
-    let c = us(&mut controller(Feedback::FullState, false, true), h, n);
-    assert_ne!(b, c);
-    let a = us(&mut controller(Feedback::FullState, false, true), 2e-3, 300);
-    let b = us(&mut controller(Feedback::FullState, true, true), 2e-3, 300);
-    assert_ne!(a, b);
+fn a_declared_sensor_changes_the_law_only_with_a_valve_declared() {
+    // With a valve, declared: the law's own period (full state, observer).
+    for fb in [Feedback::FullState, Feedback::Observer] {
+        let a = us(&mut controller(fb, false, true), 1e-4, 3000);
+        let b = us(&mut controller(fb, true, true), 1e-4, 3000);
+        assert_ne!(a, b, "{fb:?}");
+    }
     // Without a valve declared, the sensor changes nothing with full state.
-    let a = us(
-        &mut controller(Feedback::FullState, false, false),
-        2e-3,
-        300,
-    );
-    let b = us(&mut controller(Feedback::FullState, true, false), 2e-3, 300);
-    assert_eq!(a, b);
-    // The observer: different (the chamber model, the filter).
-    let a = us(&mut controller(Feedback::Observer, false, true), 1e-4, 3000);
-    let b = us(&mut controller(Feedback::Observer, true, true), 1e-4, 3000);
-    assert_ne!(a, b);
+    for h in [1e-4, 2e-3] {
+        let a = us(&mut controller(Feedback::FullState, false, false), h, 300);
+        let b = us(&mut controller(Feedback::FullState, true, false), h, 300);
+        assert_eq!(a, b, "h = {h}");
+    }
 }
 
 #[test]
@@ -376,24 +337,4 @@ fn the_chamber_model_does_not_panic_on_parameters_it_would_refuse() {
     };
     let p = cm.advance([150e5; 2], 0.1, -4e-3, 20e3, 1e-5);
     assert!(p.iter().all(|x| x.is_finite()), "{p:?}");
-}
-
-/// The spool's lag 2ζ/ω is the limit of I1, the area between a command step
-/// and the opening, computed by RK4 of the spool's equation over 0.3 s.
-#[test]
-fn the_spool_lag_is_the_limit_of_its_integral_deficit() {
-    for zeta in [0.5, 0.7, 0.9] {
-        for hz in [50.0, 100.0, 300.0] {
-            let sm = SpoolModel {
-                omega: 2.0 * std::f64::consts::PI * hz,
-                zeta,
-            };
-            let i1 = i1_rk4(sm.omega, zeta, 0.3, 300_000);
-            assert!(
-                (sm.lag() - i1).abs() < 1e-9,
-                "{hz} Hz / {zeta}: {} vs {i1}",
-                sm.lag()
-            );
-        }
-    }
 }

@@ -216,16 +216,16 @@
     <ScalarVariable name="internal_step" valueReference="30" description="Largest internal integration step: each communication step h is split into ceil(h/internal_step) equal sub-steps." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-9" start="1e-6"/>
     </ScalarVariable>
-    <ScalarVariable name="u" valueReference="31" description="Valve current u_k, saturated per (4); direct feedthrough, held over the communication step." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u" valueReference="31" description="Valve current u_k, saturated per (4); direct feedthrough, held over the communication step. With the implicit law and a real sensor and valve declared (y_resolution or y_noise &gt; 0, valve_bandwidth &gt; 0), the law samples at the shortest multiple of the step over which the told valve responds and u is held between its samples." causality="output" variability="continuous" initial="calculated">
       <Real unit="A" displayUnit="mA"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma" valueReference="32" description="Sliding surface sigma of (6) at the current inputs." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="sigma" valueReference="32" description="Sliding surface sigma of (6) at the current inputs (at the law&apos;s last sample, where it samples slower than the step)." causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
     <ScalarVariable name="y_int" valueReference="33" description="Integral state y_int (integral of y - y_ref, with the law&apos;s correction; 0 for P)." causality="output" variability="continuous" initial="calculated">
       <Real unit="m.s"/>
     </ScalarVariable>
-    <ScalarVariable name="y_hat" valueReference="34" description="Observer estimate of y (27); with discretization = implicit, brought up to the current sample of y." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="y_hat" valueReference="34" description="Observer estimate of y (27); with discretization = implicit, brought up to the current sample of y (the law&apos;s last sample, where it samples slower than the step)." causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="mm" nominal="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="v_hat" valueReference="35" description="Observer estimate of v + d (26), at the current sample of y with discretization = implicit." causality="output" variability="continuous" initial="calculated">
@@ -279,13 +279,13 @@
     <ScalarVariable name="valve_damping" valueReference="51" description="Nominal damping ratio of the spool (design; used with valve_bandwidth &gt; 0; &gt; 0)." causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" start="0.7"/>
     </ScalarVariable>
-    <ScalarVariable name="valve_horizon" valueReference="52" description="Shortest prediction horizon of the implicit law with valve_bandwidth &gt; 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool&apos;s lag over it. With full-state feedback and a declared sensor (y_resolution or y_noise &gt; 0) the horizon is derived instead: 2*valve_damping/(2*pi*valve_bandwidth) + 1.5 h." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="valve_horizon" valueReference="52" description="Shortest prediction horizon of the implicit law with valve_bandwidth &gt; 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool&apos;s lag over it. Not used with a declared sensor (y_resolution or y_noise &gt; 0), where the law samples slowly enough for the static valve." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.003"/>
     </ScalarVariable>
     <ScalarVariable name="y_filter" valueReference="53" description="Time constant of a first-order low-pass filter of y before the observer of the implicit law (discretization = implicit; &gt;= 0, 0 = none): it spreads a quantization step or a noise sample of y over y_filter, instead of differentiating it within one sample." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="y_resolution" valueReference="54" description="Declared quantization step of the measured y (design; &gt;= 0, 0 = exact). With y_resolution or y_noise &gt; 0 and discretization = implicit: with feedback = observer the observer keeps the chamber pressures, the valve model is used only where 2*pi*valve_bandwidth*h &lt; 1/4, and y is filtered as the sensor needs unless y_filter is set; with valve_bandwidth &gt; 0 the law predicts with the exact solution of its linearized model where the hydraulic oscillator&apos;s omega_h*h &gt;= 1/2. 0 and y_noise = 0: as without these parameters." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="y_resolution" valueReference="54" description="Declared quantization step of the measured y (design; &gt;= 0, 0 = exact). With y_resolution or y_noise &gt; 0 and discretization = implicit: with feedback = observer the observer keeps the chamber pressures; with valve_bandwidth &gt; 0 the law samples at T = n*h, the least multiple of the communication step h with 2*pi*valve_bandwidth*T &gt;= 1/4 (observer) or &gt;= 1 (full state), holds u over the n steps and predicts with the static valve, with the exact solution of its linearized model where the hydraulic oscillator&apos;s omega_h*T &gt;= 1/2 (observer) and always with full state. 0 and y_noise = 0: as without these parameters." causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="y_noise" valueReference="55" description="Declared white-noise rms of the measured y, one sample per communication step (design; &gt;= 0, 0 = none); see y_resolution." causality="parameter" variability="fixed" initial="exact">
