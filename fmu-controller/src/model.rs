@@ -1294,7 +1294,18 @@ impl Model for Controller {
             let n = self.law_samples(h);
             let held = self
                 .implicit_step(&cfg, feedback, h * n as f64)
-                .map_err(fail)?;
+                .map_err(|e| {
+                    if n > 1 {
+                        fail(format!(
+                            "{e}: the law samples every {n} steps of h = {} (its period \
+                             from valve_bandwidth = {}, sensor.rs)",
+                            exact(h, "s"),
+                            exact(self.params.valve_bandwidth, "Hz")
+                        ))
+                    } else {
+                        fail(e)
+                    }
+                })?;
             self.warn_implicit_step(&cfg, feedback, h, log);
             let s = &mut *self.state;
             s.hold_left = n - 1;

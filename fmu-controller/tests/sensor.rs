@@ -338,3 +338,30 @@ fn the_chamber_model_does_not_panic_on_parameters_it_would_refuse() {
     let p = cm.advance([150e5; 2], 0.1, -4e-3, 20e3, 1e-5);
     assert!(p.iter().all(|x| x.is_finite()), "{p:?}");
 }
+
+/// A valve told so slow that the law's period would need more than the
+/// bound of observer sub-steps: the step is refused, the message names the
+/// law's period, and the controller keeps its state.
+#[test]
+fn a_law_period_beyond_the_work_bound_is_refused_with_its_reason() {
+    let mut c = fmi_layer::fresh::<Controller>();
+    c.set_feedback(Feedback::FullState);
+    set_real(&mut c, "valve_bandwidth", 1e-3);
+    set_real(&mut c, "y_resolution", 1e-6);
+    c.initialize(&mut NoLog).unwrap();
+    c.set_inputs(0.2, 0.19, 0.0, 110.1e5, 60.0e5);
+    let keep = *c.state();
+    let e = c.do_step(0.0, 1e-4, &mut NoLog).unwrap_err();
+    assert!(
+        e.message.contains("internal steps of observer_step"),
+        "{}",
+        e.message
+    );
+    assert!(e.message.contains("the law samples every"), "{}", e.message);
+    assert!(
+        e.message.contains("valve_bandwidth = 0.001 Hz"),
+        "{}",
+        e.message
+    );
+    assert_eq!(*c.state(), keep);
+}
