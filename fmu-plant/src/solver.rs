@@ -155,6 +155,15 @@ pub fn work_budget(span: f64) -> u64 {
 /// The constant part of [`work_budget`], its least value.
 const WORK_BUDGET_BASE: u64 = 100_000;
 
+/// The budget of a call over `span`, if `trials` exceed it (out of line,
+/// so that the budget is not worked out at every call).
+#[cold]
+#[inline(never)]
+fn over_budget(trials: u64, span: f64) -> Option<u64> {
+    let budget = work_budget(span);
+    (trials > budget).then_some(budget)
+}
+
 impl Failure {
     /// The last good time (where the state was left).
     pub fn t(&self) -> f64 {
@@ -310,7 +319,8 @@ impl<const N: usize> Dopri5<N> {
         if !(t1 > t0) {
             return Ok(());
         }
-        if !x.iter().all(|v| v.is_finite()) || !inside(x) {
+        // Every x_i finite by one comparison (as for the trials below).
+        if x.iter().fold(0.0, |z, &v| z + v * 0.0) != 0.0 || !inside(x) {
             return Err(Failure::BadStart { t: t0 });
         }
         if !self.k1_valid {
@@ -334,10 +344,9 @@ impl<const N: usize> Dopri5<N> {
             }
             trials += 1;
             // The budget is at least its constant part: it is worked out
-            // only past that (rarely), not at every call.
+            // only past that (rarely, out of line), not at every call.
             if trials > WORK_BUDGET_BASE {
-                let budget = work_budget(t1 - t0);
-                if trials > budget {
+                if let Some(budget) = over_budget(trials, t1 - t0) {
                     return Err(Failure::WorkLimit { t, trials: budget });
                 }
             }
