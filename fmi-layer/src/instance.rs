@@ -265,6 +265,30 @@ pub fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
+/// Whether `func` may run on `inst` now with nothing for the boundary to
+/// log before it (no tracing): the checks of [`with_instance`] before its
+/// body, for the fast paths that answer a call without the boundary's frame
+/// and fall back to it for anything else.
+#[inline(always)]
+pub fn quiet<M: Model, F: Call>(inst: &Instance<M>, func: F) -> bool {
+    let own = func.interface();
+    (own == Interface::Both || own == inst.interface)
+        && func.allowed_in(inst.sim.state)
+        && !inst.log.tracing()
+}
+
+/// A panic caught by a fast path: Fatal, as [`with_instance`] answers it.
+#[cold]
+#[inline(never)]
+pub fn caught_panic<M: Model, F: Call>(
+    inst: &mut Instance<M>,
+    func: F,
+    p: &(dyn std::any::Any + Send),
+) -> Status {
+    let msg = format!("panic caught at the FMI boundary: {}", panic_text(p));
+    inst.fail(func, Status::Fatal, &msg)
+}
+
 /// The boundary around every function that takes an instance: refuses a
 /// component that is not one of ours (`None` from [`Instance::from_ptr`],
 /// the one place a component pointer is converted), checks the state
@@ -308,10 +332,7 @@ pub fn with_instance<M: Model, F: Call>(
             status
         }
         Ok(Err(f)) => inst.fail(func, f.status, &f.message),
-        Err(p) => {
-            let msg = format!("panic caught at the FMI boundary: {}", panic_text(&*p));
-            inst.fail(func, Status::Fatal, &msg)
-        }
+        Err(p) => caught_panic(inst, func, &*p),
     }
 }
 

@@ -24,7 +24,9 @@ use crate::fmi3::api::{apply_float64, enumeration_item, finite};
 use crate::fmt::{exact, time as tm};
 use crate::fmustate;
 use crate::guid::identity;
-use crate::instance::{Fail, Instance, Outcome, Snapshot, error, handle, with_instance};
+use crate::instance::{
+    Fail, Instance, Outcome, Snapshot, caught_panic, error, handle, quiet, with_instance,
+};
 use crate::logging::{LogCtx, Logger};
 use crate::machine::{Call, Version};
 use crate::model::{Log, Model};
@@ -592,7 +594,67 @@ pub(crate) unsafe fn get_all<M: Model, F: Call, T>(
 ///
 /// # Safety
 /// See the module documentation.
+#[inline(always)]
 pub unsafe fn get_real<M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: the caller's contract (module documentation).
+    if let Some(s) = unsafe { get_one_real::<M, F>(func, c, vr, nvr, value) } {
+        return s;
+    }
+    // SAFETY: the caller's contract (module documentation).
+    unsafe { get_real_checked::<M, F>(func, c, vr, nvr, value) }
+}
+
+/// The most frequent fmi2GetReal, one finite Real, without the boundary's
+/// frame: `None` (nothing done) for anything else, which
+/// [`get_real_checked`] answers.
+///
+/// # Safety
+/// See the module documentation.
+#[inline(always)]
+unsafe fn get_one_real<M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Real,
+) -> Option<fmi2Status> {
+    if nvr != 1 || vr.is_null() || value.is_null() {
+        return None;
+    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) }?;
+    if !quiet(inst, func) {
+        return None;
+    }
+    // SAFETY: non-NULL, and the master's array holds nvr = 1 element (FMI 2.0).
+    let r = unsafe { *vr };
+    let Kind::Real { get, .. } = M::info().variable(r)?.kind else {
+        return None;
+    };
+    inst.log.degraded = false;
+    match catch_unwind(AssertUnwindSafe(|| get(&inst.model))) {
+        Ok(x) if x.is_finite() => {
+            // SAFETY: non-NULL, and writable for nvr = 1 element (FMI 2.0).
+            unsafe { *value = x };
+            Some(fmi2OK)
+        }
+        Ok(_) => None,
+        Err(p) => Some(caught_panic(inst, func, &*p)),
+    }
+}
+
+/// fmi2GetReal with every check (the boundary's frame).
+///
+/// # Safety
+/// See the module documentation.
+#[inline(never)]
+unsafe fn get_real_checked<M: Model, F: Call>(
     func: F,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -798,7 +860,81 @@ pub(crate) unsafe fn set_typed<M: Model, F: Call, T: Copy>(
 ///
 /// # Safety
 /// See the module documentation.
+#[inline(always)]
 pub unsafe fn set_real<M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    // SAFETY: the caller's contract (module documentation).
+    if let Some(s) = unsafe { set_one_input::<M, F>(func, c, vr, nvr, value) } {
+        return s;
+    }
+    // SAFETY: the caller's contract (module documentation).
+    unsafe { set_real_checked::<M, F>(func, c, vr, nvr, value) }
+}
+
+/// The most frequent fmi2SetReal, one finite value of a Real input without
+/// a min or max after initialization (which nothing else can refuse),
+/// without the boundary's frame: `None` (nothing done) for anything else,
+/// which [`set_real_checked`] answers.
+///
+/// # Safety
+/// See the module documentation.
+#[inline(always)]
+unsafe fn set_one_input<M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Real,
+) -> Option<fmi2Status> {
+    if nvr != 1 || vr.is_null() || value.is_null() {
+        return None;
+    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) }?;
+    if !quiet(inst, func) {
+        return None;
+    }
+    // SAFETY: non-NULL, and the master's arrays hold nvr = 1 element (FMI 2.0).
+    let (r, x) = unsafe { (*vr, *value) };
+    let v = M::info().variable(r)?;
+    let Kind::Real {
+        set: Some(set),
+        min: None,
+        max: None,
+        ..
+    } = v.kind
+    else {
+        return None;
+    };
+    // check_settable's rule for an input after initialization.
+    let settable = match inst.sim.state {
+        MachineState::Instantiated | MachineState::InitializationMode => false,
+        MachineState::ContinuousTimeMode => v.variability == crate::Variability::Continuous,
+        _ => true,
+    };
+    if !(settable && v.causality == crate::Causality::Input && x.is_finite()) {
+        return None;
+    }
+    inst.log.degraded = false;
+    Some(
+        match catch_unwind(AssertUnwindSafe(|| set(&mut inst.model, x))) {
+            Ok(()) => fmi2OK,
+            Err(p) => caught_panic(inst, func, &*p),
+        },
+    )
+}
+
+/// fmi2SetReal with every check (the boundary's frame).
+///
+/// # Safety
+/// See the module documentation.
+#[inline(never)]
+unsafe fn set_real_checked<M: Model, F: Call>(
     func: F,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
