@@ -1083,7 +1083,8 @@ impl Model for Plant {
                 ),
             });
         }
-        let before = self.stats();
+        // The counts before the step, for the step's log message only.
+        let before = log.enabled("logEvents").then(|| self.stats());
         let p = &self.params;
         let (u, d, fl) = (self.u, self.d, self.f_load);
         // Time of the latest right-hand-side call outside the stroke.
@@ -1169,7 +1170,7 @@ impl Model for Plant {
                 self.sample = self.sample.wrapping_add(1);
                 self.warn_below_zero(t + h, log);
                 self.log_stop(t + h, log);
-                if log.enabled("logEvents") {
+                if let Some(before) = before {
                     let s = self.stats();
                     log.event(
                         "logEvents",

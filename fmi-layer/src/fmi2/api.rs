@@ -1033,15 +1033,19 @@ pub unsafe fn do_step<M: Model>(
 
 /// One communication step of `h` from `t`, for both fronts: the checks of
 /// the arguments, the model's step, and the clock.
+/// (Finiteness by comparisons of floats, which NaN fails: `is_finite`
+/// compiles to a longer test of the bits.)
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub(crate) fn step<M: Model>(inst: &mut Instance<M>, t: f64, h: f64) -> Outcome {
-    if !(h.is_finite() && h > 0.0) {
+    if !(h > 0.0 && h <= f64::MAX) {
         return Err(error(format!(
             "communicationStepSize = {} must be finite and > 0; the state is kept",
             exact(h, "s")
         )));
     }
     let now = inst.sim.time;
-    if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
+    // `now` is finite: a NaN or infinite `t` fails the comparison.
+    if !((t - now).abs() <= time_tolerance(now)) {
         return Err(error(format!(
             "currentCommunicationPoint = {} but the FMU is at t = {} \
              (tolerance {}); the state is kept",
@@ -1050,7 +1054,7 @@ pub(crate) fn step<M: Model>(inst: &mut Instance<M>, t: f64, h: f64) -> Outcome 
             tm(time_tolerance(now))
         )));
     }
-    if !(now + h).is_finite() {
+    if !(now + h <= f64::MAX) {
         return Err(error(format!(
             "a step of {} from t = {} ends beyond the largest time a Real holds; \
              the state is kept",
