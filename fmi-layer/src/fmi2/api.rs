@@ -610,14 +610,14 @@ pub unsafe fn get_real<M: Model, F: Call>(
     unsafe { get_real_checked::<M, F>(func, c, vr, nvr, value) }
 }
 
-/// The most frequent fmi2GetReal, one finite Real, without the boundary's
-/// frame: `None` (nothing done) for anything else, which
-/// [`get_real_checked`] answers.
+/// The most frequent fmi2GetReal (and fmi3GetFloat64), one finite Real,
+/// without the boundary's frame: `None` (nothing done) for anything else,
+/// which the checked path answers.
 ///
 /// # Safety
 /// See the module documentation.
 #[inline(always)]
-unsafe fn get_one_real<M: Model, F: Call>(
+pub(crate) unsafe fn get_one_real<M: Model, F: Call>(
     func: F,
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -876,15 +876,15 @@ pub unsafe fn set_real<M: Model, F: Call>(
     unsafe { set_real_checked::<M, F>(func, c, vr, nvr, value) }
 }
 
-/// The most frequent fmi2SetReal, one finite value of a Real input without
-/// a min or max after initialization (which nothing else can refuse),
-/// without the boundary's frame: `None` (nothing done) for anything else,
-/// which [`set_real_checked`] answers.
+/// The most frequent fmi2SetReal (and fmi3SetFloat64), one finite value of
+/// a Real input without a min or max after initialization (which nothing
+/// else can refuse), without the boundary's frame: `None` (nothing done)
+/// for anything else, which the checked path answers.
 ///
 /// # Safety
 /// See the module documentation.
 #[inline(always)]
-unsafe fn set_one_input<M: Model, F: Call>(
+pub(crate) unsafe fn set_one_input<M: Model, F: Call>(
     func: F,
     c: fmi2Component,
     vr: *const fmi2ValueReference,

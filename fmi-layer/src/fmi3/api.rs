@@ -15,7 +15,9 @@
 pub use super::machine::Interface;
 use super::machine::{Func, MachineState};
 use super::types::*;
-use crate::fmi2::api::{c_str, enter, in_slice, out_slice, set_all, set_experiment, step};
+use crate::fmi2::api::{
+    c_str, enter, get_one_real, in_slice, out_slice, set_all, set_experiment, set_one_input, step,
+};
 use crate::fmi2::me::{Seeded, completed_step, directional, discrete_update};
 use crate::guid::identity;
 use crate::instance::{Fail, Instance, error, with_instance};
@@ -329,6 +331,88 @@ pub unsafe fn get<M: Model, T>(
         }
         Ok(fmi3OK)
     })
+}
+
+/// fmi3GetFloat64: one finite Float64 (`nValues` = 1) without the
+/// boundary's frame, as fmi2GetReal; anything else through [`get`].
+///
+/// # Safety
+/// `c` must be NULL or a live instance; the arrays as the master states.
+#[inline(always)]
+pub unsafe fn get_float64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: size_t,
+    value: *mut fmi3Float64,
+    n_values: size_t,
+) -> fmi3Status {
+    if n_values == nvr {
+        // SAFETY: the caller's contract, get's.
+        if let Some(s) = unsafe { get_one_real::<M, _>(Func::GetFloat64, c, vr, nvr, value) } {
+            return s;
+        }
+    }
+    // SAFETY: the caller's contract, get's.
+    unsafe { get_float64_checked::<M>(c, vr, nvr, value, n_values) }
+}
+
+/// fmi3GetFloat64 with every check (the boundary's frame).
+///
+/// # Safety
+/// See [`get_float64`].
+#[inline(never)]
+unsafe fn get_float64_checked<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: size_t,
+    value: *mut fmi3Float64,
+    n_values: size_t,
+) -> fmi3Status {
+    let func = Func::GetFloat64;
+    // SAFETY: the caller's contract, get's.
+    unsafe { get(c, func, vr, nvr, value, n_values, read_float64::<M>) }
+}
+
+/// fmi3SetFloat64: one finite value of a Float64 input without a min or
+/// max after initialization (`nValues` = 1) without the boundary's frame,
+/// as fmi2SetReal; anything else through [`set`].
+///
+/// # Safety
+/// `c` must be NULL or a live instance; the arrays as the master states.
+#[inline(always)]
+pub unsafe fn set_float64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: size_t,
+    value: *const fmi3Float64,
+    n_values: size_t,
+) -> fmi3Status {
+    if n_values == nvr {
+        // SAFETY: the caller's contract, set's.
+        if let Some(s) = unsafe { set_one_input::<M, _>(Func::SetFloat64, c, vr, nvr, value) } {
+            return s;
+        }
+    }
+    // SAFETY: the caller's contract, set's.
+    unsafe { set_float64_checked::<M>(c, vr, nvr, value, n_values) }
+}
+
+/// fmi3SetFloat64 with every check (the boundary's frame).
+///
+/// # Safety
+/// See [`set_float64`].
+#[inline(never)]
+unsafe fn set_float64_checked<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: size_t,
+    value: *const fmi3Float64,
+    n_values: size_t,
+) -> fmi3Status {
+    let (func, ty) = (Func::SetFloat64, Type::Float64);
+    let (check, apply) = (finite::<M>, apply_float64::<M>);
+    // SAFETY: the caller's contract, set's.
+    unsafe { set(c, func, ty, vr, nvr, value, n_values, check, apply) }
 }
 
 /// A Float64 variable's value, or the time; never a non-finite value.

@@ -267,15 +267,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        api3::get::<FmuModel, _>(
-            instance,
-            Func::GetFloat64,
-            valueReferences,
-            nValueReferences,
-            values,
-            nValues,
-            api3::read_float64::<FmuModel>,
-        )
+        api3::get_float64::<FmuModel>(instance, valueReferences, nValueReferences, values, nValues)
     }
 }
 
@@ -632,17 +624,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
 ) -> fmi3Status {
     // SAFETY: the master passes what this function's contract (above) asks.
     unsafe {
-        api3::set::<FmuModel, fmi3Float64>(
-            instance,
-            Func::SetFloat64,
-            Type::Float64,
-            valueReferences,
-            nValueReferences,
-            values,
-            nValues,
-            api3::finite::<FmuModel>,
-            api3::apply_float64::<FmuModel>,
-        )
+        api3::set_float64::<FmuModel>(instance, valueReferences, nValueReferences, values, nValues)
     }
 }
 
