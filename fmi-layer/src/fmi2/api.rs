@@ -899,8 +899,10 @@ pub(crate) unsafe fn set_one_input<M: Model, F: Call>(
     if !quiet(inst, func) {
         return None;
     }
-    // SAFETY: non-NULL, and the master's arrays hold nvr = 1 element (FMI 2.0).
-    let (r, x) = unsafe { (*vr, *value) };
+    // SAFETY: non-NULL, and the master's array holds nvr = 1 element (FMI 2.0).
+    let r = unsafe { *vr };
+    // SAFETY: non-NULL, and the master's array holds nvr = 1 element (FMI 2.0).
+    let x = unsafe { *value };
     let v = M::info().variable(r)?;
     let Kind::Real {
         set: Some(set),
