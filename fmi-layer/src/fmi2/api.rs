@@ -127,7 +127,18 @@ pub(crate) fn check_settable<M>(
     state: MachineState,
     version: Version,
 ) -> Result<(), Fail> {
-    let ok = match state {
+    if settable(v, state) {
+        Ok(())
+    } else {
+        Err(not_settable(v, vr, state, version))
+    }
+}
+
+/// Whether the master may set `v` in `state` (the rule [`check_settable`]
+/// enforces).
+#[inline(always)]
+fn settable<M>(v: &Variable<M>, state: MachineState) -> bool {
+    match state {
         MachineState::Instantiated | MachineState::InitializationMode => v.settable_during_init(),
         // FMI 2.0 section 3.2.3: between events only continuous inputs.
         MachineState::ContinuousTimeMode => {
@@ -135,11 +146,6 @@ pub(crate) fn check_settable<M>(
                 && v.variability == crate::Variability::Continuous
         }
         _ => v.settable_after_init(),
-    };
-    if ok {
-        Ok(())
-    } else {
-        Err(not_settable(v, vr, state, version))
     }
 }
 
@@ -610,6 +616,34 @@ pub unsafe fn get_real<M: Model, F: Call>(
     unsafe { get_real_checked::<M, F>(func, c, vr, nvr, value) }
 }
 
+/// The instance and the one value reference of a fast path's call: `None`
+/// unless `nvr` = 1, the arrays are non-NULL (`value_null` says for the
+/// values), the component is ours and the call is allowed, quiet (no
+/// tracing), in its state.
+///
+/// # Safety
+/// See the module documentation.
+#[inline(always)]
+unsafe fn one_value<'a, M: Model, F: Call>(
+    func: F,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value_null: bool,
+) -> Option<(&'a mut Instance<M>, u32)> {
+    if nvr != 1 || vr.is_null() || value_null {
+        return None;
+    }
+    // SAFETY: `c` is NULL or a live instance (module documentation).
+    let inst = unsafe { Instance::<M>::from_ptr(c) }?;
+    if !quiet(inst, func) {
+        return None;
+    }
+    // SAFETY: non-NULL, and the master's array holds nvr = 1 element (FMI 2.0).
+    let r = unsafe { *vr };
+    Some((inst, r))
+}
+
 /// The most frequent fmi2GetReal (and fmi3GetFloat64), one finite Real,
 /// without the boundary's frame: `None` (nothing done) for anything else,
 /// which the checked path answers.
@@ -624,16 +658,8 @@ pub(crate) unsafe fn get_one_real<M: Model, F: Call>(
     nvr: size_t,
     value: *mut fmi2Real,
 ) -> Option<fmi2Status> {
-    if nvr != 1 || vr.is_null() || value.is_null() {
-        return None;
-    }
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) }?;
-    if !quiet(inst, func) {
-        return None;
-    }
-    // SAFETY: non-NULL, and the master's array holds nvr = 1 element (FMI 2.0).
-    let r = unsafe { *vr };
+    // SAFETY: the caller's contract (module documentation).
+    let (inst, r) = unsafe { one_value::<M, F>(func, c, vr, nvr, value.is_null()) }?;
     let Kind::Real { get, .. } = M::info().variable(r)?.kind else {
         return None;
     };
@@ -891,17 +917,9 @@ pub(crate) unsafe fn set_one_input<M: Model, F: Call>(
     nvr: size_t,
     value: *const fmi2Real,
 ) -> Option<fmi2Status> {
-    if nvr != 1 || vr.is_null() || value.is_null() {
-        return None;
-    }
-    // SAFETY: `c` is NULL or a live instance (module documentation).
-    let inst = unsafe { Instance::<M>::from_ptr(c) }?;
-    if !quiet(inst, func) {
-        return None;
-    }
-    // SAFETY: non-NULL, and the master's array holds nvr = 1 element (FMI 2.0).
-    let r = unsafe { *vr };
-    // SAFETY: non-NULL, and the master's array holds nvr = 1 element (FMI 2.0).
+    // SAFETY: the caller's contract (module documentation).
+    let (inst, r) = unsafe { one_value::<M, F>(func, c, vr, nvr, value.is_null()) }?;
+    // SAFETY: one_value checked it non-NULL; the master's array holds nvr = 1 element.
     let x = unsafe { *value };
     let v = M::info().variable(r)?;
     let Kind::Real {
@@ -913,13 +931,17 @@ pub(crate) unsafe fn set_one_input<M: Model, F: Call>(
     else {
         return None;
     };
-    // check_settable's rule for an input after initialization.
-    let settable = match inst.sim.state {
-        MachineState::Instantiated | MachineState::InitializationMode => false,
-        MachineState::ContinuousTimeMode => v.variability == crate::Variability::Continuous,
-        _ => true,
-    };
-    if !(settable && v.causality == crate::Causality::Input && x.is_finite()) {
+    // An input after initialization, by check_settable's rule.
+    let state = inst.sim.state;
+    let after_init = !matches!(
+        state,
+        MachineState::Instantiated | MachineState::InitializationMode
+    );
+    if !(after_init
+        && v.causality == crate::Causality::Input
+        && settable(v, state)
+        && x.is_finite())
+    {
         return None;
     }
     inst.log.degraded = false;
