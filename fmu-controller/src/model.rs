@@ -13,7 +13,7 @@ use crate::gains::{Design, Gains};
 use crate::implicit::{self, Discretization, EModel, Hydraulics, SpoolModel};
 use crate::laws::{AntiWindup, Config, Law, Operating, Switching};
 use crate::observer::{ObserverParams, ObserverState, StepFactors, TAU_Z1_DEFAULT, TAU_Z2_DEFAULT};
-use crate::sensor::{self, Sensor};
+use crate::sensor;
 use crate::yfilter;
 use fmi_layer::memo::{Memo, Tracked};
 
@@ -163,14 +163,6 @@ impl Params {
     /// The nominal hydraulics of the implicit law.
     pub fn hydraulics(&self) -> Hydraulics {
         self.hydraulics
-    }
-
-    /// The declared position sensor.
-    pub fn sensor(&self) -> Sensor {
-        Sensor {
-            resolution: self.y_resolution,
-            noise: self.y_noise,
-        }
     }
 
     /// The implicit law's nominal spool, if `valve_bandwidth > 0`.
@@ -373,7 +365,7 @@ impl Controller {
         }
         let p = &self.params;
         match p.spool_model() {
-            Some(sm) if p.sensor().is_declared() && p.is_implicit() => {
+            Some(sm) if p.is_implicit() => {
                 sensor::law_samples(&sm, h, p.feedback == Feedback::Observer as i32)
             }
             _ => 1,
@@ -403,7 +395,7 @@ impl Controller {
         // With y_filter, the observer's estimates lag by the filter: the law
         // takes v at t_k from them (yfilter.rs), once the observer has seen
         // a sample (before, they are its start values, which do not lag).
-        let tau = self.y_filter_time();
+        let tau = self.params.y_filter;
         let v = if fb == Feedback::Observer && tau > 0.0 && self.state.have_prev {
             yfilter::velocity(obs, &self.params.observer(), tau)
         } else {
@@ -456,13 +448,11 @@ impl Controller {
     }
 
     /// Whether a real position sensor is declared for the implicit law's
-    /// observer feedback: then the observer keeps the chamber pressures,
-    /// the spool model is used only where ω·h < 1/4, and y is filtered as
-    /// the sensor needs (`sensor.rs`).
+    /// observer feedback: then the observer keeps the chamber pressures
+    /// (`sensor.rs`).
     #[inline(always)]
     fn real_sensor(&self) -> bool {
         self.declared()
-            && self.params.sensor().is_declared()
             && self.params.feedback == Feedback::Observer as i32
             && self.params.is_implicit()
     }
@@ -472,21 +462,11 @@ impl Controller {
     /// the static valve (`sensor.rs`).
     #[inline(always)]
     fn law_spool(&self) -> Option<SpoolModel> {
-        if !self.declared() {
-            return self.params.spool_model();
-        }
-        let p = &self.params;
-        if p.sensor().is_declared() && p.is_implicit() {
+        if self.declared() && self.params.is_implicit() {
             None
         } else {
-            p.spool_model()
+            self.params.spool_model()
         }
-    }
-
-    /// The filter time constant of y the observer uses [s] (`y_filter`).
-    #[inline(always)]
-    fn y_filter_time(&self) -> f64 {
-        self.params.y_filter
     }
 
     /// Whether the law predicts with the exact solution of its linearized
@@ -500,7 +480,7 @@ impl Controller {
             return false;
         }
         let p = &self.params;
-        if !(p.sensor().is_declared() && p.spool_model().is_some()) {
+        if p.spool_model().is_none() {
             return false;
         }
         if self.real_sensor() {
@@ -602,7 +582,7 @@ impl Controller {
                 .get_or((dt, op.tau_z2, op.tau_z1), || op.factors(dt));
             let mut obs = s.observer;
             let y = self.inputs.y;
-            let tau = self.y_filter_time();
+            let tau = self.params.y_filter;
             let gain = yfilter::gain(tau, dt);
             let mut y_f = s.y_filt;
             let chambers = self.chamber_model();

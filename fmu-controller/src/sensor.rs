@@ -62,22 +62,6 @@ pub const LAW_OMEGA_T: f64 = 0.25;
 /// ω·T of the law's sampling period with full state.
 pub const LAW_OMEGA_T_FULL_STATE: f64 = 1.0;
 
-/// The declared position sensor.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sensor {
-    /// Quantization step q [m].
-    pub resolution: f64,
-    /// White noise rms [m].
-    pub noise: f64,
-}
-
-impl Sensor {
-    /// Whether a real sensor is declared (q > 0 or noise > 0).
-    pub fn is_declared(&self) -> bool {
-        self.resolution > 0.0 || self.noise > 0.0
-    }
-}
-
 /// n, the communication steps of `h` per sample of the law with the told
 /// spool `spool` (the module's section 2): ceil(θ/(ω·h)), at least 1.
 pub fn law_samples(spool: &SpoolModel, h: f64, observer: bool) -> u64 {
