@@ -679,24 +679,25 @@ pub fn predict_exact(
     }
 }
 
-/// ω_h·h from which [`predict_exact`] replaces the Euler step with the
-/// observer: one Euler step of the oscillator then errs by √(1 + (ω_h·h)²)
-/// − 1 ≥ 12 % in amplitude. Measured with a real sensor and a valve
-/// declared (true valve 50–300 Hz, damping 0.5–0.9, against the told 100 Hz
-/// / 0.7; 36 cases per step): with the observer at 1 ms and 2 ms the exact
-/// prediction settles in 36 and 28 (Euler 34 and 23); at 0.1 ms to 0.5 ms
-/// Euler settles in more (full state 34 against 22), where valves faster
-/// than told limit-cycle with the exact one near the oscillator's
-/// frequency. With full state the exact prediction goes with the static
-/// valve (`sensor.rs`): at 2 ms it settles in all 36, Euler with the spool
-/// model in none; at 1 ms with the spool model Euler settles in more of the
-/// whole grid (312 of 432 runs against 270).
-pub const EXACT_OMEGA_H: f64 = 0.5;
-
 /// ω_h = √(K_h/(m + m0)) [rad/s] at rest in the middle of the stroke, K_h =
 /// B·(S1² + S2²)/V0.
 pub fn oscillator_frequency(d: &crate::gains::Design, hyd: &Hydraulics) -> f64 {
     (hyd.bulk * (d.s1 * d.s1 + d.s2 * d.s2) / hyd.v0 / d.mass()).sqrt()
+}
+
+/// Half the period of the hydraulic oscillator at the rod position `y`,
+/// π/ω_h with ω_h = √(B·(S1²/V1 + S2²/V2)/(m + m0)), V1 = V0 + S1·y and
+/// V2 = V0 − S2·y (1a)–(1c); at mid-stroke's ω_h where y leaves the chambers
+/// no volume.
+pub fn half_period(d: &crate::gains::Design, hyd: &Hydraulics, y: f64) -> f64 {
+    let (v1, v2) = (hyd.v0 + d.s1 * y, hyd.v0 - d.s2 * y);
+    let w_h = (hyd.bulk * (d.s1 * d.s1 / v1 + d.s2 * d.s2 / v2) / d.mass()).sqrt();
+    let w_h = if w_h.is_finite() && w_h > 0.0 && v1 > 0.0 && v2 > 0.0 {
+        w_h
+    } else {
+        oscillator_frequency(d, hyd)
+    };
+    std::f64::consts::PI / w_h
 }
 
 /// exp(A·t) of the leading n×n block of `a`, by scaling and squaring of a

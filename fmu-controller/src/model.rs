@@ -105,7 +105,7 @@ pub struct Params {
     /// Shortest prediction horizon of the implicit law with a spool [s].
     pub valve_horizon: f64,
     /// Time constant of the first-order filter of y before the implicit
-    /// law's observer [s]; 0 = none (or derived from the declared sensor).
+    /// law's observer [s]; 0 = none.
     pub y_filter: f64,
     /// Declared quantization step of the measured y [m]; 0 = exact.
     pub y_resolution: f64,
@@ -373,9 +373,16 @@ impl Controller {
     }
 
     /// The implicit law's prediction horizon: the sampling period, and with
-    /// feedback = observer at least `observer_horizon`.
+    /// feedback = observer at least `observer_horizon`; with a real sensor
+    /// and a valve declared, and the observer, at least half the period of
+    /// the hydraulic oscillator at the current y (`sensor.rs`).
     fn horizon(&self) -> f64 {
         let period = self.sampling_period();
+        let p = &self.params;
+        if self.real_sensor() && p.spool_model().is_some() {
+            let half = implicit::half_period(&p.design, &p.hydraulics(), self.inputs.y);
+            return period.max(p.observer_horizon).max(half);
+        }
         let h = if self.params.feedback == Feedback::Observer as i32 {
             period.max(self.params.observer_horizon)
         } else {
@@ -458,11 +465,14 @@ impl Controller {
     }
 
     /// The spool model the law predicts with: the nominal spool, except
-    /// with a real sensor declared, where the law samples slowly enough for
-    /// the static valve (`sensor.rs`).
+    /// with a real sensor declared and full state, where the law samples
+    /// slowly enough for the static valve (`sensor.rs`).
     #[inline(always)]
     fn law_spool(&self) -> Option<SpoolModel> {
-        if self.declared() && self.params.is_implicit() {
+        if self.declared()
+            && self.params.is_implicit()
+            && self.params.feedback == Feedback::FullState as i32
+        {
             None
         } else {
             self.params.spool_model()
@@ -471,25 +481,11 @@ impl Controller {
 
     /// Whether the law predicts with the exact solution of its linearized
     /// model ([`implicit::predict_exact`]): with a real sensor and a valve
-    /// declared (the realistic plant), with the observer where the sample is
-    /// long against the hydraulic oscillator (ω_h·h ≥ 1/2), with full state
-    /// where it uses the static valve (ω·h ≥ 1).
+    /// declared (the realistic plant), where its horizon is long against
+    /// the hydraulic oscillator (`sensor.rs`).
     #[inline(always)]
     fn exact_prediction(&self) -> bool {
-        if !self.declared() {
-            return false;
-        }
-        let p = &self.params;
-        if p.spool_model().is_none() {
-            return false;
-        }
-        if self.real_sensor() {
-            implicit::oscillator_frequency(&p.design, &p.hydraulics()) * self.sampling_period()
-                >= implicit::EXACT_OMEGA_H
-        } else {
-            // Full state: at the law's period, with the static valve (sensor.rs).
-            self.law_spool().is_none()
-        }
+        self.declared() && self.params.is_implicit() && self.params.spool_model().is_some()
     }
 
     /// The observer's model of the chamber pressures, with a real sensor.
@@ -1677,14 +1673,14 @@ static VARIABLES: &[Variable<Controller>] = &[
         .min(0.0).real("Hz", 0.0, field!(params.valve_bandwidth)),
     parameter("valve_damping", "Nominal damping ratio of the spool (design; used with valve_bandwidth > 0; > 0).")
         .min(0.0).real("1", 0.7, field!(params.valve_damping)),
-    parameter("valve_horizon", "Shortest prediction horizon of the implicit law with valve_bandwidth > 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool's lag over it. Not used with a declared sensor (y_resolution or y_noise > 0), where the law samples slowly enough for the static valve.")
+    parameter("valve_horizon", "Shortest prediction horizon of the implicit law with valve_bandwidth > 0: u_k puts sigma on the switching law at t_k + max(h, valve_horizon), with the opening following the spool's lag over it. Not used with a declared sensor (y_resolution or y_noise > 0): the law then samples at its own period and predicts over it, with the observer over at least half a period of the hydraulic oscillator.")
         .min(0.0).real("s", VALVE_HORIZON, field!(params.valve_horizon)),
 
     parameter("y_filter", "Time constant of a first-order low-pass filter of y before the observer of the implicit law (discretization = implicit; >= 0, 0 = none): it spreads a quantization step or a noise sample of y over y_filter, instead of differentiating it within one sample.")
         .min(0.0).real("s", 0.0, field!(params.y_filter)),
     // The position sensor the controller is told (appended, so every other
     // variable keeps its value reference).
-    parameter("y_resolution", "Declared quantization step of the measured y (design; >= 0, 0 = exact). With y_resolution or y_noise > 0 and discretization = implicit: with feedback = observer the observer keeps the chamber pressures; with valve_bandwidth > 0 the law samples at T = n*h, the least multiple of the communication step h with 2*pi*valve_bandwidth*T >= 1/4 (observer) or >= 1 (full state), holds u over the n steps and predicts with the static valve, with the exact solution of its linearized model where the hydraulic oscillator's omega_h*T >= 1/2 (observer) and always with full state. 0 and y_noise = 0: as without these parameters.")
+    parameter("y_resolution", "Declared quantization step of the measured y (design; >= 0, 0 = exact). With y_resolution or y_noise > 0 and discretization = implicit: with feedback = observer the observer keeps the chamber pressures; with valve_bandwidth > 0 the law samples at T = n*h, the least multiple of the communication step h with 2*pi*valve_bandwidth*T >= 1/4 (observer) or >= 1 (full state), holds u over the n steps and predicts with the exact solution of its linearized model: with full state over T with the static valve, with the observer over max(T, pi/omega_h), half the period of the hydraulic oscillator omega_h = sqrt(B*(S1^2/V1 + S2^2/V2)/(m+m0)) at the current y, through the spool's lag. 0 and y_noise = 0: as without these parameters.")
         .min(0.0).real("m", 0.0, field!(params.y_resolution)),
     parameter("y_noise", "Declared white-noise rms of the measured y, one sample per communication step (design; >= 0, 0 = none); see y_resolution.")
         .min(0.0).real("m", 0.0, field!(params.y_noise)),

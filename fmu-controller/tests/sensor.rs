@@ -365,3 +365,20 @@ fn a_law_period_beyond_the_work_bound_is_refused_with_its_reason() {
     );
     assert_eq!(*c.state(), keep);
 }
+
+#[test]
+fn the_observer_horizon_is_half_the_hydraulic_period_at_the_rod_position() {
+    use fmu_controller::implicit::half_period;
+    use std::f64::consts::PI;
+    let (d, hyd) = (Design::PAPER, Hydraulics::PAPER);
+    // By hand from the paper's values (m + m0 = 70 kg, S1 = 3.1e-3 m²,
+    // S2 = 1.5e-3 m², V0 = 0.458e-3 m³, B = 2.2e9 Pa): at y = 0.2 m
+    // V1 = 1.078e-3 m³, V2 = 0.158e-3 m³, K_h = B·(S1²/V1 + S2²/V2) =
+    // 5.09414e7 N/m, ω_h = 853.0731 rad/s; mid-stroke K_h = B·(S1² + S2²)/V0
+    // = 5.69712e7 N/m, ω_h = 902.1358 rad/s.
+    assert!((half_period(&d, &hyd, 0.2) - PI / 853.0731).abs() < 1e-9);
+    assert!((half_period(&d, &hyd, 0.0) - PI / 902.1358).abs() < 1e-9);
+    // Past the stroke (V2 <= 0 from y = V0/S2 = 0.305 m): the mid-stroke period.
+    assert_eq!(half_period(&d, &hyd, 0.4), half_period(&d, &hyd, 0.0));
+    assert_eq!(half_period(&d, &hyd, f64::NAN), half_period(&d, &hyd, 0.0));
+}
