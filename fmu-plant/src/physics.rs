@@ -311,7 +311,7 @@ impl Params {
 /// what depends only on the parameters and the inputs (`k·u`, `1 + γ|u|`,
 /// `Ps + Pr`, `m + m0`, which metering edges `u` opens) is evaluated once,
 /// at [`Params::held`], not at every stage. [`Held::rhs`] is
-/// [`Params::rhs`] bit for bit: the same operations in the same order.
+/// [`Params::rhs`] bit for bit: the same roundings in the same order.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Held<'a> {
     /// The parameters.
@@ -326,8 +326,14 @@ pub struct Held<'a> {
     ps_pr: f64,
     /// `m + m0` of (1c).
     mass: f64,
-    /// `u ≥ 0`: supply → chamber 1 and chamber 2 → return.
-    extend: bool,
+    /// The metering edges `u` opens, as the pressure drops across them
+    /// `Δp_i = s_i·P_i + c_i`: `u ≥ 0` (supply → chamber 1, chamber 2 →
+    /// return) gives `Ps − P1` and `P2 − Pr`, `u < 0` gives `P1 − Pr` and
+    /// `Ps − P2`. A sign of ±1 and an addition round as the subtraction
+    /// does, so the drops keep their bits without a branch per stage.
+    s: [f64; 2],
+    /// The other side's pressure of each edge: `Ps` or `−Pr`.
+    c: [f64; 2],
     d: f64,
     f_load: f64,
 }
@@ -359,7 +365,12 @@ impl Params {
             den: 1.0 + self.gamma * u.abs(),
             ps_pr: self.Ps + self.Pr,
             mass: self.m + self.m0,
-            extend: u >= 0.0,
+            s: if u >= 0.0 { [-1.0, 1.0] } else { [1.0, -1.0] },
+            c: if u >= 0.0 {
+                [self.Ps, -self.Pr]
+            } else {
+                [-self.Pr, self.Ps]
+            },
             d,
             f_load,
         })
@@ -387,17 +398,9 @@ impl Held<'_> {
         }
         let v1 = p.V0 + p.S1 * y;
         let v2 = p.V0 - p.S2 * y;
-        let (r1, r2) = if self.extend {
-            (
-                Orifice::Paper.root(p.Ps - p1),
-                Orifice::Paper.root(p2 - p.Pr),
-            )
-        } else {
-            (
-                Orifice::Paper.root(p1 - p.Pr),
-                Orifice::Paper.root(p.Ps - p2),
-            )
-        };
+        // The roots of (2) and (3).
+        let r1 = Orifice::Paper.root(self.s[0] * p1 + self.c[0]);
+        let r2 = Orifice::Paper.root(self.s[1] * p2 + self.c[1]);
         let q1 = self.ku * r1 + p.alpha * (self.ps_pr - 2.0 * p1) / self.den; // (2)
         let q2 = self.nku * r2 + p.alpha * (self.ps_pr - 2.0 * p2) / self.den; // (3)
         let n1 = q1 - p.S1 * v;
@@ -636,15 +639,16 @@ mod held_tests {
             for u in [0.013, -0.007, 0.0, -0.0, 0.02, -1e-9, 1.5] {
                 for (d, f_load) in [(0.1, 0.0), (-0.3, 2e4), (0.0, -0.0)] {
                     let held = p.held(u, d, f_load).unwrap();
-                    for i in 0..=20 {
+                    for i in 0..=22 {
                         let s = i as f64 / 20.0;
+                        // And the pressures at the metering edges' ends.
+                        let (p1, p2) = match i {
+                            21 => (p.Ps, p.Pr),
+                            22 => (p.Pr, p.Ps),
+                            _ => (-1e5 + 3.2e7 * s, 3.1e7 - 3.2e7 * s * s),
+                        };
                         for y in [-0.2, -0.06, -0.01, 0.0, 0.1, 0.28, 0.31] {
-                            let x = State::new(
-                                -1e5 + 3.2e7 * s,
-                                3.1e7 - 3.2e7 * s * s,
-                                0.4 * s - 0.2,
-                                y,
-                            );
+                            let x = State::new(p1, p2, 0.4 * s - 0.2, y);
                             let f = if end_stops {
                                 held.rhs::<true>(&x)
                             } else {
