@@ -209,10 +209,17 @@ impl Plant {
         self.invalidate();
     }
 
-    /// Marks both integrators' stored derivatives stale.
+    /// Marks both integrators' stored derivatives stale and their states
+    /// untested.
     fn invalidate(&mut self) {
         self.solver.invalidate();
         self.solver6.invalidate();
+    }
+
+    /// Marks both integrators' stored derivatives stale (an input changed).
+    fn inputs_changed(&mut self) {
+        self.solver.inputs_changed();
+        self.solver6.inputs_changed();
     }
 
     /// The spool state `[x_v, w_v]` ([A], [A/s]).
@@ -323,19 +330,19 @@ impl Plant {
     fn set_u(&mut self, u: f64) {
         if u.to_bits() != self.u.to_bits() {
             self.u = u;
-            self.invalidate();
+            self.inputs_changed();
         }
     }
     fn set_d(&mut self, d: f64) {
         if d.to_bits() != self.d.to_bits() {
             self.d = d;
-            self.invalidate();
+            self.inputs_changed();
         }
     }
     fn set_f_load(&mut self, f: f64) {
         if f.to_bits() != self.f_load.to_bits() {
             self.f_load = f;
-            self.invalidate();
+            self.inputs_changed();
         }
     }
 

@@ -199,6 +199,11 @@ pub struct Dopri5<const N: usize> {
     /// FSAL derivative at the current point, if still valid.
     k1: SVector<f64, N>,
     k1_valid: bool,
+    /// Whether the state passed to the last call is known finite and in
+    /// the domain: it ended there on an accepted step (or passed the start's
+    /// test), and neither it nor the domain changed since (not saved: a
+    /// loaded integrator tests its first start again).
+    x_good: bool,
     pub stats: Stats,
 }
 
@@ -214,6 +219,7 @@ impl<const N: usize> Dopri5<N> {
             reject_last: false,
             k1: SVector::zeros(),
             k1_valid: false,
+            x_good: false,
             stats: Stats::default(),
         }
     }
@@ -226,12 +232,22 @@ impl<const N: usize> Dopri5<N> {
         self.reject_last = false;
         self.k1 = SVector::zeros();
         self.k1_valid = false;
+        self.x_good = false;
         self.stats = Stats::default();
     }
 
-    /// Marks the stored derivative stale: call it whenever the right-hand
-    /// side (its inputs) or the state changed since the last call.
+    /// Marks the stored derivative stale and the state untested: call it
+    /// whenever the state or the domain (`inside`) changed since the last
+    /// call.
     pub fn invalidate(&mut self) {
+        self.k1_valid = false;
+        self.x_good = false;
+    }
+
+    /// Marks the stored derivative stale: call it whenever the right-hand
+    /// side's inputs changed since the last call (the state and the domain
+    /// did not; else [`Dopri5::invalidate`]).
+    pub fn inputs_changed(&mut self) {
         self.k1_valid = false;
     }
 
@@ -319,9 +335,13 @@ impl<const N: usize> Dopri5<N> {
         if !(t1 > t0) {
             return Ok(());
         }
-        // Every x_i finite by one comparison (as for the trials below).
-        if x.iter().fold(0.0, |z, &v| z + v * 0.0) != 0.0 || !inside(x) {
-            return Err(Failure::BadStart { t: t0 });
+        // Every x_i finite by one comparison (as for the trials below),
+        // unless the last call left x there.
+        if !self.x_good {
+            if x.iter().fold(0.0, |z, &v| z + v * 0.0) != 0.0 || !inside(x) {
+                return Err(Failure::BadStart { t: t0 });
+            }
+            self.x_good = true;
         }
         if !self.k1_valid {
             self.k1 = f(t0, x);
@@ -472,6 +492,7 @@ impl<const N: usize> Dopri5<N> {
         self.facold = facold;
         self.reject_last = reject_last;
         self.k1_valid = k1_valid;
+        self.x_good = false;
         self.k1 = SVector::from(k1);
         self.stats = Stats {
             accepted,
@@ -504,6 +525,37 @@ mod tests {
         assert!((x[0] - (-5.0f64).exp()).abs() < 1e-4, "{}", x[0]);
         assert_eq!(s.stats.accepted, u64::MAX);
         assert_eq!(s.stats.rhs, u64::MAX);
+    }
+
+    /// The start's test is skipped only while the state is where the last
+    /// call left it: after a change of the inputs alone it is not needed,
+    /// and a state changed since (`invalidate`) is tested again.
+    #[test]
+    fn a_changed_start_is_tested_again() {
+        let mut s = Dopri5::<1>::new(1e-6, 1e-9, 1e-3, SVector::from([1.0]));
+        let inside = |x: &SVector<f64, 1>| x[0] > 0.0;
+        let mut x = SVector::from([1.0]);
+        s.integrate(|_, x| x * -1.0, inside, 0.0, 0.01, &mut x)
+            .unwrap();
+        s.inputs_changed();
+        s.integrate(|_, x| x * -2.0, inside, 0.01, 0.02, &mut x)
+            .unwrap();
+        assert!((x[0] - (-0.03f64).exp()).abs() < 1e-6, "{}", x[0]);
+        for bad in [f64::NAN, f64::INFINITY, -1.0] {
+            let mut y = SVector::from([bad]);
+            s.invalidate();
+            let r = s.integrate(|_, x| x * -1.0, inside, 0.02, 0.03, &mut y);
+            assert_eq!(r, Err(Failure::BadStart { t: 0.02 }), "{bad}");
+            assert_eq!(y[0].to_bits(), bad.to_bits());
+        }
+        // A loaded integrator tests its first start.
+        let mut w = Writer::default();
+        s.save(&mut w);
+        let mut t = Dopri5::<1>::new(1e-6, 1e-9, 1e-3, SVector::from([1.0]));
+        t.load(&mut Reader::new(&w.buf)).unwrap();
+        let mut y = SVector::from([f64::NAN]);
+        let r = t.integrate(|_, x| x * -1.0, inside, 0.02, 0.03, &mut y);
+        assert_eq!(r, Err(Failure::BadStart { t: 0.02 }));
     }
 
     /// The logarithmic form of the PI quotient is the quotient of the powers

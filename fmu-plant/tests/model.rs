@@ -786,3 +786,30 @@ fn the_cached_jacobian_follows_every_change_of_its_point() {
         assert_ne!(after, before, "{what}: the Jacobian depends on it");
     }
 }
+
+/// A state set after a good step (a changed start) is tested again at the
+/// next step: a non-finite state, or one outside the stroke, is refused and
+/// kept, whatever the steps before it.
+#[test]
+fn a_bad_state_after_a_good_step_is_refused() {
+    let y_out = 2.0 * fmu_plant::Params::NOMINAL.stroke().1;
+    for (i, bad) in [f64::NAN, f64::INFINITY, y_out].into_iter().enumerate() {
+        let mut m = initialized();
+        m.set_inputs(0.01, 0.0, 0.0);
+        m.advance(0.0, 1e-4).unwrap();
+        // Only the input changed: the step from the state it left is good.
+        m.set_inputs(-0.01, 0.0, 0.0);
+        m.advance(1e-4, 1e-4).unwrap();
+        let mut x = m.state();
+        x[if i < 2 { P1 } else { Y }] = bad;
+        m.set_state(x);
+        let e = m.advance(2e-4, 1e-4).unwrap_err();
+        assert!(
+            e.message.contains("state kept at t = 0.0002 s"),
+            "{bad}: {}",
+            e.message
+        );
+        assert_eq!(e.t_good, 2e-4);
+        assert_eq!(m.state().map(f64::to_bits), x.map(f64::to_bits));
+    }
+}
