@@ -1068,8 +1068,9 @@ pub(crate) fn step<M: Model>(inst: &mut Instance<M>, t: f64, h: f64) -> Outcome 
         )));
     }
     let now = inst.sim.time;
-    // `now` is finite: a NaN or infinite `t` fails the comparison.
-    if !((t - now).abs() <= time_tolerance(now)) {
+    // `now` is finite: `t = now` (the usual case) passes at once, a NaN or
+    // infinite `t` fails the comparison.
+    if t != now && !((t - now).abs() <= time_tolerance(now)) {
         return Err(error(format!(
             "currentCommunicationPoint = {} but the FMU is at t = {} \
              (tolerance {}); the state is kept",
@@ -1086,10 +1087,11 @@ pub(crate) fn step<M: Model>(inst: &mut Instance<M>, t: f64, h: f64) -> Outcome 
             exact(now, "s")
         )));
     }
+    // (The tolerance is worked out only past the stop time itself.)
     if let Some(stop) = inst
         .sim
         .stop_time
-        .filter(|&stop| now + h > stop + time_tolerance(stop))
+        .filter(|&stop| now + h > stop && now + h > stop + time_tolerance(stop))
     {
         return Err(error(format!(
             "a step of {} from t = {} passes the stop time {}; the state is kept",
