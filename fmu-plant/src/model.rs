@@ -109,7 +109,7 @@ type JacobianKey = (u64, [u64; 12]);
 /// those [`Held`] does not serve: `None` outside the stroke.
 #[cold]
 #[inline(never)]
-fn beyond_stop(p: &Params, x: &State, u: f64, d: f64, f_load: f64) -> Option<State> {
+fn beyond_stop((p, u, d, f_load): (&Params, f64, f64, f64), x: &State) -> Option<State> {
     if p.in_stroke(x[Y]) {
         Some(p.rhs(x, u, d, f_load))
     } else {
@@ -399,7 +399,9 @@ impl Plant {
         };
         match r {
             Ok(f) => f,
-            Err(Beyond::Stop) => beyond_stop(p, x, u, d, f_load).unwrap_or(State::repeat(f64::NAN)),
+            Err(Beyond::Stop) => {
+                beyond_stop((p, u, d, f_load), x).unwrap_or(State::repeat(f64::NAN))
+            }
             Err(Beyond::Stroke) => State::repeat(f64::NAN),
         }
     }
@@ -1128,7 +1130,7 @@ impl Model for Plant {
                     #[inline(always)]
                     |tt, x: &State| match held.rhs::<true>(x) {
                         Ok(f) => f,
-                        Err(_) => match beyond_stop(p, x, u, d, fl) {
+                        Err(_) => match beyond_stop(held.at(), x) {
                             Some(f) => f,
                             None => {
                                 t_out.set(tt);

@@ -334,6 +334,7 @@ pub struct Held<'a> {
     s: [f64; 2],
     /// The other side's pressure of each edge: `Ps` or `−Pr`.
     c: [f64; 2],
+    u: f64,
     d: f64,
     f_load: f64,
 }
@@ -371,6 +372,7 @@ impl Params {
             } else {
                 [-self.Pr, self.Ps]
             },
+            u,
             d,
             f_load,
         })
@@ -378,6 +380,12 @@ impl Params {
 }
 
 impl Held<'_> {
+    /// The parameters and the held inputs `(u, d, F_load)`.
+    #[inline(always)]
+    pub fn at(&self) -> (&Params, f64, f64, f64) {
+        (self.p, self.u, self.d, self.f_load)
+    }
+
     /// Eqs. (1a)–(1d) at `x` between the end stops (`STOPS`: whether the
     /// plant has them) and inside the stroke. `Err(Beyond::Stop)` beyond a
     /// stop, or with `y` NaN: the caller checks the stroke and evaluates
