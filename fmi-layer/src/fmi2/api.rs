@@ -665,7 +665,9 @@ pub(crate) unsafe fn get_one_real<M: Model, F: Call>(
     };
     inst.log.degraded = false;
     match catch_unwind(AssertUnwindSafe(|| get(&inst.model))) {
-        Ok(x) if x.is_finite() => {
+        // Finite by a comparison of floats, which NaN fails (is_finite
+        // compiles to a longer test of the bits).
+        Ok(x) if x.abs() <= f64::MAX => {
             // SAFETY: non-NULL, and writable for nvr = 1 element (FMI 2.0).
             unsafe { *value = x };
             Some(fmi2OK)
@@ -931,7 +933,8 @@ pub(crate) unsafe fn set_one_input<M: Model, F: Call>(
     else {
         return None;
     };
-    // An input after initialization, by check_settable's rule.
+    // An input after initialization, by check_settable's rule, and a
+    // finite value (by a comparison of floats, which NaN fails).
     let state = inst.sim.state;
     let after_init = !matches!(
         state,
@@ -940,7 +943,7 @@ pub(crate) unsafe fn set_one_input<M: Model, F: Call>(
     if !(after_init
         && v.causality == crate::Causality::Input
         && settable(v, state)
-        && x.is_finite())
+        && x.abs() <= f64::MAX)
     {
         return None;
     }
