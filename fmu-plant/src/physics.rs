@@ -320,10 +320,20 @@ pub struct Held<'a> {
     ku: f64,
     /// `−k·u` of (3), as `(−k)·u`.
     nku: f64,
-    /// `1 + γ|u|` of the leakage.
-    den: f64,
-    /// `Ps + Pr` of the leakage.
-    ps_pr: f64,
+    /// `1 + γ|u|` of the leakage, once per chamber (the two chambers'
+    /// terms are worked out side by side, from pairs of equal values).
+    den: [f64; 2],
+    /// `Ps + Pr` of the leakage, once per chamber.
+    ps_pr: [f64; 2],
+    /// `α` of the leakage, once per chamber.
+    alpha: [f64; 2],
+    /// `B` of (1a)–(1b), once per chamber.
+    bulk: [f64; 2],
+    /// `V0` of the chamber volumes, once per chamber.
+    v0: [f64; 2],
+    /// The rod's areas as the volumes take them, `(S1, −S2)`: `V0 + S1·y`,
+    /// `V0 + (−S2)·y` (a negated factor rounds as the subtraction does).
+    area: [f64; 2],
     /// `m + m0` of (1c).
     mass: f64,
     /// The metering edges `u` opens, as the pressure drops across them
@@ -363,8 +373,12 @@ impl Params {
             p: self,
             ku: self.k * u,
             nku: -self.k * u,
-            den: 1.0 + self.gamma * u.abs(),
-            ps_pr: self.Ps + self.Pr,
+            den: [1.0 + self.gamma * u.abs(); 2],
+            ps_pr: [self.Ps + self.Pr; 2],
+            alpha: [self.alpha; 2],
+            bulk: [self.B; 2],
+            v0: [self.V0; 2],
+            area: [self.S1, -self.S2],
             mass: self.m + self.m0,
             s: if u >= 0.0 { [-1.0, 1.0] } else { [1.0, -1.0] },
             c: if u >= 0.0 {
@@ -404,21 +418,21 @@ impl Held<'_> {
         } else if !p.in_stroke(y) {
             return Err(Beyond::Stroke);
         }
-        let v1 = p.V0 + p.S1 * y;
-        let v2 = p.V0 - p.S2 * y;
+        let v1 = self.v0[0] + self.area[0] * y;
+        let v2 = self.v0[1] + self.area[1] * y;
         // The roots of (2) and (3).
         let r1 = Orifice::Paper.root(self.s[0] * p1 + self.c[0]);
         let r2 = Orifice::Paper.root(self.s[1] * p2 + self.c[1]);
-        let q1 = self.ku * r1 + p.alpha * (self.ps_pr - 2.0 * p1) / self.den; // (2)
-        let q2 = self.nku * r2 + p.alpha * (self.ps_pr - 2.0 * p2) / self.den; // (3)
-        let n1 = q1 - p.S1 * v;
-        let n2 = q2 + p.S2 * v;
+        let q1 = self.ku * r1 + self.alpha[0] * (self.ps_pr[0] - 2.0 * p1) / self.den[0]; // (2)
+        let q2 = self.nku * r2 + self.alpha[1] * (self.ps_pr[1] - 2.0 * p2) / self.den[1]; // (3)
+        let n1 = q1 - self.area[0] * v;
+        let n2 = q2 - self.area[1] * v;
         let force = p.S1 * p1 - p.S2 * p2 - p.b * v - p.kl * y - self.f_load;
         Ok(State::new(
-            p.B / v1 * n1,     // (1a)
-            p.B / v2 * n2,     // (1b)
-            force / self.mass, // (1c)
-            v + self.d,        // (1d)
+            self.bulk[0] / v1 * n1, // (1a)
+            self.bulk[1] / v2 * n2, // (1b)
+            force / self.mass,      // (1c)
+            v + self.d,             // (1d)
         ))
     }
 }
