@@ -109,9 +109,9 @@ type JacobianKey = (u64, [u64; 12]);
 /// those [`Held`] does not serve: `None` outside the stroke.
 #[cold]
 #[inline(never)]
-fn beyond_stop((p, u, d, f_load): (&Params, f64, f64, f64), x: &State) -> Option<State> {
+fn beyond_stop((p, u, d, f_load): (&Params, f64, f64, f64), x: State) -> Option<State> {
     if p.in_stroke(x[Y]) {
-        Some(p.rhs(x, u, d, f_load))
+        Some(p.rhs(&x, u, d, f_load))
     } else {
         None
     }
@@ -400,7 +400,7 @@ impl Plant {
         match r {
             Ok(f) => f,
             Err(Beyond::Stop) => {
-                beyond_stop((p, u, d, f_load), x).unwrap_or(State::repeat(f64::NAN))
+                beyond_stop((p, u, d, f_load), *x).unwrap_or(State::repeat(f64::NAN))
             }
             Err(Beyond::Stroke) => State::repeat(f64::NAN),
         }
@@ -1130,7 +1130,7 @@ impl Model for Plant {
                     #[inline(always)]
                     |tt, x: &State| match held.rhs::<true>(x) {
                         Ok(f) => f,
-                        Err(_) => match beyond_stop(held.at(), x) {
+                        Err(_) => match beyond_stop(held.at(), *x) {
                             Some(f) => f,
                             None => {
                                 t_out.set(tt);
