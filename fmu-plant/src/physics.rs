@@ -369,6 +369,11 @@ impl Params {
         {
             return None;
         }
+        let (s, c) = if u >= 0.0 {
+            ([-1.0, 1.0], [self.Ps, -self.Pr])
+        } else {
+            ([1.0, -1.0], [-self.Pr, self.Ps])
+        };
         Some(Held {
             p: self,
             ku: self.k * u,
@@ -380,12 +385,8 @@ impl Params {
             v0: [self.V0; 2],
             area: [self.S1, -self.S2],
             mass: self.m + self.m0,
-            s: if u >= 0.0 { [-1.0, 1.0] } else { [1.0, -1.0] },
-            c: if u >= 0.0 {
-                [self.Ps, -self.Pr]
-            } else {
-                [-self.Pr, self.Ps]
-            },
+            s,
+            c,
             u,
             d,
             f_load,
