@@ -71,7 +71,8 @@ impl Sim {
         let t = self.t_base + self.n_const as f64 * self.h_const;
         // The caller checked time + h is finite; t may still round past the
         // largest f64 there, so the run counts afresh.
-        self.time = if t.is_finite() {
+        // (Finite by a comparison of floats, which NaN fails.)
+        self.time = if t.abs() <= f64::MAX {
             t
         } else {
             self.t_base = self.time;
