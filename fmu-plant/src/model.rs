@@ -109,9 +109,9 @@ type JacobianKey = (u64, [u64; 12]);
 /// those [`Held`] does not serve: `None` outside the stroke.
 #[cold]
 #[inline(never)]
-fn beyond_stop(p: &Params, x: &State, u: f64, d: f64, f_load: f64) -> Option<State> {
+fn beyond_stop((p, u, d, f_load): (&Params, f64, f64, f64), x: State) -> Option<State> {
     if p.in_stroke(x[Y]) {
-        Some(p.rhs(x, u, d, f_load))
+        Some(p.rhs(&x, u, d, f_load))
     } else {
         None
     }
@@ -209,10 +209,17 @@ impl Plant {
         self.invalidate();
     }
 
-    /// Marks both integrators' stored derivatives stale.
+    /// Marks both integrators' stored derivatives stale and their states
+    /// untested.
     fn invalidate(&mut self) {
         self.solver.invalidate();
         self.solver6.invalidate();
+    }
+
+    /// Marks both integrators' stored derivatives stale (an input changed).
+    fn inputs_changed(&mut self) {
+        self.solver.inputs_changed();
+        self.solver6.inputs_changed();
     }
 
     /// The spool state `[x_v, w_v]` ([A], [A/s]).
@@ -323,19 +330,19 @@ impl Plant {
     fn set_u(&mut self, u: f64) {
         if u.to_bits() != self.u.to_bits() {
             self.u = u;
-            self.invalidate();
+            self.inputs_changed();
         }
     }
     fn set_d(&mut self, d: f64) {
         if d.to_bits() != self.d.to_bits() {
             self.d = d;
-            self.invalidate();
+            self.inputs_changed();
         }
     }
     fn set_f_load(&mut self, f: f64) {
         if f.to_bits() != self.f_load.to_bits() {
             self.f_load = f;
-            self.invalidate();
+            self.inputs_changed();
         }
     }
 
@@ -392,7 +399,9 @@ impl Plant {
         };
         match r {
             Ok(f) => f,
-            Err(Beyond::Stop) => beyond_stop(p, x, u, d, f_load).unwrap_or(State::repeat(f64::NAN)),
+            Err(Beyond::Stop) => {
+                beyond_stop((p, u, d, f_load), *x).unwrap_or(State::repeat(f64::NAN))
+            }
             Err(Beyond::Stroke) => State::repeat(f64::NAN),
         }
     }
@@ -1121,7 +1130,7 @@ impl Model for Plant {
                     #[inline(always)]
                     |tt, x: &State| match held.rhs::<true>(x) {
                         Ok(f) => f,
-                        Err(_) => match beyond_stop(p, x, u, d, fl) {
+                        Err(_) => match beyond_stop(held.at(), *x) {
                             Some(f) => f,
                             None => {
                                 t_out.set(tt);

@@ -311,7 +311,7 @@ impl Params {
 /// what depends only on the parameters and the inputs (`k·u`, `1 + γ|u|`,
 /// `Ps + Pr`, `m + m0`, which metering edges `u` opens) is evaluated once,
 /// at [`Params::held`], not at every stage. [`Held::rhs`] is
-/// [`Params::rhs`] bit for bit: the same operations in the same order.
+/// [`Params::rhs`] bit for bit: the same roundings in the same order.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Held<'a> {
     /// The parameters.
@@ -320,14 +320,31 @@ pub struct Held<'a> {
     ku: f64,
     /// `−k·u` of (3), as `(−k)·u`.
     nku: f64,
-    /// `1 + γ|u|` of the leakage.
-    den: f64,
-    /// `Ps + Pr` of the leakage.
-    ps_pr: f64,
+    /// `1 + γ|u|` of the leakage, once per chamber (the two chambers'
+    /// terms are worked out side by side, from pairs of equal values).
+    den: [f64; 2],
+    /// `Ps + Pr` of the leakage, once per chamber.
+    ps_pr: [f64; 2],
+    /// `α` of the leakage, once per chamber.
+    alpha: [f64; 2],
+    /// `B` of (1a)–(1b), once per chamber.
+    bulk: [f64; 2],
+    /// `V0` of the chamber volumes, once per chamber.
+    v0: [f64; 2],
+    /// The rod's areas as the volumes take them, `(S1, −S2)`: `V0 + S1·y`,
+    /// `V0 + (−S2)·y` (a negated factor rounds as the subtraction does).
+    area: [f64; 2],
     /// `m + m0` of (1c).
     mass: f64,
-    /// `u ≥ 0`: supply → chamber 1 and chamber 2 → return.
-    extend: bool,
+    /// The metering edges `u` opens, as the pressure drops across them
+    /// `Δp_i = s_i·P_i + c_i`: `u ≥ 0` (supply → chamber 1, chamber 2 →
+    /// return) gives `Ps − P1` and `P2 − Pr`, `u < 0` gives `P1 − Pr` and
+    /// `Ps − P2`. A sign of ±1 and an addition round as the subtraction
+    /// does, so the drops keep their bits without a branch per stage.
+    s: [f64; 2],
+    /// The other side's pressure of each edge: `Ps` or `−Pr`.
+    c: [f64; 2],
+    u: f64,
     d: f64,
     f_load: f64,
 }
@@ -352,14 +369,25 @@ impl Params {
         {
             return None;
         }
+        let (s, c) = if u >= 0.0 {
+            ([-1.0, 1.0], [self.Ps, -self.Pr])
+        } else {
+            ([1.0, -1.0], [-self.Pr, self.Ps])
+        };
         Some(Held {
             p: self,
             ku: self.k * u,
             nku: -self.k * u,
-            den: 1.0 + self.gamma * u.abs(),
-            ps_pr: self.Ps + self.Pr,
+            den: [1.0 + self.gamma * u.abs(); 2],
+            ps_pr: [self.Ps + self.Pr; 2],
+            alpha: [self.alpha; 2],
+            bulk: [self.B; 2],
+            v0: [self.V0; 2],
+            area: [self.S1, -self.S2],
             mass: self.m + self.m0,
-            extend: u >= 0.0,
+            s,
+            c,
+            u,
             d,
             f_load,
         })
@@ -367,6 +395,12 @@ impl Params {
 }
 
 impl Held<'_> {
+    /// The parameters and the held inputs `(u, d, F_load)`.
+    #[inline(always)]
+    pub fn at(&self) -> (&Params, f64, f64, f64) {
+        (self.p, self.u, self.d, self.f_load)
+    }
+
     /// Eqs. (1a)–(1d) at `x` between the end stops (`STOPS`: whether the
     /// plant has them) and inside the stroke. `Err(Beyond::Stop)` beyond a
     /// stop, or with `y` NaN: the caller checks the stroke and evaluates
@@ -385,29 +419,21 @@ impl Held<'_> {
         } else if !p.in_stroke(y) {
             return Err(Beyond::Stroke);
         }
-        let v1 = p.V0 + p.S1 * y;
-        let v2 = p.V0 - p.S2 * y;
-        let (r1, r2) = if self.extend {
-            (
-                Orifice::Paper.root(p.Ps - p1),
-                Orifice::Paper.root(p2 - p.Pr),
-            )
-        } else {
-            (
-                Orifice::Paper.root(p1 - p.Pr),
-                Orifice::Paper.root(p.Ps - p2),
-            )
-        };
-        let q1 = self.ku * r1 + p.alpha * (self.ps_pr - 2.0 * p1) / self.den; // (2)
-        let q2 = self.nku * r2 + p.alpha * (self.ps_pr - 2.0 * p2) / self.den; // (3)
-        let n1 = q1 - p.S1 * v;
-        let n2 = q2 + p.S2 * v;
+        let v1 = self.v0[0] + self.area[0] * y;
+        let v2 = self.v0[1] + self.area[1] * y;
+        // The roots of (2) and (3).
+        let r1 = Orifice::Paper.root(self.s[0] * p1 + self.c[0]);
+        let r2 = Orifice::Paper.root(self.s[1] * p2 + self.c[1]);
+        let q1 = self.ku * r1 + self.alpha[0] * (self.ps_pr[0] - 2.0 * p1) / self.den[0]; // (2)
+        let q2 = self.nku * r2 + self.alpha[1] * (self.ps_pr[1] - 2.0 * p2) / self.den[1]; // (3)
+        let n1 = q1 - self.area[0] * v;
+        let n2 = q2 - self.area[1] * v;
         let force = p.S1 * p1 - p.S2 * p2 - p.b * v - p.kl * y - self.f_load;
         Ok(State::new(
-            p.B / v1 * n1,     // (1a)
-            p.B / v2 * n2,     // (1b)
-            force / self.mass, // (1c)
-            v + self.d,        // (1d)
+            self.bulk[0] / v1 * n1, // (1a)
+            self.bulk[1] / v2 * n2, // (1b)
+            force / self.mass,      // (1c)
+            v + self.d,             // (1d)
         ))
     }
 }
@@ -636,15 +662,16 @@ mod held_tests {
             for u in [0.013, -0.007, 0.0, -0.0, 0.02, -1e-9, 1.5] {
                 for (d, f_load) in [(0.1, 0.0), (-0.3, 2e4), (0.0, -0.0)] {
                     let held = p.held(u, d, f_load).unwrap();
-                    for i in 0..=20 {
+                    for i in 0..=22 {
                         let s = i as f64 / 20.0;
+                        // And the pressures at the metering edges' ends.
+                        let (p1, p2) = match i {
+                            21 => (p.Ps, p.Pr),
+                            22 => (p.Pr, p.Ps),
+                            _ => (-1e5 + 3.2e7 * s, 3.1e7 - 3.2e7 * s * s),
+                        };
                         for y in [-0.2, -0.06, -0.01, 0.0, 0.1, 0.28, 0.31] {
-                            let x = State::new(
-                                -1e5 + 3.2e7 * s,
-                                3.1e7 - 3.2e7 * s * s,
-                                0.4 * s - 0.2,
-                                y,
-                            );
+                            let x = State::new(p1, p2, 0.4 * s - 0.2, y);
                             let f = if end_stops {
                                 held.rhs::<true>(&x)
                             } else {
