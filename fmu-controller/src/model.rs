@@ -322,7 +322,13 @@ impl Controller {
     /// enumeration parameter is invalid).
     pub fn operating(&self) -> Option<Operating> {
         if self.params.is_implicit() {
-            let (step, _) = self.implicit_solution(self.horizon())?;
+            let step = if self.state.hold_left > 0 {
+                // Between the law's samples: its last answer, held (its
+                // horizon is not worked out).
+                self.state.held
+            } else {
+                self.implicit_solution(self.horizon())?.0
+            };
             return Some(Operating {
                 y_tilde: self.inputs.y - self.inputs.y_ref,
                 sigma: step.sigma,
@@ -426,8 +432,9 @@ impl Controller {
         }
     }
 
-    /// u_k of the implicit law for a sampling period `h`, and the
-    /// prediction it came from (None if an enumeration is invalid).
+    /// u_k of the implicit law at one of its samples for a horizon `h`, and
+    /// the prediction it came from (None if an enumeration is invalid;
+    /// between the samples [`Controller::operating`] holds the last answer).
     fn implicit_solution(&self, h: f64) -> Option<(implicit::Step, implicit::Prediction)> {
         let key = LawKey {
             params: self.params.generation(),
@@ -436,10 +443,6 @@ impl Controller {
             h,
         };
         self.law_memo.get_or(key, || {
-            if self.state.hold_left > 0 {
-                // Between the law's samples: its last answer, held.
-                return Some((self.state.held, implicit::Prediction::default()));
-            }
             let obs = self.current_observer();
             let cfg = self.config()?;
             let sample = self.implicit_sample(self.params.feedback()?, &obs);
